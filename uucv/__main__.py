@@ -1,0 +1,5 @@
+import sys
+
+from uucv.cli import main
+
+sys.exit(main())

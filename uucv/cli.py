@@ -1,0 +1,63 @@
+"""The ``uucv`` command: one sub-command per feature, each defined in its own module.
+
+A sub-command module exposes ``add_parser(subparsers) -> None`` (which sets ``func`` on its
+parser via ``set_defaults``) and its function takes the parsed ``argparse.Namespace`` and
+returns an exit code.  User errors raise :class:`uucv.errors.UucvError`; this module prints
+them as ``uucv: <message>`` on stderr and exits 2, never with a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from uucv.errors import UucvError
+
+#: Modules that contribute sub-commands, imported only when the parser is built.
+COMMAND_MODULES: tuple[str, ...] = (
+    "fuzzylang.cli",
+    "agents.tune_cli",
+    "uucv.sim_cli",
+)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports bad flags through UucvError (exit 2, one line)."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise UucvError(f"{self.prog}: {message}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="uucv", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+    for name in COMMAND_MODULES:
+        try:
+            module = importlib.import_module(name)
+        except ModuleNotFoundError as exc:  # a feature not built yet
+            if exc.name != name:
+                raise
+            continue
+        module.add_parser(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    try:
+        args = build_parser().parse_args(argv)
+        return int(args.func(args) or 0)
+    except UucvError as exc:
+        print(f"uucv: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("uucv: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

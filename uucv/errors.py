@@ -1,0 +1,11 @@
+"""The one exception type the command line turns into a clean message."""
+
+
+class UucvError(Exception):
+    """Bad user input (a rule file, a mission YAML, a wire message, a CLI flag).
+
+    ``str(error)`` is the message shown to the user.  Its first line names the file and the
+    field (``missions/paper.yaml: vehicles.count: expected an integer >= 1, got 'five'``);
+    rule-file errors add the offending source line and a caret under the column.
+    Subclasses: ``fuzzylang.errors.FuzzyError``, ``uucv.mission.MissionError``, ...
+    """

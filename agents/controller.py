@@ -1,0 +1,372 @@
+"""Each vehicle's own controller: fixed PID gains plus ANNFL delta-gains (paper section 3).
+
+Two loops, both PID with the derivative on the measurement (no derivative kick on command
+steps, which the formation guidance issues once per second):
+
+* heading loop -> yaw moment ``M = Kp_h e_psi + I_h - Kd_h r``  (lb ft), with the heading error
+  ``e_psi = wrap(psi_cmd - psi)`` in (-pi, pi] and ``r`` the body yaw rate;
+* speed loop -> surge force ``F = Kp_u e_u + I_u - Kd_u a_u``  (lb), with ``e_u = u_cmd - u`` and
+  ``a_u`` the filtered surge acceleration.
+
+The integrators hold the *integrated term* (``I = int Ki e dt`` in lb ft and lb), so a gain
+change from the ANNFL moves no force stepwise (bumpless scheduling).  Allocation to the tracks
+with the gauge ``b``: ``F_L = F/2 - M/b``, ``F_R = F/2 + M/b``; saturation gives the heading
+priority (the moment is clipped to ``b F_max`` first, the surge force gets what is left of each
+track) and each integrator is frozen while its own output is saturated in the direction of its
+error (conditional integration), and clamped to a fixed authority.
+
+Adaptive mode: the friction multiplier is estimated online from the vehicle's own force balance
+(:mod:`agents.estimator`), and the ANNFL maps the estimate to six delta-gains added to the
+fixed ones.  Fixed mode uses the fixed gains only (the estimator still runs, for logging).
+
+Controller state, one row per vehicle, columns :data:`STATE_COLUMNS`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from agents.estimator import EstimatorConfig, friction_regression, update_estimate
+from uucv.errors import UucvError
+
+#: Gain vector order (also the ANNFL outputs, prefixed ``d_``).  Units: heading gains in lb ft
+#: per rad, per rad s, and lb ft s per rad; speed gains in lb s/ft, lb/ft and lb s^2/ft.
+GAIN_NAMES: tuple[str, ...] = (
+    "kp_heading", "ki_heading", "kd_heading", "kp_speed", "ki_speed", "kd_speed",
+)
+DELTA_NAMES: tuple[str, ...] = tuple(f"d_{name}" for name in GAIN_NAMES)
+
+#: Columns of the controller state ``float[N, K]``.
+STATE_COLUMNS: tuple[str, ...] = (
+    "integral_heading",   # lb ft, integrated Ki_h * e_psi
+    "integral_speed",     # lb, integrated Ki_u * e_u
+    "mu_hat",             # estimated friction multiplier
+    "mu_cov",             # RLS covariance of mu_hat
+    "u_prev",             # ft/s, surge speed at the previous step
+    "r_prev",             # rad/s, yaw rate at the previous step
+    "accel_surge",        # ft/s^2, filtered surge acceleration
+    "u_free",             # ft/s, predicted friction- and drag-free surge speed after the step
+    "r_free",             # rad/s, predicted friction- and drag-free yaw rate after the step
+    "primed",             # 1 once the previous-step columns hold a real step
+)
+I_HEADING, I_SPEED, MU_HAT, MU_COV, U_PREV, R_PREV, ACCEL, U_FREE, R_FREE, PRIMED = range(10)
+WIDTH = len(STATE_COLUMNS)
+
+
+@dataclass(frozen=True)
+class PlantModel:
+    """What the controller knows of its own vehicle (nominal values, NOTES.md).
+
+    Attributes:
+        weight: effective submerged weight W, lb.
+        mass: m, slug.
+        inertia: yaw inertia Iz, slug ft^2.
+        track_gauge: b, distance between the track centre lines, ft.
+        track_force_limit: F_max per track, lb.
+        mu_x0: nominal rolling-resistance coefficient.
+        mu_phi0: nominal skid-turning coefficient.
+        turn_arm: moment arm of the turning friction, ft (l/4).
+        surge_drag: hull drag coefficient c_u (drag = c_u u |u|), lb s^2/ft^2.
+        yaw_drag: hull drag coefficient c_r (moment = c_r r |r|), lb ft s^2.
+    """
+
+    weight: float = 100.0
+    mass: float = 3.108
+    inertia: float = 2.41
+    track_gauge: float = 1.6
+    track_force_limit: float = 75.0
+    mu_x0: float = 0.1
+    mu_phi0: float = 0.5
+    turn_arm: float = 2.3 / 4.0
+    surge_drag: float = 1.99
+    yaw_drag: float = 2.7353
+
+    @classmethod
+    def from_vehicle(cls, params) -> PlantModel:
+        """The nominal model of a ``world.vehicle.VehicleParams``."""
+        return cls(
+            weight=params.weight_lb, mass=params.mass_slug, inertia=params.iz_slug_ft2,
+            track_gauge=params.track_gauge_ft, track_force_limit=params.max_track_force_lb,
+            mu_x0=params.mu_x0, mu_phi0=params.mu_phi0, turn_arm=params.turn_arm_ft,
+            surge_drag=params.surge_drag_lb_s2_ft2, yaw_drag=params.yaw_drag_lb_ft_s2,
+        )
+
+    @property
+    def moment_limit(self) -> float:
+        """Largest yaw moment the tracks can give, lb ft (both at the limit, opposite)."""
+        return self.track_gauge * self.track_force_limit
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    """Everything :func:`control_step` needs; build with :meth:`from_files` or directly.
+
+    Attributes:
+        fixed_gains: float[6] in :data:`GAIN_NAMES` order.
+        plant: the vehicle's own nominal model.
+        adaptive: add the ANNFL delta-gains (True) or run the fixed PID only (False).
+        annfl: maps ``mu_hat`` float[N] to delta-gains float[N, 6]; None means zero deltas.
+        estimator: friction-estimator settings.
+        integral_limit_heading: |I_h| bound, lb ft.
+        integral_limit_speed: |I_u| bound, lb.
+        accel_filter_tau: time constant of the surge-acceleration filter, s.
+    """
+
+    fixed_gains: np.ndarray
+    plant: PlantModel = field(default_factory=PlantModel)
+    adaptive: bool = True
+    annfl: Callable[[np.ndarray], np.ndarray] | None = None
+    estimator: EstimatorConfig = field(default_factory=EstimatorConfig)
+    integral_limit_heading: float = 60.0
+    integral_limit_speed: float = 100.0
+    accel_filter_tau: float = 0.05
+
+    @classmethod
+    def from_files(cls, gains_yaml, annfl_fz=None, *, adaptive: bool | None = None,
+                   plant: PlantModel | None = None) -> ControllerConfig:
+        """Load the tuner's gains YAML and ANNFL rule file (errors: UucvError naming the field).
+
+        Args:
+            gains_yaml: path of a gains file written by ``uucv tune`` (``missions/gains/``).
+            annfl_fz: path of the ANNFL rule base; None means the file the gains YAML names
+                (``annfl:``, relative to the YAML's folder).
+            adaptive: override the file's ``adaptive`` flag.
+            plant: override the file's design vehicle (e.g. from the mission's vehicle).
+        """
+        return _load_config(cls, gains_yaml, annfl_fz, adaptive=adaptive, plant=plant)
+
+    def with_mode(self, adaptive: bool) -> ControllerConfig:
+        """The same configuration in fixed (False) or adaptive (True) mode."""
+        return replace(self, adaptive=adaptive)
+
+
+def wrap_angle(angle: np.ndarray) -> np.ndarray:
+    """Wrap angles, rad, into (-pi, pi]."""
+    return np.pi - np.mod(np.pi - angle, 2.0 * np.pi)
+
+
+def init_controller(n: int, cfg: ControllerConfig) -> np.ndarray:
+    """Initial controller state ``float[n, WIDTH]``: integrators empty, estimate mid-bound."""
+    cst = np.zeros((int(n), WIDTH))
+    cst[:, MU_HAT] = cfg.estimator.initial
+    cst[:, MU_COV] = cfg.estimator.p0
+    return cst
+
+
+def scheduled_gains(mu_hat: np.ndarray, cfg: ControllerConfig) -> np.ndarray:
+    """Gains in effect, float[N, 6]: fixed, plus the ANNFL deltas in adaptive mode."""
+    gains = np.broadcast_to(np.asarray(cfg.fixed_gains, dtype=float), (mu_hat.shape[0], 6))
+    if cfg.adaptive and cfg.annfl is not None:
+        gains = gains + cfg.annfl(mu_hat)
+    return np.maximum(gains, 0.0)
+
+
+def _saturate_with_heading_priority(
+    moment: np.ndarray, surge: np.ndarray, plant: PlantModel
+) -> tuple[np.ndarray, np.ndarray]:
+    """Clip the yaw moment to the tracks' authority, then the surge force to what remains."""
+    b, f_max = plant.track_gauge, plant.track_force_limit
+    moment_sat = np.clip(moment, -b * f_max, b * f_max)
+    surge_room = 2.0 * (f_max - np.abs(moment_sat) / b)
+    return moment_sat, np.clip(surge, -surge_room, surge_room)
+
+
+def allocate_tracks(surge: np.ndarray, moment: np.ndarray, gauge: float) -> np.ndarray:
+    """Track forces float[N, 2] (F_L, F_R), lb, from surge force (lb) and yaw moment (lb ft)."""
+    return np.stack([0.5 * surge - moment / gauge, 0.5 * surge + moment / gauge], axis=-1)
+
+
+def _integrate(integral, rate, unsat, sat, limit, dt):
+    """Conditional integration: frozen while saturated in the direction of the error."""
+    winding = (unsat != sat) & (np.sign(rate) == np.sign(unsat - sat))
+    return np.clip(np.where(winding, integral, integral + rate * dt), -limit, limit)
+
+
+def control_law(
+    integrals: np.ndarray, heading_error: np.ndarray, yaw_rate: np.ndarray,
+    speed_error: np.ndarray, accel_surge: np.ndarray, gains: np.ndarray,
+    cfg: ControllerConfig, dt: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The PID law, saturation and anti-windup for one step (pure, vectorized).
+
+    Args:
+        integrals: float[N, 2] integrated terms (heading lb ft, speed lb).
+        heading_error: float[N] wrapped heading error, rad.
+        yaw_rate: float[N] body yaw rate r, rad/s.
+        speed_error: float[N] commanded minus actual surge speed, ft/s.
+        accel_surge: float[N] filtered surge acceleration, ft/s^2.
+        gains: float[N, 6] in :data:`GAIN_NAMES` order.
+    Returns:
+        ``(integrals, surge_force, yaw_moment)`` after the step: float[N, 2], float[N] lb,
+        float[N] lb ft (both already saturated).
+    """
+    kp_h, ki_h, kd_h, kp_u, ki_u, kd_u = gains.T
+    moment = kp_h * heading_error + integrals[:, 0] - kd_h * yaw_rate
+    surge = kp_u * speed_error + integrals[:, 1] - kd_u * accel_surge
+    moment_sat, surge_sat = _saturate_with_heading_priority(moment, surge, cfg.plant)
+    new = np.empty_like(integrals)
+    new[:, 0] = _integrate(integrals[:, 0], ki_h * heading_error, moment, moment_sat,
+                           cfg.integral_limit_heading, dt)
+    new[:, 1] = _integrate(integrals[:, 1], ki_u * speed_error, surge, surge_sat,
+                           cfg.integral_limit_speed, dt)
+    return new, surge_sat, moment_sat
+
+
+def gravity_in_body(roll, pitch, yaw, weight: float):
+    """Weight components in body axes and the normal force, lb.
+
+    With R = Rx(roll) Ry(pitch) Rz(yaw) mapping body to fixed components (NOTES.md, eq. 2.9)
+    the weight ``(0, 0, -W)`` has body components ``-W R^T e_Z``.  Returns
+    ``(G_x, G_y, N_f)`` with ``N_f = W cos(roll) cos(pitch)`` (curvature term neglected).
+    """
+    s1, c1, s2, c2 = np.sin(roll), np.cos(roll), np.sin(pitch), np.cos(pitch)
+    s3, c3 = np.sin(yaw), np.cos(yaw)
+    g_x = -weight * (-c1 * s2 * c3 + s3 * s1)
+    g_y = -weight * (c1 * s2 * s3 + c3 * s1)
+    return g_x, g_y, weight * c1 * c2
+
+
+def _estimate(cst, u, r, normal_force, cfg: ControllerConfig, dt):
+    """Update (mu_hat, cov) from the step that just ended; held on the first step."""
+    p, ec = cfg.plant, cfg.estimator
+    primed = cst[:, PRIMED] > 0.5
+    surge = friction_regression(cst[:, U_FREE], u, cst[:, U_PREV], normal_force,
+                                inertia=p.mass, drag=p.surge_drag, coefficient=p.mu_x0, dt=dt,
+                                min_speed=ec.min_speed)
+    yaw = friction_regression(cst[:, R_FREE], r, cst[:, R_PREV], normal_force,
+                              inertia=p.inertia, drag=p.yaw_drag,
+                              coefficient=p.mu_phi0 * p.turn_arm, dt=dt,
+                              min_speed=ec.min_yaw_rate)
+    surge = (surge[0], surge[1], surge[2] & primed)
+    yaw = (yaw[0], yaw[1], yaw[2] & primed)
+    return update_estimate(cst[:, MU_HAT], cst[:, MU_COV], surge, yaw, ec)
+
+
+def control_step(
+    cst: np.ndarray, state: np.ndarray, heading_cmd, speed_cmd, cfg: ControllerConfig,
+    dt: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """One control step for every vehicle.
+
+    Args:
+        cst: float[N, WIDTH] controller state (from :func:`init_controller`).
+        state: float[N, W] world state (columns of ``world.state``): only the vehicle's own
+            attitude, surge/sway speed and yaw rate are read.
+        heading_cmd: float[N] (or scalar) commanded heading, rad from +X towards +Y.
+        speed_cmd: float[N] (or scalar) commanded surge speed, ft/s.
+        dt: control period, s.
+    Returns:
+        ``(cst, track_forces)``: the new controller state and float[N, 2] (F_L, F_R), lb.
+    """
+    from world import state as S
+
+    n = cst.shape[0]
+    p = cfg.plant
+    yaw, u, v, r = state[:, S.YAW], state[:, S.U], state[:, S.V], state[:, S.R]
+    g_x, _, n_static = gravity_in_body(state[:, S.ROLL], state[:, S.PITCH], yaw, p.weight)
+    n_f = state[:, S.NORMAL_FORCE] if S.WIDTH > S.NORMAL_FORCE else n_static
+    mu_hat, mu_cov = _estimate(cst, u, r, n_f, cfg, dt)
+    primed = cst[:, PRIMED] > 0.5
+    raw_accel = np.where(primed, (u - cst[:, U_PREV]) / dt, 0.0)
+    accel = cst[:, ACCEL] + dt / (cfg.accel_filter_tau + dt) * (raw_accel - cst[:, ACCEL])
+    heading_error = wrap_angle(np.broadcast_to(heading_cmd, (n,)) - yaw)
+    speed_error = np.broadcast_to(speed_cmd, (n,)) - u
+    gains = scheduled_gains(mu_hat, cfg)
+    integrals, surge, moment = control_law(
+        cst[:, [I_HEADING, I_SPEED]], heading_error, r, speed_error, accel, gains, cfg, dt
+    )
+    new = np.empty_like(cst)
+    new[:, I_HEADING], new[:, I_SPEED] = integrals[:, 0], integrals[:, 1]
+    new[:, MU_HAT], new[:, MU_COV] = mu_hat, mu_cov
+    new[:, U_PREV], new[:, R_PREV], new[:, ACCEL] = u, r, accel
+    new[:, U_FREE] = u + dt * (v * r + (surge + g_x) / p.mass)
+    new[:, R_FREE] = r + dt * moment / p.inertia
+    new[:, PRIMED] = 1.0
+    return new, allocate_tracks(surge, moment, cfg.plant.track_gauge)
+
+
+class GainsError(UucvError):
+    """A gains file that is missing, malformed or inconsistent (message names file and field)."""
+
+
+#: Version tag of the gains files this module reads.
+GAINS_FORMAT = "uucv-gains/1"
+
+
+def _field(path, data: dict, key: str, kind=float):
+    """``data[key]`` converted by ``kind``, or a GainsError naming ``path: key``."""
+    if not isinstance(data, dict) or key not in data:
+        raise GainsError(f"{path}: {key}: missing")
+    try:
+        value = kind(data[key])
+    except (TypeError, ValueError):
+        raise GainsError(f"{path}: {key}: expected a number, got {data[key]!r}") from None
+    if kind is float and not np.isfinite(value):
+        raise GainsError(f"{path}: {key}: expected a finite number, got {data[key]!r}")
+    return value
+
+
+def _section(path, data: dict, key: str, names, optional=True) -> dict:
+    """A mapping of known float fields (unknown keys are an error)."""
+    sec = data.get(key, {} if optional else None)
+    if not isinstance(sec, dict):
+        raise GainsError(f"{path}: {key}: expected a mapping")
+    unknown = sorted(set(sec) - set(names))
+    if unknown:
+        raise GainsError(f"{path}: {key}.{unknown[0]}: unknown field")
+    return {k: _field(path, sec, k) for k in names if k in sec}
+
+
+def _load_config(cls, gains_yaml, annfl_fz, *, adaptive, plant):
+    """Read and validate a gains YAML, then its ANNFL rule base (see ControllerConfig)."""
+    import dataclasses
+    from pathlib import Path
+
+    import yaml
+
+    path = Path(gains_yaml)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise GainsError(f"{path}: cannot read: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise GainsError(f"{path}: not valid YAML: {str(exc).splitlines()[0]}") from None
+    if not isinstance(data, dict) or data.get("format") != GAINS_FORMAT:
+        raise GainsError(f"{path}: format: expected {GAINS_FORMAT!r}")
+    fixed = _section(path, data, "fixed_gains", GAIN_NAMES, optional=False)
+    missing = [n for n in GAIN_NAMES if n not in fixed]
+    if missing:
+        raise GainsError(f"{path}: fixed_gains.{missing[0]}: missing")
+    plant_names = [f.name for f in dataclasses.fields(PlantModel)]
+    est_names = [f.name for f in dataclasses.fields(EstimatorConfig) if f.name != "bounds"]
+    limits = _section(path, data, "limits", ("integral_limit_heading", "integral_limit_speed",
+                                               "accel_filter_tau"))
+    if plant is None:
+        plant = PlantModel(**_section(path, data, "plant", plant_names))
+    estimator = EstimatorConfig(**_section(path, data, "estimator", est_names))
+    mode = data.get("adaptive", True) if adaptive is None else adaptive
+    if not isinstance(mode, bool):
+        raise GainsError(f"{path}: adaptive: expected true or false")
+    if annfl_fz is None:
+        if not isinstance(data.get("annfl"), str):
+            raise GainsError(f"{path}: annfl: missing (path of the ANNFL rule file)")
+        annfl_fz = path.parent / data["annfl"]
+    return cls(fixed_gains=np.array([fixed[n] for n in GAIN_NAMES]), plant=plant,
+               adaptive=mode, annfl=_load_annfl(annfl_fz), estimator=estimator, **limits)
+
+
+def _load_annfl(annfl_fz):
+    """The ANNFL delta-gain function of a rule file (fuzzylang errors pass through)."""
+    import fuzzylang
+    from agents.annfl import INPUT_NAME, delta_gain_function
+
+    system = fuzzylang.load(str(annfl_fz))
+    if INPUT_NAME not in system.input_names:
+        raise GainsError(f"{annfl_fz}: input {INPUT_NAME!r}: missing")
+    missing = [n for n in DELTA_NAMES if n not in system.output_names]
+    if missing:
+        raise GainsError(f"{annfl_fz}: output {missing[0]!r}: missing")
+    return delta_gain_function(system, DELTA_NAMES)

@@ -1,0 +1,289 @@
+"""Multi-objective SQP design of the fixed PID gains and the ANNFL delta-gains (`uucv tune`).
+
+Goal attainment (Gembicki; the form Fleming and Pashkevich use for computer-aided control
+design), solved by sequential quadratic programming (``scipy.optimize.minimize``, SLSQP)::
+
+    minimize gamma  over (y, gamma)
+    subject to  J_i(K(y)) <= G_i + w_i gamma       for every objective i
+                y_lo <= y <= y_hi
+
+The gains are parametrized multiplicatively, ``K = K_ref * exp(y)``: every gain stays positive,
+and the six gains, which differ by three orders of magnitude, get one common scale.  The
+objectives ``J`` are those of the design model's step-plus-disturbance tests
+(:mod:`agents.design_model`): IAE, overshoot and control-rate effort for the heading and the speed
+loop.  The weights are the goals themselves (``w = G``), so ``gamma`` is the worst relative
+over- (or, below zero, under-) attainment.  Gradients are forward differences, all perturbed
+gain vectors simulated in one batched run.
+
+Stage 1, fixed PID: goals ``G = J(K_init, s = 1)`` (a pole-placement start), so the SQP improves
+the worst objective of the start at nominal friction.
+Stage 2, delta-gains: at each grid multiplier ``s_j`` the goals are the *nominal response
+pattern* ``J(K_fixed, s = 1)`` (the paper: the PID "establishes a desired system response
+pattern", the ANNFL restores it under uncertainty), with the extra hard constraints that IAE and
+overshoot are no worse than the fixed gains' at that multiplier.  Each point is started from
+``y = 0`` and from ``n_starts - 1`` random points drawn from ``numpy.random.default_rng(seed)``.
+A point whose optimizer fails is reported with its status and falls back to zero deltas
+unless its last iterate is feasible and better.
+
+All functions are pure apart from the optional ``progress(stage, done, total, message)``
+callback.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import minimize
+
+from agents import design_model as dm
+from agents.controller import GAIN_NAMES, ControllerConfig, PlantModel
+
+Progress = Callable[[str, int, int, str], None]
+
+#: Objectives that must not get worse than the fixed gains' (indices into OBJECTIVE_NAMES).
+NO_WORSE = (0, 1, 3, 4)
+
+
+@dataclass(frozen=True)
+class TuneSpec:
+    """What ``uucv tune`` designs for.
+
+    Attributes:
+        grid: friction multipliers of the delta-gain table (inside ``bounds``).
+        bounds: the known friction bounds.
+        test: the design model's step-plus-disturbance test.
+        plant: the vehicle's nominal model.
+        start_bandwidth: (heading, speed) closed-loop bandwidths of the start design, rad/s.
+        log_range: |y| bound of the multiplicative gain parameters (K = K_ref exp(y)).
+        fd_step: forward-difference step in y.
+        maxiter: SLSQP iterations per problem.
+        n_starts: starting points per grid point (the first is y = 0).
+        n_terms: gaussian terms of the ANNFL.
+        seed: seed of the random starting points.
+        goal_factors: stage-1 goals as fractions of the start design's objectives.
+        weight_floor: smallest weight per objective (goals of zero overshoot stay usable).
+        regularization: ridge on y in stage 2 (prefers the smallest gain change), 1/unit y^2.
+    """
+
+    grid: tuple[float, ...] = tuple(np.round(np.linspace(0.5, 1.5, 11), 3))
+    bounds: tuple[float, float] = (0.5, 1.5)
+    test: dm.StepTest = field(default_factory=dm.StepTest)
+    plant: PlantModel = field(default_factory=PlantModel)
+    start_bandwidth: tuple[float, float] = (4.0, 3.0)
+    log_range: float = 2.0
+    fd_step: float = 1e-4
+    maxiter: int = 60
+    n_starts: int = 2
+    n_terms: int = 5
+    seed: int = 0
+    goal_factors: tuple[float, ...] = (0.8, 0.5, 1.0, 0.8, 0.5, 1.0)
+    weight_floor: tuple[float, ...] = (0.01, 0.02, 1.0, 0.01, 0.02, 1.0)
+    regularization: float = 1e-3
+
+    @classmethod
+    def quick(cls, seed: int = 0) -> TuneSpec:
+        """A coarse grid for the test suite (3 points, one start, fewer iterations)."""
+        return cls(grid=(0.5, 1.0, 1.5), maxiter=25, n_starts=1, n_terms=3, seed=seed)
+
+
+@dataclass(frozen=True)
+class PointReport:
+    """The optimizer's outcome at one design point."""
+
+    friction: float
+    success: bool
+    status: int
+    message: str
+    iterations: int
+    gamma: float
+    used: str  # "optimum", "last_iterate" or "fallback_zero"
+    objectives: tuple[float, ...]
+    objectives_fixed: tuple[float, ...]
+
+
+def start_gains(plant: PlantModel, bandwidth: tuple[float, float]) -> np.ndarray:
+    """Pole-placement start, float[6]: triple pole at w_h (heading), double at w_u (speed)."""
+    w, wu = bandwidth
+    iz, m = plant.inertia, plant.mass
+    return np.array([3 * w * w * iz, w ** 3 * iz, 3 * w * iz, 2 * wu * m, wu * wu * m, 0.05 * m])
+
+
+class _Problem:
+    """Objectives of ``K = K_ref exp(y)`` at one multiplier, with a batched FD Jacobian."""
+
+    def __init__(self, k_ref, friction, spec: TuneSpec, cfg: ControllerConfig):
+        self.k_ref, self.friction, self.spec, self.cfg = k_ref, friction, spec, cfg
+        self._key, self._val = None, None
+
+    def values_and_jacobian(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        key = y.tobytes()
+        if key != self._key:
+            h = self.spec.fd_step
+            ys = np.vstack([y, y + h * np.eye(y.size)])
+            j = dm.evaluate(self.k_ref * np.exp(ys), self.friction, self.spec.test, self.cfg)
+            self._key, self._val = key, (j[0], (j[1:] - j[0]).T / h)
+        return self._val
+
+
+def goal_attainment(problem: _Problem, y0, goals, weights, *, limits=None, maxiter=60,
+                    log_range=2.0, regularization=0.0):
+    """Solve min gamma + reg |y|^2 s.t. J(y) <= goals + weights gamma (and J_i <= limit_i).
+
+    ``limits`` is ``(indices, values)`` of hard upper bounds on some objectives.  Returns the
+    scipy ``OptimizeResult`` of SLSQP (``x`` holds ``[y, gamma]``).
+    """
+    n = y0.size
+
+    def ineq(z):
+        j, _ = problem.values_and_jacobian(z[:n])
+        c = goals + weights * z[n] - j
+        if limits is not None:
+            c = np.concatenate([c, (limits[1] - j[limits[0]]) / weights[limits[0]]])
+        return c
+
+    def ineq_jac(z):
+        _, dj = problem.values_and_jacobian(z[:n])
+        jac = np.hstack([-dj, weights[:, None]])
+        if limits is not None:
+            idx = limits[0]
+            rows = np.hstack([-dj[idx] / weights[idx, None], np.zeros((len(idx), 1))])
+            jac = np.vstack([jac, rows])
+        return jac
+
+    def cost(z):
+        return z[n] + regularization * float(z[:n] @ z[:n])
+
+    def cost_jac(z):
+        return np.append(2.0 * regularization * z[:n], 1.0)
+
+    y0 = np.asarray(y0, float)
+    j0, _ = problem.values_and_jacobian(y0)
+    z0 = np.append(y0, float(np.max((j0 - goals) / weights)))
+    bounds = [(-log_range, log_range)] * n + [(None, None)]
+    return minimize(cost, z0, jac=cost_jac, method="SLSQP", bounds=bounds,
+                    constraints=[{"type": "ineq", "fun": ineq, "jac": ineq_jac}],
+                    options={"maxiter": maxiter, "ftol": 1e-7})
+
+
+def _config(spec: TuneSpec, gains) -> ControllerConfig:
+    return ControllerConfig(fixed_gains=np.asarray(gains, float), plant=spec.plant,
+                            adaptive=False)
+
+
+def _weights(spec: TuneSpec, goals: np.ndarray) -> np.ndarray:
+    return np.maximum(np.abs(goals), np.asarray(spec.weight_floor))
+
+
+def design_fixed(spec: TuneSpec, progress: Progress | None = None):
+    """Stage 1: the fixed PID gains at nominal friction. Returns ``(gains[6], PointReport)``."""
+    k0 = start_gains(spec.plant, spec.start_bandwidth)
+    problem = _Problem(k0, 1.0, spec, _config(spec, k0))
+    j_start = problem.values_and_jacobian(np.zeros(6))[0].copy()
+    goals = j_start * np.asarray(spec.goal_factors)
+    if progress:
+        progress("fixed", 0, 1, "goal attainment at friction 1.0")
+    res = goal_attainment(problem, np.zeros(6), goals, _weights(spec, goals),
+                          maxiter=spec.maxiter, log_range=spec.log_range)
+    gains = k0 * np.exp(res.x[:6])
+    j = dm.evaluate(gains, 1.0, spec.test, _config(spec, gains), smooth=False)[0]
+    report = PointReport(1.0, bool(res.success), int(res.status), str(res.message),
+                         int(res.nit), float(res.x[6]),
+                         "optimum" if res.success else "last_iterate", tuple(j),
+                         tuple(dm.evaluate(k0, 1.0, spec.test, _config(spec, k0),
+                                           smooth=False)[0]))
+    if progress:
+        progress("fixed", 1, 1, f"status {res.status} ({res.message}), gamma {res.x[6]:+.3f}")
+    return gains, report
+
+
+def design_point(spec, fixed, friction, goals, y_start, rng) -> tuple[np.ndarray, PointReport]:
+    """Stage 2 at one multiplier: ``(y float[6], report)``, K = fixed exp(y).
+
+    Starts from ``y_start`` (the neighbouring grid point's solution) and from
+    ``n_starts - 1`` random points; keeps the best successful, feasible result.
+    """
+    problem = _Problem(fixed, friction, spec, _config(spec, fixed))
+    j_fixed = problem.values_and_jacobian(np.zeros(6))[0].copy()
+    idx = np.array(NO_WORSE)
+    weights = _weights(spec, goals)
+    starts = [np.asarray(y_start, float)]
+    starts += [rng.uniform(-0.5, 0.5, 6) for _ in range(spec.n_starts - 1)]
+    best, best_key = None, None
+    for y0 in starts:
+        res = goal_attainment(problem, y0, goals, weights, limits=(idx, j_fixed[idx]),
+                              maxiter=spec.maxiter, log_range=spec.log_range,
+                              regularization=spec.regularization)
+        j_new = problem.values_and_jacobian(res.x[:6])[0]
+        feasible = bool(np.all(j_new[idx] <= j_fixed[idx] * (1 + 1e-6) + 1e-9))
+        key = (bool(res.success) and feasible, feasible, -float(np.max((j_new - goals) / weights)))
+        if best is None or key > best_key:
+            best, best_key = res, key
+    if best_key[0]:
+        used, y = "optimum", best.x[:6]
+    elif best_key[1]:
+        used, y = "last_iterate", best.x[:6]
+    else:
+        used, y = "fallback_zero", np.zeros(6)
+    cfg = _config(spec, fixed)
+    exact = dm.evaluate(fixed * np.exp(y), friction, spec.test, cfg, smooth=False)[0]
+    exact_fixed = dm.evaluate(fixed, friction, spec.test, cfg, smooth=False)[0]
+    return y, PointReport(float(friction), bool(best.success), int(best.status),
+                          str(best.message), int(best.nit), float(best.x[6]), used,
+                          tuple(exact), tuple(exact_fixed))
+
+
+def continuation_order(grid) -> list[int]:
+    """Grid indices from the point nearest s = 1 outwards (upwards first, then downwards)."""
+    grid = np.asarray(grid, float)
+    centre = int(np.argmin(np.abs(grid - 1.0)))
+    up = [i for i in np.argsort(grid) if grid[i] > grid[centre]]
+    down = [i for i in np.argsort(grid)[::-1] if grid[i] < grid[centre]]
+    return [centre] + up + down
+
+
+def design_deltas(spec: TuneSpec, fixed: np.ndarray, progress: Progress | None = None):
+    """Stage 2 over the grid: ``(table float[G, 6], [PointReport])`` in grid order.
+
+    The points are solved by continuation from the nominal multiplier outwards, each started
+    from its inner neighbour's solution, which keeps the gain table smooth in ``s``.
+    """
+    rng = np.random.default_rng(spec.seed)
+    goals = dm.evaluate(fixed, 1.0, spec.test, _config(spec, fixed))[0]
+    order = continuation_order(spec.grid)
+    ys, reports = {}, {}
+    for done, i in enumerate(order, start=1):
+        s = spec.grid[i]
+        inner = [j for j in ys if abs(spec.grid[j] - 1.0) < abs(s - 1.0)]
+        y0 = ys[min(inner, key=lambda j: abs(spec.grid[j] - s))] if inner else np.zeros(6)
+        ys[i], reports[i] = design_point(spec, fixed, s, goals, y0, rng)
+        if progress:
+            rep = reports[i]
+            progress("delta", done, len(order), f"friction {s:.3f}: status {rep.status} "
+                     f"({rep.message}), {rep.iterations} iterations, {rep.used}")
+    table = np.array([fixed * (np.exp(ys[i]) - 1.0) for i in range(len(spec.grid))])
+    return table, [reports[i] for i in range(len(spec.grid))]
+
+
+@dataclass(frozen=True)
+class TuneResult:
+    """What the tuner found: fixed gains, the delta-gain table and every report."""
+
+    spec: TuneSpec
+    fixed: np.ndarray
+    fixed_report: PointReport
+    table: np.ndarray
+    reports: list[PointReport]
+
+
+def tune(spec: TuneSpec, progress: Progress | None = None) -> TuneResult:
+    """Run both stages (deterministic for ``spec.seed``)."""
+    fixed, fixed_report = design_fixed(spec, progress)
+    table, reports = design_deltas(spec, fixed, progress)
+    return TuneResult(spec, fixed, fixed_report, table, reports)
+
+
+def gains_dict(fixed) -> dict[str, float]:
+    """Gain vector as the YAML mapping, rounded to 6 significant digits."""
+    return {name: float(f"{v:.6g}") for name, v in zip(GAIN_NAMES, fixed, strict=True)}

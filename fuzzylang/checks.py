@@ -1,0 +1,177 @@
+"""Static and sampled checks of a fuzzy system, the warnings of ``uucv fuzzy check``.
+
+* :func:`unused_terms`: terms no rule mentions (and variables no rule mentions);
+* :func:`duplicate_rules`: rules with the same antecedent (up to the order of ``and``/``or``
+  operands) and the same conclusion for a variable, and contradicting ones that conclude
+  different terms of the same output variable;
+* :func:`uncovered_regions`: points of a grid over the input space where no rule fires for an
+  output.  It runs the compiled engine on the grid with every output's ``default`` set to NaN,
+  so a NaN output marks a point where the output got no activation.
+
+:func:`check` runs them all.  Every function is pure: a System in, a list of warnings out.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from fuzzylang import model as m
+
+#: Default number of grid points over the whole input space for :func:`uncovered_regions`.
+GRID_POINTS = 20_000
+
+
+@dataclass(frozen=True)
+class CheckWarning:
+    """One finding: a short ``kind`` tag, a one-line message and where it points."""
+
+    kind: str
+    message: str
+    pos: m.Pos | None = None
+
+    def format(self, source: str | None) -> str:
+        """``file:line:column: warning: message`` (the position only when known)."""
+        where = source or "<system>"
+        if self.pos is not None:
+            where += f":{self.pos.line}:{self.pos.column}"
+        return f"{where}: warning: {self.message}"
+
+
+# --------------------------------------------------------------------------- unused terms
+
+
+def _propositions(expr: m.Expr):
+    if isinstance(expr, m.Is):
+        yield expr
+    else:
+        yield from _propositions(expr.left)
+        yield from _propositions(expr.right)
+
+
+def _used(system: m.System) -> set[tuple[str, str]]:
+    used: set[tuple[str, str]] = set()
+    for rule in system.rules:
+        for p in itertools.chain(_propositions(rule.antecedent), rule.consequents):
+            used.add((p.variable, p.term))
+            used.add((p.variable, ""))
+    return used
+
+
+def unused_terms(system: m.System) -> list[CheckWarning]:
+    """Variables and terms that no rule mentions."""
+    used, out = _used(system), []
+    for kind, variables in (("input", system.inputs), ("output", system.outputs)):
+        for v in variables:
+            if (v.name, "") not in used:
+                out.append(CheckWarning("unused-variable",
+                                        f"{kind} variable '{v.name}' is used by no rule", v.pos))
+                continue
+            for t in v.terms:
+                if (v.name, t.name) not in used:
+                    out.append(CheckWarning(
+                        "unused-term", f"term '{t.name}' of {kind} '{v.name}' is used by no rule",
+                        t.pos or v.pos))
+    return out
+
+
+# --------------------------------------------------------------------------- duplicates
+
+
+def canonical(expr: m.Expr):
+    """A hashable form of an antecedent that ignores positions and operand order."""
+    if isinstance(expr, m.Is):
+        return ("is", expr.variable, expr.hedges, expr.term)
+    operands: list = []
+
+    def flatten(e: m.Expr) -> None:
+        if isinstance(e, m.Connective) and e.op == expr.op:
+            flatten(e.left)
+            flatten(e.right)
+        else:
+            operands.append(canonical(e))
+
+    flatten(expr)
+    return (expr.op, tuple(sorted(operands, key=repr)))
+
+
+def _line(rule: m.Rule) -> str:
+    return f"line {rule.pos.line}" if rule.pos else "an earlier rule"
+
+
+def duplicate_rules(system: m.System) -> list[CheckWarning]:
+    """Rules repeating an earlier rule's antecedent for the same output variable."""
+    seen: dict[tuple, tuple[m.Rule, m.Is]] = {}
+    out = []
+    for rule in system.rules:
+        key_base = canonical(rule.antecedent)
+        for c in rule.consequents:
+            key = (key_base, c.variable)
+            if key not in seen:
+                seen[key] = (rule, c)
+                continue
+            first, fc = seen[key]
+            if (fc.term, fc.hedges) == (c.term, c.hedges):
+                out.append(CheckWarning(
+                    "duplicate-rule", f"rule repeats {_line(first)} ('{c.variable} is "
+                    f"{c.term}' under the same conditions)", rule.pos))
+            else:
+                out.append(CheckWarning(
+                    "contradicting-rules", f"rule contradicts {_line(first)}: same conditions, "
+                    f"'{c.variable}' is '{c.term}' here but '{fc.term}' there", rule.pos))
+    return out
+
+
+# --------------------------------------------------------------------------- coverage
+
+
+def input_grid(system: m.System, points: int = GRID_POINTS) -> tuple[np.ndarray, list[np.ndarray]]:
+    """A regular grid over the input universes: (x[N, n_in], per-input axes).
+
+    About ``points`` points in all, at least 2 and at most 201 per input, range edges included.
+    """
+    n_in = len(system.inputs)
+    per = int(min(201, max(2, math.floor(points ** (1.0 / max(n_in, 1))))))
+    axes = [np.linspace(v.lo, v.hi, per) for v in system.inputs]
+    mesh = np.meshgrid(*axes, indexing="ij")
+    return np.stack([g.ravel() for g in mesh], axis=1), axes
+
+
+def _no_defaults(system: m.System) -> m.System:
+    outputs = tuple(replace(v, default=math.nan, lock_previous=False) for v in system.outputs)
+    return replace(system, outputs=outputs)
+
+
+def _region(x: np.ndarray, names: tuple[str, ...]) -> str:
+    lo, hi = x.min(axis=0), x.max(axis=0)
+    return ", ".join(f"{n} in [{a:.4g}, {b:.4g}]" for n, a, b in zip(names, lo, hi, strict=True))
+
+
+def uncovered_regions(system: m.System, points: int = GRID_POINTS) -> list[CheckWarning]:
+    """For each output, the grid points where no rule gives it any activation."""
+    import fuzzylang  # the engine, imported late: fuzzylang/__init__ imports this package
+
+    if not system.inputs or not system.outputs:
+        return []
+    x, _ = input_grid(system, points)
+    y = fuzzylang.infer(fuzzylang.compile(_no_defaults(system)), x)
+    out = []
+    for k, v in enumerate(system.outputs):
+        dead = np.isnan(y[:, k])
+        if not dead.any():
+            continue
+        example = ", ".join(f"{n}={val:.4g}" for n, val in
+                            zip(system.input_names, x[np.argmax(dead)], strict=True))
+        out.append(CheckWarning(
+            "no-rule-fires", f"no rule fires for output '{v.name}' on {dead.mean():.1%} of an "
+            f"input grid of {len(x)} points ({_region(x[dead], system.input_names)}), "
+            f"e.g. at {example}", v.pos))
+    return out
+
+
+def check(system: m.System, points: int = GRID_POINTS) -> list[CheckWarning]:
+    """All warnings for a system, in a stable order."""
+    return unused_terms(system) + duplicate_rules(system) + uncovered_regions(system, points)

@@ -1,0 +1,362 @@
+"""The fuzzylang inference engine: ``compile(system) -> CompiledSystem``, ``infer``, ``infer_one``.
+
+Pipeline per call, vectorized over the leading sample (vehicle) axis ``N``:
+
+1. inputs: lock-range clipping, then every term's membership (terms of one shape in one call);
+2. rule blocks in order (``fuzzylang.rules``): activation degrees, activation method, the
+   activations each rule adds to its outputs;
+3. outputs in declaration order: defuzzify, then default (replaces NaN, e.g. no rule fired)
+   and lock-range clipping, as fuzzylite does.
+
+Defuzzification of the integrating defuzzifiers depends on the output's resolution (or
+``compile(resolution=...)``): an integer is fuzzylite's midpoint rule on that many divisions
+(imported FLL engines use 1000 and reproduce fuzzylite's tables); None (the default) is exact,
+the closed form of ``fuzzylang.exact`` where it applies (centroid, max aggregation, min
+implication, gaussian terms of one sigma and height: the paper's system) and otherwise the
+midpoint rule on :data:`FALLBACK_RESOLUTION` divisions.
+
+``infer_one`` runs a plain-Python path (``fuzzylang.single``) when the system allows it and
+falls back to ``infer`` on one row otherwise; both give the same numbers.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fuzzylang import defuzz, exact, model, terms
+from fuzzylang.formula import compile_formula
+from fuzzylang.operators import SNORMS, TNORMS
+from fuzzylang.rules import CompiledBlock, EngineError, State, compile_block, run_block
+
+#: Divisions used by integrating defuzzifiers in exact mode when no closed form applies.
+FALLBACK_RESOLUTION = 20_000
+#: Bound on rows * grid points * terms held in memory at once by the grid path.
+_CHUNK_ELEMENTS = 1 << 21
+
+__all__ = ["CompiledSystem", "EngineError", "compile", "infer", "infer_one", "infer_stream"]
+
+
+@dataclass(frozen=True)
+class TermPlan:
+    """One term, ready to evaluate: ``fn(x, env) -> membership`` (height applied)."""
+
+    name: str
+    shape: str
+    params: tuple[float, ...]
+    height: float
+    fn: object
+
+
+@dataclass(frozen=True)
+class InputPlan:
+    name: str
+    lo: float
+    hi: float
+    lock_range: bool
+    terms: tuple[TermPlan, ...]
+    groups: tuple[tuple[str, np.ndarray, np.ndarray, np.ndarray], ...]  # shape, idx, params, h
+    others: tuple[int, ...]  # terms evaluated one by one
+
+
+@dataclass(frozen=True)
+class OutputPlan:
+    var: model.OutputVariable
+    terms: tuple[TermPlan, ...]
+    resolution: int | None
+    implications: tuple[str | None, ...]
+    closed_form: tuple | None  # (order[K], means[K], sigma, height) when exact applies
+    tsukamoto: bool
+
+
+@dataclass(frozen=True)
+class CompiledSystem:
+    """A system compiled for inference.  ``input_names``/``output_names`` give column order."""
+
+    system: model.System
+    input_names: tuple[str, ...]
+    output_names: tuple[str, ...]
+    inputs: tuple[InputPlan, ...]
+    blocks: tuple[CompiledBlock, ...]
+    outputs: tuple[OutputPlan, ...]
+    chain_consequent_hedges: bool = False
+    single: object = None  # fuzzylang.single.SinglePlan or None
+
+
+def _term_plan(term: model.Term, system: model.System) -> TermPlan:
+    shape, params, h = term.shape, tuple(float(p) for p in term.params), float(term.height)
+    if shape == "function":
+        if not term.formula:
+            raise EngineError(f"function term {term.name!r} has no formula")
+        names = [v.name for v in system.inputs] + [v.name for v in system.outputs]
+        run = compile_formula(term.formula, names)
+        fn = lambda x, env: run({**env, "x": x})  # noqa: E731
+    elif shape == "constant":
+        value = params[0]
+        fn = lambda x, env: np.full(np.shape(x), value)  # noqa: E731
+    elif shape == "linear":
+        n_in = len(system.inputs)
+        if len(params) not in (n_in, n_in + 1):
+            raise EngineError(f"linear term {term.name!r} needs {n_in} or {n_in + 1} coefficients")
+        coef, const = params[:n_in], (params[n_in] if len(params) > n_in else 0.0)
+        names = [v.name for v in system.inputs]
+
+        def fn(x, env, coef=coef, const=const, names=names):
+            y = const + sum(c * env[name] for c, name in zip(coef, names, strict=True))
+            return np.broadcast_to(y, np.broadcast_shapes(np.shape(y), np.shape(x)))
+    elif shape in terms.MEMBERSHIP:
+        arity = terms.ARITY.get(shape)
+        if arity is not None and len(params) != arity:
+            raise EngineError(
+                f"term {term.name!r}: {shape} takes {arity} parameters, got {len(params)}"
+            )
+        fn = lambda x, env: terms.membership(shape, x, params, h)  # noqa: E731
+    else:
+        raise EngineError(f"term {term.name!r}: unknown shape {shape!r}")
+    return TermPlan(term.name, shape, params, h, fn)
+
+
+def _input_plan(var: model.InputVariable, system: model.System) -> InputPlan:
+    plans = tuple(_term_plan(t, system) for t in var.terms)
+    by_shape: dict[str, list[int]] = {}
+    others = []
+    for i, p in enumerate(plans):
+        if p.shape in terms.ARITY and p.shape != "constant":
+            by_shape.setdefault(p.shape, []).append(i)
+        else:
+            others.append(i)
+    groups = tuple(
+        (shape, np.array(idx), np.array([plans[i].params for i in idx]).T,
+         np.array([plans[i].height for i in idx]))
+        for shape, idx in by_shape.items()
+    )
+    return InputPlan(var.name, float(var.lo), float(var.hi), var.lock_range, plans, groups,
+                     tuple(others))
+
+
+def _closed_form(var: model.OutputVariable, plans, implications) -> tuple | None:
+    ok = (
+        var.defuzzifier == "centroid"
+        and var.aggregation == "max"
+        and implications
+        and all(i == "min" for i in implications)
+        and plans
+        and all(p.shape == "gaussian" for p in plans)
+    )
+    if not ok:
+        return None
+    sigmas = {abs(p.params[1]) for p in plans}
+    heights = {p.height for p in plans}
+    if len(sigmas) != 1 or len(heights) != 1 or 0.0 in sigmas or min(heights) <= 0.0:
+        return None
+    means = np.array([p.params[0] for p in plans])
+    order = np.argsort(means, kind="stable")
+    return order, means[order], sigmas.pop(), heights.pop()
+
+
+def _output_plan(var, system, resolution) -> OutputPlan:
+    plans = tuple(_term_plan(t, system) for t in var.terms)
+    implications = tuple(
+        b.implication for b in system.blocks
+        for r in b.rules for c in r.consequents if c.variable == var.name
+    )
+    res = var.resolution if resolution is None else resolution
+    if var.defuzzifier in defuzz.INTEGRAL:
+        if any(i is None for i in implications):
+            raise EngineError(f"output {var.name!r}: {var.defuzzifier} needs an implication")
+        if var.aggregation is None and implications:
+            raise EngineError(f"output {var.name!r}: {var.defuzzifier} needs an aggregation")
+    elif var.defuzzifier not in defuzz.WEIGHTED:
+        raise EngineError(f"output {var.name!r}: unknown defuzzifier {var.defuzzifier!r}")
+    if var.aggregation is not None and var.aggregation not in SNORMS:
+        raise EngineError(f"output {var.name!r}: unknown aggregation {var.aggregation!r}")
+    if res is not None and int(res) < 1:
+        raise EngineError(f"output {var.name!r}: resolution must be >= 1, got {res}")
+    closed = _closed_form(var, plans, implications) if res is None else None
+    tsukamoto = bool(plans) and all(p.shape in terms.INVERSE for p in plans)
+    return OutputPlan(var, plans, None if res is None else int(res), implications, closed,
+                      tsukamoto)
+
+
+def compile(  # noqa: A001
+    system: model.System,
+    *,
+    resolution: int | None = None,
+    chain_consequent_hedges: bool = False,
+) -> CompiledSystem:
+    """Compile ``system`` for :func:`infer`.
+
+    Args:
+        system: the resolved model.
+        resolution: integration divisions for every integrating defuzzifier, overriding the
+            outputs' own ``resolution``; None keeps each output's setting (None = exact).
+        chain_consequent_hedges: reproduce fuzzylite's handling of hedges in consequents,
+            where the hedges of ``then a is very X and b is Y`` also act on ``b`` (fuzzylite
+            reuses the hedged degree for the following consequents).  Off by default: each
+            consequent's hedges act on the rule's degree alone.  Turn it on to reproduce
+            fuzzylite's tables for engines with hedged consequents.
+    """
+    from fuzzylang import single
+
+    if not system.inputs and not system.outputs:
+        raise EngineError(f"system {system.name!r} has no variables")
+    inputs = tuple(_input_plan(v, system) for v in system.inputs)
+    blocks = tuple(compile_block(b, system) for b in system.blocks)
+    outputs = tuple(_output_plan(v, system, resolution) for v in system.outputs)
+    compiled = CompiledSystem(system, system.input_names, system.output_names, inputs, blocks,
+                              outputs, chain_consequent_hedges)
+    object.__setattr__(compiled, "single", single.plan(compiled))
+    return compiled
+
+
+def _fuzzify(plan: InputPlan, x: np.ndarray, env) -> np.ndarray:
+    mu = np.empty((x.shape[0], len(plan.terms)))
+    xc = x[:, None]
+    with np.errstate(all="ignore"):
+        for shape, idx, params, h in plan.groups:
+            mu[:, idx] = h * terms.MEMBERSHIP[shape](xc, *params)
+        mu[np.isnan(x)] = np.nan
+    for i in plan.others:
+        mu[:, i] = plan.terms[i].fn(x, env)
+    return mu
+
+
+def _grouped(state: State, o: int, k: int, n: int):
+    w = np.zeros((n, k))
+    present = np.zeros((n, k), dtype=bool)
+    for t in range(k):
+        w[:, t], present[:, t] = state.grouped(o, t, n)
+    return w, present
+
+
+def _integral(plan: OutputPlan, state: State, o: int, env, n: int) -> np.ndarray:
+    var, k = plan.var, len(plan.terms)
+    if plan.closed_form is not None:
+        order, means, sigma, height = plan.closed_form
+        w, _ = _grouped(state, o, k, n)
+        return exact.centroid(w[:, order], means, sigma, height, var.lo, var.hi)
+    res = plan.resolution or FALLBACK_RESOLUTION
+    x = defuzz.midpoints(var.lo, var.hi, res)
+    acts = state.activations[o]
+    grouped = var.aggregation == "max" and len(set(plan.implications)) <= 1
+    w = _grouped(state, o, k, n)[0] if grouped else None
+    out = np.empty(n)
+    step = max(1, _CHUNK_ELEMENTS // (res * max(1, k if grouped else 1)))
+    for start in range(0, n, step):
+        rows = slice(start, min(n, start + step))
+        sub_env = {name: v[rows] for name, v in env.items()}
+        mus = [p.fn(x, {nm: v[:, None] for nm, v in sub_env.items()}) for p in plan.terms]
+        m = rows.stop - rows.start
+        if grouped:
+            mu = np.zeros((m, res))
+            for t, imp in enumerate(_term_implications(acts, k)):
+                if imp is not None:
+                    mu = np.maximum(mu, TNORMS[imp](w[rows, t, None], mus[t]))
+        else:
+            mu = np.zeros((m, res))
+            agg = SNORMS[var.aggregation]
+            for a in acts:
+                new = agg(mu, TNORMS[a.implication](a.degree[rows, None], mus[a.term]))
+                mu = new if a.mask is None else np.where(a.mask[rows, None], new, mu)
+        out[rows] = defuzz.INTEGRAL[var.defuzzifier](x, mu)
+    return out
+
+
+def _term_implications(acts, k):
+    imps = [None] * k
+    for a in acts:
+        imps[a.term] = a.implication
+    return imps
+
+
+def _weighted(plan: OutputPlan, state: State, o: int, env, n: int) -> np.ndarray:
+    w, present = _grouped(state, o, len(plan.terms), n)
+    num, den = np.zeros(n), np.zeros(n)
+    with np.errstate(all="ignore"):
+        for t, p in enumerate(plan.terms):
+            if plan.tsukamoto:
+                z = terms.INVERSE[p.shape](w[:, t], p.height, *p.params)
+            else:
+                z = p.fn(w[:, t], env)
+            num = num + np.where(present[:, t], w[:, t] * z, 0.0)
+            den = den + np.where(present[:, t], w[:, t], 0.0)
+        y = num / den
+        if plan.var.defuzzifier == "weighted_sum":
+            y = y * den
+    return np.where(present.any(axis=1), y, np.nan)
+
+
+def _run(compiled: CompiledSystem, x: np.ndarray, previous=None) -> np.ndarray:
+    x = _check(compiled, x)
+    n = x.shape[0]
+    values: dict[str, np.ndarray] = {}
+    for j, p in enumerate(compiled.inputs):
+        col = x[:, j]
+        values[p.name] = np.clip(col, p.lo, p.hi) if p.lock_range else col
+    for p in compiled.outputs:
+        values[p.var.name] = np.full(n, np.nan)
+    state = State(values, [], [[] for _ in compiled.outputs],
+                  [p.var.aggregation for p in compiled.outputs], compiled.chain_consequent_hedges)
+    state.mu = [_fuzzify(p, values[p.name], values) for p in compiled.inputs]
+    for block in compiled.blocks:
+        run_block(block, state, n)
+    y = np.empty((n, len(compiled.outputs)))
+    for o, plan in enumerate(compiled.outputs):
+        if plan.var.defuzzifier in defuzz.WEIGHTED:
+            v = _weighted(plan, state, o, values, n)
+        else:
+            v = _integral(plan, state, o, values, n)
+        if previous is not None and plan.var.lock_previous:
+            v = _hold_previous(v, previous[o])
+        if not np.isnan(plan.var.default):
+            v = np.where(np.isnan(v), plan.var.default, v)
+        if plan.var.lock_range:
+            v = np.clip(v, plan.var.lo, plan.var.hi)
+        values[plan.var.name] = v
+        y[:, o] = v
+    return y
+
+
+def _hold_previous(v: np.ndarray, last: float) -> np.ndarray:
+    """Replace each NaN by the latest non-NaN value before it (``last`` before the first)."""
+    ok = ~np.isnan(v)
+    idx = np.where(ok, np.arange(v.size), -1)
+    np.maximum.accumulate(idx, out=idx)
+    return np.where(idx >= 0, v[np.maximum(idx, 0)], last)
+
+
+def _check(compiled: CompiledSystem, x) -> np.ndarray:
+    x = np.asarray(x, dtype=float)
+    n_in = len(compiled.input_names)
+    if x.ndim != 2 or x.shape[1] != n_in:
+        raise EngineError(
+            f"system {compiled.system.name!r}: expected inputs of shape (N, {n_in}) "
+            f"({', '.join(compiled.input_names)}), got {x.shape}"
+        )
+    return x
+
+
+def infer(compiled: CompiledSystem, x) -> np.ndarray:
+    """Outputs ``float[N, n_out]`` for inputs ``x[N, n_in]`` (columns as ``input_names``).
+
+    Stateless: ``lock_previous`` is honoured only by :func:`infer_stream`.
+    """
+    return _run(compiled, x)
+
+
+def infer_stream(compiled: CompiledSystem, x, *, previous=None) -> np.ndarray:
+    """Like :func:`infer`, with rows taken as consecutive time steps of one controller.
+
+    Outputs with ``lock_previous`` hold their last valid value through NaN rows; ``previous``
+    (float[n_out], NaN by default) is the value before the first row.
+    """
+    prev = np.full(len(compiled.outputs), np.nan) if previous is None else np.asarray(previous)
+    return _run(compiled, x, prev)
+
+
+def infer_one(compiled: CompiledSystem, x) -> np.ndarray:
+    """Outputs ``float[n_out]`` for one input vector ``x[n_in]`` (fast single-point path)."""
+    if compiled.single is not None:
+        return compiled.single(x)
+    return _run(compiled, np.asarray(x, dtype=float).reshape(1, -1))[0]

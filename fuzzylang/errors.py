@@ -1,0 +1,84 @@
+"""The error every fuzzylang front-end failure raises: :class:`FuzzyError`.
+
+``str(error)`` is ``path:line:column: message`` followed by the offending source line and a
+caret line under the column, the shape compilers use.  Errors without a position (a file
+that cannot be read, a model the printer cannot write) are just ``path: message``.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable
+
+from uucv.errors import UucvError
+
+__all__ = ["FuzzyError", "did_you_mean"]
+
+
+class FuzzyError(UucvError):
+    """A malformed rule file or an invalid fuzzy system.
+
+    Attributes:
+        path: the file (or ``<string>``) the text came from.
+        line, column: 1-based position of the problem, or None when there is none.
+        message: the bare message, without position or source line.
+        source_line: the text of the offending line, or None.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        path: str = "<string>",
+        line: int | None = None,
+        column: int | None = None,
+        source_line: str | None = None,
+    ) -> None:
+        self.path = path
+        self.line = line
+        self.column = column
+        self.message = message
+        self.source_line = source_line
+        super().__init__(self._render())
+
+    @property
+    def short(self) -> str:
+        """The first line, ``path:line:column: message``, for one-line contexts."""
+        if self.line is None:
+            return f"{self.path}: {self.message}"
+        return f"{self.path}:{self.line}:{self.column or 1}: {self.message}"
+
+    def _render(self) -> str:
+        if self.line is None or self.source_line is None:
+            return self.short
+        return f"{self.short}\n{self.source_line}\n{caret_line(self.source_line, self.column or 1)}"
+
+    def __str__(self) -> str:
+        return self._render()
+
+    def __reduce__(self):  # keep the keyword-only fields through pickling
+        return (_rebuild, (self.message, self.path, self.line, self.column, self.source_line))
+
+
+def _rebuild(message, path, line, column, source_line) -> FuzzyError:
+    return FuzzyError(message, path=path, line=line, column=column, source_line=source_line)
+
+
+def caret_line(source_line: str, column: int) -> str:
+    """A line with ``^`` under 1-based ``column`` of ``source_line`` (tabs kept for alignment)."""
+    prefix = source_line[: max(column - 1, 0)]
+    return "".join("\t" if ch == "\t" else " " for ch in prefix) + "^"
+
+
+def did_you_mean(word: str, candidates: Iterable[str]) -> str:
+    """``"; did you mean 'X'?"`` for the closest candidate, or ``""`` when none is close."""
+    pool = list(dict.fromkeys(candidates))
+    for c in pool:
+        if c.lower() == word.lower():
+            return f"; did you mean '{c}'?"
+    close = difflib.get_close_matches(word, pool, n=1, cutoff=0.6)
+    if not close:
+        lowered = {c.lower(): c for c in pool}
+        matches = difflib.get_close_matches(word.lower(), lowered, n=1, cutoff=0.6)
+        close = [lowered[m] for m in matches]
+    return f"; did you mean '{close[0]}'?" if close else ""

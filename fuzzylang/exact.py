@@ -1,0 +1,177 @@
+"""Closed-form centroid of a max-aggregated set of min-clipped gaussians (the paper's case).
+
+The aggregated output set of a Mamdani system with min implication and max aggregation is
+
+    mu(y) = max_k min(W_k, h g_k(y)),    g_k(y) = exp(-(y - m_k)^2 / (2 sigma^2)),
+
+where ``W_k`` is term k's activation degree (the largest degree of the rules concluding it) and
+all terms share one ``sigma`` and one height ``h``.  Its centroid is found without sampling:
+
+*Single crossing.*  Sort the terms by mean.  For j < k the set where term j's clipped curve
+``c_j`` is at least ``c_k`` is a half-line (-inf, s_jk]: left of the midpoint
+``(m_j + m_k) / 2`` the curve with the larger clip level wins outright (both of its arguments are
+larger), and past it the winner changes exactly once, at
+
+    s_jk = max(mid, m_j + sigma D(W_k))   if W_j >= W_k,
+    s_jk = min(mid, m_k - sigma D(W_j))   otherwise,         D(w) = sqrt(2 ln(h / w)),
+
+the point where the falling tail of j meets the plateau of k (or vice versa), or the midpoint.
+Every pair switching once, in mean order, term j is the upper envelope exactly on
+
+    [max_{i<j} s_ij, min_{k>j} s_jk] intersected with [lo, hi],
+
+an interval that may be empty.  On it, ``c_j`` is its left gaussian tail, its plateau
+``[m_j - sigma D(W_j), m_j + sigma D(W_j)]`` at height W_j, and its right tail, each integrated
+in closed form (erf for the area, exp for the first moment).  Zero degrees give D = inf and an
+empty interval, so inactive terms drop out on their own; all-zero degrees give 0/0 = NaN, the
+"no rule fired" value.
+
+:func:`centroid` works on arrays ``W[N, K]`` after packing each row's active terms first
+(:func:`pack_active`), so the pairwise work is ``A^2`` for the ``A`` active terms, not ``K^2``;
+:func:`centroid_one` is the same algorithm on Python floats for a single point.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.special import erf
+
+_SQRT2 = math.sqrt(2.0)
+_SQRT_HALF_PI = math.sqrt(math.pi / 2.0)
+
+
+def pack_active(W: np.ndarray, means: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Move each row's nonzero degrees to the front, in mean order; keep ``A`` columns.
+
+    Args:
+        W: float[N, K] term degrees, columns sorted by term mean.
+        means: float[K] term means (output units), ascending.
+
+    Returns:
+        (W_packed[N, A], means_packed[N, A]) with ``A`` the largest active count of any row
+        (at least 1).
+    """
+    active = W > 0.0
+    A = max(1, int(active.sum(axis=1).max(initial=0)))
+    if A == W.shape[1]:
+        return W, np.broadcast_to(means, W.shape)
+    order = np.argsort(~active, axis=1, kind="stable")[:, :A]
+    return np.take_along_axis(W, order, axis=1), means[order]
+
+
+def centroid(W: np.ndarray, means, sigma: float, height: float, lo: float, hi: float):
+    """Exact centroid of ``max_k min(W_k, height * g_k)`` over ``[lo, hi]``.
+
+    Args:
+        W: float[N, K] activation degrees in [0, 1], columns in ascending-mean order.
+        means: float[K] ascending term means (output units).
+        sigma: common standard deviation of the terms (output units, > 0).
+        height: common term height (dimensionless, > 0).
+        lo, hi: output universe (output units).
+
+    Returns:
+        float[N] centroid (output units); NaN where every degree is 0.
+    """
+    W, m = pack_active(np.asarray(W, dtype=float), np.asarray(means, dtype=float))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        D = np.sqrt(np.maximum(0.0, 2.0 * np.log(height / W)))
+        d = sigma * D  # plateau half-width, [N, A]
+        Wj, Wk = W[:, :, None], W[:, None, :]
+        mj, mk = m[:, :, None], m[:, None, :]
+        mid = 0.5 * (mj + mk)
+        s = np.where(
+            Wj >= Wk,
+            np.maximum(mid, mj + d[:, None, :]),
+            np.minimum(mid, mk - d[:, :, None]),
+        )
+        A = W.shape[1]
+        upper = np.triu(np.ones((A, A), dtype=bool), 1)  # pairs j < k
+        left = np.where(upper, s, -np.inf).max(axis=1)  # L_k = max_{j<k} s_jk
+        right = np.where(upper, s, np.inf).min(axis=2)  # R_j = min_{k>j} s_jk
+        left = np.maximum(left, lo)
+        right = np.minimum(right, hi)
+        area, moment = _clipped_gaussian_integral(left, right, W, m, d, sigma, height)
+        return moment.sum(axis=1) / area.sum(axis=1)
+
+
+def _clipped_gaussian_integral(a, b, W, m, d, sigma, height):
+    """Area and first moment of ``min(W, height g)`` over ``[a, b]`` (elementwise; a >= b -> 0)."""
+    p_lo, p_hi = m - d, m + d  # plateau
+    t1 = np.minimum(b, p_lo)  # left tail [a, t1]
+    t2 = np.maximum(a, p_hi)  # right tail [t2, b]
+    plateau = np.maximum(0.0, np.minimum(b, p_hi) - np.maximum(a, p_lo))
+    scale = 1.0 / (sigma * _SQRT2)
+    ea, e1, e2, eb = (erf((v - m) * scale) for v in (a, t1, t2, b))
+    ga, g1, g2, gb = (np.exp(-np.square((v - m) * scale)) for v in (a, t1, t2, b))
+    left_ok = t1 > a
+    right_ok = b > t2
+    k_area = height * sigma * _SQRT_HALF_PI
+    k_mom = height * sigma * sigma
+    tail_area = np.where(left_ok, e1 - ea, 0.0) + np.where(right_ok, eb - e2, 0.0)
+    tail_mom = np.where(left_ok, ga - g1, 0.0) + np.where(right_ok, g2 - gb, 0.0)
+    plateau_area = np.where(plateau > 0.0, W * plateau, 0.0)
+    plateau_mom = np.where(plateau > 0.0, W * plateau * 0.5 * (np.minimum(b, p_hi) + np.maximum(a, p_lo)), 0.0)
+    area = k_area * tail_area + plateau_area
+    moment = m * k_area * tail_area + k_mom * tail_mom + plateau_mom
+    return area, moment
+
+
+def centroid_one(W, means, sigma: float, height: float, lo: float, hi: float) -> float:
+    """:func:`centroid` for one point: ``W`` and ``means`` are sequences of the active terms.
+
+    ``W`` must hold positive degrees only, in ascending-mean order (``means`` likewise).
+    Returns NaN when ``W`` is empty.
+    """
+    n = len(W)
+    if n == 0:
+        return math.nan
+    d = [sigma * math.sqrt(max(0.0, 2.0 * math.log(height / w))) for w in W]
+    left = [lo] * n
+    right = [hi] * n
+    for j in range(n):
+        wj, mj = W[j], means[j]
+        for k in range(j + 1, n):
+            mid = 0.5 * (mj + means[k])
+            if wj >= W[k]:
+                s = mj + d[k]
+                if s < mid:
+                    s = mid
+            else:
+                s = means[k] - d[j]
+                if s > mid:
+                    s = mid
+            if s < right[j]:
+                right[j] = s
+            if s > left[k]:
+                left[k] = s
+    scale = 1.0 / (sigma * _SQRT2)
+    k_area = height * sigma * _SQRT_HALF_PI
+    k_mom = height * sigma * sigma
+    erf_, exp_ = math.erf, math.exp
+    area = moment = 0.0
+    for j in range(n):
+        a, b = left[j], right[j]
+        if a >= b:
+            continue
+        w, mj, dj = W[j], means[j], d[j]
+        p_lo, p_hi = mj - dj, mj + dj
+        if a < p_lo:  # left tail [a, min(b, p_lo)]
+            t = b if b < p_lo else p_lo
+            za, zt = (a - mj) * scale, (t - mj) * scale
+            ta = k_area * (erf_(zt) - erf_(za))
+            area += ta
+            moment += mj * ta + k_mom * (exp_(-za * za) - exp_(-zt * zt))
+        if b > p_hi:  # right tail [max(a, p_hi), b]
+            t = a if a > p_hi else p_hi
+            zt, zb = (t - mj) * scale, (b - mj) * scale
+            tb = k_area * (erf_(zb) - erf_(zt))
+            area += tb
+            moment += mj * tb + k_mom * (exp_(-zt * zt) - exp_(-zb * zb))
+        u = a if a > p_lo else p_lo
+        v = b if b < p_hi else p_hi
+        if v > u:
+            area += w * (v - u)
+            moment += w * (v - u) * 0.5 * (u + v)
+    return moment / area if area > 0.0 else math.nan

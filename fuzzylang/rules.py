@@ -1,0 +1,190 @@
+"""Rule evaluation for the vectorized engine: antecedents, activation methods, consequents.
+
+Semantics follow fuzzylite 8.  A rule's activation degree is ``weight * antecedent``; the
+block's activation method decides which rules trigger (per sample); a triggered rule adds, for
+each consequent ``out is [hedges] term``, an activation of ``term`` with degree
+``hedges(degree)`` (hedges act on the degree, as in fuzzylite), NaN counted as 0.  Rules run in
+order, so a proposition on an *output* variable (chained systems) sees the activations of the
+rules before it: its degree is the output's grouped degree of that term so far.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from fuzzylang import model
+from fuzzylang.operators import HEDGES, SNORMS, TNORMS, apply_hedges
+from uucv.errors import UucvError
+
+
+class EngineError(UucvError):
+    """A system the engine cannot compile (unknown operator, missing conjunction, ...)."""
+
+
+@dataclass
+class Activation:
+    """One triggered consequent: ``term`` of an output with ``degree[N]`` where ``mask[N]``."""
+
+    term: int
+    degree: np.ndarray
+    mask: np.ndarray | None  # None: present in every row
+    implication: str | None
+
+
+@dataclass
+class State:
+    """Per-call state: input memberships and the activations of each output so far."""
+
+    values: dict[str, np.ndarray]  # variable name -> value[N] (inputs after lock-range)
+    mu: list[np.ndarray]  # per input: float[N, n_terms]
+    activations: list[list[Activation]] = field(default_factory=list)
+    aggregations: list[str | None] = field(default_factory=list)
+    chain_hedges: bool = False
+
+    def grouped(self, out: int, term: int, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """Grouped degree of ``term`` in output ``out`` (aggregation or unbounded sum) and
+        the rows where it is present."""
+        agg = SNORMS[self.aggregations[out] or "unbounded_sum"]
+        degree, present = np.zeros(n), np.zeros(n, dtype=bool)
+        for act in self.activations[out]:
+            if act.term != term:
+                continue
+            mask = np.ones(n, dtype=bool) if act.mask is None else act.mask
+            degree = np.where(mask, agg(degree, act.degree), degree)
+            present |= mask
+        return degree, present
+
+
+def _lookup(names: list[str], name: str, what: str) -> int:
+    """Index of ``name``; the last one if repeated (fuzzylite resolves names by a dict)."""
+    for i in range(len(names) - 1, -1, -1):
+        if names[i] == name:
+            return i
+    raise EngineError(f"unknown {what} {name!r}")
+
+
+def compile_expr(expr: model.Expr, system: model.System, block: model.RuleBlock):
+    """Compile an antecedent to ``f(state, n) -> float[N]``."""
+    if isinstance(expr, model.Connective):
+        op = block.conjunction if expr.op == "and" else block.disjunction
+        table = TNORMS if expr.op == "and" else SNORMS
+        if op is None:
+            kind = "conjunction" if expr.op == "and" else "disjunction"
+            raise EngineError(f"rule block {block.name!r} uses {expr.op!r} but has no {kind}")
+        if op not in table:
+            raise EngineError(f"unknown operator {op!r} in rule block {block.name!r}")
+        fn, left = table[op], compile_expr(expr.left, system, block)
+        right = compile_expr(expr.right, system, block)
+        return lambda state, n: fn(left(state, n), right(state, n))
+    return _compile_is(expr, system)
+
+
+def _compile_is(prop: model.Is, system: model.System):
+    for h in prop.hedges:
+        if h not in HEDGES:
+            raise EngineError(f"unknown hedge {h!r}")
+    hedges = prop.hedges
+    if hedges and hedges[-1] == "any":
+        return lambda state, n: apply_hedges(hedges, np.full(n, np.nan))
+    in_names = [v.name for v in system.inputs]
+    out_names = [v.name for v in system.outputs]
+    if prop.variable in in_names:
+        v = in_names.index(prop.variable)
+        t = _lookup([t.name for t in system.inputs[v].terms], prop.term, "term")
+        return lambda state, n: apply_hedges(hedges, state.mu[v][:, t])
+    o = _lookup(out_names, prop.variable, "variable")
+    t = _lookup([t.name for t in system.outputs[o].terms], prop.term, "term")
+    return lambda state, n: apply_hedges(hedges, state.grouped(o, t, n)[0])
+
+
+@dataclass(frozen=True)
+class CompiledRule:
+    antecedent: object  # f(state, n) -> float[N]
+    weight: float
+    consequents: tuple[tuple[int, int, tuple[str, ...]], ...]  # (output, term, hedges)
+
+
+@dataclass(frozen=True)
+class CompiledBlock:
+    rules: tuple[CompiledRule, ...]
+    implication: str | None
+    activation: str
+    activation_param: tuple
+
+
+def compile_block(block: model.RuleBlock, system: model.System) -> CompiledBlock:
+    out_names = [v.name for v in system.outputs]
+    if block.implication is not None and block.implication not in TNORMS:
+        raise EngineError(f"unknown implication {block.implication!r}")
+    rules = []
+    for rule in block.rules:
+        cons = []
+        for c in rule.consequents:
+            o = _lookup(out_names, c.variable, "output variable")
+            t = _lookup([t.name for t in system.outputs[o].terms], c.term, "term")
+            cons.append((o, t, tuple(c.hedges)))
+        rules.append(CompiledRule(compile_expr(rule.antecedent, system, block), rule.weight,
+                                  tuple(cons)))
+    return CompiledBlock(tuple(rules), block.implication, block.activation,
+                         tuple(block.activation_param))
+
+
+_COMPARE = {
+    "<": np.less,
+    "<=": np.less_equal,
+    "==": np.equal,
+    "!=": np.not_equal,
+    ">=": np.greater_equal,
+    ">": np.greater,
+}
+
+
+def run_block(block: CompiledBlock, state: State, n: int) -> None:
+    """Fire ``block``'s rules on ``state`` (appends activations), per its activation method."""
+    method, param = block.activation, block.activation_param
+    if method in ("general", "threshold", "first", "last"):
+        order = range(len(block.rules))
+        if method == "last":
+            order = reversed(order)
+        count = np.zeros(n, dtype=int)
+        for r in order:
+            rule = block.rules[r]
+            degree = rule.weight * rule.antecedent(state, n)
+            mask = None
+            if method == "threshold":
+                comparator = param[0] if param else ">"
+                mask = _COMPARE[str(comparator)](degree, float(param[1]) if param else 0.0)
+            elif method in ("first", "last"):
+                limit = int(param[0]) if param else 1
+                threshold = float(param[1]) if len(param) > 1 else 0.0
+                mask = (count < limit) & (degree > 0.0) & (degree >= threshold)
+                count += mask
+            _trigger(block, rule, degree, mask, state)
+        return
+    degrees = np.stack([r.weight * r.antecedent(state, n) for r in block.rules], axis=1)
+    positive = degrees > 0.0
+    if method in ("highest", "lowest"):
+        limit = int(param[0]) if param else 1
+        key = np.where(positive, -degrees if method == "highest" else degrees, np.inf)
+        rank = np.argsort(np.argsort(key, axis=1, kind="stable"), axis=1, kind="stable")
+        masks = positive & (rank < limit)
+    elif method == "proportional":
+        with np.errstate(all="ignore"):
+            total = np.where(positive, degrees, 0.0).sum(axis=1, keepdims=True)
+            degrees = degrees / total
+        masks = positive
+    else:
+        raise EngineError(f"unknown activation method {method!r}")
+    for r, rule in enumerate(block.rules):
+        _trigger(block, rule, degrees[:, r], masks[:, r], state)
+
+
+def _trigger(block, rule, degree, mask, state: State) -> None:
+    for o, t, hedges in rule.consequents:
+        hedged = apply_hedges(hedges, degree)
+        if state.chain_hedges:  # fuzzylite: each consequent's hedges also act on the next ones
+            degree = hedged
+        d = np.nan_to_num(hedged, nan=0.0, neginf=0.0, posinf=1.0)
+        state.activations[o].append(Activation(t, d, mask, block.implication))

@@ -1,0 +1,3 @@
+"""Placeholder."""
+def plan(compiled):
+    return None

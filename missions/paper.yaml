@@ -1,0 +1,48 @@
+# The paper's scenario (section 4): five UUCVs on a random 500 x 300 ft field, heights 0-30 ft,
+# friction multiplier 0.5-1.5; the leader follows a 6th-order heading polynomial at 1.5 ft/s;
+# start abreast 24 ft apart, desired spacing 27 ft.  Values the paper leaves out follow
+# ../shared/paper/NOTES.md; docs/reproduction.md lists every such choice.  Schema: README.md here.
+name: paper
+seed: 1                     # terrain and friction seeds are spawned from it (`--seed N`)
+duration_s: 240.0           # T (NOTES.md); `--duration S` overrides it
+dt_s: 0.01                  # control and dynamics step
+output_period_s: 1.0        # one trajectories.csv row per vehicle per guidance step
+
+field:
+  size_ft: [500.0, 300.0]   # X, Y
+  z_range_ft: [0.0, 30.0]   # the terrain is rescaled to span exactly this range
+  terrain:
+    knot_spacing_ft: 100.0  # coarse knots: slopes of a few tens of degrees at most
+  friction:
+    bounds: [0.5, 1.5]      # multiplier of the nominal friction coefficients
+    knot_spacing_ft: 50.0
+
+vehicle:                    # section 4 and NOTES.md; derived values are computed by world
+  weight_lb: 100.0
+  length_ft: 2.3
+  width_ft: 2.0
+  height_ft: 1.0
+
+controller:
+  gains: gains/paper.yaml
+  annfl: rules/annfl_paper.fz
+
+formation:
+  count: 5
+  leader: 2                 # the middle vehicle leads (vehicles indexed by increasing start Y)
+  topology: chain           # leader -> neighbours -> outmost, on both sides
+  initial_spacing_ft: 24.0
+  desired_spacing_ft: 27.0
+  start: {x_ft: 50.0, y_ft: 150.0, heading_rad: 0.0}
+  v_nom_ft_s: 1.5
+  v_max_ft_s: 2.0
+  v_min_ft_s: 0.5
+  guidance_period_s: 1.0
+  rules: rules/formation_heading.fz
+  # dy_scale_ft: 4.5        # default 3 V_nom dt_g
+  along_track_trim:         # extension, not in the paper
+    enabled: false
+    gain_per_s: 0.2
+
+leader_heading:             # theta(t) = sum C_i t^i, rad, t in s (C0 first)
+  coefficients_rad: [0.0, 0.0, 4.92560e-4, -9.32321e-6, 6.21961e-8, -1.79360e-10, 1.93572e-13]

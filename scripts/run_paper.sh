@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Install uucv into .venv and run the paper's mission; results land in results/paper/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+PY=${PYTHON:-python3}
+[ -x .venv/bin/python ] || "$PY" -m venv .venv
+.venv/bin/python -m pip install -q --upgrade pip
+.venv/bin/python -m pip install -q -e '.[plot]'
+OUT=${OUT:-results/paper}
+.venv/bin/uucv fuzzy check missions/rules/formation_heading.fz
+.venv/bin/uucv sim missions/paper.yaml --out "$OUT" --rrd "$@"
+echo
+echo "Results in $OUT/:"
+echo "  summary.json          switch time, spacing errors, settling time, heading error, ..."
+echo "  trajectories.csv      every vehicle at every guidance step"
+echo "  fig4_1_heading.png    leader heading command vs actual (paper Fig. 4.1)"
+echo "  fig4_2_trajectories.png  terrain and tracks (paper Fig. 4.2)"
+echo "  fig4_3_spacing.png    neighbour distances in X, Y, Z, 3-D (paper Fig. 4.3)"
+echo "  recording.rrd         open with: .venv/bin/rerun $OUT/recording.rrd"

@@ -1,0 +1,228 @@
+"""Differential tests: random fuzzy systems give the same outputs here and in pyfuzzylite.
+
+Hypothesis (derandomized) generates systems: random terms of every shape FLL shares with the
+model, random antecedent trees with hedges, rule weights, every t-norm and s-norm, Mamdani
+outputs with every integrating defuzzifier and Sugeno outputs with constant and linear terms,
+General / Proportional / Threshold activation.  Each system is written as FLL by
+``fuzzylang.fll.dumps``, read back by ``fuzzylang.fll.loads``, compiled and evaluated on random
+inputs (some outside the range, some NaN).  All systems go to the reference engine in one
+subprocess call, so the generation runs first (collecting cases) and the comparison after.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import strategies as st
+
+from fuzzylang import fll
+from fuzzylang import model as m
+
+N_SYSTEMS = 100
+N_POINTS = 8
+ATOL = 1e-6
+
+#: Shapes drawn for input terms and Mamdani output terms, with their parameter generators.
+SHAPES = ("triangle", "trapezoid", "rectangle", "gaussian", "gaussian2", "bell", "sigmoid",
+          "sigmoid_difference", "sigmoid_product", "s_shape", "z_shape", "pi_shape", "ramp",
+          "spike", "cosine", "concave", "discrete")
+DEFUZZIFIERS = ("centroid", "bisector", "mean_of_maximum", "smallest_of_maximum",
+                "largest_of_maximum")
+HEDGES = ("very", "somewhat", "extremely", "seldom", "not")
+
+
+def _round(x: float) -> float:
+    return round(x, 3)
+
+
+@st.composite
+def term_params(draw, shape: str, lo: float, hi: float) -> tuple[float, ...]:
+    """Valid, non-degenerate parameters of ``shape`` inside ``[lo, hi]``."""
+    span = hi - lo
+    frac = st.integers(0, 1000).map(lambda i: lo + span * i / 1000)
+
+    def points(k: int) -> list[float]:
+        return sorted(draw(st.lists(frac, min_size=k, max_size=k, unique=True)))
+
+    width = st.integers(5, 50).map(lambda i: _round(span * i / 100))
+    slope = st.integers(2, 40).map(lambda i: i / span).map(_round)
+    if shape in ("triangle", "rectangle", "s_shape", "z_shape"):
+        return tuple(points(3 if shape == "triangle" else 2))
+    if shape in ("trapezoid", "pi_shape"):
+        return tuple(points(4))
+    if shape in ("gaussian", "spike", "cosine"):
+        return (draw(frac), draw(width))
+    if shape == "gaussian2":
+        a, b = points(2)
+        return (a, draw(width), b, draw(width))
+    if shape == "bell":
+        return (draw(frac), draw(width), draw(st.sampled_from([0.5, 1.0, 2.0, 3.0])))
+    if shape == "sigmoid":
+        return (draw(frac), draw(slope) * draw(st.sampled_from([-1, 1])))
+    if shape in ("sigmoid_difference", "sigmoid_product"):
+        a, b = points(2)
+        sign = -1 if shape == "sigmoid_product" else 1
+        return (a, draw(slope), b, sign * draw(slope))
+    if shape in ("ramp", "concave"):
+        a, b = points(2)
+        return (a, b) if draw(st.booleans()) else (b, a)
+    if shape == "discrete":
+        xs = points(draw(st.integers(3, 5)))
+        ys = draw(st.lists(st.integers(0, 10).map(lambda i: i / 10), min_size=len(xs),
+                           max_size=len(xs)))
+        return tuple(v for pair in zip(xs, ys, strict=True) for v in pair)
+    raise AssertionError(shape)
+
+
+@st.composite
+def terms(draw, lo: float, hi: float, count: int) -> tuple[m.Term, ...]:
+    out = []
+    for i in range(count):
+        shape = draw(st.sampled_from(SHAPES))
+        height = draw(st.sampled_from([1.0, 1.0, 1.0, 0.75, 0.5]))
+        out.append(m.Term(f"t{i}", shape, draw(term_params(shape, lo, hi)), height=height))
+    return tuple(out)
+
+
+@st.composite
+def universe(draw) -> tuple[float, float]:
+    lo = draw(st.integers(-100, 100)) / 10
+    return lo, lo + draw(st.integers(5, 200)) / 10
+
+
+@st.composite
+def sugeno_terms(draw, lo: float, hi: float, n_inputs: int, count: int):
+    out = []
+    for i in range(count):
+        if draw(st.booleans()):
+            value = _round(lo + (hi - lo) * draw(st.integers(0, 100)) / 100)
+            out.append(m.Term(f"t{i}", "constant", (value,)))
+        else:
+            coef = st.integers(-20, 20).map(lambda k: k / 10)
+            out.append(m.Term(f"t{i}", "linear", tuple(draw(coef) for _ in range(n_inputs + 1))))
+    return tuple(out)
+
+
+@st.composite
+def antecedent(draw, inputs: tuple[m.InputVariable, ...], depth: int = 0) -> m.Expr:
+    if depth >= 2 or draw(st.integers(0, 2)) == 0:
+        v = draw(st.sampled_from(inputs))
+        hedges = tuple(draw(st.lists(st.sampled_from(HEDGES), max_size=2)))
+        return m.Is(v.name, draw(st.sampled_from(v.terms)).name, hedges)
+    op = draw(st.sampled_from(["and", "or"]))
+    return m.Connective(op, draw(antecedent(inputs, depth + 1)),
+                        draw(antecedent(inputs, depth + 1)))
+
+
+@st.composite
+def systems(draw) -> m.System:
+    n_in = draw(st.integers(1, 3))
+    inputs = []
+    for i in range(n_in):
+        lo, hi = draw(universe())
+        count = draw(st.integers(2, 4))
+        inputs.append(m.InputVariable(f"in{i}", lo, hi, draw(terms(lo, hi, count)),
+                                      lock_range=draw(st.booleans())))
+    inputs = tuple(inputs)
+    outputs = []
+    for k in range(draw(st.integers(1, 2))):
+        lo, hi = draw(universe())
+        if draw(st.integers(0, 2)) > 0:  # Mamdani output, fuzzylite's resolution
+            outputs.append(m.OutputVariable(
+                f"out{k}", lo, hi, draw(terms(lo, hi, draw(st.integers(2, 4)))),
+                aggregation=draw(st.sampled_from(m.SNORM_NAMES)),
+                defuzzifier=draw(st.sampled_from(DEFUZZIFIERS)), resolution=1000,
+                default=draw(st.sampled_from([math.nan, math.nan, lo])),
+                lock_range=draw(st.booleans())))
+        else:
+            outputs.append(m.OutputVariable(
+                f"out{k}", lo, hi, draw(sugeno_terms(lo, hi, n_in, draw(st.integers(2, 3)))),
+                aggregation=draw(st.sampled_from((None, None, "max", "probabilistic_sum"))),
+                defuzzifier=draw(st.sampled_from(("weighted_average", "weighted_sum")))))
+    rules = []
+    for _ in range(draw(st.integers(2, 6))):
+        targets = draw(st.lists(st.sampled_from(outputs), min_size=1, max_size=len(outputs),
+                                unique_by=lambda v: v.name))
+        consequents = tuple(m.Is(v.name, draw(st.sampled_from(v.terms)).name,
+                                 tuple(draw(st.lists(st.sampled_from(["very", "somewhat"]),
+                                                     max_size=1))))
+                            for v in targets)
+        rules.append(m.Rule(draw(antecedent(inputs)), consequents,
+                            draw(st.sampled_from([1.0, 1.0, 0.5, 0.8]))))
+    activation, param = draw(st.sampled_from([("general", ()), ("general", ()),
+                                              ("proportional", ()),
+                                              ("threshold", (">=", 0.25))]))
+    block = m.RuleBlock(tuple(rules), conjunction=draw(st.sampled_from(m.TNORM_NAMES)),
+                        disjunction=draw(st.sampled_from(m.SNORM_NAMES)),
+                        implication=draw(st.sampled_from(m.TNORM_NAMES)),
+                        activation=activation, activation_param=param)
+    return m.System("random", "hybrid", inputs, tuple(outputs), (block,))
+
+
+@st.composite
+def cases(draw):
+    system = draw(systems())
+    rows = []
+    for _ in range(N_POINTS):
+        row = []
+        for v in system.inputs:
+            span = v.hi - v.lo
+            row.append(v.lo - 0.1 * span + 1.2 * span * draw(st.integers(0, 1000)) / 1000)
+        rows.append(row)
+    if draw(st.booleans()):
+        rows[draw(st.integers(0, N_POINTS - 1))][0] = math.nan
+    return system, np.array(rows, dtype=float)
+
+
+def _collect() -> list[tuple[m.System, np.ndarray]]:
+    collected: list = []
+
+    @settings(max_examples=N_SYSTEMS, derandomize=True, database=None, deadline=None,
+              phases=[Phase.generate], suppress_health_check=list(HealthCheck))
+    @given(case=cases())
+    def collect(case):
+        collected.append(case)
+
+    collect()
+    return collected
+
+
+@pytest.fixture(scope="module")
+def compared(fuzzylite_ref):
+    """[(fll_text, x, ours, theirs)] for every generated case, one reference call for all."""
+    import fuzzylang
+
+    generated = _collect()
+    texts = [fll.dumps(system) for system, _ in generated]
+    theirs = fuzzylite_ref.evaluate([(t, x) for t, (_, x) in zip(texts, generated, strict=True)])
+    out = []
+    for text, (_, x), ref in zip(texts, generated, theirs, strict=True):
+        engine = fuzzylang.compile(fll.loads(text))
+        out.append((text, x, fuzzylang.infer(engine, x), ref))
+    return out
+
+
+def test_generated_enough_distinct_systems(compared):
+    assert len(compared) == N_SYSTEMS
+    assert len({text for text, *_ in compared}) > 0.9 * N_SYSTEMS
+
+
+def test_reference_engine_accepted_every_system(compared):
+    errors = [(text, ref) for text, _, _, ref in compared if isinstance(ref, str)]
+    assert not errors, errors[0]
+
+
+def test_outputs_match_pyfuzzylite(compared):
+    bad = []
+    for text, x, ours, ref in compared:
+        if isinstance(ref, str):
+            continue
+        same = np.isclose(ours, ref, rtol=0.0, atol=ATOL) | (np.isnan(ours) & np.isnan(ref))
+        if not same.all():
+            i = int(np.argwhere(~same)[0][0])
+            bad.append(f"{text}\ninput {x[i].tolist()}: ours {ours[i].tolist()}, "
+                       f"fuzzylite {ref[i].tolist()}")
+    assert not bad, f"{len(bad)} of {len(compared)} systems differ; first:\n{bad[0]}"

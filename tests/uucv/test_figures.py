@@ -1,0 +1,219 @@
+"""Tests of uucv.figures: the neighbour geometry by hand, and the three PNGs on a synthetic run.
+
+The synthetic run (:func:`synthetic_result`) is also used by test_recording.py: five vehicles
+side by side along Y, moving along +X at 1.5 ft/s under the paper's polynomial heading, their
+lateral spacing converging from 24 to 27 ft, over a random 0-30 ft world.fields terrain on
+500 x 300 ft.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from uucv import figures
+from uucv.result import MODE_CENTRALIZED, MODE_DECENTRALIZED, SimResult
+from world import state as S
+from world.fields import Fields, build_field, random_friction_spec, random_terrain_spec
+
+#: The paper's heading polynomial (NOTES.md), rad, t in s: C0..C6.
+HEADING_POLY = (0.0, 0.0, 4.92560e-4, -9.32321e-6, 6.21961e-8, -1.79360e-10, 1.93572e-13)
+
+
+def paper_fields(seed: int = 3) -> Fields:
+    """The paper's field: 500 x 300 ft, heights exactly 0-30 ft, friction 0.5-1.5."""
+    return Fields(terrain=build_field(random_terrain_spec(seed)),
+                  friction=build_field(random_friction_spec(seed)))
+
+
+def synthetic_result(n_steps: int = 241, *, n_vehicles: int = 5, dt: float = 1.0,
+                     t_switch: float = 9.0, fine_per_step: int = 10) -> SimResult:
+    """A realistic run: leader in the middle, spacing 24 -> 27 ft (the outer pairs settle
+    later), a small along-track drift, attitudes from the seabed normal."""
+    t = np.arange(n_steps) * dt
+    heading = np.polynomial.polynomial.polyval(t, HEADING_POLY)
+    lag = np.concatenate([[0.0], heading[:-1]])  # actual yaw lags the command by one step
+    x_leader = 50.0 + np.concatenate([[0.0], np.cumsum(1.5 * dt * np.cos(lag[1:]))])
+    y_leader = 150.0 + np.concatenate([[0.0], np.cumsum(1.5 * dt * np.sin(lag[1:]))])
+    side = np.arange(n_vehicles) - n_vehicles // 2
+    tau = 6.0 + 1.5 * np.abs(side)  # the outer vehicles settle later, s
+    wobble = 0.15 * np.sin(t[:, None] / 9.0 + side[None, :])  # ft, a residual weave
+    offset = np.cumsum(27.0 - 3.0 * np.exp(-t[:, None] / tau[None, :]) + wobble, axis=1)
+    offset -= offset[:, [n_vehicles // 2]]  # lateral offset from the leader, ft
+    fields = paper_fields()
+    states = np.zeros((n_steps, n_vehicles, S.WIDTH))
+    x = x_leader[:, None] + 0.02 * np.outer(t, side) * (1.0 + 0.3 * np.cos(side))  # X drift
+    y = y_leader[:, None] + offset
+    normal = fields.terrain.normal(x, y)
+    states[:, :, S.X], states[:, :, S.Y] = x, y
+    states[:, :, S.Z] = fields.terrain.height(x, y)
+    states[:, :, S.PITCH] = np.arcsin(normal[..., 0])  # NOTES.md: th2 = asin(N_X)
+    states[:, :, S.ROLL] = np.arctan2(-normal[..., 1], normal[..., 2])  # th1 = atan2(-N_Y, N_Z)
+    states[:, :, S.YAW] = lag[:, None]
+    mode = np.where(t[:, None] < t_switch, MODE_CENTRALIZED, MODE_DECENTRALIZED)
+    mode = np.broadcast_to(mode, (n_steps, n_vehicles)).astype(np.int8)
+    fine_t = np.arange((n_steps - 1) * fine_per_step + 1) * (dt / fine_per_step)
+    fine_cmd = np.polynomial.polynomial.polyval(fine_t, HEADING_POLY)
+    fine_yaw = fine_cmd - 0.02 * np.exp(-fine_t / 3.0) + 0.004 * np.sin(fine_t)
+    leader = n_vehicles // 2
+    leaders = np.where(side < 0, np.arange(n_vehicles) + 1, np.arange(n_vehicles) - 1)
+    leaders[leader] = -1
+    return SimResult(
+        t=t, states=states, heading_cmd=np.broadcast_to(heading[:, None], mode.shape).copy(),
+        speed_cmd=np.full(mode.shape, 1.5), mode=mode, leader=leader, leaders=leaders,
+        desired_spacing_ft=27.0, fine_t=fine_t, fine_leader_heading_cmd=fine_cmd,
+        fine_leader_yaw=fine_yaw, fields=fields,
+        events=[{"t": t_switch, "kind": "mode_switch", "from": "centralized",
+                 "to": "decentralized"}],
+    )
+
+
+def _hand_result(xyz: np.ndarray, mode: np.ndarray | None = None) -> SimResult:
+    """A result with given positions float[T, N, 3] and nothing else of interest."""
+    n_steps, n = xyz.shape[:2]
+    states = np.zeros((n_steps, n, S.WIDTH))
+    states[:, :, [S.X, S.Y, S.Z]] = xyz
+    if mode is None:
+        mode = np.zeros((n_steps, n), np.int8)
+    return SimResult(
+        t=np.arange(float(n_steps)), states=states, heading_cmd=np.zeros((n_steps, n)),
+        speed_cmd=np.zeros((n_steps, n)), mode=mode, leader=0, leaders=np.full(n, -1),
+        desired_spacing_ft=27.0, fine_t=np.arange(float(n_steps)),
+        fine_leader_heading_cmd=np.zeros(n_steps), fine_leader_yaw=np.zeros(n_steps),
+        fields=None,
+    )
+
+
+def test_neighbours_sorted_by_initial_y_not_by_index():
+    # Vehicle 0 starts at Y = 50, 1 at Y = 0, 2 at Y = 20: Y order is 1, 2, 0.
+    xyz = np.array([[[0.0, 50.0, 1.0], [3.0, 0.0, 0.0], [1.0, 20.0, 5.0]],
+                    [[0.0, 5.0, 1.0], [3.0, 60.0, 0.0], [1.0, 20.0, 5.0]]])  # later order flips
+    r = _hand_result(xyz)
+    assert figures.neighbour_order(r).tolist() == [1, 2, 0]
+    assert figures.neighbour_pairs(r).tolist() == [[1, 2], [2, 0]]
+    off = figures.neighbour_offsets(r)
+    # pair (1, 2) at t = 0: vehicle 2 minus vehicle 1 = (-2, 20, 5), |.| = sqrt(429)
+    np.testing.assert_allclose(off[0, 0], [-2.0, 20.0, 5.0, np.sqrt(429.0)])
+    # pair (2, 0) at t = 1: (0, 5, 1) - (1, 20, 5) = (-1, -15, -4), |.| = sqrt(242)
+    np.testing.assert_allclose(off[1, 1], [-1.0, -15.0, -4.0, np.sqrt(242.0)])
+
+
+def test_switch_time_is_first_step_with_every_vehicle_decentralized():
+    mode = np.array([[0, 0], [1, 0], [1, 1], [0, 1], [1, 1]], np.int8)
+    r = _hand_result(np.zeros((5, 2, 3)), mode)
+    assert figures.switch_time(r) == 2.0
+    assert figures.switch_time(replace(r, mode=np.zeros_like(mode))) is None
+
+
+def test_heading_error_wraps_across_pi():
+    r = synthetic_result(3)
+    r = replace(r, fine_leader_heading_cmd=np.array([np.pi - 0.01, 0.0, -0.2]),
+                fine_leader_yaw=np.array([-np.pi + 0.02, 2 * np.pi + 0.1, 0.3]),
+                fine_t=np.arange(3.0))
+    np.testing.assert_allclose(figures.heading_error(r), [0.03, 0.1, 0.5], atol=1e-12)
+
+
+def test_field_extent_from_terrain_else_tracks():
+    r = synthetic_result(5)
+    pos = figures.positions(r)
+    assert figures.field_extent(r.fields, pos) == ((0.0, 500.0), (0.0, 300.0))
+    xyz = np.array([[[10.0, 40.0, 0.0], [30.0, -5.0, 0.0]]])
+    assert figures.field_extent(None, xyz) == ((10.0, 30.0), (-5.0, 40.0))
+
+
+def test_terrain_grid_samples_the_height_on_the_field():
+    fields = paper_fields()
+    gx, gy, gz = figures.terrain_grid(fields, (0.0, 500.0), (0.0, 300.0), step_ft=50.0)
+    assert gx.shape == gy.shape == gz.shape == (7, 11)
+    assert gx[0, 0] == 0.0 and gx[0, -1] == 500.0 and gy[-1, 0] == 300.0
+    np.testing.assert_allclose(gz, fields.terrain.height(gx, gy))
+
+
+def _png_size(path: Path) -> tuple[int, int]:
+    """Width and height in pixels from the PNG header."""
+    head = path.read_bytes()[:24]
+    assert head[:8] == b"\x89PNG\r\n\x1a\n"
+    return int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+
+
+def test_write_figures_writes_three_pngs(tmp_path):
+    out = tmp_path / "figs" / "nested"
+    paths = figures.write_figures(synthetic_result(), out)
+    assert [p.name for p in paths] == list(figures.FIGURE_NAMES)
+    for p in paths:
+        assert p.parent == out
+        w, h = _png_size(p)
+        assert w >= 1000 and h >= 700  # 150 dpi at 8 x 5.6 in or more
+    # The spacing figure is taller than wide (four stacked panels); heading wider than tall.
+    assert _png_size(paths[2])[1] > _png_size(paths[2])[0]
+    assert _png_size(paths[0])[0] > _png_size(paths[0])[1]
+
+
+def test_write_figures_without_fields_draws_tracks_only(tmp_path):
+    paths = figures.write_figures(replace(synthetic_result(30), fields=None), tmp_path)
+    assert all(p.stat().st_size > 10_000 for p in paths)
+
+
+def test_spacing_figure_plots_the_neighbour_offsets():
+    r = synthetic_result(60)
+    fig = figures._draw_spacing(r)
+    panels = [ax for ax in fig.axes if ax.get_ylabel()]
+    assert [ax.get_ylabel() for ax in panels] == ["dX (ft)", "dY (ft)", "dZ (ft)", "distance (ft)"]
+    offsets = figures.neighbour_offsets(r)
+    for j, ax in enumerate(panels):
+        curves = [ln for ln in ax.get_lines() if len(ln.get_xdata()) == len(r.t)]
+        assert len(curves) == 4
+        for p, line in enumerate(curves):
+            np.testing.assert_allclose(line.get_ydata(), offsets[:, p, j])
+    desired = [ln for ln in panels[1].get_lines() if ln.get_label() == "desired 27 ft"]
+    assert len(desired) == 1 and list(desired[0].get_ydata()) == [27.0, 27.0]
+    # the switch line at 9 s on every panel
+    for ax in panels:
+        assert any(list(ln.get_xdata()) == [9.0, 9.0] for ln in ax.get_lines())
+
+
+def test_heading_figure_plots_command_and_actual_in_degrees():
+    r = synthetic_result(30)
+    r = replace(r, fine_leader_yaw=r.fine_leader_yaw + 2 * np.pi)  # a full turn: same heading
+    top, bottom = figures._draw_heading(r).axes
+    lines = {ln.get_label(): ln for ln in top.get_lines()}
+    np.testing.assert_allclose(lines["command (6th-order polynomial)"].get_ydata(),
+                               np.degrees(r.fine_leader_heading_cmd))
+    np.testing.assert_allclose(lines["actual yaw"].get_ydata(),
+                               np.degrees(r.fine_leader_yaw - 2 * np.pi), atol=1e-9)
+    assert top.get_ylabel() == "heading (deg)" and bottom.get_xlabel() == "time (s)"
+    assert "RMS after 10 s" in bottom.get_title(loc="left")
+
+
+def test_trajectory_figure_highlights_the_leader():
+    r = synthetic_result(30)
+    plan = figures._draw_trajectories(r).axes[0]
+    tracks = {ln.get_label(): ln for ln in plan.get_lines()}
+    leader = tracks[f"vehicle {r.leader} (leader)"]
+    assert leader.get_linewidth() > tracks["vehicle 0"].get_linewidth()
+    np.testing.assert_allclose(leader.get_xdata(), figures.positions(r)[:, r.leader, 0])
+    assert plan.get_xlim() == (0.0, 500.0) and plan.get_ylim() == (0.0, 300.0)
+
+
+def test_empty_run_and_unwritable_directory_raise_figure_error(tmp_path):
+    r = synthetic_result(5)
+    empty = replace(r, t=r.t[:0], states=r.states[:0], mode=r.mode[:0])
+    with pytest.raises(figures.FigureError, match="empty run"):
+        figures.write_figures(empty, tmp_path)
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    with pytest.raises(figures.FigureError, match="cannot create the figure directory"):
+        figures.write_figures(r, blocker / "sub")
+
+
+def test_large_formation_names_only_the_leader(tmp_path):
+    """Above LEGEND_MAX_VEHICLES the legend would swamp the plot: the leader alone is named."""
+    r = synthetic_result(20, n_vehicles=figures.LEGEND_MAX_VEHICLES + 1)
+    assert figures._legend_label(r, r.leader) == f"vehicle {r.leader} (leader)"
+    assert figures._legend_label(r, 0) is None
+    assert len(figures.write_figures(r, tmp_path)) == 3
+    small = synthetic_result(5)
+    assert figures._legend_label(small, 0) == "vehicle 0"

@@ -1,0 +1,236 @@
+"""Tests of uucv.recording: the pure geometry by hand and against scipy, and a recording of a
+synthetic run saved to a temporary .rrd and read back with rerun's chunk reader."""
+
+from __future__ import annotations
+
+import importlib.util
+from collections import defaultdict
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from uucv import figures, recording
+from world.fields import Fields, build_field, plane_spec
+
+
+def _load_synthetic():
+    """The synthetic run of test_figures.py (sibling module; tests use --import-mode=importlib)."""
+    spec = importlib.util.spec_from_file_location(
+        "_uucv_test_figures", Path(__file__).with_name("test_figures.py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+_synthetic = _load_synthetic()
+N_STEPS = 40
+
+
+# --- pure geometry ------------------------------------------------------------------------------
+
+
+def test_quaternion_of_pure_yaw_by_hand():
+    q = recording.body_quaternions(np.array(0.0), np.array(0.0), np.array(np.pi / 2))
+    np.testing.assert_allclose(q, [0.0, 0.0, np.sqrt(0.5), np.sqrt(0.5)], atol=1e-15)
+    # +X body axis points along +Y after a 90 degree yaw (yaw from +X towards +Y).
+    np.testing.assert_allclose(recording.rotate(q, np.array([1.0, 0.0, 0.0])), [0, 1, 0],
+                               atol=1e-15)
+
+
+def test_quaternions_match_rx_ry_rz_from_scipy():
+    rng = np.random.default_rng(7)
+    angles = rng.uniform(-1.2, 1.2, size=(50, 3))
+    q = recording.body_quaternions(angles[:, 0], angles[:, 1], angles[:, 2])
+    ref = Rotation.from_euler("XYZ", angles)  # intrinsic X, Y, Z: R = Rx Ry Rz
+    np.testing.assert_allclose(Rotation.from_quat(q).as_matrix(), ref.as_matrix(), atol=1e-12)
+    v = rng.normal(size=(50, 3))
+    np.testing.assert_allclose(recording.rotate(q, v), ref.apply(v), atol=1e-12)
+
+
+def test_body_up_axis_is_the_surface_normal_of_notes():
+    # NOTES.md: R e3 = (S2, -S1 C2, C1 C2), independent of yaw.
+    roll, pitch = np.array([0.3, -0.2]), np.array([0.1, 0.4])
+    for yaw in (0.0, 2.0):
+        q = recording.body_quaternions(roll, pitch, np.full(2, yaw))
+        up = recording.rotate(q, np.array([[0.0, 0.0, 1.0]] * 2))
+        expected = np.stack([np.sin(pitch), -np.sin(roll) * np.cos(pitch),
+                             np.cos(roll) * np.cos(pitch)], -1)
+        np.testing.assert_allclose(up, expected, atol=1e-12)
+
+
+def _plane_fields() -> Fields:
+    """z = 0.1 x + 0.2 y + 3 on 0..40 x 0..20 ft (a spline reproduces a plane to rounding)."""
+    plane = build_field(plane_spec(slope_x=0.1, slope_y=0.2, z0_ft=3.0,
+                                   size_x_ft=40.0, size_y_ft=20.0))
+    return Fields(terrain=plane, friction=plane)
+
+
+def test_terrain_mesh_of_a_plane():
+    v, tri, n = recording.terrain_mesh(_plane_fields(), (0.0, 40.0), (0.0, 20.0), step_ft=10.0)
+    assert v.shape == (5 * 3, 3) and tri.shape == (2 * 4 * 2, 3) and tri.dtype == np.uint32
+    np.testing.assert_allclose(v[:, 2], 0.1 * v[:, 0] + 0.2 * v[:, 1] + 3.0, atol=1e-12)
+    np.testing.assert_allclose(v[1], [10.0, 0.0, 4.0], atol=1e-12)  # row-major: X varies fastest
+    expected_normal = np.array([-0.1, -0.2, 1.0]) / np.sqrt(1.05)
+    np.testing.assert_allclose(n, np.broadcast_to(expected_normal, n.shape), atol=1e-12)
+    # Every triangle counter-clockwise seen from above, and the cells tile the field: total
+    # projected area = 40 x 20 ft.
+    a, b, c = v[tri[:, 0], :2], v[tri[:, 1], :2], v[tri[:, 2], :2]
+    cross = (b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0]
+    assert np.all(cross > 0)
+    assert cross.sum() / 2 == pytest.approx(800.0)
+
+
+def test_height_colors_follow_the_ramp():
+    rgb = recording.height_colors(np.array([0.0, 30.0, 15.0]))
+    assert rgb[0].tolist() == [40, 50, 120] and rgb[1].tolist() == [245, 235, 225]
+    assert recording.height_colors(np.array([5.0, 5.0])).tolist() == [[40, 50, 120]] * 2
+
+
+def test_track_indices_keep_first_and_current_step():
+    np.testing.assert_array_equal(recording.track_indices(4, 10), np.arange(5))
+    idx = recording.track_indices(5000, 1000)
+    assert len(idx) <= 1000 and idx[0] == 0 and idx[-1] == 5000
+    assert np.all(np.diff(idx) > 0)
+
+
+# --- round trip through an .rrd file ------------------------------------------------------------
+
+
+def _read(path: Path) -> dict[str, list]:
+    """Chunks of the first recording in ``path``, by entity path."""
+    from rerun.chunk import RrdReader
+
+    chunks = defaultdict(list)
+    for chunk in RrdReader(path).stream().to_chunks():
+        chunks[chunk.entity_path].append(chunk)
+    return chunks
+
+
+def _temporal(chunks: list, column: str) -> tuple[np.ndarray, list]:
+    """Time (s) and values of ``column`` over all temporal chunks of one entity, time-sorted."""
+    times, values = [], []
+    for chunk in chunks:
+        if chunk.is_static:
+            continue
+        batch = chunk.to_record_batch()
+        times += [v.value / 1e9 for v in batch.column(recording.TIMELINE)]
+        values += batch.column(column).to_pylist()
+    order = np.argsort(times, kind="stable")
+    return np.asarray(times)[order], [values[i] for i in order]
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    result = _synthetic.synthetic_result(N_STEPS)
+    path = tmp_path_factory.mktemp("rrd") / "sub" / "recording.rrd"
+    assert recording.write_recording(result, path) == path
+    return result, _read(path)
+
+
+def test_entity_paths(recorded):
+    result, chunks = recorded
+    n = result.n_vehicles
+    pairs = ["1-0", "2-1", "3-2", "4-3"]  # synthetic vehicles start in index order along Y
+    expected = {"/world", "/world/terrain", "/events"}
+    expected |= {f"/world/vehicles/{k}" for k in range(n)}
+    expected |= {f"/world/vehicles/{k}/track" for k in range(n)}
+    expected |= {f"/plots/spacing/{a}/{p}" for a in ("x", "y", "z", "3d") for p in pairs}
+    expected |= {f"/plots/spacing/y/{s}" for s in ("desired", "band_low", "band_high")}
+    expected |= {f"/plots/heading/{s}" for s in ("command", "actual", "error")}
+    assert set(chunks) - {"/__properties"} == expected
+
+
+def test_terrain_is_one_static_mesh_of_the_field(recorded):
+    result, chunks = recorded
+    terrain = chunks["/world/terrain"]
+    assert len(terrain) == 1 and terrain[0].is_static and terrain[0].timeline_names == []
+    batch = terrain[0].to_record_batch()
+    vertices = np.array(batch.column("Mesh3D:vertex_positions").to_pylist()[0])
+    assert vertices.shape == (101 * 61, 3)  # 500 x 300 ft at 5 ft
+    assert vertices[:, 0].min() == 0.0 and vertices[:, 0].max() == 500.0
+    assert vertices[:, 1].max() == 300.0
+    np.testing.assert_allclose(vertices[:, 2],
+                               result.fields.terrain.height(vertices[:, 0], vertices[:, 1]),
+                               rtol=1e-6, atol=1e-4)  # float32 storage
+    assert len(batch.column("Mesh3D:triangle_indices").to_pylist()[0]) == 2 * 100 * 60
+
+
+def test_one_vehicle_pose_per_step_resting_on_the_seabed(recorded):
+    result, chunks = recorded
+    pos = figures.positions(result)
+    normal = result.fields.terrain.normal(pos[..., 0], pos[..., 1])
+    lift = 0.5 * recording.VEHICLE_SIZE_FT[2]
+    for k in range(result.n_vehicles):
+        t, centers = _temporal(chunks[f"/world/vehicles/{k}"], "Boxes3D:centers")
+        np.testing.assert_allclose(t, result.t)  # N_STEPS distinct steps on the timeline
+        centers = np.array([row[0] for row in centers])
+        np.testing.assert_allclose(centers, pos[:, k] + lift * normal[:, k], atol=1e-3)
+    _, labels = _temporal(chunks[f"/world/vehicles/{result.leader}"], "Boxes3D:labels")
+    assert labels[0] == [f"{result.leader} leader, centralized"]
+    assert labels[-1] == [f"{result.leader} leader, decentralized"]
+
+
+def test_tracks_grow_by_one_point_per_step(recorded):
+    result, chunks = recorded
+    pos = figures.positions(result)
+    t, strips = _temporal(chunks["/world/vehicles/3/track"], "LineStrips3D:strips")
+    assert [len(s[0]) for s in strips] == list(range(1, N_STEPS + 1))
+    np.testing.assert_allclose(np.array(strips[-1][0]), pos[:, 3], atol=1e-3)
+
+
+def test_spacing_and_heading_series(recorded):
+    result, chunks = recorded
+    offsets = figures.neighbour_offsets(result)
+    t, y = _temporal(chunks["/plots/spacing/y/2-1"], "Scalars:scalars")
+    np.testing.assert_allclose(t, result.t)
+    np.testing.assert_allclose(np.ravel(y), offsets[:, 1, 1])
+    assert 23.5 < y[0][0] < 24.5 and abs(y[-1][0] - 27.0) < 1.0  # converging 24 -> 27 ft
+    _, desired = _temporal(chunks["/plots/spacing/y/desired"], "Scalars:scalars")
+    assert np.ravel(desired).tolist() == [27.0] * N_STEPS
+    t, cmd = _temporal(chunks["/plots/heading/command"], "Scalars:scalars")
+    np.testing.assert_allclose(t, result.fine_t, atol=1e-9)
+    np.testing.assert_allclose(np.ravel(cmd), np.degrees(result.fine_leader_heading_cmd))
+    t, text = _temporal(chunks["/events"], "TextLog:text")
+    assert t.tolist() == [9.0]
+    assert text == [["mode_switch (from=centralized, to=decentralized)"]]
+
+
+def test_caller_stream_is_used_and_file_finalized(tmp_path):
+    import rerun as rr
+    from rerun.chunk import RrdReader
+
+    rec = rr.RecordingStream("uucv_test", recording_id="run-42")
+    path = recording.write_recording(_synthetic.synthetic_result(5), tmp_path / "r.rrd",
+                                     recording=rec)
+    (entry,) = RrdReader(path).recordings()
+    assert entry.application_id == "uucv_test" and entry.recording_id == "run-42"
+
+
+def test_bad_input_raises_recording_error(tmp_path):
+    result = _synthetic.synthetic_result(5)
+    empty = replace(result, t=result.t[:0], states=result.states[:0], mode=result.mode[:0])
+    with pytest.raises(recording.RecordingError, match="empty run"):
+        recording.write_recording(empty, tmp_path / "e.rrd")
+    with pytest.raises(recording.RecordingError, match="give an .rrd path"):
+        recording.write_recording(result, None)
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    with pytest.raises(recording.RecordingError, match="cannot write the recording"):
+        recording.write_recording(result, blocker / "r.rrd")
+
+
+def test_caller_stream_without_path_keeps_its_sinks(tmp_path):
+    import rerun as rr
+
+    rec = rr.RecordingStream("uucv_test")
+    memory = rec.memory_recording()
+    assert recording.write_recording(_synthetic.synthetic_result(6), None, recording=rec) is None
+    path = tmp_path / "memory.rrd"
+    path.write_bytes(memory.drain_as_bytes())
+    chunks = _read(path)
+    t, _ = _temporal(chunks["/world/vehicles/0"], "Boxes3D:centers")
+    assert t.tolist() == [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]
+    assert chunks["/world/terrain"][0].is_static

@@ -1,0 +1,125 @@
+"""The reference run on the paper's mission: determinism, hand-checked first commands, targets."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from agents import formation as F
+from uucv import sim
+from uucv.mission import load_mission
+from uucv.result import MODE_CENTRALIZED, MODE_DECENTRALIZED
+from world import state as S
+
+PAPER = Path(__file__).resolve().parents[2] / "missions" / "paper.yaml"
+
+
+@pytest.fixture(scope="module")
+def paper():
+    return load_mission(PAPER)
+
+
+@pytest.fixture(scope="module")
+def run_seed(paper):
+    """Cached runs: (seed, duration, trim) -> SimResult."""
+    cache = {}
+
+    def get(seed, duration, trim=False):
+        key = (seed, duration, trim)
+        if key not in cache:
+            m = paper.with_overrides(seed=seed, duration_s=duration)
+            if trim:
+                f = m.formation
+                p = dataclasses.replace(f.params, trim_enabled=True)
+                m = dataclasses.replace(m, formation=dataclasses.replace(f, params=p))
+            cache[key] = sim.run(m)
+        return cache[key]
+
+    return get
+
+
+def test_record_shapes_and_start(run_seed, paper):
+    res = run_seed(1, 20.0)
+    assert res.t.shape == (21,) and res.t[0] == 0.0 and res.t[-1] == pytest.approx(20.0)
+    assert res.states.shape == (21, 5, S.WIDTH)
+    assert res.heading_cmd.shape == res.speed_cmd.shape == res.mode.shape == (21, 5)
+    assert res.mode.dtype == np.int8
+    assert res.fine_t.shape == res.fine_leader_yaw.shape == (2000,)
+    x0, y0 = paper.start_positions()
+    np.testing.assert_array_equal(res.states[0, :, S.X], x0)
+    np.testing.assert_array_equal(res.states[0, :, S.Y], y0)
+    assert res.leader == 2 and list(res.leaders) == [1, 2, -1, 2, 3]
+    z = res.fields.terrain.height(res.states[:, :, S.X], res.states[:, :, S.Y])
+    np.testing.assert_allclose(res.states[:, :, S.Z], z, atol=1e-9)
+
+
+def test_first_guidance_step_is_the_central_board_by_hand(run_seed):
+    res = run_seed(1, 20.0)
+    # dL = (-6, -3, 0, 3, 6) ft, Lh_0 = 2 ft: the outmost head off at atan(3), at V_max.
+    assert res.mode[0, 0] == MODE_CENTRALIZED
+    np.testing.assert_allclose(res.heading_cmd[0], [-math.atan(3), -math.atan(1.5), 0.0,
+                                                    math.atan(1.5), math.atan(3)], atol=1e-12)
+    lh = np.hypot([6.0, 3.0, 0.0, 3.0, 6.0], 2.0)
+    np.testing.assert_allclose(res.speed_cmd[0], 2.0 * lh / lh.max())
+
+
+def test_run_is_deterministic_and_equals_the_pure_step_loop(run_seed, paper):
+    res = run_seed(1, 20.0)
+    again = sim.run(paper.with_overrides(seed=1, duration_s=20.0))
+    np.testing.assert_array_equal(res.states, again.states)
+    np.testing.assert_array_equal(res.fine_leader_yaw, again.fine_leader_yaw)
+    ctx = sim.prepare(paper.with_overrides(seed=1, duration_s=20.0))
+    state = sim.initial_state(ctx)
+    for _ in range(1000):
+        state = sim.sim_step(state, ctx)
+    np.testing.assert_array_equal(state.vehicles, res.states[10])
+
+
+def test_seed_changes_the_field(run_seed, paper):
+    a = sim.build_fields(paper.with_overrides(seed=1))
+    b = sim.build_fields(paper.with_overrides(seed=2))
+    x, y = np.meshgrid(np.linspace(0, 500, 11), np.linspace(0, 300, 7))
+    assert not np.array_equal(a.terrain.height(x, y), b.terrain.height(x, y))
+    assert not np.array_equal(a.friction.value(x, y), b.friction.value(x, y))
+    h = a.terrain.height(*np.meshgrid(np.linspace(0, 500, 101), np.linspace(0, 300, 61)))
+    assert h.min() >= -1e-9 and h.max() <= 30.0 + 1e-9
+
+
+@pytest.mark.parametrize("seed", [1, 7, 13])
+def test_paper_targets_on_a_few_seeds(run_seed, seed):
+    """Issue 5's targets, over 90 s (the last-half window is then 45-90 s)."""
+    res = run_seed(seed, 90.0)
+    s = res.summary
+    assert s["mode_switches"] == 1 and s["switch_time_s"] <= 20.0, s
+    switch = np.flatnonzero(res.mode[:, 0] == MODE_DECENTRALIZED)[0]
+    assert np.all(res.mode[switch:] == MODE_DECENTRALIZED)
+    assert s["settling_time_s"] is not None and s["settling_time_s"] <= 60.0, s
+    assert s["spacing_error_rms_ft"] <= 0.5 and s["spacing_error_max_ft"] <= 1.5, s
+    assert s["leader_heading_rms_deg"] <= 2.0, s
+    assert s["vehicles_inside_field"] is True
+    assert s["min_separation_ft"] > 20.0
+
+
+def test_decentralized_followers_use_their_leaders_heading(run_seed):
+    res = run_seed(1, 20.0)
+    k = np.flatnonzero(res.mode[:, 0] == MODE_DECENTRALIZED)[-1]
+    leaders = np.array([1, 2, -1, 2, 3])
+    yaw = res.states[k, :, S.YAW]
+    offset = res.heading_cmd[k] - yaw[np.maximum(leaders, 0)]
+    assert np.all(np.abs(offset[[0, 1, 3, 4]]) <= math.pi / 2 + 1e-12)
+    np.testing.assert_allclose(res.speed_cmd[k, [0, 1, 3, 4]], 1.5)
+    assert res.heading_cmd[k, 2] == pytest.approx(F.leader_heading(res.t[k], PAPER_COEFFS))
+
+
+PAPER_COEFFS = np.array([0, 0, 4.92560e-4, -9.32321e-6, 6.21961e-8, -1.79360e-10, 1.93572e-13])
+
+
+def test_along_track_trim_reduces_the_drift(run_seed):
+    off = run_seed(7, 90.0)
+    on = run_seed(7, 90.0, trim=True)
+    assert on.summary["along_track_drift_max_ft"] < off.summary["along_track_drift_max_ft"]
+    assert on.summary["spacing_error_max_ft"] <= 1.5

@@ -1,0 +1,75 @@
+"""Writers for a run's data files: ``trajectories.csv`` and ``summary.json``.
+
+Both read a :class:`uucv.result.SimResult` only.  Numbers are written with 10 significant
+digits (well below the simulation's own resolution); a missing metric is JSON ``null``.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from uucv.result import MODE_NAMES, SimResult
+from world import state as S
+
+#: trajectories.csv columns: (header, state column or None for the extra ones).
+TRAJECTORY_COLUMNS: tuple[tuple[str, int | None], ...] = (
+    ("x_ft", S.X), ("y_ft", S.Y), ("z_ft", S.Z),
+    ("roll_rad", S.ROLL), ("pitch_rad", S.PITCH), ("yaw_rad", S.YAW),
+    ("u_ft_s", S.U), ("v_ft_s", S.V), ("r_rad_s", S.R),
+)
+HEADER: tuple[str, ...] = ("t_s", "id", *(name for name, _ in TRAJECTORY_COLUMNS),
+                           "heading_cmd_rad", "speed_cmd_ft_s", "mode")
+
+
+def _num(value: float) -> str:
+    return f"{value:.10g}"
+
+
+def write_trajectories(result: SimResult, path: Path) -> Path:
+    """One row per vehicle per recorded step: t, id, pose, body velocities, commands, mode."""
+    cols = [c for _, c in TRAJECTORY_COLUMNS]
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(HEADER)
+        for i, t in enumerate(result.t):
+            for k in range(result.n_vehicles):
+                state = result.states[i, k, cols]
+                writer.writerow([_num(t), k, *map(_num, state), _num(result.heading_cmd[i, k]),
+                                 _num(result.speed_cmd[i, k]), MODE_NAMES[int(result.mode[i, k])]])
+    return path
+
+
+def _jsonable(value: Any) -> Any:
+    """Plain JSON values: numpy scalars and arrays converted, NaN and inf as null."""
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple | np.ndarray):
+        return [_jsonable(v) for v in (value.tolist() if isinstance(value, np.ndarray) else value)]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def write_summary(result: SimResult, path: Path) -> Path:
+    """``summary.json``: the metrics of :mod:`uucv.metrics`, run information and the events."""
+    doc = dict(result.summary)
+    doc["events"] = list(result.events)
+    path.write_text(json.dumps(_jsonable(doc), indent=2) + "\n", encoding="utf-8")
+    return path
+
+
+def read_trajectories(path: Path) -> tuple[list[str], np.ndarray, list[str]]:
+    """(header, numeric columns float[rows, 13], mode names) of a trajectories.csv."""
+    with open(path, newline="", encoding="utf-8") as fh:
+        rows = list(csv.reader(fh))
+    header, body = rows[0], rows[1:]
+    numbers = np.array([[float(v) for v in row[:-1]] for row in body]).reshape(len(body), -1)
+    return header, numbers, [row[-1] for row in body]

@@ -1,0 +1,258 @@
+"""The rerun recording of a mission run (``recording.rrd``): the only module of the reference
+run that imports rerun, and only inside :func:`write_recording`.
+
+Entity tree (ft, deg, s; timeline ``time`` is the simulation time as a duration):
+
+- ``world``: view coordinates, right-handed, Z up (static).
+- ``world/terrain``: the seabed as a triangle mesh coloured by height (static, logged once).
+- ``world/vehicles/<k>``: vehicle ``k`` as an oriented box (L x B x H) resting on the seabed,
+  labelled with its id, role and mode, at every guidance step.
+- ``world/vehicles/<k>/track``: the path driven so far, a line strip, at every guidance step.
+- ``plots/spacing/{x,y,z,3d}/<hi>-<lo>``: neighbour offsets (upper-Y minus lower-Y vehicle) and
+  3-D distance, as in Fig 4.3; ``plots/spacing/y/desired`` and ``.../band_low|band_high``.
+- ``plots/heading/{command,actual,error}``: the leader's heading at every control step (Fig 4.1).
+- ``events``: the run's notable events (mode switch, boundary stops) as text log entries.
+
+The geometry (mesh, box poses, track decimation) is computed by pure numpy helpers below;
+``write_recording`` only hands their arrays to a ``rerun.RecordingStream``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from uucv import figures
+from uucv.errors import UucvError
+from uucv.result import MODE_NAMES, SimResult
+from world import state as S
+
+#: The paper's vehicle: length, width, height, ft (section 4).
+VEHICLE_SIZE_FT = (2.3, 2.0, 1.0)
+#: Terrain mesh vertex spacing, ft (a 500 x 300 ft field gives 101 x 61 vertices).
+TERRAIN_MESH_STEP_FT = 5.0
+#: Most points kept in one logged track; longer tracks are decimated (the last point is kept).
+MAX_TRACK_POINTS = 1000
+#: The simulation timeline.
+TIMELINE = "time"
+#: Height colour ramp (fraction of the height range -> RGB 0-255), dark deep to pale shallow.
+_HEIGHT_RAMP = (
+    (0.00, (40, 50, 120)),
+    (0.30, (50, 120, 130)),
+    (0.55, (90, 150, 80)),
+    (0.80, (190, 170, 110)),
+    (1.00, (245, 235, 225)),
+)
+_LEADER_RGB = (20, 20, 20)
+#: matplotlib's tab10 cycle, as in the figures.
+_TAB10 = ((31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189),
+          (140, 86, 75), (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207))
+
+
+class RecordingError(UucvError):
+    """The recording could not be written (bad destination, empty result)."""
+
+
+# --- pure geometry ------------------------------------------------------------------------------
+
+
+def terrain_mesh(
+    fields: Any, x_range: tuple[float, float], y_range: tuple[float, float], *, step_ft: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The seabed as a triangle mesh over the field.
+
+    Returns vertices float[V, 3] (X, Y, Z ft, row-major over Y then X), triangles uint32[F, 3]
+    (counter-clockwise seen from +Z, two per grid cell) and unit vertex normals float[V, 3].
+    """
+    gx, gy, gz = figures.terrain_grid(fields, x_range, y_range, step_ft=step_ft)
+    ny, nx = gz.shape
+    vertices = np.stack([gx, gy, gz], axis=-1).reshape(-1, 3)
+    idx = np.arange(ny * nx).reshape(ny, nx)
+    a, b = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel()
+    c, d = idx[1:, :-1].ravel(), idx[1:, 1:].ravel()
+    triangles = np.concatenate([np.stack([a, b, d], 1), np.stack([a, d, c], 1)]).astype(np.uint32)
+    dz_dy, dz_dx = np.gradient(gz, gy[:, 0], gx[0, :])
+    normals = np.stack([-dz_dx, -dz_dy, np.ones_like(gz)], axis=-1).reshape(-1, 3)
+    return vertices, triangles, normals / np.linalg.norm(normals, axis=1, keepdims=True)
+
+
+def height_colors(z: np.ndarray) -> np.ndarray:
+    """uint8[V, 3] colours of heights ``z`` (ft) along the deep-to-shallow ramp."""
+    z = np.asarray(z, dtype=float)
+    span = np.ptp(z)
+    frac = (z - z.min()) / span if span > 0 else np.zeros_like(z)
+    stops = np.array([s for s, _ in _HEIGHT_RAMP])
+    rgb = np.array([c for _, c in _HEIGHT_RAMP], dtype=float)
+    return np.stack([np.interp(frac, stops, rgb[:, i]) for i in range(3)], -1).astype(np.uint8)
+
+
+def body_quaternions(roll: np.ndarray, pitch: np.ndarray, yaw: np.ndarray) -> np.ndarray:
+    """float[..., 4] quaternions (x, y, z, w) of R = Rx(roll) Ry(pitch) Rz(yaw), body to fixed
+    (eq. 2.9 as corrected in NOTES.md); angles in rad."""
+    hr, hp, hy = 0.5 * np.asarray(roll), 0.5 * np.asarray(pitch), 0.5 * np.asarray(yaw)
+    cr, sr, cp, sp, cy, sy = np.cos(hr), np.sin(hr), np.cos(hp), np.sin(hp), np.cos(hy), np.sin(hy)
+    # qx(roll) * qy(pitch), then * qz(yaw) (Hamilton products written out).
+    x, y, z, w = sr * cp, cr * sp, sr * sp, cr * cp
+    return np.stack([x * cy + y * sy, y * cy - x * sy, z * cy + w * sy, w * cy - z * sy], -1)
+
+
+def rotate(quaternions: np.ndarray, vectors: np.ndarray) -> np.ndarray:
+    """float[..., 3]: ``vectors`` rotated by unit ``quaternions`` (x, y, z, w)."""
+    q, w = quaternions[..., :3], quaternions[..., 3:]
+    t = 2.0 * np.cross(q, vectors)
+    return vectors + w * t + np.cross(q, t)
+
+
+def box_centers(result: SimResult, size_ft: tuple[float, float, float]) -> np.ndarray:
+    """float[T, N, 3]: centre of each vehicle's box, lifted H/2 along its surface normal, ft."""
+    s = result.states
+    q = body_quaternions(s[:, :, S.ROLL], s[:, :, S.PITCH], s[:, :, S.YAW])
+    up = rotate(q, np.broadcast_to([0.0, 0.0, 1.0], q.shape[:-1] + (3,)))
+    return figures.positions(result) + 0.5 * size_ft[2] * up
+
+
+def track_indices(i: int, max_points: int) -> np.ndarray:
+    """int[<= max_points]: the steps 0..i drawn in the track at step ``i``, evenly decimated,
+    always including the first and the current step."""
+    if i + 1 <= max_points:
+        return np.arange(i + 1)
+    return np.unique(np.linspace(0, i, max_points).round().astype(int))
+
+
+# --- logging ------------------------------------------------------------------------------------
+
+
+def write_recording(
+    result: SimResult,
+    path: str | Path | None,
+    *,
+    recording: Any = None,
+    vehicle_size_ft: tuple[float, float, float] = VEHICLE_SIZE_FT,
+) -> Path | None:
+    """Log ``result`` to a rerun recording and return the ``.rrd`` path written (or None).
+
+    With ``recording=None`` a new ``rerun.RecordingStream`` (application id ``uucv``, no
+    wall-clock ``log_time`` timeline) is made, saved to ``path`` and closed at the end, so the
+    file is complete when this returns.  rerun's global stream is never used.
+    With a caller's stream, ``path=None`` logs to the sinks the caller attached (a viewer,
+    a memory sink); a ``path`` replaces them with that file, finalized at the end.
+    Raises :class:`RecordingError` for an empty result or an unwritable ``path``.
+    """
+    if len(result.t) == 0 or result.n_vehicles == 0:
+        raise RecordingError(f"{path}: cannot record an empty run (no steps or vehicles)")
+    if path is None and recording is None:
+        raise RecordingError("write_recording: give an .rrd path or a recording stream")
+    import rerun as rr
+
+    rec = recording
+    if rec is None:
+        rec = rr.RecordingStream("uucv")
+        rec.set_log_time_enabled(False)  # simulation time only: the content depends on the run
+    out = None if path is None else _attach_file(rec, Path(path))
+    _log_static(rr, rec, result)
+    _log_heading(rr, rec, result)
+    _log_events(rr, rec, result)
+    _log_steps(rr, rec, result, vehicle_size_ft)
+    rec.reset_time()
+    rec.flush()
+    if out is not None:
+        rec.disconnect()  # finalizes the file (footer) now rather than at garbage collection
+    return out
+
+
+def _attach_file(rec: Any, path: Path) -> Path:
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with open(path, "wb"):
+            pass  # fail here, with a clear message, rather than in rerun's writer thread
+        rec.save(path)
+    except OSError as exc:
+        raise RecordingError(f"{path}: cannot write the recording: {exc.strerror}") from exc
+    return path
+
+
+def _vehicle_rgb(result: SimResult) -> list[tuple[int, int, int]]:
+    """The figures' vehicle colours (tab10), the leader in near-black."""
+    return [_LEADER_RGB if k == result.leader else _TAB10[k % 10]
+            for k in range(result.n_vehicles)]
+
+
+def _log_static(rr: Any, rec: Any, result: SimResult) -> None:
+    """World axes, the terrain mesh and the series styles, all static."""
+    rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    if result.fields is not None:
+        x_range, y_range = figures.field_extent(result.fields, figures.positions(result))
+        vertices, triangles, normals = terrain_mesh(result.fields, x_range, y_range,
+                                                    step_ft=TERRAIN_MESH_STEP_FT)
+        rec.log("world/terrain", rr.Mesh3D(vertex_positions=vertices, triangle_indices=triangles,
+                                           vertex_normals=normals,
+                                           vertex_colors=height_colors(vertices[:, 2])),
+                static=True)
+    for axis in ("x", "y", "z", "3d"):
+        for p, (lo, hi) in enumerate(figures.neighbour_pairs(result)):
+            color = _TAB10[p % 10]
+            rec.log(f"plots/spacing/{axis}/{hi}-{lo}",
+                    rr.SeriesLines(colors=[color], names=[f"{hi} - {lo}"]), static=True)
+    for name, color in (("desired", (44, 160, 44)), ("band_low", (150, 200, 150)),
+                        ("band_high", (150, 200, 150))):
+        rec.log(f"plots/spacing/y/{name}", rr.SeriesLines(colors=[color], names=[name]),
+                static=True)
+    for name, color in (("command", (0, 0, 0)), ("actual", (214, 39, 40)),
+                        ("error", (214, 39, 40))):
+        rec.log(f"plots/heading/{name}", rr.SeriesLines(colors=[color], names=[name]),
+                static=True)
+
+
+def _log_heading(rr: Any, rec: Any, result: SimResult) -> None:
+    """The leader's heading command, actual yaw and error, deg, at every control step."""
+    t = rr.TimeColumn(TIMELINE, duration=np.asarray(result.fine_t, dtype=float))
+    cmd = np.degrees(np.asarray(result.fine_leader_heading_cmd, dtype=float))
+    err = np.degrees(figures.heading_error(result))
+    for name, values in (("command", cmd), ("actual", cmd + err), ("error", err)):
+        rec.send_columns(f"plots/heading/{name}", indexes=[t],
+                         columns=rr.Scalars.columns(scalars=values))
+
+
+def _log_events(rr: Any, rec: Any, result: SimResult) -> None:
+    for event in result.events:
+        rec.set_time(TIMELINE, duration=float(event["t"]))
+        details = ", ".join(f"{k}={v}" for k, v in event.items() if k not in ("t", "kind"))
+        level = "WARN" if event["kind"] == "boundary" else "INFO"
+        rec.log("events", rr.TextLog(f"{event['kind']}" + (f" ({details})" if details else ""),
+                                     level=level))
+
+
+def _log_steps(rr: Any, rec: Any, result: SimResult, size_ft: tuple[float, float, float]) -> None:
+    """Vehicles, tracks and spacing series at every guidance step."""
+    s = result.states
+    quats = body_quaternions(s[:, :, S.ROLL], s[:, :, S.PITCH], s[:, :, S.YAW])
+    centers = box_centers(result, size_ft)
+    pos = figures.positions(result)
+    offsets = figures.neighbour_offsets(result)
+    pairs = figures.neighbour_pairs(result)
+    colors = _vehicle_rgb(result)
+    half = [0.5 * v for v in size_ft]
+    d = result.desired_spacing_ft
+    for i, t in enumerate(np.asarray(result.t, dtype=float)):
+        rec.set_time(TIMELINE, duration=t)
+        keep = track_indices(i, MAX_TRACK_POINTS)
+        for k in range(result.n_vehicles):
+            rec.log(f"world/vehicles/{k}", rr.Boxes3D(
+                centers=[centers[i, k]], half_sizes=[half], quaternions=[quats[i, k]],
+                colors=[colors[k]], labels=[_vehicle_text(result, i, k)],
+                fill_mode="solid"))
+            rec.log(f"world/vehicles/{k}/track",
+                    rr.LineStrips3D([pos[keep, k]], colors=[colors[k]], radii=[0.3]))
+        for j, axis in enumerate(("x", "y", "z", "3d")):
+            for p, (lo, hi) in enumerate(pairs):
+                rec.log(f"plots/spacing/{axis}/{hi}-{lo}", rr.Scalars(offsets[i, p, j]))
+        for name, value in (("desired", d), ("band_low", d - figures.SPACING_BAND_FT),
+                            ("band_high", d + figures.SPACING_BAND_FT)):
+            rec.log(f"plots/spacing/y/{name}", rr.Scalars(value))
+
+
+def _vehicle_text(result: SimResult, i: int, k: int) -> str:
+    role = "leader" if k == result.leader else f"follows {int(result.leaders[k])}"
+    return f"{k} {role}, {MODE_NAMES.get(int(result.mode[i, k]), '?')}"

@@ -1,0 +1,388 @@
+"""Terrain and friction fields: small serializable descriptions and fast numpy evaluation.
+
+A :class:`FieldSpec` is what the world sends to an agent: the knot values of a bicubic spline
+on a uniform grid over ``[0, size_x_ft] x [0, size_y_ft]``, an optional clip range, and the
+seed it came from.  :func:`build_field` turns it into a :class:`Field` using numpy only (no
+scipy), so every process rebuilds a bit-identical surface from the same dictionary.  scipy
+is imported lazily, only by :func:`random_terrain_spec` to locate the raw spline's extremes.
+
+Terrain: z = h(X, Y), ft (paper section 4: 500 x 300 ft, heights spanning exactly 0-30 ft).
+Friction: a multiplier s(X, Y) of the nominal coefficients, clipped to its bounds (0.5-1.5).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from world import spline
+from world.errors import FieldSpecError
+from world.geometry import unit_normal
+
+#: ``format`` and ``version`` written by :meth:`FieldSpec.to_dict`.
+FORMAT = "uucv.field"
+VERSION = 1
+_MIN_KNOTS = 4  # not-a-knot cubic splines need four knots per axis
+
+
+@dataclass(frozen=True)
+class FieldSpec:
+    """A bicubic spline field, fully described by its knot values.
+
+    Attributes:
+        size_x_ft, size_y_ft: the field spans [0, size_x_ft] x [0, size_y_ft], ft.
+        knots: nx rows of ny knot values at x = i size_x/(nx-1), y = j size_y/(ny-1)
+            (ft for terrain, dimensionless for friction).
+        clip: (low, high) applied by :meth:`Field.value`, or None.
+        seed: the seed the knots were drawn from (None for analytic fields).
+        kind: a label: "random", "flat" or "plane".
+    """
+
+    size_x_ft: float
+    size_y_ft: float
+    knots: tuple[tuple[float, ...], ...]
+    clip: tuple[float, float] | None = None
+    seed: int | None = None
+    kind: str = "random"
+
+    def __post_init__(self) -> None:
+        _validate(self, "<FieldSpec>")
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """(nx, ny), the number of knots along X and Y."""
+        return len(self.knots), len(self.knots[0])
+
+    def knot_array(self) -> np.ndarray:
+        """float64[nx, ny] knot values."""
+        return np.array(self.knots, dtype=np.float64)
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-serializable dictionary (floats round-trip exactly through ``json``)."""
+        return {
+            "format": FORMAT,
+            "version": VERSION,
+            "kind": self.kind,
+            "seed": self.seed,
+            "size_x_ft": self.size_x_ft,
+            "size_y_ft": self.size_y_ft,
+            "clip": None if self.clip is None else list(self.clip),
+            "knots": [list(row) for row in self.knots],
+        }
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any], *, source: str = "<field>") -> FieldSpec:
+        """Rebuild a spec from :meth:`to_dict` output; raises :class:`FieldSpecError`."""
+        if not isinstance(d, Mapping):
+            raise FieldSpecError(f"{source}: expected a mapping, got {type(d).__name__}")
+        if d.get("format") != FORMAT:
+            raise FieldSpecError(f"{source}: format: expected {FORMAT!r}, got {d.get('format')!r}")
+        if d.get("version") != VERSION:
+            raise FieldSpecError(
+                f"{source}: version: expected {VERSION}, got {d.get('version')!r}"
+            )
+        unknown = set(d) - {"format", "version", "kind", "seed", "size_x_ft", "size_y_ft",
+                            "clip", "knots"}
+        if unknown:
+            raise FieldSpecError(f"{source}: unknown field(s): {', '.join(sorted(unknown))}")
+        try:
+            knots = tuple(tuple(float(v) for v in row) for row in d["knots"])
+            clip = d.get("clip")
+            spec = cls.__new__(cls)
+            fields = {
+                "size_x_ft": float(d["size_x_ft"]),
+                "size_y_ft": float(d["size_y_ft"]),
+                "knots": knots,
+                "clip": None if clip is None else (float(clip[0]), float(clip[1])),
+                "seed": None if d.get("seed") is None else int(d["seed"]),
+                "kind": str(d.get("kind", "random")),
+            }
+        except KeyError as exc:
+            raise FieldSpecError(f"{source}: {exc.args[0]}: missing") from None
+        except (TypeError, ValueError, IndexError) as exc:
+            raise FieldSpecError(f"{source}: malformed field description ({exc})") from None
+        for name, value in fields.items():
+            object.__setattr__(spec, name, value)
+        _validate(spec, source)
+        return spec
+
+
+def _validate(spec: FieldSpec, source: str) -> None:
+    for name in ("size_x_ft", "size_y_ft"):
+        value = getattr(spec, name)
+        if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+            raise FieldSpecError(f"{source}: {name}: expected a finite number > 0, got {value!r}")
+    rows = spec.knots
+    if len(rows) < _MIN_KNOTS or any(len(r) != len(rows[0]) for r in rows):
+        raise FieldSpecError(f"{source}: knots: expected a rectangular grid of at least "
+                             f"{_MIN_KNOTS} x {_MIN_KNOTS} values")
+    if len(rows[0]) < _MIN_KNOTS:
+        raise FieldSpecError(f"{source}: knots: expected at least {_MIN_KNOTS} values per row")
+    if not all(math.isfinite(v) for r in rows for v in r):
+        raise FieldSpecError(f"{source}: knots: values must be finite")
+    if spec.clip is not None:
+        lo, hi = spec.clip
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
+            raise FieldSpecError(f"{source}: clip: expected [low, high] with low <= high, "
+                                 f"got {list(spec.clip)}")
+
+
+class Field:
+    """An evaluable spline field built from a :class:`FieldSpec` (read-only).
+
+    All queries take arrays of X, Y (ft, broadcast together) and are vectorized.  Points
+    outside the field are extrapolated from the edge cells; NaN in gives NaN out.
+    """
+
+    __slots__ = ("_spec", "_coef", "_hx", "_hy", "_ncx", "_ncy")
+
+    def __init__(self, spec: FieldSpec) -> None:
+        nx, ny = spec.shape
+        self._spec = spec
+        self._ncx, self._ncy = nx - 1, ny - 1
+        self._hx = spec.size_x_ft / self._ncx
+        self._hy = spec.size_y_ft / self._ncy
+        self._coef = spline.bicubic_coefficients(spec.knot_array(), self._hx, self._hy)
+        self._coef.setflags(write=False)
+
+    @property
+    def spec(self) -> FieldSpec:
+        return self._spec
+
+    @property
+    def x_range(self) -> tuple[float, float]:
+        """(min, max) X of the field, ft."""
+        return 0.0, self._spec.size_x_ft
+
+    @property
+    def y_range(self) -> tuple[float, float]:
+        """(min, max) Y of the field, ft."""
+        return 0.0, self._spec.size_y_ft
+
+    def evaluate(self, x: np.ndarray, y: np.ndarray, order: int) -> tuple[np.ndarray, ...]:
+        """Fast path on 1-D arrays: (f,), (f, fx, fy) or (f, fx, fy, fxx, fxy, fyy).
+
+        Units: field units, per ft, per ft^2.  ``x`` and ``y`` must be float64[N].
+        """
+        cell, t, s = spline.cell_coordinates(x, y, self._hx, self._hy, self._ncx, self._ncy)
+        return spline.evaluate(self._coef, cell, t, s, self._hx, self._hy, order)
+
+    def _query(self, x, y, order: int) -> tuple[tuple[int, ...], tuple[np.ndarray, ...]]:
+        xb, yb = np.broadcast_arrays(np.asarray(x, dtype=np.float64),
+                                     np.asarray(y, dtype=np.float64))
+        flat = self.evaluate(np.ascontiguousarray(xb).ravel(),
+                             np.ascontiguousarray(yb).ravel(), order)
+        return xb.shape, flat
+
+    def height(self, x, y) -> np.ndarray:
+        """The spline's value (unclipped): terrain height z, ft."""
+        shape, (f,) = self._query(x, y, 0)
+        return f.reshape(shape)
+
+    def value(self, x, y) -> np.ndarray:
+        """The spline's value clipped to ``spec.clip`` (friction multiplier s)."""
+        v = self.height(x, y)
+        if self._spec.clip is not None:
+            v = np.clip(v, *self._spec.clip)
+        return v
+
+    def gradient(self, x, y) -> np.ndarray:
+        """float[..., 2]: (dh/dx, dh/dy), ft/ft."""
+        shape, (_, fx, fy) = self._query(x, y, 1)
+        return np.stack([fx, fy], axis=-1).reshape(*shape, 2)
+
+    def hessian(self, x, y) -> np.ndarray:
+        """float[..., 2, 2]: [[h_xx, h_xy], [h_xy, h_yy]], 1/ft."""
+        shape, (_, _, _, fxx, fxy, fyy) = self._query(x, y, 2)
+        return np.stack([fxx, fxy, fxy, fyy], axis=-1).reshape(*shape, 2, 2)
+
+    def normal(self, x, y) -> np.ndarray:
+        """float[..., 3]: the upward unit normal (N_X, N_Y, N_Z) of z = h(x, y)."""
+        shape, (_, fx, fy) = self._query(x, y, 1)
+        return np.stack(unit_normal(fx, fy), axis=-1).reshape(*shape, 3)
+
+    def contains(self, x, y) -> np.ndarray:
+        """bool[...]: True where (x, y) lies inside the field (edges included)."""
+        x = np.asarray(x, dtype=np.float64)
+        y = np.asarray(y, dtype=np.float64)
+        return (x >= 0.0) & (x <= self._spec.size_x_ft) & (y >= 0.0) & (y <= self._spec.size_y_ft)
+
+
+class Fields(NamedTuple):
+    """The two fields a world runs on: terrain height (ft) and friction multiplier."""
+
+    terrain: Field
+    friction: Field
+
+
+def build_field(spec: FieldSpec) -> Field:
+    """Build the evaluable field of a spec (numpy only; bit-identical for equal specs)."""
+    return Field(spec)
+
+
+def _grid_counts(size_x_ft: float, size_y_ft: float, spacing_ft: float) -> tuple[int, int]:
+    """Knots per axis for a nominal spacing (at least 4; the spacing is adjusted to fit)."""
+    if not (math.isfinite(spacing_ft) and spacing_ft > 0):
+        raise FieldSpecError(f"knot_spacing_ft: expected a number > 0, got {spacing_ft!r}")
+    return (max(_MIN_KNOTS, round(size_x_ft / spacing_ft) + 1),
+            max(_MIN_KNOTS, round(size_y_ft / spacing_ft) + 1))
+
+
+def _as_knots(values: np.ndarray) -> tuple[tuple[float, ...], ...]:
+    return tuple(tuple(float(v) for v in row) for row in values)
+
+
+def spline_extremes(field: Field, *, samples_per_cell: int = 24) -> tuple[float, float]:
+    """(min, max) of a field's unclipped spline over its domain, to ~1e-12.
+
+    Dense sampling, then bounded quasi-Newton polishing (scipy, imported here only) from the
+    best few samples.
+    """
+    from scipy.optimize import minimize
+
+    nx, ny = field.spec.shape
+    xs = np.linspace(0.0, field.spec.size_x_ft, (nx - 1) * samples_per_cell + 1)
+    ys = np.linspace(0.0, field.spec.size_y_ft, (ny - 1) * samples_per_cell + 1)
+    gx, gy = np.meshgrid(xs, ys, indexing="ij")
+    z = field.height(gx, gy).ravel()
+    bounds = [field.x_range, field.y_range]
+    result = []
+    for sign in (1.0, -1.0):
+        def fun(p, sign=sign):
+            _, (f, fx, fy) = field._query(p[0], p[1], 1)
+            return sign * f[0], sign * np.array([fx[0], fy[0]])
+
+        best = float(sign * z.min()) if sign > 0 else float(-z.max())
+        for k in np.argsort(sign * z)[:6]:
+            res = minimize(fun, [gx.ravel()[k], gy.ravel()[k]], jac=True, method="L-BFGS-B",
+                           bounds=bounds, options={"ftol": 1e-15, "gtol": 1e-12})
+            best = min(best, float(res.fun))
+        result.append(sign * best)
+    return result[0], result[1]
+
+
+def random_terrain_spec(
+    seed: int, *, size_x_ft: float = 500.0, size_y_ft: float = 300.0,
+    knot_spacing_ft: float = 100.0, z_min_ft: float = 0.0, z_max_ft: float = 30.0,
+) -> FieldSpec:
+    """A random bicubic terrain whose heights span exactly [z_min_ft, z_max_ft].
+
+    Knot values are drawn uniformly from ``numpy.random.default_rng(seed)``; the spline
+    through them overshoots, so the knots are mapped affinely so that the spline's own
+    minimum and maximum over the field land on z_min_ft and z_max_ft (an interpolating
+    spline commutes with affine maps of its data).
+    """
+    if not z_max_ft > z_min_ft:
+        raise FieldSpecError(f"z_max_ft: expected > z_min_ft ({z_min_ft}), got {z_max_ft}")
+    nx, ny = _grid_counts(size_x_ft, size_y_ft, knot_spacing_ft)
+    raw = np.random.default_rng(seed).uniform(0.0, 1.0, size=(nx, ny))
+    field = build_field(FieldSpec(float(size_x_ft), float(size_y_ft), _as_knots(raw)))
+    lo, hi = spline_extremes(field)
+    knots = z_min_ft + (raw - lo) * ((z_max_ft - z_min_ft) / (hi - lo))
+    return FieldSpec(float(size_x_ft), float(size_y_ft), _as_knots(knots), seed=int(seed))
+
+
+def random_friction_spec(
+    seed: int, *, size_x_ft: float = 500.0, size_y_ft: float = 300.0,
+    knot_spacing_ft: float = 50.0, bounds: tuple[float, float] = (0.5, 1.5),
+) -> FieldSpec:
+    """A random friction-multiplier field: uniform knots in ``bounds``, spline clipped to them."""
+    lo, hi = float(bounds[0]), float(bounds[1])
+    if not (0.0 <= lo <= hi):
+        raise FieldSpecError(f"bounds: expected 0 <= low <= high, got {list(bounds)}")
+    nx, ny = _grid_counts(size_x_ft, size_y_ft, knot_spacing_ft)
+    knots = np.random.default_rng(seed).uniform(lo, hi, size=(nx, ny))
+    return FieldSpec(float(size_x_ft), float(size_y_ft), _as_knots(knots), clip=(lo, hi),
+                     seed=int(seed))
+
+
+def plane_spec(
+    *, slope_x: float = 0.0, slope_y: float = 0.0, z0_ft: float = 0.0,
+    size_x_ft: float = 500.0, size_y_ft: float = 300.0,
+) -> FieldSpec:
+    """The plane z = z0 + slope_x X + slope_y Y (slopes in ft/ft), as a 4 x 4 knot spline.
+
+    Cubic splines reproduce linear data, so the field is the plane to rounding.
+    """
+    xs = np.linspace(0.0, size_x_ft, _MIN_KNOTS)
+    ys = np.linspace(0.0, size_y_ft, _MIN_KNOTS)
+    knots = z0_ft + slope_x * xs[:, None] + slope_y * ys[None, :]
+    return FieldSpec(float(size_x_ft), float(size_y_ft), _as_knots(knots), kind="plane")
+
+
+def flat_spec(*, value: float = 0.0, size_x_ft: float = 500.0, size_y_ft: float = 300.0,
+              clip: tuple[float, float] | None = None) -> FieldSpec:
+    """A constant field (flat terrain at height ``value`` ft, or a uniform friction multiplier)."""
+    knots = np.full((_MIN_KNOTS, _MIN_KNOTS), float(value))
+    return FieldSpec(float(size_x_ft), float(size_y_ft), _as_knots(knots), clip=clip,
+                     kind="flat")
+
+
+class FieldBatch:
+    """Several fields on one knot grid, evaluated per vehicle: row k reads ``fields[member[k]]``.
+
+    Lets one ``step`` call advance vehicles that live on different worlds (Monte Carlo over
+    seeds).  The arithmetic is the single-field arithmetic on concatenated cell coefficients,
+    so each vehicle's values are bit-identical to evaluating its own field.  Queries must pass
+    exactly one point per vehicle, in vehicle order.
+    """
+
+    __slots__ = ("_first", "_coef", "_offset", "_lo", "_hi", "_n")
+
+    def __init__(self, fields: list[Field], member) -> None:
+        if not fields:
+            raise FieldSpecError("FieldBatch: fields: expected at least one field")
+        first = fields[0]
+        for k, f in enumerate(fields):
+            if f.spec.shape != first.spec.shape or (f.x_range, f.y_range) != (
+                    first.x_range, first.y_range):
+                raise FieldSpecError(f"FieldBatch: fields[{k}]: grid or size differs from "
+                                     "fields[0]")
+        member = np.asarray(member, dtype=np.intp)
+        if member.ndim != 1 or member.size == 0 or member.min() < 0 or member.max() >= len(
+                fields):
+            raise FieldSpecError(f"FieldBatch: member: expected indices in [0, {len(fields)})")
+        ncells = first._ncx * first._ncy
+        self._first = first
+        self._coef = np.ascontiguousarray(np.concatenate([f._coef for f in fields], axis=1))
+        self._offset = member * ncells
+        inf = np.inf
+        self._lo = np.array([-inf if f.spec.clip is None else f.spec.clip[0] for f in fields])[
+            member]
+        self._hi = np.array([inf if f.spec.clip is None else f.spec.clip[1] for f in fields])[
+            member]
+        self._n = member.size
+
+    @property
+    def x_range(self) -> tuple[float, float]:
+        return self._first.x_range
+
+    @property
+    def y_range(self) -> tuple[float, float]:
+        return self._first.y_range
+
+    def _check(self, x: np.ndarray) -> None:
+        if x.shape != (self._n,):
+            raise FieldSpecError(f"FieldBatch: expected {self._n} points, got shape {x.shape}")
+
+    def evaluate(self, x: np.ndarray, y: np.ndarray, order: int) -> tuple[np.ndarray, ...]:
+        """As :meth:`Field.evaluate`, vehicle k on its own member field."""
+        self._check(x)
+        f = self._first
+        cell, t, s = spline.cell_coordinates(x, y, f._hx, f._hy, f._ncx, f._ncy)
+        return spline.evaluate(self._coef, cell + self._offset, t, s, f._hx, f._hy, order)
+
+    def height(self, x, y) -> np.ndarray:
+        x = np.ascontiguousarray(x, dtype=np.float64)
+        return self.evaluate(x, np.ascontiguousarray(y, dtype=np.float64), 0)[0]
+
+    def value(self, x, y) -> np.ndarray:
+        """Each member's spline value clipped to that member's bounds."""
+        return np.clip(self.height(x, y), self._lo, self._hi)
+
+    def contains(self, x, y) -> np.ndarray:
+        return self._first.contains(x, y)

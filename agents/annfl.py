@@ -1,15 +1,19 @@
 """The ANNFL: a zero-order Takagi-Sugeno system from the friction estimate to delta-gains.
 
-A zero-order Sugeno system with gaussian input terms, product/weighted-average inference and
-constant consequents is a normalized radial-basis-function network::
+A zero-order Sugeno system with constant consequents and weighted-average defuzzification is a
+normalized basis-function network (the "adaptive neural network" reading of the paper's ANNFL)::
 
-    d_K(mu) = sum_j w_j(mu) c_j / sum_j w_j(mu),   w_j(mu) = exp(-(mu - m_j)^2 / (2 sigma^2))
+    d_K(mu) = sum_j w_j(mu) c_j / sum_j w_j(mu)
 
-(the "adaptive neural network" reading of the paper's ANNFL).  The centres ``m_j`` are spread
-evenly over the known friction bounds; the consequents ``c_j`` of every output are fitted by
-linear least squares to the SQP gain table (the gains found at each grid multiplier), which the
-normalized basis makes a linear problem.  The system is built as a :class:`fuzzylang.model.System`
-so the tuner writes it with ``fuzzylang.dumps`` and the controller loads it like any rule file.
+Its input terms are a hat partition of the known friction bounds: triangles peaked at evenly
+spread centres ``m_j`` between their neighbours' peaks, ramps at both ends.  The memberships
+sum to one everywhere, so ``d_K`` interpolates the consequents piecewise-linearly and never
+leaks a far point's gains into a region the tuner did not design for (gaussian terms do, and
+the real-dynamics check showed it: high-friction gains are harmful at low friction).  The
+consequents ``c_j`` of every output are fitted by linear least squares to the SQP gain table,
+exactly when there is one term per grid point.  The system is built as a
+:class:`fuzzylang.model.System` so the tuner writes it with ``fuzzylang.dumps`` and the
+controller loads it like any rule file.
 """
 
 from __future__ import annotations
@@ -22,26 +26,41 @@ from fuzzylang import model as fm
 INPUT_NAME = "mu_hat"
 
 
-def term_centres(bounds: tuple[float, float], n_terms: int) -> tuple[np.ndarray, float]:
-    """Evenly spread gaussian centres over ``bounds`` and their common sigma (dimensionless)."""
-    centres = np.linspace(bounds[0], bounds[1], n_terms)
-    spacing = (bounds[1] - bounds[0]) / max(n_terms - 1, 1)
-    return centres, 0.6 * spacing
+def term_centres(bounds: tuple[float, float], n_terms: int) -> np.ndarray:
+    """Evenly spread term peaks over ``bounds`` (dimensionless), float[n_terms]."""
+    return np.linspace(bounds[0], bounds[1], n_terms)
 
 
-def basis(mu: np.ndarray, centres: np.ndarray, sigma: float) -> np.ndarray:
-    """Normalized gaussian memberships float[N, n_terms] (each row sums to 1)."""
-    w = np.exp(-0.5 * ((np.asarray(mu, float)[:, None] - centres[None, :]) / sigma) ** 2)
-    return w / w.sum(axis=1, keepdims=True)
+def hat_memberships(mu: np.ndarray, centres: np.ndarray) -> np.ndarray:
+    """Memberships float[N, n_terms] of the hat partition peaked at ``centres``.
+
+    Inner terms are triangles between their neighbours' peaks, the outer ones ramps (full
+    membership beyond the end peaks); every row sums to 1, so the weighted average needs no
+    normalization and interpolates the consequents piecewise-linearly.
+    """
+    mu = np.clip(np.asarray(mu, float).reshape(-1), centres[0], centres[-1])
+    return np.stack([np.interp(mu, centres, np.eye(centres.size)[j])
+                     for j in range(centres.size)], axis=-1)
 
 
-def fit_consequents(
-    grid_mu: np.ndarray, table: np.ndarray, centres: np.ndarray, sigma: float
-) -> np.ndarray:
-    """Least-squares consequents float[n_terms, n_out] reproducing ``table[G, n_out]``."""
-    phi = basis(grid_mu, centres, sigma)
+def fit_consequents(grid_mu: np.ndarray, table: np.ndarray, centres: np.ndarray) -> np.ndarray:
+    """Least-squares consequents float[n_terms, n_out] reproducing ``table[G, n_out]``.
+
+    With one term per grid point the fit is exact (the basis is the identity there).
+    """
+    phi = hat_memberships(grid_mu, centres)
     coef, *_ = np.linalg.lstsq(phi, np.asarray(table, float), rcond=None)
     return coef
+
+
+def _input_terms(centres: np.ndarray) -> tuple[fm.Term, ...]:
+    """Ramps at both ends, triangles between: the hat partition as fuzzylang terms."""
+    c = [round(float(v), 12) for v in centres]
+    terms = [fm.Term("m1", "ramp", (c[1], c[0]))]
+    terms += [fm.Term(f"m{j + 1}", "triangle", (c[j - 1], c[j], c[j + 1]))
+              for j in range(1, len(c) - 1)]
+    terms.append(fm.Term(f"m{len(c)}", "ramp", (c[-2], c[-1])))
+    return tuple(terms)
 
 
 def _term_name(j: int) -> str:
@@ -49,8 +68,8 @@ def _term_name(j: int) -> str:
 
 
 def build_system(
-    grid_mu, table, output_names: tuple[str, ...], *, bounds=(0.5, 1.5), n_terms: int = 5,
-    description: str | None = None,
+    grid_mu, table, output_names: tuple[str, ...], *, bounds=(0.5, 1.5),
+    n_terms: int | None = None, description: str | None = None,
 ) -> fm.System:
     """The ANNFL rule base fitted to an SQP gain table.
 
@@ -59,16 +78,13 @@ def build_system(
         table: float[G, n_out] delta-gains found at each multiplier (units of each gain).
         output_names: names of the ``n_out`` outputs (e.g. ``d_kp_heading``).
         bounds: the known friction bounds (the input's universe).
-        n_terms: number of gaussian input terms (at most G).
+        n_terms: number of input terms, 2..G (None: one per grid point, an exact fit).
     """
     grid_mu = np.asarray(grid_mu, float)
-    n_terms = int(min(n_terms, grid_mu.size))
-    centres, sigma = term_centres(bounds, n_terms)
-    coef = fit_consequents(grid_mu, table, centres, sigma)
-    in_terms = tuple(
-        fm.Term(f"m{j + 1}", "gaussian", (round(float(c), 12), round(sigma, 12)))
-        for j, c in enumerate(centres)
-    )
+    n_terms = grid_mu.size if n_terms is None else int(min(max(n_terms, 2), grid_mu.size))
+    centres = term_centres(bounds, n_terms)
+    coef = fit_consequents(grid_mu, table, centres)
+    in_terms = _input_terms(centres)
     mu_var = fm.InputVariable(INPUT_NAME, float(bounds[0]), float(bounds[1]), in_terms,
                               description="estimated friction multiplier", lock_range=True)
     outputs = tuple(_output(name, coef[:, k]) for k, name in enumerate(output_names))
@@ -94,29 +110,36 @@ def _output(name: str, values: np.ndarray) -> fm.OutputVariable:
     )
 
 
+def _membership(term: fm.Term, x: np.ndarray) -> np.ndarray:
+    """Membership of the two shapes :func:`build_system` writes (triangle, ramp)."""
+    if term.shape == "triangle":
+        a, b, c = term.params
+        return np.maximum(np.minimum((x - a) / (b - a), (c - x) / (c - b)), 0.0)
+    if term.shape == "ramp":
+        start, end = term.params
+        return np.clip((x - start) / (end - start), 0.0, 1.0)
+    raise ValueError(f"ANNFL term {term.name!r}: shape {term.shape!r} is not triangle or ramp")
+
+
 def evaluate(system: fm.System, mu) -> np.ndarray:
     """Direct evaluation of an ANNFL system built by :func:`build_system`, float[N, n_out].
 
-    This is the closed form of the Sugeno weighted average for gaussian inputs and constant
-    consequents (used by the tuner and as the test oracle for ``fuzzylang.infer``).
+    The Sugeno weighted average written out for triangle/ramp inputs and constant consequents
+    (used by the tuner and as the test oracle for ``fuzzylang.infer``).
     """
     var = system.inputs[0]
     mu = np.clip(np.asarray(mu, float).reshape(-1), var.lo, var.hi)
-    index = {t.name: k for k, t in enumerate(var.terms)}
-    mean = np.array([t.params[0] for t in var.terms])
-    sigma = np.array([t.params[1] for t in var.terms])
-    w = np.exp(-0.5 * ((mu[:, None] - mean[None, :]) / sigma[None, :]) ** 2)
+    w = {t.name: _membership(t, mu) for t in var.terms}
     out = np.zeros((mu.size, len(system.outputs)))
     for k, ov in enumerate(system.outputs):
         consts = {t.name: t.params[0] for t in ov.terms}
         num = np.zeros(mu.size)
         den = np.zeros(mu.size)
         for rule in system.rules:
-            j = index[rule.antecedent.term]
             for c in rule.consequents:
                 if c.variable == ov.name:
-                    num += rule.weight * w[:, j] * consts[c.term]
-                    den += rule.weight * w[:, j]
+                    num += rule.weight * w[rule.antecedent.term] * consts[c.term]
+                    den += rule.weight * w[rule.antecedent.term]
         out[:, k] = np.where(den > 0.0, num / np.where(den > 0.0, den, 1.0), ov.default)
     return out
 

@@ -113,6 +113,13 @@ class ControllerConfig:
         integral_limit_heading: |I_h| bound, lb ft.
         integral_limit_speed: |I_u| bound, lb.
         accel_filter_tau: time constant of the surge-acceleration filter, s.
+        friction_compensation: add the model-based feedforward (:class:`Feedforward`): the
+            friction estimate (adaptive mode) or the nominal friction (fixed mode), gravity
+            along the slope from the vehicle's own attitude, and hull drag.
+        compensation_softness_moment: PID moment at which the friction compensation reaches
+            76 % (tanh(1)) of the estimate, lb ft.
+        compensation_softness_speed: commanded speed at which the rolling-resistance
+            compensation reaches 76 % of the estimate, ft/s.
     """
 
     fixed_gains: np.ndarray
@@ -123,6 +130,9 @@ class ControllerConfig:
     integral_limit_heading: float = 60.0
     integral_limit_speed: float = 100.0
     accel_filter_tau: float = 0.05
+    friction_compensation: bool = True
+    compensation_softness_moment: float = 5.0
+    compensation_softness_speed: float = 0.05
 
     @classmethod
     def from_files(cls, gains_yaml, annfl_fz=None, *, adaptive: bool | None = None,
@@ -185,12 +195,36 @@ def _integrate(integral, rate, unsat, sat, limit, dt):
     return np.clip(np.where(winding, integral, integral + rate * dt), -limit, limit)
 
 
+@dataclass(frozen=True)
+class Feedforward:
+    """Model-based terms added to the PID outputs, float[N] each.
+
+    Attributes:
+        friction_moment: estimated turning-friction moment s_hat mu_phi0 l_phi N_f, lb ft,
+            applied in the direction the heading PID pushes.
+        surge_bias: force that holds the commanded speed against rolling resistance, gravity
+            and hull drag: ``s_hat mu_x0 N_f tanh(u_cmd / u_s) - G_x + c_u u_cmd |u_cmd|``, lb.
+    """
+
+    friction_moment: np.ndarray
+    surge_bias: np.ndarray
+
+
+def _compensate(pid: np.ndarray, friction: np.ndarray, softness: float) -> np.ndarray:
+    """PID output plus Coulomb-friction compensation in the direction the PID pushes.
+
+    ``friction tanh(pid / softness)``: the full estimated friction once the PID output is
+    clearly away from zero, fading out smoothly at the set point (no chattering across it).
+    """
+    return pid + friction * np.tanh(pid / softness)
+
+
 def control_law(
     integrals: np.ndarray, heading_error: np.ndarray, yaw_rate: np.ndarray,
     speed_error: np.ndarray, accel_surge: np.ndarray, gains: np.ndarray,
-    cfg: ControllerConfig, dt: float,
+    cfg: ControllerConfig, dt: float, ff: Feedforward | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The PID law, saturation and anti-windup for one step (pure, vectorized).
+    """The PID law, friction compensation, saturation and anti-windup for one step.
 
     Args:
         integrals: float[N, 2] integrated terms (heading lb ft, speed lb).
@@ -199,6 +233,7 @@ def control_law(
         speed_error: float[N] commanded minus actual surge speed, ft/s.
         accel_surge: float[N] filtered surge acceleration, ft/s^2.
         gains: float[N, 6] in :data:`GAIN_NAMES` order.
+        ff: model-based feedforward (None: pure PID).
     Returns:
         ``(integrals, surge_force, yaw_moment)`` after the step: float[N, 2], float[N] lb,
         float[N] lb ft (both already saturated).
@@ -206,6 +241,9 @@ def control_law(
     kp_h, ki_h, kd_h, kp_u, ki_u, kd_u = gains.T
     moment = kp_h * heading_error + integrals[:, 0] - kd_h * yaw_rate
     surge = kp_u * speed_error + integrals[:, 1] - kd_u * accel_surge
+    if ff is not None:
+        moment = _compensate(moment, ff.friction_moment, cfg.compensation_softness_moment)
+        surge = surge + ff.surge_bias
     moment_sat, surge_sat = _saturate_with_heading_priority(moment, surge, cfg.plant)
     new = np.empty_like(integrals)
     new[:, 0] = _integrate(integrals[:, 0], ki_h * heading_error, moment, moment_sat,
@@ -245,6 +283,28 @@ def _estimate(cst, u, r, normal_force, cfg: ControllerConfig, dt):
     return update_estimate(cst[:, MU_HAT], cst[:, MU_COV], surge, yaw, ec)
 
 
+def feedforward(mu_hat, normal_force, gravity_surge, speed_cmd,
+                cfg: ControllerConfig) -> Feedforward | None:
+    """The model-based terms of one step (None when compensation is off).
+
+    Adaptive mode compensates the *estimated* friction, fixed mode the nominal one (the
+    estimator's initial value, the mid-bound).
+    """
+    if not cfg.friction_compensation:
+        return None
+    p = cfg.plant
+    mu = mu_hat if cfg.adaptive else np.full_like(mu_hat, cfg.estimator.initial)
+    return Feedforward(mu * p.mu_phi0 * p.turn_arm * normal_force,
+                       surge_bias(mu * p.mu_x0 * normal_force, gravity_surge, speed_cmd, cfg))
+
+
+def surge_bias(rolling, gravity_surge, speed_cmd, cfg: ControllerConfig):
+    """Feedforward surge force, lb: rolling resistance (lb) in the commanded direction,
+    minus the weight's component along body x (lb), plus hull drag at the commanded speed."""
+    drag = cfg.plant.surge_drag * speed_cmd * np.abs(speed_cmd)
+    return rolling * np.tanh(speed_cmd / cfg.compensation_softness_speed) - gravity_surge + drag
+
+
 def control_step(
     cst: np.ndarray, state: np.ndarray, heading_cmd, speed_cmd, cfg: ControllerConfig,
     dt: float,
@@ -275,8 +335,9 @@ def control_step(
     heading_error = wrap_angle(np.broadcast_to(heading_cmd, (n,)) - yaw)
     speed_error = np.broadcast_to(speed_cmd, (n,)) - u
     gains = scheduled_gains(mu_hat, cfg)
+    ff = feedforward(mu_hat, n_f, g_x, np.broadcast_to(speed_cmd, (n,)), cfg)
     integrals, surge, moment = control_law(
-        cst[:, [I_HEADING, I_SPEED]], heading_error, r, speed_error, accel, gains, cfg, dt
+        cst[:, [I_HEADING, I_SPEED]], heading_error, r, speed_error, accel, gains, cfg, dt, ff
     )
     new = np.empty_like(cst)
     new[:, I_HEADING], new[:, I_SPEED] = integrals[:, 0], integrals[:, 1]

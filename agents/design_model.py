@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from agents.controller import ControllerConfig, control_law
+from agents.controller import ControllerConfig, Feedforward, control_law, surge_bias
 
 #: Objective names, in the order of :func:`objectives`' columns.
 OBJECTIVE_NAMES: tuple[str, ...] = (
@@ -86,12 +86,15 @@ def _implicit_friction(vel, drive, coulomb, drag, inertia, eps, dt):
     return vel + dt * force / (inertia + dt * slope)
 
 
-def simulate(gains: np.ndarray, friction: np.ndarray, test: StepTest, cfg: ControllerConfig):
+def simulate(gains: np.ndarray, friction: np.ndarray, test: StepTest, cfg: ControllerConfig,
+             compensated: np.ndarray | None = None):
     """Run both tests for each row of ``gains``.
 
     Args:
         gains: float[N, 6] PID gains (controller order) per row.
         friction: float[N] friction multiplier per row.
+        compensated: float[N] multiplier the controller's friction compensation assumes
+            (None: the true one, i.e. a converged estimate).
     Returns:
         dict of float[N, T] traces: ``t``, ``heading`` (rad, heading test), ``moment`` (lb ft),
         ``speed`` (ft/s, speed test), ``surge`` (lb).
@@ -113,10 +116,18 @@ def simulate(gains: np.ndarray, friction: np.ndarray, test: StepTest, cfg: Contr
     accel = np.zeros(2 * n)
     integrals = np.zeros((2 * n, 2))
     u[n:] = 0.0  # the speed test starts at rest, integrators empty
-    integrals[:n, 1] = (f_rolling * np.tanh(test.cruise_speed / test.eps_speed) - g_x
-                        + p.surge_drag * test.cruise_speed ** 2)  # steady cruise
     psi_cmd = np.concatenate([np.full(n, test.heading_step), np.zeros(n)])
     u_cmd = np.concatenate([np.full(n, test.cruise_speed), np.full(n, test.speed_target)])
+    mu_c = np.tile(friction if compensated is None else compensated, 2)
+    ff = None
+    if cfg.friction_compensation:
+        ff = Feedforward(mu_c * p.mu_phi0 * p.turn_arm * n_f,
+                         surge_bias(mu_c * p.mu_x0 * n_f, g_x, u_cmd, cfg))
+    # the heading test cruises in steady state: the speed integrator holds what the
+    # feedforward misses
+    miss = f_rolling * np.tanh(test.cruise_speed / test.eps_speed) - g_x + (
+        p.surge_drag * test.cruise_speed ** 2)
+    integrals[:n, 1] = miss - (0.0 if ff is None else ff.surge_bias[:n])
     d_m = np.concatenate([np.full(n, test.disturbance_moment), np.zeros(n)])
     d_f = np.concatenate([np.zeros(n), np.full(n, test.disturbance_force)])
     out = {key: np.empty((2 * n, steps)) for key in ("psi", "u", "moment", "surge")}
@@ -124,7 +135,7 @@ def simulate(gains: np.ndarray, friction: np.ndarray, test: StepTest, cfg: Contr
     for i in range(steps):
         on = float(i * dt >= test.t_disturbance)
         integrals, surge, moment = control_law(
-            integrals, psi_cmd - psi, r, u_cmd - u, accel, k, cfg, dt
+            integrals, psi_cmd - psi, r, u_cmd - u, accel, k, cfg, dt, ff
         )
         r = _implicit_friction(r, moment + on * d_m, m_c, p.yaw_drag, p.inertia,
                                test.eps_yaw_rate, dt)
@@ -180,11 +191,16 @@ def objectives(traces: dict, test: StepTest, *, smooth: bool = True) -> np.ndarr
 
 
 def evaluate(gains: np.ndarray, friction: np.ndarray, test: StepTest, cfg: ControllerConfig,
-             *, smooth: bool = True) -> np.ndarray:
-    """Objectives float[N, 6] of gain rows float[N, 6] at multipliers float[N]."""
+             *, smooth: bool = True, compensated: float | None = None) -> np.ndarray:
+    """Objectives float[N, 6] of gain rows float[N, 6] at multipliers float[N].
+
+    ``compensated``: the multiplier the friction compensation assumes (None: the true one,
+    the adaptive controller with a converged estimate; 1.0: the fixed controller).
+    """
     gains = np.atleast_2d(np.asarray(gains, float))
     friction = np.broadcast_to(np.asarray(friction, float), (gains.shape[0],))
-    return objectives(simulate(gains, friction, test, cfg), test, smooth=smooth)
+    comp = None if compensated is None else np.full(gains.shape[0], float(compensated))
+    return objectives(simulate(gains, friction, test, cfg, comp), test, smooth=smooth)
 
 
 # --- the same tests on the real dynamics (world.dynamics.step) -----------------------------
@@ -203,60 +219,64 @@ def plane_fields(friction: float, slope: float):
                   friction=build_field(flat_spec(value=float(friction))))
 
 
-def run_closed_loop(cfgs, fields, vehicle, heading_cmd, speed_cmd, *, duration, dt,
+def run_closed_loop(groups, fields, vehicle, heading_cmd, speed_cmd, *, duration, dt,
                     x0=100.0, y0=150.0):
-    """Drive one vehicle per controller config on the real dynamics; return the traces.
+    """Drive vehicles on the real dynamics, each group under its own controller config.
 
     Args:
-        cfgs: sequence of ControllerConfig, one vehicle each.
+        groups: sequence of ``(ControllerConfig, n_vehicles)``; all start at rest at
+            (x0, y0) heading +X, with fresh controller states.
         fields: world fields; vehicle: world.vehicle.VehicleParams.
         heading_cmd, speed_cmd: functions of time (s) giving rad and ft/s.
     Returns:
-        ``(t float[T], states float[T, len(cfgs), W], controller states float[T, n, K])``.
+        ``(t float[T], states float[T, n, W], controller states float[T, n, K])``.
     """
     from agents.controller import control_step, init_controller
     from world import state as S
     from world.dynamics import step
 
-    n = len(cfgs)
+    sizes = [int(k) for _, k in groups]
+    n = sum(sizes)
+    bounds = np.cumsum([0] + sizes)
     state = S.make_state(x=np.full(n, x0), y=np.full(n, y0), yaw=0.0, fields=fields,
                          weight_lb=vehicle.weight_lb)
-    csts = [init_controller(1, c) for c in cfgs]
+    csts = [init_controller(k, c) for c, k in groups]
     steps = int(round(duration / dt))
     states, ctrl = np.empty((steps, n, state.shape[1])), np.empty((steps, n, csts[0].shape[1]))
     for i in range(steps):
         t = i * dt
         forces = np.empty((n, 2))
-        for k, c in enumerate(cfgs):
-            csts[k], forces[k] = control_step(csts[k], state[k:k + 1], heading_cmd(t),
-                                              speed_cmd(t), c, dt)
+        for g, (c, _) in enumerate(groups):
+            lo, hi = bounds[g], bounds[g + 1]
+            csts[g], forces[lo:hi] = control_step(csts[g], state[lo:hi], heading_cmd(t),
+                                                  speed_cmd(t), c, dt)
         state = step(state, forces, fields, vehicle, dt)
         states[i], ctrl[i] = state, np.vstack(csts)
     return (np.arange(steps) + 1) * dt, states, ctrl
 
 
-def real_step_metrics(cfgs, vehicle, friction: float, slope: float, test: StepTest,
+def real_step_metrics(groups, vehicle, friction: float, slope: float, test: StepTest,
                       *, warmup: float = 3.0, duration: float = 6.0) -> np.ndarray:
-    """Heading and speed step responses on the real dynamics, float[len(cfgs), 4].
+    """Heading and speed step responses on the real dynamics, float[n, 4].
 
     Heading: cruise at ``test.cruise_speed`` up the plane for ``warmup`` s, then the heading
     command steps by ``test.heading_step``; IAE (rad s) and overshoot (fraction of the step)
     over the ``duration`` s after the step.  Speed: from rest, fresh controller, the speed
     command steps to ``test.speed_target``; IAE (ft) and overshoot over ``duration`` s.
-    Columns: :data:`METRIC_NAMES`.
+    ``groups`` as in :func:`run_closed_loop`.  Columns: :data:`METRIC_NAMES`.
     """
     from world import state as S
 
     fields = plane_fields(friction, slope)
     step_h = test.heading_step
-    t, st, _ = run_closed_loop(cfgs, fields, vehicle,
+    t, st, _ = run_closed_loop(groups, fields, vehicle,
                                lambda t: step_h if t >= warmup else 0.0,
                                lambda t: test.cruise_speed, duration=warmup + duration,
                                dt=test.dt)
     after = t > warmup + 0.5 * test.dt
     e_h = st[after, :, S.YAW] - step_h
-    t2, st2, _ = run_closed_loop(cfgs, fields, vehicle, lambda t: 0.0,
-                                 lambda t: test.speed_target, duration=duration, dt=test.dt)
+    _, st2, _ = run_closed_loop(groups, fields, vehicle, lambda t: 0.0,
+                                lambda t: test.speed_target, duration=duration, dt=test.dt)
     e_u = st2[:, :, S.U] - test.speed_target
     return np.stack([
         np.abs(e_h).sum(axis=0) * test.dt, np.maximum(e_h.max(axis=0) / step_h, 0.0),

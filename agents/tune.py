@@ -39,6 +39,7 @@ from scipy.optimize import minimize
 
 from agents import design_model as dm
 from agents.controller import GAIN_NAMES, ControllerConfig, PlantModel
+from world.vehicle import VehicleParams
 
 Progress = Callable[[str, int, int, str], None]
 
@@ -54,7 +55,11 @@ class TuneSpec:
         grid: friction multipliers of the delta-gain table (inside ``bounds``).
         bounds: the known friction bounds.
         test: the design model's step-plus-disturbance test.
-        plant: the vehicle's nominal model.
+        vehicle: the vehicle (world.vehicle.VehicleParams) of the real-dynamics check; the
+            controller's nominal model is derived from it.
+        verify_slopes_deg: slopes of the real-dynamics check of every grid point, degrees.
+        verify_scales: delta-gain scales tried, largest first, when a grid point's deltas make
+            any real-dynamics metric worse than the fixed gains' (0 is always the last resort).
         start_bandwidth: (heading, speed) closed-loop bandwidths of the start design, rad/s.
         log_range: |y| bound of the multiplicative gain parameters (K = K_ref exp(y)).
         fd_step: forward-difference step in y.
@@ -67,10 +72,12 @@ class TuneSpec:
         regularization: ridge on y in stage 2 (prefers the smallest gain change), 1/unit y^2.
     """
 
-    grid: tuple[float, ...] = tuple(np.round(np.linspace(0.5, 1.5, 11), 3))
+    grid: tuple[float, ...] = tuple(np.round(np.linspace(0.5, 1.5, 9), 4))
     bounds: tuple[float, float] = (0.5, 1.5)
     test: dm.StepTest = field(default_factory=dm.StepTest)
-    plant: PlantModel = field(default_factory=PlantModel)
+    vehicle: VehicleParams = field(default_factory=VehicleParams)
+    verify_slopes_deg: tuple[float, ...] = (0.0, 18.0, 36.0)
+    verify_scales: tuple[float, ...] = (1.0, 0.75, 0.5, 0.25)
     start_bandwidth: tuple[float, float] = (4.0, 3.0)
     log_range: float = 2.0
     fd_step: float = 1e-4
@@ -82,10 +89,16 @@ class TuneSpec:
     weight_floor: tuple[float, ...] = (0.01, 0.02, 1.0, 0.01, 0.02, 1.0)
     regularization: float = 1e-3
 
+    @property
+    def plant(self) -> PlantModel:
+        """The controller's nominal model of :attr:`vehicle`."""
+        return PlantModel.from_vehicle(self.vehicle)
+
     @classmethod
-    def quick(cls, seed: int = 0) -> TuneSpec:
+    def quick(cls, seed: int = 0, **kw) -> TuneSpec:
         """A coarse grid for the test suite (3 points, one start, fewer iterations)."""
-        return cls(grid=(0.5, 1.0, 1.5), maxiter=25, n_starts=1, n_terms=3, seed=seed)
+        return cls(grid=(0.5, 1.0, 1.5), maxiter=25, n_starts=1, n_terms=3, seed=seed,
+                   verify_slopes_deg=(0.0, 36.0), verify_scales=(1.0, 0.5), **kw)
 
 
 @dataclass(frozen=True)
@@ -113,8 +126,10 @@ def start_gains(plant: PlantModel, bandwidth: tuple[float, float]) -> np.ndarray
 class _Problem:
     """Objectives of ``K = K_ref exp(y)`` at one multiplier, with a batched FD Jacobian."""
 
-    def __init__(self, k_ref, friction, spec: TuneSpec, cfg: ControllerConfig):
+    def __init__(self, k_ref, friction, spec: TuneSpec, cfg: ControllerConfig,
+                 compensated: float | None = None):
         self.k_ref, self.friction, self.spec, self.cfg = k_ref, friction, spec, cfg
+        self.compensated = compensated
         self._key, self._val = None, None
 
     def values_and_jacobian(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -122,7 +137,8 @@ class _Problem:
         if key != self._key:
             h = self.spec.fd_step
             ys = np.vstack([y, y + h * np.eye(y.size)])
-            j = dm.evaluate(self.k_ref * np.exp(ys), self.friction, self.spec.test, self.cfg)
+            j = dm.evaluate(self.k_ref * np.exp(ys), self.friction, self.spec.test, self.cfg,
+                            compensated=self.compensated)
             self._key, self._val = key, (j[0], (j[1:] - j[0]).T / h)
         return self._val
 
@@ -205,7 +221,8 @@ def design_point(spec, fixed, friction, goals, y_start, rng) -> tuple[np.ndarray
     ``n_starts - 1`` random points; keeps the best successful, feasible result.
     """
     problem = _Problem(fixed, friction, spec, _config(spec, fixed))
-    j_fixed = problem.values_and_jacobian(np.zeros(6))[0].copy()
+    nominal = _Problem(fixed, friction, spec, _config(spec, fixed), compensated=1.0)
+    j_fixed = nominal.values_and_jacobian(np.zeros(6))[0].copy()
     idx = np.array(NO_WORSE)
     weights = _weights(spec, goals)
     starts = [np.asarray(y_start, float)]
@@ -228,7 +245,7 @@ def design_point(spec, fixed, friction, goals, y_start, rng) -> tuple[np.ndarray
         used, y = "fallback_zero", np.zeros(6)
     cfg = _config(spec, fixed)
     exact = dm.evaluate(fixed * np.exp(y), friction, spec.test, cfg, smooth=False)[0]
-    exact_fixed = dm.evaluate(fixed, friction, spec.test, cfg, smooth=False)[0]
+    exact_fixed = dm.evaluate(fixed, friction, spec.test, cfg, smooth=False, compensated=1.0)[0]
     return y, PointReport(float(friction), bool(best.success), int(best.status),
                           str(best.message), int(best.nit), float(best.x[6]), used,
                           tuple(exact), tuple(exact_fixed))
@@ -267,6 +284,68 @@ def design_deltas(spec: TuneSpec, fixed: np.ndarray, progress: Progress | None =
 
 
 @dataclass(frozen=True)
+class VerifyReport:
+    """The real-dynamics check of one grid point's delta-gains.
+
+    ``scale`` is the (heading, speed) pair of factors finally applied to the SQP deltas of the
+    two loops (1 = as designed, 0 = dropped); the metric arrays are float[slopes, 4]
+    (:data:`agents.design_model.METRIC_NAMES`).
+    """
+
+    friction: float
+    scale: tuple[float, float]
+    metrics_fixed: np.ndarray
+    metrics_adaptive: np.ndarray
+
+
+def _scale_pairs(scales) -> np.ndarray:
+    """All (heading, speed) scale pairs, float[P, 2], the fixed gains' (0, 0) first."""
+    levels = np.array((0.0,) + tuple(scales))
+    return np.array([(a, b) for a in levels for b in levels])
+
+
+def verify_point(spec: TuneSpec, fixed, delta, friction: float) -> VerifyReport:
+    """Check deltas at one multiplier on the real dynamics; back off until none is worse.
+
+    The baseline is the fixed controller (fixed gains, nominal friction compensation).  The
+    heading-loop and speed-loop deltas are scaled separately; every pair of scales runs side
+    by side in one batch, in adaptive mode (estimated friction compensation, the deltas applied
+    as the ANNFL gives them once the estimate has converged).  The pair kept is the one with
+    the largest sum of scales among those where no metric on any slope is worse than the
+    baseline's ((0, 0) if none qualifies).
+    """
+    pairs = _scale_pairs(spec.verify_scales)
+    rows = np.repeat(pairs, 3, axis=1) * np.asarray(delta, float)[None, :]
+    base = _config(spec, fixed)
+    cfg = ControllerConfig(fixed_gains=np.asarray(fixed, float), plant=spec.plant,
+                           adaptive=True, annfl=lambda mu: rows)
+    metrics = np.stack([
+        dm.real_step_metrics([(base, 1), (cfg, len(pairs))], spec.vehicle, friction,
+                             np.deg2rad(slope), spec.test)
+        for slope in spec.verify_slopes_deg
+    ])  # [slopes, 1 + pairs, 4]
+    ok = np.all(metrics[:, 1:] <= metrics[:, :1] + 1e-9, axis=(0, 2))
+    score = np.where(ok, pairs.sum(axis=1) + 1e-3 * pairs[:, 0], -1.0)
+    k = int(np.argmax(score))
+    return VerifyReport(float(friction), (float(pairs[k, 0]), float(pairs[k, 1])),
+                        metrics[:, 0], metrics[:, 1 + k])
+
+
+def verify_deltas(spec: TuneSpec, fixed, table, progress: Progress | None = None):
+    """:func:`verify_point` over the grid: ``(scaled table float[G, 6], [VerifyReport])``."""
+    reports = []
+    for i, (s, delta) in enumerate(zip(spec.grid, table, strict=True)):
+        rep = verify_point(spec, fixed, np.asarray(delta), s)
+        reports.append(rep)
+        if progress:
+            progress("verify", i + 1, len(spec.grid),
+                     f"friction {s:.3f}: real-dynamics check, delta scales heading "
+                     f"{rep.scale[0]:g}, speed {rep.scale[1]:g}")
+    scale = np.repeat(np.array([r.scale for r in reports]), 3, axis=1)
+    return np.asarray(table) * scale, reports
+
+
+@dataclass(frozen=True)
 class TuneResult:
     """What the tuner found: fixed gains, the delta-gain table and every report."""
 
@@ -275,15 +354,80 @@ class TuneResult:
     fixed_report: PointReport
     table: np.ndarray
     reports: list[PointReport]
+    verify: list[VerifyReport]
 
 
 def tune(spec: TuneSpec, progress: Progress | None = None) -> TuneResult:
-    """Run both stages (deterministic for ``spec.seed``)."""
+    """Run both SQP stages and the real-dynamics check (deterministic for ``spec.seed``)."""
     fixed, fixed_report = design_fixed(spec, progress)
     table, reports = design_deltas(spec, fixed, progress)
-    return TuneResult(spec, fixed, fixed_report, table, reports)
+    table, verify = verify_deltas(spec, fixed, table, progress)
+    return TuneResult(spec, fixed, fixed_report, table, reports, verify)
 
 
 def gains_dict(fixed) -> dict[str, float]:
     """Gain vector as the YAML mapping, rounded to 6 significant digits."""
     return {name: float(f"{v:.6g}") for name, v in zip(GAIN_NAMES, fixed, strict=True)}
+
+
+def _r(x) -> float:
+    """A float rounded to 6 significant digits (deterministic, readable YAML)."""
+    return float(f"{float(x):.6g}")
+
+
+def _point_dict(rep: PointReport, ver: VerifyReport | None) -> dict:
+    """One grid point's record for the gains YAML's ``design`` section."""
+    d = {"friction": _r(rep.friction), "success": rep.success, "status": rep.status,
+         "message": rep.message, "iterations": rep.iterations, "gamma": _r(rep.gamma),
+         "used": rep.used,
+         "design_objectives": dict(zip(dm.OBJECTIVE_NAMES, map(_r, rep.objectives),
+                                       strict=True)),
+         "design_objectives_fixed": dict(zip(dm.OBJECTIVE_NAMES,
+                                             map(_r, rep.objectives_fixed), strict=True))}
+    if ver is not None:
+        d["real_dynamics_scale"] = {"heading": ver.scale[0], "speed": ver.scale[1]}
+    return d
+
+
+def gains_document(result: TuneResult, *, command: str, annfl_path: str) -> dict:
+    """The gains YAML content (see ``ControllerConfig.from_files``); no dates: deterministic."""
+    import dataclasses
+
+    from agents.controller import GAINS_FORMAT
+    from agents.estimator import EstimatorConfig
+
+    spec = result.spec
+    est = {k: v for k, v in dataclasses.asdict(EstimatorConfig()).items() if k != "bounds"}
+    cfg = _config(spec, result.fixed)
+    return {
+        "format": GAINS_FORMAT,
+        "provenance": {"command": command, "seed": spec.seed, "tool": "agents.tune",
+                       "grid": [_r(s) for s in spec.grid],
+                       "verify_slopes_deg": list(spec.verify_slopes_deg)},
+        "adaptive": True,
+        "annfl": annfl_path,
+        "plant": {k: _r(v) for k, v in dataclasses.asdict(spec.plant).items()},
+        "fixed_gains": gains_dict(result.fixed),
+        "estimator": est,
+        "limits": {"integral_limit_heading": cfg.integral_limit_heading,
+                   "integral_limit_speed": cfg.integral_limit_speed,
+                   "accel_filter_tau": cfg.accel_filter_tau},
+        "design": {
+            "fixed": _point_dict(result.fixed_report, None),
+            "points": [_point_dict(p, v) for p, v in zip(result.reports, result.verify,
+                                                          strict=True)],
+        },
+    }
+
+
+def annfl_system(result: TuneResult, *, command: str):
+    """The ANNFL rule base fitted to the (verified) delta-gain table."""
+    from agents.annfl import build_system
+    from agents.controller import DELTA_NAMES
+
+    spec = result.spec
+    return build_system(
+        spec.grid, result.table, DELTA_NAMES, bounds=spec.bounds,
+        description=(f"ANNFL delta-gains over the estimated friction multiplier; written by "
+                     f"`{command}` (agents.tune, seed {spec.seed})"),
+    )

@@ -41,8 +41,12 @@ def _extension(path: str) -> str:
     return ext
 
 
-def load_system(path: str) -> m.System:
-    """Read a .fz (fuzzylang) or .fll (fuzzylite) file; raises UucvError on any problem."""
+def load_system(path: str, *, lenient: bool = False) -> m.System:
+    """Read a .fz (fuzzylang) or .fll (fuzzylite) file; raises UucvError on any problem.
+
+    ``lenient`` reads .fz files the way fuzzylite reads FLL (terms outside their range,
+    outputs tested in rule conditions): what a .fz converted from FLL may need.
+    """
     ext = _extension(path)
     if not Path(path).is_file():
         raise FuzzyCliError(f"{path}: no such file")
@@ -52,7 +56,7 @@ def load_system(path: str) -> m.System:
         return fll.read(path)
     import fuzzylang
 
-    return fuzzylang.load(path)
+    return fuzzylang.load(path, strict=not lenient)
 
 
 def save_system(system: m.System, path: str) -> None:
@@ -72,10 +76,15 @@ def save_system(system: m.System, path: str) -> None:
         raise FuzzyCliError(f"{path}: cannot write: {exc.strerror or exc}") from None
 
 
-def _compile(system: m.System):
+def _compile(system: m.System, path: str):
+    """The compiled engine; engine errors are prefixed with the file they come from."""
     import fuzzylang
 
-    return fuzzylang.compile(system)
+    try:
+        return fuzzylang.compile(system)
+    except UucvError as exc:
+        text = str(exc)
+        raise FuzzyCliError(text if text.startswith(path) else f"{path}: {text}") from None
 
 
 # --------------------------------------------------------------------------- check
@@ -98,8 +107,8 @@ def summary(system: m.System) -> list[str]:
 def cmd_check(args: argparse.Namespace) -> int:
     from fuzzylang import checks
 
-    system = load_system(args.file)
-    _compile(system)  # compile errors are errors, not warnings
+    system = load_system(args.file, lenient=args.lenient)
+    _compile(system, args.file)  # compile errors are errors, not warnings
     warnings = checks.check(system)
     out = sys.stdout
     for line in summary(system):
@@ -186,15 +195,17 @@ def write_csv(system: m.System, x, y, out) -> None:
 
 
 def cmd_eval(args: argparse.Namespace) -> int:
-    import fuzzylang
+    from fuzzylang.engine import infer, infer_stream
 
-    system = load_system(args.file)
-    engine = _compile(system)
+    system = load_system(args.file, lenient=args.lenient)
+    engine = _compile(system, args.file)
     if args.set:
         x = parse_sets(system, args.set, args.file)
     else:
         x = read_csv(system, sys.stdin.read(), args.file)
-    y = fuzzylang.infer(engine, x)
+    # Rows are consecutive steps, as in fuzzylite's FLD: lock-previous carries between them.
+    stateful = any(v.lock_previous for v in system.outputs)
+    y = infer_stream(engine, x) if stateful else infer(engine, x)
     write_csv(system, x, y, sys.stdout)
     return 0
 
@@ -204,9 +215,17 @@ def cmd_eval(args: argparse.Namespace) -> int:
 
 def cmd_convert(args: argparse.Namespace) -> int:
     _extension(args.output)
-    system = load_system(args.input)
+    system = load_system(args.input, lenient=args.lenient)
     save_system(system, args.output)
     print(f"wrote {args.output}", file=sys.stderr)
+    if args.output.lower().endswith(".fz"):
+        import fuzzylang
+
+        try:
+            fuzzylang.loads(Path(args.output).read_text(encoding="utf-8"), source=args.output)
+        except UucvError as exc:
+            first = str(exc).splitlines()[0]
+            print(f"note: {args.output} needs --lenient to load: {first}", file=sys.stderr)
     return 0
 
 
@@ -219,7 +238,7 @@ def _png(path: str) -> str:
 def cmd_surface(args: argparse.Namespace) -> int:
     from fuzzylang import plotting
 
-    system = load_system(args.file)
+    system = load_system(args.file, lenient=args.lenient)
     fixed = {}
     for item in args.set or []:
         name, _, value = item.partition("=")
@@ -227,9 +246,9 @@ def cmd_surface(args: argparse.Namespace) -> int:
             raise FuzzyCliError(f"{args.file}: --set {item}: unknown input variable '{name}'"
                                 f"{_hint(name, system)}")
         fixed[name] = _number(value, f"{args.file}: --set {name}")
-    fig = plotting.surface_figure(system, _compile(system), x_name=args.x, y_name=args.y,
-                                  output=args.output, fixed=fixed, points=args.points,
-                                  path=args.file)
+    fig = plotting.surface_figure(system, _compile(system, args.file), x_name=args.x,
+                                  y_name=args.y, output=args.output, fixed=fixed,
+                                  points=args.points, path=args.file)
     plotting.save(fig, _png(args.out))
     print(f"wrote {args.out}", file=sys.stderr)
     return 0
@@ -238,14 +257,20 @@ def cmd_surface(args: argparse.Namespace) -> int:
 def cmd_plot(args: argparse.Namespace) -> int:
     from fuzzylang import plotting
 
-    system = load_system(args.file)
-    fig = plotting.terms_figure(system, _compile(system))
+    system = load_system(args.file, lenient=args.lenient)
+    fig = plotting.terms_figure(system)
     plotting.save(fig, _png(args.out))
     print(f"wrote {args.out}", file=sys.stderr)
     return 0
 
 
 # --------------------------------------------------------------------------- parser
+
+
+def _common(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--lenient", action="store_true",
+                   help="read .fz files as fuzzylite reads FLL (terms outside their range, "
+                        "outputs in rule conditions)")
 
 
 def add_parser(subparsers) -> None:
@@ -259,17 +284,20 @@ def add_parser(subparsers) -> None:
     p = sub.add_parser("check", help="parse, validate and warn about a rule file")
     p.add_argument("file", help=".fz or .fll file")
     p.add_argument("--strict", action="store_true", help="exit 1 when there are warnings")
+    _common(p)
     p.set_defaults(func=cmd_check)
 
     p = sub.add_parser("eval", help="evaluate CSV rows from stdin, or one --set point")
     p.add_argument("file", help=".fz or .fll file")
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="an input value (repeat for every input); stdin is not read")
+    _common(p)
     p.set_defaults(func=cmd_eval)
 
     p = sub.add_parser("convert", help="convert between .fz and .fll (by extension)")
     p.add_argument("input", help="source .fz or .fll file")
     p.add_argument("output", help="destination .fz or .fll file")
+    _common(p)
     p.set_defaults(func=cmd_convert)
 
     p = sub.add_parser("surface", help="plot the control surface over two inputs")
@@ -281,9 +309,11 @@ def add_parser(subparsers) -> None:
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="value of an input not on the axes (default: the middle of its range)")
     p.add_argument("--points", type=int, default=101, help="grid points per axis (default 101)")
+    _common(p)
     p.set_defaults(func=cmd_surface)
 
     p = sub.add_parser("plot", help="plot the membership functions of every variable")
     p.add_argument("file", help=".fz or .fll file")
     p.add_argument("-o", "--out", required=True, metavar="IMAGE", help="output .png/.svg/.pdf")
+    _common(p)
     p.set_defaults(func=cmd_plot)

@@ -32,6 +32,8 @@ from fuzzylang.rules import CompiledBlock, EngineError, State, compile_block, ru
 
 #: Divisions used by integrating defuzzifiers in exact mode when no closed form applies.
 FALLBACK_RESOLUTION = 20_000
+#: Rows per block in :func:`infer` (a cache-friendly size, measured on the paper's system).
+ROW_BLOCK = 8192
 #: Bound on rows * grid points * terms held in memory at once by the grid path.
 _CHUNK_ELEMENTS = 1 << 21
 
@@ -80,7 +82,6 @@ class CompiledSystem:
     inputs: tuple[InputPlan, ...]
     blocks: tuple[CompiledBlock, ...]
     outputs: tuple[OutputPlan, ...]
-    chain_consequent_hedges: bool = False
     single: object = None  # fuzzylang.single.SinglePlan or None
 
 
@@ -183,7 +184,6 @@ def compile(  # noqa: A001
     system: model.System,
     *,
     resolution: int | None = None,
-    chain_consequent_hedges: bool = False,
 ) -> CompiledSystem:
     """Compile ``system`` for :func:`infer`.
 
@@ -191,11 +191,6 @@ def compile(  # noqa: A001
         system: the resolved model.
         resolution: integration divisions for every integrating defuzzifier, overriding the
             outputs' own ``resolution``; None keeps each output's setting (None = exact).
-        chain_consequent_hedges: reproduce fuzzylite's handling of hedges in consequents,
-            where the hedges of ``then a is very X and b is Y`` also act on ``b`` (fuzzylite
-            reuses the hedged degree for the following consequents).  Off by default: each
-            consequent's hedges act on the rule's degree alone.  Turn it on to reproduce
-            fuzzylite's tables for engines with hedged consequents.
     """
     from fuzzylang import single
 
@@ -205,7 +200,7 @@ def compile(  # noqa: A001
     blocks = tuple(compile_block(b, system) for b in system.blocks)
     outputs = tuple(_output_plan(v, system, resolution) for v in system.outputs)
     compiled = CompiledSystem(system, system.input_names, system.output_names, inputs, blocks,
-                              outputs, chain_consequent_hedges)
+                              outputs)
     object.__setattr__(compiled, "single", single.plan(compiled))
     return compiled
 
@@ -297,7 +292,7 @@ def _run(compiled: CompiledSystem, x: np.ndarray, previous=None) -> np.ndarray:
     for p in compiled.outputs:
         values[p.var.name] = np.full(n, np.nan)
     state = State(values, [], [[] for _ in compiled.outputs],
-                  [p.var.aggregation for p in compiled.outputs], compiled.chain_consequent_hedges)
+                  [p.var.aggregation for p in compiled.outputs])
     state.mu = [_fuzzify(p, values[p.name], values) for p in compiled.inputs]
     for block in compiled.blocks:
         run_block(block, state, n)
@@ -340,9 +335,17 @@ def _check(compiled: CompiledSystem, x) -> np.ndarray:
 def infer(compiled: CompiledSystem, x) -> np.ndarray:
     """Outputs ``float[N, n_out]`` for inputs ``x[N, n_in]`` (columns as ``input_names``).
 
-    Stateless: ``lock_previous`` is honoured only by :func:`infer_stream`.
+    Stateless: ``lock_previous`` is honoured only by :func:`infer_stream`.  Large batches run
+    in blocks of :data:`ROW_BLOCK` rows, which keeps the working set in cache.
     """
-    return _run(compiled, x)
+    x = _check(compiled, x)
+    n = x.shape[0]
+    if n <= ROW_BLOCK:
+        return _run(compiled, x)
+    y = np.empty((n, len(compiled.outputs)))
+    for start in range(0, n, ROW_BLOCK):
+        y[start : start + ROW_BLOCK] = _run(compiled, x[start : start + ROW_BLOCK])
+    return y
 
 
 def infer_stream(compiled: CompiledSystem, x, *, previous=None) -> np.ndarray:

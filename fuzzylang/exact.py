@@ -22,9 +22,9 @@ Every pair switching once, in mean order, term j is the upper envelope exactly o
 
 an interval that may be empty.  On it, ``c_j`` is its left gaussian tail, its plateau
 ``[m_j - sigma D(W_j), m_j + sigma D(W_j)]`` at height W_j, and its right tail, each integrated
-in closed form (erf for the area, exp for the first moment).  Zero degrees give D = inf and an
-empty interval, so inactive terms drop out on their own; all-zero degrees give 0/0 = NaN, the
-"no rule fired" value.
+in closed form (erfc differences for the area, exp for the first moment).  Zero degrees give
+D = inf and an empty interval, so inactive terms drop out on their own; all-zero degrees give
+0/0 = NaN, the "no rule fired" value.
 
 :func:`centroid` works on arrays ``W[N, K]`` after packing each row's active terms first
 (:func:`pack_active`), so the pairwise work is ``A^2`` for the ``A`` active terms, not ``K^2``;
@@ -36,7 +36,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.special import erf
+from scipy.special import erfc
 
 _SQRT2 = math.sqrt(2.0)
 _SQRT_HALF_PI = math.sqrt(math.pi / 2.0)
@@ -75,8 +75,8 @@ def centroid(W: np.ndarray, means, sigma: float, height: float, lo: float, hi: f
         float[N] centroid (output units); NaN where every degree is 0.
     """
     W, m = pack_active(np.asarray(W, dtype=float), np.asarray(means, dtype=float))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        D = np.sqrt(np.maximum(0.0, 2.0 * np.log(height / W)))
+    with np.errstate(all="ignore"):
+        D = np.sqrt(np.maximum(0.0, 2.0 * (np.log(height) - np.log(W))))
         d = sigma * D  # plateau half-width, [N, A]
         Wj, Wk = W[:, :, None], W[:, None, :]
         mj, mk = m[:, :, None], m[:, None, :]
@@ -96,6 +96,25 @@ def centroid(W: np.ndarray, means, sigma: float, height: float, lo: float, hi: f
         return moment.sum(axis=1) / area.sum(axis=1)
 
 
+def _erf_diff(u, v):
+    """erf(v) - erf(u) for u <= v without cancellation far out in the tails.
+
+    Reflected so that the interval leans to the positive side, then erfc(u) - erfc(v): both
+    terms are tiny where the plain difference of erf values near +-1 would lose digits.
+    """
+    flip = (u + v) < 0.0
+    lo = np.where(flip, -v, u)
+    hi = np.where(flip, -u, v)
+    return erfc(lo) - erfc(hi)
+
+
+def _erf_diff_one(u: float, v: float) -> float:
+    """:func:`_erf_diff` on floats."""
+    if u + v < 0.0:
+        u, v = -v, -u
+    return math.erfc(u) - math.erfc(v)
+
+
 def _clipped_gaussian_integral(a, b, W, m, d, sigma, height):
     """Area and first moment of ``min(W, height g)`` over ``[a, b]`` (elementwise; a >= b -> 0)."""
     p_lo, p_hi = m - d, m + d  # plateau
@@ -103,16 +122,18 @@ def _clipped_gaussian_integral(a, b, W, m, d, sigma, height):
     t2 = np.maximum(a, p_hi)  # right tail [t2, b]
     plateau = np.maximum(0.0, np.minimum(b, p_hi) - np.maximum(a, p_lo))
     scale = 1.0 / (sigma * _SQRT2)
-    ea, e1, e2, eb = (erf((v - m) * scale) for v in (a, t1, t2, b))
-    ga, g1, g2, gb = (np.exp(-np.square((v - m) * scale)) for v in (a, t1, t2, b))
+    za, z1, z2, zb = ((v - m) * scale for v in (a, t1, t2, b))
+    ga, g1, g2, gb = (np.exp(-np.square(z)) for z in (za, z1, z2, zb))
     left_ok = t1 > a
     right_ok = b > t2
     k_area = height * sigma * _SQRT_HALF_PI
     k_mom = height * sigma * sigma
-    tail_area = np.where(left_ok, e1 - ea, 0.0) + np.where(right_ok, eb - e2, 0.0)
+    tail_area = np.where(left_ok, _erf_diff(za, z1), 0.0)
+    tail_area = tail_area + np.where(right_ok, _erf_diff(z2, zb), 0.0)
     tail_mom = np.where(left_ok, ga - g1, 0.0) + np.where(right_ok, g2 - gb, 0.0)
     plateau_area = np.where(plateau > 0.0, W * plateau, 0.0)
-    plateau_mom = np.where(plateau > 0.0, W * plateau * 0.5 * (np.minimum(b, p_hi) + np.maximum(a, p_lo)), 0.0)
+    plateau_mid = 0.5 * (np.minimum(b, p_hi) + np.maximum(a, p_lo))
+    plateau_mom = np.where(plateau > 0.0, plateau_area * plateau_mid, 0.0)
     area = k_area * tail_area + plateau_area
     moment = m * k_area * tail_area + k_mom * tail_mom + plateau_mom
     return area, moment
@@ -127,7 +148,8 @@ def centroid_one(W, means, sigma: float, height: float, lo: float, hi: float) ->
     n = len(W)
     if n == 0:
         return math.nan
-    d = [sigma * math.sqrt(max(0.0, 2.0 * math.log(height / w))) for w in W]
+    log_h = math.log(height)
+    d = [sigma * math.sqrt(max(0.0, 2.0 * (log_h - math.log(w)))) for w in W]
     left = [lo] * n
     right = [hi] * n
     for j in range(n):
@@ -149,7 +171,7 @@ def centroid_one(W, means, sigma: float, height: float, lo: float, hi: float) ->
     scale = 1.0 / (sigma * _SQRT2)
     k_area = height * sigma * _SQRT_HALF_PI
     k_mom = height * sigma * sigma
-    erf_, exp_ = math.erf, math.exp
+    erf_diff, exp_ = _erf_diff_one, math.exp
     area = moment = 0.0
     for j in range(n):
         a, b = left[j], right[j]
@@ -160,13 +182,13 @@ def centroid_one(W, means, sigma: float, height: float, lo: float, hi: float) ->
         if a < p_lo:  # left tail [a, min(b, p_lo)]
             t = b if b < p_lo else p_lo
             za, zt = (a - mj) * scale, (t - mj) * scale
-            ta = k_area * (erf_(zt) - erf_(za))
+            ta = k_area * erf_diff(za, zt)
             area += ta
             moment += mj * ta + k_mom * (exp_(-za * za) - exp_(-zt * zt))
         if b > p_hi:  # right tail [max(a, p_hi), b]
             t = a if a > p_hi else p_hi
             zt, zb = (t - mj) * scale, (b - mj) * scale
-            tb = k_area * (erf_(zb) - erf_(zt))
+            tb = k_area * erf_diff(zt, zb)
             area += tb
             moment += mj * tb + k_mom * (exp_(-zt * zt) - exp_(-zb * zb))
         u = a if a > p_lo else p_lo

@@ -101,7 +101,7 @@ INTEGRAL_DEFUZZIFIERS = frozenset(m.DEFUZZIFIER_NAMES[:5])
 _SUGENO_SHAPES = frozenset({"constant", "linear", "function"})
 _COMPARATORS = ("<", "<=", "==", "!=", ">=", ">")
 _SECTIONS = ("Engine", "InputVariable", "OutputVariable", "RuleBlock")
-_UUCV_TAG = re.compile(r"#\s*uucv:\s*(\w+)(?:=(\S+))?")
+_UUCV_TAG = re.compile(r'#\s*uucv:\s*(\w+)(?:=("[^"]*"|\S+))?')
 
 
 # --------------------------------------------------------------------------- reading
@@ -158,7 +158,8 @@ class _Reader:
                 col = len(body) - len(body.lstrip()) + 1
                 raise self.fail("expected 'key: value'", number, col)
             column = len(key) + 2 + (len(value) - len(value.lstrip()))
-            tags = {t: v or "" for t, v in _UUCV_TAG.findall("#" + comment)} if comment else {}
+            tags = {t: (v or "").strip('"') for t, v in _UUCV_TAG.findall("#" + comment)
+                    } if comment else {}
             key_col = len(key) - len(key.lstrip()) + 1
             item = _Line(key.strip(), value.strip(), number, column, key_col, tags)
             if item.key in _SECTIONS:
@@ -614,7 +615,10 @@ def _term_line(t: m.Term) -> str:
 
 
 def _variable_lines(v, kind: str) -> list[str]:
-    unit = f"  # uucv: unit={v.unit}" if v.unit and not re.search(r"\s", v.unit) else ""
+    unit = ""
+    if v.unit and '"' not in v.unit and "\n" not in v.unit:
+        text = f'"{v.unit}"' if re.search(r"\s", v.unit) else v.unit
+        unit = f"  # uucv: unit={text}"
     lines = [f"{kind}: {v.name}{unit}"]
     if v.description:
         lines.append(f"  description: {v.description}")
@@ -655,13 +659,16 @@ def _rule_lines(r: m.Rule, activation: str) -> list[str]:
     consequent hedges (see :func:`accumulate_hedges`) cannot express the model's."""
     weight = f" with {_num(r.weight)}" if r.weight != 1.0 else ""
     head = f"  rule: if {_expr(r.antecedent)} then "
-    own = split_hedges(r.consequents)
+    # Conclusions are independent, so fewer hedges first may make them expressible.
+    ordered = tuple(sorted(r.consequents, key=lambda c: len(c.hedges)))
+    own = split_hedges(ordered)
     if own is not None:
-        props = [_prop(replace(c, hedges=h)) for c, h in zip(r.consequents, own, strict=True)]
+        props = [_prop(replace(c, hedges=h)) for c, h in zip(ordered, own, strict=True)]
         return [head + " and ".join(props) + weight]
     if activation != "general":
-        raise _write_error(f"rule at {r.pos or 'unknown position'}: fuzzylite carries a "
-                           "conclusion's hedges to the next ones; write one conclusion per rule")
+        where = f" at line {r.pos.line}" if r.pos else ""
+        raise _write_error(f"rule{where}: fuzzylite carries a conclusion's hedges on to the "
+                           "next conclusions; write one conclusion per rule")
     return [head + _prop(c) + weight for c in r.consequents]
 
 

@@ -36,7 +36,7 @@ def t_einstein_product(a, b):
 
 def t_hamacher_product(a, b):
     with np.errstate(all="ignore"):
-        return np.where(a + b != 0.0, (a * b) / (a + b - a * b), 0.0)
+        return np.where(a + b != 0.0, np.divide(a * b, a + b - a * b), 0.0)
 
 
 def t_nilpotent_min(a, b):
@@ -68,7 +68,7 @@ def s_einstein_sum(a, b):
 
 def s_hamacher_sum(a, b):
     with np.errstate(all="ignore"):
-        return np.where(a * b != 1.0, (a + b - 2.0 * a * b) / (1.0 - a * b), 1.0)
+        return np.where(a * b != 1.0, np.divide(a + b - 2.0 * a * b, 1.0 - a * b), 1.0)
 
 
 def s_nilpotent_max(a, b):

@@ -41,6 +41,8 @@ _FOUND_WORDS = {
     "$END": "end of file",
     "NUMBER": "number",
     "STRING": "string",
+    "NAME": "name",
+    "QNAME": "name",
 }
 
 
@@ -83,6 +85,12 @@ def _line(text: str, line: int) -> str:
     return lines[line - 1].rstrip("\r") if 0 < line <= len(lines) else ""
 
 
+def _end_of(text: str) -> tuple[int, int]:
+    """Line and column just past the last character of the last non-empty line."""
+    lines = text.rstrip("\n").split("\n")
+    return len(lines), len(lines[-1].rstrip("\r")) + 1
+
+
 def _describe_expected(names: set[str] | frozenset[str]) -> str:
     literals = _literal_terminals()
     words: list[str] = []
@@ -117,8 +125,7 @@ def _translate(exc: UnexpectedInput, text: str, source: str) -> FuzzyError:
         token = exc.token
         found = _describe_found(token)
         if token.type == "$END" or not isinstance(line, int) or line < 1:
-            lines = text.rstrip("\n").split("\n")
-            line, column = len(lines), len(lines[-1]) + 1
+            line, column = _end_of(text)
         elif token.type == "_NL":
             column = len(_line(text, line)) + 1
         expected = _describe_expected(exc.expected)
@@ -128,8 +135,7 @@ def _translate(exc: UnexpectedInput, text: str, source: str) -> FuzzyError:
         message = f"unexpected character {char!r}"
         expected = _describe_expected(exc.allowed or set())
     else:  # UnexpectedEOF
-        lines = text.rstrip("\n").split("\n")
-        line, column = len(lines), len(lines[-1]) + 1
+        line, column = _end_of(text)
         message = "unexpected end of file"
         expected = _describe_expected(set(getattr(exc, "expected", ()) or ()))
     if expected:

@@ -62,9 +62,14 @@ def _draw_terms(ax, v, kind: str) -> None:
 
         y = terms.membership(term.shape, x, term.params, term.height)
         ax.plot(x, y, color=color, lw=1.6)
-        peak = int(np.nanargmax(y)) if np.isfinite(y).any() else 0
+        if not np.isfinite(y).any():
+            continue
+        top = np.flatnonzero(y >= np.nanmax(y) - 1e-9)
+        peak = int(top[len(top) // 2])  # the middle of a plateau
+        edge = (x[peak] - v.lo) / (v.hi - v.lo) if v.hi > v.lo else 0.5
+        ha = "left" if edge < 0.03 else "right" if edge > 0.97 else "center"
         ax.annotate(term.name, (x[peak], y[peak]), textcoords="offset points", xytext=(0, 3),
-                    ha="center", va="bottom", color=color, fontsize=8)
+                    ha=ha, va="bottom", color=color, fontsize=8)
     ax.set_xlim(v.lo, v.hi)
     ax.set_ylim(-0.02, 1.15)
     ax.set_xlabel(_axis_label(v))
@@ -78,9 +83,9 @@ def _draw_terms(ax, v, kind: str) -> None:
 def terms_figure(system: m.System, engine=None):
     """One panel per variable with its terms' membership functions, labelled at their peaks."""
     variables = [("input", v) for v in system.inputs] + [("output", v) for v in system.outputs]
-    cols = 1 if len(variables) < 3 else 2
+    cols = 1 if len(variables) <= 3 else 2
     rows = max(1, math.ceil(len(variables) / cols))
-    fig = _figure(6.0 * cols, 2.6 * rows + 0.5)
+    fig = _figure(8.0 if cols == 1 else 12.0, 2.5 * rows + 0.5)
     axes = fig.subplots(rows, cols, squeeze=False).ravel()
     for ax, (kind, v) in zip(axes, variables, strict=False):
         _draw_terms(ax, v, kind)
@@ -130,14 +135,16 @@ def surface_figure(system: m.System, engine, *, x_name: str | None = None,
     gx, gy, z = surface_grid(system, engine, ix=ix, iy=iy, k=k, fixed=fixed or {},
                              points=points)
     vx, vy, vz = system.inputs[ix], system.inputs[iy], system.outputs[k]
-    fig = _figure(7.5, 6.0)
-    ax = fig.add_subplot(projection="3d")
+    fig = _figure(8.0, 6.5)
+    fig.set_layout_engine("none")  # constrained layout crops 3-D axis labels
+    ax = fig.add_axes((0.0, 0.02, 0.82, 0.9), projection="3d")
     surf = ax.plot_surface(gx, gy, np.ma.masked_invalid(z), cmap="viridis", linewidth=0,
                            antialiased=True, rstride=1, cstride=1)
-    fig.colorbar(surf, ax=ax, shrink=0.6, pad=0.1, label=_axis_label(vz))
-    ax.set_xlabel(_axis_label(vx))
-    ax.set_ylabel(_axis_label(vy))
-    ax.set_zlabel(_axis_label(vz))
+    fig.colorbar(surf, cax=fig.add_axes((0.85, 0.2, 0.025, 0.55)), label=_axis_label(vz))
+    ax.set_xlabel(_axis_label(vx), labelpad=8)
+    ax.set_ylabel(_axis_label(vy), labelpad=8)
+    ax.set_zlabel(_axis_label(vz), labelpad=8)
+    ax.set_box_aspect((1.0, 1.0, 0.6), zoom=0.9)
     ax.view_init(elev=28, azim=-130)
     others = [f"{v.name}={x:g}" for v, x in
               ((v, (fixed or {}).get(v.name, 0.5 * (v.lo + v.hi))) for v in system.inputs)

@@ -7,9 +7,10 @@ the grammar cannot: duplicate names, term parameters, ranges, rules naming unkno
 or terms, the system kind against its output terms and defuzzifiers, empty systems.
 
 ``strict=True`` (the default) also rejects what fuzzylite tolerates but is almost always a
-mistake in a hand-written file: term points outside their variable's range, and outputs used
-in rule conditions (fuzzylite's chaining).  ``strict=False`` accepts them, for files converted
-from fuzzylite.
+mistake in a hand-written file: term points outside their variable's range, outputs used in
+rule conditions (fuzzylite's chaining), variables without terms and one-point ranges
+``[a, a]``.  ``strict=False`` accepts them, for files converted from fuzzylite (all 61 of
+pyfuzzylite's examples load that way).
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from dataclasses import dataclass
 from fuzzylang import model as m
 from fuzzylang import syntax as s
 from fuzzylang.errors import FuzzyError, did_you_mean
+from fuzzylang.formula import FormulaError, compile_formula
 from fuzzylang.resolve_rules import Scope, resolve_block
 from fuzzylang.resolve_terms import check_term_params
 
@@ -88,6 +90,7 @@ class _Context:
     source: str
     lines: tuple[str, ...]
     strict: bool
+    variable_names: tuple[str, ...] = ()
 
     def error(self, pos: m.Pos | None, message: str) -> FuzzyError:
         if pos is None:
@@ -108,19 +111,24 @@ class _Context:
             return aliases[key]
         other = _OTHER_FAMILY.get(family)
         if other and (key in _CANONICAL[other] or key in ALIASES[other]):
-            raise self.error(word.pos, f"'{word.text}' is an {other}, not a {family}; "
+            raise self.error(word.pos, f"'{word.text}' is {_article(other)}, not "
+                             f"{_article(family)}; "
                              f"{family}s are {', '.join(names)}")
         pool = list(names) + list(aliases) + (["none"] if allow_none else [])
         raise self.error(word.pos, f"unknown {family} '{word.text}'{did_you_mean(word.text, pool)}")
 
 
+def _article(family: str) -> str:
+    return f"an {family}" if family[0] in "aeios" else f"a {family}"
+
+
 def resolve(doc: s.Document, text: str, source: str = "<string>", *, strict: bool = True
             ) -> m.System:
     """Build the :class:`~fuzzylang.model.System` a parsed document describes; raises FuzzyError."""
-    ctx = _Context(source, tuple(text.split("\n")), strict)
+    variables = [sec for sec in doc.sections if isinstance(sec, s.VariableDecl)]
+    ctx = _Context(source, tuple(text.split("\n")), strict, tuple(v.name.text for v in variables))
     settings = _settings(ctx, doc.system.settings, {"kind", "description"}, "system")
     kind = ctx.lookup(settings["kind"].value, "kind") if "kind" in settings else "mamdani"
-    variables = [sec for sec in doc.sections if isinstance(sec, s.VariableDecl)]
     _check_unique(ctx, [v.name for v in variables], "variable")
     inputs = tuple(_input(ctx, v) for v in variables if v.role == "input")
     outputs = tuple(_output(ctx, v, kind, len(inputs)) for v in variables if v.role == "output")
@@ -183,7 +191,7 @@ def _universe(ctx: _Context, v: s.VariableDecl) -> tuple[float, float]:
         if not math.isfinite(bound.value):
             raise ctx.error(bound.pos, f"the range of '{v.name.text}' must be finite, got "
                             f"{bound.text}")
-    if lo >= hi:
+    if lo > hi or (lo == hi and ctx.strict):
         raise ctx.error(v.lo.pos, f"the range of '{v.name.text}' is empty: [{v.lo.text}, "
                         f"{v.hi.text}] needs lo < hi")
     return lo, hi
@@ -192,7 +200,7 @@ def _universe(ctx: _Context, v: s.VariableDecl) -> tuple[float, float]:
 def _terms(ctx: _Context, v: s.VariableDecl, lo: float, hi: float, n_inputs: int
            ) -> tuple[m.Term, ...]:
     _check_unique(ctx, [t.name for t in v.terms], "term", f" in '{v.name.text}'")
-    if not v.terms:
+    if not v.terms and ctx.strict:
         raise ctx.error(v.pos, f"variable '{v.name.text}' has no terms")
     return tuple(_term(ctx, t, v.name.text, lo, hi, n_inputs) for t in v.terms)
 
@@ -206,8 +214,7 @@ def _term(ctx: _Context, t: s.TermDecl, variable: str, lo: float, hi: float, n_i
             raise ctx.error(t.shape.pos, 'function takes one formula string, e.g. '
                             'function("exp(-x^2)")')
         formula, params = t.args[0].value, ()
-        if not formula.strip():
-            raise ctx.error(t.args[0].pos, "the formula of a function term is empty")
+        _check_formula(ctx, t.args[0])
     else:
         params = _numeric_args(ctx, t, shape)
     problem = check_term_params(shape, params, lo, hi, n_inputs=n_inputs, strict=ctx.strict)
@@ -222,6 +229,16 @@ def _term(ctx: _Context, t: s.TermDecl, variable: str, lo: float, hi: float, n_i
             raise ctx.error(t.height.pos, f"term '{t.name.text}': height must be in (0, 1], "
                             f"got {t.height.text}")
     return m.Term(t.name.text, shape, params, height, formula, pos=t.name.pos)
+
+
+def _check_formula(ctx: _Context, text: s.Text) -> None:
+    """A function term's formula must parse, naming only ``x`` and the system's variables."""
+    if not text.value.strip():
+        raise ctx.error(text.pos, "the formula of a function term is empty")
+    try:
+        compile_formula(text.value, ("x",) + ctx.variable_names)
+    except FormulaError as exc:
+        raise ctx.error(text.pos, str(exc)) from None
 
 
 def _numeric_args(ctx: _Context, t: s.TermDecl, shape: str) -> tuple[float, ...]:
@@ -280,6 +297,8 @@ def _output(ctx: _Context, v: s.VariableDecl, kind: str, n_inputs: int) -> m.Out
     else:
         aggregation = "max" if defuzzifier in INTEGRAL else None
     default = st["default"].value.value if "default" in st else math.nan
+    if math.isnan(default):
+        default = math.nan  # the one NaN object, so that systems compare equal
     return m.OutputVariable(
         v.name.text, lo, hi, terms, aggregation=aggregation, defuzzifier=defuzzifier,
         resolution=resolution, default=default, lock_previous="lock previous" in st,
@@ -307,6 +326,12 @@ def _check_output_kind(ctx: _Context, v: s.VariableDecl, terms, kind: str, defuz
                        defuzz_pos: m.Pos) -> None:
     """The output's terms and defuzzifier must fit the system kind."""
     name = v.name.text
+    if kind == "mamdani" and defuzz in WEIGHTED:
+        raise ctx.error(defuzz_pos, f"output '{name}': {defuzz} is for sugeno or tsukamoto "
+                        "systems; a Mamdani output integrates (centroid, bisector, ...)")
+    if kind in ("sugeno", "tsukamoto") and defuzz in INTEGRAL:
+        raise ctx.error(defuzz_pos, f"output '{name}': a {kind} output is defuzzified by "
+                        f"weighted_average or weighted_sum, not {defuzz}")
     for t, decl in zip(terms, v.terms, strict=True):
         sugeno = t.shape in SUGENO_SHAPES and t.shape != "function"
         if defuzz in INTEGRAL and sugeno:
@@ -318,10 +343,3 @@ def _check_output_kind(ctx: _Context, v: s.VariableDecl, terms, kind: str, defuz
         if kind == "tsukamoto" and t.shape not in MONOTONIC_SHAPES:
             raise ctx.error(decl.shape.pos, f"a Tsukamoto output takes monotonic terms (ramp, "
                             f"sigmoid, s_shape, z_shape, concave); '{t.name}' is a {t.shape}")
-    if kind == "mamdani" and defuzz in WEIGHTED:
-        raise ctx.error(defuzz_pos, f"output '{name}': {defuzz} is for sugeno or tsukamoto "
-                        "systems; a Mamdani output integrates (centroid, bisector, ...)")
-    if kind in ("sugeno", "tsukamoto") and defuzz in INTEGRAL:
-        raise ctx.error(defuzz_pos, f"output '{name}': a {kind} output is defuzzified by "
-                        f"weighted_average or weighted_sum, not {defuzz}")
-

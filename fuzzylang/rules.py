@@ -41,7 +41,6 @@ class State:
     mu: list[np.ndarray]  # per input: float[N, n_terms]
     activations: list[list[Activation]] = field(default_factory=list)
     aggregations: list[str | None] = field(default_factory=list)
-    chain_hedges: bool = False
 
     def grouped(self, out: int, term: int, n: int) -> tuple[np.ndarray, np.ndarray]:
         """Grouped degree of ``term`` in output ``out`` (aggregation or unbounded sum) and
@@ -183,8 +182,5 @@ def run_block(block: CompiledBlock, state: State, n: int) -> None:
 
 def _trigger(block, rule, degree, mask, state: State) -> None:
     for o, t, hedges in rule.consequents:
-        hedged = apply_hedges(hedges, degree)
-        if state.chain_hedges:  # fuzzylite: each consequent's hedges also act on the next ones
-            degree = hedged
-        d = np.nan_to_num(hedged, nan=0.0, neginf=0.0, posinf=1.0)
+        d = np.nan_to_num(apply_hedges(hedges, degree), nan=0.0, neginf=0.0, posinf=1.0)
         state.activations[o].append(Activation(t, d, mask, block.implication))

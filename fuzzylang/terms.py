@@ -22,8 +22,16 @@ import numpy as np
 _INF = np.inf
 
 
+def _strictly_ordered(*params) -> bool:
+    """True when every parameter is finite and each is strictly below the next."""
+    values = np.asarray(np.broadcast_arrays(*params), dtype=float)
+    return bool(np.isfinite(values).all() and (np.diff(values, axis=0) > 0).all())
+
+
 def triangle(x, a, b, c):
     """Triangle with feet ``a``, ``c`` and peak ``b`` (value 1 at ``x == b``)."""
+    if _strictly_ordered(a, b, c):  # same values, fewer passes: (b - a) / (b - a) == 1 exactly
+        return np.maximum(0.0, np.minimum((x - a) / (b - a), (c - x) / (c - b)))
     rising = (x - a) / (b - a)
     falling = (c - x) / (c - b)
     peak = (x == b) | ((a == -_INF) & (x < b)) | ((c == _INF) & (x > b))
@@ -33,6 +41,9 @@ def triangle(x, a, b, c):
 
 def trapezoid(x, a, b, c, d):
     """Trapezoid with feet ``a``, ``d`` and shoulders ``b..c``."""
+    if _strictly_ordered(a, b) and _strictly_ordered(c, d) and np.all(np.asarray(b) <= c):
+        rising = np.minimum((x - a) / (b - a), 1.0)
+        return np.maximum(0.0, np.minimum(rising, (d - x) / (d - c)))
     top = ((b <= x) & (x <= c)) | ((a == -_INF) & (x < b)) | ((d == _INF) & (x > c))
     rising = (x - a) / (b - a)
     falling = (d - x) / (d - c)
@@ -52,7 +63,7 @@ def gaussian(x, mean, sigma):
 
 
 def gaussian2(x, mean1, sigma1, mean2, sigma2):
-    """Two-sided gaussian: left tail of (mean1, sigma1), 1 between the means, right of (mean2, ...)."""
+    """Two-sided gaussian: left tail of (mean1, sigma1), 1 between the means, right tail of 2."""
     left = np.where(x < mean1, gaussian(x, mean1, sigma1), 1.0)
     right = np.where(x > mean2, gaussian(x, mean2, sigma2), 1.0)
     return left * right
@@ -97,7 +108,7 @@ def z_shape(x, start, end):
 
 
 def pi_shape(x, bottom_left, top_left, top_right, bottom_right):
-    """S-shape up over ``bottom_left..top_left`` times Z-shape down over ``top_right..bottom_right``."""
+    """S-shape over ``bottom_left..top_left`` times Z-shape over ``top_right..bottom_right``."""
     return s_shape(x, bottom_left, top_left) * z_shape(x, top_right, bottom_right)
 
 

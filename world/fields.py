@@ -50,6 +50,18 @@ class FieldSpec:
     kind: str = "random"
 
     def __post_init__(self) -> None:
+        try:
+            knots = tuple(tuple(float(v) for v in row) for row in self.knots)
+        except (TypeError, ValueError):
+            raise FieldSpecError("<FieldSpec>: knots: expected rows of numbers") from None
+        object.__setattr__(self, "knots", knots)
+        if self.clip is not None:
+            try:
+                lo, hi = (float(c) for c in self.clip)
+            except (TypeError, ValueError):
+                raise FieldSpecError(f"<FieldSpec>: clip: expected [low, high], got "
+                                     f"{self.clip!r}") from None
+            object.__setattr__(self, "clip", (lo, hi))
         _validate(self, "<FieldSpec>")
 
     @property
@@ -89,26 +101,28 @@ class FieldSpec:
                             "clip", "knots"}
         if unknown:
             raise FieldSpecError(f"{source}: unknown field(s): {', '.join(sorted(unknown))}")
+        if "knots" not in d:
+            raise FieldSpecError(f"{source}: knots: missing")
         try:
-            knots = tuple(tuple(float(v) for v in row) for row in d["knots"])
-            clip = d.get("clip")
-            spec = cls.__new__(cls)
-            fields = {
-                "size_x_ft": float(d["size_x_ft"]),
-                "size_y_ft": float(d["size_y_ft"]),
-                "knots": knots,
-                "clip": None if clip is None else (float(clip[0]), float(clip[1])),
-                "seed": None if d.get("seed") is None else int(d["seed"]),
-                "kind": str(d.get("kind", "random")),
-            }
-        except KeyError as exc:
-            raise FieldSpecError(f"{source}: {exc.args[0]}: missing") from None
-        except (TypeError, ValueError, IndexError) as exc:
-            raise FieldSpecError(f"{source}: malformed field description ({exc})") from None
-        for name, value in fields.items():
-            object.__setattr__(spec, name, value)
-        _validate(spec, source)
-        return spec
+            return cls(
+                size_x_ft=_number(d, "size_x_ft", source),
+                size_y_ft=_number(d, "size_y_ft", source),
+                knots=d["knots"],
+                clip=d.get("clip"),
+                seed=None if d.get("seed") is None else int(d["seed"]),
+                kind=str(d.get("kind", "random")),
+            )
+        except FieldSpecError as exc:
+            raise FieldSpecError(str(exc).replace("<FieldSpec>", source, 1)) from None
+        except (TypeError, ValueError) as exc:
+            raise FieldSpecError(f"{source}: seed: expected an integer ({exc})") from None
+
+
+def _number(d: Mapping[str, Any], key: str, source: str) -> float:
+    value = d.get(key)
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise FieldSpecError(f"{source}: {key}: expected a number, got {value!r}")
+    return float(value)
 
 
 def _validate(spec: FieldSpec, source: str) -> None:
@@ -217,6 +231,19 @@ class Fields(NamedTuple):
 
     terrain: Field
     friction: Field
+
+    def to_dict(self) -> dict[str, Any]:
+        """``{"terrain": spec dict, "friction": spec dict}``, what a world sends an agent."""
+        return {"terrain": self.terrain.spec.to_dict(), "friction": self.friction.spec.to_dict()}
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any], *, source: str = "<fields>") -> Fields:
+        """Rebuild both fields from :meth:`to_dict` output (numpy only)."""
+        if not isinstance(d, Mapping) or set(d) != {"terrain", "friction"}:
+            raise FieldSpecError(f"{source}: expected a mapping with keys 'terrain' and "
+                                 f"'friction'")
+        return cls(build_field(FieldSpec.from_dict(d["terrain"], source=f"{source}: terrain")),
+                   build_field(FieldSpec.from_dict(d["friction"], source=f"{source}: friction")))
 
 
 def build_field(spec: FieldSpec) -> Field:

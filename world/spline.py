@@ -109,8 +109,9 @@ def cell_coordinates(
     """
     gx = x / hx
     gy = y / hy
-    ix = np.clip(np.floor(np.nan_to_num(gx)), 0, ncx - 1).astype(np.intp)
-    iy = np.clip(np.floor(np.nan_to_num(gy)), 0, ncy - 1).astype(np.intp)
+    # fmax maps NaN to 0; truncation after clamping at 0 is floor.
+    ix = np.minimum(np.fmax(gx, 0.0), ncx - 1).astype(np.intp)
+    iy = np.minimum(np.fmax(gy, 0.0), ncy - 1).astype(np.intp)
     return ix * ncy + iy, gx - ix, gy - iy
 
 
@@ -129,7 +130,7 @@ def evaluate(
     Returns:
         Tuple of float[N] arrays; derivatives per ft (per ft^2 for second derivatives).
     """
-    a = coef[:, cell]  # [16, N], contiguous rows
+    a = np.take(coef, cell, axis=1)  # [16, N], C-contiguous rows
     b = [a[4 * i] + s * (a[4 * i + 1] + s * (a[4 * i + 2] + s * a[4 * i + 3])) for i in range(4)]
     f = b[0] + t * (b[1] + t * (b[2] + t * b[3]))
     if order == 0:

@@ -62,3 +62,9 @@ def make_state(*, x, y, yaw, fields, u=0.0, v=0.0, r=0.0, weight_lb: float = 100
 def edge_mask(state: np.ndarray) -> np.ndarray:
     """bool[N]: vehicles that the last step stopped at the field boundary."""
     return state[:, EDGE] != 0.0
+
+
+def edge_arrivals(previous: np.ndarray, current: np.ndarray) -> np.ndarray:
+    """bool[N]: vehicles that reached the boundary on the step from ``previous`` to ``current``
+    (the rising edge of EDGE: one event per arrival, not one per step spent pushing)."""
+    return edge_mask(current) & ~edge_mask(previous)

@@ -191,7 +191,8 @@ def test_kinematic_formation_converges_to_the_desired_spacing():
     y = _kinematic_run(system, paper_params(), 150.0 + 24.0 * (np.arange(5) - 2))
     spacing = np.diff(y, axis=1)  # neighbours' Y spacing, ft, one row per guidance step
     assert np.all(np.abs(spacing[0] - 24.0) < 1e-9)
-    assert np.all(np.abs(spacing[30:] - 27.0) < 0.3), spacing[-1]
+    assert np.all(np.abs(spacing[15:] - 27.0) < 0.1), spacing[15]
+    assert np.all(np.abs(spacing[30:] - 27.0) < 0.01), spacing[30]
     # Mirror symmetry of the two chains: outer gaps equal, inner gaps equal.
     np.testing.assert_allclose(spacing[:, 0], spacing[:, 3], atol=1e-9)
     np.testing.assert_allclose(spacing[:, 1], spacing[:, 2], atol=1e-9)

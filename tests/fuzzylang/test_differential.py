@@ -2,11 +2,13 @@
 
 Hypothesis (derandomized) generates systems: random terms of every shape FLL shares with the
 model, random antecedent trees with hedges, rule weights, every t-norm and s-norm, Mamdani
-outputs with every integrating defuzzifier and Sugeno outputs with constant and linear terms,
-General / Proportional / Threshold activation.  Each system is written as FLL by
-``fuzzylang.fll.dumps``, read back by ``fuzzylang.fll.loads``, compiled and evaluated on random
-inputs (some outside the range, some NaN).  All systems go to the reference engine in one
-subprocess call, so the generation runs first (collecting cases) and the comparison after.
+outputs with every integrating defuzzifier, Sugeno outputs with constant and linear terms,
+and every activation method (General, Proportional, Threshold, First, Last, Highest, Lowest).
+Each system is written as FLL by ``fuzzylang.fll.dumps``, read back by ``fuzzylang.fll.loads``,
+compiled and evaluated on random inputs (some outside the range, some NaN).  All systems go
+to the reference engine in one subprocess call, so the generation runs first (collecting
+cases) and the comparison after; a failure prints the FLL text of the first system that
+differs, ready for ``uucv fuzzy eval``.
 """
 
 from __future__ import annotations
@@ -78,11 +80,11 @@ def term_params(draw, shape: str, lo: float, hi: float) -> tuple[float, ...]:
 
 
 @st.composite
-def terms(draw, lo: float, hi: float, count: int) -> tuple[m.Term, ...]:
+def terms(draw, lo: float, hi: float, count: int, heights: bool = True) -> tuple[m.Term, ...]:
     out = []
     for i in range(count):
         shape = draw(st.sampled_from(SHAPES))
-        height = draw(st.sampled_from([1.0, 1.0, 1.0, 0.75, 0.5]))
+        height = draw(st.sampled_from([1.0, 1.0, 1.0, 0.75, 0.5])) if heights else 1.0
         out.append(m.Term(f"t{i}", shape, draw(term_params(shape, lo, hi)), height=height))
     return tuple(out)
 
@@ -131,10 +133,17 @@ def systems(draw) -> m.System:
     for k in range(draw(st.integers(1, 2))):
         lo, hi = draw(universe())
         if draw(st.integers(0, 2)) > 0:  # Mamdani output, fuzzylite's resolution
+            defuzzifier = draw(st.sampled_from(DEFUZZIFIERS))
+            # The of-maximum defuzzifiers pick the grid points tied at the maximum, so a
+            # one-ulp difference (fuzzylite's h / (1 + e) against h * (1 / (1 + e)) for a
+            # sigmoid of height h < 1 near saturation) moves them by whole grid steps; see
+            # docs/fuzzylite-interop.md.  Their output terms keep height 1.
+            plain = defuzzifier in ("mean_of_maximum", "smallest_of_maximum",
+                                    "largest_of_maximum")
             outputs.append(m.OutputVariable(
-                f"out{k}", lo, hi, draw(terms(lo, hi, draw(st.integers(2, 4)))),
+                f"out{k}", lo, hi, draw(terms(lo, hi, draw(st.integers(2, 4)), not plain)),
                 aggregation=draw(st.sampled_from(m.SNORM_NAMES)),
-                defuzzifier=draw(st.sampled_from(DEFUZZIFIERS)), resolution=1000,
+                defuzzifier=defuzzifier, resolution=1000,
                 default=draw(st.sampled_from([math.nan, math.nan, lo])),
                 lock_range=draw(st.booleans())))
         else:
@@ -146,15 +155,18 @@ def systems(draw) -> m.System:
     for _ in range(draw(st.integers(2, 6))):
         targets = draw(st.lists(st.sampled_from(outputs), min_size=1, max_size=len(outputs),
                                 unique_by=lambda v: v.name))
+        # A hedge on one conclusion (fuzzylite carries consequent hedges on to the following
+        # conclusions; fll.dumps orders them so that one hedged conclusion is expressible).
+        hedge = tuple(draw(st.lists(st.sampled_from(["very", "somewhat"]), max_size=1)))
         consequents = tuple(m.Is(v.name, draw(st.sampled_from(v.terms)).name,
-                                 tuple(draw(st.lists(st.sampled_from(["very", "somewhat"]),
-                                                     max_size=1))))
-                            for v in targets)
+                                 hedge if i == 0 else ())
+                            for i, v in enumerate(targets))
         rules.append(m.Rule(draw(antecedent(inputs)), consequents,
                             draw(st.sampled_from([1.0, 1.0, 0.5, 0.8]))))
-    activation, param = draw(st.sampled_from([("general", ()), ("general", ()),
-                                              ("proportional", ()),
-                                              ("threshold", (">=", 0.25))]))
+    activation, param = draw(st.sampled_from([
+        ("general", ()), ("general", ()), ("general", ()), ("proportional", ()),
+        ("threshold", (">=", 0.25)), ("threshold", ("<", 0.5)), ("first", (2.0, 0.1)),
+        ("last", (1.0, 0.0)), ("highest", (2.0,)), ("lowest", (1.0,))]))
     block = m.RuleBlock(tuple(rules), conjunction=draw(st.sampled_from(m.TNORM_NAMES)),
                         disjunction=draw(st.sampled_from(m.SNORM_NAMES)),
                         implication=draw(st.sampled_from(m.TNORM_NAMES)),

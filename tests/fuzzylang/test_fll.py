@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -285,3 +286,20 @@ def test_every_fuzzylite_example_round_trips(fuzzylite_ref):
         second = fll.loads(text, source=str(path))
         assert second == first, path.name
         assert fll.dumps(second) == text, path.name
+
+
+def _same_nan(system: m.System) -> m.System:
+    """The model compares NaN defaults by identity (inside dataclass tuples): use math.nan."""
+    outputs = tuple(replace(v, default=math.nan) if math.isnan(v.default) else v
+                    for v in system.outputs)
+    return replace(system, outputs=outputs)
+
+
+def test_every_fuzzylite_example_converts_to_fz_and_back(fuzzylite_ref):
+    """``uucv fuzzy convert x.fll x.fz``: the .fz text reads back as the same system."""
+    import fuzzylang
+
+    for path in sorted(fuzzylite_ref.examples_dir().rglob("*.fll")):
+        system = fll.read(path)
+        again = fuzzylang.loads(fuzzylang.dumps(system), strict=False)
+        assert _same_nan(again) == _same_nan(system), path.name

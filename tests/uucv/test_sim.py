@@ -123,3 +123,61 @@ def test_along_track_trim_reduces_the_drift(run_seed):
     on = run_seed(7, 90.0, trim=True)
     assert on.summary["along_track_drift_max_ft"] < off.summary["along_track_drift_max_ft"]
     assert on.summary["spacing_error_max_ft"] <= 1.5
+
+
+# --- uucv sim (the command line) ----------------------------------------------------------------
+
+
+def test_cli_writes_trajectories_and_summary(tmp_path, capsys, monkeypatch):
+    import json
+    import sys
+
+    from uucv import output
+    from uucv.cli import main
+
+    monkeypatch.setitem(sys.modules, "uucv.figures", None)  # figures unavailable: a message
+    out = tmp_path / "run"
+    code = main(["sim", str(PAPER), "--out", str(out), "--duration", "3", "--seed", "4"])
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    assert "figures skipped: uucv.figures unavailable" in captured.err
+    assert "sim [" in captured.err and "100%" in captured.err  # the progress bar
+    assert "switch to decentralized" in captured.out
+    header, numbers, modes = output.read_trajectories(out / "trajectories.csv")
+    assert header == list(output.HEADER)
+    assert numbers.shape == (4 * 5, 13)  # t = 0, 1, 2, 3 s; 5 vehicles
+    np.testing.assert_array_equal(numbers[:5, 0], 0.0)
+    np.testing.assert_array_equal(numbers[:5, 1], np.arange(5))
+    np.testing.assert_allclose(numbers[:5, 3], [102.0, 126.0, 150.0, 174.0, 198.0])
+    assert modes[0] == "centralized"
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["seed"] == 4 and summary["duration_s"] == pytest.approx(3.0)
+    for key in ("switch_time_s", "spacing_error_rms_ft", "spacing_error_max_ft",
+                "settling_time_s", "leader_heading_rms_deg", "min_separation_ft",
+                "vehicles_inside_field", "mode_switches", "along_track_drift_max_ft", "events"):
+        assert key in summary
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [(["--duration", "-2"], "--duration: expected seconds > 0"),
+     (["--seed", "x"], "invalid int value"),
+     (["--seed", "-1"], "--seed: expected an integer >= 0")],
+)
+def test_cli_bad_flags_are_one_line(tmp_path, capsys, argv, message):
+    from uucv.cli import main
+
+    code = main(["sim", str(PAPER), "--out", str(tmp_path / "o"), "--quiet", *argv])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_cli_bad_mission_is_one_line(tmp_path, capsys):
+    from uucv.cli import main
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(PAPER.read_text().replace("count: 5", "count: five"))
+    code = main(["sim", str(bad), "--out", str(tmp_path / "o"), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err == f"uucv: {bad}: formation.count: expected an integer, got 'five'\n"

@@ -13,7 +13,7 @@ import pytest
 
 from world import state as S
 from world.dynamics import step
-from world.fields import FieldSpec, Fields, build_field, flat_spec, plane_spec
+from world.fields import Fields, FieldSpec, build_field, flat_spec, plane_spec
 from world.vehicle import VehicleParams
 
 P = VehicleParams()

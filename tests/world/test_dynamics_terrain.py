@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from world import state as S
 from world.dynamics import step
@@ -52,8 +53,9 @@ def test_stays_on_the_surface_with_e3_on_the_normal_and_body_yaw_rate_r():
         if k % 50 == 0:
             rot0 = rotation_matrix(st[:, S.ROLL], st[:, S.PITCH], st[:, S.YAW])
             rot1 = rotation_matrix(new[:, S.ROLL], new[:, S.PITCH], new[:, S.YAW])
-            rel = np.einsum("nji,njk->nik", rot0, rot1)  # R0^T R1 = I + dt [omega_body]x
-            omega_err.append((rel[:, 1, 0] - rel[:, 0, 1]) / (2 * DT) - new[:, S.R])
+            rel = np.einsum("nji,njk->nik", rot0, rot1)  # R0^T R1 = exp(dt [omega_body]x)
+            omega = Rotation.from_matrix(rel).as_rotvec() / DT
+            omega_err.append(omega[:, 2] - new[:, S.R])
             terrain_term.append(np.sin(new[:, S.PITCH]) * (new[:, S.ROLL] - st[:, S.ROLL]) / DT)
             for j, terrain in enumerate(terrains):
                 rows = member == j
@@ -69,9 +71,8 @@ def test_stays_on_the_surface_with_e3_on_the_normal_and_body_yaw_rate_r():
     # (corrected) is needed; leaving it out (eq. 2.17) would leave errors of its size.
     omega_err, terrain_term = np.abs(np.concatenate(omega_err)), np.abs(
         np.concatenate(terrain_term))
-    print(terrain_term.mean(), omega_err.mean(), omega_err.max(), terrain_term.max())
-    assert terrain_term.mean() > 1e-4
-    assert omega_err.mean() < 0.05 * terrain_term.mean()
+    assert terrain_term.mean() > 1e-4 and terrain_term.max() > 1e-3
+    assert omega_err.max() < 1e-6 and omega_err.mean() < 1e-4 * terrain_term.mean()
 
 
 def test_robustness_100_seeds_300_s_random_forces():
@@ -146,11 +147,14 @@ def test_vehicle_stops_at_the_field_edge_and_can_drive_back():
                       yaw=[0.0, math.pi, math.pi / 4], fields=fields)
     push = np.full((3, 2), P.max_track_force_lb)
     hits = np.zeros(3, dtype=int)
+    arrivals = np.zeros(3, dtype=int)
     for _ in range(1000):
-        st = step(st, push, fields, P, DT)
-        hits += S.edge_mask(st)
-        assert np.isfinite(st).all()
-    assert (hits > 0).all()
+        new = step(st, push, fields, P, DT)
+        hits += S.edge_mask(new)
+        arrivals += S.edge_arrivals(st, new)
+        assert np.isfinite(new).all()
+        st = new
+    assert (hits > 100).all() and (arrivals == 1).all()  # one event each, many steps pushing
     assert S.edge_mask(st).all()  # still pressing against the boundary
     assert st[0, S.X] == 500.0 and st[1, S.X] == 0.0
     assert st[2, S.X] == 500.0 or st[2, S.Y] == 300.0
@@ -174,6 +178,8 @@ def test_step_is_pure_and_checks_its_inputs():
         step(st, np.ones(2), fields, P, DT)
     with pytest.raises(WorldError, match=r"state: expected shape \(N, 11\)"):
         step(st[:, :5], forces, fields, P, DT)
+    with pytest.raises(WorldError, match=r"track_forces: vehicle 1: non-finite force \[nan, 1.0\]"):
+        step(st, np.array([[1.0, 1.0], [np.nan, 1.0]]), fields, P, DT)
     with pytest.raises(WorldError, match="dt: expected a time step > 0 s"):
         step(st, forces, fields, P, 0.0)
     with pytest.raises(WorldError, match=r"vehicle 1: position \(600.0, 10.0\) ft is outside"):

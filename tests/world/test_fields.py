@@ -10,6 +10,7 @@ import pytest
 from world.errors import FieldSpecError
 from world.fields import (
     FieldBatch,
+    Fields,
     FieldSpec,
     build_field,
     flat_spec,
@@ -38,6 +39,18 @@ def test_spec_json_round_trip_is_exact(terrain_spec):
     x, y = _grid(build_field(terrain_spec))
     a, b = build_field(terrain_spec).height(x, y), build_field(again).height(x, y)
     assert a.tobytes() == b.tobytes()
+
+
+def test_fields_pair_round_trips_through_json(terrain_spec):
+    fields = Fields(build_field(terrain_spec), build_field(random_friction_spec(3)))
+    again = Fields.from_dict(json.loads(json.dumps(fields.to_dict())), source="hello")
+    assert again.terrain.spec == terrain_spec and again.friction.spec == fields.friction.spec
+    bad = fields.to_dict()
+    bad["friction"]["version"] = 7
+    with pytest.raises(FieldSpecError, match="^hello: friction: version: expected 1, got 7$"):
+        Fields.from_dict(bad, source="hello")
+    with pytest.raises(FieldSpecError, match="^hello: expected a mapping with keys"):
+        Fields.from_dict({"terrain": {}}, source="hello")
 
 
 def test_paper_grid_and_seed(terrain_spec):
@@ -105,6 +118,15 @@ def test_normal_is_unit_upward_and_perpendicular_to_surface(terrain_spec):
     assert np.abs((n * ty).sum(1)).max() < 1e-9
 
 
+def test_spec_accepts_arrays_and_normalizes_them():
+    knots = np.arange(16.0).reshape(4, 4)
+    spec = FieldSpec(100.0, 50.0, knots, clip=np.array([0, 20]))
+    assert spec.knots[1] == (4.0, 5.0, 6.0, 7.0) and spec.clip == (0.0, 20.0)
+    assert hash(spec) == hash(FieldSpec(100.0, 50.0, knots.tolist(), clip=(0.0, 20.0)))
+    with pytest.raises(FieldSpecError, match="<FieldSpec>: size_x_ft: expected a finite"):
+        FieldSpec(float("inf"), 50.0, knots)
+
+
 def test_plane_and_flat_are_exact():
     plane = build_field(plane_spec(slope_x=0.25, slope_y=-0.1, z0_ft=3.0))
     x, y = np.array([0.0, 123.4, 500.0]), np.array([0.0, 77.7, 300.0])
@@ -147,17 +169,24 @@ def test_field_batch_is_bit_identical_to_each_member():
 _CHILD = """
 import hashlib, json, sys
 import numpy as np
-from world.fields import FieldSpec, build_field
+from world import state as S
+from world.dynamics import step
+from world.fields import Fields, FieldSpec, build_field
+from world.vehicle import VehicleParams
 spec = FieldSpec.from_dict(json.loads(sys.stdin.read()))
 field = build_field(spec)
 x, y = np.meshgrid(np.linspace(0, 500, 97), np.linspace(0, 300, 61), indexing="ij")
 out = np.concatenate([field.height(x, y).ravel(), field.gradient(x, y).ravel(),
                       field.hessian(x, y).ravel(), field.value(x, y).ravel()])
+fields = Fields(field, field)
+st = step(S.make_state(x=250.0, y=150.0, yaw=0.3, fields=fields), np.ones((1, 2)), fields,
+          VehicleParams(), 0.01)
 print(hashlib.sha256(out.tobytes()).hexdigest(), "scipy" in sys.modules)
 """
 
 
 def test_rebuild_in_fresh_process_is_bit_identical_and_scipy_free(terrain_spec):
+    """An agent process: rebuild from JSON, query, step once; scipy never imported."""
     for spec in (terrain_spec, random_friction_spec(9)):
         proc = subprocess.run([sys.executable, "-c", _CHILD], input=json.dumps(spec.to_dict()),
                               capture_output=True, text=True, check=True, timeout=60)
@@ -183,7 +212,11 @@ def test_rebuild_in_fresh_process_is_bit_identical_and_scipy_free(terrain_spec):
         (lambda d: d.update(size_x_ft=-5), "size_x_ft: expected a finite number > 0"),
         (lambda d: d.update(clip=[2.0, 1.0]), "clip: expected [low, high]"),
         (lambda d: d.update(colour="red"), "unknown field(s): colour"),
-        (lambda d: d.update(knots="abc"), "malformed field description"),
+        (lambda d: d.update(knots="abc"), "knots: expected rows of numbers"),
+        (lambda d: d.update(knots=[1.0, 2.0, 3.0, 4.0]), "knots: expected rows of numbers"),
+        (lambda d: d.pop("size_y_ft"), "size_y_ft: expected a number, got None"),
+        (lambda d: d.update(clip=[1.0]), "clip: expected [low, high]"),
+        (lambda d: d.update(seed="x"), "seed: expected an integer"),
     ],
 )
 def test_bad_descriptions_name_the_field(mutate, message):
@@ -193,3 +226,15 @@ def test_bad_descriptions_name_the_field(mutate, message):
         FieldSpec.from_dict(d, source="world.json")
     text = str(info.value)
     assert text.startswith("world.json: ") and message in text and "\n" not in text
+
+
+def test_field_batch_rejects_mismatched_members_and_point_counts():
+    a = build_field(flat_spec())
+    b = build_field(flat_spec(size_x_ft=400.0))
+    with pytest.raises(FieldSpecError, match=r"fields\[1\]: grid or size differs"):
+        FieldBatch([a, b], [0, 1])
+    with pytest.raises(FieldSpecError, match=r"member: expected indices in \[0, 1\)"):
+        FieldBatch([a], [0, 1])
+    batch = FieldBatch([a, a], [0, 1, 1])
+    with pytest.raises(FieldSpecError, match=r"expected 3 points, got shape \(2,\)"):
+        batch.evaluate(np.zeros(2), np.zeros(2), 0)

@@ -1,0 +1,95 @@
+"""``uucv tune``: design the PID + ANNFL controller and write its gains and rule files.
+
+    uucv tune                      # full grid (9 multipliers), writes missions/gains/paper.yaml
+                                   # and missions/rules/annfl_paper.fz
+    uucv tune --quick --out-dir D  # coarse grid (3 multipliers), for tests and a first look
+
+Progress goes to stderr, the per-point optimizer report to stdout.  The output is deterministic
+for a given ``--seed`` (no dates in the files).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+from uucv.errors import UucvError
+
+DEFAULT_GAINS = Path("missions/gains/paper.yaml")
+DEFAULT_ANNFL = Path("missions/rules/annfl_paper.fz")
+
+
+def add_parser(subparsers) -> None:
+    """Register ``uucv tune``."""
+    p = subparsers.add_parser("tune", help="design the PID + ANNFL controller (SQP)",
+                              description=__doc__.splitlines()[0])
+    p.add_argument("--quick", action="store_true", help="coarse grid (3 friction multipliers)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the random SQP starts")
+    p.add_argument("--gains", type=Path, default=None,
+                   help=f"gains YAML to write (default {DEFAULT_GAINS})")
+    p.add_argument("--annfl", type=Path, default=None,
+                   help=f"ANNFL rule file to write (default {DEFAULT_ANNFL})")
+    p.add_argument("--out-dir", type=Path, default=None,
+                   help="write gains/paper.yaml and rules/annfl_paper.fz under this folder")
+    p.set_defaults(func=run)
+
+
+def _paths(args) -> tuple[Path, Path]:
+    if args.out_dir is not None:
+        base = args.out_dir
+        gains = args.gains or base / "gains" / DEFAULT_GAINS.name
+        annfl = args.annfl or base / "rules" / DEFAULT_ANNFL.name
+    else:
+        gains, annfl = args.gains or DEFAULT_GAINS, args.annfl or DEFAULT_ANNFL
+    return gains, annfl
+
+
+def _progress(stage: str, done: int, total: int, message: str) -> None:
+    print(f"uucv tune: [{stage} {done}/{total}] {message}", file=sys.stderr, flush=True)
+
+
+def _report_lines(result) -> list[str]:
+    """The per-point optimizer report (stdout)."""
+    f = result.fixed_report
+    lines = [f"fixed PID at friction 1.0: status {f.status} ({f.message}), "
+             f"{f.iterations} iterations, gamma {f.gamma:+.4f}",
+             "friction  status  iters  gamma    used            real-dynamics scale (h, u)"]
+    for p, v in zip(result.reports, result.verify, strict=True):
+        lines.append(f"{p.friction:8.3f}  {p.status:6d}  {p.iterations:5d}  {p.gamma:+.4f}  "
+                     f"{p.used:14s}  ({v.scale[0]:g}, {v.scale[1]:g})")
+    failed = [p for p in result.reports if not p.success]
+    lines.append(f"{len(failed)} of {len(result.reports)} grid points failed to converge"
+                 + ("" if not failed else ": " + ", ".join(f"{p.friction:g} ({p.message})"
+                                                           for p in failed)))
+    return lines
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the design and write the files."""
+    import yaml
+
+    import fuzzylang
+    from agents.tune import TuneSpec, annfl_system, gains_document, tune
+
+    if args.seed < 0:
+        raise UucvError(f"uucv tune: --seed: expected an integer >= 0, got {args.seed}")
+    gains_path, annfl_path = _paths(args)
+    spec = TuneSpec.quick(seed=args.seed) if args.quick else TuneSpec(seed=args.seed)
+    command = "uucv tune" + (" --quick" if args.quick else "") + f" --seed {args.seed}"
+    result = tune(spec, progress=_progress)
+    rel = os.path.relpath(annfl_path, gains_path.parent).replace(os.sep, "/")
+    doc = gains_document(result, command=command, annfl_path=rel)
+    text = fuzzylang.dumps(annfl_system(result, command=command))
+    try:
+        gains_path.parent.mkdir(parents=True, exist_ok=True)
+        annfl_path.parent.mkdir(parents=True, exist_ok=True)
+        header = f"# Controller gains written by `{command}` (agents/tune.py). Do not edit.\n"
+        gains_path.write_text(header + yaml.safe_dump(doc, sort_keys=False, width=100))
+        annfl_path.write_text(text)
+    except OSError as exc:
+        raise UucvError(f"uucv tune: cannot write {exc.filename}: {exc.strerror}") from None
+    print("\n".join(_report_lines(result)))
+    print(f"wrote {gains_path} and {annfl_path}")
+    return 0

@@ -1,0 +1,220 @@
+"""``uucv fuzzy`` check, eval, convert, surface and plot, run through uucv.cli.main."""
+
+from __future__ import annotations
+
+import io
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import fuzzylang
+from fuzzylang import fll
+from uucv.cli import main
+
+REPO = Path(__file__).resolve().parents[2]
+PAPER = REPO / "missions" / "rules" / "formation_heading.fz"
+
+SMALL_FLL = """\
+Engine: small
+InputVariable: a
+  range: 0 1
+  term: lo Triangle 0 0 1
+  term: hi Triangle 0 1 1
+InputVariable: b
+  range: 0 2
+  term: any Ramp 0 2
+OutputVariable: y
+  range: 0 1
+  aggregation: Maximum
+  defuzzifier: Centroid
+  term: lo Triangle 0 0 1
+  term: hi Triangle 0 1 1
+RuleBlock:
+  conjunction: Minimum
+  disjunction: Maximum
+  implication: Minimum
+  activation: General
+  rule: if a is lo then y is lo
+  rule: if a is hi then y is hi
+"""
+
+
+def run(capsys, *argv: str, stdin: str | None = None, monkeypatch=None):
+    if stdin is not None:
+        monkeypatch.setattr("sys.stdin", io.StringIO(stdin))
+    code = main(["fuzzy", *argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.fixture
+def small(tmp_path: Path) -> Path:
+    path = tmp_path / "small.fll"
+    path.write_text(SMALL_FLL)
+    return path
+
+
+def test_check_the_papers_rule_file_is_clean(capsys):
+    code, out, err = run(capsys, "check", str(PAPER))
+    assert code == 0, err
+    assert "2 inputs, 1 outputs, 45 rules" in out
+    assert "input  dY in [-1.2, 1.2] ft/ft: 9 terms" in out
+    assert "input  RtY in [-1.35, 3] 1: 5 terms" in out
+    assert "output dTheta in [-1, 1] pi/2 rad: 9 terms" in out
+    assert out.rstrip().endswith("ok: no warnings") and "warning:" not in out
+
+
+def test_check_reports_warnings_and_strict_fails(capsys, small):
+    code, out, _ = run(capsys, "check", str(small))
+    assert code == 0
+    assert f"{small}:6:16: warning: input variable 'b' is used by no rule" in out
+    assert out.rstrip().endswith("1 warning(s)")
+    assert run(capsys, "check", "--strict", str(small))[0] == 1
+
+
+def test_eval_one_point_with_set(capsys):
+    # dY = 0.3 is fully PS and RtY = 1 fully Same, every other term is 0 there: one rule fires
+    # (PS, Same -> NSH), so dTheta is the centroid of gaussian(-0.25, 0.1) on [-1, 1]: -0.25
+    # (both cut tails lie 7.5 sigma out).
+    code, out, err = run(capsys, "eval", str(PAPER), "--set", "dY=0.3", "--set", "RtY=1.0")
+    assert code == 0, err
+    header, row = out.strip().splitlines()
+    assert header == "dY,RtY,dTheta"
+    values = [float(v) for v in row.split(",")]
+    assert values[:2] == [0.3, 1.0] and abs(values[2] + 0.25) < 1e-9
+
+
+def test_eval_csv_from_stdin_any_column_order(capsys, monkeypatch, small):
+    code, out, err = run(capsys, "eval", str(small), stdin="b,a\n1,0.25\n0, 1\n\n2,nan\n",
+                         monkeypatch=monkeypatch)
+    assert code == 0, err
+    lines = out.strip().splitlines()
+    assert lines[0] == "a,b,y" and len(lines) == 4
+    got = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
+    engine = fuzzylang.compile(fll.read(small))
+    want = fuzzylang.infer(engine, np.array([[0.25, 1.0], [1.0, 0.0], [math.nan, 2.0]]))
+    np.testing.assert_array_equal(got[:, :2], [[0.25, 1.0], [1.0, 0.0], [math.nan, 2.0]])
+    np.testing.assert_allclose(got[:, 2], want[:, 0], rtol=0, atol=1e-15)
+    assert math.isnan(got[2, 2])
+
+
+@pytest.mark.parametrize(
+    ("argv", "stdin", "expected"),
+    [
+        (["check", "{tmp}/missing.fz"], None, "uucv: {tmp}/missing.fz: no such file"),
+        (["check", "{tmp}/rules.txt"], None, "uucv: {tmp}/rules.txt: unknown extension '.txt'"),
+        (["eval", "{small}", "--set", "c=1", "--set", "a=0"], None,
+         "uucv: {small}: --set c=1: unknown input variable 'c' (inputs: a, b)"),
+        (["eval", "{small}", "--set", "a=zero", "--set", "b=1"], None,
+         "uucv: {small}: --set a: expected a number, got 'zero'"),
+        (["eval", "{small}", "--set", "a"], None, "uucv: {small}: --set a: expected NAME=VALUE"),
+        (["eval", "{small}", "--set", "a=1"], None,
+         "uucv: {small}: --set: missing input variable(s) b"),
+        (["eval", "{small}"], "a,c\n1,2\n", "uucv: <stdin>: CSV header: unknown column(s) c"),
+        (["eval", "{small}"], "a\n1\n", "uucv: <stdin>: CSV header: missing column(s) b"),
+        (["eval", "{small}"], "", "uucv: <stdin>: empty CSV"),
+        (["eval", "{small}"], "a,b\n1,x\n",
+         "uucv: <stdin>: row 2, column 'b': expected a number, got 'x'"),
+        (["eval", "{small}"], "a,b\n1\n", "uucv: <stdin>: row 2: expected 2 values, got 1"),
+        (["convert", "{small}", "{tmp}/out.json"], None,
+         "uucv: {tmp}/out.json: unknown extension '.json'"),
+        (["surface", "{small}", "-o", "{tmp}/s.png", "--x", "q"], None,
+         "uucv: {small}: unknown input variable 'q'"),
+        (["surface", "{small}", "-o", "{tmp}/s.bmp"], None, "uucv: {tmp}/s.bmp: unknown image"),
+        (["plot", "{bad_fz}", "-o", "{tmp}/t.png"], None, "uucv: {bad_fz}:"),
+        (["check", "{bad_fll}"], None, "uucv: {bad_fll}:4:12: unknown term type 'Triangel'"),
+    ],
+)
+def test_bad_input_is_one_clear_line_and_exit_2(capsys, monkeypatch, tmp_path, small, argv,
+                                                 stdin, expected):
+    bad_fz = tmp_path / "bad.fz"
+    bad_fz.write_text(PAPER.read_text().replace("triangle(", "triangel(", 1))
+    bad_fll = tmp_path / "bad.fll"
+    bad_fll.write_text(SMALL_FLL.replace("lo Triangle", "lo Triangel", 1))
+    (tmp_path / "rules.txt").write_text("x")
+    names = {"tmp": str(tmp_path), "small": str(small), "bad_fz": str(bad_fz),
+             "bad_fll": str(bad_fll)}
+    argv = [a.format(**names) for a in argv]
+    code, out, err = run(capsys, *argv, stdin=stdin if stdin is not None else "",
+                         monkeypatch=monkeypatch)
+    assert code == 2
+    assert "Traceback" not in err and out == ""
+    first = err.splitlines()[0]
+    assert first.startswith(expected.format(**names)), first
+    if argv[1].endswith(("bad.fz", "bad.fll")):  # rule files: the source line and a caret
+        assert len(err.splitlines()) == 3 and err.splitlines()[2].strip() == "^"
+    else:
+        assert len(err.splitlines()) == 1
+
+
+def test_unknown_subcommand_and_missing_argument_exit_2(capsys):
+    assert main(["fuzzy", "nope"]) == 2
+    assert main(["fuzzy", "check"]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and err.startswith("uucv: ")
+
+
+def same_nan(system):
+    """The model compares NaN defaults by identity (inside dataclass tuples): use math.nan."""
+    outputs = tuple(replace(v, default=math.nan) if math.isnan(v.default) else v
+                    for v in system.outputs)
+    return replace(system, outputs=outputs)
+
+
+def test_convert_round_trips_both_ways(capsys, tmp_path):
+    fll_path, fz_path = tmp_path / "paper.fll", tmp_path / "paper.fz"
+    assert run(capsys, "convert", str(PAPER), str(fll_path))[0] == 0
+    assert run(capsys, "convert", str(fll_path), str(fz_path))[0] == 0
+    original = same_nan(fuzzylang.load(PAPER))
+    via_fll = same_nan(fll.read(fll_path))
+    assert via_fll == original  # units travel in '# uucv:' comments, exact integration too
+    assert same_nan(fuzzylang.load(fz_path)) == original
+    assert "# uucv: exact" in fll_path.read_text()
+
+
+def test_convert_notes_when_a_fz_needs_lenient(capsys, tmp_path, small):
+    chained = SMALL_FLL + "OutputVariable: z\n  range: 0 1\n  aggregation: Maximum\n" \
+        "  defuzzifier: Centroid\n  term: t Triangle 0 1 1\nRuleBlock: more\n" \
+        "  implication: Minimum\n  rule: if y is hi then z is t\n"
+    small.write_text(chained)
+    out_fz = tmp_path / "chained.fz"
+    code, _, err = run(capsys, "convert", str(small), str(out_fz))
+    assert code == 0 and "needs --lenient" in err
+    assert run(capsys, "check", str(out_fz))[0] == 2
+    assert run(capsys, "check", "--lenient", str(out_fz))[0] == 0
+
+
+def test_surface_and_plot_write_images(capsys, tmp_path):
+    surface, terms = tmp_path / "surface.png", tmp_path / "terms.png"
+    assert run(capsys, "surface", str(PAPER), "-o", str(surface), "--points", "21")[0] == 0
+    assert run(capsys, "plot", str(PAPER), "-o", str(terms))[0] == 0
+    for path in (surface, terms):
+        assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and path.stat().st_size > 20_000
+
+
+def test_surface_grid_is_the_engine_on_a_mesh():
+    from fuzzylang import plotting
+
+    system = fuzzylang.load(PAPER)
+    engine = fuzzylang.compile(system)
+    gx, gy, z = plotting.surface_grid(system, engine, ix=0, iy=1, k=0, fixed={}, points=5)
+    np.testing.assert_array_equal(gx[0], np.linspace(-1.2, 1.2, 5))
+    np.testing.assert_array_equal(gy[:, 0], np.linspace(-1.35, 3.0, 5))
+    want = fuzzylang.infer(engine, np.column_stack([gx.ravel(), gy.ravel()]))[:, 0]
+    np.testing.assert_array_equal(z.ravel(), want)
+    # odd symmetry of Table 3.1: dTheta(-dY, Rt) = -dTheta(dY, Rt)
+    np.testing.assert_allclose(z[:, ::-1], -z, atol=1e-12)
+
+
+def test_terms_figure_labels_every_panel_with_units():
+    from fuzzylang import plotting
+
+    fig = plotting.terms_figure(fuzzylang.load(PAPER))
+    visible = [ax for ax in fig.axes if ax.get_visible()]
+    assert [ax.get_xlabel() for ax in visible] == ["dY [ft/ft]", "RtY [1]", "dTheta [pi/2 rad]"]
+    assert all(ax.get_ylabel() == "membership degree" for ax in visible)
+    assert [len(ax.get_lines()) for ax in visible] == [9, 5, 9]
+    assert "formation_heading" in fig.get_suptitle()

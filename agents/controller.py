@@ -33,10 +33,17 @@ from agents.estimator import EstimatorConfig, friction_regression, update_estima
 from uucv.errors import UucvError
 
 #: Gain vector order (also the ANNFL outputs, prefixed ``d_``).  Units: heading gains in lb ft
-#: per rad, per rad s, and lb ft s per rad; speed gains in lb s/ft, lb/ft and lb s^2/ft.
+#: per rad, per rad s, and lb ft s per rad; speed gains in lb s/ft, lb/ft and lb s^2/ft; the
+#: two friction-compensation gains are the (dimensionless) fractions of the friction estimate
+#: fed forward in the heading and the speed loop.
 GAIN_NAMES: tuple[str, ...] = (
     "kp_heading", "ki_heading", "kd_heading", "kp_speed", "ki_speed", "kd_speed",
+    "ff_heading", "ff_speed",
 )
+N_GAINS = len(GAIN_NAMES)
+#: Gain indices of each loop.
+HEADING_GAINS: tuple[int, ...] = (0, 1, 2, 6)
+SPEED_GAINS: tuple[int, ...] = (3, 4, 5, 7)
 DELTA_NAMES: tuple[str, ...] = tuple(f"d_{name}" for name in GAIN_NAMES)
 
 #: Columns of the controller state ``float[N, K]``.
@@ -105,10 +112,10 @@ class ControllerConfig:
     """Everything :func:`control_step` needs; build with :meth:`from_files` or directly.
 
     Attributes:
-        fixed_gains: float[6] in :data:`GAIN_NAMES` order.
+        fixed_gains: float[8] in :data:`GAIN_NAMES` order.
         plant: the vehicle's own nominal model.
         adaptive: add the ANNFL delta-gains (True) or run the fixed PID only (False).
-        annfl: maps ``mu_hat`` float[N] to delta-gains float[N, 6]; None means zero deltas.
+        annfl: maps ``mu_hat`` float[N] to delta-gains float[N, 8]; None means zero deltas.
         estimator: friction-estimator settings.
         integral_limit_heading: |I_h| bound, lb ft.
         integral_limit_speed: |I_u| bound, lb.
@@ -167,8 +174,8 @@ def init_controller(n: int, cfg: ControllerConfig) -> np.ndarray:
 
 
 def scheduled_gains(mu_hat: np.ndarray, cfg: ControllerConfig) -> np.ndarray:
-    """Gains in effect, float[N, 6]: fixed, plus the ANNFL deltas in adaptive mode."""
-    gains = np.broadcast_to(np.asarray(cfg.fixed_gains, dtype=float), (mu_hat.shape[0], 6))
+    """Gains in effect, float[N, 8]: fixed, plus the ANNFL deltas in adaptive mode."""
+    gains = np.broadcast_to(np.asarray(cfg.fixed_gains, dtype=float), (mu_hat.shape[0], N_GAINS))
     if cfg.adaptive and cfg.annfl is not None:
         gains = gains + cfg.annfl(mu_hat)
     return np.maximum(gains, 0.0)
@@ -232,13 +239,14 @@ def control_law(
         yaw_rate: float[N] body yaw rate r, rad/s.
         speed_error: float[N] commanded minus actual surge speed, ft/s.
         accel_surge: float[N] filtered surge acceleration, ft/s^2.
-        gains: float[N, 6] in :data:`GAIN_NAMES` order.
+        gains: float[N, 8] in :data:`GAIN_NAMES` order (the last two are used by
+            :func:`feedforward`, not here).
         ff: model-based feedforward (None: pure PID).
     Returns:
         ``(integrals, surge_force, yaw_moment)`` after the step: float[N, 2], float[N] lb,
         float[N] lb ft (both already saturated).
     """
-    kp_h, ki_h, kd_h, kp_u, ki_u, kd_u = gains.T
+    kp_h, ki_h, kd_h, kp_u, ki_u, kd_u = gains.T[:6]
     moment = kp_h * heading_error + integrals[:, 0] - kd_h * yaw_rate
     surge = kp_u * speed_error + integrals[:, 1] - kd_u * accel_surge
     if ff is not None:
@@ -283,19 +291,28 @@ def _estimate(cst, u, r, normal_force, cfg: ControllerConfig, dt):
     return update_estimate(cst[:, MU_HAT], cst[:, MU_COV], surge, yaw, ec)
 
 
-def feedforward(mu_hat, normal_force, gravity_surge, speed_cmd,
+def feedforward(mu_hat, normal_force, gravity_surge, speed_cmd, gains,
                 cfg: ControllerConfig) -> Feedforward | None:
     """The model-based terms of one step (None when compensation is off).
 
-    Adaptive mode compensates the *estimated* friction, fixed mode the nominal one (the
-    estimator's initial value, the mid-bound).
+    Adaptive mode compensates the fractions ``ff_heading``, ``ff_speed`` (gains[:, 6:8]) of the
+    *estimated* friction, fixed mode of the nominal one (the estimator's initial value, the
+    mid-bound).  Gravity and hull drag are compensated in full (both are known).
     """
     if not cfg.friction_compensation:
         return None
-    p = cfg.plant
     mu = mu_hat if cfg.adaptive else np.full_like(mu_hat, cfg.estimator.initial)
-    return Feedforward(mu * p.mu_phi0 * p.turn_arm * normal_force,
-                       surge_bias(mu * p.mu_x0 * normal_force, gravity_surge, speed_cmd, cfg))
+    return friction_feedforward(mu * gains[:, 6], mu * gains[:, 7], normal_force,
+                                gravity_surge, speed_cmd, cfg)
+
+
+def friction_feedforward(mu_heading, mu_speed, normal_force, gravity_surge, speed_cmd,
+                         cfg: ControllerConfig) -> Feedforward:
+    """Feedforward for compensated multipliers ``mu_heading``, ``mu_speed`` (float[N])."""
+    p = cfg.plant
+    return Feedforward(mu_heading * p.mu_phi0 * p.turn_arm * normal_force,
+                       surge_bias(mu_speed * p.mu_x0 * normal_force, gravity_surge, speed_cmd,
+                                  cfg))
 
 
 def surge_bias(rolling, gravity_surge, speed_cmd, cfg: ControllerConfig):
@@ -335,7 +352,7 @@ def control_step(
     heading_error = wrap_angle(np.broadcast_to(heading_cmd, (n,)) - yaw)
     speed_error = np.broadcast_to(speed_cmd, (n,)) - u
     gains = scheduled_gains(mu_hat, cfg)
-    ff = feedforward(mu_hat, n_f, g_x, np.broadcast_to(speed_cmd, (n,)), cfg)
+    ff = feedforward(mu_hat, n_f, g_x, np.broadcast_to(speed_cmd, (n,)), gains, cfg)
     integrals, surge, moment = control_law(
         cst[:, [I_HEADING, I_SPEED]], heading_error, r, speed_error, accel, gains, cfg, dt, ff
     )

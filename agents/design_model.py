@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from agents.controller import ControllerConfig, Feedforward, control_law, surge_bias
+from agents.controller import ControllerConfig, control_law, friction_feedforward
 
 #: Objective names, in the order of :func:`objectives`' columns.
 OBJECTIVE_NAMES: tuple[str, ...] = (
@@ -70,8 +70,8 @@ class StepTest:
     disturbance_moment: float = 10.0
     disturbance_force: float = -10.0
     slope: float = 0.0
-    eps_speed: float = 0.02
-    eps_yaw_rate: float = 0.02
+    eps_speed: float = 0.005
+    eps_yaw_rate: float = 0.005
     overshoot_softness: float = 0.002
 
 
@@ -91,7 +91,7 @@ def simulate(gains: np.ndarray, friction: np.ndarray, test: StepTest, cfg: Contr
     """Run both tests for each row of ``gains``.
 
     Args:
-        gains: float[N, 6] PID gains (controller order) per row.
+        gains: float[N, 8] gains (controller order) per row.
         friction: float[N] friction multiplier per row.
         compensated: float[N] multiplier the controller's friction compensation assumes
             (None: the true one, i.e. a converged estimate).
@@ -121,8 +121,7 @@ def simulate(gains: np.ndarray, friction: np.ndarray, test: StepTest, cfg: Contr
     mu_c = np.tile(friction if compensated is None else compensated, 2)
     ff = None
     if cfg.friction_compensation:
-        ff = Feedforward(mu_c * p.mu_phi0 * p.turn_arm * n_f,
-                         surge_bias(mu_c * p.mu_x0 * n_f, g_x, u_cmd, cfg))
+        ff = friction_feedforward(mu_c * k[:, 6], mu_c * k[:, 7], n_f, g_x, u_cmd, cfg)
     # the heading test cruises in steady state: the speed integrator holds what the
     # feedforward misses
     miss = f_rolling * np.tanh(test.cruise_speed / test.eps_speed) - g_x + (
@@ -192,7 +191,7 @@ def objectives(traces: dict, test: StepTest, *, smooth: bool = True) -> np.ndarr
 
 def evaluate(gains: np.ndarray, friction: np.ndarray, test: StepTest, cfg: ControllerConfig,
              *, smooth: bool = True, compensated: float | None = None) -> np.ndarray:
-    """Objectives float[N, 6] of gain rows float[N, 6] at multipliers float[N].
+    """Objectives float[N, 6] of gain rows float[N, 8] at multipliers float[N].
 
     ``compensated``: the multiplier the friction compensation assumes (None: the true one,
     the adaptive controller with a converged estimate; 1.0: the fixed controller).

@@ -246,30 +246,27 @@ def follower_heading(
     return np.asarray(leader_yaw, float) - side * offset
 
 
-def along_track_lag(
-    follower_xy: np.ndarray, leader_xy: np.ndarray, leader_yaw: np.ndarray
-) -> np.ndarray:
-    """How far each follower is behind its leader along the leader's heading, ft.
+def along_track_lag(follower_x: np.ndarray, leader_x: np.ndarray) -> np.ndarray:
+    """How far each follower is behind its leader along fixed X (the formation's track), ft.
 
-    ``follower_xy``, ``leader_xy``: float[F, 2]; ``leader_yaw``: float[F], rad.  The formation
-    starts abreast, so the desired lag is 0.
+    The paper's formation stands abreast along fixed Y and travels along +X, holding only the
+    Y spacing; the X offset (Fig. 4.3's X distance) is what drifts.  It starts at 0.
     """
-    d = np.asarray(leader_xy, float) - np.asarray(follower_xy, float)
-    return d[:, 0] * np.cos(leader_yaw) + d[:, 1] * np.sin(leader_yaw)
+    return np.asarray(leader_x, float) - np.asarray(follower_x, float)
 
 
 def trimmed_speed(
-    lag_ft: np.ndarray, heading_offset: np.ndarray, params: FormationParams
+    lag_ft: np.ndarray, heading: np.ndarray, leader_yaw: np.ndarray, params: FormationParams
 ) -> np.ndarray:
-    """Extension (not in the paper): follower speed holding the along-track offset, ft/s.
+    """Extension (not in the paper): follower speed that holds the X offset, ft/s.
 
-    ``V = (V_nom + gain * lag) / cos(offset)`` clipped to [V_min, V_max]: the follower's velocity
-    component along its leader's heading becomes V_nom plus a correction of the lag.  The cosine
-    is floored at 0.5 so a sharp lateral manoeuvre does not ask for V_max.
+    ``V = (V_nom cos(psi_leader) + gain * lag) / cos(psi_follower)`` clipped to
+    [V_min, V_max]: the follower's X velocity matches its leader's plus a correction of the
+    lag.  The follower's cosine is floored at 0.5 so a sharp lateral manoeuvre does not ask
+    for V_max.
     """
-    along = params.v_nom + params.trim_gain_per_s * np.asarray(lag_ft, float)
-    cos_off = np.maximum(np.cos(heading_offset), 0.5)
-    return np.clip(along / cos_off, params.v_min, params.v_max)
+    along = params.v_nom * np.cos(leader_yaw) + params.trim_gain_per_s * np.asarray(lag_ft, float)
+    return np.clip(along / np.maximum(np.cos(heading), 0.5), params.v_min, params.v_max)
 
 
 def decentralized_commands(
@@ -295,8 +292,8 @@ def decentralized_commands(
     out = fuzzy_heading(fuzzy_inputs(dy, dy_prev, params))
     heading = follower_heading(out, leader_pose[:, 2], side)
     if params.trim_enabled:
-        lag = along_track_lag(follower_pose[:, :2], leader_pose[:, :2], leader_pose[:, 2])
-        speed = trimmed_speed(lag, heading - leader_pose[:, 2], params)
+        lag = along_track_lag(follower_pose[:, 0], leader_pose[:, 0])
+        speed = trimmed_speed(lag, heading, leader_pose[:, 2], params)
     else:
         speed = np.full(dy.shape, params.v_nom)
     return heading, speed, dy

@@ -38,7 +38,14 @@ import numpy as np
 from scipy.optimize import minimize
 
 from agents import design_model as dm
-from agents.controller import GAIN_NAMES, ControllerConfig, PlantModel
+from agents.controller import (
+    GAIN_NAMES,
+    HEADING_GAINS,
+    N_GAINS,
+    SPEED_GAINS,
+    ControllerConfig,
+    PlantModel,
+)
 from world.vehicle import VehicleParams
 
 Progress = Callable[[str, int, int, str], None]
@@ -117,10 +124,21 @@ class PointReport:
 
 
 def start_gains(plant: PlantModel, bandwidth: tuple[float, float]) -> np.ndarray:
-    """Pole-placement start, float[6]: triple pole at w_h (heading), double at w_u (speed)."""
+    """Pole-placement start, float[8]: triple pole at w_h (heading), double at w_u (speed),
+    full friction compensation."""
     w, wu = bandwidth
     iz, m = plant.inertia, plant.mass
-    return np.array([3 * w * w * iz, w ** 3 * iz, 3 * w * iz, 2 * wu * m, wu * wu * m, 0.05 * m])
+    return np.array([3 * w * w * iz, w ** 3 * iz, 3 * w * iz, 2 * wu * m, wu * wu * m,
+                     0.05 * m, 1.0, 1.0])
+
+
+def _y_bounds(spec: TuneSpec, *, stage: int) -> list[tuple[float, float]]:
+    """Bounds of y = log(K / K_ref): +-log_range for the PID gains.  The fixed design keeps
+    full friction compensation (stage 1: y = 0); the delta-gains may scale it by
+    exp(-log_range) .. 1.5 (stage 2)."""
+    pid = [(-spec.log_range, spec.log_range)] * 6
+    ff = (0.0, 0.0) if stage == 1 else (-spec.log_range, float(np.log(1.5)))
+    return pid + [ff] * 2
 
 
 class _Problem:
@@ -143,8 +161,8 @@ class _Problem:
         return self._val
 
 
-def goal_attainment(problem: _Problem, y0, goals, weights, *, limits=None, maxiter=60,
-                    log_range=2.0, regularization=0.0):
+def goal_attainment(problem: _Problem, y0, goals, weights, *, y_bounds, limits=None,
+                    maxiter=60, regularization=0.0):
     """Solve min gamma + reg |y|^2 s.t. J(y) <= goals + weights gamma (and J_i <= limit_i).
 
     ``limits`` is ``(indices, values)`` of hard upper bounds on some objectives.  Returns the
@@ -177,7 +195,7 @@ def goal_attainment(problem: _Problem, y0, goals, weights, *, limits=None, maxit
     y0 = np.asarray(y0, float)
     j0, _ = problem.values_and_jacobian(y0)
     z0 = np.append(y0, float(np.max((j0 - goals) / weights)))
-    bounds = [(-log_range, log_range)] * n + [(None, None)]
+    bounds = list(y_bounds) + [(None, None)]
     return minimize(cost, z0, jac=cost_jac, method="SLSQP", bounds=bounds,
                     constraints=[{"type": "ineq", "fun": ineq, "jac": ineq_jac}],
                     options={"maxiter": maxiter, "ftol": 1e-7})
@@ -193,61 +211,62 @@ def _weights(spec: TuneSpec, goals: np.ndarray) -> np.ndarray:
 
 
 def design_fixed(spec: TuneSpec, progress: Progress | None = None):
-    """Stage 1: the fixed PID gains at nominal friction. Returns ``(gains[6], PointReport)``."""
+    """Stage 1: the fixed PID gains at nominal friction. Returns ``(gains[8], PointReport)``."""
     k0 = start_gains(spec.plant, spec.start_bandwidth)
     problem = _Problem(k0, 1.0, spec, _config(spec, k0))
-    j_start = problem.values_and_jacobian(np.zeros(6))[0].copy()
+    j_start = problem.values_and_jacobian(np.zeros(N_GAINS))[0].copy()
     goals = j_start * np.asarray(spec.goal_factors)
     if progress:
         progress("fixed", 0, 1, "goal attainment at friction 1.0")
-    res = goal_attainment(problem, np.zeros(6), goals, _weights(spec, goals),
-                          maxiter=spec.maxiter, log_range=spec.log_range)
-    gains = k0 * np.exp(res.x[:6])
+    res = goal_attainment(problem, np.zeros(N_GAINS), goals, _weights(spec, goals),
+                          y_bounds=_y_bounds(spec, stage=1), maxiter=spec.maxiter)
+    gains = k0 * np.exp(res.x[:N_GAINS])
     j = dm.evaluate(gains, 1.0, spec.test, _config(spec, gains), smooth=False)[0]
     report = PointReport(1.0, bool(res.success), int(res.status), str(res.message),
-                         int(res.nit), float(res.x[6]),
+                         int(res.nit), float(res.x[N_GAINS]),
                          "optimum" if res.success else "last_iterate", tuple(j),
                          tuple(dm.evaluate(k0, 1.0, spec.test, _config(spec, k0),
                                            smooth=False)[0]))
     if progress:
-        progress("fixed", 1, 1, f"status {res.status} ({res.message}), gamma {res.x[6]:+.3f}")
+        progress("fixed", 1, 1, f"status {res.status} ({res.message}), gamma {res.x[N_GAINS]:+.3f}")
     return gains, report
 
 
 def design_point(spec, fixed, friction, goals, y_start, rng) -> tuple[np.ndarray, PointReport]:
-    """Stage 2 at one multiplier: ``(y float[6], report)``, K = fixed exp(y).
+    """Stage 2 at one multiplier: ``(y float[8], report)``, K = fixed exp(y).
 
     Starts from ``y_start`` (the neighbouring grid point's solution) and from
     ``n_starts - 1`` random points; keeps the best successful, feasible result.
     """
     problem = _Problem(fixed, friction, spec, _config(spec, fixed))
     nominal = _Problem(fixed, friction, spec, _config(spec, fixed), compensated=1.0)
-    j_fixed = nominal.values_and_jacobian(np.zeros(6))[0].copy()
+    j_fixed = nominal.values_and_jacobian(np.zeros(N_GAINS))[0].copy()
     idx = np.array(NO_WORSE)
     weights = _weights(spec, goals)
     starts = [np.asarray(y_start, float)]
-    starts += [rng.uniform(-0.5, 0.5, 6) for _ in range(spec.n_starts - 1)]
+    pid = np.arange(N_GAINS) < 6  # random starts move the PID gains only
+    starts += [rng.uniform(-0.5, 0.5, N_GAINS) * pid for _ in range(spec.n_starts - 1)]
     best, best_key = None, None
     for y0 in starts:
         res = goal_attainment(problem, y0, goals, weights, limits=(idx, j_fixed[idx]),
-                              maxiter=spec.maxiter, log_range=spec.log_range,
+                              y_bounds=_y_bounds(spec, stage=2), maxiter=spec.maxiter,
                               regularization=spec.regularization)
-        j_new = problem.values_and_jacobian(res.x[:6])[0]
+        j_new = problem.values_and_jacobian(res.x[:N_GAINS])[0]
         feasible = bool(np.all(j_new[idx] <= j_fixed[idx] * (1 + 1e-6) + 1e-9))
         key = (bool(res.success) and feasible, feasible, -float(np.max((j_new - goals) / weights)))
         if best is None or key > best_key:
             best, best_key = res, key
     if best_key[0]:
-        used, y = "optimum", best.x[:6]
+        used, y = "optimum", best.x[:N_GAINS]
     elif best_key[1]:
-        used, y = "last_iterate", best.x[:6]
+        used, y = "last_iterate", best.x[:N_GAINS]
     else:
-        used, y = "fallback_zero", np.zeros(6)
+        used, y = "fallback_zero", np.zeros(N_GAINS)
     cfg = _config(spec, fixed)
     exact = dm.evaluate(fixed * np.exp(y), friction, spec.test, cfg, smooth=False)[0]
     exact_fixed = dm.evaluate(fixed, friction, spec.test, cfg, smooth=False, compensated=1.0)[0]
     return y, PointReport(float(friction), bool(best.success), int(best.status),
-                          str(best.message), int(best.nit), float(best.x[6]), used,
+                          str(best.message), int(best.nit), float(best.x[N_GAINS]), used,
                           tuple(exact), tuple(exact_fixed))
 
 
@@ -261,7 +280,7 @@ def continuation_order(grid) -> list[int]:
 
 
 def design_deltas(spec: TuneSpec, fixed: np.ndarray, progress: Progress | None = None):
-    """Stage 2 over the grid: ``(table float[G, 6], [PointReport])`` in grid order.
+    """Stage 2 over the grid: ``(table float[G, 8], [PointReport])`` in grid order.
 
     The points are solved by continuation from the nominal multiplier outwards, each started
     from its inner neighbour's solution, which keeps the gain table smooth in ``s``.
@@ -273,7 +292,7 @@ def design_deltas(spec: TuneSpec, fixed: np.ndarray, progress: Progress | None =
     for done, i in enumerate(order, start=1):
         s = spec.grid[i]
         inner = [j for j in ys if abs(spec.grid[j] - 1.0) < abs(s - 1.0)]
-        y0 = ys[min(inner, key=lambda j: abs(spec.grid[j] - s))] if inner else np.zeros(6)
+        y0 = ys[min(inner, key=lambda j: abs(spec.grid[j] - s))] if inner else np.zeros(N_GAINS)
         ys[i], reports[i] = design_point(spec, fixed, s, goals, y0, rng)
         if progress:
             rep = reports[i]
@@ -287,35 +306,49 @@ def design_deltas(spec: TuneSpec, fixed: np.ndarray, progress: Progress | None =
 class VerifyReport:
     """The real-dynamics check of one grid point's delta-gains.
 
-    ``scale`` is the (heading, speed) pair of factors finally applied to the SQP deltas of the
-    two loops (1 = as designed, 0 = dropped); the metric arrays are float[slopes, 4]
-    (:data:`agents.design_model.METRIC_NAMES`).
+    ``scale`` is the (heading, speed) pair of blend factors finally applied: 1 = the SQP's
+    deltas, 0 = the *fixed-equivalent* deltas (no PID change, friction compensation brought
+    back to what the fixed controller feeds forward), in between a linear blend.  The metric
+    arrays are float[slopes, 4] (:data:`agents.design_model.METRIC_NAMES`).
     """
 
     friction: float
     scale: tuple[float, float]
     metrics_fixed: np.ndarray
     metrics_adaptive: np.ndarray
+    delta: np.ndarray
 
 
-def _scale_pairs(scales) -> np.ndarray:
-    """All (heading, speed) scale pairs, float[P, 2], the fixed gains' (0, 0) first."""
-    levels = np.array((0.0,) + tuple(scales))
-    return np.array([(a, b) for a in levels for b in levels])
+def fixed_equivalent(fixed, friction: float) -> np.ndarray:
+    """Deltas float[8] that make the adaptive controller act as the fixed one at ``friction``:
+    the compensated friction ``(ff + d_ff) s`` equals the fixed ``ff * 1``."""
+    delta = np.zeros(N_GAINS)
+    delta[6:] = np.asarray(fixed, float)[6:] * (1.0 / friction - 1.0)
+    return delta
+
+
+def _candidates(spec: TuneSpec, fixed, delta, friction: float):
+    """Blend pairs float[P, 2] and their delta rows float[P, 8]."""
+    levels = np.array((0.0,) + tuple(spec.verify_scales))
+    pairs = np.array([(a, b) for a in levels for b in levels])
+    eq = fixed_equivalent(fixed, friction)
+    blend = np.zeros((len(pairs), N_GAINS))
+    blend[:, list(HEADING_GAINS)] = pairs[:, :1]
+    blend[:, list(SPEED_GAINS)] = pairs[:, 1:]
+    return pairs, eq[None, :] + blend * (np.asarray(delta, float) - eq)[None, :]
 
 
 def verify_point(spec: TuneSpec, fixed, delta, friction: float) -> VerifyReport:
     """Check deltas at one multiplier on the real dynamics; back off until none is worse.
 
-    The baseline is the fixed controller (fixed gains, nominal friction compensation).  The
-    heading-loop and speed-loop deltas are scaled separately; every pair of scales runs side
-    by side in one batch, in adaptive mode (estimated friction compensation, the deltas applied
-    as the ANNFL gives them once the estimate has converged).  The pair kept is the one with
-    the largest sum of scales among those where no metric on any slope is worse than the
-    baseline's ((0, 0) if none qualifies).
+    The baseline is the fixed controller (fixed gains, nominal friction compensation).  Each
+    loop's deltas are blended separately towards the fixed-equivalent ones; every pair of blend
+    factors runs side by side in one batch in adaptive mode (estimated friction, the deltas
+    applied as the ANNFL gives them once the estimate has converged).  The pair kept is the one
+    with the largest sum of factors among those where no metric on any slope is worse than the
+    baseline's (within 0.1 %, the estimator's start-up transient); (0, 0) if none qualifies.
     """
-    pairs = _scale_pairs(spec.verify_scales)
-    rows = np.repeat(pairs, 3, axis=1) * np.asarray(delta, float)[None, :]
+    pairs, rows = _candidates(spec, fixed, delta, friction)
     base = _config(spec, fixed)
     cfg = ControllerConfig(fixed_gains=np.asarray(fixed, float), plant=spec.plant,
                            adaptive=True, annfl=lambda mu: rows)
@@ -324,15 +357,15 @@ def verify_point(spec: TuneSpec, fixed, delta, friction: float) -> VerifyReport:
                              np.deg2rad(slope), spec.test)
         for slope in spec.verify_slopes_deg
     ])  # [slopes, 1 + pairs, 4]
-    ok = np.all(metrics[:, 1:] <= metrics[:, :1] + 1e-9, axis=(0, 2))
+    ok = np.all(metrics[:, 1:] <= metrics[:, :1] * (1 + 1e-3) + 1e-6, axis=(0, 2))
     score = np.where(ok, pairs.sum(axis=1) + 1e-3 * pairs[:, 0], -1.0)
     k = int(np.argmax(score))
     return VerifyReport(float(friction), (float(pairs[k, 0]), float(pairs[k, 1])),
-                        metrics[:, 0], metrics[:, 1 + k])
+                        metrics[:, 0], metrics[:, 1 + k], rows[k])
 
 
 def verify_deltas(spec: TuneSpec, fixed, table, progress: Progress | None = None):
-    """:func:`verify_point` over the grid: ``(scaled table float[G, 6], [VerifyReport])``."""
+    """:func:`verify_point` over the grid: ``(table float[G, 8], [VerifyReport])``."""
     reports = []
     for i, (s, delta) in enumerate(zip(spec.grid, table, strict=True)):
         rep = verify_point(spec, fixed, np.asarray(delta), s)
@@ -341,8 +374,7 @@ def verify_deltas(spec: TuneSpec, fixed, table, progress: Progress | None = None
             progress("verify", i + 1, len(spec.grid),
                      f"friction {s:.3f}: real-dynamics check, delta scales heading "
                      f"{rep.scale[0]:g}, speed {rep.scale[1]:g}")
-    scale = np.repeat(np.array([r.scale for r in reports]), 3, axis=1)
-    return np.asarray(table) * scale, reports
+    return np.array([r.delta for r in reports]), reports
 
 
 @dataclass(frozen=True)

@@ -5,8 +5,8 @@
   operands) and the same conclusion for a variable, and contradicting ones that conclude
   different terms of the same output variable;
 * :func:`uncovered_regions`: points of a grid over the input space where no rule fires for an
-  output.  It runs the compiled engine on the grid with every output's ``default`` set to NaN,
-  so a NaN output marks a point where the output got no activation.
+  output.  It runs the compiled engine on the grid over :func:`firing_system`, whose outputs
+  are the sums of their activation degrees, NaN where no rule gives them any.
 
 :func:`check` runs them all.  Every function is pure: a System in, a list of warnings out.
 """
@@ -140,14 +140,32 @@ def input_grid(system: m.System, points: int = GRID_POINTS) -> tuple[np.ndarray,
     return np.stack([g.ravel() for g in mesh], axis=1), axes
 
 
-def _no_defaults(system: m.System) -> m.System:
-    outputs = tuple(replace(v, default=math.nan, lock_previous=False) for v in system.outputs)
-    return replace(system, outputs=outputs)
+def firing_system(system: m.System) -> m.System:
+    """The system with every output turned into the sum of its rules' activation degrees.
+
+    Each output term becomes ``constant(1)`` under ``weighted_sum`` with no default, so the
+    engine returns the sum of the (grouped) activation degrees, and NaN exactly where no rule
+    gives the output any activation: defaults, lock-range, formulas (``sin(x)/x`` at 0) and
+    defuzzifiers can neither hide nor fake an uncovered point.
+    """
+    outputs = tuple(replace(v, terms=tuple(m.Term(t.name, "constant", (1.0,)) for t in v.terms),
+                            aggregation=None, defuzzifier="weighted_sum", resolution=None,
+                            default=math.nan, lock_previous=False, lock_range=False)
+                    for v in system.outputs)
+    return replace(system, kind="sugeno", outputs=outputs)
 
 
-def _region(x: np.ndarray, names: tuple[str, ...]) -> str:
-    lo, hi = x.min(axis=0), x.max(axis=0)
-    return ", ".join(f"{n} in [{a:.4g}, {b:.4g}]" for n, a, b in zip(names, lo, hi, strict=True))
+def _region(x: np.ndarray, dead: np.ndarray, names: tuple[str, ...]) -> str:
+    """Where the dead points are: intervals for one input, else their bounding box."""
+    if len(names) == 1:
+        idx = np.flatnonzero(dead)
+        runs = np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1)
+        parts = [f"[{x[r[0], 0]:.4g}, {x[r[-1], 0]:.4g}]" for r in runs[:3]]
+        more = f" and {len(runs) - 3} more" if len(runs) > 3 else ""
+        return f"{names[0]} in {' and '.join(parts)}{more}"
+    lo, hi = x[dead].min(axis=0), x[dead].max(axis=0)
+    box = ", ".join(f"{n} in [{a:.4g}, {b:.4g}]" for n, a, b in zip(names, lo, hi, strict=True))
+    return f"within {box}"
 
 
 def uncovered_regions(system: m.System, points: int = GRID_POINTS) -> list[CheckWarning]:
@@ -157,7 +175,7 @@ def uncovered_regions(system: m.System, points: int = GRID_POINTS) -> list[Check
     if not system.inputs or not system.outputs:
         return []
     x, _ = input_grid(system, points)
-    y = fuzzylang.infer(fuzzylang.compile(_no_defaults(system)), x)
+    y = fuzzylang.infer(fuzzylang.compile(firing_system(system)), x)
     out = []
     for k, v in enumerate(system.outputs):
         dead = np.isnan(y[:, k])
@@ -167,7 +185,7 @@ def uncovered_regions(system: m.System, points: int = GRID_POINTS) -> list[Check
                             zip(system.input_names, x[np.argmax(dead)], strict=True))
         out.append(CheckWarning(
             "no-rule-fires", f"no rule fires for output '{v.name}' on {dead.mean():.1%} of an "
-            f"input grid of {len(x)} points ({_region(x[dead], system.input_names)}), "
+            f"input grid of {len(x)} points ({_region(x, dead, system.input_names)}), "
             f"e.g. at {example}", v.pos))
     return out
 

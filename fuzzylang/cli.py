@@ -1,4 +1,4 @@
-"""``uucv fuzzy``: check, evaluate, convert and plot fuzzy systems (.fz or .fll files).
+"""uucv fuzzy: check, evaluate, convert and plot fuzzy systems (.fz or .fll files).
 
     uucv fuzzy check FILE                      parse, validate, summarize, warn
     uucv fuzzy eval FILE < in.csv > out.csv    CSV with a header naming the input variables
@@ -62,14 +62,17 @@ def load_system(path: str, *, lenient: bool = False) -> m.System:
 def save_system(system: m.System, path: str) -> None:
     """Write a System as .fz or .fll, chosen by the extension of ``path``."""
     ext = _extension(path)
-    if ext == ".fll":
-        from fuzzylang import fll
+    try:
+        if ext == ".fll":
+            from fuzzylang import fll
 
-        text = fll.dumps(system)
-    else:
-        import fuzzylang
+            text = fll.dumps(system)
+        else:
+            import fuzzylang
 
-        text = fuzzylang.dumps(system)
+            text = fuzzylang.dumps(system)
+    except UucvError as exc:  # a system the format cannot express: name the file
+        raise FuzzyCliError(f"{path}: {getattr(exc, 'message', exc)}") from None
     try:
         Path(path).write_text(text, encoding="utf-8")
     except OSError as exc:
@@ -276,7 +279,8 @@ def _common(p: argparse.ArgumentParser) -> None:
 def add_parser(subparsers) -> None:
     """Register ``uucv fuzzy`` and its sub-commands."""
     fuzzy = subparsers.add_parser("fuzzy", help="check, evaluate, convert and plot fuzzy systems",
-                                  description=__doc__.splitlines()[0])
+                                  description=__doc__.split("\n\nEvery")[0],
+                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = fuzzy.add_subparsers(dest="fuzzy_command", metavar="COMMAND",
                                parser_class=type(fuzzy))
     sub.required = True

@@ -32,8 +32,11 @@ from fuzzylang.rules import CompiledBlock, EngineError, State, compile_block, ru
 
 #: Divisions used by integrating defuzzifiers in exact mode when no closed form applies.
 FALLBACK_RESOLUTION = 20_000
+#: Batches up to this size run row by row on the single-point path (cheaper than numpy's
+#: per-call overhead for a handful of rows).
+SMALL_BATCH = 16
 #: Rows per block in :func:`infer` (a cache-friendly size, measured on the paper's system).
-ROW_BLOCK = 8192
+ROW_BLOCK = 4096
 #: Bound on rows * grid points * terms held in memory at once by the grid path.
 _CHUNK_ELEMENTS = 1 << 21
 
@@ -218,11 +221,7 @@ def _fuzzify(plan: InputPlan, x: np.ndarray, env) -> np.ndarray:
 
 
 def _grouped(state: State, o: int, k: int, n: int):
-    w = np.zeros((n, k))
-    present = np.zeros((n, k), dtype=bool)
-    for t in range(k):
-        w[:, t], present[:, t] = state.grouped(o, t, n)
-    return w, present
+    return state.grouped_all(o, k, n)
 
 
 def _integral(plan: OutputPlan, state: State, o: int, env, n: int) -> np.ndarray:
@@ -336,10 +335,13 @@ def infer(compiled: CompiledSystem, x) -> np.ndarray:
     """Outputs ``float[N, n_out]`` for inputs ``x[N, n_in]`` (columns as ``input_names``).
 
     Stateless: ``lock_previous`` is honoured only by :func:`infer_stream`.  Large batches run
-    in blocks of :data:`ROW_BLOCK` rows, which keeps the working set in cache.
+    in blocks of :data:`ROW_BLOCK` rows, which keeps the working set in cache; batches of at
+    most :data:`SMALL_BATCH` rows go through the single-point path.
     """
     x = _check(compiled, x)
     n = x.shape[0]
+    if n <= SMALL_BATCH and compiled.single is not None:
+        return np.array([compiled.single(row) for row in x]).reshape(n, len(compiled.outputs))
     if n <= ROW_BLOCK:
         return _run(compiled, x)
     y = np.empty((n, len(compiled.outputs)))

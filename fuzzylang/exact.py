@@ -26,8 +26,9 @@ in closed form (erfc differences for the area, exp for the first moment).  Zero 
 D = inf and an empty interval, so inactive terms drop out on their own; all-zero degrees give
 0/0 = NaN, the "no rule fired" value.
 
-:func:`centroid` works on arrays ``W[N, K]`` after packing each row's active terms first
-(:func:`pack_active`), so the pairwise work is ``A^2`` for the ``A`` active terms, not ``K^2``;
+:func:`centroid` works on arrays ``W[N, K]`` after packing each sample's active terms first
+(:func:`pack_active`, term-major so every pairwise step is one contiguous vector operation),
+so the pairwise work is ``A (A - 1) / 2`` for the ``A`` active terms, not ``K^2``;
 :func:`centroid_one` is the same algorithm on Python floats for a single point.
 """
 
@@ -43,22 +44,27 @@ _SQRT_HALF_PI = math.sqrt(math.pi / 2.0)
 
 
 def pack_active(W: np.ndarray, means: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Move each row's nonzero degrees to the front, in mean order; keep ``A`` columns.
+    """Each sample's nonzero degrees first, in mean order, as term-major ``[A, N]`` arrays.
 
     Args:
         W: float[N, K] term degrees, columns sorted by term mean.
         means: float[K] term means (output units), ascending.
 
     Returns:
-        (W_packed[N, A], means_packed[N, A]) with ``A`` the largest active count of any row
-        (at least 1).
+        (W_packed[A, N], means_packed[A, N]) with ``A`` the largest active count of any
+        sample (at least 1); unused slots hold degree 0 (they then drop out, whatever
+        their mean).
     """
     active = W > 0.0
-    A = max(1, int(active.sum(axis=1).max(initial=0)))
-    if A == W.shape[1]:
-        return W, np.broadcast_to(means, W.shape)
-    order = np.argsort(~active, axis=1, kind="stable")[:, :A]
-    return np.take_along_axis(W, order, axis=1), means[order]
+    count = np.cumsum(active, axis=1)
+    A = max(1, int(count[:, -1].max(initial=0)))
+    rows, cols = np.nonzero(active)
+    slot = count[rows, cols] - 1
+    packed_w = np.zeros((A, W.shape[0]))
+    packed_m = np.zeros((A, W.shape[0]))
+    packed_w[slot, rows] = W[rows, cols]
+    packed_m[slot, rows] = means[cols]
+    return packed_w, packed_m
 
 
 def centroid(W: np.ndarray, means, sigma: float, height: float, lo: float, hi: float):
@@ -76,24 +82,19 @@ def centroid(W: np.ndarray, means, sigma: float, height: float, lo: float, hi: f
     """
     W, m = pack_active(np.asarray(W, dtype=float), np.asarray(means, dtype=float))
     with np.errstate(all="ignore"):
-        D = np.sqrt(np.maximum(0.0, 2.0 * (np.log(height) - np.log(W))))
-        d = sigma * D  # plateau half-width, [N, A]
-        Wj, Wk = W[:, :, None], W[:, None, :]
-        mj, mk = m[:, :, None], m[:, None, :]
-        mid = 0.5 * (mj + mk)
-        s = np.where(
-            Wj >= Wk,
-            np.maximum(mid, mj + d[:, None, :]),
-            np.minimum(mid, mk - d[:, :, None]),
-        )
-        A = W.shape[1]
-        upper = np.triu(np.ones((A, A), dtype=bool), 1)  # pairs j < k
-        left = np.where(upper, s, -np.inf).max(axis=1)  # L_k = max_{j<k} s_jk
-        right = np.where(upper, s, np.inf).min(axis=2)  # R_j = min_{k>j} s_jk
-        left = np.maximum(left, lo)
-        right = np.minimum(right, hi)
+        d = sigma * np.sqrt(np.maximum(0.0, 2.0 * (math.log(height) - np.log(W))))  # [A, N]
+        left = np.full_like(W, lo)  # L_k = max(lo, max_{j<k} s_jk)
+        right = np.full_like(W, hi)  # R_j = min(hi, min_{k>j} s_jk)
+        A = W.shape[0]
+        for j in range(A):
+            for k in range(j + 1, A):
+                mid = 0.5 * (m[j] + m[k])
+                s = np.where(W[j] >= W[k], np.maximum(mid, m[j] + d[k]),
+                             np.minimum(mid, m[k] - d[j]))
+                np.minimum(right[j], s, out=right[j])
+                np.maximum(left[k], s, out=left[k])
         area, moment = _clipped_gaussian_integral(left, right, W, m, d, sigma, height)
-        return moment.sum(axis=1) / area.sum(axis=1)
+        return moment.sum(axis=0) / area.sum(axis=0)
 
 
 def _erf_diff(u, v):

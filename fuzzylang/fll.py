@@ -204,10 +204,11 @@ class _Reader:
         parts = item.value.split(maxsplit=2)
         if len(parts) < 2:
             raise self.at(item, "expected 'term: name Type parameters'")
-        name, kind = parts[0], parts[1]
+        name, kind = identifier(parts[0]), parts[1]
+        kind_at = item.value.index(kind, len(parts[0]))
         if kind not in FLL_TERMS:
             raise self.at(item, f"unknown term type '{kind}'{_suggest(kind, FLL_TERMS)}",
-                          len(name) + 1)
+                          kind_at)
         shape, count = FLL_TERMS[kind]
         rest = parts[2] if len(parts) > 2 else ""
         pos = m.Pos(item.line, item.column)
@@ -215,8 +216,9 @@ class _Reader:
             if not rest:
                 raise self.at(item, f"term '{name}': Function needs a formula")
             return m.Term(name, shape, (), formula=rest, pos=pos)
-        offset = item.value.find(rest) if rest else len(item.value)
-        values = [self.number(item, tok, offset) for tok in rest.split()]
+        tokens = list(re.finditer(r"\S+", item.value[kind_at + len(kind):]))
+        offset = kind_at + len(kind) + (tokens[0].start() if tokens else 0)
+        values = [self.number(item, t.group(), kind_at + len(kind) + t.start()) for t in tokens]
         height = 1.0
         if shape == "discrete":
             if len(values) % 2:
@@ -258,7 +260,7 @@ class _Reader:
         return m.OutputVariable(**f)
 
     def variable_fields(self, sec: _Section, allowed: tuple[str, ...]) -> dict:
-        f: dict = {"name": sec.head.value, "lo": math.nan, "hi": math.nan, "terms": [],
+        f: dict = {"name": identifier(sec.head.value), "lo": math.nan, "hi": math.nan, "terms": [],
                    "unit": sec.head.tags.get("unit") or None, "lock_range": False,
                    "pos": m.Pos(sec.head.line, sec.head.column)}
         if not f["name"]:
@@ -389,6 +391,17 @@ def _last_of_each_name(terms: list[m.Term]) -> tuple[m.Term, ...]:
     only the last is ever used (MATLAB exports such as juggler.fll do this); keep that one."""
     last = {t.name: i for i, t in enumerate(terms)}
     return tuple(t for i, t in enumerate(terms) if last[t.name] == i)
+
+
+def identifier(name: str) -> str:
+    """A name as fuzzylite imports it: letters, digits and ``_`` only, not starting with a
+    digit (``my-var`` -> ``myvar``, ``2nd`` -> ``_2nd``)."""
+    name = "".join(ch for ch in name if ch.isalnum() or ch == "_") or "_"
+    return f"_{name}" if name[0].isdigit() else name
+
+
+#: Words an FLL rule reads as keywords or hedges, so no variable or term may be named so.
+RESERVED = frozenset({"if", "then", "and", "or", "is", "with", *m.HEDGE_NAMES})
 
 
 def _pad_linear(var, n_inputs: int, reader: _Reader):
@@ -694,8 +707,17 @@ def _block_lines(b: m.RuleBlock) -> list[str]:
     return lines + [line for r in b.rules for line in _rule_lines(r, b.activation)]
 
 
+def _check_names(system: m.System) -> None:
+    for v in (*system.inputs, *system.outputs):
+        for name in (v.name, *(t.name for t in v.terms)):
+            if identifier(name) != name or name in RESERVED:
+                raise _write_error(f"'{name}' (in variable '{v.name}') is not a name FLL can "
+                                   "use: letters, digits and _, and not a keyword or hedge")
+
+
 def dumps(system: m.System) -> str:
     """Write a System as FLL text that fuzzylite 8 and :func:`loads` read back."""
+    _check_names(system)
     lines = [f"Engine: {system.name}"]
     if system.description:
         lines.append(f"  description: {system.description}")

@@ -15,7 +15,7 @@ from lark import Lark, Token, UnexpectedCharacters, UnexpectedInput, UnexpectedT
 from lark.exceptions import VisitError
 from lark.lexer import PatternStr
 
-from fuzzylang.errors import FuzzyError
+from fuzzylang.errors import FuzzyError, did_you_mean
 from fuzzylang.syntax import Document, ToSyntax
 
 __all__ = ["parse", "GRAMMAR_PATH"]
@@ -85,6 +85,17 @@ def _line(text: str, line: int) -> str:
     return lines[line - 1].rstrip("\r") if 0 < line <= len(lines) else ""
 
 
+def _accepted(exc: UnexpectedInput) -> set[str]:
+    """The terminals the parser would really accept here (the lexer's set is wider)."""
+    parser = getattr(exc, "interactive_parser", None)
+    if parser is None:
+        return set()
+    try:
+        return set(parser.accepts())
+    except Exception:  # noqa: BLE001 - only a nicer message is at stake
+        return set()
+
+
 def _end_of(text: str) -> tuple[int, int]:
     """Line and column just past the last character of the last non-empty line."""
     lines = text.rstrip("\n").split("\n")
@@ -103,8 +114,8 @@ def _describe_expected(names: set[str] | frozenset[str]) -> str:
             words.append(word)
     if not words:
         return ""
-    if len(words) > 10:
-        words = words[:10] + ["..."]
+    if len(words) > 16:
+        words = words[:15] + [f"{len(words) - 15} more"]
     if len(words) == 1:
         return words[0]
     return ", ".join(words[:-1]) + " or " + words[-1]
@@ -128,16 +139,27 @@ def _translate(exc: UnexpectedInput, text: str, source: str) -> FuzzyError:
             line, column = _end_of(text)
         elif token.type == "_NL":
             column = len(_line(text, line)) + 1
-        expected = _describe_expected(exc.expected)
+        names = _accepted(exc) or exc.expected
+        expected = _describe_expected(names)
         message = f"unexpected {found}"
+        if token.type == "NAME":
+            literals = _literal_terminals()
+            words = [literals[n] for n in names if n in literals and literals[n].isalpha()]
+            hint = did_you_mean(str(token), words)
+            if hint:
+                return _error(f"{message}{hint} (expected {expected})", source, text, line, column)
     elif isinstance(exc, UnexpectedCharacters):
         char = exc.char
         message = f"unexpected character {char!r}"
-        expected = _describe_expected(exc.allowed or set())
+        expected = _describe_expected(_accepted(exc) or exc.allowed or set())
     else:  # UnexpectedEOF
         line, column = _end_of(text)
         message = "unexpected end of file"
         expected = _describe_expected(set(getattr(exc, "expected", ()) or ()))
     if expected:
         message += f"; expected {expected}"
+    return _error(message, source, text, line, column)
+
+
+def _error(message: str, source: str, text: str, line: int, column: int) -> FuzzyError:
     return FuzzyError(message, path=source, line=line, column=column, source_line=_line(text, line))

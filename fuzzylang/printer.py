@@ -16,12 +16,14 @@ import re
 
 from fuzzylang import model as m
 from fuzzylang.errors import FuzzyError
+from fuzzylang.resolve_terms import check_term_params
 
-__all__ = ["dumps", "KEYWORDS"]
+__all__ = ["dumps", "needs_lenient", "KEYWORDS"]
 
 #: Words the grammar uses as keywords; names spelled like them are back-quoted.
 KEYWORDS = frozenset(
-    "system kind description input output in unit lock range previous aggregation defuzzifier "
+    "system kind description lenient input output in unit lock range previous aggregation "
+    "defuzzifier "
     "resolution default height rules and or implication activation if then is with table"
     .split())
 
@@ -65,7 +67,33 @@ def _system(system: m.System) -> list[str]:
     lines = [f"system {_name(system.name)}", f"{_INDENT}kind {system.kind}"]
     if system.description is not None:
         lines.append(f"{_INDENT}description {_str(system.description)}")
+    if needs_lenient(system):
+        lines.append(f"{_INDENT}lenient")
     return lines
+
+
+def needs_lenient(system: m.System) -> bool:
+    """Whether ``system`` passes only fuzzylite's looser checks (see fuzzylang.resolve)."""
+    n_inputs = len(system.inputs)
+    for v in system.inputs + system.outputs:
+        if v.lo == v.hi or not v.terms:
+            return True
+        for t in v.terms:
+            if t.shape == "function":
+                continue
+            loose = check_term_params(t.shape, t.params, v.lo, v.hi, n_inputs=n_inputs,
+                                      strict=False)
+            if loose is None and check_term_params(t.shape, t.params, v.lo, v.hi,
+                                                   n_inputs=n_inputs, strict=True):
+                return True
+    outputs = set(system.output_names)
+    return any(_mentions(r.antecedent, outputs) for r in system.rules)
+
+
+def _mentions(e: m.Expr, names: set[str]) -> bool:
+    if isinstance(e, m.Is):
+        return e.variable in names
+    return _mentions(e.left, names) or _mentions(e.right, names)
 
 
 def _variable(v: m.InputVariable | m.OutputVariable, role: str) -> list[str]:

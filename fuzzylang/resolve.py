@@ -9,15 +9,16 @@ or terms, the system kind against its output terms and defuzzifiers, empty syste
 ``strict=True`` (the default) also rejects what fuzzylite tolerates but is almost always a
 mistake in a hand-written file: term points outside their variable's range, outputs used in
 rule conditions (fuzzylite's chaining), variables without terms and one-point ranges
-``[a, a]``.  ``strict=False`` accepts them, for files converted from fuzzylite (all 61 of
-pyfuzzylite's examples load that way).
+``[a, a]``.  ``strict=False``, or a ``lenient`` line in the file's ``system`` section,
+accepts them, for files converted from fuzzylite (all 61 of pyfuzzylite's examples load that
+way; ``fuzzylang.dumps`` writes ``lenient`` when a system needs it).
 """
 
 from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from fuzzylang import model as m
 from fuzzylang import syntax as s
@@ -127,7 +128,9 @@ def resolve(doc: s.Document, text: str, source: str = "<string>", *, strict: boo
     """Build the :class:`~fuzzylang.model.System` a parsed document describes; raises FuzzyError."""
     variables = [sec for sec in doc.sections if isinstance(sec, s.VariableDecl)]
     ctx = _Context(source, tuple(text.split("\n")), strict, tuple(v.name.text for v in variables))
-    settings = _settings(ctx, doc.system.settings, {"kind", "description"}, "system")
+    settings = _settings(ctx, doc.system.settings, {"kind", "description", "lenient"}, "system")
+    if "lenient" in settings:
+        ctx = replace(ctx, strict=False)
     kind = ctx.lookup(settings["kind"].value, "kind") if "kind" in settings else "mamdani"
     _check_unique(ctx, [v.name for v in variables], "variable")
     inputs = tuple(_input(ctx, v) for v in variables if v.role == "input")
@@ -239,6 +242,8 @@ def _check_formula(ctx: _Context, text: s.Text) -> None:
         compile_formula(text.value, ("x",) + ctx.variable_names)
     except FormulaError as exc:
         raise ctx.error(text.pos, str(exc)) from None
+    except (ValueError, ArithmeticError) as exc:  # formula.py lets a few of these through
+        raise ctx.error(text.pos, f"formula {text.value!r}: {exc}") from None
 
 
 def _numeric_args(ctx: _Context, t: s.TermDecl, shape: str) -> tuple[float, ...]:

@@ -45,15 +45,28 @@ class State:
     def grouped(self, out: int, term: int, n: int) -> tuple[np.ndarray, np.ndarray]:
         """Grouped degree of ``term`` in output ``out`` (aggregation or unbounded sum) and
         the rows where it is present."""
+        w, present = self.grouped_all(out, term + 1, n, only=term)
+        return w[:, term], present[:, term]
+
+    def grouped_all(self, out: int, k: int, n: int, only: int | None = None):
+        """Grouped degrees ``float[N, k]`` of every term of output ``out`` and where present.
+
+        fuzzylite groups an output's activations by term with its aggregation (unbounded sum
+        when it has none); a term no rule activated has degree 0 and is absent.
+        """
         agg = SNORMS[self.aggregations[out] or "unbounded_sum"]
-        degree, present = np.zeros(n), np.zeros(n, dtype=bool)
+        w, present = np.zeros((k, n)), np.zeros((k, n), dtype=bool)  # term-major
         for act in self.activations[out]:
-            if act.term != term:
+            t = act.term
+            if only is not None and t != only:
                 continue
-            mask = np.ones(n, dtype=bool) if act.mask is None else act.mask
-            degree = np.where(mask, agg(degree, act.degree), degree)
-            present |= mask
-        return degree, present
+            if act.mask is None:
+                w[t] = agg(w[t], act.degree)
+                present[t] = True
+            else:
+                w[t] = np.where(act.mask, agg(w[t], act.degree), w[t])
+                present[t] |= act.mask
+        return w.T, present.T
 
 
 def _lookup(names: list[str], name: str, what: str) -> int:
@@ -182,5 +195,7 @@ def run_block(block: CompiledBlock, state: State, n: int) -> None:
 
 def _trigger(block, rule, degree, mask, state: State) -> None:
     for o, t, hedges in rule.consequents:
-        d = np.nan_to_num(apply_hedges(hedges, degree), nan=0.0, neginf=0.0, posinf=1.0)
+        d = apply_hedges(hedges, degree)
+        if not np.isfinite(d).all():
+            d = np.nan_to_num(d, nan=0.0, neginf=0.0, posinf=1.0)
         state.activations[o].append(Activation(t, d, mask, block.implication))

@@ -217,7 +217,8 @@ class SinglePlan:
 
     def __call__(self, x) -> np.ndarray:
         xs = x.tolist() if isinstance(x, np.ndarray) else [float(v) for v in x]
-        if len(xs) != self.n_in or any(v != v for v in xs) or not isinstance(xs[0], float):
+        bad = len(xs) != self.n_in or any(v != v for v in xs)
+        if bad or (xs and not isinstance(xs[0], float)):
             from fuzzylang.engine import _run
 
             return _run(self.compiled, np.asarray(x, dtype=float).reshape(1, -1))[0]

@@ -227,10 +227,6 @@ def _name(token: Token) -> Name:
     return Name(text, token_pos(token))
 
 
-def _as_name(item) -> Name:
-    return item if isinstance(item, Name) else _name(item)
-
-
 def _number(token: Token) -> Number:
     return Number(float(str(token)), str(token), token_pos(token))
 
@@ -296,6 +292,10 @@ class ToSyntax(Transformer):
     or_stmt = _setting("or")
     implication_stmt = _setting("implication")
     activation_stmt = _setting("activation")
+
+    def lenient_stmt(self, meta, children):
+        pos = _meta_pos(meta)
+        return Setting("lenient", Name("lenient", pos), (), pos)
 
     def defuzzifier_stmt(self, meta, children):
         value, *rest = children

@@ -28,6 +28,12 @@ def _strictly_ordered(*params) -> bool:
     return bool(np.isfinite(values).all() and (np.diff(values, axis=0) > 0).all())
 
 
+def _ordered_finite(*params) -> bool:
+    """True when every parameter is finite and none is above the next."""
+    values = np.asarray(np.broadcast_arrays(*params), dtype=float)
+    return bool(np.isfinite(values).all() and (np.diff(values, axis=0) >= 0).all())
+
+
 def triangle(x, a, b, c):
     """Triangle with feet ``a``, ``c`` and peak ``b`` (value 1 at ``x == b``)."""
     if _strictly_ordered(a, b, c):  # same values, fewer passes: (b - a) / (b - a) == 1 exactly
@@ -41,9 +47,11 @@ def triangle(x, a, b, c):
 
 def trapezoid(x, a, b, c, d):
     """Trapezoid with feet ``a``, ``d`` and shoulders ``b..c``."""
-    if _strictly_ordered(a, b) and _strictly_ordered(c, d) and np.all(np.asarray(b) <= c):
-        rising = np.minimum((x - a) / (b - a), 1.0)
-        return np.maximum(0.0, np.minimum(rising, (d - x) / (d - c)))
+    if _ordered_finite(a, b, c, d):  # same values as the branches below, fewer passes
+        up, down = b > a, d > c
+        rising = np.where(up, (x - a) / np.where(up, b - a, 1.0), x >= a)
+        falling = np.where(down, (d - x) / np.where(down, d - c, 1.0), x <= d)
+        return np.maximum(0.0, np.minimum(np.minimum(rising, 1.0), falling))
     top = ((b <= x) & (x <= c)) | ((a == -_INF) & (x < b)) | ((d == _INF) & (x > c))
     rising = (x - a) / (b - a)
     falling = (d - x) / (d - c)

@@ -80,9 +80,18 @@ def switch_time(result: SimResult) -> float | None:
     return metrics.switch_time_s(result)
 
 
-def heading_error(result: SimResult) -> np.ndarray:
-    """float[F]: the leader's actual yaw minus its command, wrapped, rad."""
-    return metrics.wrap_angle(result.fine_leader_yaw - result.fine_leader_heading_cmd)
+def leader_heading(result: SimResult) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(t s, command rad, error rad) of the leader's heading; the error is actual yaw minus
+    command, wrapped into [-pi, pi).  Sampled at every control step (``fine_*``); a result
+    without control-step samples falls back to the guidance steps."""
+    if len(result.fine_t):
+        t, cmd, yaw = result.fine_t, result.fine_leader_heading_cmd, result.fine_leader_yaw
+    else:
+        t = result.t
+        cmd = result.heading_cmd[:, result.leader]
+        yaw = result.states[:, result.leader, S.YAW]
+    t, cmd, yaw = (np.asarray(a, dtype=float) for a in (t, cmd, yaw))
+    return t, cmd, metrics.wrap_angle(yaw - cmd)
 
 
 def field_extent(fields: Any, pos: np.ndarray) -> tuple[tuple[float, float], tuple[float, float]]:
@@ -191,9 +200,8 @@ def _mark_switch(ax: Any, t_switch: float | None, t_start: float, *, label: bool
 
 def _draw_heading(result: SimResult) -> Any:
     """Fig 4.1: leader heading command vs actual (deg) and the tracking error over time (s)."""
-    t = np.asarray(result.fine_t)
-    cmd = np.degrees(np.asarray(result.fine_leader_heading_cmd))
-    err = np.degrees(heading_error(result))
+    t, cmd, err = leader_heading(result)
+    cmd, err = np.degrees(cmd), np.degrees(err)
     actual = cmd + err  # the actual yaw unwrapped next to the command
     t_switch = switch_time(result)
     fig = _new_figure(8.0, 5.6)
@@ -304,8 +312,11 @@ def _max_n_locator(n: int) -> Any:
 
 
 def _switch_index(result: SimResult) -> int | None:
+    """The first guidance step at or after the switch (None if the run never switched)."""
     t_switch = switch_time(result)
-    return None if t_switch is None else int(np.searchsorted(result.t, t_switch))
+    if t_switch is None:
+        return None
+    return min(int(np.searchsorted(result.t, t_switch)), len(result.t) - 1)
 
 
 def _draw_spacing(result: SimResult) -> Any:

@@ -99,14 +99,14 @@ def inside_field(result: SimResult, size_ft: tuple[float, float]) -> bool:
 
 
 def along_track_lag_ft(result: SimResult) -> np.ndarray:
-    """float[T, F]: how far each follower is behind its leader along the leader's yaw, ft."""
+    """float[T, F]: how far each follower is behind its leader along fixed X, ft.
+
+    The formation stands abreast along fixed Y and travels along +X (the paper's geometry), so
+    the X offset between neighbours (Fig. 4.3's X distance) is the along-track offset.
+    """
     followers, _ = follower_sides(result)
-    st = result.states
-    lead = st[:, result.leaders[followers]]
-    own = st[:, followers]
-    yaw = lead[..., S.YAW]
-    return ((lead[..., S.X] - own[..., S.X]) * np.cos(yaw)
-            + (lead[..., S.Y] - own[..., S.Y]) * np.sin(yaw))
+    x = result.states[:, :, S.X]
+    return x[:, result.leaders[followers]] - x[:, followers]
 
 
 def summarize(result: SimResult, *, field_size_ft: tuple[float, float]) -> dict[str, Any]:

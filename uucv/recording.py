@@ -5,6 +5,7 @@ Entity tree (ft, deg, s; timeline ``time`` is the simulation time as a duration)
 
 - ``world``: view coordinates, right-handed, Z up (static).
 - ``world/terrain``: the seabed as a triangle mesh coloured by height (static, logged once).
+- ``maps/friction``: the friction multiplier over the field as an image, +Y up (static).
 - ``world/vehicles/<k>``: vehicle ``k`` as an oriented box (L x B x H) resting on the seabed,
   labelled with its id, role and mode, at every guidance step.
 - ``world/vehicles/<k>/track``: the path driven so far, a line strip, at every guidance step.
@@ -88,6 +89,21 @@ def height_colors(z: np.ndarray) -> np.ndarray:
     return np.stack([np.interp(frac, stops, rgb[:, i]) for i in range(3)], -1).astype(np.uint8)
 
 
+def friction_image(fields: Any, x_range: tuple[float, float], y_range: tuple[float, float],
+                   *, step_ft: float) -> np.ndarray:
+    """uint8[rows, cols, 3]: the friction multiplier over the field as an RGB map, +Y up.
+
+    Diverging ramp centred on the nominal multiplier 1: blue (0.5, slippery) - white (1) -
+    red (1.5, grippy); one pixel per ``step_ft`` ft.
+    """
+    gx, gy, _ = figures.terrain_grid(fields, x_range, y_range, step_ft=step_ft)
+    s = np.asarray(fields.friction.value(gx, gy), dtype=float)
+    stops, blue, white, red = [0.5, 1.0, 1.5], (50, 90, 200), (250, 250, 250), (200, 50, 40)
+    ramp = np.array([blue, white, red], dtype=float)
+    rgb = np.stack([np.interp(s, stops, ramp[:, i]) for i in range(3)], axis=-1)
+    return np.ascontiguousarray(rgb[::-1].astype(np.uint8))  # image row 0 is the top (max Y)
+
+
 def body_quaternions(roll: np.ndarray, pitch: np.ndarray, yaw: np.ndarray) -> np.ndarray:
     """float[..., 4] quaternions (x, y, z, w) of R = Rx(roll) Ry(pitch) Rz(yaw), body to fixed
     (eq. 2.9 as corrected in NOTES.md); angles in rad."""
@@ -150,7 +166,11 @@ def write_recording(
     if rec is None:
         rec = rr.RecordingStream("uucv")
         rec.set_log_time_enabled(False)  # simulation time only: the content depends on the run
-    out = None if path is None else _attach_file(rec, Path(path))
+    if path is None:
+        rec.send_blueprint(default_blueprint(), make_active=False, make_default=True)
+        out = None
+    else:
+        out = _attach_file(rec, Path(path))
     _log_static(rr, rec, result)
     _log_heading(rr, rec, result)
     _log_events(rr, rec, result)
@@ -162,12 +182,28 @@ def write_recording(
     return out
 
 
+def default_blueprint() -> Any:
+    """The viewer layout: the 3-D world on the left; heading, Y spacing and 3-D distance
+    plots stacked on the right (the user can still rearrange everything)."""
+    import rerun.blueprint as rrb
+
+    plots = rrb.Vertical(
+        rrb.TimeSeriesView(origin="plots/heading", name="leader heading (deg)"),
+        rrb.TimeSeriesView(origin="plots/spacing/y", name="neighbour Y spacing (ft)"),
+        rrb.TimeSeriesView(origin="plots/spacing/3d", name="neighbour 3-D distance (ft)"),
+    )
+    world = rrb.Tabs(rrb.Spatial3DView(origin="world", name="mission field"),
+                     rrb.Spatial2DView(origin="maps/friction", name="friction multiplier"))
+    return rrb.Blueprint(rrb.Horizontal(world, plots, column_shares=[3, 2]),
+                         rrb.TimePanel(expanded=True), collapse_panels=False)
+
+
 def _attach_file(rec: Any, path: Path) -> Path:
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         with open(path, "wb"):
             pass  # fail here, with a clear message, rather than in rerun's writer thread
-        rec.save(path)
+        rec.save(path, default_blueprint())
     except OSError as exc:
         raise RecordingError(f"{path}: cannot write the recording: {exc.strerror}") from exc
     return path
@@ -186,6 +222,9 @@ def _log_static(rr: Any, rec: Any, result: SimResult) -> None:
         x_range, y_range = figures.field_extent(result.fields, figures.positions(result))
         vertices, triangles, normals = terrain_mesh(result.fields, x_range, y_range,
                                                     step_ft=TERRAIN_MESH_STEP_FT)
+        rec.log("maps/friction", rr.Image(friction_image(result.fields, x_range, y_range,
+                                                         step_ft=TERRAIN_MESH_STEP_FT)),
+                static=True)
         rec.log("world/terrain", rr.Mesh3D(vertex_positions=vertices, triangle_indices=triangles,
                                            vertex_normals=normals,
                                            vertex_colors=height_colors(vertices[:, 2])),
@@ -207,9 +246,8 @@ def _log_static(rr: Any, rec: Any, result: SimResult) -> None:
 
 def _log_heading(rr: Any, rec: Any, result: SimResult) -> None:
     """The leader's heading command, actual yaw and error, deg, at every control step."""
-    t = rr.TimeColumn(TIMELINE, duration=np.asarray(result.fine_t, dtype=float))
-    cmd = np.degrees(np.asarray(result.fine_leader_heading_cmd, dtype=float))
-    err = np.degrees(figures.heading_error(result))
+    t, cmd, err = figures.leader_heading(result)
+    t, cmd, err = rr.TimeColumn(TIMELINE, duration=t), np.degrees(cmd), np.degrees(err)
     for name, values in (("command", cmd), ("actual", cmd + err), ("error", err)):
         rec.send_columns(f"plots/heading/{name}", indexes=[t],
                          columns=rr.Scalars.columns(scalars=values))

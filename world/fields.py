@@ -3,8 +3,7 @@
 A :class:`FieldSpec` is what the world sends to an agent: the knot values of a bicubic spline
 on a uniform grid over ``[0, size_x_ft] x [0, size_y_ft]``, an optional clip range, and the
 seed it came from.  :func:`build_field` turns it into a :class:`Field` using numpy only (no
-scipy), so every process rebuilds a bit-identical surface from the same dictionary.  scipy
-is imported lazily, only by :func:`random_terrain_spec` to locate the raw spline's extremes.
+scipy), so every process rebuilds a bit-identical surface from the same dictionary.
 
 Terrain: z = h(X, Y), ft (paper section 4: 500 x 300 ft, heights spanning exactly 0-30 ft).
 Friction: a multiplier s(X, Y) of the nominal coefficients, clipped to its bounds (0.5-1.5).
@@ -263,32 +262,37 @@ def _as_knots(values: np.ndarray) -> tuple[tuple[float, ...], ...]:
     return tuple(tuple(float(v) for v in row) for row in values)
 
 
-def spline_extremes(field: Field, *, samples_per_cell: int = 24) -> tuple[float, float]:
-    """(min, max) of a field's unclipped spline over its domain, to ~1e-12.
+def spline_extremes(field: Field, *, samples_per_cell: int = 24, candidates: int = 8,
+                    levels: int = 48) -> tuple[float, float]:
+    """(min, max) of a field's unclipped spline over its domain, to ~1e-12 of the range.
 
-    Dense sampling, then bounded quasi-Newton polishing (scipy, imported here only) from the
-    best few samples.
+    Dense sampling, then a vectorized shrinking-grid search around the best few samples of
+    each sign (a 9 x 9 local grid clipped to the field, halved ``levels`` times), so interior
+    and edge extremes are found alike.  numpy only.
     """
-    from scipy.optimize import minimize
-
     nx, ny = field.spec.shape
-    xs = np.linspace(0.0, field.spec.size_x_ft, (nx - 1) * samples_per_cell + 1)
-    ys = np.linspace(0.0, field.spec.size_y_ft, (ny - 1) * samples_per_cell + 1)
-    gx, gy = np.meshgrid(xs, ys, indexing="ij")
-    z = field.height(gx, gy).ravel()
-    bounds = [field.x_range, field.y_range]
+    (x0, x1), (y0, y1) = field.x_range, field.y_range
+    gx, gy = np.meshgrid(np.linspace(x0, x1, (nx - 1) * samples_per_cell + 1),
+                         np.linspace(y0, y1, (ny - 1) * samples_per_cell + 1), indexing="ij")
+    gx, gy = gx.ravel(), gy.ravel()
+    z = field.height(gx, gy)
+    offsets = np.linspace(-1.0, 1.0, 9)
+    ox, oy = (o.ravel() for o in np.meshgrid(offsets, offsets, indexing="ij"))
     result = []
     for sign in (1.0, -1.0):
-        def fun(p, sign=sign):
-            _, (f, fx, fy) = field._query(p[0], p[1], 1)
-            return sign * f[0], sign * np.array([fx[0], fy[0]])
-
-        best = float(sign * z.min()) if sign > 0 else float(-z.max())
-        for k in np.argsort(sign * z)[:6]:
-            res = minimize(fun, [gx.ravel()[k], gy.ravel()[k]], jac=True, method="L-BFGS-B",
-                           bounds=bounds, options={"ftol": 1e-15, "gtol": 1e-12})
-            best = min(best, float(res.fun))
-        result.append(sign * best)
+        best = np.argsort(sign * z, kind="stable")[:candidates]
+        px, py = gx[best], gy[best]
+        half_x, half_y = (x1 - x0) / (nx - 1) / samples_per_cell, (y1 - y0) / (ny - 1) / (
+            samples_per_cell)
+        for _ in range(levels):
+            qx = np.clip(px[:, None] + half_x * ox, x0, x1)
+            qy = np.clip(py[:, None] + half_y * oy, y0, y1)
+            k = np.argmin(sign * field.height(qx, qy), axis=1)
+            rows = np.arange(px.size)
+            px, py = qx[rows, k], qy[rows, k]
+            half_x, half_y = 0.5 * half_x, 0.5 * half_y
+        values = np.concatenate([sign * field.height(px, py), sign * z[best]])
+        result.append(sign * float(values.min()))
     return result[0], result[1]
 
 
@@ -348,68 +352,3 @@ def flat_spec(*, value: float = 0.0, size_x_ft: float = 500.0, size_y_ft: float 
     return FieldSpec(float(size_x_ft), float(size_y_ft), _as_knots(knots), clip=clip,
                      kind="flat")
 
-
-class FieldBatch:
-    """Several fields on one knot grid, evaluated per vehicle: row k reads ``fields[member[k]]``.
-
-    Lets one ``step`` call advance vehicles that live on different worlds (Monte Carlo over
-    seeds).  The arithmetic is the single-field arithmetic on concatenated cell coefficients,
-    so each vehicle's values are bit-identical to evaluating its own field.  Queries must pass
-    exactly one point per vehicle, in vehicle order.
-    """
-
-    __slots__ = ("_first", "_coef", "_offset", "_lo", "_hi", "_n")
-
-    def __init__(self, fields: list[Field], member) -> None:
-        if not fields:
-            raise FieldSpecError("FieldBatch: fields: expected at least one field")
-        first = fields[0]
-        for k, f in enumerate(fields):
-            if f.spec.shape != first.spec.shape or (f.x_range, f.y_range) != (
-                    first.x_range, first.y_range):
-                raise FieldSpecError(f"FieldBatch: fields[{k}]: grid or size differs from "
-                                     "fields[0]")
-        member = np.asarray(member, dtype=np.intp)
-        if member.ndim != 1 or member.size == 0 or member.min() < 0 or member.max() >= len(
-                fields):
-            raise FieldSpecError(f"FieldBatch: member: expected indices in [0, {len(fields)})")
-        ncells = first._ncx * first._ncy
-        self._first = first
-        self._coef = np.ascontiguousarray(np.concatenate([f._coef for f in fields], axis=1))
-        self._offset = member * ncells
-        inf = np.inf
-        self._lo = np.array([-inf if f.spec.clip is None else f.spec.clip[0] for f in fields])[
-            member]
-        self._hi = np.array([inf if f.spec.clip is None else f.spec.clip[1] for f in fields])[
-            member]
-        self._n = member.size
-
-    @property
-    def x_range(self) -> tuple[float, float]:
-        return self._first.x_range
-
-    @property
-    def y_range(self) -> tuple[float, float]:
-        return self._first.y_range
-
-    def _check(self, x: np.ndarray) -> None:
-        if x.shape != (self._n,):
-            raise FieldSpecError(f"FieldBatch: expected {self._n} points, got shape {x.shape}")
-
-    def evaluate(self, x: np.ndarray, y: np.ndarray, order: int) -> tuple[np.ndarray, ...]:
-        """As :meth:`Field.evaluate`, vehicle k on its own member field."""
-        self._check(x)
-        f = self._first
-        cell, t, s = spline.cell_coordinates(x, y, f._hx, f._hy, f._ncx, f._ncy)
-        return spline.evaluate(self._coef, cell + self._offset, t, s, f._hx, f._hy, order)
-
-    def height(self, x, y) -> np.ndarray:
-        x = np.ascontiguousarray(x, dtype=np.float64)
-        return self.evaluate(x, np.ascontiguousarray(y, dtype=np.float64), 0)[0]
-
-    def value(self, x, y) -> np.ndarray:
-        """Each member's spline value clipped to that member's bounds."""
-        return np.clip(self.height(x, y), self._lo, self._hi)
-
-    def contains(self, x, y) -> np.ndarray:
-        return self._first.contains(x, y)

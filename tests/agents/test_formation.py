@@ -125,12 +125,16 @@ def test_follower_heading_mirrors_by_side():
 
 
 def test_along_track_lag_and_trim():
-    lag = F.along_track_lag(np.array([[5.0, 3.0], [5.0, 3.0]]), np.array([[10.0, 0.0]] * 2),
-                            np.array([0.0, math.pi / 2]))
-    np.testing.assert_allclose(lag, [5.0, -3.0])
+    np.testing.assert_allclose(F.along_track_lag(np.array([5.0, 12.0]), np.array([10.0, 10.0])),
+                               [5.0, -2.0])
     params = paper_params(trim_enabled=True, trim_gain_per_s=0.2)
-    v = F.trimmed_speed(np.array([0.0, 1.0, -2.0, 0.0]), np.array([0.0, 0.0, 0.0, 1.2]), params)
-    np.testing.assert_allclose(v, [1.5, 1.7, 1.1, 2.0])
+    lag = np.array([0.0, 1.0, -2.0, 0.0, 0.0])
+    heading = np.array([0.0, 0.0, 0.0, 1.2, 0.5])
+    leader_yaw = np.array([0.0, 0.0, 0.0, 0.0, 0.5])
+    v = F.trimmed_speed(lag, heading, leader_yaw, params)
+    # V cos(psi) = V_nom cos(psi_leader) + 0.2 lag; the last two: capped at V_max, and the
+    # same heading as the leader gives V_nom.
+    np.testing.assert_allclose(v, [1.5, 1.7, 1.1, 2.0, 1.5])
 
 
 def test_decentralized_commands_turn_towards_the_leader_when_too_far():

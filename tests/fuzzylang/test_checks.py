@@ -104,7 +104,7 @@ def test_uncovered_region_found_where_no_term_reaches():
     (w,) = checks.uncovered_regions(s)
     assert w.kind == "no-rule-fires" and w.pos == s.outputs[0].pos
     assert f"on {13 / 27:.1%} of an input grid of {27 ** 3} points" in w.message
-    assert "a in [0.5385, 1]" in w.message and "b in [0, 1]" in w.message
+    assert "within a in [0.5385, 1], b in [0, 1], idle in [0, 1]" in w.message
 
 
 def test_defaults_do_not_hide_uncovered_regions():
@@ -123,3 +123,39 @@ def test_the_papers_rule_file_checks_clean():
     s = fuzzylang.load(PAPER_RULES)
     assert len(s.rules) == 45
     assert checks.check(s) == []
+
+
+ONE_INPUT = """\
+Engine: one
+InputVariable: a
+  range: 0 1
+  term: lo Triangle 0 0 0.25
+  term: hi Triangle 0.75 1 1
+  term: all Rectangle 0 1
+OutputVariable: f
+  range: -10 10
+  aggregation: none
+  defuzzifier: WeightedAverage
+  term: sinc Function sin(a) / a
+RuleBlock:
+  conjunction: Minimum
+  activation: General
+"""
+
+
+def test_one_input_gaps_are_reported_as_intervals():
+    # lo vanishes from 0.25 and hi up to 0.75, both ends included: grid points 50..150 of
+    # the 201 points i/200 (50.2%).
+    s = fll.loads(ONE_INPUT + "  rule: if a is lo then f is sinc\n"
+                  "  rule: if a is hi then f is sinc\n")
+    (w,) = checks.uncovered_regions(s)
+    assert f"on {101 / 201:.1%} of an input grid of 201 points (a in [0.25, 0.75])" in w.message
+
+
+def test_outputs_that_are_nan_for_other_reasons_are_not_uncovered():
+    s = fll.loads(ONE_INPUT + "  rule: if a is all then f is sinc\n")
+    engine = fuzzylang.compile(s)
+    assert np.isnan(fuzzylang.infer(engine, np.array([[0.0]]))[0, 0])  # sin(0) / 0
+    assert checks.uncovered_regions(s) == []
+    firing = fuzzylang.infer(fuzzylang.compile(checks.firing_system(s)), np.array([[0.0]]))
+    assert firing[0, 0] == 1.0  # one rule at full strength

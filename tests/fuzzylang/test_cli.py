@@ -25,7 +25,7 @@ InputVariable: a
   term: hi Triangle 0 1 1
 InputVariable: b
   range: 0 2
-  term: any Ramp 0 2
+  term: some Ramp 0 2
 OutputVariable: y
   range: 0 1
   aggregation: Maximum
@@ -125,6 +125,16 @@ def test_eval_csv_from_stdin_any_column_order(capsys, monkeypatch, small):
          "uucv: {small}: unknown input variable 'q'"),
         (["surface", "{small}", "-o", "{tmp}/s.bmp"], None, "uucv: {tmp}/s.bmp: unknown image"),
         (["plot", "{bad_fz}", "-o", "{tmp}/t.png"], None, "uucv: {bad_fz}:"),
+        (["convert", "{anyterm}", "{tmp}/a.fll"], None,
+         "uucv: {tmp}/a.fll: cannot write FLL: 'any' (in variable 'b') is not a name FLL"),
+        (["convert", "{small}", "{tmp}/no/dir.fll"], None,
+         "uucv: {tmp}/no/dir.fll: cannot write: No such file or directory"),
+        (["plot", "{small}", "-o", "{tmp}/no/dir.png"], None,
+         "uucv: {tmp}/no/dir.png: cannot write: No such file or directory"),
+        (["surface", "{one}", "-o", "{tmp}/s.png"], None,
+         "uucv: {one}: a control surface needs two inputs, the system has 1"),
+        (["surface", "{small}", "-o", "{tmp}/s.png", "--points", "1"], None,
+         "uucv: {small}: --points must be between 2 and 1000, got 1"),
         (["check", "{bad_fll}"], None, "uucv: {bad_fll}:4:12: unknown term type 'Triangel'"),
     ],
 )
@@ -135,8 +145,13 @@ def test_bad_input_is_one_clear_line_and_exit_2(capsys, monkeypatch, tmp_path, s
     bad_fll = tmp_path / "bad.fll"
     bad_fll.write_text(SMALL_FLL.replace("lo Triangle", "lo Triangel", 1))
     (tmp_path / "rules.txt").write_text("x")
+    one = tmp_path / "one.fll"
+    one.write_text(SMALL_FLL.replace("InputVariable: b\n  range: 0 2\n  term: some Ramp 0 2\n",
+                                     ""))
+    anyterm = tmp_path / "anyterm.fll"  # fuzzylite reads a term named 'any', never uses it
+    anyterm.write_text(SMALL_FLL.replace("term: some Ramp", "term: any Ramp"))
     names = {"tmp": str(tmp_path), "small": str(small), "bad_fz": str(bad_fz),
-             "bad_fll": str(bad_fll)}
+             "bad_fll": str(bad_fll), "one": str(one), "anyterm": str(anyterm)}
     argv = [a.format(**names) for a in argv]
     code, out, err = run(capsys, *argv, stdin=stdin if stdin is not None else "",
                          monkeypatch=monkeypatch)
@@ -218,3 +233,15 @@ def test_terms_figure_labels_every_panel_with_units():
     assert all(ax.get_ylabel() == "membership degree" for ax in visible)
     assert [len(ax.get_lines()) for ax in visible] == [9, 5, 9]
     assert "formation_heading" in fig.get_suptitle()
+
+
+def test_eval_rows_are_consecutive_steps_for_lock_previous(capsys, monkeypatch, small):
+    # a = 0.5 fires both rules equally: y = 0.5; b is unused.  NaN input fires nothing, so
+    # with lock-previous the row keeps the last valid output, as in fuzzylite's FLD tables.
+    small.write_text(SMALL_FLL.replace("  defuzzifier: Centroid\n",
+                                       "  defuzzifier: Centroid\n  lock-previous: true\n"))
+    code, out, err = run(capsys, "eval", str(small), stdin="a,b\n0.5,0\nnan,0\n",
+                         monkeypatch=monkeypatch)
+    assert code == 0, err
+    ys = [float(line.split(",")[2]) for line in out.strip().splitlines()[1:]]
+    assert abs(ys[0] - 0.5) < 1e-12 and ys[1] == ys[0]

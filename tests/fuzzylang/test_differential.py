@@ -3,6 +3,7 @@
 Hypothesis (derandomized) generates systems: random terms of every shape FLL shares with the
 model, random antecedent trees with hedges, rule weights, every t-norm and s-norm, Mamdani
 outputs with every integrating defuzzifier, Sugeno outputs with constant and linear terms,
+Tsukamoto outputs with monotonic terms,
 and every activation method (General, Proportional, Threshold, First, Last, Highest, Lowest).
 Each system is written as FLL by ``fuzzylang.fll.dumps``, read back by ``fuzzylang.fll.loads``,
 compiled and evaluated on random inputs (some outside the range, some NaN).  All systems go
@@ -14,6 +15,7 @@ differs, ready for ``uucv fuzzy eval``.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -22,6 +24,8 @@ from hypothesis import strategies as st
 
 from fuzzylang import fll
 from fuzzylang import model as m
+
+pytestmark = pytest.mark.reference
 
 N_SYSTEMS = 100
 N_POINTS = 8
@@ -109,6 +113,15 @@ def sugeno_terms(draw, lo: float, hi: float, n_inputs: int, count: int):
 
 
 @st.composite
+def tsukamoto_terms(draw, lo: float, hi: float, count: int):
+    """Monotonic terms (Tsukamoto consequents: the engine inverts them)."""
+    shapes = st.sampled_from(["ramp", "sigmoid", "s_shape", "z_shape", "concave"])
+    return tuple(m.Term(f"t{i}", shape, draw(term_params(shape, lo, hi)))
+                 for i, shape in enumerate(draw(st.lists(shapes, min_size=count,
+                                                         max_size=count))))
+
+
+@st.composite
 def antecedent(draw, inputs: tuple[m.InputVariable, ...], depth: int = 0) -> m.Expr:
     if depth >= 2 or draw(st.integers(0, 2)) == 0:
         v = draw(st.sampled_from(inputs))
@@ -147,8 +160,12 @@ def systems(draw) -> m.System:
                 default=draw(st.sampled_from([math.nan, math.nan, lo])),
                 lock_range=draw(st.booleans())))
         else:
+            count = draw(st.integers(2, 3))
+            kind = draw(st.sampled_from(["sugeno", "sugeno", "tsukamoto"]))
+            made = (draw(sugeno_terms(lo, hi, n_in, count)) if kind == "sugeno"
+                    else draw(tsukamoto_terms(lo, hi, count)))
             outputs.append(m.OutputVariable(
-                f"out{k}", lo, hi, draw(sugeno_terms(lo, hi, n_in, draw(st.integers(2, 3)))),
+                f"out{k}", lo, hi, made,
                 aggregation=draw(st.sampled_from((None, None, "max", "probabilistic_sum"))),
                 defuzzifier=draw(st.sampled_from(("weighted_average", "weighted_sum")))))
     rules = []
@@ -163,14 +180,9 @@ def systems(draw) -> m.System:
                             for i, v in enumerate(targets))
         rules.append(m.Rule(draw(antecedent(inputs)), consequents,
                             draw(st.sampled_from([1.0, 1.0, 0.5, 0.8]))))
-    activation, param = draw(st.sampled_from([
-        ("general", ()), ("general", ()), ("general", ()), ("proportional", ()),
-        ("threshold", (">=", 0.25)), ("threshold", ("<", 0.5)), ("first", (2.0, 0.1)),
-        ("last", (1.0, 0.0)), ("highest", (2.0,)), ("lowest", (1.0,))]))
     block = m.RuleBlock(tuple(rules), conjunction=draw(st.sampled_from(m.TNORM_NAMES)),
                         disjunction=draw(st.sampled_from(m.SNORM_NAMES)),
-                        implication=draw(st.sampled_from(m.TNORM_NAMES)),
-                        activation=activation, activation_param=param)
+                        implication=draw(st.sampled_from(m.TNORM_NAMES)))
     return m.System("random", "hybrid", inputs, tuple(outputs), (block,))
 
 
@@ -189,6 +201,14 @@ def cases(draw):
     return system, np.array(rows, dtype=float)
 
 
+#: Activation methods, assigned in turn to the generated systems (hypothesis would favour
+#: the first of a sampled list): General for 4 in 10, every other method at least once.
+ACTIVATIONS = (("general", ()), ("proportional", ()), ("general", ()),
+               ("threshold", (">=", 0.25)), ("first", (2.0, 0.1)), ("general", ()),
+               ("last", (1.0, 0.0)), ("highest", (2.0,)), ("general", ()),
+               ("lowest", (1.0,)), ("threshold", ("<", 0.5)))
+
+
 def _collect() -> list[tuple[m.System, np.ndarray]]:
     collected: list = []
 
@@ -196,7 +216,10 @@ def _collect() -> list[tuple[m.System, np.ndarray]]:
               phases=[Phase.generate], suppress_health_check=list(HealthCheck))
     @given(case=cases())
     def collect(case):
-        collected.append(case)
+        system, x = case
+        activation, param = ACTIVATIONS[len(collected) % len(ACTIVATIONS)]
+        block = replace(system.blocks[0], activation=activation, activation_param=param)
+        collected.append((replace(system, blocks=(block,)), x))
 
     collect()
     return collected

@@ -65,6 +65,16 @@ def paper():
     return engine.compile(paper_system())
 
 
+def infer_both(compiled, x):
+    """``infer`` on the vectorized path and ``infer_one`` row by row; they must agree."""
+    x = np.atleast_2d(np.asarray(x, dtype=float))
+    reps = engine.SMALL_BATCH + 1  # more rows than the small-batch shortcut takes
+    vec = engine.infer(compiled, np.repeat(x, reps, axis=0))[::reps]
+    one = np.array([engine.infer_one(compiled, row) for row in x])
+    np.testing.assert_allclose(one, vec, rtol=1e-13, atol=1e-13, equal_nan=True)
+    return vec
+
+
 def run_fuzzylite(system: M.System, x: np.ndarray, tmp_path: Path, rows_per_call=64):
     from fuzzylang import fll
 
@@ -117,7 +127,7 @@ def test_known_points_of_the_surface(paper):
     # ZR row and VInc column conclude ZrH only: centroid exactly 0 by symmetry;
     # dY = -1.2 with RtY = 1 fires NVL/Same -> PVLH alone: a gaussian at 1 cut at the universe
     # edge, centroid 1 - sigma sqrt(2 / pi); the table is odd: f(-dY) = -f(dY)
-    y = engine.infer(paper, np.array([[0.0, 1.0], [0.5, -1.0], [-1.2, 1.0], [1.2, 1.0]]))[:, 0]
+    y = infer_both(paper, [[0.0, 1.0], [0.5, -1.0], [-1.2, 1.0], [1.2, 1.0]])[:, 0]
     assert y[0] == pytest.approx(0.0, abs=1e-15) and y[1] == pytest.approx(0.0, abs=1e-15)
     assert y[2] == pytest.approx(1 - 0.1 * math.sqrt(2 / math.pi), abs=1e-12)
     assert y[3] == pytest.approx(-y[2], abs=1e-15)
@@ -128,13 +138,13 @@ def test_known_points_of_the_surface(paper):
 
 def test_nan_in_and_no_rule_fired_give_nan_then_default():
     x = np.array([[np.nan, 1.0], [0.3, np.nan], [0.3, 3.5], [0.3, 1.0]])
-    y = engine.infer(engine.compile(paper_system()), x)[:, 0]
+    y = infer_both(engine.compile(paper_system()), x)[:, 0]
     assert np.isnan(y[:3]).all() and np.isfinite(y[3])
     s = paper_system()
     with_default = M.System(s.name, s.kind, s.inputs, (
         M.OutputVariable("dTheta", -1, 1, s.outputs[0].terms, default=0.0, lock_range=True),),
         s.blocks)
-    y = engine.infer(engine.compile(with_default), x)[:, 0]
+    y = infer_both(engine.compile(with_default), x)[:, 0]
     np.testing.assert_array_equal(y[:3], 0.0)
 
 
@@ -146,6 +156,8 @@ def test_shipped_rule_file_infers_like_the_model():
 
 
 # --- semantics on small systems, by hand ------------------------------------------------------
+
+
 
 
 def one_input(terms, lo=0.0, hi=1.0, lock_range=False):
@@ -175,9 +187,9 @@ def test_weighted_average_and_sum_by_hand():
     # x = 0.25: up = 0.25, down = 0.75 -> (0.25 * 20 + 0.75 * 10) / 1 = 12.5
     rules = [rule("up", "twenty"), rule("down", "ten", weight=0.5)]
     x = np.array([[0.25]])
-    avg = engine.infer(engine.compile(sugeno(CONSTS, rules)), x)[0, 0]
+    avg = infer_both(engine.compile(sugeno(CONSTS, rules)), x)[0, 0]
     assert avg == pytest.approx((0.25 * 20 + 0.375 * 10) / 0.625)
-    total = engine.infer(engine.compile(sugeno(CONSTS, rules, "weighted_sum")), x)[0, 0]
+    total = infer_both(engine.compile(sugeno(CONSTS, rules, "weighted_sum")), x)[0, 0]
     assert total == pytest.approx(0.25 * 20 + 0.375 * 10)
 
 
@@ -186,14 +198,14 @@ def test_linear_consequent_and_single_point_path():
     s = sugeno(lin, [rule("up", "lin"), rule("down", "ten")])
     c = engine.compile(s)
     # x = 0.5: both 0.5; lin = 4 * 0.5 + 1 = 3 -> (3 + 10) / 2
-    assert engine.infer(c, [[0.5]])[0, 0] == pytest.approx(6.5)
+    assert infer_both(c, [[0.5]])[0, 0] == pytest.approx(6.5)
     assert c.single is not None and engine.infer_one(c, [0.5])[0] == pytest.approx(6.5)
 
 
 def test_same_term_from_two_rules_is_grouped_by_the_aggregation():
     # aggregation None -> unbounded sum of the two degrees of "twenty"
     rules = [rule("up", "twenty"), rule("down", "twenty"), rule("down", "ten")]
-    got = engine.infer(engine.compile(sugeno(CONSTS, rules)), [[0.25]])[0, 0]
+    got = infer_both(engine.compile(sugeno(CONSTS, rules)), [[0.25]])[0, 0]
     assert got == pytest.approx((1.0 * 20 + 0.75 * 10) / 1.75)
 
 
@@ -212,17 +224,17 @@ def test_same_term_from_two_rules_is_grouped_by_the_aggregation():
 def test_activation_methods(activation, param, expected):
     s = sugeno(CONSTS, [rule("up", "twenty"), rule("down", "ten")], activation=activation,
                param=param)
-    assert engine.infer(engine.compile(s), [[0.25]])[0, 0] == pytest.approx(expected)
+    assert infer_both(engine.compile(s), [[0.25]])[0, 0] == pytest.approx(expected)
 
 
 def test_hedges_in_antecedents():
     # very up = 0.0625, not up = 0.75 at x = 0.25
     s = sugeno(CONSTS, [rule("up", "twenty", hedges=("very",)),
                         rule("up", "ten", hedges=("not",))])
-    got = engine.infer(engine.compile(s), [[0.25]])[0, 0]
+    got = infer_both(engine.compile(s), [[0.25]])[0, 0]
     assert got == pytest.approx((0.0625 * 20 + 0.75 * 10) / 0.8125)
     anyone = sugeno(CONSTS, [rule("up", "twenty", hedges=("any",))])
-    np.testing.assert_allclose(engine.infer(engine.compile(anyone), [[0.0], [np.nan]]), 20.0)
+    np.testing.assert_allclose(infer_both(engine.compile(anyone), [[0.0], [np.nan]]), 20.0)
 
 
 def test_tsukamoto_uses_the_inverse_membership():
@@ -232,10 +244,10 @@ def test_tsukamoto_uses_the_inverse_membership():
     s = M.System("t", "tsukamoto", (one_input([RAMP_UP, RAMP_DOWN]),), (out,),
                  (M.RuleBlock((rule("up", "rise"), rule("down", "rise")), implication=None),))
     # the two activations of "rise" group (unbounded sum): w = 1, z = 30
-    assert engine.infer(engine.compile(s), [[0.4]])[0, 0] == pytest.approx(30.0)
+    assert infer_both(engine.compile(s), [[0.4]])[0, 0] == pytest.approx(30.0)
     single = M.System("t", "tsukamoto", s.inputs, s.outputs,
                       (M.RuleBlock((rule("up", "rise"),), implication=None),))
-    assert engine.infer(engine.compile(single), [[0.4]])[0, 0] == pytest.approx(12.0)
+    assert infer_both(engine.compile(single), [[0.4]])[0, 0] == pytest.approx(12.0)
 
 
 def mamdani_one(out_terms, defuzzifier="centroid", resolution=None, rules=None, lo=0.0, hi=4.0):
@@ -262,9 +274,9 @@ TRAP = M.Term("t", "trapezoid", (0.0, 1.0, 2.0, 4.0))
 )
 def test_integral_defuzzifiers_by_hand(defuzzifier, expected):
     c = engine.compile(mamdani_one([TRAP], defuzzifier, resolution=40_000))
-    assert engine.infer(c, [[0.5]])[0, 0] == pytest.approx(expected, abs=2e-4)
+    assert infer_both(c, [[0.5]])[0, 0] == pytest.approx(expected, abs=2e-4)
     exact_mode = engine.compile(mamdani_one([TRAP], defuzzifier))  # fallback grid
-    assert engine.infer(exact_mode, [[0.5]])[0, 0] == pytest.approx(expected, abs=2e-4)
+    assert infer_both(exact_mode, [[0.5]])[0, 0] == pytest.approx(expected, abs=2e-4)
 
 
 def test_chained_output_in_an_antecedent():
@@ -275,7 +287,7 @@ def test_chained_output_in_an_antecedent():
     block2 = M.RuleBlock((M.Rule(M.Is("y", "t", ("very",)), (M.Is("z", "c"),), 1.0),),
                          implication=None)
     chained = M.System("c", "hybrid", s.inputs, s.outputs + (out2,), s.blocks + (block2,))
-    y = engine.infer(engine.compile(chained), [[0.5], [0.0]])
+    y = infer_both(engine.compile(chained), [[0.5], [0.0]])
     assert y[0, 1] == pytest.approx(7.0) and np.isnan(y[1, 1])  # degree 0.25, then 0
 
 
@@ -285,7 +297,7 @@ def test_lock_range_on_inputs_and_outputs():
                       (M.OutputVariable("y", 0, 12, s.outputs[0].terms, aggregation=None,
                                         defuzzifier="weighted_average", lock_range=True),),
                       s.blocks)
-    y = engine.infer(engine.compile(locked), [[5.0], [-5.0]])[:, 0]
+    y = infer_both(engine.compile(locked), [[5.0], [-5.0]])[:, 0]
     assert y[0] == pytest.approx(12.0) and y[1] == pytest.approx(10.0)
 
 
@@ -305,7 +317,7 @@ def test_function_terms_see_inputs_and_x():
     fn = M.Term("f", "function", (), formula="x * 2 + 0 * sin(x)")
     s = sugeno([fn], [rule("up", "f")])
     # weighted average with a function consequent: z = f(w) = 2 w, w = x
-    assert engine.infer(engine.compile(s), [[0.3]])[0, 0] == pytest.approx(0.6)
+    assert infer_both(engine.compile(s), [[0.3]])[0, 0] == pytest.approx(0.6)
 
 
 def test_exact_fallback_matches_grid_for_triangle_outputs():
@@ -313,8 +325,8 @@ def test_exact_fallback_matches_grid_for_triangle_outputs():
     rules = (M.Rule(M.Is("x", "up"), (M.Is("y", "a"),)),
              M.Rule(M.Is("x", "down"), (M.Is("y", "b"),)))
     x = np.linspace(0.05, 0.95, 7)[:, None]
-    fallback = engine.infer(engine.compile(mamdani_one(tri, rules=rules)), x)
-    fine = engine.infer(engine.compile(mamdani_one(tri, rules=rules, resolution=200_000)), x)
+    fallback = infer_both(engine.compile(mamdani_one(tri, rules=rules)), x)
+    fine = infer_both(engine.compile(mamdani_one(tri, rules=rules, resolution=200_000)), x)
     np.testing.assert_allclose(fallback, fine, atol=1e-6)
 
 

@@ -166,6 +166,8 @@ def test_write_then_read_a_file(tmp_path: Path, demo):
         ("Engine: e\nInputVariable: a\n  range: 0 1\n  term: t Triangel 0 1 2\n", (4, 11),
          "unknown term type 'Triangel'; did you mean 'Triangle'?"),
         ("Engine: e\nInputVariable: a\n  range: 0 x\n", (3, 10), "expected a number, got 'x'"),
+        ("Engine: e\nInputVariable: a\n  range: 0 1\n  term: lo Triangle 0 x 1\n", (4, 23),
+         "expected a number, got 'x'"),
         ("Engine: e\nInputVariable: a\n  rang: 0 1\n", (3, 3), "'rang' is not a key"),
         ("Engine: e\nInputVariable: a\n  enabled: false\n  range: 0 1\n", (3, 12), "disabled"),
         ("Engine: e\nInputVariable: a\n  term: t Triangle 0 1 2\n", (2, 16), "has no 'range"),
@@ -303,3 +305,85 @@ def test_every_fuzzylite_example_converts_to_fz_and_back(fuzzylite_ref):
         system = fll.read(path)
         again = fuzzylang.loads(fuzzylang.dumps(system), strict=False)
         assert _same_nan(again) == _same_nan(system), path.name
+
+
+TWO_OUT = """\
+Engine: e
+InputVariable: a
+  range: 0 1
+  term: lo Triangle 0 0 1
+OutputVariable: y
+  range: 0 1
+  defuzzifier: Centroid
+  term: t Triangle 0 0 1
+  term: t Triangle 0 1 1
+OutputVariable: z
+  range: 0 1
+  defuzzifier: Centroid
+  term: u Triangle 0 1 1
+RuleBlock:
+  implication: Minimum
+  activation: General
+"""
+
+
+def test_consequent_hedges_carry_on_as_in_fuzzylite():
+    rule = "  rule: if a is lo then y is very t and z is somewhat u\n"
+    system = fll.loads(TWO_OUT + rule)
+    y, z = system.rules[0].consequents
+    assert (y.hedges, z.hedges) == (("very",), ("somewhat", "very"))
+    assert rule in fll.dumps(system)
+
+
+def test_writer_orders_or_splits_conclusions_it_cannot_chain():
+    system = fll.loads(TWO_OUT + "  rule: if a is lo then y is t\n")
+    ante = system.rules[0].antecedent
+    one_hedge = (m.Is("y", "t", ("very",)), m.Is("z", "u"))
+    two_hedges = (m.Is("y", "t", ("very",)), m.Is("z", "u", ("somewhat",)))
+    block = system.blocks[0]
+    ordered = replace(system, blocks=(replace(block, rules=(m.Rule(ante, one_hedge),)),))
+    assert "then z is u and y is very t\n" in fll.dumps(ordered)
+    assert fll.loads(fll.dumps(ordered)).rules[0].consequents == one_hedge[::-1]
+    split = replace(system, blocks=(replace(block, rules=(m.Rule(ante, two_hedges, 0.5),)),))
+    text = fll.dumps(split)
+    assert "then y is very t with 0.5\n" in text and "then z is somewhat u with 0.5\n" in text
+    proportional = replace(split, blocks=(replace(split.blocks[0], activation="proportional"),))
+    with pytest.raises(FuzzyError, match="one conclusion per rule"):
+        fll.dumps(proportional)
+
+
+def test_duplicate_term_names_keep_the_last_as_fuzzylite_does():
+    system = fll.loads(TWO_OUT + "  rule: if a is lo then y is t\n")
+    assert system.outputs[0].terms == (m.Term("t", "triangle", (0.0, 1.0, 1.0)),)
+
+
+def test_names_are_identifiers_as_fuzzylite_imports_them():
+    text = RULES_HEAD.replace("InputVariable: a", "InputVariable: a-1").replace(
+        "term: hi Triangle", "term: 2hi Triangle") + "  rule: if a1 is _2hi then y is lo\n"
+    system = fll.loads(text)
+    assert system.input_names == ("a1",) and system.inputs[0].terms[1].name == "_2hi"
+
+
+@pytest.mark.parametrize("bad", ["my var", "very", "and"])
+def test_writer_rejects_names_fll_cannot_hold(bad):
+    system = fll.loads(RULES_HEAD + "  rule: if a is lo then y is lo\n")
+    renamed = replace(system, inputs=(replace(system.inputs[0], name=bad),), blocks=())
+    with pytest.raises(FuzzyError, match="is not a name FLL can use"):
+        fll.dumps(renamed)
+
+
+@settings(max_examples=150, derandomize=True, deadline=None)
+@given(cuts=st.lists(st.tuples(st.integers(0, len(FULL) - 1), st.integers(0, 6),
+                               st.sampled_from(["", " ", ":", "#", "(", ")", "x", "-", "\n",
+                                                "1e999", "nan", "and", "is"])),
+                     min_size=1, max_size=4))
+def test_mutated_files_parse_or_raise_fuzzy_error(cuts):
+    text = FULL
+    for at, length, insert in cuts:
+        text = text[:at] + insert + text[at + length:]
+    try:
+        system = fll.loads(text, source="mutated.fll")
+    except FuzzyError as exc:
+        assert str(exc).startswith("mutated.fll")
+    else:
+        assert isinstance(system, m.System)

@@ -102,3 +102,15 @@ def test_token_soup(words):
 def test_arbitrary_text(text):
     check(text)
     check("system s\ninput x in [0, 1]\n    A = triangle(0, 0.5, 1)\n" + text)
+
+
+FORMULA_PARTS = st.sampled_from(list("x()+-*/^%!~.,019e ") + [
+    "sin", "max", "pi", "and", "or", "**", ".-", ".+", "y", "gt", "1e999", "nan", "x_"])
+FUNCTION_SYSTEM = ('system s\ninput x in [0, 1]\n    A = function("{}")\noutput y in [0, 1]\n'
+                   "    L = triangle(0, 0.5, 1)\nrules\n    if x is A then y is L\n")
+
+
+@SETTINGS
+@given(st.lists(FORMULA_PARTS, max_size=12))
+def test_function_formulas(parts):
+    check(FUNCTION_SYSTEM.format("".join(parts)))

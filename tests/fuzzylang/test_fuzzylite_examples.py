@@ -17,6 +17,8 @@ import pytest
 from fuzzylang import fll
 from fuzzylang.engine import compile, infer, infer_stream
 
+pytestmark = pytest.mark.reference
+
 EXPECTED_EXAMPLES = 61
 ATOL = 1e-6
 #: Tables that pyfuzzylite 8.0.6 itself does not reproduce, with the gap it has to them (see
@@ -50,7 +52,6 @@ def _same(a: np.ndarray, b: np.ndarray, atol: float) -> np.ndarray:
     return np.isclose(a, b, rtol=0.0, atol=atol) | (np.isnan(a) & np.isnan(b))
 
 
-@pytest.mark.reference
 def test_example_matches_its_fld_table(fll_example: Path, fuzzylite_ref):
     """``fll_example`` is parametrized over the examples by conftest.pytest_generate_tests."""
     path = fll_example
@@ -65,7 +66,6 @@ def test_example_matches_its_fld_table(fll_example: Path, fuzzylite_ref):
                     f"{ours[i, k]!r}, fuzzylite {expected[i, k]!r}")
 
 
-@pytest.mark.reference
 def test_examples_match_live_pyfuzzylite(fuzzylite_ref):
     """Every example on its table's inputs, against pyfuzzylite 8.0.6 itself (one call)."""
     files = sorted(fuzzylite_ref.examples_dir().rglob("*.fll"))
@@ -83,7 +83,6 @@ def test_examples_match_live_pyfuzzylite(fuzzylite_ref):
     assert not bad
 
 
-@pytest.mark.reference
 @pytest.mark.parametrize("example", sorted(TABLE_GAPS))
 def test_table_gaps_are_the_tables_own(example, fuzzylite_ref):
     """Where we miss a table, pyfuzzylite misses it by as much: the table is off, not us."""

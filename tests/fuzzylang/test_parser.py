@@ -272,6 +272,18 @@ def test_strict_false_accepts_chaining_and_points_outside_the_range():
         load(text)
 
 
+def test_lenient_line_relaxes_the_checks_and_dumps_writes_it_only_when_needed():
+    text = HEAD.replace("trapezoid(5, 8, 10, 10)", "trapezoid(5, 8, 12, 14)")
+    text += "rules\n    if x is A then y is H\n"
+    with pytest.raises(fuzzylang.FuzzyError):
+        load(text)
+    lenient = load(text.replace("system s\n", "system s\n    lenient\n"))
+    assert lenient == load(text, strict=False)
+    assert "    lenient\n" in fuzzylang.dumps(lenient)
+    assert load(fuzzylang.dumps(lenient)) == lenient
+    assert "lenient" not in fuzzylang.dumps(load(HEAD + "rules\n    if x is A then y is H\n"))
+
+
 def test_load_reads_a_file(tmp_path):
     path = tmp_path / "s.fz"
     path.write_text("\ufeff" + HEAD + "rules\n    if x is A then y is L\n", encoding="utf-8")

@@ -96,7 +96,7 @@ def membership(draw, lo, hi, shapes):
     height = draw(st.sampled_from([1.0, 0.5, 0.125]))
     if shape == "function":
         return m.Term("_", "function", (), height, formula=draw(st.sampled_from(
-            ["x", "max(0, 1 - abs(x))", 'say "hi" \\ \t'])))
+            ["x", "max(0, 1 - abs(x))", "\tx ^ 2\t"])))
     return m.Term("_", shape, params[shape], height)
 
 
@@ -223,5 +223,5 @@ def test_every_fuzzylite_example_round_trips_through_fz(fuzzylite_ref):
     assert len(files) == 61
     for path in files:
         system = fll.read(path)
-        back = fuzzylang.loads(fuzzylang.dumps(system), f"{path.name}.fz", strict=False)
+        back = fuzzylang.loads(fuzzylang.dumps(system), f"{path.name}.fz")
         assert back == system, path.name

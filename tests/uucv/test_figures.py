@@ -8,6 +8,7 @@ lateral spacing converging from 24 to 27 ft, over a random 0-30 ft world.fields 
 
 from __future__ import annotations
 
+import functools
 from dataclasses import replace
 from pathlib import Path
 
@@ -23,8 +24,10 @@ from world.fields import Fields, build_field, random_friction_spec, random_terra
 HEADING_POLY = (0.0, 0.0, 4.92560e-4, -9.32321e-6, 6.21961e-8, -1.79360e-10, 1.93572e-13)
 
 
+@functools.cache
 def paper_fields(seed: int = 3) -> Fields:
-    """The paper's field: 500 x 300 ft, heights exactly 0-30 ft, friction 0.5-1.5."""
+    """The paper's field: 500 x 300 ft, heights exactly 0-30 ft, friction 0.5-1.5 (built once:
+    fitting the height range takes a second; Fields are read-only)."""
     return Fields(terrain=build_field(random_terrain_spec(seed)),
                   friction=build_field(random_friction_spec(seed)))
 
@@ -113,7 +116,20 @@ def test_heading_error_wraps_across_pi():
     r = replace(r, fine_leader_heading_cmd=np.array([np.pi - 0.01, 0.0, -0.2]),
                 fine_leader_yaw=np.array([-np.pi + 0.02, 2 * np.pi + 0.1, 0.3]),
                 fine_t=np.arange(3.0))
-    np.testing.assert_allclose(figures.heading_error(r), [0.03, 0.1, 0.5], atol=1e-12)
+    t, cmd, err = figures.leader_heading(r)
+    np.testing.assert_allclose(err, [0.03, 0.1, 0.5], atol=1e-12)
+    assert t.tolist() == [0.0, 1.0, 2.0] and cmd[2] == -0.2
+
+
+def test_leader_heading_falls_back_to_guidance_steps():
+    r = synthetic_result(4)
+    r = replace(r, fine_t=r.fine_t[:0], fine_leader_heading_cmd=r.fine_t[:0],
+                fine_leader_yaw=r.fine_t[:0])
+    t, cmd, err = figures.leader_heading(r)
+    np.testing.assert_array_equal(t, r.t)
+    np.testing.assert_array_equal(cmd, r.heading_cmd[:, r.leader])
+    np.testing.assert_allclose(err, r.states[:, r.leader, S.YAW] - cmd, atol=1e-15)
+    assert figures._draw_heading(r).axes[0].get_lines()  # draws without control-step data
 
 
 def test_field_extent_from_terrain_else_tracks():
@@ -152,9 +168,14 @@ def test_write_figures_writes_three_pngs(tmp_path):
     assert _png_size(paths[0])[0] > _png_size(paths[0])[1]
 
 
-def test_write_figures_without_fields_draws_tracks_only(tmp_path):
-    paths = figures.write_figures(replace(synthetic_result(30), fields=None), tmp_path)
-    assert all(p.stat().st_size > 10_000 for p in paths)
+def test_trajectories_without_fields_draw_tracks_on_their_bounding_box():
+    r = replace(synthetic_result(30), fields=None)
+    fig = figures._draw_trajectories(r)
+    plan = fig.axes[0]
+    pos = figures.positions(r)
+    assert plan.get_xlim() == (pos[..., 0].min(), pos[..., 0].max())
+    assert len(fig.axes) == 2  # plan and 3-D view; no colour bar without terrain
+    assert len([ln for ln in plan.get_lines() if ln.get_label().startswith("vehicle")]) == 5
 
 
 def test_spacing_figure_plots_the_neighbour_offsets():
@@ -209,11 +230,25 @@ def test_empty_run_and_unwritable_directory_raise_figure_error(tmp_path):
         figures.write_figures(r, blocker / "sub")
 
 
-def test_large_formation_names_only_the_leader(tmp_path):
+def test_large_formation_names_only_the_leader():
     """Above LEGEND_MAX_VEHICLES the legend would swamp the plot: the leader alone is named."""
     r = synthetic_result(20, n_vehicles=figures.LEGEND_MAX_VEHICLES + 1)
     assert figures._legend_label(r, r.leader) == f"vehicle {r.leader} (leader)"
     assert figures._legend_label(r, 0) is None
-    assert len(figures.write_figures(r, tmp_path)) == 3
+    plan = figures._draw_trajectories(r).axes[0]
+    named = [t.get_text() for t in plan.get_legend().get_texts()]
+    assert named == [f"vehicle {r.leader} (leader)", "start", "end", "switch to decentralized"]
+    assert figures._draw_spacing(r).axes[0].get_legend() is None
     small = synthetic_result(5)
     assert figures._legend_label(small, 0) == "vehicle 0"
+
+
+def test_a_run_that_never_switches_has_no_switch_marks():
+    r = synthetic_result(20)
+    r = replace(r, mode=np.zeros_like(r.mode), events=[])
+    assert figures.switch_time(r) is None
+    top = figures._draw_heading(r).axes[0]
+    labels = [t.get_text() for t in top.get_legend().get_texts()]
+    assert labels == ["command (6th-order polynomial)", "actual yaw"]
+    plan = figures._draw_trajectories(r).axes[0]
+    assert "switch to decentralized" not in [t.get_text() for t in plan.get_legend().get_texts()]

@@ -89,6 +89,16 @@ def test_height_colors_follow_the_ramp():
     assert recording.height_colors(np.array([5.0, 5.0])).tolist() == [[40, 50, 120]] * 2
 
 
+def test_friction_image_is_a_diverging_map_with_y_up():
+    low = build_field(plane_spec(slope_y=1.0 / 20.0, z0_ft=0.5, size_x_ft=40.0, size_y_ft=20.0))
+    fields = Fields(terrain=low, friction=low)  # friction 0.5 at Y = 0 rising to 1.5 at Y = 20
+    img = recording.friction_image(fields, (0.0, 40.0), (0.0, 20.0), step_ft=10.0)
+    assert img.shape == (3, 5, 3) and img.dtype == np.uint8
+    assert img[-1, 0].tolist() == [50, 90, 200]  # bottom row: Y = 0, slippery blue
+    assert img[1, 2].tolist() == [250, 250, 250]  # Y = 10: nominal 1.0, white
+    assert img[0, 4].tolist() == [200, 50, 40]  # top row: Y = 20, grippy red
+
+
 def test_track_indices_keep_first_and_current_step():
     np.testing.assert_array_equal(recording.track_indices(4, 10), np.arange(5))
     idx = recording.track_indices(5000, 1000)
@@ -134,7 +144,7 @@ def test_entity_paths(recorded):
     result, chunks = recorded
     n = result.n_vehicles
     pairs = ["1-0", "2-1", "3-2", "4-3"]  # synthetic vehicles start in index order along Y
-    expected = {"/world", "/world/terrain", "/events"}
+    expected = {"/world", "/world/terrain", "/maps/friction", "/events"}
     expected |= {f"/world/vehicles/{k}" for k in range(n)}
     expected |= {f"/world/vehicles/{k}/track" for k in range(n)}
     expected |= {f"/plots/spacing/{a}/{p}" for a in ("x", "y", "z", "3d") for p in pairs}
@@ -156,6 +166,8 @@ def test_terrain_is_one_static_mesh_of_the_field(recorded):
                                result.fields.terrain.height(vertices[:, 0], vertices[:, 1]),
                                rtol=1e-6, atol=1e-4)  # float32 storage
     assert len(batch.column("Mesh3D:triangle_indices").to_pylist()[0]) == 2 * 100 * 60
+    (friction,) = chunks["/maps/friction"]
+    assert friction.is_static
 
 
 def test_one_vehicle_pose_per_step_resting_on_the_seabed(recorded):
@@ -205,8 +217,11 @@ def test_caller_stream_is_used_and_file_finalized(tmp_path):
     rec = rr.RecordingStream("uucv_test", recording_id="run-42")
     path = recording.write_recording(_synthetic.synthetic_result(5), tmp_path / "r.rrd",
                                      recording=rec)
-    (entry,) = RrdReader(path).recordings()
+    reader = RrdReader(path)
+    (entry,) = reader.recordings()
     assert entry.application_id == "uucv_test" and entry.recording_id == "run-42"
+    (blueprint,) = reader.blueprints()  # the default viewer layout travels with the file
+    assert blueprint.application_id == "uucv_test"
 
 
 def test_bad_input_raises_recording_error(tmp_path):

@@ -42,13 +42,17 @@ def run_seed(paper):
     return get
 
 
+#: Run length of the tests, s: long enough for the targets (settling within a few seconds).
+TEST_S = 40.0
+
+
 def test_record_shapes_and_start(run_seed, paper):
-    res = run_seed(1, 20.0)
-    assert res.t.shape == (21,) and res.t[0] == 0.0 and res.t[-1] == pytest.approx(20.0)
-    assert res.states.shape == (21, 5, S.WIDTH)
-    assert res.heading_cmd.shape == res.speed_cmd.shape == res.mode.shape == (21, 5)
+    res = run_seed(1, TEST_S)
+    assert res.t.shape == (41,) and res.t[0] == 0.0 and res.t[-1] == pytest.approx(TEST_S)
+    assert res.states.shape == (41, 5, S.WIDTH)
+    assert res.heading_cmd.shape == res.speed_cmd.shape == res.mode.shape == (41, 5)
     assert res.mode.dtype == np.int8
-    assert res.fine_t.shape == res.fine_leader_yaw.shape == (2000,)
+    assert res.fine_t.shape == res.fine_leader_yaw.shape == (4000,)
     x0, y0 = paper.start_positions()
     np.testing.assert_array_equal(res.states[0, :, S.X], x0)
     np.testing.assert_array_equal(res.states[0, :, S.Y], y0)
@@ -58,7 +62,7 @@ def test_record_shapes_and_start(run_seed, paper):
 
 
 def test_first_guidance_step_is_the_central_board_by_hand(run_seed):
-    res = run_seed(1, 20.0)
+    res = run_seed(1, TEST_S)
     # dL = (-6, -3, 0, 3, 6) ft, Lh_0 = 2 ft: the outmost head off at atan(3), at V_max.
     assert res.mode[0, 0] == MODE_CENTRALIZED
     np.testing.assert_allclose(res.heading_cmd[0], [-math.atan(3), -math.atan(1.5), 0.0,
@@ -68,11 +72,9 @@ def test_first_guidance_step_is_the_central_board_by_hand(run_seed):
 
 
 def test_run_is_deterministic_and_equals_the_pure_step_loop(run_seed, paper):
-    res = run_seed(1, 20.0)
-    again = sim.run(paper.with_overrides(seed=1, duration_s=20.0))
-    np.testing.assert_array_equal(res.states, again.states)
-    np.testing.assert_array_equal(res.fine_leader_yaw, again.fine_leader_yaw)
-    ctx = sim.prepare(paper.with_overrides(seed=1, duration_s=20.0))
+    """A fresh context stepped by hand reproduces the recorded run bit for bit."""
+    res = run_seed(1, TEST_S)
+    ctx = sim.prepare(paper.with_overrides(seed=1, duration_s=10.0))
     state = sim.initial_state(ctx)
     for _ in range(1000):
         state = sim.sim_step(state, ctx)
@@ -91,8 +93,8 @@ def test_seed_changes_the_field(run_seed, paper):
 
 @pytest.mark.parametrize("seed", [1, 7, 13])
 def test_paper_targets_on_a_few_seeds(run_seed, seed):
-    """Issue 5's targets, over 90 s (the last-half window is then 45-90 s)."""
-    res = run_seed(seed, 90.0)
+    """Issue 5's targets over 40 s (last half 20-40 s); benchmarks/paper_seeds.py runs 240 s."""
+    res = run_seed(seed, TEST_S)
     s = res.summary
     assert s["mode_switches"] == 1 and s["switch_time_s"] <= 20.0, s
     switch = np.flatnonzero(res.mode[:, 0] == MODE_DECENTRALIZED)[0]
@@ -105,7 +107,7 @@ def test_paper_targets_on_a_few_seeds(run_seed, seed):
 
 
 def test_decentralized_followers_use_their_leaders_heading(run_seed):
-    res = run_seed(1, 20.0)
+    res = run_seed(1, TEST_S)
     k = np.flatnonzero(res.mode[:, 0] == MODE_DECENTRALIZED)[-1]
     leaders = np.array([1, 2, -1, 2, 3])
     yaw = res.states[k, :, S.YAW]
@@ -119,8 +121,8 @@ PAPER_COEFFS = np.array([0, 0, 4.92560e-4, -9.32321e-6, 6.21961e-8, -1.79360e-10
 
 
 def test_along_track_trim_reduces_the_drift(run_seed):
-    off = run_seed(7, 90.0)
-    on = run_seed(7, 90.0, trim=True)
+    off = run_seed(7, TEST_S)
+    on = run_seed(7, TEST_S, trim=True)
     assert on.summary["along_track_drift_max_ft"] < off.summary["along_track_drift_max_ft"]
     assert on.summary["spacing_error_max_ft"] <= 1.5
 

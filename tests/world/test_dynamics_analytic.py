@@ -10,9 +10,11 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as hs
 
 from world import state as S
-from world.dynamics import step
+from world.dynamics import coulomb_projection, step
 from world.fields import Fields, FieldSpec, build_field, flat_spec, plane_spec
 from world.vehicle import VehicleParams
 
@@ -199,3 +201,14 @@ def test_normal_force_clamps_at_zero_over_a_crest():
     st0 = S.make_state(x=250.0, y=150.0, yaw=math.pi / 2, u=u0, fields=fields)
     st = step(st0, np.zeros((1, 2)), fields, NO_DRAG, DT)
     assert st[0, S.NORMAL_FORCE] == 0.0 and st[0, S.U] == u0
+
+
+@given(hs.floats(-50, 50), hs.floats(0, 50))
+def test_coulomb_projection_never_reverses_and_removes_at_most_the_impulse(velocity, impulse):
+    out = float(coulomb_projection(np.array([velocity]), np.array([impulse]))[0])
+    assert out * velocity >= 0.0  # never reverses
+    assert abs(out) <= abs(velocity)
+    if abs(velocity) > impulse:  # slides: loses exactly the impulse
+        assert math.isclose(abs(velocity) - abs(out), impulse, rel_tol=1e-12, abs_tol=1e-12)
+    else:  # sticks
+        assert out == 0.0

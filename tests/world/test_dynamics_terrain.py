@@ -10,8 +10,8 @@ from scipy.spatial.transform import Rotation
 from world import state as S
 from world.dynamics import step
 from world.errors import WorldError
+from world.field_batch import FieldBatch
 from world.fields import (
-    FieldBatch,
     Fields,
     build_field,
     flat_spec,

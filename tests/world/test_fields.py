@@ -6,10 +6,11 @@ import sys
 
 import numpy as np
 import pytest
+from scipy.optimize import minimize
 
 from world.errors import FieldSpecError
+from world.field_batch import FieldBatch
 from world.fields import (
-    FieldBatch,
     Fields,
     FieldSpec,
     build_field,
@@ -60,8 +61,9 @@ def test_paper_grid_and_seed(terrain_spec):
     assert random_terrain_spec(12) != terrain_spec
 
 
-def test_terrain_spans_exactly_0_to_30_ft(terrain_spec):
-    field = build_field(terrain_spec)
+@pytest.mark.parametrize("seed", [11, 12, 13])
+def test_terrain_spans_exactly_0_to_30_ft(seed):
+    field = build_field(random_terrain_spec(seed))
     lo, hi = spline_extremes(field)
     assert abs(lo - 0.0) < 1e-9 and abs(hi - 30.0) < 1e-9
     x, y = _grid(field, (501, 301))
@@ -69,6 +71,18 @@ def test_terrain_spans_exactly_0_to_30_ft(terrain_spec):
     assert z.min() >= -1e-9 and z.max() <= 30.0 + 1e-9
     # The 1 ft sample grid comes within a curvature-sized distance of both bounds.
     assert z.min() < 0.05 and z.max() > 29.95
+    # Reference: scipy's bounded quasi-Newton from the best samples finds nothing outside.
+    for sign, bound in ((1.0, 0.0), (-1.0, -30.0)):
+        def fun(p, sign=sign):
+            g = field.gradient(p[0], p[1])
+            return sign * float(field.height(p[0], p[1])), sign * g
+
+        flat = np.argsort(sign * z.ravel())[:8]
+        for k in flat:
+            res = minimize(fun, [x.ravel()[k], y.ravel()[k]], jac=True, method="L-BFGS-B",
+                           bounds=[field.x_range, field.y_range],
+                           options={"ftol": 1e-15, "gtol": 1e-12})
+            assert res.fun >= bound - 1e-9
 
 
 def test_friction_clipped_to_bounds():

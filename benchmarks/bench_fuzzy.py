@@ -1,0 +1,285 @@
+"""Benchmark: the paper's 45-rule heading system in uucv and in other fuzzy engines, one run.
+
+    .venv/bin/python benchmarks/bench_fuzzy.py [--quick]
+
+Runs single-threaded (BLAS/OpenMP thread counts set to 1 before numpy loads; ``--pin`` also
+pins the process to one CPU, which on a shared machine mostly adds contention).  Engines, all
+on the same inputs, varied per call:
+
+- uucv: ``fuzzylang.infer`` at several batch sizes and ``fuzzylang.infer_one`` (exact mode);
+- naive numpy: a straightforward vectorized implementation sampling the output on a
+  2,000-point grid (the baseline of the ratio columns);
+- pyfuzzylite 8 (``.venv-ref``, in a subprocess: benchmarks/_fuzzylite_bench.py), single calls
+  and its vectorized batch API, at its default 1,000 divisions;
+- scikit-fuzzy ``ControlSystemSimulation`` (2,001-point output universe) and simpful
+  (its default 1,000 subdivisions), single calls only, few samples (they are slow).
+
+Accuracy is the max |difference| from a 10^5-division midpoint-rule reference (uucv's grid
+path at resolution 100,000, itself checked against fuzzylite in tests/fuzzylang/test_engine.py).
+Timings are the best of a few repeats; ratios are against the naive baseline of the same run.
+"""
+
+from __future__ import annotations
+
+import os
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_var] = "1"
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+import fuzzylang  # noqa: E402
+from fuzzylang import engine, fll  # noqa: E402
+from fuzzylang import model as M  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+RULES = ROOT / "missions/rules/formation_heading.fz"
+REF_PYTHON = Path(os.environ.get("UUCV_FUZZYLITE_PYTHON", ROOT / ".venv-ref/bin/python"))
+NAIVE_POINTS = 2000
+
+
+def inputs(system: M.System, n: int, seed: int = 1) -> np.ndarray:
+    """Uniform random points over the input universes (a new one for every call)."""
+    rng = np.random.default_rng(seed)
+    return np.column_stack([rng.uniform(v.lo, v.hi, n) for v in system.inputs])
+
+
+def best_time(fn, repeats: int) -> float:
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def single_latency(call, x: np.ndarray, repeats: int = 3) -> float:
+    """Seconds per single-point call, averaged over the rows of x, best of ``repeats``."""
+    rows = [row for row in x]
+
+    def loop():
+        for row in rows:
+            call(row)
+
+    return best_time(loop, repeats) / len(rows)
+
+
+# --- the naive baseline -------------------------------------------------------------------------
+
+
+def _naive_membership(t, x):
+    """Plain formulas (what a straightforward implementation writes) for the paper's shapes."""
+    p = t.params
+    if t.shape == "gaussian":
+        return np.exp(-((x - p[0]) ** 2) / (2 * p[1] ** 2))
+    if t.shape == "triangle":
+        p = (p[0], p[1], p[1], p[2])
+    a, b, c, d = p
+    rising = (x - a) / (b - a) if b > a else (x >= a) * 1.0
+    falling = (d - x) / (d - c) if d > c else (x <= d) * 1.0
+    return np.clip(np.minimum(rising, falling), 0.0, 1.0)
+
+
+def _shape_matrix(var, x):
+    return np.stack([_naive_membership(t, x) for t in var.terms], axis=-1)
+
+
+class Naive:
+    """Straightforward numpy Mamdani (min/max/centroid) on a 2,000-point output grid."""
+
+    def __init__(self, system: M.System):
+        self.system = system
+        out = system.outputs[0]
+        self.grid = out.lo + (np.arange(NAIVE_POINTS) + 0.5) * (out.hi - out.lo) / NAIVE_POINTS
+        self.g = _shape_matrix(out, self.grid).T  # [K, P]
+        names = [[t.name for t in v.terms] for v in system.inputs]
+        out_names = [t.name for t in out.terms]
+        self.idx = np.array([[names[i].index(p.term) for i, p in
+                              enumerate((r.antecedent.left, r.antecedent.right))]
+                             for r in system.rules])
+        self.cons = np.array([out_names.index(r.consequents[0].term) for r in system.rules])
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        mu0 = _shape_matrix(self.system.inputs[0], x[:, 0])
+        mu1 = _shape_matrix(self.system.inputs[1], x[:, 1])
+        fire = np.minimum(mu0[:, self.idx[:, 0]], mu1[:, self.idx[:, 1]])  # [N, R]
+        w = np.zeros((len(x), self.g.shape[0]))
+        for r, k in enumerate(self.cons):
+            w[:, k] = np.maximum(w[:, k], fire[:, r])
+        agg = np.zeros((len(x), len(self.grid)))  # [N, P]
+        for k, g in enumerate(self.g):
+            np.maximum(agg, np.minimum(w[:, k, None], g), out=agg)
+        return (agg @ self.grid / agg.sum(axis=1))[:, None]
+
+
+# --- the other libraries ------------------------------------------------------------------------
+
+
+def fuzzylite_run(system, x_single, x_batch, x_acc, batches, tmp: Path) -> dict:
+    if not REF_PYTHON.exists():
+        return {"error": f"{REF_PYTHON} missing"}
+    fll_path = tmp / "heading.fll"
+    fll_path.write_text(fll.dumps(system))
+    script = str(ROOT / "benchmarks/_fuzzylite_bench.py")
+    np.save(tmp / "xs.npy", np.vstack([x_single, x_batch]))
+    np.save(tmp / "xa.npy", x_acc)
+    out = subprocess.run([str(REF_PYTHON), script, "bench", str(fll_path), str(tmp / "xs.npy"),
+                          "--single", str(len(x_single)), "--batches",
+                          ",".join(map(str, batches))],
+                         check=True, capture_output=True, text=True, timeout=600)
+    result = json.loads(out.stdout)
+    subprocess.run([str(REF_PYTHON), script, "eval", str(fll_path), str(tmp / "xa.npy"),
+                    str(tmp / "ya.npy")], check=True, timeout=600)
+    result["y_acc"] = np.load(tmp / "ya.npy")
+    return result
+
+
+def skfuzzy_sim(system: M.System):
+    import skfuzzy as fuzz
+    from skfuzzy import control as ctrl
+
+    def universe(v, n):
+        return np.linspace(v.lo, v.hi, n)
+
+    shapes = {"triangle": fuzz.trimf, "trapezoid": fuzz.trapmf,
+              "gaussian": lambda u, p: fuzz.gaussmf(u, p[0], p[1])}
+    ants = {}
+    for v in system.inputs:
+        a = ctrl.Antecedent(universe(v, int(round((v.hi - v.lo) / 0.01)) + 1), v.name)
+        for t in v.terms:
+            a[t.name] = shapes[t.shape](a.universe, list(t.params))
+        ants[v.name] = a
+    o = system.outputs[0]
+    con = ctrl.Consequent(universe(o, 2001), o.name, defuzzify_method="centroid")
+    for t in o.terms:
+        con[t.name] = shapes[t.shape](con.universe, list(t.params))
+    rules = [ctrl.Rule(ants[r.antecedent.left.variable][r.antecedent.left.term]
+                       & ants[r.antecedent.right.variable][r.antecedent.right.term],
+                       con[r.consequents[0].term]) for r in system.rules]
+    sim = ctrl.ControlSystemSimulation(ctrl.ControlSystem(rules))
+    names = [v.name for v in system.inputs]
+
+    def call(row):
+        for name, value in zip(names, row, strict=True):
+            sim.input[name] = float(value)
+        sim.compute()
+        return sim.output[o.name]
+
+    return call
+
+
+def simpful_sim(system: M.System):
+    import simpful as sf
+
+    fs = sf.FuzzySystem(show_banner=False, verbose=False)
+    mf = {"triangle": sf.Triangular_MF, "trapezoid": sf.Trapezoidal_MF,
+          "gaussian": sf.Gaussian_MF}
+    for v in system.inputs + system.outputs:
+        sets = [sf.FuzzySet(function=mf[t.shape](*t.params), term=t.name) for t in v.terms]
+        fs.add_linguistic_variable(v.name, sf.LinguisticVariable(sets, universe_of_discourse=[
+            v.lo, v.hi]))
+    fs.add_rules([
+        f"IF ({r.antecedent.left.variable} IS {r.antecedent.left.term}) AND "
+        f"({r.antecedent.right.variable} IS {r.antecedent.right.term}) THEN "
+        f"({r.consequents[0].variable} IS {r.consequents[0].term})" for r in system.rules
+    ], verbose=False)
+    names, out = [v.name for v in system.inputs], system.outputs[0].name
+
+    def call(row):
+        for name, value in zip(names, row, strict=True):
+            fs.set_variable(name, float(value), verbose=False)
+        return fs.Mamdani_inference([out], ignore_warnings=True)[out]
+
+    return call
+
+
+# --- the run ------------------------------------------------------------------------------------
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer samples (about 20 s)")
+    parser.add_argument("--pin", action="store_true", help="pin the run to one CPU")
+    args = parser.parse_args(argv)
+    if args.pin and hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
+    print(f"load average before the run: {os.getloadavg()[0]:.2f}", file=sys.stderr)
+    q = args.quick
+    system = fuzzylang.load(RULES)
+    compiled = engine.compile(system)
+    reference = engine.compile(system, resolution=100_000)
+    x_acc = inputs(system, 60 if q else 200, seed=2)
+    y_ref = engine.infer(reference, x_acc)[:, 0]
+    rows, acc = {}, {}
+
+    def err(y, n=None):
+        n = len(y) if n is None else n
+        return float(np.nanmax(np.abs(np.asarray(y, dtype=float).reshape(-1) - y_ref[:n])))
+
+    sizes = [1, 10, 100, 1000, 10_000] + ([] if q else [100_000])
+    x_big = inputs(system, max(sizes), seed=3)
+    x_one = inputs(system, 1000 if q else 5000, seed=4)
+    naive = Naive(system)
+    batch_tp = {"uucv": {}, "naive numpy (2,000 pts)": {}}
+    for n in sizes:
+        reps = 3 if n >= 10_000 else 5
+        batch_tp["uucv"][n] = n / best_time(lambda n=n: engine.infer(compiled, x_big[:n]), reps)
+        if n <= 10_000:
+            batch_tp["naive numpy (2,000 pts)"][n] = n / best_time(
+                lambda n=n: naive(x_big[:n]), reps if n < 10_000 else 1)
+    rows["uucv"] = single_latency(lambda r: engine.infer_one(compiled, r), x_one)
+    acc["uucv"] = err(engine.infer(compiled, x_acc)[:, 0])
+    rows["naive numpy (2,000 pts)"] = single_latency(lambda r: naive(r[None, :]), x_one[:1000])
+    acc["naive numpy (2,000 pts)"] = err(naive(x_acc)[:, 0])
+
+    fl_batches = [10, 100, 1000]
+    with tempfile.TemporaryDirectory() as tmp:
+        fl = fuzzylite_run(system, x_one[: 50 if q else 200], x_big[:1000], x_acc, fl_batches,
+                           Path(tmp))
+    if "error" not in fl:
+        rows["pyfuzzylite 8.0.6"] = fl["single_s"]
+        batch_tp["pyfuzzylite 8.0.6"] = {int(k): int(k) / v for k, v in fl["batch_s"].items()}
+        acc["pyfuzzylite 8.0.6"] = err(fl["y_acc"][:, 0])
+    for name, make, n_calls in (("scikit-fuzzy 0.5", skfuzzy_sim, 10 if q else 40),
+                                ("simpful", simpful_sim, 3 if q else 8)):
+        try:
+            call = make(system)
+        except ImportError as exc:
+            print(f"{name}: not available ({exc})", file=sys.stderr)
+            continue
+        rows[name] = single_latency(call, x_acc[:n_calls], repeats=1)
+        acc[name] = err([call(r) for r in x_acc[:n_calls]], n_calls)
+        batch_tp[name] = {1: 1.0 / rows[name]}
+    print_table(rows, batch_tp, acc, sizes)
+    return 0
+
+
+def print_table(single, batch_tp, acc, sizes) -> None:
+    base = "naive numpy (2,000 pts)"
+    base_single, base_tp = single[base], max(batch_tp[base].values())
+    print("| engine | single call (us) | best batch (inferences/s) | at batch | "
+          "max abs diff vs 1e5-division reference | single vs naive | batch vs naive |")
+    print("|---|---:|---:|---:|---:|---:|---:|")
+    for name in single:
+        tp = batch_tp.get(name, {})
+        best_n = max(tp, key=tp.get) if tp else 1
+        best = tp.get(best_n, 1.0 / single[name])
+        print(f"| {name} | {single[name] * 1e6:,.1f} | {best:,.0f} | {best_n:,} | "
+              f"{acc[name]:.1e} | {base_single / single[name]:.2f}x | {best / base_tp:.2f}x |")
+    print()
+    print("uucv throughput by batch size (inferences/s): " + ", ".join(
+        f"{n:,}: {batch_tp['uucv'][n]:,.0f}" for n in sizes))
+    print("naive numpy by batch size (inferences/s): " + ", ".join(
+        f"{n:,}: {v:,.0f}" for n, v in batch_tp[base].items()))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -70,8 +70,8 @@ class StepTest:
     disturbance_moment: float = 10.0
     disturbance_force: float = -10.0
     slope: float = 0.0
-    eps_speed: float = 0.005
-    eps_yaw_rate: float = 0.005
+    eps_speed: float = 0.02
+    eps_yaw_rate: float = 0.02
     overshoot_softness: float = 0.002
 
 

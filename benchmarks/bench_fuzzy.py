@@ -75,21 +75,20 @@ def single_latency(call, x: np.ndarray, repeats: int = 3) -> float:
 # --- the naive baseline -------------------------------------------------------------------------
 
 
-def _naive_membership(t, x):
-    """Plain formulas (what a straightforward implementation writes) for the paper's shapes."""
-    p = t.params
-    if t.shape == "gaussian":
-        return np.exp(-((x - p[0]) ** 2) / (2 * p[1] ** 2))
-    if t.shape == "triangle":
-        p = (p[0], p[1], p[1], p[2])
-    a, b, c, d = p
-    rising = (x - a) / (b - a) if b > a else (x >= a) * 1.0
-    falling = (d - x) / (d - c) if d > c else (x <= d) * 1.0
+def _trapezoids(var) -> np.ndarray:
+    """float[4, K]: every triangle/trapezoid term of ``var`` as trapezoid corners."""
+    return np.array([t.params if t.shape == "trapezoid" else
+                     (t.params[0], t.params[1], t.params[1], t.params[2]) for t in var.terms]).T
+
+
+def _naive_membership(corners, x):
+    """All terms of one input at once, float[N, K] (plain formula, shoulders handled)."""
+    a, b, c, d = corners
+    x = x[:, None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rising = np.where(b > a, (x - a) / (b - a), (x >= a) * 1.0)
+        falling = np.where(d > c, (d - x) / (d - c), (x <= d) * 1.0)
     return np.clip(np.minimum(rising, falling), 0.0, 1.0)
-
-
-def _shape_matrix(var, x):
-    return np.stack([_naive_membership(t, x) for t in var.terms], axis=-1)
 
 
 class Naive:
@@ -99,21 +98,22 @@ class Naive:
         self.system = system
         out = system.outputs[0]
         self.grid = out.lo + (np.arange(NAIVE_POINTS) + 0.5) * (out.hi - out.lo) / NAIVE_POINTS
-        self.g = _shape_matrix(out, self.grid).T  # [K, P]
+        means, sigmas = np.array([t.params for t in out.terms]).T
+        self.g = np.exp(-((self.grid - means[:, None]) ** 2) / (2 * sigmas[:, None] ** 2))
+        self.corners = [_trapezoids(v) for v in system.inputs]
         names = [[t.name for t in v.terms] for v in system.inputs]
         out_names = [t.name for t in out.terms]
         self.idx = np.array([[names[i].index(p.term) for i, p in
                               enumerate((r.antecedent.left, r.antecedent.right))]
                              for r in system.rules])
-        self.cons = np.array([out_names.index(r.consequents[0].term) for r in system.rules])
+        cons = [out_names.index(r.consequents[0].term) for r in system.rules]
+        self.onehot = np.eye(len(out_names))[cons]  # [R, K]: rule r concludes term k
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
-        mu0 = _shape_matrix(self.system.inputs[0], x[:, 0])
-        mu1 = _shape_matrix(self.system.inputs[1], x[:, 1])
+        mu0 = _naive_membership(self.corners[0], x[:, 0])
+        mu1 = _naive_membership(self.corners[1], x[:, 1])
         fire = np.minimum(mu0[:, self.idx[:, 0]], mu1[:, self.idx[:, 1]])  # [N, R]
-        w = np.zeros((len(x), self.g.shape[0]))
-        for r, k in enumerate(self.cons):
-            w[:, k] = np.maximum(w[:, k], fire[:, r])
+        w = (fire[:, :, None] * self.onehot).max(axis=1)  # [N, K]: max over each term's rules
         agg = np.zeros((len(x), len(self.grid)))  # [N, P]
         for k, g in enumerate(self.g):
             np.maximum(agg, np.minimum(w[:, k, None], g), out=agg)

@@ -162,6 +162,7 @@ def read_csv(system: m.System, text: str, path: str, source: str = "<stdin>"):
     """CSV text with a header naming every input variable -> float[N, n_in]."""
     import numpy as np
 
+    text = text.removeprefix("\ufeff")  # spreadsheet exports
     rows = [r for r in csv.reader(io.StringIO(text)) if any(c.strip() for c in r)]
     if not rows:
         raise FuzzyCliError(f"{source}: empty CSV; expected a header naming the inputs "
@@ -221,14 +222,6 @@ def cmd_convert(args: argparse.Namespace) -> int:
     system = load_system(args.input, lenient=args.lenient)
     save_system(system, args.output)
     print(f"wrote {args.output}", file=sys.stderr)
-    if args.output.lower().endswith(".fz"):
-        import fuzzylang
-
-        try:
-            fuzzylang.loads(Path(args.output).read_text(encoding="utf-8"), source=args.output)
-        except UucvError as exc:
-            first = str(exc).splitlines()[0]
-            print(f"note: {args.output} needs --lenient to load: {first}", file=sys.stderr)
     return 0
 
 

@@ -11,9 +11,10 @@ Pipeline per call, vectorized over the leading sample (vehicle) axis ``N``:
 Defuzzification of the integrating defuzzifiers depends on the output's resolution (or
 ``compile(resolution=...)``): an integer is fuzzylite's midpoint rule on that many divisions
 (imported FLL engines use 1000 and reproduce fuzzylite's tables); None (the default) is exact,
-the closed form of ``fuzzylang.exact`` where it applies (centroid, max aggregation, min
-implication, gaussian terms of one sigma and height: the paper's system) and otherwise the
-midpoint rule on :data:`FALLBACK_RESOLUTION` divisions.
+a closed form where one applies (centroid, max aggregation, min implication, and either
+gaussian terms of one sigma and height, ``fuzzylang.exact``: the paper's system; or
+triangles, trapezoids and rectangles of any corners and heights, ``fuzzylang.exact_pl``)
+and otherwise the midpoint rule on :data:`FALLBACK_RESOLUTION` divisions.
 
 ``infer_one`` runs a plain-Python path (``fuzzylang.single``) when the system allows it and
 falls back to ``infer`` on one row otherwise; both give the same numbers.
@@ -25,10 +26,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fuzzylang import defuzz, exact, model, terms
-from fuzzylang.formula import compile_formula
+from fuzzylang import defuzz, exact, exact_pl, model, terms
+from fuzzylang.formula import FormulaError, compile_formula
 from fuzzylang.operators import SNORMS, TNORMS
-from fuzzylang.rules import CompiledBlock, EngineError, State, compile_block, run_block
+from fuzzylang.rules import CompiledBlock, EngineError, State, compile_block, error, run_block
 
 #: Divisions used by integrating defuzzifiers in exact mode when no closed form applies.
 FALLBACK_RESOLUTION = 20_000
@@ -71,7 +72,8 @@ class OutputPlan:
     terms: tuple[TermPlan, ...]
     resolution: int | None
     implications: tuple[str | None, ...]
-    closed_form: tuple | None  # (order[K], means[K], sigma, height) when exact applies
+    closed_form: tuple | None  # ("gaussian", order, means, sigma, height) or
+    # ("piecewise_linear", corners[4, K], heights[K]) when a closed form applies
     tsukamoto: bool
 
 
@@ -92,9 +94,12 @@ def _term_plan(term: model.Term, system: model.System) -> TermPlan:
     shape, params, h = term.shape, tuple(float(p) for p in term.params), float(term.height)
     if shape == "function":
         if not term.formula:
-            raise EngineError(f"function term {term.name!r} has no formula")
+            raise error(f"function term {term.name!r} has no formula", system, term.pos)
         names = [v.name for v in system.inputs] + [v.name for v in system.outputs]
-        run = compile_formula(term.formula, names)
+        try:
+            run = compile_formula(term.formula, names)
+        except FormulaError as exc:
+            raise error(f"term {term.name!r}: {exc}", system, term.pos) from None
         fn = lambda x, env: run({**env, "x": x})  # noqa: E731
     elif shape == "constant":
         value = params[0]
@@ -102,7 +107,8 @@ def _term_plan(term: model.Term, system: model.System) -> TermPlan:
     elif shape == "linear":
         n_in = len(system.inputs)
         if len(params) not in (n_in, n_in + 1):
-            raise EngineError(f"linear term {term.name!r} needs {n_in} or {n_in + 1} coefficients")
+            raise error(f"linear term {term.name!r} needs {n_in} or {n_in + 1} coefficients",
+                        system, term.pos)
         coef, const = params[:n_in], (params[n_in] if len(params) > n_in else 0.0)
         names = [v.name for v in system.inputs]
 
@@ -112,12 +118,11 @@ def _term_plan(term: model.Term, system: model.System) -> TermPlan:
     elif shape in terms.MEMBERSHIP:
         arity = terms.ARITY.get(shape)
         if arity is not None and len(params) != arity:
-            raise EngineError(
-                f"term {term.name!r}: {shape} takes {arity} parameters, got {len(params)}"
-            )
+            raise error(f"term {term.name!r}: {shape} takes {arity} parameters, got {len(params)}",
+                        system, term.pos)
         fn = lambda x, env: terms.membership(shape, x, params, h)  # noqa: E731
     else:
-        raise EngineError(f"term {term.name!r}: unknown shape {shape!r}")
+        raise error(f"term {term.name!r}: unknown shape {shape!r}", system, term.pos)
     return TermPlan(term.name, shape, params, h, fn)
 
 
@@ -146,17 +151,24 @@ def _closed_form(var: model.OutputVariable, plans, implications) -> tuple | None
         and implications
         and all(i == "min" for i in implications)
         and plans
-        and all(p.shape == "gaussian" for p in plans)
     )
     if not ok:
         return None
-    sigmas = {abs(p.params[1]) for p in plans}
-    heights = {p.height for p in plans}
-    if len(sigmas) != 1 or len(heights) != 1 or 0.0 in sigmas or min(heights) <= 0.0:
-        return None
-    means = np.array([p.params[0] for p in plans])
-    order = np.argsort(means, kind="stable")
-    return order, means[order], sigmas.pop(), heights.pop()
+    if all(p.shape == "gaussian" for p in plans):
+        sigmas = {abs(p.params[1]) for p in plans}
+        heights = {p.height for p in plans}
+        if len(sigmas) != 1 or len(heights) != 1 or 0.0 in sigmas or min(heights) <= 0.0:
+            return None
+        means = np.array([p.params[0] for p in plans])
+        order = np.argsort(means, kind="stable")
+        return "gaussian", order, means[order], sigmas.pop(), heights.pop()
+    if all(p.shape in exact_pl.PL_CORNERS for p in plans):
+        corners = np.array([exact_pl.PL_CORNERS[p.shape](p.params) for p in plans]).T
+        heights = np.array([p.height for p in plans])
+        ordered = (np.diff(corners, axis=0) >= 0).all()
+        if np.isfinite(corners).all() and ordered and (heights > 0).all():
+            return "piecewise_linear", corners, heights
+    return None
 
 
 def _output_plan(var, system, resolution) -> OutputPlan:
@@ -166,17 +178,18 @@ def _output_plan(var, system, resolution) -> OutputPlan:
         for r in b.rules for c in r.consequents if c.variable == var.name
     )
     res = var.resolution if resolution is None else resolution
+    where = (system, var.pos)
     if var.defuzzifier in defuzz.INTEGRAL:
         if any(i is None for i in implications):
-            raise EngineError(f"output {var.name!r}: {var.defuzzifier} needs an implication")
+            raise error(f"output {var.name!r}: {var.defuzzifier} needs an implication", *where)
         if var.aggregation is None and implications:
-            raise EngineError(f"output {var.name!r}: {var.defuzzifier} needs an aggregation")
+            raise error(f"output {var.name!r}: {var.defuzzifier} needs an aggregation", *where)
     elif var.defuzzifier not in defuzz.WEIGHTED:
-        raise EngineError(f"output {var.name!r}: unknown defuzzifier {var.defuzzifier!r}")
+        raise error(f"output {var.name!r}: unknown defuzzifier {var.defuzzifier!r}", *where)
     if var.aggregation is not None and var.aggregation not in SNORMS:
-        raise EngineError(f"output {var.name!r}: unknown aggregation {var.aggregation!r}")
+        raise error(f"output {var.name!r}: unknown aggregation {var.aggregation!r}", *where)
     if res is not None and int(res) < 1:
-        raise EngineError(f"output {var.name!r}: resolution must be >= 1, got {res}")
+        raise error(f"output {var.name!r}: resolution must be >= 1, got {res}", *where)
     closed = _closed_form(var, plans, implications) if res is None else None
     tsukamoto = bool(plans) and all(p.shape in terms.INVERSE for p in plans)
     return OutputPlan(var, plans, None if res is None else int(res), implications, closed,
@@ -198,7 +211,7 @@ def compile(  # noqa: A001
     from fuzzylang import single
 
     if not system.inputs and not system.outputs:
-        raise EngineError(f"system {system.name!r} has no variables")
+        raise error(f"system {system.name!r} has no variables", system, None)
     inputs = tuple(_input_plan(v, system) for v in system.inputs)
     blocks = tuple(compile_block(b, system) for b in system.blocks)
     outputs = tuple(_output_plan(v, system, resolution) for v in system.outputs)
@@ -227,9 +240,12 @@ def _grouped(state: State, o: int, k: int, n: int):
 def _integral(plan: OutputPlan, state: State, o: int, env, n: int) -> np.ndarray:
     var, k = plan.var, len(plan.terms)
     if plan.closed_form is not None:
-        order, means, sigma, height = plan.closed_form
         w, _ = _grouped(state, o, k, n)
-        return exact.centroid(w[:, order], means, sigma, height, var.lo, var.hi)
+        if plan.closed_form[0] == "gaussian":
+            _, order, means, sigma, height = plan.closed_form
+            return exact.centroid(w[:, order], means, sigma, height, var.lo, var.hi)
+        _, corners, heights = plan.closed_form
+        return exact_pl.centroid(w, corners, heights, var.lo, var.hi)
     res = plan.resolution or FALLBACK_RESOLUTION
     x = defuzz.midpoints(var.lo, var.hi, res)
     acts = state.activations[o]
@@ -324,9 +340,9 @@ def _check(compiled: CompiledSystem, x) -> np.ndarray:
     x = np.asarray(x, dtype=float)
     n_in = len(compiled.input_names)
     if x.ndim != 2 or x.shape[1] != n_in:
-        raise EngineError(
+        raise error(
             f"system {compiled.system.name!r}: expected inputs of shape (N, {n_in}) "
-            f"({', '.join(compiled.input_names)}), got {x.shape}"
+            f"({', '.join(compiled.input_names)}), got {x.shape}", compiled.system, None
         )
     return x
 

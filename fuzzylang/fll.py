@@ -570,7 +570,7 @@ def split_hedges(consequents: tuple[m.Is, ...]) -> list[tuple[str, ...]] | None:
 
 def loads(text: str, source: str = "<string>") -> m.System:
     """Parse FLL text into a System; raises FuzzyError with ``source:line:column``."""
-    return _Reader(text, source).system()
+    return _Reader(text.removeprefix("\ufeff"), source).system()
 
 
 def read(path: str | Path) -> m.System:

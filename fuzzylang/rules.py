@@ -11,16 +11,33 @@ rules before it: its degree is the output's grouped degree of that term so far.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from fuzzylang import model
+from fuzzylang.errors import FuzzyError
+from fuzzylang.model import ACTIVATION_NAMES
 from fuzzylang.operators import HEDGES, SNORMS, TNORMS, apply_hedges
-from uucv.errors import UucvError
 
 
-class EngineError(UucvError):
+class EngineError(FuzzyError):
     """A system the engine cannot compile (unknown operator, missing conjunction, ...)."""
+
+
+def error(message: str, system: model.System | None, pos: model.Pos | None) -> EngineError:
+    """An :class:`EngineError` naming the system's file and, when known, line and column."""
+    path = "<system>"
+    if system is not None:
+        path = system.source or f"<system {system.name}>"
+    line = column = source_line = None
+    if pos is not None:
+        line, column = pos.line, pos.column
+        try:
+            source_line = Path(path).read_text().splitlines()[line - 1]
+        except (OSError, IndexError, ValueError):
+            source_line = None
+    return EngineError(message, path=path, line=line, column=column, source_line=source_line)
 
 
 @dataclass
@@ -69,12 +86,12 @@ class State:
         return w.T, present.T
 
 
-def _lookup(names: list[str], name: str, what: str) -> int:
+def _lookup(names: list[str], name: str, what: str, system=None, pos=None) -> int:
     """Index of ``name``; the last one if repeated (fuzzylite resolves names by a dict)."""
     for i in range(len(names) - 1, -1, -1):
         if names[i] == name:
             return i
-    raise EngineError(f"unknown {what} {name!r}")
+    raise error(f"unknown {what} {name!r}", system, pos)
 
 
 def compile_expr(expr: model.Expr, system: model.System, block: model.RuleBlock):
@@ -84,9 +101,11 @@ def compile_expr(expr: model.Expr, system: model.System, block: model.RuleBlock)
         table = TNORMS if expr.op == "and" else SNORMS
         if op is None:
             kind = "conjunction" if expr.op == "and" else "disjunction"
-            raise EngineError(f"rule block {block.name!r} uses {expr.op!r} but has no {kind}")
+            raise error(f"rule block {block.name!r} uses {expr.op!r} but has no {kind}", system,
+                        expr.pos)
         if op not in table:
-            raise EngineError(f"unknown operator {op!r} in rule block {block.name!r}")
+            raise error(f"unknown operator {op!r} in rule block {block.name!r}", system,
+                        block.pos)
         fn, left = table[op], compile_expr(expr.left, system, block)
         right = compile_expr(expr.right, system, block)
         return lambda state, n: fn(left(state, n), right(state, n))
@@ -96,7 +115,7 @@ def compile_expr(expr: model.Expr, system: model.System, block: model.RuleBlock)
 def _compile_is(prop: model.Is, system: model.System):
     for h in prop.hedges:
         if h not in HEDGES:
-            raise EngineError(f"unknown hedge {h!r}")
+            raise error(f"unknown hedge {h!r}", system, prop.pos)
     hedges = prop.hedges
     if hedges and hedges[-1] == "any":
         return lambda state, n: apply_hedges(hedges, np.full(n, np.nan))
@@ -104,10 +123,11 @@ def _compile_is(prop: model.Is, system: model.System):
     out_names = [v.name for v in system.outputs]
     if prop.variable in in_names:
         v = in_names.index(prop.variable)
-        t = _lookup([t.name for t in system.inputs[v].terms], prop.term, "term")
+        t = _lookup([t.name for t in system.inputs[v].terms], prop.term, "term", system,
+                    prop.pos)
         return lambda state, n: apply_hedges(hedges, state.mu[v][:, t])
-    o = _lookup(out_names, prop.variable, "variable")
-    t = _lookup([t.name for t in system.outputs[o].terms], prop.term, "term")
+    o = _lookup(out_names, prop.variable, "variable", system, prop.pos)
+    t = _lookup([t.name for t in system.outputs[o].terms], prop.term, "term", system, prop.pos)
     return lambda state, n: apply_hedges(hedges, state.grouped(o, t, n)[0])
 
 
@@ -129,13 +149,15 @@ class CompiledBlock:
 def compile_block(block: model.RuleBlock, system: model.System) -> CompiledBlock:
     out_names = [v.name for v in system.outputs]
     if block.implication is not None and block.implication not in TNORMS:
-        raise EngineError(f"unknown implication {block.implication!r}")
+        raise error(f"unknown implication {block.implication!r}", system, block.pos)
+    if block.activation not in ACTIVATION_NAMES:
+        raise error(f"unknown activation method {block.activation!r}", system, block.pos)
     rules = []
     for rule in block.rules:
         cons = []
         for c in rule.consequents:
-            o = _lookup(out_names, c.variable, "output variable")
-            t = _lookup([t.name for t in system.outputs[o].terms], c.term, "term")
+            o = _lookup(out_names, c.variable, "output variable", system, c.pos)
+            t = _lookup([t.name for t in system.outputs[o].terms], c.term, "term", system, c.pos)
             cons.append((o, t, tuple(c.hedges)))
         rules.append(CompiledRule(compile_expr(rule.antecedent, system, block), rule.weight,
                                   tuple(cons)))
@@ -188,7 +210,7 @@ def run_block(block: CompiledBlock, state: State, n: int) -> None:
             degrees = degrees / total
         masks = positive
     else:
-        raise EngineError(f"unknown activation method {method!r}")
+        raise error(f"unknown activation method {method!r}", None, None)
     for r, rule in enumerate(block.rules):
         _trigger(block, rule, degrees[:, r], masks[:, r], state)
 

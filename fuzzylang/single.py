@@ -204,8 +204,8 @@ class SinglePlan:
     @staticmethod
     def _output(plan):
         var = plan.var
-        if plan.closed_form is not None:
-            order, means, sigma, height = plan.closed_form
+        if plan.closed_form is not None and plan.closed_form[0] == "gaussian":
+            _, order, means, sigma, height = plan.closed_form
             rank = {int(t): r for r, t in enumerate(order)}
             return ("exact", rank, [float(m) for m in means], sigma, height, var)
         if var.defuzzifier in ("weighted_average", "weighted_sum") and not plan.tsukamoto:

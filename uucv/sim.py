@@ -191,6 +191,7 @@ class _Recorder:
         self.speed: list[np.ndarray] = []
         self.mode: list[int] = []
         self.events: list[dict[str, Any]] = []
+        self.leader_yaw: list[float] = []
 
     def row(self, t: float, vehicles: np.ndarray, heading: np.ndarray, g: Guidance) -> None:
         """The state at time t and the commands in force from t on."""
@@ -215,44 +216,60 @@ def run(mission: Mission, *, progress: Progress | None = None,
     """Run a mission in one process and return its record (summary filled by uucv.metrics).
 
     Rows are recorded every ``output_period_s`` (state at t, commands in force from t) and
-    once more at the end; the leader's command and yaw at every control step.
+    once more at the end; the leader's command and yaw at every control step.  Ctrl-C stops
+    the loop and returns what was recorded, with ``summary["interrupted"]`` true.
     """
     from uucv.metrics import summarize
 
     ctx = prepare(mission, fields=fields)
-    sim = initial_state(ctx)
-    total, per_out, per_g = mission.n_steps, mission.steps_per_output, mission.steps_per_guidance
     rec = _Recorder()
-    fine_t = np.arange(total) * ctx.dt
-    fine_yaw = np.empty(total)
-    lead = ctx.topology.leader
-    for k in range(total):
-        new = sim_step(sim, ctx)
-        fine_yaw[k] = sim.vehicles[lead, S.YAW]
-        if k % per_out == 0:
-            rec.row(k * ctx.dt, sim.vehicles, commands(new.guidance, k, ctx)[0], new.guidance)
-        rec.events_of_step(sim, new, round(k * ctx.dt, 9))
-        if progress is not None and k % per_g == 0:
-            progress(k, total)
-        sim = new
-    if total % per_out == 0:
-        rec.row(total * ctx.dt, sim.vehicles, commands(sim.guidance, total, ctx)[0],
-                sim.guidance)
-    if progress is not None:
-        progress(total, total)
+    done, interrupted = _loop(ctx, rec, progress)
+    fine_t = np.arange(done) * ctx.dt
     n = ctx.topology.leaders.size
     result = SimResult(
         t=np.array(rec.t), states=np.array(rec.states), heading_cmd=np.array(rec.heading),
         speed_cmd=np.array(rec.speed),
         mode=np.repeat(np.array(rec.mode, dtype=np.int8)[:, None], n, axis=1),
-        leader=lead, leaders=ctx.topology.leaders.copy(),
+        leader=ctx.topology.leader, leaders=ctx.topology.leaders.copy(),
         desired_spacing_ft=ctx.params.desired_spacing_ft, fine_t=fine_t,
         fine_leader_heading_cmd=F.leader_heading(fine_t, mission.heading_coefficients),
-        fine_leader_yaw=fine_yaw, fields=ctx.fields, events=rec.events,
+        fine_leader_yaw=np.array(rec.leader_yaw[:done]), fields=ctx.fields, events=rec.events,
     )
     result.summary.update(summarize(result, field_size_ft=mission.field.size_ft))
     result.summary.update(run_info(mission))
+    result.summary["interrupted"] = interrupted
     return result
+
+
+def _loop(ctx: SimContext, rec: _Recorder, progress: Progress | None) -> tuple[int, bool]:
+    """Step the whole run, recording into ``rec``; returns (steps done, interrupted)."""
+    m = ctx.mission
+    total, per_out, per_g = m.n_steps, m.steps_per_output, m.steps_per_guidance
+    sim = initial_state(ctx)
+    lead = ctx.topology.leader
+    done = 0
+    try:
+        for k in range(total):
+            new = sim_step(sim, ctx)
+            rec.leader_yaw.append(sim.vehicles[lead, S.YAW])
+            if k % per_out == 0:
+                rec.row(k * ctx.dt, sim.vehicles, commands(new.guidance, k, ctx)[0],
+                        new.guidance)
+            rec.events_of_step(sim, new, round(k * ctx.dt, 9))
+            if progress is not None and k % per_g == 0:
+                progress(k, total)
+            sim, done = new, k + 1
+    except KeyboardInterrupt:
+        if not rec.t:
+            raise
+        rec.events.append({"t": round(done * ctx.dt, 9), "kind": "interrupted"})
+        return done, True
+    if total % per_out == 0:
+        rec.row(total * ctx.dt, sim.vehicles, commands(sim.guidance, total, ctx)[0],
+                sim.guidance)
+    if progress is not None:
+        progress(total, total)
+    return done, False
 
 
 def run_info(mission: Mission) -> dict[str, Any]:

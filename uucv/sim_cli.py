@@ -138,4 +138,8 @@ def cmd_sim(args: argparse.Namespace, *, out_stream: TextIO | None = None,
         print(line, file=out_stream)
     print(f"wrote {len(files)} files to {out}/: " + ", ".join(p.name for p in files),
           file=out_stream)
+    if result.summary.get("interrupted"):
+        print(f"uucv: interrupted at t = {result.t[-1]:g} s; partial results written",
+              file=err_stream)
+        return 130
     return 0

@@ -1,7 +1,8 @@
 """Contact dynamics of a tracked crawler on spline terrain (paper section 2, NOTES model).
 
 One call advances every vehicle by ``dt`` with semi-implicit Euler: body velocities first
-(eq. 2.1 with the normal force of eq. 2.3 and Coulomb friction applied by projection), then
+(eq. 2.1 with the normal force of eq. 2.3 and Coulomb friction applied by projection; the
+yaw rate, then the body frame turned by it, then surge and sway in the turned frame), then
 positions from the new velocities (eq. 2.12-2.14), then the attitude from the surface normal
 at the new position (eq. 2.18-2.19 solved exactly) and the yaw with the exact terrain term
 (eq. 2.20 corrected: d th3/dt = r - sin(th2) d th1/dt).
@@ -34,6 +35,17 @@ def coulomb_projection(velocity: np.ndarray, impulse: np.ndarray) -> np.ndarray:
     return np.where(np.abs(velocity) > impulse, velocity - np.copysign(impulse, velocity), 0.0)
 
 
+def gyroscopic_rotation(u, v, cos_turn, sin_turn) -> tuple[np.ndarray, np.ndarray]:
+    """(u, v) after the H term of eq. 2.1 over a step in which the body turns by an angle phi.
+
+    H = (-m v r, m u r, 0) alone gives du/dt = v r, dv/dt = -u r: the body components of an
+    unchanged fixed-frame velocity while the frame turns.  Its exact solution is a rotation by
+    -phi, applied here with the cosine and sine of phi, so speed is kept to rounding (explicit
+    Euler would grow it by sqrt(1 + (r dt)^2) per step).
+    """
+    return cos_turn * u + sin_turn * v, cos_turn * v - sin_turn * u
+
+
 def normal_force(weight_lb, mass_slug, nz, vx, vy, hxx, hxy, hyy) -> np.ndarray:
     """N_f = W N_Z - m v_f . dN/dt (eq. 2.3 with the curvature term), clamped at >= 0, lb.
 
@@ -44,54 +56,65 @@ def normal_force(weight_lb, mass_slug, nz, vx, vy, hxx, hxy, hyy) -> np.ndarray:
     return np.maximum(nz * (weight_lb + mass_slug * curvature), 0.0)
 
 
-def body_axes(hx: np.ndarray, hy: np.ndarray, yaw: np.ndarray) -> tuple[np.ndarray, ...]:
-    """The fixed components of e1 and e2 (first two columns of R, eq. 2.9) and N_Z.
+def surface_tilt(hx: np.ndarray, hy: np.ndarray) -> tuple[np.ndarray, ...]:
+    """(C1, S1, C2, S2, N_Z) of the attitude on z = h(x, y), from its gradient.
 
-    Roll and pitch come straight from the surface gradient (th1 = atan(h_y), th2 =
-    asin(-h_x / |n|)), so C1 = 1 / sqrt(1 + h_y^2), S1 = h_y C1, C2 = sqrt(1 + h_y^2) / |n|,
-    S2 = -h_x / |n|: the cosines and sines of the state's own angles, without trigonometry.
-
-    Returns:
-        (R11, R12, R21, R22, R31, R32, N_Z).
+    th1 = atan(h_y) and th2 = asin(-h_x / |n|), so C1 = 1 / sqrt(1 + h_y^2), S1 = h_y C1,
+    C2 = sqrt(1 + h_y^2) / |n|, S2 = -h_x / |n|, N_Z = 1 / |n|: the cosines and sines of the
+    state's own roll and pitch, with two square roots instead of four trigonometric calls.
     """
     sec1 = np.sqrt(1.0 + hy * hy)
     n_z = 1.0 / np.sqrt(1.0 + hx * hx + hy * hy)
     c1 = 1.0 / sec1
-    s1 = hy * c1
-    c2 = sec1 * n_z
-    s2 = -hx * n_z
-    c3, s3 = np.cos(yaw), np.sin(yaw)
-    return (c2 * c3, -c2 * s3,
-            s1 * s2 * c3 + c1 * s3, c1 * c3 - s1 * s2 * s3,
-            s1 * s3 - c1 * s2 * c3, c1 * s2 * s3 + s1 * c3, n_z)
+    return c1, hy * c1, sec1 * n_z, -hx * n_z, n_z
 
 
-def body_velocity_update(u, v, r, force, gravity_e1, gravity_e2, grip, params: VehicleParams,
-                         dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """New (u, v, r) from eq. 2.1, M dq/dt + H = B U - F_N + F_G, by semi-implicit Euler.
+def body_axes(tilt: tuple[np.ndarray, ...], c3: np.ndarray, s3: np.ndarray):
+    """(R11, R12, R21, R22, R31, R32): the fixed components of e1 and e2 (eq. 2.9).
 
     Args:
-        u, v, r: body velocities, ft/s, ft/s, rad/s.
+        tilt: :func:`surface_tilt` output; c3, s3: cosine and sine of the yaw.
+    """
+    c1, s1, c2, s2, _ = tilt
+    return (c2 * c3, -c2 * s3,
+            s1 * s2 * c3 + c1 * s3, c1 * c3 - s1 * s2 * s3,
+            s1 * s3 - c1 * s2 * c3, c1 * s2 * s3 + s1 * c3)
+
+
+def yaw_rate_update(r, force, grip, params: VehicleParams, dt: float) -> np.ndarray:
+    """New r from the third row of eq. 2.1: I_z dr/dt = b/2 (F_R - F_L) - M_friction - drag.
+
+    The turning friction moment mu_phi0 s N_f L/4 is applied by projection, the yaw drag
+    c_r r |r| linearly implicitly (see :func:`translation_update`).  rad/s.
+    """
+    m, iz = params.mass_slug, params.iz_slug_ft2
+    r_free = r + dt * (0.5 * params.track_gauge_ft / iz) * (force[1] - force[0])
+    r_new = coulomb_projection(r_free, (params.mu_phi0 * params.turn_arm_ft * m / iz) * grip)
+    return r_new / (1.0 + (dt * params.yaw_drag_lb_ft_s2 / iz) * np.abs(r))
+
+
+def translation_update(u, v, force, gravity_e1, gravity_e2, grip, params: VehicleParams,
+                       dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """New (u, v) from the first two rows of eq. 2.1, in the already turned body frame.
+
+    Args:
+        u, v: body velocities after :func:`gyroscopic_rotation`, ft/s.
         force: (F_L, F_R) track forces, float[N] each, lb, already limited.
         gravity_e1, gravity_e2: weight components along e1, e2 (down the slope), lb.
         grip: s N_f dt / m, the friction impulse per unit coefficient, ft/s.
 
-    H = (-m v r, m u r, 0), B = [[1, 1], [0, 0], [-b/2, b/2]].  Coulomb friction
-    (mu_x0 s N_f, mu_y0 s N_f, mu_phi0 s N_f L/4) is applied by projection, then quadratic
-    drag linearly implicitly (c |q_old| q_new): neither can reverse a motion, and the drag's
-    steady state c q^2 = net force holds exactly.
+    B U = (F_L + F_R, 0, .).  Coulomb friction (mu_x0 s N_f, mu_y0 s N_f) is applied by
+    projection, then quadratic drag linearly implicitly (c |q_old| q_new): neither can reverse
+    a motion, and the drag's steady state c q^2 = net force holds exactly.
     """
-    m, iz = params.mass_slug, params.iz_slug_ft2
-    u_free = u + dt * (v * r + (force[0] + force[1] + gravity_e1) / m)
-    v_free = v + dt * (-u * r + gravity_e2 / m)
-    r_free = r + dt * (0.5 * params.track_gauge_ft / iz) * (force[1] - force[0])
+    m = params.mass_slug
+    u_free = u + dt * (force[0] + force[1] + gravity_e1) / m
+    v_free = v + dt * gravity_e2 / m
     u_new = coulomb_projection(u_free, params.mu_x0 * grip)
     v_new = coulomb_projection(v_free, params.mu_y0 * grip)
-    r_new = coulomb_projection(r_free, (params.mu_phi0 * params.turn_arm_ft * m / iz) * grip)
     u_new = u_new / (1.0 + (dt * params.surge_drag_lb_s2_ft2 / m) * np.abs(u))
     v_new = v_new / (1.0 + (dt * params.sway_drag_lb_s2_ft2 / m) * np.abs(v))
-    r_new = r_new / (1.0 + (dt * params.yaw_drag_lb_ft_s2 / iz) * np.abs(r))
-    return u_new, v_new, r_new
+    return u_new, v_new
 
 
 def _check(state: np.ndarray, track_forces: np.ndarray, dt: float) -> None:
@@ -135,14 +158,25 @@ def step(state: np.ndarray, track_forces: np.ndarray, fields: Fields, params: Ve
     force = (np.clip(track_forces[:, 0], -limit, limit), np.clip(track_forces[:, 1], -limit, limit))
 
     _, hx, hy, hxx, hxy, hyy = fields.terrain.evaluate(x, y, 2)
-    r11, r12, r21, r22, r31, r32, n_z = body_axes(hx, hy, yaw)
+    tilt = surface_tilt(hx, hy)
     u, v, r = state[:, S.U], state[:, S.V], state[:, S.R]
-    n_f = normal_force(params.weight_lb, params.mass_slug, n_z, u * r11 + v * r12,
+    c0, s0 = np.cos(yaw), np.sin(yaw)
+    r11, r12, r21, r22, _, _ = body_axes(tilt, c0, s0)
+    n_f = normal_force(params.weight_lb, params.mass_slug, tilt[4], u * r11 + v * r12,
                        u * r21 + v * r22, hxx, hxy, hyy)
     grip = n_f * fields.friction.value(x, y) * (dt / params.mass_slug)
+
+    # Eq. 2.1, semi-implicit: the yaw rate first; the body frame turns by r dt, and H carries
+    # (u, v) with it (the fixed-frame velocity is unchanged); forces then act in the new frame.
+    r = yaw_rate_update(r, force, grip, params, dt)
+    yaw_turned = yaw + dt * r
+    c3, s3 = np.cos(yaw_turned), np.sin(yaw_turned)
+    r11, r12, r21, r22, r31, r32 = body_axes(tilt, c3, s3)
+    # cos and sin of the turn from the two yaws' (angle-difference identities: no more trig).
+    u, v = gyroscopic_rotation(u, v, c3 * c0 + s3 * s0, s3 * c0 - c3 * s0)
     # Gravity in body axes: -W times the fixed Z row of R (its e3 part is carried by N_f).
-    u, v, r = body_velocity_update(u, v, r, force, -params.weight_lb * r31,
-                                   -params.weight_lb * r32, grip, params, dt)
+    u, v = translation_update(u, v, force, -params.weight_lb * r31, -params.weight_lb * r32,
+                              grip, params, dt)
 
     # Eq. 2.12-2.13 (errata: S1 S2 C3 in 2.13) with the new velocities; stop at the edge.
     x_free = x + dt * (u * r11 + v * r12)
@@ -157,7 +191,7 @@ def step(state: np.ndarray, track_forces: np.ndarray, fields: Fields, params: Ve
     out[:, S.X], out[:, S.Y], out[:, S.Z] = x_new, y_new, z_new
     out[:, S.ROLL], out[:, S.PITCH] = roll_new, pitch_new
     # Eq. 2.20 corrected: d th3/dt = r - sin(th2) d th1/dt (midpoint pitch).
-    out[:, S.YAW] = yaw + dt * r - np.sin(0.5 * (pitch + pitch_new)) * (roll_new - roll)
+    out[:, S.YAW] = yaw_turned - np.sin(0.5 * (pitch + pitch_new)) * (roll_new - roll)
     out[:, S.U] = np.where(edge, 0.0, u)
     out[:, S.V] = np.where(edge, 0.0, v)
     out[:, S.R] = r

@@ -162,6 +162,12 @@ class Field:
         self._coef = spline.bicubic_coefficients(spec.knot_array(), self._hx, self._hy)
         self._coef.setflags(write=False)
 
+    def __repr__(self) -> str:
+        nx, ny = self._spec.shape
+        return (f"Field(kind={self._spec.kind!r}, seed={self._spec.seed}, knots={nx}x{ny}, "
+                f"size={self._spec.size_x_ft:g}x{self._spec.size_y_ft:g} ft, "
+                f"clip={self._spec.clip})")
+
     @property
     def spec(self) -> FieldSpec:
         return self._spec

@@ -1,22 +1,15 @@
-# Controller gains written by `uucv tune --seed 0` (agents/tune.py). Do not edit.
+# Controller gains written by `uucv tune --quick --seed 0` (agents/tune.py). Do not edit.
 format: uucv-gains/1
 provenance:
-  command: uucv tune --seed 0
+  command: uucv tune --quick --seed 0
   seed: 0
   tool: agents.tune
   grid:
   - 0.5
-  - 0.625
-  - 0.75
-  - 0.875
   - 1.0
-  - 1.125
-  - 1.25
-  - 1.375
   - 1.5
   verify_slopes_deg:
   - 0.0
-  - 18.0
   - 36.0
 adaptive: true
 annfl: ../rules/annfl_paper.fz
@@ -32,12 +25,14 @@ plant:
   surge_drag: 1.99
   yaw_drag: 2.73526
 fixed_gains:
-  kp_heading: 129.188
-  ki_heading: 132.213
-  kd_heading: 22.3415
-  kp_speed: 22.1669
-  ki_speed: 32.3423
+  kp_heading: 180.36
+  ki_heading: 97.9463
+  kd_heading: 25.2354
+  kp_speed: 26.4858
+  ki_speed: 22.7558
   kd_speed: 0.0210318
+  ff_heading: 1.0
+  ff_speed: 1.0
 estimator:
   initial: 1.0
   forgetting: 0.995
@@ -58,236 +53,92 @@ design:
     status: 0
     message: Optimization terminated successfully
     iterations: 12
-    gamma: 0.0774179
+    gamma: 0.148123
     used: optimum
     design_objectives:
-      iae_heading: 0.393548
-      overshoot_heading: 0.044098
-      effort_heading: 118.107
-      iae_speed: 0.73584
-      overshoot_speed: 0.0
-      effort_speed: 81.2003
+      iae_heading: 0.207548
+      overshoot_heading: 0.0576966
+      effort_heading: 209.015
+      iae_speed: 0.621842
+      overshoot_speed: 0.0573454
+      effort_speed: 101.637
     design_objectives_fixed:
-      iae_heading: 0.463384
-      overshoot_heading: 0.0982092
-      effort_heading: 110.051
-      iae_speed: 0.853707
-      overshoot_speed: 0.0
-      effort_speed: 75.3657
+      iae_heading: 0.306004
+      overshoot_heading: 0.175917
+      effort_heading: 183.196
+      iae_speed: 0.67702
+      overshoot_speed: 0.104986
+      effort_speed: 88.5248
   points:
   - friction: 0.5
-    success: true
-    status: 0
-    message: Optimization terminated successfully
-    iterations: 13
-    gamma: 0.107031
-    used: optimum
+    success: false
+    status: 9
+    message: Iteration limit reached
+    iterations: 25
+    gamma: -0.111221
+    used: last_iterate
     design_objectives:
-      iae_heading: 0.308008
-      overshoot_heading: 0.0476162
-      effort_heading: 130.749
-      iae_speed: 0.581287
-      overshoot_speed: 0.0
-      effort_speed: 89.8912
+      iae_heading: 0.184465
+      overshoot_heading: 0.00581027
+      effort_heading: 185.77
+      iae_speed: 0.55268
+      overshoot_speed: 0.0505373
+      effort_speed: 90.3332
     design_objectives_fixed:
-      iae_heading: 0.362959
-      overshoot_heading: 0.0907917
-      effort_heading: 129.257
-      iae_speed: 0.581287
-      overshoot_speed: 0.0
-      effort_speed: 85.9006
+      iae_heading: 0.186821
+      overshoot_heading: 0.0659701
+      effort_heading: 216.128
+      iae_speed: 0.746483
+      overshoot_speed: 0.136134
+      effort_speed: 106.057
     real_dynamics_scale:
-      heading: 1.0
-      speed: 0.0
-  - friction: 0.625
-    success: true
-    status: 0
-    message: Optimization terminated successfully
-    iterations: 12
-    gamma: 0.0750678
-    used: optimum
-    design_objectives:
-      iae_heading: 0.316602
-      overshoot_heading: 0.0466293
-      effort_heading: 126.974
-      iae_speed: 0.619925
-      overshoot_speed: 0.0
-      effort_speed: 87.2958
-    design_objectives_fixed:
-      iae_heading: 0.350795
-      overshoot_heading: 0.0776361
-      effort_heading: 126.145
-      iae_speed: 0.619925
-      overshoot_speed: 0.0
-      effort_speed: 84.727
-    real_dynamics_scale:
-      heading: 0.75
-      speed: 0.0
-  - friction: 0.75
-    success: true
-    status: 0
-    message: Optimization terminated successfully
-    iterations: 20
-    gamma: 0.0472192
-    used: optimum
-    design_objectives:
-      iae_heading: 0.333807
-      overshoot_heading: 0.0457193
-      effort_heading: 123.684
-      iae_speed: 0.658563
-      overshoot_speed: 0.0
-      effort_speed: 85.0345
-    design_objectives_fixed:
-      iae_heading: 0.341312
-      overshoot_heading: 0.0646385
-      effort_heading: 122.869
-      iae_speed: 0.658563
-      overshoot_speed: 0.0
-      effort_speed: 83.5525
-    real_dynamics_scale:
-      heading: 0.0
-      speed: 0.0
-  - friction: 0.875
-    success: true
-    status: 0
-    message: Optimization terminated successfully
-    iterations: 10
-    gamma: 0.0223927
-    used: optimum
-    design_objectives:
-      iae_heading: 0.356878
-      overshoot_heading: 0.0448652
-      effort_heading: 120.752
-      iae_speed: 0.697201
-      overshoot_speed: 0.0
-      effort_speed: 83.0186
-    design_objectives_fixed:
-      iae_heading: 0.356878
-      overshoot_heading: 0.0529059
-      effort_heading: 120.012
-      iae_speed: 0.697201
-      overshoot_speed: 0.0
-      effort_speed: 82.3768
-    real_dynamics_scale:
-      heading: 0.0
-      speed: 0.0
+      heading: 0.5
+      speed: 1.0
   - friction: 1.0
-    success: true
-    status: 0
-    message: Optimization terminated successfully
-    iterations: 7
-    gamma: -7.87347e-05
-    used: optimum
+    success: false
+    status: 9
+    message: Iteration limit reached
+    iterations: 25
+    gamma: -0.131437
+    used: last_iterate
     design_objectives:
-      iae_heading: 0.393514
-      overshoot_heading: 0.0440939
-      effort_heading: 118.097
-      iae_speed: 0.735782
-      overshoot_speed: 0.0
-      effort_speed: 81.1939
+      iae_heading: 0.180272
+      overshoot_heading: 0.00760191
+      effort_heading: 183.207
+      iae_speed: 0.531861
+      overshoot_speed: 0.0437217
+      effort_speed: 86.4696
     design_objectives_fixed:
-      iae_heading: 0.393548
-      overshoot_heading: 0.044098
-      effort_heading: 118.107
-      iae_speed: 0.73584
-      overshoot_speed: 0.0
-      effort_speed: 81.2003
+      iae_heading: 0.207548
+      overshoot_heading: 0.0576966
+      effort_heading: 209.015
+      iae_speed: 0.621842
+      overshoot_speed: 0.0573454
+      effort_speed: 101.637
     real_dynamics_scale:
-      heading: 1.0
-      speed: 1.0
-  - friction: 1.125
-    success: true
-    status: 0
-    message: Optimization terminated successfully
-    iterations: 13
-    gamma: 0.0100791
-    used: optimum
-    design_objectives:
-      iae_heading: 0.397514
-      overshoot_heading: 0.03807
-      effort_heading: 119.298
-      iae_speed: 0.743256
-      overshoot_speed: 0.0
-      effort_speed: 82.0187
-    design_objectives_fixed:
-      iae_heading: 0.434734
-      overshoot_heading: 0.0381742
-      effort_heading: 116.23
-      iae_speed: 0.774478
-      overshoot_speed: 0.0
-      effort_speed: 80.0234
-    real_dynamics_scale:
-      heading: 1.0
-      speed: 1.0
-  - friction: 1.25
-    success: true
-    status: 0
-    message: Optimization terminated successfully
-    iterations: 9
-    gamma: 0.0202882
-    used: optimum
-    design_objectives:
-      iae_heading: 0.401532
-      overshoot_heading: 0.0333089
-      effort_heading: 120.504
-      iae_speed: 0.750769
-      overshoot_speed: 0.0
-      effort_speed: 82.8477
-    design_objectives_fixed:
-      iae_heading: 0.470227
-      overshoot_heading: 0.0334652
-      effort_heading: 113.47
-      iae_speed: 0.813117
-      overshoot_speed: 0.0
-      effort_speed: 78.8467
-    real_dynamics_scale:
-      heading: 1.0
-      speed: 1.0
-  - friction: 1.375
-    success: true
-    status: 0
-    message: Optimization terminated successfully
-    iterations: 7
-    gamma: 0.0304571
-    used: optimum
-    design_objectives:
-      iae_heading: 0.405534
-      overshoot_heading: 0.028686
-      effort_heading: 121.705
-      iae_speed: 0.758251
-      overshoot_speed: 0.0
-      effort_speed: 83.6734
-    design_objectives_fixed:
-      iae_heading: 0.502351
-      overshoot_heading: 0.028875
-      effort_heading: 110.216
-      iae_speed: 0.851755
-      overshoot_speed: 0.0
-      effort_speed: 77.6714
-    real_dynamics_scale:
-      heading: 1.0
+      heading: 0.5
       speed: 1.0
   - friction: 1.5
-    success: true
-    status: 0
-    message: Optimization terminated successfully
-    iterations: 12
-    gamma: 0.0405572
-    used: optimum
+    success: false
+    status: 9
+    message: Iteration limit reached
+    iterations: 25
+    gamma: -0.123248
+    used: fallback_zero
     design_objectives:
-      iae_heading: 0.409509
-      overshoot_heading: 0.0241786
-      effort_heading: 122.897
-      iae_speed: 0.765683
-      overshoot_speed: 0.0
-      effort_speed: 84.4936
+      iae_heading: 0.206599
+      overshoot_heading: 0.0555787
+      effort_heading: 212.743
+      iae_speed: 0.624145
+      overshoot_speed: 0.0578835
+      effort_speed: 101.624
     design_objectives_fixed:
-      iae_heading: 0.533319
-      overshoot_heading: 0.0243977
-      effort_heading: 106.795
-      iae_speed: 0.890394
+      iae_heading: 0.240037
+      overshoot_heading: 0.0574945
+      effort_heading: 196.267
+      iae_speed: 0.596239
       overshoot_speed: 0.0
-      effort_speed: 76.4987
+      effort_speed: 97.1884
     real_dynamics_scale:
-      heading: 1.0
-      speed: 1.0
+      heading: 0.0
+      speed: 0.0

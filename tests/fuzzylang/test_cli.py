@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import io
 import math
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -88,7 +87,7 @@ def test_eval_one_point_with_set(capsys):
 
 
 def test_eval_csv_from_stdin_any_column_order(capsys, monkeypatch, small):
-    code, out, err = run(capsys, "eval", str(small), stdin="b,a\n1,0.25\n0, 1\n\n2,nan\n",
+    code, out, err = run(capsys, "eval", str(small), stdin="\ufeffb,a\n1,0.25\n0, 1\n\n2,nan\n",
                          monkeypatch=monkeypatch)
     assert code == 0, err
     lines = out.strip().splitlines()
@@ -172,34 +171,31 @@ def test_unknown_subcommand_and_missing_argument_exit_2(capsys):
     assert "Traceback" not in err and err.startswith("uucv: ")
 
 
-def same_nan(system):
-    """The model compares NaN defaults by identity (inside dataclass tuples): use math.nan."""
-    outputs = tuple(replace(v, default=math.nan) if math.isnan(v.default) else v
-                    for v in system.outputs)
-    return replace(system, outputs=outputs)
-
-
 def test_convert_round_trips_both_ways(capsys, tmp_path):
     fll_path, fz_path = tmp_path / "paper.fll", tmp_path / "paper.fz"
     assert run(capsys, "convert", str(PAPER), str(fll_path))[0] == 0
     assert run(capsys, "convert", str(fll_path), str(fz_path))[0] == 0
-    original = same_nan(fuzzylang.load(PAPER))
-    via_fll = same_nan(fll.read(fll_path))
-    assert via_fll == original  # units travel in '# uucv:' comments, exact integration too
-    assert same_nan(fuzzylang.load(fz_path)) == original
+    original = fuzzylang.load(PAPER)
+    assert fll.read(fll_path) == original  # units travel in '# uucv:' comments, exact too
+    assert fuzzylang.load(fz_path) == original
     assert "# uucv: exact" in fll_path.read_text()
 
 
-def test_convert_notes_when_a_fz_needs_lenient(capsys, tmp_path, small):
+def test_converted_fz_of_a_chained_engine_loads_and_lenient_reads_any_fz(capsys, tmp_path,
+                                                                          small):
     chained = SMALL_FLL + "OutputVariable: z\n  range: 0 1\n  aggregation: Maximum\n" \
         "  defuzzifier: Centroid\n  term: t Triangle 0 1 1\nRuleBlock: more\n" \
         "  implication: Minimum\n  rule: if y is hi then z is t\n"
     small.write_text(chained)
     out_fz = tmp_path / "chained.fz"
-    code, _, err = run(capsys, "convert", str(small), str(out_fz))
-    assert code == 0 and "needs --lenient" in err
-    assert run(capsys, "check", str(out_fz))[0] == 2
-    assert run(capsys, "check", "--lenient", str(out_fz))[0] == 0
+    assert run(capsys, "convert", str(small), str(out_fz))[0] == 0
+    assert run(capsys, "check", str(out_fz))[0] == 0  # the printer marks the file lenient
+    hand_written = tmp_path / "hand.fz"
+    hand_written.write_text("\n".join(line for line in out_fz.read_text().splitlines()
+                                       if line.strip() != "lenient") + "\n")
+    code, _, err = run(capsys, "check", str(hand_written))
+    assert code == 2 and "is an output" in err
+    assert run(capsys, "check", "--lenient", str(hand_written))[0] == 0
 
 
 def test_surface_and_plot_write_images(capsys, tmp_path):

@@ -37,6 +37,7 @@ SHAPES = ("triangle", "trapezoid", "rectangle", "gaussian", "gaussian2", "bell",
           "spike", "cosine", "concave", "discrete")
 DEFUZZIFIERS = ("centroid", "bisector", "mean_of_maximum", "smallest_of_maximum",
                 "largest_of_maximum")
+OF_MAXIMUM = ("mean_of_maximum", "smallest_of_maximum", "largest_of_maximum")
 HEDGES = ("very", "somewhat", "extremely", "seldom", "not")
 
 
@@ -151,8 +152,7 @@ def systems(draw) -> m.System:
             # one-ulp difference (fuzzylite's h / (1 + e) against h * (1 / (1 + e)) for a
             # sigmoid of height h < 1 near saturation) moves them by whole grid steps; see
             # docs/fuzzylite-interop.md.  Their output terms keep height 1.
-            plain = defuzzifier in ("mean_of_maximum", "smallest_of_maximum",
-                                    "largest_of_maximum")
+            plain = defuzzifier in OF_MAXIMUM
             outputs.append(m.OutputVariable(
                 f"out{k}", lo, hi, draw(terms(lo, hi, draw(st.integers(2, 4)), not plain)),
                 aggregation=draw(st.sampled_from(m.SNORM_NAMES)),
@@ -209,6 +209,17 @@ ACTIVATIONS = (("general", ()), ("proportional", ()), ("general", ()),
                ("lowest", (1.0,)), ("threshold", ("<", 0.5)))
 
 
+def _cycle_defuzzifier(v: m.OutputVariable, i: int) -> m.OutputVariable:
+    """Outputs take the defuzzifiers of their kind in turn (see :func:`systems` for why the
+    of-maximum ones keep height-1 terms)."""
+    if v.defuzzifier not in DEFUZZIFIERS:  # weighted: average and sum in turn
+        return replace(v, defuzzifier=("weighted_average", "weighted_sum")[i % 2])
+    name = DEFUZZIFIERS[i % len(DEFUZZIFIERS)]
+    if name in OF_MAXIMUM:
+        v = replace(v, terms=tuple(replace(t, height=1.0) for t in v.terms))
+    return replace(v, defuzzifier=name)
+
+
 def _collect() -> list[tuple[m.System, np.ndarray]]:
     collected: list = []
 
@@ -217,9 +228,11 @@ def _collect() -> list[tuple[m.System, np.ndarray]]:
     @given(case=cases())
     def collect(case):
         system, x = case
-        activation, param = ACTIVATIONS[len(collected) % len(ACTIVATIONS)]
+        i = len(collected)
+        activation, param = ACTIVATIONS[i % len(ACTIVATIONS)]
         block = replace(system.blocks[0], activation=activation, activation_param=param)
-        collected.append((replace(system, blocks=(block,)), x))
+        outputs = tuple(_cycle_defuzzifier(v, i) for v in system.outputs)
+        collected.append((replace(system, outputs=outputs, blocks=(block,)), x))
 
     collect()
     return collected

@@ -320,14 +320,27 @@ def test_function_terms_see_inputs_and_x():
     assert infer_both(engine.compile(s), [[0.3]])[0, 0] == pytest.approx(0.6)
 
 
-def test_exact_fallback_matches_grid_for_triangle_outputs():
-    tri = [M.Term("a", "triangle", (0.0, 1.0, 2.0)), M.Term("b", "triangle", (1.5, 3.0, 4.0))]
-    rules = (M.Rule(M.Is("x", "up"), (M.Is("y", "a"),)),
+TWO_RULES = (M.Rule(M.Is("x", "up"), (M.Is("y", "a"),)),
              M.Rule(M.Is("x", "down"), (M.Is("y", "b"),)))
+
+
+def test_triangle_outputs_take_the_exact_piecewise_linear_path():
+    tri = [M.Term("a", "triangle", (0.0, 1.0, 2.0)), M.Term("b", "trapezoid", (1.5, 3.0, 3.5, 4.0),
+                                                               height=0.8)]
+    c = engine.compile(mamdani_one(tri, rules=TWO_RULES))
+    assert c.outputs[0].closed_form[0] == "piecewise_linear"
     x = np.linspace(0.05, 0.95, 7)[:, None]
-    fallback = infer_both(engine.compile(mamdani_one(tri, rules=rules)), x)
-    fine = infer_both(engine.compile(mamdani_one(tri, rules=rules, resolution=200_000)), x)
-    np.testing.assert_allclose(fallback, fine, atol=1e-6)
+    fine = engine.compile(mamdani_one(tri, rules=TWO_RULES, resolution=200_000))
+    np.testing.assert_allclose(infer_both(c, x), infer_both(fine, x), atol=1e-8)
+
+
+def test_exact_mode_falls_back_to_a_fine_grid_without_a_closed_form():
+    bells = [M.Term("a", "bell", (1.0, 0.5, 2.0)), M.Term("b", "gaussian", (3.0, 0.4))]
+    c = engine.compile(mamdani_one(bells, rules=TWO_RULES))
+    assert c.outputs[0].closed_form is None
+    x = np.linspace(0.05, 0.95, 7)[:, None]
+    fine = engine.compile(mamdani_one(bells, rules=TWO_RULES, resolution=200_000))
+    np.testing.assert_allclose(infer_both(c, x), infer_both(fine, x), atol=1e-6)
 
 
 # --- errors -------------------------------------------------------------------------------
@@ -357,3 +370,16 @@ def test_and_without_conjunction_is_an_error():
     block = M.RuleBlock(s.blocks[0].rules, conjunction=None)
     with pytest.raises(UucvError, match="has no conjunction"):
         engine.compile(M.System(s.name, s.kind, s.inputs, s.outputs, (block,)))
+
+
+def test_compile_errors_name_file_line_and_column(tmp_path):
+    src = tmp_path / "bad.fz"
+    src.write_text("line one\n  term bad = wobble 1\n")
+    bad = M.Term("bad", "wobble", (1.0,), pos=M.Pos(2, 14))
+    s = mamdani_one([bad])
+    s = M.System(s.name, s.kind, s.inputs, s.outputs, s.blocks, source=str(src))
+    with pytest.raises(fuzzylang.FuzzyError) as info:
+        engine.compile(s)
+    lines = str(info.value).splitlines()
+    assert lines[0] == f"{src}:2:14: term 'bad': unknown shape 'wobble'"
+    assert lines[1:] == ["  term bad = wobble 1", " " * 13 + "^"]

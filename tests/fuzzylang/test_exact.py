@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fuzzylang import exact
+from fuzzylang import exact, exact_pl, terms
 
 MEANS = np.linspace(-1.0, 1.0, 9)  # the paper's output terms
 SIGMA = 0.1
@@ -109,3 +109,39 @@ def test_rows_are_independent_of_packing():
     together = exact.centroid(W, MEANS, SIGMA, 1.0, -1.0, 1.0)
     alone = [exact.centroid(w[None, :], MEANS, SIGMA, 1.0, -1.0, 1.0)[0] for w in W]
     np.testing.assert_allclose(together, alone, atol=1e-15)
+
+
+# --- piecewise-linear terms (fuzzylang.exact_pl) ------------------------------------------------
+
+
+def brute_pl(W, corners, heights, lo=-1.0, hi=1.0, n=10**6):
+    x = lo + (np.arange(n) + 0.5) * ((hi - lo) / n)
+    mu = np.zeros(n)
+    for k, w in enumerate(W):
+        if w > 0:
+            mu = np.maximum(mu, np.minimum(w, heights[k] * terms.trapezoid(x, *corners[:, k])))
+    return float((x * mu).sum() / mu.sum())
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_piecewise_linear_closed_form_matches_brute_force(seed):
+    rng = np.random.default_rng(seed)
+    k = int(rng.integers(2, 6))
+    a = rng.uniform(-1.0, 0.6, k)
+    widths = rng.uniform(0.05, 0.5, (3, k)) * [[1], [rng.random() > 0.5], [1]]
+    corners = np.vstack([a, a + widths[0], a + widths[:2].sum(0), a + widths.sum(0)])
+    heights = rng.uniform(0.3, 1.0, k)
+    W = rng.random(k)
+    got = exact_pl.centroid(W[None, :], corners, heights, -1.0, 1.0)[0]
+    assert got == pytest.approx(brute_pl(W, corners, heights), abs=1e-9)
+
+
+def test_piecewise_linear_vertical_edges_by_hand():
+    # a rectangle [0.2, 0.6] clipped at 0.5: centroid 0.4; a left shoulder (-1, -1, -1, -0.5)
+    # at full strength is a right triangle: centroid -1 + 0.5 / 3
+    rect = np.array([[0.2], [0.2], [0.6], [0.6]])
+    assert exact_pl.centroid(np.array([[0.5]]), rect, np.ones(1), -1, 1)[0] == pytest.approx(0.4)
+    shoulder = np.array([[-1.0], [-1.0], [-1.0], [-0.5]])
+    got = exact_pl.centroid(np.array([[1.0]]), shoulder, np.ones(1), -1, 1)[0]
+    assert got == pytest.approx(-1 + 0.5 / 3, abs=1e-14)
+    assert np.isnan(exact_pl.centroid(np.zeros((1, 1)), shoulder, np.ones(1), -1, 1)[0])

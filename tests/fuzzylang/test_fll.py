@@ -290,13 +290,6 @@ def test_every_fuzzylite_example_round_trips(fuzzylite_ref):
         assert fll.dumps(second) == text, path.name
 
 
-def _same_nan(system: m.System) -> m.System:
-    """The model compares NaN defaults by identity (inside dataclass tuples): use math.nan."""
-    outputs = tuple(replace(v, default=math.nan) if math.isnan(v.default) else v
-                    for v in system.outputs)
-    return replace(system, outputs=outputs)
-
-
 def test_every_fuzzylite_example_converts_to_fz_and_back(fuzzylite_ref):
     """``uucv fuzzy convert x.fll x.fz``: the .fz text reads back as the same system."""
     import fuzzylang
@@ -304,7 +297,7 @@ def test_every_fuzzylite_example_converts_to_fz_and_back(fuzzylite_ref):
     for path in sorted(fuzzylite_ref.examples_dir().rglob("*.fll")):
         system = fll.read(path)
         again = fuzzylang.loads(fuzzylang.dumps(system), strict=False)
-        assert _same_nan(again) == _same_nan(system), path.name
+        assert again == system, path.name
 
 
 TWO_OUT = """\
@@ -387,3 +380,7 @@ def test_mutated_files_parse_or_raise_fuzzy_error(cuts):
         assert str(exc).startswith("mutated.fll")
     else:
         assert isinstance(system, m.System)
+
+
+def test_byte_order_mark_and_windows_line_ends_are_accepted(demo):
+    assert fll.loads("\ufeff" + FULL.replace("\n", "\r\n")) == demo

@@ -117,6 +117,17 @@ def test_decentralized_followers_use_their_leaders_heading(run_seed):
     assert res.heading_cmd[k, 2] == pytest.approx(F.leader_heading(res.t[k], PAPER_COEFFS))
 
 
+def test_interrupt_keeps_what_was_recorded(paper):
+    def stop_at_5_s(k, total):
+        if k >= 500:
+            raise KeyboardInterrupt
+
+    res = sim.run(paper.with_overrides(duration_s=10.0), progress=stop_at_5_s)
+    assert res.summary["interrupted"] is True
+    assert res.t[-1] == pytest.approx(5.0) and res.fine_t.shape == (500,)
+    assert res.events[-1] == {"t": 5.0, "kind": "interrupted"}
+
+
 PAPER_COEFFS = np.array([0, 0, 4.92560e-4, -9.32321e-6, 6.21961e-8, -1.79360e-10, 1.93572e-13])
 
 

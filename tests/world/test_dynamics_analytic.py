@@ -212,3 +212,18 @@ def test_coulomb_projection_never_reverses_and_removes_at_most_the_impulse(veloc
         assert math.isclose(abs(velocity) - abs(out), impulse, rel_tol=1e-12, abs_tol=1e-12)
     else:  # sticks
         assert out == 0.0
+
+
+def test_spinning_while_sliding_keeps_the_speed_exactly_without_dissipation():
+    # Frictionless, dragless flat ground, r = 5 rad/s: the body frame turns under a constant
+    # fixed-frame velocity, so |(u, v)| stays 2 ft/s and the track stays a straight line.
+    params = dataclasses.replace(P, mu_x0=0.0, mu_y0=0.0, mu_phi0=0.0, drag_coefficient=0.0)
+    fields = plane_world()
+    st0 = S.make_state(x=100.0, y=150.0, yaw=0.0, u=2.0, r=5.0, fields=fields)
+    st, hist = run(st0, [0.0, 0.0], fields, params, 10.0)
+    speed = np.hypot(hist[:, 0, S.U], hist[:, 0, S.V])
+    np.testing.assert_allclose(speed, 2.0, rtol=1e-12)
+    assert abs(st[0, S.Y] - 150.0) < 1e-6 * (st[0, S.X] - 100.0)
+    # Body components rotate at -r: u = 2 cos(r t), to second order in dt.
+    t = np.arange(1, hist.shape[0] + 1) * DT
+    np.testing.assert_allclose(hist[:, 0, S.U], 2.0 * np.cos(5.0 * t), atol=2e-3)

@@ -1,6 +1,7 @@
 """Invariants of the dynamics on random terrain: surface contact, attitude, robustness,
 batch bit-identity, field edges and input checks."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -197,3 +198,32 @@ def test_make_state_rests_on_the_surface():
     np.testing.assert_allclose(e3, terrain.normal(x, y), atol=1e-15)
     np.testing.assert_allclose(st[:, S.NORMAL_FORCE], P.weight_lb * terrain.normal(x, y)[:, 2])
     assert (st[:, S.U:S.R + 1] == 0.0).all() and (st[:, S.EDGE] == 0.0).all()
+
+
+def test_frictionless_sliding_conserves_energy_to_first_order_in_dt():
+    """With friction and drag off and no drive, E = m (u^2 + v^2) / 2 + W Z is constant in
+    continuous time (gravity's work along the slope equals the loss of height, the v r / u r
+    terms do no work); semi-implicit Euler drifts by O(dt), so halving dt halves the drift."""
+    params = dataclasses.replace(P, mu_x0=0.0, mu_y0=0.0, mu_phi0=0.0, drag_coefficient=0.0)
+    fields = Fields(build_field(random_terrain_spec(4)), build_field(flat_spec(value=1.0)))
+    rng = np.random.default_rng(0)
+    n = 30
+    st0 = S.make_state(x=rng.uniform(150, 350, n), y=rng.uniform(100, 200, n),
+                       yaw=rng.uniform(-3, 3, n), u=rng.uniform(-2, 2, n),
+                       v=rng.uniform(-1, 1, n), r=rng.uniform(-0.5, 0.5, n), fields=fields)
+
+    def energy(s):
+        return 0.5 * params.mass_slug * (s[:, S.U] ** 2 + s[:, S.V] ** 2) + (
+            params.weight_lb * s[:, S.Z])
+
+    drift = {}
+    for dt in (0.01, 0.005):
+        s, hit = st0, np.zeros(n, dtype=bool)
+        for _ in range(round(8.0 / dt)):
+            s = step(s, np.zeros((n, 2)), fields, params, dt)
+            hit |= S.edge_mask(s)  # the edge takes the kinetic energy: leave those out
+        drift[dt] = np.abs(energy(s) - energy(st0))[~hit]
+    assert (~hit).sum() >= n // 2
+    scale = params.weight_lb * 30.0  # the terrain's full potential-energy range, lb ft
+    assert drift[0.01].max() < 0.01 * scale
+    assert 1.7 < drift[0.01].max() / drift[0.005].max() < 2.3

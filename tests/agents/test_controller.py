@@ -1,0 +1,213 @@
+"""The PID + ANNFL controller: its algebra by hand, its file format, and its behaviour on the
+real dynamics of world.dynamics (step responses, windup, the formation's command pattern)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from agents import design_model as dm
+from agents.controller import (
+    I_HEADING,
+    N_GAINS,
+    WIDTH,
+    ControllerConfig,
+    GainsError,
+    PlantModel,
+    allocate_tracks,
+    control_law,
+    control_step,
+    init_controller,
+    wrap_angle,
+)
+from uucv.errors import UucvError
+from world import state as S
+from world.vehicle import VehicleParams
+
+ROOT = Path(__file__).resolve().parents[2]
+GAINS_FILE = ROOT / "missions/gains/paper.yaml"
+VEHICLE = VehicleParams()
+FRICTIONS = (0.5, 0.75, 1.0, 1.25, 1.5)
+SLOPES_DEG = (0.0, 18.0, 36.0)  # 36 deg: the steepest slope of missions/paper.yaml's terrain
+
+
+@pytest.fixture(scope="module")
+def adaptive() -> ControllerConfig:
+    return ControllerConfig.from_files(GAINS_FILE)
+
+
+def _plain(gains=None, **kw) -> ControllerConfig:
+    g = np.array([100.0, 50.0, 20.0, 20.0, 20.0, 0.0, 1.0, 1.0]) if gains is None else gains
+    return ControllerConfig(fixed_gains=g, plant=PlantModel(), adaptive=False, **kw)
+
+
+# --- algebra ---------------------------------------------------------------------------------
+
+def test_wrap_angle_into_minus_pi_pi():
+    got = wrap_angle(np.array([np.pi, -np.pi, 1.5 * np.pi, 2 * np.pi + 0.1, -0.3]))
+    assert np.allclose(got, [np.pi, np.pi, -0.5 * np.pi, 0.1, -0.3])
+
+
+def test_track_allocation_by_hand():
+    # F = 20 lb, M = 8 lb ft, b = 1.6 ft: F_L = 10 - 5, F_R = 10 + 5
+    assert allocate_tracks(np.array([20.0]), np.array([8.0]), 1.6).tolist() == [[5.0, 15.0]]
+
+
+def _law(e_psi, e_u, integrals=(0.0, 0.0), cfg=None):
+    cfg = cfg or _plain()
+    gains = np.broadcast_to(cfg.fixed_gains, (1, N_GAINS))
+    return control_law(np.array([integrals], float), np.array([e_psi]), np.zeros(1),
+                       np.array([e_u]), np.zeros(1), gains, cfg, 0.01)
+
+
+def test_saturation_gives_the_heading_priority():
+    # M = 100 * 3 = 300 lb ft > b F_max = 120: clipped; nothing left for the surge force
+    _, surge, moment = _law(3.0, 10.0)
+    assert moment[0] == pytest.approx(120.0) and surge[0] == pytest.approx(0.0)
+    # M = 100 * 0.6 = 60 lb ft: M / b = 37.5 lb per track, room for 2 (75 - 37.5) = 75 lb
+    _, surge, moment = _law(0.6, 10.0)
+    assert moment[0] == pytest.approx(60.0) and surge[0] == pytest.approx(75.0)
+    forces = allocate_tracks(surge, moment, 1.6)
+    assert np.all(np.abs(forces) <= 75.0 + 1e-12)
+
+
+def test_integrators_freeze_while_saturated_in_the_error_direction():
+    new, _, _ = _law(3.0, 10.0, integrals=(5.0, 5.0))
+    assert new[0].tolist() == [5.0, 5.0]  # both outputs saturated, errors push further
+    new, _, _ = _law(0.1, 0.1, integrals=(5.0, 5.0))
+    # unsaturated: I += Ki e dt
+    assert new[0] == pytest.approx([5.0 + 50.0 * 0.1 * 0.01, 5.0 + 20.0 * 0.1 * 0.01])
+
+
+def test_integrators_are_clamped():
+    cfg = _plain(integral_limit_heading=1.0, integral_limit_speed=2.0)
+    new, _, _ = _law(0.1, 0.1, integrals=(0.9999, 1.9999), cfg=cfg)
+    assert new[0].tolist() == [1.0, 2.0]
+
+
+def test_batch_equals_single_rows(adaptive):
+    fields = dm.plane_fields(0.8, np.deg2rad(10.0))
+    n = 7
+    rng = np.random.default_rng(0)
+    state = S.make_state(x=rng.uniform(50, 450, n), y=rng.uniform(50, 250, n),
+                         yaw=rng.uniform(-3, 3, n), u=rng.uniform(0, 2, n),
+                         r=rng.uniform(-0.5, 0.5, n), fields=fields)
+    cst = init_controller(n, adaptive)
+    cst[:, 2] = rng.uniform(0.5, 1.5, n)  # different friction estimates
+    heading, speed = rng.uniform(-3, 3, n), rng.uniform(0.5, 2, n)
+    batch_c, batch_f = control_step(cst, state, heading, speed, adaptive, 0.01)
+    for k in range(n):
+        c, f = control_step(cst[k:k + 1], state[k:k + 1], heading[k:k + 1], speed[k:k + 1],
+                            adaptive, 0.01)
+        assert np.allclose(c, batch_c[k:k + 1], rtol=1e-12, atol=1e-12)
+        assert np.allclose(f, batch_f[k:k + 1], rtol=1e-12, atol=1e-12)
+    assert batch_c.shape == (n, WIDTH) and batch_f.shape == (n, 2)
+    assert np.all(np.abs(batch_f) <= VEHICLE.max_track_force_lb + 1e-9)
+
+
+# --- the gains file --------------------------------------------------------------------------
+
+def test_committed_gains_load(adaptive):
+    assert adaptive.adaptive and adaptive.annfl is not None
+    assert adaptive.fixed_gains.shape == (N_GAINS,) and np.all(adaptive.fixed_gains >= 0)
+    fixed = ControllerConfig.from_files(GAINS_FILE, adaptive=False)
+    assert not fixed.adaptive
+    assert np.array_equal(fixed.fixed_gains, adaptive.fixed_gains)
+
+
+@pytest.mark.parametrize("edit, field", [
+    (lambda t: t.replace("format: uucv-gains/1", "format: other"), "format"),
+    (lambda t: t.replace("  kp_heading:", "  kp_headingX:"), "fixed_gains.kp_headingX"),
+    (lambda t: t.replace("  ki_speed:", "  ki_speed: oops\n  unused:"), "fixed_gains"),
+    (lambda t: t.replace("annfl: ../rules/annfl_paper.fz", "annfl: nowhere.fz"), "nowhere.fz"),
+    (lambda t: t + "\n  : [unbalanced", "not valid YAML"),
+])
+def test_bad_gains_files_name_the_file_and_field(tmp_path, edit, field):
+    (tmp_path / "rules").mkdir()
+    (tmp_path / "rules/annfl_paper.fz").write_text(
+        (ROOT / "missions/rules/annfl_paper.fz").read_text())
+    (tmp_path / "gains").mkdir()
+    bad = tmp_path / "gains/paper.yaml"
+    bad.write_text(edit(GAINS_FILE.read_text()))
+    with pytest.raises(UucvError) as err:
+        ControllerConfig.from_files(bad)
+    message = str(err.value).splitlines()[0]
+    assert field in message and ("paper.yaml" in message or "nowhere.fz" in message)
+
+
+def test_missing_gains_file(tmp_path):
+    with pytest.raises(GainsError, match="missing.yaml: cannot read"):
+        ControllerConfig.from_files(tmp_path / "missing.yaml")
+
+
+# --- behaviour on the real dynamics ----------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def step_table(adaptive):
+    """metrics[friction, slope, controller (fixed, adaptive), METRIC_NAMES]."""
+    fixed = adaptive.with_mode(False)
+    test = dm.StepTest()
+    return np.array([[dm.real_step_metrics([(fixed, 1), (adaptive, 1)], VEHICLE, s,
+                                           np.deg2rad(a), test)
+                      for a in SLOPES_DEG] for s in FRICTIONS])
+
+
+def test_adaptive_is_no_worse_than_fixed_anywhere(step_table):
+    fixed, adaptive = step_table[:, :, 0], step_table[:, :, 1]
+    # no worse: within 0.1 % (the estimator's start-up transient) plus 1e-6
+    assert np.all(adaptive <= fixed * (1 + 1e-3) + 1e-6)
+
+
+def test_adaptive_is_clearly_better_at_the_extremes(step_table):
+    fixed, adaptive = step_table[:, :, 0], step_table[:, :, 1]
+    for i in (0, len(FRICTIONS) - 1):  # multipliers 0.5 and 1.5
+        # summed heading + speed IAE improves by at least 5 % on every slope
+        iae_f = fixed[i, :, 0] / fixed[2, :, 0] + fixed[i, :, 2] / fixed[2, :, 2]
+        iae_a = adaptive[i, :, 0] / fixed[2, :, 0] + adaptive[i, :, 2] / fixed[2, :, 2]
+        assert np.all(iae_a <= 0.95 * iae_f), (FRICTIONS[i], iae_f, iae_a)
+
+
+def test_step_responses_are_sane(step_table):
+    # 30 deg heading step: IAE below a 1 s lag (0.52 rad s), overshoot below 15 %;
+    # 0 -> 1.5 ft/s from rest: IAE below a 0.5 s lag (0.75 ft), overshoot below 15 %
+    assert np.all(step_table[..., 0] < np.deg2rad(30.0))
+    assert np.all(step_table[..., 1] < 0.15)
+    assert np.all(step_table[..., 2] < 0.75)
+    assert np.all(step_table[..., 3] < 0.15)
+
+
+@pytest.mark.parametrize("friction", [0.5, 1.5])
+def test_large_saturated_heading_step_does_not_overshoot_wildly(adaptive, friction):
+    """A 170 deg step saturates the tracks for most of the turn; anti-windup keeps the
+    overshoot under 10 deg and the heading inside +-2 deg of the command 5 s after the step."""
+    target = np.deg2rad(170.0)
+    for cfg in (adaptive, adaptive.with_mode(False)):
+        t, st, cs = dm.run_closed_loop([(cfg, 1)], dm.plane_fields(friction, 0.0), VEHICLE,
+                                       lambda t: target if t >= 1.0 else 0.0, lambda t: 1.0,
+                                       duration=7.0, dt=0.01)
+        err = st[:, 0, S.YAW] - target
+        after = t > 1.0
+        assert err[after].max() < np.deg2rad(10.0)
+        assert np.all(np.abs(err[t > 6.0]) < np.deg2rad(2.0))
+        # the tracks did saturate, and the integrator stayed inside its clamp
+        assert np.abs(cs[:, 0, I_HEADING]).max() <= cfg.integral_limit_heading
+
+
+@pytest.mark.parametrize("friction", [0.5, 1.0, 1.5])
+def test_formation_command_pattern_is_tracked(adaptive, friction):
+    """Heading changes of up to 30 deg and speeds 0.5-2 ft/s at a 1 s guidance period: at the
+    end of each period the heading is within 3 deg RMS (6 deg max) and the speed within
+    0.05 ft/s RMS of the command."""
+    rng = np.random.default_rng(11)
+    heading = np.cumsum(rng.uniform(-np.pi / 6, np.pi / 6, 20))
+    speed = rng.uniform(0.5, 2.0, 20)
+    t, st, _ = dm.run_closed_loop([(adaptive, 1)], dm.plane_fields(friction, 0.0), VEHICLE,
+                                  lambda t: heading[int(t)], lambda t: speed[int(t)],
+                                  duration=20.0, dt=0.01)
+    ends = np.arange(99, 2000, 100)  # last control step of each period
+    e_h = np.rad2deg(st[ends, 0, S.YAW] - heading[np.arange(20)])
+    e_u = st[ends, 0, S.U] - speed
+    assert np.sqrt(np.mean(e_h ** 2)) < 3.0 and np.abs(e_h).max() < 6.0
+    assert np.sqrt(np.mean(e_u ** 2)) < 0.05

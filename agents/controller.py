@@ -58,8 +58,10 @@ STATE_COLUMNS: tuple[str, ...] = (
     "u_free",             # ft/s, predicted friction- and drag-free surge speed after the step
     "r_free",             # rad/s, predicted friction- and drag-free yaw rate after the step
     "primed",             # 1 once the previous-step columns hold a real step
+    "informed",           # 1 once the estimator has used a measurement (0: mu_hat is the prior)
 )
-I_HEADING, I_SPEED, MU_HAT, MU_COV, U_PREV, R_PREV, ACCEL, U_FREE, R_FREE, PRIMED = range(10)
+(I_HEADING, I_SPEED, MU_HAT, MU_COV, U_PREV, R_PREV, ACCEL, U_FREE, R_FREE, PRIMED,
+ INFORMED) = range(11)
 WIDTH = len(STATE_COLUMNS)
 
 
@@ -173,11 +175,18 @@ def init_controller(n: int, cfg: ControllerConfig) -> np.ndarray:
     return cst
 
 
-def scheduled_gains(mu_hat: np.ndarray, cfg: ControllerConfig) -> np.ndarray:
-    """Gains in effect, float[N, 8]: fixed, plus the ANNFL deltas in adaptive mode."""
+def scheduled_gains(mu_hat: np.ndarray, cfg: ControllerConfig,
+                    informed: np.ndarray | None = None) -> np.ndarray:
+    """Gains in effect, float[N, 8]: fixed, plus the ANNFL deltas in adaptive mode.
+
+    Rows whose estimate is still the prior (``informed`` False: the vehicle has not yet slid
+    along any axis) run the fixed controller: without information the nominal design is the
+    right one, and the ANNFL's value at the prior would be a guess.
+    """
     gains = np.broadcast_to(np.asarray(cfg.fixed_gains, dtype=float), (mu_hat.shape[0], N_GAINS))
     if cfg.adaptive and cfg.annfl is not None:
-        gains = gains + cfg.annfl(mu_hat)
+        delta = cfg.annfl(mu_hat)
+        gains = gains + (delta if informed is None else delta * informed[:, None])
     return np.maximum(gains, 0.0)
 
 
@@ -276,7 +285,7 @@ def gravity_in_body(roll, pitch, yaw, weight: float):
 
 
 def _estimate(cst, u, r, normal_force, cfg: ControllerConfig, dt):
-    """Update (mu_hat, cov) from the step that just ended; held on the first step."""
+    """Update (mu_hat, cov, informed) from the step that just ended; held on the first step."""
     p, ec = cfg.plant, cfg.estimator
     primed = cst[:, PRIMED] > 0.5
     surge = friction_regression(cst[:, U_FREE], u, cst[:, U_PREV], normal_force,
@@ -288,7 +297,8 @@ def _estimate(cst, u, r, normal_force, cfg: ControllerConfig, dt):
                               min_speed=ec.min_yaw_rate)
     surge = (surge[0], surge[1], surge[2] & primed)
     yaw = (yaw[0], yaw[1], yaw[2] & primed)
-    return update_estimate(cst[:, MU_HAT], cst[:, MU_COV], surge, yaw, ec)
+    informed = (cst[:, INFORMED] > 0.5) | surge[2] | yaw[2]
+    return (*update_estimate(cst[:, MU_HAT], cst[:, MU_COV], surge, yaw, ec), informed)
 
 
 def feedforward(mu_hat, normal_force, gravity_surge, speed_cmd, gains,
@@ -345,14 +355,15 @@ def control_step(
     yaw, u, v, r = state[:, S.YAW], state[:, S.U], state[:, S.V], state[:, S.R]
     g_x, _, n_static = gravity_in_body(state[:, S.ROLL], state[:, S.PITCH], yaw, p.weight)
     n_f = state[:, S.NORMAL_FORCE] if S.WIDTH > S.NORMAL_FORCE else n_static
-    mu_hat, mu_cov = _estimate(cst, u, r, n_f, cfg, dt)
+    mu_hat, mu_cov, informed = _estimate(cst, u, r, n_f, cfg, dt)
     primed = cst[:, PRIMED] > 0.5
     raw_accel = np.where(primed, (u - cst[:, U_PREV]) / dt, 0.0)
     accel = cst[:, ACCEL] + dt / (cfg.accel_filter_tau + dt) * (raw_accel - cst[:, ACCEL])
     heading_error = wrap_angle(np.broadcast_to(heading_cmd, (n,)) - yaw)
     speed_error = np.broadcast_to(speed_cmd, (n,)) - u
-    gains = scheduled_gains(mu_hat, cfg)
-    ff = feedforward(mu_hat, n_f, g_x, np.broadcast_to(speed_cmd, (n,)), gains, cfg)
+    gains = scheduled_gains(mu_hat, cfg, informed)
+    mu_ff = np.where(informed, mu_hat, cfg.estimator.initial)
+    ff = feedforward(mu_ff, n_f, g_x, np.broadcast_to(speed_cmd, (n,)), gains, cfg)
     integrals, surge, moment = control_law(
         cst[:, [I_HEADING, I_SPEED]], heading_error, r, speed_error, accel, gains, cfg, dt, ff
     )
@@ -362,7 +373,7 @@ def control_step(
     new[:, U_PREV], new[:, R_PREV], new[:, ACCEL] = u, r, accel
     new[:, U_FREE] = u + dt * (v * r + (surge + g_x) / p.mass)
     new[:, R_FREE] = r + dt * moment / p.inertia
-    new[:, PRIMED] = 1.0
+    new[:, PRIMED], new[:, INFORMED] = 1.0, informed
     return new, allocate_tracks(surge, moment, cfg.plant.track_gauge)
 
 

@@ -211,24 +211,35 @@ def _weights(spec: TuneSpec, goals: np.ndarray) -> np.ndarray:
 
 
 def design_fixed(spec: TuneSpec, progress: Progress | None = None):
-    """Stage 1: the fixed PID gains at nominal friction. Returns ``(gains[8], PointReport)``."""
+    """Stage 1: the fixed PID gains at nominal friction. Returns ``(gains[8], PointReport)``.
+
+    Two goal-attainment passes: the first towards the specified goals (fractions of the
+    pole-placement start), the second from there with the goals set to what the first
+    achieved.  Goal attainment only guarantees *weak* Pareto optimality (objectives whose
+    constraints are not active may keep slack); the second pass takes that slack up, so the
+    nominal design is one the delta-gains cannot improve at nominal friction.
+    """
     k0 = start_gains(spec.plant, spec.start_bandwidth)
     problem = _Problem(k0, 1.0, spec, _config(spec, k0))
     j_start = problem.values_and_jacobian(np.zeros(N_GAINS))[0].copy()
     goals = j_start * np.asarray(spec.goal_factors)
-    if progress:
-        progress("fixed", 0, 1, "goal attainment at friction 1.0")
-    res = goal_attainment(problem, np.zeros(N_GAINS), goals, _weights(spec, goals),
-                          y_bounds=_y_bounds(spec, stage=1), maxiter=spec.maxiter)
-    gains = k0 * np.exp(res.x[:N_GAINS])
+    y = np.zeros(N_GAINS)
+    for npass in (1, 2):
+        if progress:
+            progress("fixed", npass - 1, 2, f"goal attainment pass {npass} at friction 1.0")
+        res = goal_attainment(problem, y, goals, _weights(spec, goals),
+                              y_bounds=_y_bounds(spec, stage=1), maxiter=spec.maxiter)
+        y = res.x[:N_GAINS]
+        if progress:
+            progress("fixed", npass, 2, f"status {res.status} ({res.message}), "
+                     f"{res.nit} iterations, gamma {res.x[N_GAINS]:+.3f}")
+        goals = problem.values_and_jacobian(y)[0].copy()
+    gains = k0 * np.exp(y)
     j = dm.evaluate(gains, 1.0, spec.test, _config(spec, gains), smooth=False)[0]
+    j0 = dm.evaluate(k0, 1.0, spec.test, _config(spec, k0), smooth=False)[0]
     report = PointReport(1.0, bool(res.success), int(res.status), str(res.message),
                          int(res.nit), float(res.x[N_GAINS]),
-                         "optimum" if res.success else "last_iterate", tuple(j),
-                         tuple(dm.evaluate(k0, 1.0, spec.test, _config(spec, k0),
-                                           smooth=False)[0]))
-    if progress:
-        progress("fixed", 1, 1, f"status {res.status} ({res.message}), gamma {res.x[N_GAINS]:+.3f}")
+                         "optimum" if res.success else "last_iterate", tuple(j), tuple(j0))
     return gains, report
 
 

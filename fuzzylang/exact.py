@@ -67,8 +67,13 @@ def pack_active(W: np.ndarray, means: np.ndarray) -> tuple[np.ndarray, np.ndarra
     return packed_w, packed_m
 
 
-def centroid(W: np.ndarray, means, sigma: float, height: float, lo: float, hi: float):
+def centroid(W: np.ndarray, means, sigma: float, height: float, lo: float, hi: float,
+             implication: str = "min"):
     """Exact centroid of ``max_k min(W_k, height * g_k)`` over ``[lo, hi]``.
+
+    With ``implication="product"`` the set is ``max_k W_k height g_k`` instead: scaled
+    gaussians of one sigma also cross once per pair, at
+    ``mid + sigma^2 ln(W_j / W_k) / (m_k - m_j)``, and have no plateau.
 
     Args:
         W: float[N, K] activation degrees in [0, 1], columns in ascending-mean order.
@@ -76,24 +81,35 @@ def centroid(W: np.ndarray, means, sigma: float, height: float, lo: float, hi: f
         sigma: common standard deviation of the terms (output units, > 0).
         height: common term height (dimensionless, > 0).
         lo, hi: output universe (output units).
+        implication: "min" (clipping) or "product" (scaling).
 
     Returns:
         float[N] centroid (output units); NaN where every degree is 0.
     """
     W, m = pack_active(np.asarray(W, dtype=float), np.asarray(means, dtype=float))
+    product = implication == "product"
     with np.errstate(all="ignore"):
-        d = sigma * np.sqrt(np.maximum(0.0, 2.0 * (math.log(height) - np.log(W))))  # [A, N]
+        log_w = np.log(W)
+        d = np.zeros_like(W) if product else (
+            sigma * np.sqrt(np.maximum(0.0, 2.0 * (math.log(height) - log_w))))  # [A, N]
         left = np.full_like(W, lo)  # L_k = max(lo, max_{j<k} s_jk)
         right = np.full_like(W, hi)  # R_j = min(hi, min_{k>j} s_jk)
         A = W.shape[0]
         for j in range(A):
             for k in range(j + 1, A):
                 mid = 0.5 * (m[j] + m[k])
-                s = np.where(W[j] >= W[k], np.maximum(mid, m[j] + d[k]),
-                             np.minimum(mid, m[k] - d[j]))
+                if product:
+                    s = mid + sigma * sigma * (log_w[j] - log_w[k]) / (m[k] - m[j])
+                    # a spare slot (W = 0, any mean) loses; equal means: the larger W wins
+                    undefined = (W[k] == 0.0) | (W[j] == 0.0) | ~np.isfinite(s)
+                    s = np.where(undefined, np.where(W[j] >= W[k], np.inf, -np.inf), s)
+                else:
+                    s = np.where(W[j] >= W[k], np.maximum(mid, m[j] + d[k]),
+                                 np.minimum(mid, m[k] - d[j]))
                 np.minimum(right[j], s, out=right[j])
                 np.maximum(left[k], s, out=left[k])
-        area, moment = _clipped_gaussian_integral(left, right, W, m, d, sigma, height)
+        gain = W if product else 1.0
+        area, moment = _clipped_gaussian_integral(left, right, W, m, d, sigma, height, gain)
         return moment.sum(axis=0) / area.sum(axis=0)
 
 
@@ -116,8 +132,11 @@ def _erf_diff_one(u: float, v: float) -> float:
     return math.erfc(u) - math.erfc(v)
 
 
-def _clipped_gaussian_integral(a, b, W, m, d, sigma, height):
-    """Area and first moment of ``min(W, height g)`` over ``[a, b]`` (elementwise; a >= b -> 0)."""
+def _clipped_gaussian_integral(a, b, W, m, d, sigma, height, gain=1.0):
+    """Area and first moment of ``min(W, gain height g)`` over ``[a, b]`` (a >= b -> 0).
+
+    ``d`` is the plateau half-width (0: no plateau); ``gain`` scales the gaussian tails.
+    """
     p_lo, p_hi = m - d, m + d  # plateau
     t1 = np.minimum(b, p_lo)  # left tail [a, t1]
     t2 = np.maximum(a, p_hi)  # right tail [t2, b]
@@ -135,12 +154,13 @@ def _clipped_gaussian_integral(a, b, W, m, d, sigma, height):
     plateau_area = np.where(plateau > 0.0, W * plateau, 0.0)
     plateau_mid = 0.5 * (np.minimum(b, p_hi) + np.maximum(a, p_lo))
     plateau_mom = np.where(plateau > 0.0, plateau_area * plateau_mid, 0.0)
-    area = k_area * tail_area + plateau_area
-    moment = m * k_area * tail_area + k_mom * tail_mom + plateau_mom
+    area = gain * k_area * tail_area + plateau_area
+    moment = gain * (m * k_area * tail_area + k_mom * tail_mom) + plateau_mom
     return area, moment
 
 
-def centroid_one(W, means, sigma: float, height: float, lo: float, hi: float) -> float:
+def centroid_one(W, means, sigma: float, height: float, lo: float, hi: float,
+                 implication: str = "min") -> float:
     """:func:`centroid` for one point: ``W`` and ``means`` are sequences of the active terms.
 
     ``W`` must hold positive degrees only, in ascending-mean order (``means`` likewise).
@@ -149,15 +169,23 @@ def centroid_one(W, means, sigma: float, height: float, lo: float, hi: float) ->
     n = len(W)
     if n == 0:
         return math.nan
+    product = implication == "product"
     log_h = math.log(height)
-    d = [sigma * math.sqrt(max(0.0, 2.0 * (log_h - math.log(w)))) for w in W]
+    log_w = [math.log(w) for w in W]
+    d = [0.0] * n if product else [sigma * math.sqrt(max(0.0, 2.0 * (log_h - lw)))
+                                   for lw in log_w]
     left = [lo] * n
     right = [hi] * n
     for j in range(n):
         wj, mj = W[j], means[j]
         for k in range(j + 1, n):
             mid = 0.5 * (mj + means[k])
-            if wj >= W[k]:
+            if product:
+                if means[k] > mj:
+                    s = mid + sigma * sigma * (log_w[j] - log_w[k]) / (means[k] - mj)
+                else:
+                    s = math.inf if wj >= W[k] else -math.inf
+            elif wj >= W[k]:
                 s = mj + d[k]
                 if s < mid:
                     s = mid
@@ -179,22 +207,23 @@ def centroid_one(W, means, sigma: float, height: float, lo: float, hi: float) ->
         if a >= b:
             continue
         w, mj, dj = W[j], means[j], d[j]
+        gain = w if product else 1.0
         p_lo, p_hi = mj - dj, mj + dj
         if a < p_lo:  # left tail [a, min(b, p_lo)]
             t = b if b < p_lo else p_lo
             za, zt = (a - mj) * scale, (t - mj) * scale
-            ta = k_area * erf_diff(za, zt)
+            ta = gain * k_area * erf_diff(za, zt)
             area += ta
-            moment += mj * ta + k_mom * (exp_(-za * za) - exp_(-zt * zt))
+            moment += mj * ta + gain * k_mom * (exp_(-za * za) - exp_(-zt * zt))
         if b > p_hi:  # right tail [max(a, p_hi), b]
             t = a if a > p_hi else p_hi
             zt, zb = (t - mj) * scale, (b - mj) * scale
-            tb = k_area * erf_diff(zt, zb)
+            tb = gain * k_area * erf_diff(zt, zb)
             area += tb
-            moment += mj * tb + k_mom * (exp_(-zt * zt) - exp_(-zb * zb))
+            moment += mj * tb + gain * k_mom * (exp_(-zt * zt) - exp_(-zb * zb))
         u = a if a > p_lo else p_lo
         v = b if b < p_hi else p_hi
-        if v > u:
+        if v > u and not product:
             area += w * (v - u)
             moment += w * (v - u) * 0.5 * (u + v)
     return moment / area if area > 0.0 else math.nan

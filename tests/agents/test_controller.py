@@ -11,6 +11,8 @@ import pytest
 from agents import design_model as dm
 from agents.controller import (
     I_HEADING,
+    INFORMED,
+    MU_HAT,
     N_GAINS,
     WIDTH,
     ControllerConfig,
@@ -95,7 +97,8 @@ def test_batch_equals_single_rows(adaptive):
                          yaw=rng.uniform(-3, 3, n), u=rng.uniform(0, 2, n),
                          r=rng.uniform(-0.5, 0.5, n), fields=fields)
     cst = init_controller(n, adaptive)
-    cst[:, 2] = rng.uniform(0.5, 1.5, n)  # different friction estimates
+    cst[:, MU_HAT] = rng.uniform(0.5, 1.5, n)  # different friction estimates
+    cst[:, INFORMED] = 1.0
     heading, speed = rng.uniform(-3, 3, n), rng.uniform(0.5, 2, n)
     batch_c, batch_f = control_step(cst, state, heading, speed, adaptive, 0.01)
     for k in range(n):

@@ -15,13 +15,15 @@ MEANS = np.linspace(-1.0, 1.0, 9)  # the paper's output terms
 SIGMA = 0.1
 
 
-def brute_centroid(W, means=MEANS, sigma=SIGMA, height=1.0, lo=-1.0, hi=1.0, n=10**6):
-    """Midpoint rule on n divisions of max_k min(W_k, height g_k)."""
+def brute_centroid(W, means=MEANS, sigma=SIGMA, height=1.0, lo=-1.0, hi=1.0, n=10**6,
+                   implication="min"):
+    """Midpoint rule on n divisions of max_k min(W_k, height g_k) (or max_k W_k height g_k)."""
     x = lo + (np.arange(n) + 0.5) * ((hi - lo) / n)
     mu = np.zeros(n)
     for w, m in zip(W, means, strict=True):
         if w > 0:
-            mu = np.maximum(mu, np.minimum(w, height * np.exp(-((x - m) ** 2) / (2 * sigma**2))))
+            g = height * np.exp(-((x - m) ** 2) / (2 * sigma**2))
+            mu = np.maximum(mu, w * g if implication == "product" else np.minimum(w, g))
     area = mu.sum()
     return float((x * mu).sum() / area) if area > 0 else math.nan
 
@@ -53,6 +55,18 @@ def test_closed_form_matches_brute_force(name):
     W = CASES[name]
     got = exact.centroid(W[None, :], MEANS, SIGMA, 1.0, -1.0, 1.0)[0]
     assert got == pytest.approx(brute_centroid(W), abs=1e-9)
+
+
+@pytest.mark.parametrize("name", ["one active term", "ties between neighbours", "all equal",
+                                  "far apart", "tall next to short", "random 0", "random 1"])
+def test_product_implication_closed_form_matches_brute_force(name):
+    W = CASES[name]
+    got = exact.centroid(W[None, :], MEANS, SIGMA, 1.0, -1.0, 1.0, implication="product")[0]
+    assert got == pytest.approx(brute_centroid(W, implication="product"), abs=1e-9)
+    active = W > 0
+    one = exact.centroid_one(list(W[active]), list(MEANS[active]), SIGMA, 1.0, -1.0, 1.0,
+                             implication="product")
+    assert one == pytest.approx(got, abs=1e-13)
 
 
 def test_zero_strength_everywhere_is_nan():

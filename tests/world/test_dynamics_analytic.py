@@ -223,7 +223,8 @@ def test_spinning_while_sliding_keeps_the_speed_exactly_without_dissipation():
     st, hist = run(st0, [0.0, 0.0], fields, params, 10.0)
     speed = np.hypot(hist[:, 0, S.U], hist[:, 0, S.V])
     np.testing.assert_allclose(speed, 2.0, rtol=1e-12)
-    assert abs(st[0, S.Y] - 150.0) < 1e-6 * (st[0, S.X] - 100.0)
+    assert math.isclose(st[0, S.X], 120.0, abs_tol=1e-9)  # 2 ft/s for 10 s along +X
+    assert math.isclose(st[0, S.Y], 150.0, abs_tol=1e-9)
     # Body components rotate at -r: u = 2 cos(r t), to second order in dt.
     t = np.arange(1, hist.shape[0] + 1) * DT
     np.testing.assert_allclose(hist[:, 0, S.U], 2.0 * np.cos(5.0 * t), atol=2e-3)

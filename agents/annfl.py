@@ -163,3 +163,18 @@ def delta_gain_function(system: fm.System, output_names: tuple[str, ...]):
         return np.asarray(fuzzylang.infer(engine, x))[:, order]
 
     return delta_gains
+
+
+def load_delta_gains(path, output_names: tuple[str, ...], *, error=ValueError):
+    """Load an ANNFL rule file and return its delta-gain function (see
+    :func:`delta_gain_function`); ``error`` is raised, naming the file, for a missing input or
+    output.  fuzzylang's own errors (syntax, unknown names) pass through."""
+    import fuzzylang
+
+    system = fuzzylang.load(str(path))
+    if INPUT_NAME not in system.input_names:
+        raise error(f"{path}: input {INPUT_NAME!r}: missing")
+    missing = [n for n in output_names if n not in system.output_names]
+    if missing:
+        raise error(f"{path}: output {missing[0]!r}: missing")
+    return delta_gain_function(system, output_names)

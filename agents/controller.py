@@ -385,17 +385,15 @@ class GainsError(UucvError):
 GAINS_FORMAT = "uucv-gains/1"
 
 
-def _field(path, data: dict, key: str, kind=float):
-    """``data[key]`` converted by ``kind``, or a GainsError naming ``path: key``."""
+def _field(path, data: dict, key: str, where: str):
+    """``float(data[key])``, or a GainsError naming ``path: where.key``."""
+    name = f"{where}.{key}" if where else key
     if not isinstance(data, dict) or key not in data:
-        raise GainsError(f"{path}: {key}: missing")
-    try:
-        value = kind(data[key])
-    except (TypeError, ValueError):
-        raise GainsError(f"{path}: {key}: expected a number, got {data[key]!r}") from None
-    if kind is float and not np.isfinite(value):
-        raise GainsError(f"{path}: {key}: expected a finite number, got {data[key]!r}")
-    return value
+        raise GainsError(f"{path}: {name}: missing")
+    value = data[key]
+    if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
+        raise GainsError(f"{path}: {name}: expected a finite number, got {value!r}")
+    return float(value)
 
 
 def _section(path, data: dict, key: str, names, optional=True) -> dict:
@@ -406,7 +404,7 @@ def _section(path, data: dict, key: str, names, optional=True) -> dict:
     unknown = sorted(set(sec) - set(names))
     if unknown:
         raise GainsError(f"{path}: {key}.{unknown[0]}: unknown field")
-    return {k: _field(path, sec, k) for k in names if k in sec}
+    return {k: _field(path, sec, k, key) for k in names if k in sec}
 
 
 def _load_config(cls, gains_yaml, annfl_fz, *, adaptive, plant):
@@ -449,13 +447,6 @@ def _load_config(cls, gains_yaml, annfl_fz, *, adaptive, plant):
 
 def _load_annfl(annfl_fz):
     """The ANNFL delta-gain function of a rule file (fuzzylang errors pass through)."""
-    import fuzzylang
-    from agents.annfl import INPUT_NAME, delta_gain_function
+    from agents.annfl import load_delta_gains
 
-    system = fuzzylang.load(str(annfl_fz))
-    if INPUT_NAME not in system.input_names:
-        raise GainsError(f"{annfl_fz}: input {INPUT_NAME!r}: missing")
-    missing = [n for n in DELTA_NAMES if n not in system.output_names]
-    if missing:
-        raise GainsError(f"{annfl_fz}: output {missing[0]!r}: missing")
-    return delta_gain_function(system, DELTA_NAMES)
+    return load_delta_gains(annfl_fz, DELTA_NAMES, error=GainsError)

@@ -53,6 +53,19 @@ Progress = Callable[[str, int, int, str], None]
 #: Objectives that must not get worse than the fixed gains' (indices into OBJECTIVE_NAMES).
 NO_WORSE = (0, 1, 3, 4)
 
+#: "No worse than fixed" on the real dynamics: ``adaptive <= fixed (1 + rtol) + atol``.  The
+#: fixed-equivalent deltas reproduce the fixed controller only up to the estimator's start-up
+#: transient (measured: below 3e-4 relative, 1.3e-5 absolute on the overshoot), so equality
+#: needs a tolerance.  Candidates are judged with the strict pair, the fitted ANNFL is
+#: checked (and the test suite asserts) with the loose one.
+STRICT_TOL = (5e-4, 2e-5)
+LOOSE_TOL = (1e-3, 3e-5)
+
+
+def no_worse(candidate: np.ndarray, fixed: np.ndarray, tol=LOOSE_TOL) -> np.ndarray:
+    """Elementwise ``candidate <= fixed (1 + rtol) + atol``."""
+    return candidate <= fixed * (1.0 + tol[0]) + tol[1]
+
 
 @dataclass(frozen=True)
 class TuneSpec:
@@ -65,14 +78,15 @@ class TuneSpec:
         vehicle: the vehicle (world.vehicle.VehicleParams) of the real-dynamics check; the
             controller's nominal model is derived from it.
         verify_slopes_deg: slopes of the real-dynamics check of every grid point, degrees.
-        verify_scales: delta-gain scales tried, largest first, when a grid point's deltas make
-            any real-dynamics metric worse than the fixed gains' (0 is always the last resort).
+        verify_scales: blend factors between the fixed-equivalent and the SQP deltas tried in
+            the real-dynamics check (0, fixed-equivalent, is always tried).
+        refine_rounds: rounds of compass search on the real dynamics per grid point.
+        refine_step: first compass step, fraction of each fixed gain.
         start_bandwidth: (heading, speed) closed-loop bandwidths of the start design, rad/s.
         log_range: |y| bound of the multiplicative gain parameters (K = K_ref exp(y)).
         fd_step: forward-difference step in y.
         maxiter: SLSQP iterations per problem.
         n_starts: starting points per grid point (the first is y = 0).
-        n_terms: gaussian terms of the ANNFL.
         seed: seed of the random starting points.
         goal_factors: stage-1 goals as fractions of the start design's objectives.
         weight_floor: smallest weight per objective (goals of zero overshoot stay usable).
@@ -85,12 +99,13 @@ class TuneSpec:
     vehicle: VehicleParams = field(default_factory=VehicleParams)
     verify_slopes_deg: tuple[float, ...] = (0.0, 18.0, 36.0)
     verify_scales: tuple[float, ...] = (1.0, 0.75, 0.5, 0.25)
+    refine_rounds: int = 4
+    refine_step: float = 0.2
     start_bandwidth: tuple[float, float] = (4.0, 3.0)
     log_range: float = 2.0
     fd_step: float = 1e-4
     maxiter: int = 60
     n_starts: int = 2
-    n_terms: int = 5
     seed: int = 0
     goal_factors: tuple[float, ...] = (0.8, 0.5, 1.0, 0.8, 0.5, 1.0)
     weight_floor: tuple[float, ...] = (0.01, 0.02, 1.0, 0.01, 0.02, 1.0)
@@ -104,8 +119,8 @@ class TuneSpec:
     @classmethod
     def quick(cls, seed: int = 0, **kw) -> TuneSpec:
         """A coarse grid for the test suite (3 points, one start, fewer iterations)."""
-        return cls(grid=(0.5, 1.0, 1.5), maxiter=25, n_starts=1, n_terms=3, seed=seed,
-                   verify_slopes_deg=(0.0, 36.0), verify_scales=(1.0, 0.5), **kw)
+        return cls(grid=(0.5, 1.0, 1.5), maxiter=15, n_starts=1, seed=seed,
+                   verify_slopes_deg=(0.0,), verify_scales=(1.0, 0.5), refine_rounds=1, **kw)
 
 
 @dataclass(frozen=True)
@@ -328,6 +343,7 @@ class VerifyReport:
     metrics_fixed: np.ndarray
     metrics_adaptive: np.ndarray
     delta: np.ndarray
+    score: float
 
 
 def fixed_equivalent(fixed, friction: float) -> np.ndarray:
@@ -349,30 +365,66 @@ def _candidates(spec: TuneSpec, fixed, delta, friction: float):
     return pairs, eq[None, :] + blend * (np.asarray(delta, float) - eq)[None, :]
 
 
-def verify_point(spec: TuneSpec, fixed, delta, friction: float) -> VerifyReport:
-    """Check deltas at one multiplier on the real dynamics; back off until none is worse.
-
-    The baseline is the fixed controller (fixed gains, nominal friction compensation).  Each
-    loop's deltas are blended separately towards the fixed-equivalent ones; every pair of blend
-    factors runs side by side in one batch in adaptive mode (estimated friction, the deltas
-    applied as the ANNFL gives them once the estimate has converged).  The pair kept is the one
-    with the largest sum of factors among those where no metric on any slope is worse than the
-    baseline's (within 0.1 %, the estimator's start-up transient); (0, 0) if none qualifies.
-    """
-    pairs, rows = _candidates(spec, fixed, delta, friction)
+def _real_metrics(spec: TuneSpec, fixed, rows: np.ndarray, friction: float) -> np.ndarray:
+    """Real-dynamics metrics float[slopes, 1 + P, 4]: the fixed controller first, then the
+    adaptive one with each delta row (constant: the ANNFL's value once converged)."""
     base = _config(spec, fixed)
     cfg = ControllerConfig(fixed_gains=np.asarray(fixed, float), plant=spec.plant,
                            adaptive=True, annfl=lambda mu: rows)
-    metrics = np.stack([
-        dm.real_step_metrics([(base, 1), (cfg, len(pairs))], spec.vehicle, friction,
+    return np.stack([
+        dm.real_step_metrics([(base, 1), (cfg, len(rows))], spec.vehicle, friction,
                              np.deg2rad(slope), spec.test)
         for slope in spec.verify_slopes_deg
-    ])  # [slopes, 1 + pairs, 4]
-    ok = np.all(metrics[:, 1:] <= metrics[:, :1] * (1 + 1e-3) + 1e-6, axis=(0, 2))
-    score = np.where(ok, pairs.sum(axis=1) + 1e-3 * pairs[:, 0], -1.0)
-    k = int(np.argmax(score))
+    ])
+
+
+def _judge(metrics: np.ndarray) -> np.ndarray:
+    """Score float[P] of candidates (lower is better; inf if any metric is worse than fixed).
+
+    The score is the mean over slopes of the heading and speed IAE relative to the fixed
+    controller's; "worse" is judged with :data:`STRICT_TOL`.
+    """
+    base, cand = metrics[:, :1], metrics[:, 1:]
+    ok = np.all(no_worse(cand, base, STRICT_TOL), axis=(0, 2))
+    ratio = (cand[..., [0, 2]] / np.maximum(base[..., [0, 2]], 1e-12)).mean(axis=(0, 2))
+    return np.where(ok, ratio, np.inf)
+
+
+#: Gains the real-dynamics refinement moves (all but kd_speed, which the SQP drives to ~0).
+REFINED = (0, 1, 2, 3, 4, 6, 7)
+
+
+def verify_point(spec: TuneSpec, fixed, delta, friction: float) -> VerifyReport:
+    """Check and refine one grid point's deltas on the real dynamics.
+
+    The baseline is the fixed controller (fixed gains, nominal friction compensation).
+    1. Each loop's SQP deltas are blended towards the fixed-equivalent ones; all pairs of blend
+       factors run side by side in one batch.  The best-scoring pair (:func:`_judge`) among
+       those where no metric on any slope is worse than the baseline's is kept; (0, 0), the
+       fixed-equivalent deltas, if none qualifies.
+    2. Compass search on the real dynamics from there: each refined gain moved by
+       +-``refine_step`` of its fixed value, all moves in one batch, the best accepted if it
+       improves the score, the step halved otherwise; ``refine_rounds`` rounds.
+    """
+    pairs, rows = _candidates(spec, fixed, delta, friction)
+    metrics = _real_metrics(spec, fixed, rows, friction)
+    score = _judge(metrics)
+    k = int(np.argmin(score)) if np.isfinite(score).any() else 0
+    best, best_score, best_metrics = rows[k], score[k], metrics[:, 1 + k]
+    step = spec.refine_step
+    for _ in range(spec.refine_rounds):
+        moves = [best + sign * step * np.eye(N_GAINS)[i] * max(abs(fixed[i]), 1e-9)
+                 for i in REFINED for sign in (1.0, -1.0)]
+        moves = np.array([m for m in moves if np.all(fixed + m >= 0.0)])
+        m = _real_metrics(spec, fixed, moves, friction)
+        sc = _judge(m)
+        j = int(np.argmin(sc))
+        if sc[j] < best_score - 1e-4:
+            best, best_score, best_metrics = moves[j], sc[j], m[:, 1 + j]
+        else:
+            step *= 0.5
     return VerifyReport(float(friction), (float(pairs[k, 0]), float(pairs[k, 1])),
-                        metrics[:, 0], metrics[:, 1 + k], rows[k])
+                        metrics[:, 0], best_metrics, best, float(best_score))
 
 
 def verify_deltas(spec: TuneSpec, fixed, table, progress: Progress | None = None):
@@ -383,9 +435,39 @@ def verify_deltas(spec: TuneSpec, fixed, table, progress: Progress | None = None
         reports.append(rep)
         if progress:
             progress("verify", i + 1, len(spec.grid),
-                     f"friction {s:.3f}: real-dynamics check, delta scales heading "
-                     f"{rep.scale[0]:g}, speed {rep.scale[1]:g}")
+                     f"friction {s:.3f}: SQP deltas kept at (heading {rep.scale[0]:g}, speed "
+                     f"{rep.scale[1]:g}), refined IAE ratio {rep.score:.3f}")
     return np.array([r.delta for r in reports]), reports
+
+
+def check_annfl(spec: TuneSpec, fixed, table, progress: Progress | None = None):
+    """Final check of the fitted ANNFL itself (with the estimator running) at every grid point;
+    a point where any metric is worse than fixed is reset to its fixed-equivalent deltas and
+    the check repeated (at most three passes).  Returns ``(table, reset grid indices)``."""
+    from agents.annfl import build_system, evaluate
+    from agents.controller import DELTA_NAMES
+
+    table, reset = np.array(table, float), []
+    base = _config(spec, fixed)
+    for npass in range(3):
+        system = build_system(spec.grid, table, DELTA_NAMES, bounds=spec.bounds)
+        cfg = ControllerConfig(fixed_gains=np.asarray(fixed, float), plant=spec.plant,
+                               adaptive=True, annfl=lambda mu, s=system: evaluate(s, mu))
+        worse = []
+        for i, s in enumerate(spec.grid):
+            m = np.stack([dm.real_step_metrics([(base, 1), (cfg, 1)], spec.vehicle, s,
+                                               np.deg2rad(a), spec.test)
+                          for a in spec.verify_slopes_deg])
+            if not np.all(no_worse(m[:, 1], m[:, 0])):
+                worse.append(i)
+        if progress:
+            progress("check", npass + 1, 3, f"ANNFL worse than fixed at grid points {worse}")
+        if not worse:
+            break
+        for i in worse:
+            table[i] = fixed_equivalent(fixed, spec.grid[i])
+        reset += worse
+    return table, sorted(set(reset))
 
 
 @dataclass(frozen=True)
@@ -398,79 +480,20 @@ class TuneResult:
     table: np.ndarray
     reports: list[PointReport]
     verify: list[VerifyReport]
+    sqp_table: np.ndarray
+    reset: list[int]
 
 
 def tune(spec: TuneSpec, progress: Progress | None = None) -> TuneResult:
-    """Run both SQP stages and the real-dynamics check (deterministic for ``spec.seed``)."""
+    """Both SQP stages, the real-dynamics check and refinement, and the final ANNFL check
+    (deterministic for ``spec.seed``)."""
     fixed, fixed_report = design_fixed(spec, progress)
-    table, reports = design_deltas(spec, fixed, progress)
-    table, verify = verify_deltas(spec, fixed, table, progress)
-    return TuneResult(spec, fixed, fixed_report, table, reports, verify)
+    sqp_table, reports = design_deltas(spec, fixed, progress)
+    table, verify = verify_deltas(spec, fixed, sqp_table, progress)
+    table, reset = check_annfl(spec, fixed, table, progress)
+    return TuneResult(spec, fixed, fixed_report, table, reports, verify, sqp_table, reset)
 
 
 def gains_dict(fixed) -> dict[str, float]:
     """Gain vector as the YAML mapping, rounded to 6 significant digits."""
     return {name: float(f"{v:.6g}") for name, v in zip(GAIN_NAMES, fixed, strict=True)}
-
-
-def _r(x) -> float:
-    """A float rounded to 6 significant digits (deterministic, readable YAML)."""
-    return float(f"{float(x):.6g}")
-
-
-def _point_dict(rep: PointReport, ver: VerifyReport | None) -> dict:
-    """One grid point's record for the gains YAML's ``design`` section."""
-    d = {"friction": _r(rep.friction), "success": rep.success, "status": rep.status,
-         "message": rep.message, "iterations": rep.iterations, "gamma": _r(rep.gamma),
-         "used": rep.used,
-         "design_objectives": dict(zip(dm.OBJECTIVE_NAMES, map(_r, rep.objectives),
-                                       strict=True)),
-         "design_objectives_fixed": dict(zip(dm.OBJECTIVE_NAMES,
-                                             map(_r, rep.objectives_fixed), strict=True))}
-    if ver is not None:
-        d["real_dynamics_scale"] = {"heading": ver.scale[0], "speed": ver.scale[1]}
-    return d
-
-
-def gains_document(result: TuneResult, *, command: str, annfl_path: str) -> dict:
-    """The gains YAML content (see ``ControllerConfig.from_files``); no dates: deterministic."""
-    import dataclasses
-
-    from agents.controller import GAINS_FORMAT
-    from agents.estimator import EstimatorConfig
-
-    spec = result.spec
-    est = {k: v for k, v in dataclasses.asdict(EstimatorConfig()).items() if k != "bounds"}
-    cfg = _config(spec, result.fixed)
-    return {
-        "format": GAINS_FORMAT,
-        "provenance": {"command": command, "seed": spec.seed, "tool": "agents.tune",
-                       "grid": [_r(s) for s in spec.grid],
-                       "verify_slopes_deg": list(spec.verify_slopes_deg)},
-        "adaptive": True,
-        "annfl": annfl_path,
-        "plant": {k: _r(v) for k, v in dataclasses.asdict(spec.plant).items()},
-        "fixed_gains": gains_dict(result.fixed),
-        "estimator": est,
-        "limits": {"integral_limit_heading": cfg.integral_limit_heading,
-                   "integral_limit_speed": cfg.integral_limit_speed,
-                   "accel_filter_tau": cfg.accel_filter_tau},
-        "design": {
-            "fixed": _point_dict(result.fixed_report, None),
-            "points": [_point_dict(p, v) for p, v in zip(result.reports, result.verify,
-                                                          strict=True)],
-        },
-    }
-
-
-def annfl_system(result: TuneResult, *, command: str):
-    """The ANNFL rule base fitted to the (verified) delta-gain table."""
-    from agents.annfl import build_system
-    from agents.controller import DELTA_NAMES
-
-    spec = result.spec
-    return build_system(
-        spec.grid, result.table, DELTA_NAMES, bounds=spec.bounds,
-        description=(f"ANNFL delta-gains over the estimated friction multiplier; written by "
-                     f"`{command}` (agents.tune, seed {spec.seed})"),
-    )

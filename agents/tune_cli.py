@@ -71,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
     import yaml
 
     import fuzzylang
-    from agents.tune import TuneSpec, annfl_system, gains_document, tune
+    from agents.tune import TuneSpec, tune
 
     if args.seed < 0:
         raise UucvError(f"uucv tune: --seed: expected an integer >= 0, got {args.seed}")
@@ -93,3 +93,73 @@ def run(args: argparse.Namespace) -> int:
     print("\n".join(_report_lines(result)))
     print(f"wrote {gains_path} and {annfl_path}")
     return 0
+
+
+def _r(x) -> float:
+    """A float rounded to 6 significant digits (deterministic, readable YAML)."""
+    return float(f"{float(x):.6g}")
+
+
+def _point_dict(rep, ver=None) -> dict:
+    """One grid point's record for the gains YAML's ``design`` section."""
+    from agents.design_model import OBJECTIVE_NAMES
+
+    d = {"friction": _r(rep.friction), "success": rep.success, "status": rep.status,
+         "message": rep.message, "iterations": rep.iterations, "gamma": _r(rep.gamma),
+         "used": rep.used,
+         "design_objectives": dict(zip(OBJECTIVE_NAMES, map(_r, rep.objectives),
+                                       strict=True)),
+         "design_objectives_fixed": dict(zip(OBJECTIVE_NAMES,
+                                             map(_r, rep.objectives_fixed), strict=True))}
+    if ver is not None:
+        d["real_dynamics_scale"] = {"heading": ver.scale[0], "speed": ver.scale[1]}
+        d["real_dynamics_iae_ratio"] = _r(ver.score)
+    return d
+
+
+def gains_document(result, *, command: str, annfl_path: str) -> dict:
+    """The gains YAML content (see ``ControllerConfig.from_files``); no dates: deterministic."""
+    import dataclasses
+
+    from agents.controller import GAINS_FORMAT, ControllerConfig
+    from agents.estimator import EstimatorConfig
+    from agents.tune import gains_dict
+
+    spec = result.spec
+    est = {k: v for k, v in dataclasses.asdict(EstimatorConfig()).items() if k != "bounds"}
+    cfg = ControllerConfig(fixed_gains=result.fixed)
+    return {
+        "format": GAINS_FORMAT,
+        "provenance": {"command": command, "seed": spec.seed, "tool": "agents.tune",
+                       "grid": [_r(s) for s in spec.grid],
+                       "verify_slopes_deg": list(spec.verify_slopes_deg)},
+        "adaptive": True,
+        "annfl": annfl_path,
+        "plant": {k: _r(v) for k, v in dataclasses.asdict(spec.plant).items()},
+        "fixed_gains": gains_dict(result.fixed),
+        "estimator": est,
+        "limits": {"integral_limit_heading": cfg.integral_limit_heading,
+                   "integral_limit_speed": cfg.integral_limit_speed,
+                   "accel_filter_tau": cfg.accel_filter_tau},
+        "design": {
+            "fixed": _point_dict(result.fixed_report),
+            "points": [_point_dict(p, v) for p, v in zip(result.reports, result.verify,
+                                                          strict=True)],
+            "reset_by_final_check": [_r(spec.grid[i]) for i in result.reset],
+            "sqp_delta_table": [[_r(v) for v in row] for row in result.sqp_table],
+            "delta_table": [[_r(v) for v in row] for row in result.table],
+        },
+    }
+
+
+def annfl_system(result, *, command: str):
+    """The ANNFL rule base fitted to the (verified) delta-gain table."""
+    from agents.annfl import build_system
+    from agents.controller import DELTA_NAMES
+
+    spec = result.spec
+    return build_system(
+        spec.grid, result.table, DELTA_NAMES, bounds=spec.bounds,
+        description=(f"ANNFL delta-gains over the estimated friction multiplier; written by "
+                     f"`{command}` (agents.tune, seed {spec.seed})"),
+    )

@@ -6,7 +6,8 @@ Runs single-threaded (BLAS/OpenMP thread counts set to 1 before numpy loads; ``-
 pins the process to one CPU, which on a shared machine mostly adds contention).  Engines, all
 on the same inputs, varied per call:
 
-- uucv: ``fuzzylang.infer`` at several batch sizes and ``fuzzylang.infer_one`` (exact mode);
+- uucv: ``fuzzylang.infer`` at several batch sizes and ``fuzzylang.infer_one`` (exact mode),
+  and the same engine on fuzzylite's 1,000-division grid (what the closed form saves);
 - naive numpy: a straightforward vectorized implementation sampling the output on a
   2,000-point grid (the baseline of the ratio columns);
 - pyfuzzylite 8 (``.venv-ref``, in a subprocess: benchmarks/_fuzzylite_bench.py), single calls
@@ -237,6 +238,12 @@ def main(argv=None) -> int:
                 lambda n=n: naive(x_big[:n]), reps if n < 10_000 else 1)
     rows["uucv"] = single_latency(lambda r: engine.infer_one(compiled, r), x_one)
     acc["uucv"] = err(engine.infer(compiled, x_acc)[:, 0])
+    grid_name = "uucv, fuzzylite's grid (1,000 divisions)"  # the algorithm's share of the gain
+    grid = engine.compile(system, resolution=1000)
+    batch_tp[grid_name] = {n: n / best_time(lambda n=n: engine.infer(grid, x_big[:n]), 3)
+                           for n in (1000, 10_000)}
+    rows[grid_name] = single_latency(lambda r: engine.infer_one(grid, r), x_one[:200])
+    acc[grid_name] = err(engine.infer(grid, x_acc)[:, 0])
     rows["naive numpy (2,000 pts)"] = single_latency(lambda r: naive(r[None, :]), x_one[:1000])
     acc["naive numpy (2,000 pts)"] = err(naive(x_acc)[:, 0])
 

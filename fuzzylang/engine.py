@@ -11,10 +11,11 @@ Pipeline per call, vectorized over the leading sample (vehicle) axis ``N``:
 Defuzzification of the integrating defuzzifiers depends on the output's resolution (or
 ``compile(resolution=...)``): an integer is fuzzylite's midpoint rule on that many divisions
 (imported FLL engines use 1000 and reproduce fuzzylite's tables); None (the default) is exact,
-a closed form where one applies (centroid, max aggregation, min implication, and either
-gaussian terms of one sigma and height, ``fuzzylang.exact``: the paper's system; or
-triangles, trapezoids and rectangles of any corners and heights, ``fuzzylang.exact_pl``)
-and otherwise the midpoint rule on :data:`FALLBACK_RESOLUTION` divisions.
+a closed form where one applies (centroid, max aggregation, and: gaussian terms with min or
+product implication, ``fuzzylang.exact`` for one sigma and height (the paper's system) and
+``fuzzylang.exact_gauss`` otherwise; or triangles, trapezoids and rectangles of any corners
+and heights with min implication, ``fuzzylang.exact_pl``), and otherwise the midpoint rule
+on :data:`FALLBACK_RESOLUTION` divisions.
 
 ``infer_one`` runs a plain-Python path (``fuzzylang.single``) when the system allows it and
 falls back to ``infer`` on one row otherwise; both give the same numbers.
@@ -26,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fuzzylang import defuzz, exact, exact_pl, model, terms
+from fuzzylang import defuzz, exact, exact_gauss, exact_pl, model, terms
 from fuzzylang.formula import FormulaError, compile_formula
 from fuzzylang.operators import SNORMS, TNORMS
 from fuzzylang.rules import CompiledBlock, EngineError, State, compile_block, error, run_block
@@ -72,7 +73,8 @@ class OutputPlan:
     terms: tuple[TermPlan, ...]
     resolution: int | None
     implications: tuple[str | None, ...]
-    closed_form: tuple | None  # ("gaussian", order, means, sigma, height) or
+    closed_form: tuple | None  # ("gaussian", order, means, sigma, height, implication),
+    # ("gaussian_general", means, sigmas, heights, implication) or
     # ("piecewise_linear", corners[4, K], heights[K]) when a closed form applies
     tsukamoto: bool
 
@@ -102,6 +104,9 @@ def _term_plan(term: model.Term, system: model.System) -> TermPlan:
             raise error(f"term {term.name!r}: {exc}", system, term.pos) from None
         fn = lambda x, env: run({**env, "x": x})  # noqa: E731
     elif shape == "constant":
+        if len(params) != 1:
+            raise error(f"term {term.name!r}: constant takes 1 parameter, got {len(params)}",
+                        system, term.pos)
         value = params[0]
         fn = lambda x, env: np.full(np.shape(x), value)  # noqa: E731
     elif shape == "linear":
@@ -117,6 +122,9 @@ def _term_plan(term: model.Term, system: model.System) -> TermPlan:
             return np.broadcast_to(y, np.broadcast_shapes(np.shape(y), np.shape(x)))
     elif shape in terms.MEMBERSHIP:
         arity = terms.ARITY.get(shape)
+        if shape == "discrete" and (len(params) < 2 or len(params) % 2):
+            raise error(f"term {term.name!r}: discrete takes x y pairs, got {len(params)} "
+                        "numbers", system, term.pos)
         if arity is not None and len(params) != arity:
             raise error(f"term {term.name!r}: {shape} takes {arity} parameters, got {len(params)}",
                         system, term.pos)
@@ -149,20 +157,23 @@ def _closed_form(var: model.OutputVariable, plans, implications) -> tuple | None
         var.defuzzifier == "centroid"
         and var.aggregation == "max"
         and implications
-        and all(i == "min" for i in implications)
+        and len(set(implications)) == 1
         and plans
     )
     if not ok:
         return None
-    if all(p.shape == "gaussian" for p in plans):
-        sigmas = {abs(p.params[1]) for p in plans}
-        heights = {p.height for p in plans}
-        if len(sigmas) != 1 or len(heights) != 1 or 0.0 in sigmas or min(heights) <= 0.0:
+    implication = implications[0]
+    if all(p.shape == "gaussian" for p in plans) and implication in ("min", "product"):
+        means, sigmas = (np.array([p.params[i] for p in plans]) for i in (0, 1))
+        heights = np.array([p.height for p in plans])
+        if not (np.isfinite(means).all() and (np.abs(sigmas) > 0).all() and (heights > 0).all()):
             return None
-        means = np.array([p.params[0] for p in plans])
-        order = np.argsort(means, kind="stable")
-        return "gaussian", order, means[order], sigmas.pop(), heights.pop()
-    if all(p.shape in exact_pl.PL_CORNERS for p in plans):
+        if len(set(np.abs(sigmas))) == 1 and len(set(heights)) == 1:  # the paper's case
+            order = np.argsort(means, kind="stable")
+            return ("gaussian", order, means[order], float(abs(sigmas[0])), float(heights[0]),
+                    implication)
+        return "gaussian_general", means, np.abs(sigmas), heights, implication
+    if all(p.shape in exact_pl.PL_CORNERS for p in plans) and implication == "min":
         corners = np.array([exact_pl.PL_CORNERS[p.shape](p.params) for p in plans]).T
         heights = np.array([p.height for p in plans])
         ordered = (np.diff(corners, axis=0) >= 0).all()
@@ -242,8 +253,11 @@ def _integral(plan: OutputPlan, state: State, o: int, env, n: int) -> np.ndarray
     if plan.closed_form is not None:
         w, _ = _grouped(state, o, k, n)
         if plan.closed_form[0] == "gaussian":
-            _, order, means, sigma, height = plan.closed_form
-            return exact.centroid(w[:, order], means, sigma, height, var.lo, var.hi)
+            _, order, means, sigma, height, implication = plan.closed_form
+            return exact.centroid(w[:, order], means, sigma, height, var.lo, var.hi, implication)
+        if plan.closed_form[0] == "gaussian_general":
+            _, means, sigmas, heights, implication = plan.closed_form
+            return exact_gauss.centroid(w, means, sigmas, heights, var.lo, var.hi, implication)
         _, corners, heights = plan.closed_form
         return exact_pl.centroid(w, corners, heights, var.lo, var.hi)
     res = plan.resolution or FALLBACK_RESOLUTION
@@ -352,11 +366,11 @@ def infer(compiled: CompiledSystem, x) -> np.ndarray:
 
     Stateless: ``lock_previous`` is honoured only by :func:`infer_stream`.  Large batches run
     in blocks of :data:`ROW_BLOCK` rows, which keeps the working set in cache; batches of at
-    most :data:`SMALL_BATCH` rows go through the single-point path.
+    most :data:`SMALL_BATCH` rows go through the single-point path when it is numpy-free.
     """
     x = _check(compiled, x)
     n = x.shape[0]
-    if n <= SMALL_BATCH and compiled.single is not None:
+    if n <= SMALL_BATCH and compiled.single is not None and compiled.single.pure:
         return np.array([compiled.single(row) for row in x]).reshape(n, len(compiled.outputs))
     if n <= ROW_BLOCK:
         return _run(compiled, x)

@@ -123,10 +123,6 @@ SNORMS = _registry("s_")
 #: hedge name -> f(x).
 HEDGES = _registry("h_")
 
-#: Python-float versions for the single-point path (only the common operators).
-SCALAR_TNORMS = {"min": min, "product": lambda a, b: a * b}
-SCALAR_SNORMS = {"max": max, "probabilistic_sum": lambda a, b: a + b - a * b}
-
 
 def apply_hedges(hedges: tuple[str, ...], degree):
     """Apply ``hedges`` (outermost first, as in ``model.Is``) to ``degree``: innermost first."""

@@ -152,6 +152,11 @@ def compile_block(block: model.RuleBlock, system: model.System) -> CompiledBlock
         raise error(f"unknown implication {block.implication!r}", system, block.pos)
     if block.activation not in ACTIVATION_NAMES:
         raise error(f"unknown activation method {block.activation!r}", system, block.pos)
+    param = tuple(block.activation_param)
+    if block.activation == "threshold" and param and (
+            len(param) != 2 or str(param[0]) not in _COMPARE):
+        raise error(f"threshold activation takes a comparison ({' '.join(_COMPARE)}) and a "
+                    f"value, got {param!r}", system, block.pos)
     rules = []
     for rule in block.rules:
         cons = []

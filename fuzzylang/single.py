@@ -1,29 +1,35 @@
-"""The single-point path of ``infer_one``: plain Python floats, no numpy per call.
+"""The single-point path of ``infer_one``: plain Python floats wherever possible.
 
 For one input vector, numpy's per-call overhead (about a microsecond per operation) dominates,
 so systems of the common form run here instead:
 
-- input terms of the shapes in :data:`SCALAR_SHAPES`;
+- input terms of the shapes in :data:`SCALAR_SHAPES` as float functions (other shapes through
+  numpy on one value);
 - rule blocks with ``general`` activation whose rules are conjunctions (``min`` or
   ``product``) of plain propositions on distinct inputs, found by a table lookup on the
   combination of *nonzero* terms (a rule with a zero membership has degree 0 and adds
   nothing), plus, for anything else, a per-rule closure over Python floats;
-- outputs whose engine plan is the closed-form centroid (``fuzzylang.exact.centroid_one``) or
-  a weighted average/sum of constant and linear terms.
+- outputs whose engine plan is the closed-form centroid (``fuzzylang.exact.centroid_one``;
+  ``fuzzylang.exact_pl`` on one row), an integral defuzzifier with max aggregation on the
+  output's grid (numpy over the grid points only, active terms only), or a weighted
+  average/sum of constant and linear terms.
 
 :func:`plan` returns a callable ``x[n_in] -> float[n_out]`` or None when the system is outside
 that form; a NaN input defers to the vectorized engine.  The numbers equal the vectorized
-path's to rounding.
+path's to rounding.  ``SinglePlan.pure`` tells whether a call touches numpy at all (the
+engine then also runs batches of a few rows here).
 """
 
 from __future__ import annotations
 
+import bisect
 import itertools
 import math
 
 import numpy as np
 
-from fuzzylang import exact, model
+from fuzzylang import defuzz, exact, exact_gauss, exact_pl, model, terms
+from fuzzylang.operators import TNORMS
 
 _INF = math.inf
 
@@ -99,6 +105,15 @@ def _finite_degree(d: float) -> float:
     return 1.0 if d == _INF else d
 
 
+def _scalar_shape(shape: str):
+    """A float membership function for ``shape``: hand-written, or numpy on one value."""
+    if shape in SCALAR_SHAPES:
+        return SCALAR_SHAPES[shape]
+    if shape not in terms.MEMBERSHIP:  # constant, linear, function inputs
+        raise _Unsupported
+    return lambda v, *p: float(terms.membership(shape, v, p))
+
+
 def _support(shape: str, params) -> tuple[float, float]:
     """Where a term can be nonzero (closed interval; the whole line if not bounded)."""
     if shape == "triangle":
@@ -106,6 +121,16 @@ def _support(shape: str, params) -> tuple[float, float]:
     if shape == "trapezoid":
         return params[0], params[3]
     return -_INF, _INF
+
+
+def _window(fns):
+    """(sorted support starts, term order, widest support) for a bisect search, or None."""
+    starts = [f[0] for f in fns]
+    widths = [f[1] - f[0] for f in fns]
+    if not fns or not all(math.isfinite(w) for w in widths):
+        return None
+    order = sorted(range(len(fns)), key=lambda t: starts[t])
+    return [starts[t] for t in order], order, max(widths)
 
 
 class _Unsupported(Exception):
@@ -159,10 +184,8 @@ class SinglePlan:
         for p in compiled.inputs:
             fns = []
             for t in p.terms:
-                if t.shape not in SCALAR_SHAPES:
-                    raise _Unsupported
-                support = _support(t.shape, t.params)
-                fns.append((*support, SCALAR_SHAPES[t.shape], t.params, t.height))
+                fns.append((*_support(t.shape, t.params), _scalar_shape(t.shape), t.params,
+                            t.height))
             self.inputs.append((p.lo, p.hi, p.lock_range, tuple(fns)))
         in_index = {v.name: i for i, v in enumerate(system.inputs)}
         term_index = [{t.name: i for i, t in enumerate(v.terms)} for v in system.inputs]
@@ -200,20 +223,45 @@ class SinglePlan:
                     fn = _closure(rule.antecedent, in_index, term_index, block)
                     self.others.append((fn, rule.weight, cons))
         self.outputs = [self._output(p) for p in compiled.outputs]
+        #: True when no step calls numpy (then a few rows are cheaper here than vectorized)
+        self.pure = all(t.shape in SCALAR_SHAPES for p in compiled.inputs for t in p.terms) and all(
+            spec[0] in ("exact", "weighted") for spec in self.outputs)
+        # inputs some rule leaves out need the "any term" wildcard (-1) in the combinations
+        self.wildcard = [any(key[v] < 0 for key in self.table) for v in range(self.n_in)]
+        self.windows = [_window(fns) for _, _, _, fns in self.inputs]
 
     @staticmethod
     def _output(plan):
         var = plan.var
         if plan.closed_form is not None and plan.closed_form[0] == "gaussian":
-            _, order, means, sigma, height = plan.closed_form
+            _, order, means, sigma, height, implication = plan.closed_form
             rank = {int(t): r for r, t in enumerate(order)}
-            return ("exact", rank, [float(m) for m in means], sigma, height, var)
+            return ("exact", rank, [float(m) for m in means], sigma, height, implication, var)
+        if plan.closed_form is not None:  # one-row numpy closed forms
+            return (plan.closed_form[0], plan.closed_form[1:], len(plan.terms), var)
+        if var.defuzzifier in defuzz.INTEGRAL:
+            return SinglePlan._grid_output(plan)
         if var.defuzzifier in ("weighted_average", "weighted_sum") and not plan.tsukamoto:
             agg = var.aggregation or "unbounded_sum"
             if agg not in _S or any(t.shape not in ("constant", "linear") for t in plan.terms):
                 raise _Unsupported
             return ("weighted", _S[agg], [(t.shape, t.params) for t in plan.terms], var)
         raise _Unsupported
+
+    @staticmethod
+    def _grid_output(plan):
+        """Integral defuzzifier on the grid, max aggregation, one implication: numpy on R points."""
+        from fuzzylang.engine import FALLBACK_RESOLUTION
+
+        var = plan.var
+        implications = set(plan.implications)
+        shapes_ok = all(t.shape in terms.MEMBERSHIP for t in plan.terms)
+        if var.aggregation != "max" or len(implications) != 1 or not shapes_ok:
+            raise _Unsupported
+        x = defuzz.midpoints(var.lo, var.hi, plan.resolution or FALLBACK_RESOLUTION)
+        G = np.array([t.fn(x, {}) for t in plan.terms])  # [K, R], heights applied
+        tnorm = TNORMS[implications.pop()]
+        return ("grid", x, G, tnorm, defuzz.INTEGRAL[var.defuzzifier], var)
 
     def __call__(self, x) -> np.ndarray:
         xs = x.tolist() if isinstance(x, np.ndarray) else [float(v) for v in x]
@@ -224,12 +272,21 @@ class SinglePlan:
             return _run(self.compiled, np.asarray(x, dtype=float).reshape(1, -1))[0]
         need_all = bool(self.others)
         mu, active, values = [], [], []
-        for v, (lo, hi, lock, fns) in zip(xs, self.inputs, strict=True):
+        for i, (lo, hi, lock, fns) in enumerate(self.inputs):
+            v = xs[i]
             if lock:
                 v = lo if v < lo else hi if v > hi else v
             values.append(v)
-            found = {-1: 1.0}
-            for t, (s_lo, s_hi, f, p, h) in enumerate(fns):
+            found = {-1: 1.0} if self.wildcard[i] else {}
+            window = self.windows[i]
+            if window is None:
+                candidates = range(len(fns))
+            else:  # only terms whose support can contain v
+                starts, order, widest = window
+                first = bisect.bisect_left(starts, v - widest)
+                candidates = order[first : bisect.bisect_right(starts, v)]
+            for t in candidates:
+                s_lo, s_hi, f, p, h = fns[t]
                 if s_lo <= v <= s_hi:
                     d = h * f(v, *p)
                     if d > 0.0:
@@ -256,9 +313,12 @@ class SinglePlan:
         aggs = [o[1] if o[0] == "weighted" else max for o in self.outputs]
         for degree, cons in fired:
             for o, t, hedges in cons:
-                d = _finite_degree(_hedge(hedges, degree) if hedges else degree)
+                d = _hedge(hedges, degree) if hedges else degree
+                if not 0.0 <= d < _INF:  # NaN, inf or negative: fuzzylite's rule
+                    d = _finite_degree(d)
                 g = groups[o]
-                g[t] = aggs[o](g[t], d) if t in g else d
+                prev = g.get(t)
+                g[t] = d if prev is None else aggs[o](prev, d)
         y = np.empty(len(self.outputs))
         for o, spec in enumerate(self.outputs):
             y[o] = self._finish(spec, groups[o], xs)
@@ -267,11 +327,30 @@ class SinglePlan:
     @staticmethod
     def _finish(spec, group, xs) -> float:
         var = spec[-1]
-        if spec[0] == "exact":
-            _, rank, means, sigma, height, _ = spec
+        kind = spec[0]
+        if kind == "exact":
+            _, rank, means, sigma, height, implication, _ = spec
             items = sorted((rank[t], w) for t, w in group.items() if w > 0.0)
             value = exact.centroid_one([w for _, w in items], [means[r] for r, _ in items],
-                                       sigma, height, var.lo, var.hi)
+                                       sigma, height, var.lo, var.hi, implication)
+        elif kind in ("piecewise_linear", "gaussian_general"):
+            _, args, k, _ = spec
+            W = np.zeros((1, k))
+            for t, w in group.items():
+                W[0, t] = w
+            fn = exact_pl.centroid if kind == "piecewise_linear" else exact_gauss.centroid
+            if kind == "piecewise_linear":
+                value = float(fn(W, *args, var.lo, var.hi)[0])
+            else:
+                means, sigmas, heights, implication = args
+                value = float(fn(W, means, sigmas, heights, var.lo, var.hi, implication)[0])
+        elif kind == "grid":
+            _, x, G, tnorm, defuzzify, _ = spec
+            mu = np.zeros_like(x)
+            for t, w in group.items():
+                if w > 0.0:
+                    np.maximum(mu, tnorm(w, G[t]), out=mu)
+            value = float(defuzzify(x, mu[None, :])[0])
         else:
             _, _, terms, _ = spec
             num = den = 0.0

@@ -30,6 +30,10 @@ _MISSING = object()
 _MULTIPLE_TOL = 1e-9
 
 
+class MissionError(UucvError):
+    """A mission file that cannot be used; the message is ``file: field: problem``."""
+
+
 @dataclass(frozen=True)
 class FieldConfig:
     """The mission field: terrain and friction (``field:``).  Lengths in ft."""
@@ -282,11 +286,6 @@ def _check_inside(sec: Section, field: FieldConfig, x0: float, y0: float, spacin
 # --- a small reader for validated YAML mappings ----------------------------------------------
 
 
-
-class MissionError(UucvError):
-    """A mission file that cannot be used; the message is ``file: field: problem``."""
-
-
 def describe(value: Any) -> str:
     """A short representation of a bad value for an error message."""
     text = repr(value)
@@ -326,15 +325,8 @@ class Section:
         """The sub-mapping at ``key`` (an empty one if missing and ``default`` is ``{}``)."""
         return Section(self.raw(key, default), self.path, self.field(key))
 
-    def number(
-        self,
-        key: str,
-        default: Any = _MISSING,
-        *,
-        lo: float | None = None,
-        hi: float | None = None,
-        lo_open: bool = False,
-    ) -> float:
+    def number(self, key: str, default: Any = _MISSING, *, lo: float | None = None,
+               hi: float | None = None, lo_open: bool = False) -> float:
         """A finite real number in [lo, hi] (``(lo, hi]`` with ``lo_open``)."""
         value = self.raw(key, default)
         return self.check_number(key, value, lo=lo, hi=hi, lo_open=lo_open)
@@ -375,16 +367,16 @@ class Section:
             self.fail(key, f"expected a non-empty string, got {describe(value)}")
         return value
 
-    def numbers(self, key: str, default: Any = _MISSING, *, length: int | None = None,
-                min_length: int = 1) -> tuple[float, ...]:
+    def numbers(self, key: str, default: Any = _MISSING, *, length: int | None = None
+                ) -> tuple[float, ...]:
         """A list of finite numbers (exactly ``length`` long if given)."""
         value = self.raw(key, default)
         if not isinstance(value, list | tuple):
             self.fail(key, f"expected a list of numbers, got {describe(value)}")
         if length is not None and len(value) != length:
             self.fail(key, f"expected {length} numbers, got {len(value)}")
-        if len(value) < min_length:
-            self.fail(key, f"expected at least {min_length} numbers, got {len(value)}")
+        if not value:
+            self.fail(key, "expected at least one number, got an empty list")
         return tuple(self.check_number(f"{key}[{i}]", v) for i, v in enumerate(value))
 
     def interval(self, key: str, default: Any = _MISSING, *, lo: float | None = None,

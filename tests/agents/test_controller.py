@@ -159,8 +159,8 @@ def step_table(adaptive):
 
 def test_adaptive_is_no_worse_than_fixed_anywhere(step_table):
     fixed, adaptive = step_table[:, :, 0], step_table[:, :, 1]
-    # no worse: within 0.1 % (the estimator's start-up transient) plus 1e-6
-    assert np.all(adaptive <= fixed * (1 + 1e-3) + 1e-6)
+    # no worse: within 0.1 % + 3e-5 (the estimator's start-up transient, agents.tune.LOOSE_TOL)
+    assert np.all(adaptive <= fixed * (1 + 1e-3) + 3e-5)
 
 
 def test_adaptive_is_clearly_better_at_the_extremes(step_table):

@@ -334,6 +334,26 @@ def test_triangle_outputs_take_the_exact_piecewise_linear_path():
     np.testing.assert_allclose(infer_both(c, x), infer_both(fine, x), atol=1e-8)
 
 
+def test_product_implication_on_the_paper_system_is_exact():
+    s = paper_system()
+    scaled = M.System(s.name, s.kind, s.inputs, s.outputs,
+                      (M.RuleBlock(s.blocks[0].rules, implication="product"),))
+    c = engine.compile(scaled)
+    assert c.outputs[0].closed_form[-1] == "product"
+    x = paper_inputs(30)
+    fine = engine.compile(scaled, resolution=100_000)
+    np.testing.assert_allclose(infer_both(c, x), engine.infer(fine, x), atol=1e-6)
+
+
+def test_gaussians_of_different_sigmas_take_the_general_closed_form():
+    gs = [M.Term("a", "gaussian", (1.0, 0.6)), M.Term("b", "gaussian", (2.5, 0.3), height=0.7)]
+    c = engine.compile(mamdani_one(gs, rules=TWO_RULES))
+    assert c.outputs[0].closed_form[0] == "gaussian_general"
+    x = np.linspace(0.05, 0.95, 7)[:, None]
+    fine = engine.compile(mamdani_one(gs, rules=TWO_RULES, resolution=200_000))
+    np.testing.assert_allclose(infer_both(c, x), infer_both(fine, x), atol=1e-8)
+
+
 def test_exact_mode_falls_back_to_a_fine_grid_without_a_closed_form():
     bells = [M.Term("a", "bell", (1.0, 0.5, 2.0)), M.Term("b", "gaussian", (3.0, 0.4))]
     c = engine.compile(mamdani_one(bells, rules=TWO_RULES))
@@ -357,10 +377,23 @@ def test_wrong_input_shape_names_the_columns(paper):
         (M.Term("bad", "wobble", (1.0,)), "unknown shape 'wobble'"),
         (M.Term("bad", "triangle", (0.0, 1.0)), "triangle takes 3 parameters, got 2"),
         (M.Term("bad", "function", (), formula="x +"), "formula"),
+        (M.Term("bad", "constant", ()), "constant takes 1 parameter, got 0"),
+        (M.Term("bad", "discrete", (0.0, 1.0, 2.0)), "discrete takes x y pairs, got 3"),
     ],
 )
 def test_bad_terms_raise_project_errors(term, message):
     s = mamdani_one([term])
+    with pytest.raises(UucvError, match=message):
+        engine.compile(s)
+
+
+@pytest.mark.parametrize(
+    ("activation", "param", "message"),
+    [("sometimes", (), "unknown activation method 'sometimes'"),
+     ("threshold", (0.5,), "threshold activation takes a comparison")],
+)
+def test_bad_activation_is_an_error(activation, param, message):
+    s = sugeno(CONSTS, [rule("up", "twenty")], activation=activation, param=param)
     with pytest.raises(UucvError, match=message):
         engine.compile(s)
 
@@ -383,3 +416,48 @@ def test_compile_errors_name_file_line_and_column(tmp_path):
     lines = str(info.value).splitlines()
     assert lines[0] == f"{src}:2:14: term 'bad': unknown shape 'wobble'"
     assert lines[1:] == ["  term bad = wobble 1", " " * 13 + "^"]
+
+
+def test_single_point_path_with_or_hedges_weights_and_two_outputs():
+    s = paper_system()
+    extra = (
+        M.Rule(M.Connective("or", M.Is("dY", "PS", ("very",)), M.Is("RtY", "Dec", ("not",))),
+               (M.Is("dTheta", "PSH"),), 0.5),
+        M.Rule(M.Is("RtY", "Same", ("somewhat",)), (M.Is("dTheta", "NSH", ("extremely",)),)),
+        M.Rule(M.Is("dY", "NM"), (M.Is("dTheta", "ZrH"), M.Is("u", "c"))),
+        M.Rule(M.Connective("and", M.Is("dY", "PM"), M.Is("RtY", "Inc")), (M.Is("u", "lin"),),
+               0.7),
+    )
+    u = M.OutputVariable("u", -5, 5, (M.Term("c", "constant", (2.0,)),
+                                      M.Term("lin", "linear", (1.0, -2.0, 0.5))),
+                         aggregation="max", defuzzifier="weighted_sum")
+    block = M.RuleBlock(s.blocks[0].rules + extra, conjunction="product",
+                        disjunction="probabilistic_sum")
+    c = engine.compile(M.System("mixed", "hybrid", s.inputs, s.outputs + (u,), (block,)))
+    assert c.single is not None and c.single.others  # some rules need the closure path
+    x = paper_inputs(40, seed=9)
+    vec = engine.infer(c, x)
+    one = np.array([engine.infer_one(c, row) for row in x])
+    np.testing.assert_allclose(one, vec, rtol=1e-12, atol=1e-12, equal_nan=True)
+    assert np.isfinite(vec[:, 0]).all()
+
+
+EXAMPLES = sorted((ROOT / ".venv-ref/lib/python3.11/site-packages/fuzzylite/examples").rglob(
+    "*.fll"))
+
+
+@pytest.mark.reference
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
+def test_single_point_path_equals_batch_on_fuzzylite_examples(path):
+    from fuzzylang import fll
+
+    c = engine.compile(fll.read(path))
+    x = np.loadtxt(path.with_suffix(".fld"), skiprows=1, ndmin=2)[::37, : len(c.input_names)]
+    vec = engine.infer(c, np.repeat(x, engine.SMALL_BATCH + 1, axis=0))[:: engine.SMALL_BATCH + 1]
+    one = np.array([engine.infer_one(c, row) for row in x])
+    np.testing.assert_allclose(one, vec, rtol=1e-12, atol=1e-12, equal_nan=True)
+
+
+@pytest.mark.reference
+def test_fuzzylite_examples_are_present():
+    assert len(EXAMPLES) == 61, "pyfuzzylite's examples (.venv-ref) are missing"

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fuzzylang import exact, exact_pl, terms
+from fuzzylang import exact, exact_gauss, exact_pl, terms
 
 MEANS = np.linspace(-1.0, 1.0, 9)  # the paper's output terms
 SIGMA = 0.1
@@ -159,3 +159,36 @@ def test_piecewise_linear_vertical_edges_by_hand():
     got = exact_pl.centroid(np.array([[1.0]]), shoulder, np.ones(1), -1, 1)[0]
     assert got == pytest.approx(-1 + 0.5 / 3, abs=1e-14)
     assert np.isnan(exact_pl.centroid(np.zeros((1, 1)), shoulder, np.ones(1), -1, 1)[0])
+
+
+# --- gaussians of any sigma and height (fuzzylang.exact_gauss) -----------------------------------
+
+
+def brute_gauss(W, means, sigmas, heights, implication, lo=-1.0, hi=1.0, n=10**6):
+    x = lo + (np.arange(n) + 0.5) * ((hi - lo) / n)
+    mu = np.zeros(n)
+    for w, m, s, h in zip(W, means, sigmas, heights, strict=True):
+        if w > 0:
+            g = h * np.exp(-((x - m) ** 2) / (2 * s * s))
+            mu = np.maximum(mu, w * g if implication == "product" else np.minimum(w, g))
+    return float((x * mu).sum() / mu.sum())
+
+
+@pytest.mark.parametrize("implication", ["min", "product"])
+@pytest.mark.parametrize("seed", range(5))
+def test_general_gaussian_closed_form_matches_brute_force(seed, implication):
+    rng = np.random.default_rng(100 + seed)
+    k = int(rng.integers(2, 6))
+    means, sigmas = rng.uniform(-1, 1, k), rng.uniform(0.05, 0.5, k)
+    heights, W = rng.uniform(0.3, 1.0, k), rng.random(k)
+    W[0] = 0.0  # an inactive term among them
+    got = exact_gauss.centroid(W[None, :], means, sigmas, heights, -1.0, 1.0, implication)[0]
+    want = brute_gauss(W, means, sigmas, heights, implication)
+    assert got == pytest.approx(want, abs=1e-9)
+
+
+def test_general_gaussian_equals_the_one_sigma_special_case():
+    W = np.array([CASES[name] for name in CASES])
+    fast = exact.centroid(W, MEANS, SIGMA, 1.0, -1.0, 1.0)
+    general = exact_gauss.centroid(W, MEANS, np.full(9, SIGMA), np.ones(9), -1.0, 1.0)
+    np.testing.assert_allclose(general, fast, atol=1e-12)

@@ -112,6 +112,8 @@ def test_the_shipped_rule_file_is_named_by_the_paper_mission():
          "leader_heading.coefficients_rad[1]: expected a number"),
         (lambda d: d["leader_heading"].update(coefficients_rad=[0, math.inf]),
          "leader_heading.coefficients_rad[1]: expected a finite number"),
+        (lambda d: d["leader_heading"].update(coefficients_rad=[]),
+         "leader_heading.coefficients_rad: expected at least one number"),
         (lambda d: d.pop("formation"), "formation: required field is missing"),
         (lambda d: d.update(field=[1, 2]), "field: expected a mapping"),
         (lambda d: d["vehicle"].update(weight_lb=-1.0), "vehicle.weight_lb: must be >= 0"),

@@ -484,10 +484,25 @@ class TuneResult:
     reset: list[int]
 
 
+def refine_fixed(spec: TuneSpec, fixed, progress: Progress | None = None) -> np.ndarray:
+    """Stage 1b: the same real-dynamics compass search at s = 1 for the fixed gains.
+
+    The design model cannot stick, so its optimum is not the real plant's; the fixed
+    controller gets the same refinement on the real dynamics as the delta-gains (nowhere
+    worse than the SQP design on any slope), which keeps the adaptive-vs-fixed comparison fair.
+    """
+    rep = verify_point(spec, fixed, np.zeros(N_GAINS), 1.0)
+    if progress:
+        progress("fixed", 2, 2, f"real-dynamics refinement at friction 1.0: IAE ratio "
+                 f"{rep.score:.3f}")
+    return np.maximum(np.asarray(fixed, float) + rep.delta, 0.0)
+
+
 def tune(spec: TuneSpec, progress: Progress | None = None) -> TuneResult:
-    """Both SQP stages, the real-dynamics check and refinement, and the final ANNFL check
-    (deterministic for ``spec.seed``)."""
+    """Both SQP stages (the fixed one refined on the real dynamics), the real-dynamics check
+    and refinement of the deltas, and the final ANNFL check (deterministic for ``spec.seed``)."""
     fixed, fixed_report = design_fixed(spec, progress)
+    fixed = refine_fixed(spec, fixed, progress)
     sqp_table, reports = design_deltas(spec, fixed, progress)
     table, verify = verify_deltas(spec, fixed, sqp_table, progress)
     table, reset = check_annfl(spec, fixed, table, progress)

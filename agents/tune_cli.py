@@ -1,4 +1,4 @@
-"""``uucv tune``: design the PID + ANNFL controller and write its gains and rule files.
+"""Design the PID + ANNFL controller (`uucv tune`) and write its gains and rule files.
 
     uucv tune                      # full grid (9 multipliers), writes missions/gains/paper.yaml
                                    # and missions/rules/annfl_paper.fz

@@ -1,7 +1,7 @@
 """Run the paper's mission on seeds 1..20 and print issue 5's targets as a table.
 
     .venv/bin/python benchmarks/paper_seeds.py [--mission missions/paper.yaml] [--seeds 1-20]
-        [--duration S] [--jobs N] [--trim]
+        [--duration S] [--jobs N] [--trim] [--dy-scale FT]
 
 Each row is one seed (terrain and friction spawned from it); the last column says whether every
 target holds.  Speed is reported as simulated seconds per wall-clock second, measured here.
@@ -44,12 +44,14 @@ def parse_seeds(text: str) -> list[int]:
     return seeds
 
 
-def one_seed(mission_path: str, seed: int, duration: float | None, trim: bool) -> dict:
+def one_seed(mission_path: str, seed: int, duration: float | None, trim: bool,
+             dy_scale: float | None) -> dict:
     mission = load_mission(mission_path).with_overrides(seed=seed, duration_s=duration)
-    if trim:
-        f = mission.formation
-        params = dataclasses.replace(f.params, trim_enabled=True)
-        mission = dataclasses.replace(mission, formation=dataclasses.replace(f, params=params))
+    f = mission.formation
+    params = dataclasses.replace(f.params, trim_enabled=trim or f.params.trim_enabled)
+    if dy_scale is not None:
+        params = dataclasses.replace(params, dy_scale_ft=dy_scale)
+    mission = dataclasses.replace(mission, formation=dataclasses.replace(f, params=params))
     start = time.perf_counter()
     result = sim.run(mission)
     wall = time.perf_counter() - start
@@ -85,12 +87,14 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--duration", type=float, help="override the mission's duration, s")
     p.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
     p.add_argument("--trim", action="store_true", help="turn the along-track trim on")
+    p.add_argument("--dy-scale", type=float, metavar="FT", help="override formation.dy_scale_ft")
     args = p.parse_args(argv)
     seeds = parse_seeds(args.seeds)
     start = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
         rows = list(pool.map(one_seed, [args.mission] * len(seeds), seeds,
-                             [args.duration] * len(seeds), [args.trim] * len(seeds)))
+                             [args.duration] * len(seeds), [args.trim] * len(seeds),
+                             [args.dy_scale] * len(seeds)))
     wall = time.perf_counter() - start
     print("\n".join(table(rows)))
     passed = sum(all(r["targets"].values()) for r in rows)

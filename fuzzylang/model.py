@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Literal, Union
+from typing import Literal
 
 #: Membership-function shapes.  Parameters are listed in the order the shape takes them.
 TERM_SHAPES: dict[str, str] = {
@@ -43,7 +43,7 @@ TERM_SHAPES: dict[str, str] = {
     "binary": "start direction",
     "discrete": "x0 y0 x1 y1 ... (piecewise-linear through the points)",
     "constant": "value (Sugeno consequent)",
-    "linear": "c_1 ... c_n k (Sugeno consequent: sum(c_i * input_i) + k, inputs in declaration order)",
+    "linear": "c_1 ... c_n k (Sugeno: sum(c_i * input_i) + k, inputs in declaration order)",
     "function": "no numeric parameters; the formula is in Term.formula",
 }
 
@@ -173,7 +173,10 @@ class OutputVariable:
 
 @dataclass(frozen=True)
 class Is:
-    """A proposition ``variable is [hedges] term``; hedges outermost first."""
+    """A proposition ``variable is [hedges] term``; hedges outermost first.
+
+    ``x is any`` is written ``Is("x", "", ("any",))``: the hedge ``any`` takes no term.
+    """
 
     variable: str
     term: str
@@ -186,12 +189,12 @@ class Connective:
     """``left and right`` / ``left or right``."""
 
     op: Literal["and", "or"]
-    left: "Expr"
-    right: "Expr"
+    left: Expr
+    right: Expr
     pos: Pos | None = field(default=None, compare=False)
 
 
-Expr = Union[Is, Connective]
+Expr = Is | Connective
 
 
 @dataclass(frozen=True)

@@ -39,7 +39,8 @@ formation:
   v_min_ft_s: 0.5
   guidance_period_s: 1.0
   rules: rules/formation_heading.fz
-  # dy_scale_ft: 4.5        # default 3 V_nom dt_g
+  dy_scale_ft: 9.0          # dY = 1 at 9 ft = 6 V_nom dt_g (NOTES' 3 V_nom dt_g = 4.5 ft gives
+                            # a 0.5 ft limit cycle on the real dynamics; docs/reproduction.md)
   along_track_trim:         # extension, not in the paper
     enabled: false
     gain_per_s: 0.2

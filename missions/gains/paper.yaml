@@ -59,8 +59,8 @@ design:
     success: true
     status: 0
     message: Optimization terminated successfully
-    iterations: 12
-    gamma: 0.148123
+    iterations: 1
+    gamma: 0.0
     used: optimum
     design_objectives:
       iae_heading: 0.207548
@@ -99,8 +99,9 @@ design:
       overshoot_speed: 0.136134
       effort_speed: 106.057
     real_dynamics_scale:
-      heading: 1.0
+      heading: 0.75
       speed: 1.0
+    real_dynamics_iae_ratio: 0.378811
   - friction: 0.625
     success: true
     status: 0
@@ -125,6 +126,7 @@ design:
     real_dynamics_scale:
       heading: 0.75
       speed: 1.0
+    real_dynamics_iae_ratio: 0.497068
   - friction: 0.75
     success: true
     status: 0
@@ -147,8 +149,9 @@ design:
       overshoot_speed: 0.0963862
       effort_speed: 103.85
     real_dynamics_scale:
-      heading: 0.75
+      heading: 0.5
       speed: 1.0
+    real_dynamics_iae_ratio: 0.481162
   - friction: 0.875
     success: true
     status: 0
@@ -171,8 +174,9 @@ design:
       overshoot_speed: 0.0767335
       effort_speed: 102.744
     real_dynamics_scale:
-      heading: 1.0
-      speed: 1.0
+      heading: 0.5
+      speed: 0.5
+    real_dynamics_iae_ratio: 0.432696
   - friction: 1.0
     success: false
     status: 9
@@ -195,8 +199,9 @@ design:
       overshoot_speed: 0.0573454
       effort_speed: 101.637
     real_dynamics_scale:
-      heading: 1.0
-      speed: 1.0
+      heading: 0.25
+      speed: 0.5
+    real_dynamics_iae_ratio: 0.466583
   - friction: 1.125
     success: true
     status: 0
@@ -220,7 +225,8 @@ design:
       effort_speed: 100.529
     real_dynamics_scale:
       heading: 0.25
-      speed: 0.5
+      speed: 0.25
+    real_dynamics_iae_ratio: 0.524476
   - friction: 1.25
     success: true
     status: 0
@@ -244,7 +250,8 @@ design:
       effort_speed: 99.4176
     real_dynamics_scale:
       heading: 0.0
-      speed: 0.0
+      speed: 0.25
+    real_dynamics_iae_ratio: 0.716937
   - friction: 1.375
     success: true
     status: 0
@@ -269,6 +276,7 @@ design:
     real_dynamics_scale:
       heading: 0.0
       speed: 0.0
+    real_dynamics_iae_ratio: 0.859559
   - friction: 1.5
     success: true
     status: 0
@@ -293,3 +301,151 @@ design:
     real_dynamics_scale:
       heading: 0.0
       speed: 0.0
+    real_dynamics_iae_ratio: 0.902425
+  reset_by_final_check: []
+  sqp_delta_table:
+  - - -21.6782
+    - -69.6056
+    - -9.98196
+    - -6.74828
+    - 11.8851
+    - -0.00630893
+    - -0.398659
+    - -0.864665
+  - - 178.365
+    - -84.6907
+    - 58.9179
+    - -5.45567
+    - 8.82461
+    - -0.000154283
+    - -0.267788
+    - -0.50179
+  - - 172.063
+    - -84.6907
+    - 56.7043
+    - -5.68311
+    - 9.4203
+    - -0.000127942
+    - -0.231961
+    - -0.449376
+  - - -22.7912
+    - -66.5631
+    - -13.765
+    - -8.40087
+    - 20.0614
+    - -0.00625695
+    - -0.615325
+    - -0.864665
+  - - -21.0918
+    - -66.2539
+    - -14.6297
+    - -8.61577
+    - 22.7951
+    - -0.00594381
+    - -0.636872
+    - -0.864665
+  - - -19.9835
+    - -65.8404
+    - -15.6471
+    - -8.53953
+    - 24.5338
+    - -0.0059155
+    - -0.643024
+    - -0.864665
+  - - -11.9043
+    - -60.4584
+    - -15.9006
+    - -7.72792
+    - 23.1012
+    - -0.00638696
+    - -0.661302
+    - -0.864665
+  - - -9.17413
+    - -58.4248
+    - -16.192
+    - -6.57446
+    - 21.5476
+    - -0.00651144
+    - -0.639222
+    - -0.864665
+  - - 3.17369
+    - -39.4905
+    - -12.5449
+    - -0.389471
+    - 17.8182
+    - -0.00499552
+    - -0.54336
+    - -0.857125
+  delta_table:
+  - - -16.2587
+    - -52.2042
+    - -7.48647
+    - 14.4403
+    - 11.8851
+    - -0.00630893
+    - -0.0489941
+    - -0.864665
+  - - 133.774
+    - -63.518
+    - 44.1884
+    - 15.733
+    - 8.82461
+    - -0.000154283
+    - -0.0508409
+    - -0.50179
+  - - 122.104
+    - -42.3453
+    - 28.3522
+    - 10.2084
+    - 9.4203
+    - -0.000127942
+    - 0.050686
+    - -0.449376
+  - - -11.3956
+    - -33.2816
+    - -6.8825
+    - 16.9882
+    - 10.0307
+    - -0.00312848
+    - -0.236234
+    - -0.360904
+  - - 30.7991
+    - -16.5635
+    - -3.65744
+    - 11.5836
+    - 11.3976
+    - -0.0029719
+    - -0.159218
+    - -0.432332
+  - - -4.99588
+    - -16.4601
+    - -8.95885
+    - 13.7566
+    - 6.13345
+    - -0.00147887
+    - -0.244089
+    - -0.2995
+  - - 36.0721
+    - 0.0
+    - 0.0
+    - 8.66233
+    - 10.3265
+    - -0.00159674
+    - -0.2
+    - -0.366166
+  - - 0.0
+    - 0.0
+    - -5.04707
+    - 10.5943
+    - 4.55116
+    - 0.0
+    - -0.272727
+    - -0.272727
+  - - 0.0
+    - 0.0
+    - -5.04707
+    - 10.5943
+    - 4.55116
+    - 0.0
+    - -0.333333
+    - -0.333333

@@ -71,6 +71,28 @@ def test_round_trips_through_the_dsl_and_fuzzylang_agrees(system):
     assert np.allclose(f(mu), annfl.evaluate(system, mu)[:, ::-1], atol=1e-12)
 
 
+def test_run_time_table_is_exact_for_the_hat_partition(system):
+    f = annfl.delta_gain_function(system, DELTA_NAMES)
+    assert f.__name__ == "tabulated"
+    mu = np.random.default_rng(1).uniform(0.3, 1.7, 5000)
+    assert np.allclose(f(mu), annfl.evaluate(system, mu), rtol=1e-12, atol=1e-9)
+
+
+def test_curved_terms_fall_back_to_the_engine(system):
+    import dataclasses
+
+    var = system.inputs[0]
+    curved = dataclasses.replace(var, terms=tuple(
+        fuzzylang.Term(t.name, "gaussian", (0.5 + 0.25 * k, 0.2))
+        for k, t in enumerate(var.terms)))
+    s = dataclasses.replace(system, inputs=(curved,))
+    f = annfl.delta_gain_function(s, DELTA_NAMES)
+    assert f.__name__ == "direct"
+    mu = np.linspace(0.5, 1.5, 7)
+    engine = fuzzylang.compile(s)
+    assert np.allclose(f(mu), fuzzylang.infer(engine, mu[:, None]), atol=1e-12)
+
+
 def test_committed_rule_base_loads_with_the_controller_outputs():
     system = fuzzylang.load(ROOT / "missions/rules/annfl_paper.fz")
     assert system.kind == "sugeno"

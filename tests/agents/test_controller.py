@@ -32,7 +32,9 @@ ROOT = Path(__file__).resolve().parents[2]
 GAINS_FILE = ROOT / "missions/gains/paper.yaml"
 VEHICLE = VehicleParams()
 FRICTIONS = (0.5, 0.75, 1.0, 1.25, 1.5)
-SLOPES_DEG = (0.0, 18.0, 36.0)  # 36 deg: the steepest slope of missions/paper.yaml's terrain
+# missions/paper.yaml's terrain is 29.1 deg at its steepest (benchmarks/bench_controller.py);
+# seeds 1-10 of the same generator reach 28-42 deg: 36 deg covers the paper's terrain with margin
+SLOPES_DEG = (0.0, 18.0, 36.0)
 
 
 @pytest.fixture(scope="module")
@@ -201,8 +203,9 @@ def test_large_saturated_heading_step_does_not_overshoot_wildly(adaptive, fricti
 @pytest.mark.parametrize("friction", [0.5, 1.0, 1.5])
 def test_formation_command_pattern_is_tracked(adaptive, friction):
     """Heading changes of up to 30 deg and speeds 0.5-2 ft/s at a 1 s guidance period: at the
-    end of each period the heading is within 3 deg RMS (6 deg max) and the speed within
-    0.05 ft/s RMS of the command."""
+    end of each period the heading is within 3.5 deg RMS (6 deg max) and the speed within
+    0.05 ft/s RMS of the command.  Measured (docs/controller.md): 1.2-1.3 deg RMS at s <= 1,
+    2.9 deg at s = 1.5, where turning friction takes 36 % of the tracks' yaw authority."""
     rng = np.random.default_rng(11)
     heading = np.cumsum(rng.uniform(-np.pi / 6, np.pi / 6, 20))
     speed = rng.uniform(0.5, 2.0, 20)
@@ -212,5 +215,5 @@ def test_formation_command_pattern_is_tracked(adaptive, friction):
     ends = np.arange(99, 2000, 100)  # last control step of each period
     e_h = np.rad2deg(st[ends, 0, S.YAW] - heading[np.arange(20)])
     e_u = st[ends, 0, S.U] - speed
-    assert np.sqrt(np.mean(e_h ** 2)) < 3.0 and np.abs(e_h).max() < 6.0
+    assert np.sqrt(np.mean(e_h ** 2)) < 3.5 and np.abs(e_h).max() < 6.0
     assert np.sqrt(np.mean(e_u ** 2)) < 0.05

@@ -3,6 +3,8 @@ per-point reporting, determinism, and `uucv tune --quick` end to end."""
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -118,7 +120,8 @@ def test_uucv_tune_quick_writes_loadable_files(tmp_path, capsys):
     assert "grid points failed to converge" in out  # per-point report on stdout
     gains = tmp_path / "gains/paper.yaml"
     text = gains.read_text()
-    assert "command: uucv tune --quick --seed 0" in text and "20" not in text.split("\n")[0]
+    assert "command: uucv tune --quick --seed 0" in text
+    assert not re.search(r"\d{4}-\d{2}-\d{2}|\d\d:\d\d:\d\d", text)  # no dates: deterministic
     cfg = ControllerConfig.from_files(gains)
     assert cfg.adaptive and cfg.fixed_gains.shape == (N_GAINS,)
     deltas = cfg.annfl(np.array([0.5, 1.0, 1.5]))

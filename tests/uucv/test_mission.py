@@ -60,13 +60,19 @@ def test_paper_values_match_the_paper_and_notes(tmp_path):
     assert f.leaders == (1, 2, -1, 2, 3)
     assert not f.params.trim_enabled
     assert f.params.switch_threshold_ft == pytest.approx(4.5)  # 3 V_nom dt_g
-    assert f.params.dy_scale == pytest.approx(4.5)
+    assert f.params.dy_scale == 9.0  # the mission's choice, 6 V_nom dt_g
     x, y = m.start_positions()
     np.testing.assert_array_equal(x, 50.0)
     np.testing.assert_array_equal(y, [102.0, 126.0, 150.0, 174.0, 198.0])
     assert m.n_steps == 24_000 and m.steps_per_guidance == 100 and m.steps_per_output == 100
     assert m.heading_coefficients[2] == 4.92560e-4 and len(m.heading_coefficients) == 7
     assert (m.field.terrain_seed, m.field.friction_seed) == derived_seeds(1)
+
+
+def test_dy_scale_defaults_to_three_v_nom_dt(tmp_path):
+    m = load_edited(tmp_path, lambda d: d["formation"].pop("dy_scale_ft"))
+    assert m.formation.params.dy_scale_ft is None
+    assert m.formation.params.dy_scale == pytest.approx(3 * 1.5 * 1.0)
 
 
 def test_relative_paths_resolve_against_the_mission_file(tmp_path):

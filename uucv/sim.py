@@ -91,7 +91,11 @@ def build_fields(mission: Mission) -> Fields:
 
 
 def load_heading_system(mission: Mission) -> Callable[[np.ndarray], np.ndarray]:
-    """The Table 3.1 system of ``formation.rules`` as ``float[F, 2] -> float[F]``."""
+    """The Table 3.1 system of ``formation.rules`` as ``float[F, 2] -> float[F]``.
+
+    Columns of the argument are (dY, RtY); inputs named ``dY`` and ``RtY`` in the file are
+    matched by name, other names by declaration order.
+    """
     import fuzzylang
 
     path = mission.formation.rules
@@ -101,8 +105,12 @@ def load_heading_system(mission: Mission) -> Callable[[np.ndarray], np.ndarray]:
             f"{mission.path}: formation.rules: {path} must have 2 inputs (dY, RtY) and 1 output, "
             f"has {len(engine.input_names)} and {len(engine.output_names)}")
 
+    names = tuple(engine.input_names)
+    order = [names.index("dY"), names.index("RtY")] if set(names) == {"dY", "RtY"} else [0, 1]
+    columns = np.argsort(order)  # our (dY, RtY) columns placed in the file's input order
+
     def heading_system(x: np.ndarray) -> np.ndarray:
-        return fuzzylang.infer(engine, x)[:, 0]
+        return fuzzylang.infer(engine, x[:, columns])[:, 0]
 
     return heading_system
 

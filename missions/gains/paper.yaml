@@ -32,14 +32,14 @@ plant:
   surge_drag: 1.99
   yaw_drag: 2.73526
 fixed_gains:
-  kp_heading: 180.36
+  kp_heading: 252.504
   ki_heading: 97.9463
   kd_heading: 25.2354
   kp_speed: 26.4858
   ki_speed: 22.7558
   kd_speed: 0.0210318
   ff_heading: 1.0
-  ff_speed: 1.0
+  ff_speed: 0.6
 estimator:
   initial: 1.0
   forgetting: 0.995
@@ -81,371 +81,371 @@ design:
     success: true
     status: 0
     message: Optimization terminated successfully
-    iterations: 29
-    gamma: -0.147037
+    iterations: 26
+    gamma: -0.0226267
     used: optimum
     design_objectives:
-      iae_heading: 0.177031
-      overshoot_heading: 0.0215584
-      effort_heading: 178.282
-      iae_speed: 0.530408
-      overshoot_speed: 0.0483535
-      effort_speed: 86.6929
+      iae_heading: 0.136153
+      overshoot_heading: 0.0304388
+      effort_heading: 232.898
+      iae_speed: 0.540241
+      overshoot_speed: 0.0
+      effort_speed: 95.8732
     design_objectives_fixed:
-      iae_heading: 0.186821
-      overshoot_heading: 0.0659701
-      effort_heading: 216.128
-      iae_speed: 0.746483
-      overshoot_speed: 0.136134
-      effort_speed: 106.057
+      iae_heading: 0.13886
+      overshoot_heading: 0.0340815
+      effort_heading: 247.663
+      iae_speed: 0.64217
+      overshoot_speed: 0.0721399
+      effort_speed: 102.54
     real_dynamics_scale:
       heading: 0.75
       speed: 1.0
-    real_dynamics_iae_ratio: 0.378811
+    real_dynamics_iae_ratio: 0.539561
   - friction: 0.625
     success: true
     status: 0
     message: Optimization terminated successfully
-    iterations: 13
-    gamma: -0.115605
+    iterations: 14
+    gamma: -0.0519344
     used: optimum
     design_objectives:
-      iae_heading: 0.183554
-      overshoot_heading: 0.00488796
-      effort_heading: 184.852
-      iae_speed: 0.549954
-      overshoot_speed: 0.0502762
-      effort_speed: 89.8876
+      iae_heading: 0.141468
+      overshoot_heading: 0.0193771
+      effort_heading: 225.914
+      iae_speed: 0.524041
+      overshoot_speed: 0.0
+      effort_speed: 92.9983
     design_objectives_fixed:
-      iae_heading: 0.188422
-      overshoot_heading: 0.0609807
-      effort_heading: 214.116
-      iae_speed: 0.713805
-      overshoot_speed: 0.116203
-      effort_speed: 104.954
+      iae_heading: 0.142288
+      overshoot_heading: 0.0338149
+      effort_heading: 246.005
+      iae_speed: 0.613744
+      overshoot_speed: 0.0529253
+      effort_speed: 101.43
     real_dynamics_scale:
       heading: 0.75
-      speed: 1.0
-    real_dynamics_iae_ratio: 0.497068
+      speed: 0.75
+    real_dynamics_iae_ratio: 0.532017
   - friction: 0.75
     success: true
     status: 0
     message: Optimization terminated successfully
-    iterations: 46
-    gamma: -0.121419
+    iterations: 19
+    gamma: -0.0733767
     used: optimum
     design_objectives:
-      iae_heading: 0.182348
-      overshoot_heading: 0.00432549
-      effort_heading: 183.637
-      iae_speed: 0.546339
-      overshoot_speed: 0.0499203
-      effort_speed: 89.2967
+      iae_heading: 0.138269
+      overshoot_heading: 0.015669
+      effort_heading: 220.804
+      iae_speed: 0.512189
+      overshoot_speed: 0.0
+      effort_speed: 90.895
     design_objectives_fixed:
-      iae_heading: 0.19445
-      overshoot_heading: 0.0598226
-      effort_heading: 212.677
-      iae_speed: 0.681891
-      overshoot_speed: 0.0963862
-      effort_speed: 103.85
-    real_dynamics_scale:
-      heading: 0.5
-      speed: 1.0
-    real_dynamics_iae_ratio: 0.481162
-  - friction: 0.875
-    success: true
-    status: 0
-    message: Optimization terminated successfully
-    iterations: 20
-    gamma: -0.202953
-    used: optimum
-    design_objectives:
-      iae_heading: 0.165426
-      overshoot_heading: 0.0161378
-      effort_heading: 166.595
-      iae_speed: 0.495637
-      overshoot_speed: 0.0449688
-      effort_speed: 81.0098
-    design_objectives_fixed:
-      iae_heading: 0.200863
-      overshoot_heading: 0.0587083
-      effort_heading: 211.012
-      iae_speed: 0.651126
-      overshoot_speed: 0.0767335
-      effort_speed: 102.744
+      iae_heading: 0.141886
+      overshoot_heading: 0.0310444
+      effort_heading: 243.415
+      iae_speed: 0.587493
+      overshoot_speed: 0.0341056
+      effort_speed: 100.32
     real_dynamics_scale:
       heading: 0.5
       speed: 0.5
-    real_dynamics_iae_ratio: 0.432696
+    real_dynamics_iae_ratio: 0.612711
+  - friction: 0.875
+    success: false
+    status: 9
+    message: Iteration limit reached
+    iterations: 60
+    gamma: -0.0888017
+    used: last_iterate
+    design_objectives:
+      iae_heading: 0.135967
+      overshoot_heading: 0.0135074
+      effort_heading: 217.129
+      iae_speed: 0.503663
+      overshoot_speed: 0.0
+      effort_speed: 89.3819
+    design_objectives_fixed:
+      iae_heading: 0.145455
+      overshoot_heading: 0.0310424
+      effort_heading: 241.008
+      iae_speed: 0.56489
+      overshoot_speed: 0.0159808
+      effort_speed: 99.2071
+    real_dynamics_scale:
+      heading: 0.5
+      speed: 0.25
+    real_dynamics_iae_ratio: 0.69415
   - friction: 1.0
     success: false
     status: 9
     message: Iteration limit reached
     iterations: 60
-    gamma: -0.215905
+    gamma: -0.0997133
     used: last_iterate
     design_objectives:
-      iae_heading: 0.162737
-      overshoot_heading: 0.0133613
-      effort_heading: 163.888
-      iae_speed: 0.487583
-      overshoot_speed: 0.0441946
-      effort_speed: 79.6933
+      iae_heading: 0.134339
+      overshoot_heading: 0.0115874
+      effort_heading: 214.648
+      iae_speed: 0.497631
+      overshoot_speed: 0.0
+      effort_speed: 88.3116
     design_objectives_fixed:
-      iae_heading: 0.207548
-      overshoot_heading: 0.0576966
-      effort_heading: 209.015
-      iae_speed: 0.621842
-      overshoot_speed: 0.0573454
-      effort_speed: 101.637
+      iae_heading: 0.149218
+      overshoot_heading: 0.031201
+      effort_heading: 238.289
+      iae_speed: 0.552748
+      overshoot_speed: 0.0
+      effort_speed: 98.0927
     real_dynamics_scale:
       heading: 0.25
-      speed: 0.5
-    real_dynamics_iae_ratio: 0.466583
+      speed: 0.0
+    real_dynamics_iae_ratio: 0.846598
   - friction: 1.125
     success: true
     status: 0
     message: Optimization terminated successfully
-    iterations: 9
-    gamma: -0.224194
+    iterations: 21
+    gamma: -0.0365803
     used: optimum
     design_objectives:
-      iae_heading: 0.161017
-      overshoot_heading: 0.0119875
-      effort_heading: 162.155
-      iae_speed: 0.482429
-      overshoot_speed: 0.0391942
-      effort_speed: 78.8509
+      iae_heading: 0.143759
+      overshoot_heading: 0.0229865
+      effort_heading: 229.573
+      iae_speed: 0.532528
+      overshoot_speed: 0.0
+      effort_speed: 94.5045
     design_objectives_fixed:
-      iae_heading: 0.214333
-      overshoot_heading: 0.0569155
-      effort_heading: 206.492
-      iae_speed: 0.594729
-      overshoot_speed: 0.0383464
-      effort_speed: 100.529
+      iae_heading: 0.15349
+      overshoot_heading: 0.0316231
+      effort_heading: 235.117
+      iae_speed: 0.607096
+      overshoot_speed: 0.0
+      effort_speed: 96.9762
     real_dynamics_scale:
       heading: 0.25
-      speed: 0.25
-    real_dynamics_iae_ratio: 0.524476
+      speed: 0.0
+    real_dynamics_iae_ratio: 0.852697
   - friction: 1.25
     success: true
     status: 0
     message: Optimization terminated successfully
-    iterations: 54
-    gamma: -0.222323
+    iterations: 18
+    gamma: 0.0267863
     used: optimum
     design_objectives:
-      iae_heading: 0.161405
-      overshoot_heading: 0.0129316
-      effort_heading: 162.546
-      iae_speed: 0.483592
-      overshoot_speed: 0.0209346
-      effort_speed: 79.041
+      iae_heading: 0.148267
+      overshoot_heading: 0.0299993
+      effort_heading: 239.947
+      iae_speed: 0.567554
+      overshoot_speed: 0.0
+      effort_speed: 100.72
     design_objectives_fixed:
-      iae_heading: 0.221068
-      overshoot_heading: 0.0566702
-      effort_heading: 203.586
-      iae_speed: 0.570938
-      overshoot_speed: 0.0199808
-      effort_speed: 99.4176
+      iae_heading: 0.158815
+      overshoot_heading: 0.0324761
+      effort_heading: 230.918
+      iae_speed: 0.661446
+      overshoot_speed: 0.0
+      effort_speed: 95.8573
     real_dynamics_scale:
-      heading: 0.0
-      speed: 0.25
-    real_dynamics_iae_ratio: 0.716937
+      heading: 0.5
+      speed: 0.0
+    real_dynamics_iae_ratio: 0.751294
   - friction: 1.375
     success: true
     status: 0
     message: Optimization terminated successfully
-    iterations: 11
-    gamma: -0.214641
+    iterations: 14
+    gamma: 0.0761461
     used: optimum
     design_objectives:
-      iae_heading: 0.163
-      overshoot_heading: 0.0130587
-      effort_heading: 164.152
-      iae_speed: 0.488369
-      overshoot_speed: 0.00420168
-      effort_speed: 79.8218
+      iae_heading: 0.150027
+      overshoot_heading: 0.0305737
+      effort_heading: 241.029
+      iae_speed: 0.594837
+      overshoot_speed: 0.0
+      effort_speed: 105.562
     design_objectives_fixed:
-      iae_heading: 0.228744
-      overshoot_heading: 0.0575938
-      effort_heading: 200.068
-      iae_speed: 0.553906
-      overshoot_speed: 0.00296275
-      effort_speed: 98.3043
+      iae_heading: 0.165885
+      overshoot_heading: 0.0339736
+      effort_heading: 225.891
+      iae_speed: 0.7158
+      overshoot_speed: 0.0
+      effort_speed: 94.7358
     real_dynamics_scale:
-      heading: 0.0
+      heading: 0.75
       speed: 0.0
-    real_dynamics_iae_ratio: 0.859559
+    real_dynamics_iae_ratio: 0.641483
   - friction: 1.5
     success: true
     status: 0
     message: Optimization terminated successfully
-    iterations: 26
-    gamma: -0.123397
+    iterations: 16
+    gamma: 0.119061
     used: optimum
     design_objectives:
-      iae_heading: 0.181937
-      overshoot_heading: 0.0239883
-      effort_heading: 183.223
-      iae_speed: 0.545108
+      iae_heading: 0.148926
+      overshoot_heading: 0.0291776
+      effort_heading: 241.605
+      iae_speed: 0.618558
       overshoot_speed: 0.0
-      effort_speed: 89.0956
+      effort_speed: 109.772
     design_objectives_fixed:
-      iae_heading: 0.240037
-      overshoot_heading: 0.0574945
-      effort_heading: 196.267
-      iae_speed: 0.596239
+      iae_heading: 0.173944
+      overshoot_heading: 0.0333351
+      effort_heading: 219.509
+      iae_speed: 0.770158
       overshoot_speed: 0.0
-      effort_speed: 97.1884
+      effort_speed: 93.6117
     real_dynamics_scale:
-      heading: 0.0
-      speed: 0.0
-    real_dynamics_iae_ratio: 0.902425
+      heading: 1.0
+      speed: 1.0
+    real_dynamics_iae_ratio: 0.513243
   reset_by_final_check: []
   sqp_delta_table:
-  - - -21.6782
-    - -69.6056
-    - -9.98196
-    - -6.74828
-    - 11.8851
-    - -0.00630893
-    - -0.398659
-    - -0.864665
-  - - 178.365
-    - -84.6907
-    - 58.9179
-    - -5.45567
-    - 8.82461
-    - -0.000154283
-    - -0.267788
-    - -0.50179
-  - - 172.063
-    - -84.6907
-    - 56.7043
-    - -5.68311
-    - 9.4203
-    - -0.000127942
-    - -0.231961
-    - -0.449376
-  - - -22.7912
-    - -66.5631
-    - -13.765
-    - -8.40087
-    - 20.0614
-    - -0.00625695
-    - -0.615325
-    - -0.864665
-  - - -21.0918
-    - -66.2539
-    - -14.6297
-    - -8.61577
-    - 22.7951
-    - -0.00594381
-    - -0.636872
-    - -0.864665
-  - - -19.9835
-    - -65.8404
-    - -15.6471
-    - -8.53953
-    - 24.5338
-    - -0.0059155
-    - -0.643024
-    - -0.864665
-  - - -11.9043
-    - -60.4584
-    - -15.9006
-    - -7.72792
-    - 23.1012
-    - -0.00638696
-    - -0.661302
-    - -0.864665
-  - - -9.17413
-    - -58.4248
-    - -16.192
-    - -6.57446
-    - 21.5476
-    - -0.00651144
-    - -0.639222
-    - -0.864665
-  - - 3.17369
-    - -39.4905
-    - -12.5449
-    - -0.389471
-    - 17.8182
-    - -0.00499552
-    - -0.54336
-    - -0.857125
+  - - 17.4158
+    - -2.37867
+    - -5.26833
+    - -1.03722
+    - 2.11521
+    - -0.00748573
+    - -0.131982
+    - -0.518799
+  - - 54.9587
+    - -38.1784
+    - 10.758
+    - -2.13755
+    - 5.59154
+    - -0.00712631
+    - 0.00126217
+    - -0.518799
+  - - 85.8139
+    - -52.0137
+    - 17.8826
+    - -2.76209
+    - 8.74665
+    - -0.00693341
+    - -0.00474132
+    - -0.518799
+  - - 98.3345
+    - -60.1857
+    - 21.7381
+    - -3.02191
+    - 11.6738
+    - -0.0064404
+    - 0.0517313
+    - -0.518799
+  - - 106.406
+    - -64.1643
+    - 23.6014
+    - -3.00616
+    - 14.434
+    - -0.00475183
+    - 0.0176763
+    - -0.518799
+  - - 35.7118
+    - -26.3579
+    - 7.65101
+    - 1.41255
+    - 13.8735
+    - -0.00543824
+    - 0.0929446
+    - -0.518718
+  - - 0.0771763
+    - -0.0709081
+    - 0.0154428
+    - 5.62104
+    - 12.4319
+    - -0.00450485
+    - 0.00020534
+    - -0.48189
+  - - 0.0560136
+    - -0.0514714
+    - 0.0112077
+    - 8.93681
+    - 11.3572
+    - -0.00436647
+    - 0.000149035
+    - -0.441647
+  - - 0.0441799
+    - -0.0406005
+    - 0.00883973
+    - 11.8069
+    - 10.3411
+    - -0.00422967
+    - 0.00011755
+    - -0.399646
   delta_table:
-  - - -16.2587
-    - -52.2042
-    - -7.48647
-    - 14.4403
-    - 11.8851
-    - -0.00630893
-    - -0.0489941
-    - -0.864665
-  - - 133.774
-    - -63.518
-    - 44.1884
-    - 15.733
-    - 8.82461
-    - -0.000154283
-    - -0.0508409
-    - -0.50179
-  - - 122.104
-    - -42.3453
-    - 28.3522
-    - 10.2084
-    - 9.4203
-    - -0.000127942
-    - 0.050686
-    - -0.449376
-  - - -11.3956
-    - -33.2816
-    - -6.8825
-    - 16.9882
-    - 10.0307
-    - -0.00312848
-    - -0.236234
-    - -0.360904
-  - - 30.7991
-    - -16.5635
-    - -3.65744
-    - 11.5836
-    - 11.3976
-    - -0.0029719
-    - -0.159218
-    - -0.432332
-  - - -4.99588
-    - -16.4601
-    - -8.95885
-    - 13.7566
-    - 6.13345
-    - -0.00147887
-    - -0.244089
-    - -0.2995
-  - - 36.0721
+  - - 13.0618
+    - -40.9625
+    - -3.95125
+    - -1.03722
+    - 2.11521
+    - -0.00748573
+    - 0.551013
+    - -0.518799
+  - - 41.2191
+    - -28.6338
+    - 3.0214
+    - 8.99115
+    - 4.19366
+    - -0.00534473
+    - 0.150947
+    - -0.179099
+  - - 42.9069
+    - -26.0068
+    - 3.89421
+    - 9.21327
+    - 8.92448
+    - -0.0034667
+    - 0.164296
+    - -0.159399
+  - - 49.1672
+    - -30.0929
+    - 10.8691
+    - 15.136
+    - 2.91845
+    - -0.0016101
+    - 0.0972942
+    - 0.054586
+  - - 26.6016
+    - -16.0411
+    - 5.90035
+    - 15.8915
+    - 4.55116
     - 0.0
+    - 0.00441906
     - 0.0
-    - 8.66233
-    - 10.3265
-    - -0.00159674
-    - -0.2
-    - -0.366166
-  - - 0.0
+  - - 8.92796
+    - -6.58946
+    - 1.91275
+    - 10.5943
+    - 9.10231
     - 0.0
-    - -5.04707
+    - -0.0600972
+    - -0.0666667
+  - - 0.0385882
+    - -0.035454
+    - 0.00772142
     - 10.5943
     - 4.55116
     - 0.0
-    - -0.272727
-    - -0.272727
-  - - 0.0
+    - -0.0998973
+    - 2.77556e-17
+  - - 0.0420102
+    - -0.0386036
+    - 0.00840581
+    - 5.29716
+    - 9.10231
     - 0.0
-    - -5.04707
-    - 10.5943
-    - 4.55116
-    - 0.0
-    - -0.333333
-    - -0.333333
+    - -0.06807
+    - -0.0436364
+  - - 0.0441799
+    - -0.0406005
+    - 0.00883973
+    - 11.8069
+    - 14.8923
+    - -0.00422967
+    - 0.00011755
+    - -0.0396456

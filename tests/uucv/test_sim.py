@@ -194,3 +194,20 @@ def test_cli_bad_mission_is_one_line(tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 2
     assert err == f"uucv: {bad}: formation.count: expected an integer, got 'five'\n"
+
+
+def test_heading_system_matches_inputs_by_name(paper, tmp_path):
+    import fuzzylang
+
+    system = fuzzylang.load(paper.formation.rules)
+    swapped = dataclasses.replace(system, inputs=system.inputs[::-1])
+    path = tmp_path / "swapped.fz"
+    path.write_text(fuzzylang.dumps(swapped))
+    other = dataclasses.replace(paper, formation=dataclasses.replace(paper.formation, rules=path))
+    x = np.random.default_rng(3).uniform([-1.2, -1.35], [1.2, 3.0], size=(50, 2))
+    ours, theirs = sim.load_heading_system(paper)(x), sim.load_heading_system(other)(x)
+    np.testing.assert_array_equal(ours, theirs)
+    naive = fuzzylang.infer(fuzzylang.compile(fuzzylang.load(path)), x)[:, 0]
+    assert not np.allclose(naive, ours)  # the file's order really is different
+    # Table 3.1's sign: too far out (dY < 0) with a steady error turns a -Y follower to +Y.
+    assert sim.load_heading_system(paper)(np.array([[-0.6, 1.0]]))[0] > 0.3

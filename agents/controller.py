@@ -19,7 +19,8 @@ Adaptive mode: the friction multiplier is estimated online from the vehicle's ow
 (:mod:`agents.estimator`), and the ANNFL maps the estimate to six delta-gains added to the
 fixed ones.  Fixed mode uses the fixed gains only (the estimator still runs, for logging).
 
-Controller state, one row per vehicle, columns :data:`STATE_COLUMNS`.
+Controller state, one row per vehicle, columns :data:`STATE_COLUMNS`.  The gains file that
+:meth:`ControllerConfig.from_files` reads is :mod:`agents.gains`.
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from agents.estimator import EstimatorConfig, friction_regression, update_estimate
-from uucv.errors import UucvError
+from agents.gains import GAINS_FORMAT, GainsError, load_config  # noqa: F401 (re-exported)
 
 #: Gain vector order (also the ANNFL outputs, prefixed ``d_``).  Units: heading gains in lb ft
 #: per rad, per rad s, and lb ft s per rad; speed gains in lb s/ft, lb/ft and lb s^2/ft; the
@@ -155,7 +156,7 @@ class ControllerConfig:
             adaptive: override the file's ``adaptive`` flag.
             plant: override the file's design vehicle (e.g. from the mission's vehicle).
         """
-        return _load_config(cls, gains_yaml, annfl_fz, adaptive=adaptive, plant=plant)
+        return load_config(cls, gains_yaml, annfl_fz, adaptive=adaptive, plant=plant)
 
     def with_mode(self, adaptive: bool) -> ControllerConfig:
         """The same configuration in fixed (False) or adaptive (True) mode."""
@@ -375,78 +376,3 @@ def control_step(
     new[:, R_FREE] = r + dt * moment / p.inertia
     new[:, PRIMED], new[:, INFORMED] = 1.0, informed
     return new, allocate_tracks(surge, moment, cfg.plant.track_gauge)
-
-
-class GainsError(UucvError):
-    """A gains file that is missing, malformed or inconsistent (message names file and field)."""
-
-
-#: Version tag of the gains files this module reads.
-GAINS_FORMAT = "uucv-gains/1"
-
-
-def _field(path, data: dict, key: str, where: str):
-    """``float(data[key])``, or a GainsError naming ``path: where.key``."""
-    name = f"{where}.{key}" if where else key
-    if not isinstance(data, dict) or key not in data:
-        raise GainsError(f"{path}: {name}: missing")
-    value = data[key]
-    if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
-        raise GainsError(f"{path}: {name}: expected a finite number, got {value!r}")
-    return float(value)
-
-
-def _section(path, data: dict, key: str, names, optional=True) -> dict:
-    """A mapping of known float fields (unknown keys are an error)."""
-    sec = data.get(key, {} if optional else None)
-    if not isinstance(sec, dict):
-        raise GainsError(f"{path}: {key}: expected a mapping")
-    unknown = sorted(set(sec) - set(names))
-    if unknown:
-        raise GainsError(f"{path}: {key}.{unknown[0]}: unknown field")
-    return {k: _field(path, sec, k, key) for k in names if k in sec}
-
-
-def _load_config(cls, gains_yaml, annfl_fz, *, adaptive, plant):
-    """Read and validate a gains YAML, then its ANNFL rule base (see ControllerConfig)."""
-    import dataclasses
-    from pathlib import Path
-
-    import yaml
-
-    path = Path(gains_yaml)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise GainsError(f"{path}: cannot read: {exc.strerror}") from None
-    except yaml.YAMLError as exc:
-        raise GainsError(f"{path}: not valid YAML: {str(exc).splitlines()[0]}") from None
-    if not isinstance(data, dict) or data.get("format") != GAINS_FORMAT:
-        raise GainsError(f"{path}: format: expected {GAINS_FORMAT!r}")
-    fixed = _section(path, data, "fixed_gains", GAIN_NAMES, optional=False)
-    missing = [n for n in GAIN_NAMES if n not in fixed]
-    if missing:
-        raise GainsError(f"{path}: fixed_gains.{missing[0]}: missing")
-    plant_names = [f.name for f in dataclasses.fields(PlantModel)]
-    est_names = [f.name for f in dataclasses.fields(EstimatorConfig) if f.name != "bounds"]
-    limits = _section(path, data, "limits", ("integral_limit_heading", "integral_limit_speed",
-                                               "accel_filter_tau"))
-    if plant is None:
-        plant = PlantModel(**_section(path, data, "plant", plant_names))
-    estimator = EstimatorConfig(**_section(path, data, "estimator", est_names))
-    mode = data.get("adaptive", True) if adaptive is None else adaptive
-    if not isinstance(mode, bool):
-        raise GainsError(f"{path}: adaptive: expected true or false")
-    if annfl_fz is None:
-        if not isinstance(data.get("annfl"), str):
-            raise GainsError(f"{path}: annfl: missing (path of the ANNFL rule file)")
-        annfl_fz = path.parent / data["annfl"]
-    return cls(fixed_gains=np.array([fixed[n] for n in GAIN_NAMES]), plant=plant,
-               adaptive=mode, annfl=_load_annfl(annfl_fz), estimator=estimator, **limits)
-
-
-def _load_annfl(annfl_fz):
-    """The ANNFL delta-gain function of a rule file (fuzzylang errors pass through)."""
-    from agents.annfl import load_delta_gains
-
-    return load_delta_gains(annfl_fz, DELTA_NAMES, error=GainsError)

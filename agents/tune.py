@@ -25,102 +25,44 @@ overshoot are no worse than the fixed gains' at that multiplier.  Each point is 
 A point whose optimizer fails is reported with its status and falls back to zero deltas
 unless its last iterate is feasible and better.
 
-All functions are pure apart from the optional ``progress(stage, done, total, message)``
-callback.
+The real-dynamics refinement of the fixed gains, the check and refinement of the deltas and
+the final ANNFL check are in :mod:`agents.refine` (their names are re-exported here); the spec
+is :class:`agents.tune_spec.TuneSpec`.  All functions are pure apart from the optional
+``progress(stage, done, total, message)`` callback.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import minimize
 
 from agents import design_model as dm
-from agents.controller import (
-    GAIN_NAMES,
-    HEADING_GAINS,
-    N_GAINS,
-    SPEED_GAINS,
-    ControllerConfig,
-    PlantModel,
+from agents.controller import GAIN_NAMES, N_GAINS, ControllerConfig, PlantModel
+from agents.refine import (
+    LOOSE_TOL,
+    REFINED,
+    STRICT_TOL,
+    VerifyReport,
+    check_annfl,
+    fixed_equivalent,
+    no_worse,
+    refine_fixed,
+    verify_deltas,
+    verify_point,
 )
-from world.vehicle import VehicleParams
+from agents.tune_spec import Progress, TuneSpec, fixed_config
 
-Progress = Callable[[str, int, int, str], None]
+__all__ = [
+    "LOOSE_TOL", "NO_WORSE", "REFINED", "STRICT_TOL", "PointReport", "Progress", "TuneResult",
+    "TuneSpec", "VerifyReport", "check_annfl", "continuation_order", "design_deltas",
+    "design_fixed", "design_point", "fixed_equivalent", "gains_dict", "goal_attainment",
+    "no_worse", "refine_fixed", "start_gains", "tune", "verify_deltas", "verify_point",
+]
 
 #: Objectives that must not get worse than the fixed gains' (indices into OBJECTIVE_NAMES).
 NO_WORSE = (0, 1, 3, 4)
-
-#: "No worse than fixed" on the real dynamics: ``adaptive <= fixed (1 + rtol) + atol``.  The
-#: fixed-equivalent deltas reproduce the fixed controller only up to the estimator's start-up
-#: transient (measured: below 3e-4 relative, 1.3e-5 absolute on the overshoot), so equality
-#: needs a tolerance.  Candidates are judged with the strict pair, the fitted ANNFL is
-#: checked (and the test suite asserts) with the loose one.
-STRICT_TOL = (5e-4, 2e-5)
-LOOSE_TOL = (1e-3, 3e-5)
-
-
-def no_worse(candidate: np.ndarray, fixed: np.ndarray, tol=LOOSE_TOL) -> np.ndarray:
-    """Elementwise ``candidate <= fixed (1 + rtol) + atol``."""
-    return candidate <= fixed * (1.0 + tol[0]) + tol[1]
-
-
-@dataclass(frozen=True)
-class TuneSpec:
-    """What ``uucv tune`` designs for.
-
-    Attributes:
-        grid: friction multipliers of the delta-gain table (inside ``bounds``).
-        bounds: the known friction bounds.
-        test: the design model's step-plus-disturbance test.
-        vehicle: the vehicle (world.vehicle.VehicleParams) of the real-dynamics check; the
-            controller's nominal model is derived from it.
-        verify_slopes_deg: slopes of the real-dynamics check of every grid point, degrees.
-        verify_scales: blend factors between the fixed-equivalent and the SQP deltas tried in
-            the real-dynamics check (0, fixed-equivalent, is always tried).
-        refine_rounds: rounds of compass search on the real dynamics per grid point.
-        refine_step: first compass step, fraction of each fixed gain.
-        start_bandwidth: (heading, speed) closed-loop bandwidths of the start design, rad/s.
-        log_range: |y| bound of the multiplicative gain parameters (K = K_ref exp(y)).
-        fd_step: forward-difference step in y.
-        maxiter: SLSQP iterations per problem.
-        n_starts: starting points per grid point (the first is y = 0).
-        seed: seed of the random starting points.
-        goal_factors: stage-1 goals as fractions of the start design's objectives.
-        weight_floor: smallest weight per objective (goals of zero overshoot stay usable).
-        regularization: ridge on y in stage 2 (prefers the smallest gain change), 1/unit y^2.
-    """
-
-    grid: tuple[float, ...] = tuple(np.round(np.linspace(0.5, 1.5, 9), 4))
-    bounds: tuple[float, float] = (0.5, 1.5)
-    test: dm.StepTest = field(default_factory=dm.StepTest)
-    vehicle: VehicleParams = field(default_factory=VehicleParams)
-    verify_slopes_deg: tuple[float, ...] = (0.0, 18.0, 36.0)
-    verify_scales: tuple[float, ...] = (1.0, 0.75, 0.5, 0.25)
-    refine_rounds: int = 4
-    refine_step: float = 0.2
-    start_bandwidth: tuple[float, float] = (4.0, 3.0)
-    log_range: float = 2.0
-    fd_step: float = 1e-4
-    maxiter: int = 60
-    n_starts: int = 2
-    seed: int = 0
-    goal_factors: tuple[float, ...] = (0.8, 0.5, 1.0, 0.8, 0.5, 1.0)
-    weight_floor: tuple[float, ...] = (0.01, 0.02, 1.0, 0.01, 0.02, 1.0)
-    regularization: float = 1e-3
-
-    @property
-    def plant(self) -> PlantModel:
-        """The controller's nominal model of :attr:`vehicle`."""
-        return PlantModel.from_vehicle(self.vehicle)
-
-    @classmethod
-    def quick(cls, seed: int = 0, **kw) -> TuneSpec:
-        """A coarse grid for the test suite (3 points, one start, fewer iterations)."""
-        return cls(grid=(0.5, 1.0, 1.5), maxiter=15, n_starts=1, seed=seed,
-                   verify_slopes_deg=(0.0,), verify_scales=(1.0, 0.5), refine_rounds=1, **kw)
 
 
 @dataclass(frozen=True)
@@ -216,11 +158,6 @@ def goal_attainment(problem: _Problem, y0, goals, weights, *, y_bounds, limits=N
                     options={"maxiter": maxiter, "ftol": 1e-7})
 
 
-def _config(spec: TuneSpec, gains) -> ControllerConfig:
-    return ControllerConfig(fixed_gains=np.asarray(gains, float), plant=spec.plant,
-                            adaptive=False)
-
-
 def _weights(spec: TuneSpec, goals: np.ndarray) -> np.ndarray:
     return np.maximum(np.abs(goals), np.asarray(spec.weight_floor))
 
@@ -235,7 +172,7 @@ def design_fixed(spec: TuneSpec, progress: Progress | None = None):
     nominal design is one the delta-gains cannot improve at nominal friction.
     """
     k0 = start_gains(spec.plant, spec.start_bandwidth)
-    problem = _Problem(k0, 1.0, spec, _config(spec, k0))
+    problem = _Problem(k0, 1.0, spec, fixed_config(spec, k0))
     j_start = problem.values_and_jacobian(np.zeros(N_GAINS))[0].copy()
     goals = j_start * np.asarray(spec.goal_factors)
     y = np.zeros(N_GAINS)
@@ -250,8 +187,8 @@ def design_fixed(spec: TuneSpec, progress: Progress | None = None):
                      f"{res.nit} iterations, gamma {res.x[N_GAINS]:+.3f}")
         goals = problem.values_and_jacobian(y)[0].copy()
     gains = k0 * np.exp(y)
-    j = dm.evaluate(gains, 1.0, spec.test, _config(spec, gains), smooth=False)[0]
-    j0 = dm.evaluate(k0, 1.0, spec.test, _config(spec, k0), smooth=False)[0]
+    j = dm.evaluate(gains, 1.0, spec.test, fixed_config(spec, gains), smooth=False)[0]
+    j0 = dm.evaluate(k0, 1.0, spec.test, fixed_config(spec, k0), smooth=False)[0]
     report = PointReport(1.0, bool(res.success), int(res.status), str(res.message),
                          int(res.nit), float(res.x[N_GAINS]),
                          "optimum" if res.success else "last_iterate", tuple(j), tuple(j0))
@@ -264,8 +201,8 @@ def design_point(spec, fixed, friction, goals, y_start, rng) -> tuple[np.ndarray
     Starts from ``y_start`` (the neighbouring grid point's solution) and from
     ``n_starts - 1`` random points; keeps the best successful, feasible result.
     """
-    problem = _Problem(fixed, friction, spec, _config(spec, fixed))
-    nominal = _Problem(fixed, friction, spec, _config(spec, fixed), compensated=1.0)
+    problem = _Problem(fixed, friction, spec, fixed_config(spec, fixed))
+    nominal = _Problem(fixed, friction, spec, fixed_config(spec, fixed), compensated=1.0)
     j_fixed = nominal.values_and_jacobian(np.zeros(N_GAINS))[0].copy()
     idx = np.array(NO_WORSE)
     weights = _weights(spec, goals)
@@ -288,7 +225,7 @@ def design_point(spec, fixed, friction, goals, y_start, rng) -> tuple[np.ndarray
         used, y = "last_iterate", best.x[:N_GAINS]
     else:
         used, y = "fallback_zero", np.zeros(N_GAINS)
-    cfg = _config(spec, fixed)
+    cfg = fixed_config(spec, fixed)
     exact = dm.evaluate(fixed * np.exp(y), friction, spec.test, cfg, smooth=False)[0]
     exact_fixed = dm.evaluate(fixed, friction, spec.test, cfg, smooth=False, compensated=1.0)[0]
     return y, PointReport(float(friction), bool(best.success), int(best.status),
@@ -312,7 +249,7 @@ def design_deltas(spec: TuneSpec, fixed: np.ndarray, progress: Progress | None =
     from its inner neighbour's solution, which keeps the gain table smooth in ``s``.
     """
     rng = np.random.default_rng(spec.seed)
-    goals = dm.evaluate(fixed, 1.0, spec.test, _config(spec, fixed))[0]
+    goals = dm.evaluate(fixed, 1.0, spec.test, fixed_config(spec, fixed))[0]
     order = continuation_order(spec.grid)
     ys, reports = {}, {}
     for done, i in enumerate(order, start=1):
@@ -329,148 +266,6 @@ def design_deltas(spec: TuneSpec, fixed: np.ndarray, progress: Progress | None =
 
 
 @dataclass(frozen=True)
-class VerifyReport:
-    """The real-dynamics check of one grid point's delta-gains.
-
-    ``scale`` is the (heading, speed) pair of blend factors finally applied: 1 = the SQP's
-    deltas, 0 = the *fixed-equivalent* deltas (no PID change, friction compensation brought
-    back to what the fixed controller feeds forward), in between a linear blend.  The metric
-    arrays are float[slopes, 4] (:data:`agents.design_model.METRIC_NAMES`).
-    """
-
-    friction: float
-    scale: tuple[float, float]
-    metrics_fixed: np.ndarray
-    metrics_adaptive: np.ndarray
-    delta: np.ndarray
-    score: float
-
-
-def fixed_equivalent(fixed, friction: float) -> np.ndarray:
-    """Deltas float[8] that make the adaptive controller act as the fixed one at ``friction``:
-    the compensated friction ``(ff + d_ff) s`` equals the fixed ``ff * 1``."""
-    delta = np.zeros(N_GAINS)
-    delta[6:] = np.asarray(fixed, float)[6:] * (1.0 / friction - 1.0)
-    return delta
-
-
-def _candidates(spec: TuneSpec, fixed, delta, friction: float):
-    """Blend pairs float[P, 2] and their delta rows float[P, 8]."""
-    levels = np.array((0.0,) + tuple(spec.verify_scales))
-    pairs = np.array([(a, b) for a in levels for b in levels])
-    eq = fixed_equivalent(fixed, friction)
-    blend = np.zeros((len(pairs), N_GAINS))
-    blend[:, list(HEADING_GAINS)] = pairs[:, :1]
-    blend[:, list(SPEED_GAINS)] = pairs[:, 1:]
-    return pairs, eq[None, :] + blend * (np.asarray(delta, float) - eq)[None, :]
-
-
-def _real_metrics(spec: TuneSpec, fixed, rows: np.ndarray, friction: float) -> np.ndarray:
-    """Real-dynamics metrics float[slopes, 1 + P, 4]: the fixed controller first, then the
-    adaptive one with each delta row (constant: the ANNFL's value once converged)."""
-    base = _config(spec, fixed)
-    cfg = ControllerConfig(fixed_gains=np.asarray(fixed, float), plant=spec.plant,
-                           adaptive=True, annfl=lambda mu: rows)
-    return np.stack([
-        dm.real_step_metrics([(base, 1), (cfg, len(rows))], spec.vehicle, friction,
-                             np.deg2rad(slope), spec.test)
-        for slope in spec.verify_slopes_deg
-    ])
-
-
-def _judge(metrics: np.ndarray) -> np.ndarray:
-    """Score float[P] of candidates (lower is better; inf if any metric is worse than fixed).
-
-    The score is the mean over slopes of the heading and speed IAE relative to the fixed
-    controller's; "worse" is judged with :data:`STRICT_TOL`.
-    """
-    base, cand = metrics[:, :1], metrics[:, 1:]
-    ok = np.all(no_worse(cand, base, STRICT_TOL), axis=(0, 2))
-    ratio = (cand[..., [0, 2]] / np.maximum(base[..., [0, 2]], 1e-12)).mean(axis=(0, 2))
-    return np.where(ok, ratio, np.inf)
-
-
-#: Gains the real-dynamics refinement moves (all but kd_speed, which the SQP drives to ~0).
-REFINED = (0, 1, 2, 3, 4, 6, 7)
-
-
-def verify_point(spec: TuneSpec, fixed, delta, friction: float) -> VerifyReport:
-    """Check and refine one grid point's deltas on the real dynamics.
-
-    The baseline is the fixed controller (fixed gains, nominal friction compensation).
-    1. Each loop's SQP deltas are blended towards the fixed-equivalent ones; all pairs of blend
-       factors run side by side in one batch.  The best-scoring pair (:func:`_judge`) among
-       those where no metric on any slope is worse than the baseline's is kept; (0, 0), the
-       fixed-equivalent deltas, if none qualifies.
-    2. Compass search on the real dynamics from there: each refined gain moved by
-       +-``refine_step`` of its fixed value, all moves in one batch, the best accepted if it
-       improves the score, the step halved otherwise; ``refine_rounds`` rounds.
-    """
-    pairs, rows = _candidates(spec, fixed, delta, friction)
-    metrics = _real_metrics(spec, fixed, rows, friction)
-    score = _judge(metrics)
-    k = int(np.argmin(score)) if np.isfinite(score).any() else 0
-    best, best_score, best_metrics = rows[k], score[k], metrics[:, 1 + k]
-    step = spec.refine_step
-    for _ in range(spec.refine_rounds):
-        moves = [best + sign * step * np.eye(N_GAINS)[i] * max(abs(fixed[i]), 1e-9)
-                 for i in REFINED for sign in (1.0, -1.0)]
-        moves = np.array([m for m in moves if np.all(fixed + m >= 0.0)])
-        m = _real_metrics(spec, fixed, moves, friction)
-        sc = _judge(m)
-        j = int(np.argmin(sc))
-        if sc[j] < best_score - 1e-4:
-            best, best_score, best_metrics = moves[j], sc[j], m[:, 1 + j]
-        else:
-            step *= 0.5
-    return VerifyReport(float(friction), (float(pairs[k, 0]), float(pairs[k, 1])),
-                        metrics[:, 0], best_metrics, best, float(best_score))
-
-
-def verify_deltas(spec: TuneSpec, fixed, table, progress: Progress | None = None):
-    """:func:`verify_point` over the grid: ``(table float[G, 8], [VerifyReport])``."""
-    reports = []
-    for i, (s, delta) in enumerate(zip(spec.grid, table, strict=True)):
-        rep = verify_point(spec, fixed, np.asarray(delta), s)
-        reports.append(rep)
-        if progress:
-            progress("verify", i + 1, len(spec.grid),
-                     f"friction {s:.3f}: SQP deltas kept at (heading {rep.scale[0]:g}, speed "
-                     f"{rep.scale[1]:g}), refined IAE ratio {rep.score:.3f}")
-    return np.array([r.delta for r in reports]), reports
-
-
-def check_annfl(spec: TuneSpec, fixed, table, progress: Progress | None = None):
-    """Final check of the fitted ANNFL itself (with the estimator running) at every grid point;
-    a point where any metric is worse than fixed is reset to its fixed-equivalent deltas and
-    the check repeated (at most three passes).  Returns ``(table, reset grid indices)``."""
-    from agents.annfl import build_system, evaluate
-    from agents.controller import DELTA_NAMES
-
-    table, reset = np.array(table, float), []
-    base = _config(spec, fixed)
-    for npass in range(3):
-        system = build_system(spec.grid, table, DELTA_NAMES, bounds=spec.bounds)
-        cfg = ControllerConfig(fixed_gains=np.asarray(fixed, float), plant=spec.plant,
-                               adaptive=True, annfl=lambda mu, s=system: evaluate(s, mu))
-        worse = []
-        for i, s in enumerate(spec.grid):
-            m = np.stack([dm.real_step_metrics([(base, 1), (cfg, 1)], spec.vehicle, s,
-                                               np.deg2rad(a), spec.test)
-                          for a in spec.verify_slopes_deg])
-            if not np.all(no_worse(m[:, 1], m[:, 0])):
-                worse.append(i)
-        if progress:
-            progress("check", npass + 1, 3, f"ANNFL worse than fixed at grid points {worse}")
-        if not worse:
-            break
-        for i in worse:
-            table[i] = fixed_equivalent(fixed, spec.grid[i])
-        reset += worse
-    return table, sorted(set(reset))
-
-
-@dataclass(frozen=True)
 class TuneResult:
     """What the tuner found: fixed gains, the delta-gain table and every report."""
 
@@ -482,20 +277,6 @@ class TuneResult:
     verify: list[VerifyReport]
     sqp_table: np.ndarray
     reset: list[int]
-
-
-def refine_fixed(spec: TuneSpec, fixed, progress: Progress | None = None) -> np.ndarray:
-    """Stage 1b: the same real-dynamics compass search at s = 1 for the fixed gains.
-
-    The design model cannot stick, so its optimum is not the real plant's; the fixed
-    controller gets the same refinement on the real dynamics as the delta-gains (nowhere
-    worse than the SQP design on any slope), which keeps the adaptive-vs-fixed comparison fair.
-    """
-    rep = verify_point(spec, fixed, np.zeros(N_GAINS), 1.0)
-    if progress:
-        progress("fixed", 2, 2, f"real-dynamics refinement at friction 1.0: IAE ratio "
-                 f"{rep.score:.3f}")
-    return np.maximum(np.asarray(fixed, float) + rep.delta, 0.0)
 
 
 def tune(spec: TuneSpec, progress: Progress | None = None) -> TuneResult:

@@ -94,7 +94,8 @@ def load_heading_system(mission: Mission) -> Callable[[np.ndarray], np.ndarray]:
     """The Table 3.1 system of ``formation.rules`` as ``float[F, 2] -> float[F]``.
 
     Columns of the argument are (dY, RtY); inputs named ``dY`` and ``RtY`` in the file are
-    matched by name, other names by declaration order.
+    matched by name, other names by declaration order.  Each row is evaluated on its own
+    (``fuzzylang.infer_one``), so a follower's command does not depend on the batch.
     """
     import fuzzylang
 
@@ -110,7 +111,10 @@ def load_heading_system(mission: Mission) -> Callable[[np.ndarray], np.ndarray]:
     columns = np.argsort(order)  # our (dY, RtY) columns placed in the file's input order
 
     def heading_system(x: np.ndarray) -> np.ndarray:
-        return fuzzylang.infer(engine, x[:, columns])[:, 0]
+        # One follower at a time, as each agent evaluates its own: fuzzylang's batched
+        # inference can differ from the single-point path in the last bit.
+        rows = x[:, columns]
+        return np.array([fuzzylang.infer_one(engine, row)[0] for row in rows], dtype=float)
 
     return heading_system
 

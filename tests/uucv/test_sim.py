@@ -211,3 +211,21 @@ def test_heading_system_matches_inputs_by_name(paper, tmp_path):
     assert not np.allclose(naive, ours)  # the file's order really is different
     # Table 3.1's sign: too far out (dY < 0) with a steady error turns a -Y follower to +Y.
     assert sim.load_heading_system(paper)(np.array([[-0.6, 1.0]]))[0] > 0.3
+
+
+def test_guidance_of_each_follower_alone_equals_the_batch(paper):
+    """What the distributed runtime relies on: a follower's commands do not depend on the batch."""
+    ctx = sim.prepare(paper.with_overrides(duration_s=10.0))
+    state = sim.initial_state(ctx)
+    for _ in range(650):  # decentralized by now, mid-way between two guidance steps
+        state = sim.sim_step(state, ctx)
+    g = state.guidance
+    assert g.mode == MODE_DECENTRALIZED
+    batch = sim.guidance_step(g, state.vehicles, 700, ctx)
+    topo = ctx.topology
+    pose = state.vehicles[:, [S.X, S.Y, S.YAW]]
+    for i, k in enumerate(topo.followers):
+        j = topo.leaders[k]
+        h, v, dy = F.decentralized_commands(pose[[k]], pose[[j]], topo.side[[k]],
+                                            g.dy_prev[[i]], ctx.fuzzy_heading, ctx.params)
+        assert (h[0], v[0], dy[0]) == (batch.heading_cmd[k], batch.speed_cmd[k], batch.dy_prev[i])

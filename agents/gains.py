@@ -1,0 +1,93 @@
+"""The gains file (``uucv-gains/1``, written by ``uucv tune``): reading and validation.
+
+:meth:`agents.controller.ControllerConfig.from_files` calls :func:`load_config`; every error is
+a :class:`GainsError` naming the file and the field (``paper.yaml: fixed_gains.kp_heading:
+missing``).  The controller's names are imported when a file is loaded, since
+:mod:`agents.controller` imports this module for :class:`GainsError`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+
+from agents.estimator import EstimatorConfig
+from uucv.errors import UucvError
+
+
+class GainsError(UucvError):
+    """A gains file that is missing, malformed or inconsistent (message names file and field)."""
+
+
+#: Version tag of the gains files this module reads.
+GAINS_FORMAT = "uucv-gains/1"
+
+
+def _field(path, data: dict, key: str, where: str):
+    """``float(data[key])``, or a GainsError naming ``path: where.key``."""
+    name = f"{where}.{key}" if where else key
+    if not isinstance(data, dict) or key not in data:
+        raise GainsError(f"{path}: {name}: missing")
+    value = data[key]
+    if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
+        raise GainsError(f"{path}: {name}: expected a finite number, got {value!r}")
+    return float(value)
+
+
+def _section(path, data: dict, key: str, names, optional=True) -> dict:
+    """A mapping of known float fields (unknown keys are an error)."""
+    sec = data.get(key, {} if optional else None)
+    if not isinstance(sec, dict):
+        raise GainsError(f"{path}: {key}: expected a mapping")
+    unknown = sorted(set(sec) - set(names))
+    if unknown:
+        raise GainsError(f"{path}: {key}.{unknown[0]}: unknown field")
+    return {k: _field(path, sec, k, key) for k in names if k in sec}
+
+
+def load_config(cls, gains_yaml, annfl_fz, *, adaptive, plant):
+    """Read and validate a gains YAML, then its ANNFL rule base: a ``cls`` (ControllerConfig;
+    arguments as :meth:`agents.controller.ControllerConfig.from_files`)."""
+    import yaml
+
+    from agents.controller import GAIN_NAMES, PlantModel
+
+    path = Path(gains_yaml)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise GainsError(f"{path}: cannot read: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise GainsError(f"{path}: not valid YAML: {str(exc).splitlines()[0]}") from None
+    if not isinstance(data, dict) or data.get("format") != GAINS_FORMAT:
+        raise GainsError(f"{path}: format: expected {GAINS_FORMAT!r}")
+    fixed = _section(path, data, "fixed_gains", GAIN_NAMES, optional=False)
+    missing = [n for n in GAIN_NAMES if n not in fixed]
+    if missing:
+        raise GainsError(f"{path}: fixed_gains.{missing[0]}: missing")
+    plant_names = [f.name for f in dataclasses.fields(PlantModel)]
+    est_names = [f.name for f in dataclasses.fields(EstimatorConfig) if f.name != "bounds"]
+    limits = _section(path, data, "limits", ("integral_limit_heading", "integral_limit_speed",
+                                               "accel_filter_tau"))
+    if plant is None:
+        plant = PlantModel(**_section(path, data, "plant", plant_names))
+    estimator = EstimatorConfig(**_section(path, data, "estimator", est_names))
+    mode = data.get("adaptive", True) if adaptive is None else adaptive
+    if not isinstance(mode, bool):
+        raise GainsError(f"{path}: adaptive: expected true or false")
+    if annfl_fz is None:
+        if not isinstance(data.get("annfl"), str):
+            raise GainsError(f"{path}: annfl: missing (path of the ANNFL rule file)")
+        annfl_fz = path.parent / data["annfl"]
+    return cls(fixed_gains=np.array([fixed[n] for n in GAIN_NAMES]), plant=plant,
+               adaptive=mode, annfl=_load_annfl(annfl_fz), estimator=estimator, **limits)
+
+
+def _load_annfl(annfl_fz):
+    """The ANNFL delta-gain function of a rule file (fuzzylang errors pass through)."""
+    from agents.annfl import load_delta_gains
+    from agents.controller import DELTA_NAMES
+
+    return load_delta_gains(annfl_fz, DELTA_NAMES, error=GainsError)

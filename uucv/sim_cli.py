@@ -30,11 +30,15 @@ SHOWN: tuple[tuple[str, str, str], ...] = (
 
 
 def add_parser(subparsers) -> None:
-    p = subparsers.add_parser("sim", help="run a mission in one process (the reference run)",
-                              description=__doc__.splitlines()[0])
+    p = subparsers.add_parser(
+        "sim", help="run a mission in one process (the reference run)",
+        description="Run a mission in one process and write trajectories.csv, summary.json, "
+                    "the paper's figures and, with --rrd, the rerun recording.rrd to --out.")
     p.add_argument("mission", help="mission YAML file (e.g. missions/paper.yaml)")
-    p.add_argument("--out", required=True, help="output folder (created if missing)")
-    p.add_argument("--seed", type=int, help="replace the mission's seed (terrain and friction)")
+    p.add_argument("--out", required=True, metavar="DIR",
+                   help="output folder (created if missing)")
+    p.add_argument("--seed", type=int, metavar="N",
+                   help="replace the mission's seed (terrain and friction)")
     p.add_argument("--duration", type=float, metavar="S", help="replace the duration, s")
     p.add_argument("--rrd", action="store_true", help="also write the rerun recording.rrd")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")

@@ -190,7 +190,8 @@ def _kinematic_run(system, params, y0, seconds=60, dt=0.1):
 
 
 def test_kinematic_formation_converges_to_the_desired_spacing():
-    fuzzylang = pytest.importorskip("fuzzylang", reason="fuzzylang engine")
+    import fuzzylang
+
     system = fuzzylang.compile(fuzzylang.load(RULES))
     y = _kinematic_run(system, paper_params(), 150.0 + 24.0 * (np.arange(5) - 2))
     spacing = np.diff(y, axis=1)  # neighbours' Y spacing, ft, one row per guidance step

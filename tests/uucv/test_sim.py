@@ -43,16 +43,16 @@ def run_seed(paper):
 
 
 #: Run length of the tests, s: long enough for the targets (settling within a few seconds).
-TEST_S = 40.0
+TEST_S = 60.0
 
 
 def test_record_shapes_and_start(run_seed, paper):
     res = run_seed(1, TEST_S)
-    assert res.t.shape == (41,) and res.t[0] == 0.0 and res.t[-1] == pytest.approx(TEST_S)
-    assert res.states.shape == (41, 5, S.WIDTH)
-    assert res.heading_cmd.shape == res.speed_cmd.shape == res.mode.shape == (41, 5)
+    assert res.t.shape == (61,) and res.t[0] == 0.0 and res.t[-1] == pytest.approx(TEST_S)
+    assert res.states.shape == (61, 5, S.WIDTH)
+    assert res.heading_cmd.shape == res.speed_cmd.shape == res.mode.shape == (61, 5)
     assert res.mode.dtype == np.int8
-    assert res.fine_t.shape == res.fine_leader_yaw.shape == (4000,)
+    assert res.fine_t.shape == res.fine_leader_yaw.shape == (6000,)
     x0, y0 = paper.start_positions()
     np.testing.assert_array_equal(res.states[0, :, S.X], x0)
     np.testing.assert_array_equal(res.states[0, :, S.Y], y0)
@@ -93,7 +93,7 @@ def test_seed_changes_the_field(run_seed, paper):
 
 @pytest.mark.parametrize("seed", [1, 7, 13])
 def test_paper_targets_on_a_few_seeds(run_seed, seed):
-    """Issue 5's targets over 40 s (last half 20-40 s); benchmarks/paper_seeds.py runs 240 s."""
+    """Issue 5's targets over 60 s (last half 30-60 s); benchmarks/paper_seeds.py runs 240 s."""
     res = run_seed(seed, TEST_S)
     s = res.summary
     assert s["mode_switches"] == 1 and s["switch_time_s"] <= 20.0, s
@@ -229,3 +229,13 @@ def test_guidance_of_each_follower_alone_equals_the_batch(paper):
         h, v, dy = F.decentralized_commands(pose[[k]], pose[[j]], topo.side[[k]],
                                             g.dy_prev[[i]], ctx.fuzzy_heading, ctx.params)
         assert (h[0], v[0], dy[0]) == (batch.heading_cmd[k], batch.speed_cmd[k], batch.dy_prev[i])
+
+
+def test_reaching_the_field_edge_is_an_event_not_a_crash(paper):
+    start = dataclasses.replace(paper.formation, start_x_ft=496.0)
+    res = sim.run(dataclasses.replace(paper, formation=start, duration_s=8.0))
+    assert np.isfinite(res.states).all()
+    assert res.states[:, :, S.X].max() <= 500.0
+    kinds = [e["kind"] for e in res.events]
+    assert "boundary" in kinds
+    assert res.summary["vehicles_inside_field"] is False

@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from agents import formation as F
-from agents.controller import ControllerConfig, control_step, init_controller
+from agents.controller import ControllerConfig, PlantModel, control_step, init_controller
 from uucv.mission import Mission, MissionError
 from uucv.result import MODE_CENTRALIZED, MODE_DECENTRALIZED, SimResult
 from world import state as S
@@ -121,7 +121,10 @@ def load_heading_system(mission: Mission) -> Callable[[np.ndarray], np.ndarray]:
 
 def prepare(mission: Mission, *, fields: Fields | None = None) -> SimContext:
     """Build fields, controller and fuzzy system of a mission (the slow, once-only part)."""
-    controller = ControllerConfig.from_files(mission.gains, mission.annfl)
+    # The vehicle knows its own build (mass, gauge, track limit), never the friction field.
+    controller = ControllerConfig.from_files(
+        mission.gains, mission.annfl, plant=PlantModel.from_vehicle(mission.vehicle)
+    )
     return SimContext(
         mission=mission,
         fields=build_fields(mission) if fields is None else fields,

@@ -17,6 +17,7 @@ equality, so two systems parsed from differently formatted files compare equal.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -195,6 +196,23 @@ class Connective:
 
 
 Expr = Is | Connective
+
+
+def infix(expr: Expr, prop: Callable[[Is], str]) -> str:
+    """Infix text of an antecedent, each proposition written by ``prop``.
+
+    Parentheses keep the tree: ``and`` binds tighter than ``or`` and both are
+    left-associative (as in fuzzylite and the .fz language), so only a right operand of the
+    same operator, an ``or`` on the right, or an ``or`` under an ``and`` needs them.
+    """
+    if isinstance(expr, Is):
+        return prop(expr)
+    left, right = infix(expr.left, prop), infix(expr.right, prop)
+    if isinstance(expr.left, Connective) and expr.left.op == "or" and expr.op == "and":
+        left = f"({left})"
+    if isinstance(expr.right, Connective) and expr.right.op in (expr.op, "or"):
+        right = f"({right})"
+    return f"{left} {expr.op} {right}"
 
 
 @dataclass(frozen=True)

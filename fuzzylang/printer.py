@@ -155,14 +155,7 @@ def _prop(p: m.Is) -> str:
 
 
 def _expr(e: m.Expr) -> str:
-    if isinstance(e, m.Is):
-        return _prop(e)
-    left, right = _expr(e.left), _expr(e.right)
-    if isinstance(e.left, m.Connective) and e.left.op == "or" and e.op == "and":
-        left = f"({left})"
-    if isinstance(e.right, m.Connective) and (e.right.op == e.op or e.right.op == "or"):
-        right = f"({right})"
-    return f"{left} {e.op} {right}"
+    return m.infix(e, _prop)
 
 
 # ---- rule tables ------------------------------------------------------------------------

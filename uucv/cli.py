@@ -27,11 +27,15 @@ class _Parser(argparse.ArgumentParser):
     """argparse that reports bad flags through UucvError (exit 2, one line)."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        raise UucvError(f"{self.prog}: {message}")
+        command = self.prog.removeprefix("uucv").strip()  # "uucv sim" -> "sim"
+        raise UucvError(f"{command}: {message}" if command else message)
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="uucv", description=__doc__.splitlines()[0])
+    parser = _Parser(
+        prog="uucv",
+        description="Formation control of swarms of unmanned underwater crawling vehicles.",
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for name in COMMAND_MODULES:

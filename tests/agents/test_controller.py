@@ -93,7 +93,7 @@ def test_integrators_are_clamped():
 
 def test_batch_equals_single_rows(adaptive):
     fields = dm.plane_fields(0.8, np.deg2rad(10.0))
-    n = 7
+    n = 1000
     rng = np.random.default_rng(0)
     state = S.make_state(x=rng.uniform(50, 450, n), y=rng.uniform(50, 250, n),
                          yaw=rng.uniform(-3, 3, n), u=rng.uniform(0, 2, n),
@@ -106,8 +106,8 @@ def test_batch_equals_single_rows(adaptive):
     for k in range(n):
         c, f = control_step(cst[k:k + 1], state[k:k + 1], heading[k:k + 1], speed[k:k + 1],
                             adaptive, 0.01)
-        assert np.allclose(c, batch_c[k:k + 1], rtol=1e-12, atol=1e-12)
-        assert np.allclose(f, batch_f[k:k + 1], rtol=1e-12, atol=1e-12)
+        np.testing.assert_array_equal(c, batch_c[k:k + 1])  # bit-identical: the distributed
+        np.testing.assert_array_equal(f, batch_f[k:k + 1])  # run must reproduce the host run
     assert batch_c.shape == (n, WIDTH) and batch_f.shape == (n, 2)
     assert np.all(np.abs(batch_f) <= VEHICLE.max_track_force_lb + 1e-9)
 

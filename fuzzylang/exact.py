@@ -37,7 +37,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.special import erfc
 
 _SQRT2 = math.sqrt(2.0)
 _SQRT_HALF_PI = math.sqrt(math.pi / 2.0)
@@ -119,6 +118,9 @@ def _erf_diff(u, v):
     Reflected so that the interval leans to the positive side, then erfc(u) - erfc(v): both
     terms are tiny where the plain difference of erf values near +-1 would lose digits.
     """
+    from scipy.special import erfc  # here, not at import: an agent's single-point path
+    # (math.erfc) must not pay scipy's start-up time
+
     flip = (u + v) < 0.0
     lo = np.where(flip, -v, u)
     hi = np.where(flip, -u, v)

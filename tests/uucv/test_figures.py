@@ -1,14 +1,10 @@
 """Tests of uucv.figures: the neighbour geometry by hand, and the three PNGs on a synthetic run.
 
-The synthetic run (:func:`synthetic_result`) is also used by test_recording.py: five vehicles
-side by side along Y, moving along +X at 1.5 ft/s under the paper's polynomial heading, their
-lateral spacing converging from 24 to 27 ft, over a random 0-30 ft world.fields terrain on
-500 x 300 ft.
+The synthetic run and the paper's field are fixtures of tests/uucv/conftest.py.
 """
 
 from __future__ import annotations
 
-import functools
 from dataclasses import replace
 from pathlib import Path
 
@@ -16,62 +12,8 @@ import numpy as np
 import pytest
 
 from uucv import figures
-from uucv.result import MODE_CENTRALIZED, MODE_DECENTRALIZED, SimResult
+from uucv.result import SimResult
 from world import state as S
-from world.fields import Fields, build_field, random_friction_spec, random_terrain_spec
-
-#: The paper's heading polynomial (NOTES.md), rad, t in s: C0..C6.
-HEADING_POLY = (0.0, 0.0, 4.92560e-4, -9.32321e-6, 6.21961e-8, -1.79360e-10, 1.93572e-13)
-
-
-@functools.cache
-def paper_fields(seed: int = 3) -> Fields:
-    """The paper's field: 500 x 300 ft, heights exactly 0-30 ft, friction 0.5-1.5 (built once:
-    fitting the height range takes a second; Fields are read-only)."""
-    return Fields(terrain=build_field(random_terrain_spec(seed)),
-                  friction=build_field(random_friction_spec(seed)))
-
-
-def synthetic_result(n_steps: int = 241, *, n_vehicles: int = 5, dt: float = 1.0,
-                     t_switch: float = 9.0, fine_per_step: int = 10) -> SimResult:
-    """A realistic run: leader in the middle, spacing 24 -> 27 ft (the outer pairs settle
-    later), a small along-track drift, attitudes from the seabed normal."""
-    t = np.arange(n_steps) * dt
-    heading = np.polynomial.polynomial.polyval(t, HEADING_POLY)
-    lag = np.concatenate([[0.0], heading[:-1]])  # actual yaw lags the command by one step
-    x_leader = 50.0 + np.concatenate([[0.0], np.cumsum(1.5 * dt * np.cos(lag[1:]))])
-    y_leader = 150.0 + np.concatenate([[0.0], np.cumsum(1.5 * dt * np.sin(lag[1:]))])
-    side = np.arange(n_vehicles) - n_vehicles // 2
-    tau = 6.0 + 1.5 * np.abs(side)  # the outer vehicles settle later, s
-    wobble = 0.15 * np.sin(t[:, None] / 9.0 + side[None, :])  # ft, a residual weave
-    offset = np.cumsum(27.0 - 3.0 * np.exp(-t[:, None] / tau[None, :]) + wobble, axis=1)
-    offset -= offset[:, [n_vehicles // 2]]  # lateral offset from the leader, ft
-    fields = paper_fields()
-    states = np.zeros((n_steps, n_vehicles, S.WIDTH))
-    x = x_leader[:, None] + 0.02 * np.outer(t, side) * (1.0 + 0.3 * np.cos(side))  # X drift
-    y = y_leader[:, None] + offset
-    normal = fields.terrain.normal(x, y)
-    states[:, :, S.X], states[:, :, S.Y] = x, y
-    states[:, :, S.Z] = fields.terrain.height(x, y)
-    states[:, :, S.PITCH] = np.arcsin(normal[..., 0])  # NOTES.md: th2 = asin(N_X)
-    states[:, :, S.ROLL] = np.arctan2(-normal[..., 1], normal[..., 2])  # th1 = atan2(-N_Y, N_Z)
-    states[:, :, S.YAW] = lag[:, None]
-    mode = np.where(t[:, None] < t_switch, MODE_CENTRALIZED, MODE_DECENTRALIZED)
-    mode = np.broadcast_to(mode, (n_steps, n_vehicles)).astype(np.int8)
-    fine_t = np.arange((n_steps - 1) * fine_per_step + 1) * (dt / fine_per_step)
-    fine_cmd = np.polynomial.polynomial.polyval(fine_t, HEADING_POLY)
-    fine_yaw = fine_cmd - 0.02 * np.exp(-fine_t / 3.0) + 0.004 * np.sin(fine_t)
-    leader = n_vehicles // 2
-    leaders = np.where(side < 0, np.arange(n_vehicles) + 1, np.arange(n_vehicles) - 1)
-    leaders[leader] = -1
-    return SimResult(
-        t=t, states=states, heading_cmd=np.broadcast_to(heading[:, None], mode.shape).copy(),
-        speed_cmd=np.full(mode.shape, 1.5), mode=mode, leader=leader, leaders=leaders,
-        desired_spacing_ft=27.0, fine_t=fine_t, fine_leader_heading_cmd=fine_cmd,
-        fine_leader_yaw=fine_yaw, fields=fields,
-        events=[{"t": t_switch, "kind": "mode_switch", "from": "centralized",
-                 "to": "decentralized"}],
-    )
 
 
 def _hand_result(xyz: np.ndarray, mode: np.ndarray | None = None) -> SimResult:
@@ -111,7 +53,7 @@ def test_switch_time_is_first_step_with_every_vehicle_decentralized():
     assert figures.switch_time(replace(r, mode=np.zeros_like(mode))) is None
 
 
-def test_heading_error_wraps_across_pi():
+def test_heading_error_wraps_across_pi(synthetic_result):
     r = synthetic_result(3)
     r = replace(r, fine_leader_heading_cmd=np.array([np.pi - 0.01, 0.0, -0.2]),
                 fine_leader_yaw=np.array([-np.pi + 0.02, 2 * np.pi + 0.1, 0.3]),
@@ -121,7 +63,7 @@ def test_heading_error_wraps_across_pi():
     assert t.tolist() == [0.0, 1.0, 2.0] and cmd[2] == -0.2
 
 
-def test_leader_heading_falls_back_to_guidance_steps():
+def test_leader_heading_falls_back_to_guidance_steps(synthetic_result):
     r = synthetic_result(4)
     r = replace(r, fine_t=r.fine_t[:0], fine_leader_heading_cmd=r.fine_t[:0],
                 fine_leader_yaw=r.fine_t[:0])
@@ -132,7 +74,7 @@ def test_leader_heading_falls_back_to_guidance_steps():
     assert figures._draw_heading(r).axes[0].get_lines()  # draws without control-step data
 
 
-def test_field_extent_from_terrain_else_tracks():
+def test_field_extent_from_terrain_else_tracks(synthetic_result):
     r = synthetic_result(5)
     pos = figures.positions(r)
     assert figures.field_extent(r.fields, pos) == ((0.0, 500.0), (0.0, 300.0))
@@ -140,7 +82,7 @@ def test_field_extent_from_terrain_else_tracks():
     assert figures.field_extent(None, xyz) == ((10.0, 30.0), (-5.0, 40.0))
 
 
-def test_terrain_grid_samples_the_height_on_the_field():
+def test_terrain_grid_samples_the_height_on_the_field(paper_fields):
     fields = paper_fields()
     gx, gy, gz = figures.terrain_grid(fields, (0.0, 500.0), (0.0, 300.0), step_ft=50.0)
     assert gx.shape == gy.shape == gz.shape == (7, 11)
@@ -155,7 +97,7 @@ def _png_size(path: Path) -> tuple[int, int]:
     return int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
 
 
-def test_write_figures_writes_three_pngs(tmp_path):
+def test_write_figures_writes_three_pngs(tmp_path, synthetic_result):
     out = tmp_path / "figs" / "nested"
     paths = figures.write_figures(synthetic_result(), out)
     assert [p.name for p in paths] == list(figures.FIGURE_NAMES)
@@ -168,7 +110,7 @@ def test_write_figures_writes_three_pngs(tmp_path):
     assert _png_size(paths[0])[0] > _png_size(paths[0])[1]
 
 
-def test_trajectories_without_fields_draw_tracks_on_their_bounding_box():
+def test_trajectories_without_fields_draw_tracks_on_their_bounding_box(synthetic_result):
     r = replace(synthetic_result(30), fields=None)
     fig = figures._draw_trajectories(r)
     plan = fig.axes[0]
@@ -178,7 +120,7 @@ def test_trajectories_without_fields_draw_tracks_on_their_bounding_box():
     assert len([ln for ln in plan.get_lines() if ln.get_label().startswith("vehicle")]) == 5
 
 
-def test_spacing_figure_plots_the_neighbour_offsets():
+def test_spacing_figure_plots_the_neighbour_offsets(synthetic_result):
     r = synthetic_result(60)
     fig = figures._draw_spacing(r)
     panels = [ax for ax in fig.axes if ax.get_ylabel()]
@@ -196,7 +138,7 @@ def test_spacing_figure_plots_the_neighbour_offsets():
         assert any(list(ln.get_xdata()) == [9.0, 9.0] for ln in ax.get_lines())
 
 
-def test_heading_figure_plots_command_and_actual_in_degrees():
+def test_heading_figure_plots_command_and_actual_in_degrees(synthetic_result):
     r = synthetic_result(30)
     r = replace(r, fine_leader_yaw=r.fine_leader_yaw + 2 * np.pi)  # a full turn: same heading
     top, bottom = figures._draw_heading(r).axes
@@ -209,7 +151,7 @@ def test_heading_figure_plots_command_and_actual_in_degrees():
     assert "RMS after 10 s" in bottom.get_title(loc="left")
 
 
-def test_trajectory_figure_highlights_the_leader():
+def test_trajectory_figure_highlights_the_leader(synthetic_result):
     r = synthetic_result(30)
     plan = figures._draw_trajectories(r).axes[0]
     tracks = {ln.get_label(): ln for ln in plan.get_lines()}
@@ -219,7 +161,7 @@ def test_trajectory_figure_highlights_the_leader():
     assert plan.get_xlim() == (0.0, 500.0) and plan.get_ylim() == (0.0, 300.0)
 
 
-def test_empty_run_and_unwritable_directory_raise_figure_error(tmp_path):
+def test_empty_run_and_unwritable_directory_raise_figure_error(tmp_path, synthetic_result):
     r = synthetic_result(5)
     empty = replace(r, t=r.t[:0], states=r.states[:0], mode=r.mode[:0])
     with pytest.raises(figures.FigureError, match="empty run"):
@@ -230,7 +172,7 @@ def test_empty_run_and_unwritable_directory_raise_figure_error(tmp_path):
         figures.write_figures(r, blocker / "sub")
 
 
-def test_large_formation_names_only_the_leader():
+def test_large_formation_names_only_the_leader(synthetic_result):
     """Above LEGEND_MAX_VEHICLES the legend would swamp the plot: the leader alone is named."""
     r = synthetic_result(20, n_vehicles=figures.LEGEND_MAX_VEHICLES + 1)
     assert figures._legend_label(r, r.leader) == f"vehicle {r.leader} (leader)"
@@ -243,7 +185,7 @@ def test_large_formation_names_only_the_leader():
     assert figures._legend_label(small, 0) == "vehicle 0"
 
 
-def test_a_run_that_never_switches_has_no_switch_marks():
+def test_a_run_that_never_switches_has_no_switch_marks(synthetic_result):
     r = synthetic_result(20)
     r = replace(r, mode=np.zeros_like(r.mode), events=[])
     assert figures.switch_time(r) is None

@@ -3,7 +3,6 @@ synthetic run saved to a temporary .rrd and read back with rerun's chunk reader.
 
 from __future__ import annotations
 
-import importlib.util
 from collections import defaultdict
 from dataclasses import replace
 from pathlib import Path
@@ -15,17 +14,6 @@ from scipy.spatial.transform import Rotation
 from uucv import figures, recording
 from world.fields import Fields, build_field, plane_spec
 
-
-def _load_synthetic():
-    """The synthetic run of test_figures.py (sibling module; tests use --import-mode=importlib)."""
-    spec = importlib.util.spec_from_file_location(
-        "_uucv_test_figures", Path(__file__).with_name("test_figures.py"))
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-_synthetic = _load_synthetic()
 N_STEPS = 40
 
 
@@ -133,8 +121,8 @@ def _temporal(chunks: list, column: str) -> tuple[np.ndarray, list]:
 
 
 @pytest.fixture(scope="module")
-def recorded(tmp_path_factory):
-    result = _synthetic.synthetic_result(N_STEPS)
+def recorded(tmp_path_factory, synthetic_result):
+    result = synthetic_result(N_STEPS)
     path = tmp_path_factory.mktemp("rrd") / "sub" / "recording.rrd"
     assert recording.write_recording(result, path) == path
     return result, _read(path)
@@ -210,12 +198,12 @@ def test_spacing_and_heading_series(recorded):
     assert text == [["mode_switch (from=centralized, to=decentralized)"]]
 
 
-def test_caller_stream_is_used_and_file_finalized(tmp_path):
+def test_caller_stream_is_used_and_file_finalized(tmp_path, synthetic_result):
     import rerun as rr
     from rerun.chunk import RrdReader
 
     rec = rr.RecordingStream("uucv_test", recording_id="run-42")
-    path = recording.write_recording(_synthetic.synthetic_result(5), tmp_path / "r.rrd",
+    path = recording.write_recording(synthetic_result(5), tmp_path / "r.rrd",
                                      recording=rec)
     reader = RrdReader(path)
     (entry,) = reader.recordings()
@@ -224,8 +212,8 @@ def test_caller_stream_is_used_and_file_finalized(tmp_path):
     assert blueprint.application_id == "uucv_test"
 
 
-def test_bad_input_raises_recording_error(tmp_path):
-    result = _synthetic.synthetic_result(5)
+def test_bad_input_raises_recording_error(tmp_path, synthetic_result):
+    result = synthetic_result(5)
     empty = replace(result, t=result.t[:0], states=result.states[:0], mode=result.mode[:0])
     with pytest.raises(recording.RecordingError, match="empty run"):
         recording.write_recording(empty, tmp_path / "e.rrd")
@@ -237,12 +225,12 @@ def test_bad_input_raises_recording_error(tmp_path):
         recording.write_recording(result, blocker / "r.rrd")
 
 
-def test_caller_stream_without_path_keeps_its_sinks(tmp_path):
+def test_caller_stream_without_path_keeps_its_sinks(tmp_path, synthetic_result):
     import rerun as rr
 
     rec = rr.RecordingStream("uucv_test")
     memory = rec.memory_recording()
-    assert recording.write_recording(_synthetic.synthetic_result(6), None, recording=rec) is None
+    assert recording.write_recording(synthetic_result(6), None, recording=rec) is None
     path = tmp_path / "memory.rrd"
     path.write_bytes(memory.drain_as_bytes())
     chunks = _read(path)

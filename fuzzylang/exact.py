@@ -38,6 +38,8 @@ import math
 
 import numpy as np
 
+from fuzzylang.exact_pl import pack_indices
+
 _SQRT2 = math.sqrt(2.0)
 _SQRT_HALF_PI = math.sqrt(math.pi / 2.0)
 
@@ -52,18 +54,10 @@ def pack_active(W: np.ndarray, means: np.ndarray) -> tuple[np.ndarray, np.ndarra
     Returns:
         (W_packed[A, N], means_packed[A, N]) with ``A`` the largest active count of any
         sample (at least 1); unused slots hold degree 0 (they then drop out, whatever
-        their mean).
+        their mean: here the first term's).
     """
-    active = W > 0.0
-    count = np.cumsum(active, axis=1)
-    A = max(1, int(count[:, -1].max(initial=0)))
-    rows, cols = np.nonzero(active)
-    slot = count[rows, cols] - 1
-    packed_w = np.zeros((A, W.shape[0]))
-    packed_m = np.zeros((A, W.shape[0]))
-    packed_w[slot, rows] = W[rows, cols]
-    packed_m[slot, rows] = means[cols]
-    return packed_w, packed_m
+    packed_w, index = pack_indices(W)
+    return packed_w, means[index]
 
 
 def centroid(W: np.ndarray, means, sigma: float, height: float, lo: float, hi: float,

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from agents.estimator import EstimatorConfig
-from uucv.errors import UucvError
+from uucv_common.errors import UucvError
 
 
 class GainsError(UucvError):

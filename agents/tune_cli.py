@@ -15,7 +15,7 @@ import os
 import sys
 from pathlib import Path
 
-from uucv.errors import UucvError
+from uucv_common.errors import UucvError
 
 DEFAULT_GAINS = Path("missions/gains/paper.yaml")
 DEFAULT_ANNFL = Path("missions/rules/annfl_paper.fz")

@@ -32,8 +32,8 @@ FRICTIONS = (0.5, 0.75, 1.0, 1.25, 1.5)
 def steepest_paper_slope_deg() -> float:
     """Steepest slope of the terrain of missions/paper.yaml, degrees (36 if unavailable)."""
     try:
-        from uucv.mission import load_mission
         from uucv.sim import build_fields
+        from uucv_common.mission import load_mission
 
         fields = build_fields(load_mission(Path("missions/paper.yaml")))
     except Exception:  # noqa: BLE001 - the mission runner is another package

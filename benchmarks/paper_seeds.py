@@ -20,7 +20,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from uucv import metrics, sim  # noqa: E402
-from uucv.mission import load_mission  # noqa: E402
+from uucv_common.mission import load_mission  # noqa: E402
 
 COLUMNS = (
     ("seed", "seed", "{}"),

@@ -7,7 +7,7 @@
     uucv fuzzy surface FILE -o surface.png     control surface of two inputs (paper Fig. 3.5)
     uucv fuzzy plot FILE -o terms.png          membership functions (paper Fig. 3.4)
 
-Every user error raises a :class:`uucv.errors.UucvError` whose message starts with the file
+Every user error raises a :class:`uucv_common.errors.UucvError` whose message starts with the file
 it is about; ``uucv.cli`` prints it as one ``uucv: ...`` line and exits 2.
 """
 
@@ -21,7 +21,7 @@ import sys
 from pathlib import Path
 
 from fuzzylang import model as m
-from uucv.errors import UucvError
+from uucv_common.errors import UucvError
 
 EXTENSIONS = (".fz", ".fll")
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable
 
-from uucv.errors import UucvError
+from uucv_common.errors import UucvError
 
 __all__ = ["FuzzyError", "did_you_mean"]
 

@@ -24,7 +24,7 @@ from collections.abc import Callable, Iterable, Mapping
 
 import numpy as np
 
-from uucv.errors import UucvError
+from uucv_common.errors import UucvError
 
 
 class FormulaError(UucvError):

@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from fuzzylang import model as m
-from uucv.errors import UucvError
+from uucv_common.errors import UucvError
 
 #: Samples per universe when drawing membership functions.
 CURVE_POINTS = 1001

@@ -2,7 +2,7 @@
 
 A sub-command module exposes ``add_parser(subparsers) -> None`` (which sets ``func`` on its
 parser via ``set_defaults``) and its function takes the parsed ``argparse.Namespace`` and
-returns an exit code.  User errors raise :class:`uucv.errors.UucvError`; this module prints
+returns an exit code.  User errors raise :class:`uucv_common.errors.UucvError`; this module prints
 them as ``uucv: <message>`` on stderr and exits 2, never with a traceback.
 """
 
@@ -13,7 +13,7 @@ import importlib
 import sys
 from collections.abc import Sequence
 
-from uucv.errors import UucvError
+from uucv_common.errors import UucvError
 
 #: Modules that contribute sub-commands, imported only when the parser is built.
 COMMAND_MODULES: tuple[str, ...] = (

@@ -26,8 +26,8 @@ from typing import Any
 import numpy as np
 
 from uucv import metrics
-from uucv.errors import UucvError
 from uucv.result import SimResult
+from uucv_common.errors import UucvError
 from world import state as S
 
 #: File names written by :func:`write_figures`, in order.

@@ -26,8 +26,8 @@ from typing import Any
 import numpy as np
 
 from uucv import figures
-from uucv.errors import UucvError
 from uucv.result import MODE_NAMES, SimResult
+from uucv_common.errors import UucvError
 from world import state as S
 
 #: The paper's vehicle: length, width, height, ft (section 4).

@@ -24,8 +24,8 @@ import numpy as np
 
 from agents import formation as F
 from agents.controller import ControllerConfig, PlantModel, control_step, init_controller
-from uucv.mission import Mission, MissionError
 from uucv.result import MODE_CENTRALIZED, MODE_DECENTRALIZED, SimResult
+from uucv_common.mission import Mission, MissionError
 from world import state as S
 from world.dynamics import step as dynamics_step
 from world.fields import Fields, build_field, random_friction_spec, random_terrain_spec

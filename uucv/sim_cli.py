@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 from typing import TextIO
 
-from uucv.errors import UucvError
+from uucv_common.errors import UucvError
 
 #: Summary keys printed after a run: (key, label, unit).
 SHOWN: tuple[tuple[str, str, str], ...] = (
@@ -125,7 +125,7 @@ def format_summary(summary: dict) -> list[str]:
 def cmd_sim(args: argparse.Namespace, *, out_stream: TextIO | None = None,
             err_stream: TextIO | None = None) -> int:
     from uucv import output, sim
-    from uucv.mission import load_mission
+    from uucv_common.mission import load_mission
 
     out_stream = out_stream or sys.stdout
     err_stream = err_stream or sys.stderr

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from uucv.errors import UucvError
+from uucv_common.errors import UucvError
 
 
 class WorldError(UucvError):

@@ -24,7 +24,7 @@ from agents.controller import (
     init_controller,
     wrap_angle,
 )
-from uucv.errors import UucvError
+from uucv_common.errors import UucvError
 from world import state as S
 from world.vehicle import VehicleParams
 

@@ -13,7 +13,7 @@ import pytest
 import fuzzylang
 from fuzzylang import engine
 from fuzzylang import model as M
-from uucv.errors import UucvError
+from uucv_common.errors import UucvError
 
 ROOT = Path(__file__).resolve().parents[2]
 REF_PYTHON = Path(os.environ.get("UUCV_FUZZYLITE_PYTHON", ROOT / ".venv-ref/bin/python"))

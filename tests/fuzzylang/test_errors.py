@@ -8,7 +8,7 @@ import pytest
 
 import fuzzylang
 from fuzzylang import FuzzyError
-from uucv.errors import UucvError
+from uucv_common.errors import UucvError
 
 HEAD = """\
 system s

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from fuzzylang import model
 from fuzzylang.formula import FormulaError, compile_formula, formula_names
 from fuzzylang.operators import HEDGES, SNORMS, TNORMS, apply_hedges
-from uucv.errors import UucvError
+from uucv_common.errors import UucvError
 
 unit = st.floats(0.0, 1.0)
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from uucv import sim
-from uucv.mission import load_mission
+from uucv_common.mission import load_mission
 from world import state as S
 
 MISSIONS = sorted((Path(__file__).resolve().parents[2] / "missions").glob("*.yaml"))

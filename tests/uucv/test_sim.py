@@ -11,8 +11,8 @@ import pytest
 
 from agents import formation as F
 from uucv import sim
-from uucv.mission import load_mission
 from uucv.result import MODE_CENTRALIZED, MODE_DECENTRALIZED
+from uucv_common.mission import load_mission
 from world import state as S
 
 PAPER = Path(__file__).resolve().parents[2] / "missions" / "paper.yaml"

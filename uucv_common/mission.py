@@ -22,7 +22,7 @@ import numpy as np
 import yaml
 
 from agents.formation import FormationParams, build_topology, chain_leaders
-from uucv.errors import UucvError
+from uucv_common.errors import UucvError
 from world.vehicle import VehicleParams
 
 _MISSING = object()

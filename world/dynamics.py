@@ -117,6 +117,19 @@ def translation_update(u, v, force, gravity_e1, gravity_e2, grip, params: Vehicl
     return u_new, v_new
 
 
+def slide_along_edge(u, v, hit, row_1, row_2) -> tuple[np.ndarray, np.ndarray]:
+    """(u, v) of the vehicles in ``hit`` with their motion across one field edge removed.
+
+    The edge is a vertical wall X = const (``row_1, row_2 = R11, R12``) or Y = const
+    (``R21, R22``): the fixed-frame speed across it is ``a . (u, v)`` with ``a = (row_1,
+    row_2)``.  Since (u, v) are orthonormal coordinates of the tangent plane, the orthogonal
+    projection ``(u, v) - (a . (u, v)) a / |a|^2`` is the nearest velocity that stays on the
+    surface and runs along the wall.  Rows not in ``hit`` are returned unchanged.  ft/s.
+    """
+    across = (u * row_1 + v * row_2) / np.maximum(row_1 * row_1 + row_2 * row_2, 1e-12)
+    return np.where(hit, u - across * row_1, u), np.where(hit, v - across * row_2, v)
+
+
 def _check(state: np.ndarray, track_forces: np.ndarray, dt: float) -> None:
     if state.ndim != 2 or state.shape[1] != S.WIDTH:
         raise WorldError(f"step: state: expected shape (N, {S.WIDTH}), got {state.shape}")
@@ -145,7 +158,9 @@ def step(state: np.ndarray, track_forces: np.ndarray, fields: Fields, params: Ve
 
     Returns:
         A new float64[N, S.WIDTH] state.  A vehicle whose step would leave the field is put on
-        the boundary with u = v = 0 and EDGE = 1; it may drive back in on a later step.
+        the boundary with EDGE = 1: the part of its velocity that would take it out is removed
+        (:func:`slide_along_edge`), the motion along the edge is kept; it may drive back in on
+        a later step.
     """
     state = np.asarray(state, dtype=np.float64)
     track_forces = np.asarray(track_forces, dtype=np.float64)
@@ -183,7 +198,12 @@ def step(state: np.ndarray, track_forces: np.ndarray, fields: Fields, params: Ve
     y_free = y + dt * (u * r21 + v * r22)
     x_new = np.clip(x_free, *fields.terrain.x_range)
     y_new = np.clip(y_free, *fields.terrain.y_range)
-    edge = (x_new != x_free) | (y_new != y_free)
+    hit_x, hit_y = x_new != x_free, y_new != y_free
+    edge = hit_x | hit_y
+    u, v = slide_along_edge(u, v, hit_x, r11, r12)
+    u, v = slide_along_edge(u, v, hit_y, r21, r22)
+    corner = hit_x & hit_y  # two walls: no motion along both
+    u, v = np.where(corner, 0.0, u), np.where(corner, 0.0, v)
 
     z_new, hx, hy = fields.terrain.evaluate(x_new, y_new, 1)  # eq. 2.14
     roll_new, pitch_new = attitude_from_gradient(hx, hy)  # eq. 2.18-2.19, exact
@@ -192,8 +212,7 @@ def step(state: np.ndarray, track_forces: np.ndarray, fields: Fields, params: Ve
     out[:, S.ROLL], out[:, S.PITCH] = roll_new, pitch_new
     # Eq. 2.20 corrected: d th3/dt = r - sin(th2) d th1/dt (midpoint pitch).
     out[:, S.YAW] = yaw_turned - np.sin(0.5 * (pitch + pitch_new)) * (roll_new - roll)
-    out[:, S.U] = np.where(edge, 0.0, u)
-    out[:, S.V] = np.where(edge, 0.0, v)
+    out[:, S.U], out[:, S.V] = u, v
     out[:, S.R] = r
     out[:, S.NORMAL_FORCE] = n_f
     out[:, S.EDGE] = edge

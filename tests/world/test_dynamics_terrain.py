@@ -159,12 +159,45 @@ def test_vehicle_stops_at_the_field_edge_and_can_drive_back():
     assert S.edge_mask(st).all()  # still pressing against the boundary
     assert st[0, S.X] == 500.0 and st[1, S.X] == 0.0
     assert st[2, S.X] == 500.0 or st[2, S.Y] == 300.0
-    assert (st[:, S.U] == 0.0).all() and (st[:, S.V] == 0.0).all()
+    # pushing straight in: nothing of the velocity is left across the wall it presses on
+    axes = rotation_matrix(st[:, S.ROLL], st[:, S.PITCH], st[:, S.YAW])
+    across = axes[:, 0, 0] * st[:, S.U] + axes[:, 0, 1] * st[:, S.V]
+    assert np.abs(across[:2]).max() < 1e-3
     np.testing.assert_array_equal(st[:, S.Z], fields.terrain.height(st[:, S.X], st[:, S.Y]))
     for _ in range(200):
         st = step(st, -push, fields, P, DT)
     assert not S.edge_mask(st).any()
     assert st[0, S.X] < 500.0 and st[1, S.X] > 0.0
+
+
+@pytest.mark.parametrize("slope_y", [0.0, 0.2])
+def test_vehicle_at_the_edge_keeps_its_motion_along_the_edge(slope_y):
+    # issue 12: along x = 500 at 30 lb per track, heading 3 deg into the wall; it used to stop
+    # dead (0.89 ft in 5 s); only the motion across the wall may stop (flat: about 25 ft)
+    from world.fields import plane_spec
+
+    terrain = build_field(plane_spec(slope_y=slope_y)) if slope_y else build_field(flat_spec())
+    fields = Fields(terrain, build_field(flat_spec(value=1.0)))
+    st = S.make_state(x=[500.0], y=[100.0], yaw=[math.pi / 2 - math.radians(3.0)],
+                      fields=fields)
+    push = np.full((1, 2), 30.0)
+    for _ in range(500):
+        st = step(st, push, fields, P, DT)
+        assert st[0, S.X] == 500.0 and S.edge_mask(st)[0]
+    travelled = st[0, S.Y] - 100.0
+    # force balance on the flat: 60 lb = rolling 10 lb + drag c_u u^2: terminal 5 ft/s
+    assert travelled > (20.0 if slope_y == 0.0 else 10.0)
+    assert st[0, S.U] > 1.0
+    np.testing.assert_allclose(st[0, S.Z], fields.terrain.height(st[:1, S.X], st[:1, S.Y])[0])
+
+
+def test_corner_stops_both_motions():
+    fields = Fields(build_field(flat_spec()), build_field(flat_spec(value=1.0)))
+    st = S.make_state(x=[499.0], y=[299.0], yaw=[math.pi / 4], fields=fields)
+    for _ in range(300):
+        st = step(st, np.full((1, 2), 75.0), fields, P, DT)
+    assert (st[0, S.X], st[0, S.Y]) == (500.0, 300.0)
+    assert st[0, S.U] == 0.0 and st[0, S.V] == 0.0
 
 
 def test_step_is_pure_and_checks_its_inputs():

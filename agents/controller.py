@@ -31,21 +31,17 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from agents.estimator import EstimatorConfig, friction_regression, update_estimate
-from agents.gains import GAINS_FORMAT, GainsError, load_config  # noqa: F401 (re-exported)
-
-#: Gain vector order (also the ANNFL outputs, prefixed ``d_``).  Units: heading gains in lb ft
-#: per rad, per rad s, and lb ft s per rad; speed gains in lb s/ft, lb/ft and lb s^2/ft; the
-#: two friction-compensation gains are the (dimensionless) fractions of the friction estimate
-#: fed forward in the heading and the speed loop.
-GAIN_NAMES: tuple[str, ...] = (
-    "kp_heading", "ki_heading", "kd_heading", "kp_speed", "ki_speed", "kd_speed",
-    "ff_heading", "ff_speed",
+from agents.gains import (  # noqa: F401 (re-exported: the controller's public names)
+    DELTA_NAMES,
+    GAIN_NAMES,
+    GAINS_FORMAT,
+    HEADING_GAINS,
+    N_GAINS,
+    SPEED_GAINS,
+    GainsError,
+    load_config,
 )
-N_GAINS = len(GAIN_NAMES)
-#: Gain indices of each loop.
-HEADING_GAINS: tuple[int, ...] = (0, 1, 2, 6)
-SPEED_GAINS: tuple[int, ...] = (3, 4, 5, 7)
-DELTA_NAMES: tuple[str, ...] = tuple(f"d_{name}" for name in GAIN_NAMES)
+from agents.plant import PlantModel
 
 #: Columns of the controller state ``float[N, K]``.
 STATE_COLUMNS: tuple[str, ...] = (
@@ -64,50 +60,6 @@ STATE_COLUMNS: tuple[str, ...] = (
 (I_HEADING, I_SPEED, MU_HAT, MU_COV, U_PREV, R_PREV, ACCEL, U_FREE, R_FREE, PRIMED,
  INFORMED) = range(11)
 WIDTH = len(STATE_COLUMNS)
-
-
-@dataclass(frozen=True)
-class PlantModel:
-    """What the controller knows of its own vehicle (nominal values, NOTES.md).
-
-    Attributes:
-        weight: effective submerged weight W, lb.
-        mass: m, slug.
-        inertia: yaw inertia Iz, slug ft^2.
-        track_gauge: b, distance between the track centre lines, ft.
-        track_force_limit: F_max per track, lb.
-        mu_x0: nominal rolling-resistance coefficient.
-        mu_phi0: nominal skid-turning coefficient.
-        turn_arm: moment arm of the turning friction, ft (l/4).
-        surge_drag: hull drag coefficient c_u (drag = c_u u |u|), lb s^2/ft^2.
-        yaw_drag: hull drag coefficient c_r (moment = c_r r |r|), lb ft s^2.
-    """
-
-    weight: float = 100.0
-    mass: float = 3.108
-    inertia: float = 2.41
-    track_gauge: float = 1.6
-    track_force_limit: float = 75.0
-    mu_x0: float = 0.1
-    mu_phi0: float = 0.5
-    turn_arm: float = 2.3 / 4.0
-    surge_drag: float = 1.99
-    yaw_drag: float = 2.7353
-
-    @classmethod
-    def from_vehicle(cls, params) -> PlantModel:
-        """The nominal model of a ``world.vehicle.VehicleParams``."""
-        return cls(
-            weight=params.weight_lb, mass=params.mass_slug, inertia=params.iz_slug_ft2,
-            track_gauge=params.track_gauge_ft, track_force_limit=params.max_track_force_lb,
-            mu_x0=params.mu_x0, mu_phi0=params.mu_phi0, turn_arm=params.turn_arm_ft,
-            surge_drag=params.surge_drag_lb_s2_ft2, yaw_drag=params.yaw_drag_lb_ft_s2,
-        )
-
-    @property
-    def moment_limit(self) -> float:
-        """Largest yaw moment the tracks can give, lb ft (both at the limit, opposite)."""
-        return self.track_gauge * self.track_force_limit
 
 
 @dataclass(frozen=True)

@@ -2,8 +2,9 @@
 
 :meth:`agents.controller.ControllerConfig.from_files` calls :func:`load_config`; every error is
 a :class:`GainsError` naming the file and the field (``paper.yaml: fixed_gains.kp_heading:
-missing``).  The controller's names are imported when a file is loaded, since
-:mod:`agents.controller` imports this module for :class:`GainsError`.
+missing``).  The gain vector's names are defined here (they are the file's fields) and
+re-exported by :mod:`agents.controller`; this module imports nothing of the controller, so
+the dependencies run one way: controller -> gains -> plant, estimator.
 """
 
 from __future__ import annotations
@@ -14,7 +15,22 @@ from pathlib import Path
 import numpy as np
 
 from agents.estimator import EstimatorConfig
+from agents.plant import PlantModel
 from uucv_common.errors import UucvError
+
+#: Gain vector order (also the ANNFL outputs, prefixed ``d_``).  Units: heading gains in lb ft
+#: per rad, per rad s, and lb ft s per rad; speed gains in lb s/ft, lb/ft and lb s^2/ft; the
+#: two friction-compensation gains are the (dimensionless) fractions of the friction estimate
+#: fed forward in the heading and the speed loop.
+GAIN_NAMES: tuple[str, ...] = (
+    "kp_heading", "ki_heading", "kd_heading", "kp_speed", "ki_speed", "kd_speed",
+    "ff_heading", "ff_speed",
+)
+N_GAINS = len(GAIN_NAMES)
+#: Gain indices of each loop.
+HEADING_GAINS: tuple[int, ...] = (0, 1, 2, 6)
+SPEED_GAINS: tuple[int, ...] = (3, 4, 5, 7)
+DELTA_NAMES: tuple[str, ...] = tuple(f"d_{name}" for name in GAIN_NAMES)
 
 
 class GainsError(UucvError):
@@ -52,8 +68,6 @@ def load_config(cls, gains_yaml, annfl_fz, *, adaptive, plant):
     arguments as :meth:`agents.controller.ControllerConfig.from_files`)."""
     import yaml
 
-    from agents.controller import GAIN_NAMES, PlantModel
-
     path = Path(gains_yaml)
     try:
         data = yaml.safe_load(path.read_text())
@@ -88,6 +102,5 @@ def load_config(cls, gains_yaml, annfl_fz, *, adaptive, plant):
 def _load_annfl(annfl_fz):
     """The ANNFL delta-gain function of a rule file (fuzzylang errors pass through)."""
     from agents.annfl import load_delta_gains
-    from agents.controller import DELTA_NAMES
 
     return load_delta_gains(annfl_fz, DELTA_NAMES, error=GainsError)

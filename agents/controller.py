@@ -30,7 +30,15 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from agents.estimator import EstimatorConfig, friction_regression, update_estimate
+from agents.estimator import (
+    EstimatorConfig,
+    axis_values,
+    filter_axis,
+    sliding,
+    surge_regression,
+    update_estimate,
+    yaw_regression,
+)
 from agents.gains import (  # noqa: F401 (re-exported: the controller's public names)
     DELTA_NAMES,
     GAIN_NAMES,
@@ -47,18 +55,26 @@ from agents.plant import PlantModel
 STATE_COLUMNS: tuple[str, ...] = (
     "integral_heading",   # lb ft, integrated Ki_h * e_psi
     "integral_speed",     # lb, integrated Ki_u * e_u
-    "mu_hat",             # estimated friction multiplier
-    "mu_cov",             # RLS covariance of mu_hat
+    "mu_hat",             # estimated friction multiplier s
+    "mu_cov",             # RLS covariance P11 of mu_hat
+    "drag_hat",           # estimated scale k of the model's surge drag
+    "cov_mu_drag",        # RLS covariance P12
+    "drag_cov",           # RLS covariance P22
     "u_prev",             # ft/s, surge speed at the previous step
     "r_prev",             # rad/s, yaw rate at the previous step
-    "accel_surge",        # ft/s^2, filtered surge acceleration
-    "u_free",             # ft/s, predicted friction- and drag-free surge speed after the step
-    "r_free",             # rad/s, predicted friction- and drag-free yaw rate after the step
+    "accel_surge",        # ft/s^2, filtered surge acceleration (the speed loop's D term)
+    "drive_surge",        # lb, F + G_x + m v r commanded at the previous step
+    "drive_yaw",          # lb ft, M commanded at the previous step
+    "sf_drive", "sf_accel", "sf_friction", "sf_drag",   # surge balance filters
+    "yf_drive", "yf_accel", "yf_friction", "yf_drag",   # yaw balance filters
     "primed",             # 1 once the previous-step columns hold a real step
     "informed",           # 1 once the estimator has used a measurement (0: mu_hat is the prior)
 )
-(I_HEADING, I_SPEED, MU_HAT, MU_COV, U_PREV, R_PREV, ACCEL, U_FREE, R_FREE, PRIMED,
- INFORMED) = range(11)
+(I_HEADING, I_SPEED, MU_HAT, MU_COV, DRAG_HAT, COV_MD, DRAG_COV, U_PREV, R_PREV, ACCEL,
+ DRIVE_U, DRIVE_R) = range(12)
+SURGE_F = slice(12, 16)
+YAW_F = slice(16, 20)
+PRIMED, INFORMED = 20, 21
 WIDTH = len(STATE_COLUMNS)
 
 
@@ -125,6 +141,8 @@ def init_controller(n: int, cfg: ControllerConfig) -> np.ndarray:
     cst = np.zeros((int(n), WIDTH))
     cst[:, MU_HAT] = cfg.estimator.initial
     cst[:, MU_COV] = cfg.estimator.p0
+    cst[:, DRAG_HAT] = 1.0
+    cst[:, DRAG_COV] = cfg.estimator.drag_p0
     return cst
 
 
@@ -237,21 +255,44 @@ def gravity_in_body(roll, pitch, yaw, weight: float):
     return g_x, g_y, weight * c1 * c2
 
 
+def measured_weight(normal_force, roll, pitch, nominal: float) -> np.ndarray:
+    """The vehicle's weight from its measured normal load, lb: ``N_f / (cos roll cos pitch)``.
+
+    The load cell sees the true weight (a vehicle heavier than its model, or carrying a
+    payload), so gravity along the slope is compensated with it.  Where the tracks carry
+    almost nothing (a crest, N_f below a tenth of the nominal load) the nominal weight is used.
+    """
+    tilt = np.cos(roll) * np.cos(pitch)
+    weight = normal_force / np.maximum(tilt, 0.1)
+    return np.where(normal_force > 0.1 * nominal * tilt, weight, nominal)
+
+
 def _estimate(cst, u, r, normal_force, cfg: ControllerConfig, dt):
-    """Update (mu_hat, cov, informed) from the step that just ended; held on the first step."""
+    """The estimator's new columns after the step that just ended (see agents.estimator).
+
+    Returns ``(theta float[N, 2], cov float[N, 3], surge filters, yaw filters, informed)``;
+    held on a vehicle's first step (nothing is known of the step before it).
+    """
     p, ec = cfg.plant, cfg.estimator
     primed = cst[:, PRIMED] > 0.5
-    surge = friction_regression(cst[:, U_FREE], u, cst[:, U_PREV], normal_force,
-                                inertia=p.mass, drag=p.surge_drag, coefficient=p.mu_x0, dt=dt,
-                                min_speed=ec.min_speed)
-    yaw = friction_regression(cst[:, R_FREE], r, cst[:, R_PREV], normal_force,
-                              inertia=p.inertia, drag=p.yaw_drag,
-                              coefficient=p.mu_phi0 * p.turn_arm, dt=dt,
-                              min_speed=ec.min_yaw_rate)
-    surge = (surge[0], surge[1], surge[2] & primed)
-    yaw = (yaw[0], yaw[1], yaw[2] & primed)
-    informed = (cst[:, INFORMED] > 0.5) | surge[2] | yaw[2]
-    return (*update_estimate(cst[:, MU_HAT], cst[:, MU_COV], surge, yaw, ec), informed)
+    alpha = dt / (ec.filter_tau + dt)
+    slide_u = sliding(u, cst[:, U_PREV], ec.min_speed) & primed
+    slide_r = sliding(r, cst[:, R_PREV], ec.min_yaw_rate) & primed
+    surge_f = filter_axis(cst[:, SURGE_F], axis_values(
+        cst[:, DRIVE_U], u, cst[:, U_PREV], normal_force, coefficient=p.mu_x0,
+        drag=p.surge_drag, dt=dt), slide_u, alpha)
+    yaw_f = filter_axis(cst[:, YAW_F], axis_values(
+        cst[:, DRIVE_R], r, cst[:, R_PREV], normal_force, coefficient=p.mu_phi0 * p.turn_arm,
+        drag=p.yaw_drag, dt=dt), slide_r, alpha)
+    theta = cst[:, [MU_HAT, DRAG_HAT]]
+    cov = cst[:, [MU_COV, COV_MD, DRAG_COV]]
+    measurements = (
+        (*surge_regression(surge_f, mass=p.mass, noise=ec.surge_noise), slide_u),
+        (*yaw_regression(yaw_f, inertia=p.inertia, noise=ec.yaw_noise), slide_r),
+    )
+    theta, cov = update_estimate(theta, cov, measurements, ec)
+    informed = (cst[:, INFORMED] > 0.5) | slide_u | slide_r
+    return theta, cov, surge_f, yaw_f, informed
 
 
 def feedforward(mu_hat, normal_force, gravity_surge, speed_cmd, gains,
@@ -306,9 +347,11 @@ def control_step(
     n = cst.shape[0]
     p = cfg.plant
     yaw, u, v, r = state[:, S.YAW], state[:, S.U], state[:, S.V], state[:, S.R]
-    g_x, _, n_static = gravity_in_body(state[:, S.ROLL], state[:, S.PITCH], yaw, p.weight)
-    n_f = state[:, S.NORMAL_FORCE] if S.WIDTH > S.NORMAL_FORCE else n_static
-    mu_hat, mu_cov, informed = _estimate(cst, u, r, n_f, cfg, dt)
+    roll, pitch = state[:, S.ROLL], state[:, S.PITCH]
+    n_f = state[:, S.NORMAL_FORCE]
+    g_x, _, _ = gravity_in_body(roll, pitch, yaw, measured_weight(n_f, roll, pitch, p.weight))
+    theta, cov, surge_f, yaw_f, informed = _estimate(cst, u, r, n_f, cfg, dt)
+    mu_hat = theta[:, 0]
     primed = cst[:, PRIMED] > 0.5
     raw_accel = np.where(primed, (u - cst[:, U_PREV]) / dt, 0.0)
     accel = cst[:, ACCEL] + dt / (cfg.accel_filter_tau + dt) * (raw_accel - cst[:, ACCEL])
@@ -322,9 +365,11 @@ def control_step(
     )
     new = np.empty_like(cst)
     new[:, I_HEADING], new[:, I_SPEED] = integrals[:, 0], integrals[:, 1]
-    new[:, MU_HAT], new[:, MU_COV] = mu_hat, mu_cov
+    new[:, MU_HAT], new[:, DRAG_HAT] = theta[:, 0], theta[:, 1]
+    new[:, MU_COV], new[:, COV_MD], new[:, DRAG_COV] = cov[:, 0], cov[:, 1], cov[:, 2]
     new[:, U_PREV], new[:, R_PREV], new[:, ACCEL] = u, r, accel
-    new[:, U_FREE] = u + dt * (v * r + (surge + g_x) / p.mass)
-    new[:, R_FREE] = r + dt * moment / p.inertia
+    new[:, DRIVE_U] = surge + g_x + p.mass * v * r
+    new[:, DRIVE_R] = moment
+    new[:, SURGE_F], new[:, YAW_F] = surge_f, yaw_f
     new[:, PRIMED], new[:, INFORMED] = 1.0, informed
     return new, allocate_tracks(surge, moment, cfg.plant.track_gauge)

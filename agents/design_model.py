@@ -219,14 +219,19 @@ def plane_fields(friction: float, slope: float):
 
 
 def run_closed_loop(groups, fields, vehicle, heading_cmd, speed_cmd, *, duration, dt,
-                    x0=100.0, y0=150.0):
+                    x0=100.0, y0=150.0, noise=None, u0=0.0):
     """Drive vehicles on the real dynamics, each group under its own controller config.
 
     Args:
         groups: sequence of ``(ControllerConfig, n_vehicles)``; all start at rest at
             (x0, y0) heading +X, with fresh controller states.
         fields: world fields; vehicle: world.vehicle.VehicleParams.
-        heading_cmd, speed_cmd: functions of time (s) giving rad and ft/s.
+        heading_cmd, speed_cmd: functions of time (s) giving rad and ft/s (scalars, or
+            float[n] per vehicle).
+        noise: None, or ``(sigma_u ft/s, sigma_r rad/s, seed)``: white noise added to the
+            surge speed and yaw rate the controllers measure (one realization shared by every
+            vehicle, so controllers are compared on the same noise).
+        u0: initial surge speed, ft/s.
     Returns:
         ``(t float[T], states float[T, n, W], controller states float[T, n, K])``.
     """
@@ -238,17 +243,27 @@ def run_closed_loop(groups, fields, vehicle, heading_cmd, speed_cmd, *, duration
     n = sum(sizes)
     bounds = np.cumsum([0] + sizes)
     state = S.make_state(x=np.full(n, x0), y=np.full(n, y0), yaw=0.0, fields=fields,
-                         weight_lb=vehicle.weight_lb)
+                         weight_lb=vehicle.weight_lb, u=u0)
     csts = [init_controller(k, c) for c, k in groups]
     steps = int(round(duration / dt))
     states, ctrl = np.empty((steps, n, state.shape[1])), np.empty((steps, n, csts[0].shape[1]))
+    draws = None
+    if noise is not None:
+        draws = np.random.default_rng(noise[2]).standard_normal((steps, 2)) * noise[:2]
     for i in range(steps):
         t = i * dt
         forces = np.empty((n, 2))
+        seen = state
+        if draws is not None:
+            seen = state.copy()
+            seen[:, S.U] += draws[i, 0]
+            seen[:, S.R] += draws[i, 1]
+        h_cmd = np.broadcast_to(heading_cmd(t), (n,))
+        u_cmd = np.broadcast_to(speed_cmd(t), (n,))
         for g, (c, _) in enumerate(groups):
             lo, hi = bounds[g], bounds[g + 1]
-            csts[g], forces[lo:hi] = control_step(csts[g], state[lo:hi], heading_cmd(t),
-                                                  speed_cmd(t), c, dt)
+            csts[g], forces[lo:hi] = control_step(csts[g], seen[lo:hi], h_cmd[lo:hi],
+                                                  u_cmd[lo:hi], c, dt)
         state = step(state, forces, fields, vehicle, dt)
         states[i], ctrl[i] = state, np.vstack(csts)
     return (np.arange(steps) + 1) * dt, states, ctrl

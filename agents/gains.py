@@ -82,7 +82,8 @@ def load_config(cls, gains_yaml, annfl_fz, *, adaptive, plant):
     if missing:
         raise GainsError(f"{path}: fixed_gains.{missing[0]}: missing")
     plant_names = [f.name for f in dataclasses.fields(PlantModel)]
-    est_names = [f.name for f in dataclasses.fields(EstimatorConfig) if f.name != "bounds"]
+    est_names = [f.name for f in dataclasses.fields(EstimatorConfig)
+                 if f.name not in ("bounds", "drag_bounds")]
     limits = _section(path, data, "limits", ("integral_limit_heading", "integral_limit_speed",
                                                "accel_filter_tau"))
     if plant is None:

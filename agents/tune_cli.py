@@ -126,7 +126,8 @@ def gains_document(result, *, command: str, annfl_path: str) -> dict:
     from agents.tune import gains_dict
 
     spec = result.spec
-    est = {k: v for k, v in dataclasses.asdict(EstimatorConfig()).items() if k != "bounds"}
+    est = {k: v for k, v in dataclasses.asdict(EstimatorConfig()).items()
+           if k not in ("bounds", "drag_bounds")}
     cfg = ControllerConfig(fixed_gains=result.fixed)
     return {
         "format": GAINS_FORMAT,

@@ -2,12 +2,23 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from agents.controller import MU_HAT, ControllerConfig, PlantModel, control_step, init_controller
 from agents.design_model import plane_fields
-from agents.estimator import EstimatorConfig, friction_regression, rls_update, update_estimate
+from agents.estimator import (
+    EstimatorConfig,
+    axis_values,
+    filter_axis,
+    rls2_update,
+    rls_update,
+    sliding,
+    surge_regression,
+    update_estimate,
+)
 from world import state as S
 from world.dynamics import step
 from world.fields import Fields, build_field, flat_spec, random_terrain_spec
@@ -42,31 +53,76 @@ def test_rls_holds_inactive_rows():
     assert theta[1] != 1.0
 
 
-def test_friction_regression_by_hand():
-    # m = 2 slug, drag 0.5 lb s^2/ft^2, dt = 0.1 s: u_prev = 1, free 1.2, measured 0.9
-    # projected = 0.9 (1 + 0.1 * 0.5 * 1 / 2) = 0.9225; friction = 2 (1.2 - 0.9225) / 0.1 = 5.55 lb
-    y, phi, active = friction_regression(
-        np.array([1.2]), np.array([0.9]), np.array([1.0]), np.array([80.0]),
-        inertia=2.0, drag=0.5, coefficient=0.1, dt=0.1, min_speed=0.05)
-    assert y[0] == pytest.approx(5.55, rel=1e-12)
-    assert phi[0] == pytest.approx(8.0)  # 0.1 * 80 lb, sign of the free speed
-    assert active[0]
+def test_two_parameter_rls_recovers_both_parameters_from_noise_free_data():
+    rng = np.random.default_rng(0)
+    theta, p = np.array([[1.0, 1.0]]), np.array([[100.0, 0.0, 100.0]])
+    for _ in range(30):
+        phi = rng.uniform(-3, 3, (1, 2))
+        y = phi[:, 0] * 0.7 + phi[:, 1] * 1.3
+        theta, p = rls2_update(theta, p, y, phi, np.array([True]), forgetting=1.0,
+                               p_max=1e3)
+    np.testing.assert_allclose(theta[0], [0.7, 1.3], rtol=1e-4)
+    held, held_p = rls2_update(theta, p, np.array([9.0]), np.array([[1.0, 1.0]]),
+                               np.array([False]), forgetting=0.9, p_max=1e3)
+    assert held.tolist() == theta.tolist() and held_p.tolist() == p.tolist()
 
 
-def test_friction_regression_is_inactive_when_stuck_or_reversed():
-    _, _, active = friction_regression(
-        np.array([0.01, 0.5, -0.5]), np.array([0.0, -0.2, -0.4]), np.array([0.0, 0.3, -0.3]),
-        np.full(3, 80.0), inertia=2.0, drag=0.0, coefficient=0.1, dt=0.01, min_speed=0.05)
-    assert active.tolist() == [False, False, True]
+def _synthetic_surge(s, k, *, mass=3.0, drag=2.0, rolling=10.0, dt=0.01, sub=20):
+    """A surge axis integrated with RK4 on a 20x finer step (not the world's integrator),
+    sampled every dt: speeds float[T + 1] and the force held over each sample step."""
+    def accel(u, f):
+        return (f - s * rolling - k * drag * u * abs(u)) / mass
+    u, us, fs = 0.5, [0.5], []
+    h = dt / sub
+    for i in range(400):
+        f = 30.0 + 20.0 * np.sin(1.3 * i * dt)
+        for _ in range(sub):
+            a1 = accel(u, f)
+            a2 = accel(u + 0.5 * h * a1, f)
+            a3 = accel(u + 0.5 * h * a2, f)
+            a4 = accel(u + h * a3, f)
+            u += h * (a1 + 2 * a2 + 2 * a3 + a4) / 6
+        us.append(u)
+        fs.append(f)
+    return np.array(us), np.array(fs)
+
+
+def test_filtered_regression_needs_no_knowledge_of_the_integrator():
+    """The continuous-time balance, filtered, recovers s and the drag scale from a plant
+    integrated by RK4 on a finer step (within the discretization of the regressors)."""
+    cfg = EstimatorConfig(forgetting=1.0)
+    us, fs = _synthetic_surge(0.8, 1.3)
+    dt = 0.01
+    alpha = dt / (cfg.filter_tau + dt)
+    filters = np.zeros((1, 4))
+    theta, p = np.array([[1.0, 1.0]]), np.array([[cfg.p0, 0.0, cfg.drag_p0]])
+    for i in range(1, us.size):
+        u, prev = us[i:i + 1], us[i - 1:i]
+        active = sliding(u, prev, cfg.min_speed)
+        values = axis_values(fs[i - 1:i], u, prev, np.array([100.0]), coefficient=0.1,
+                             drag=2.0, dt=dt)
+        filters = filter_axis(filters, values, active, alpha)
+        y, phi = surge_regression(filters, mass=3.0, noise=1.0)
+        theta, p = update_estimate(theta, p, [(y, phi, active)], cfg)
+    assert abs(theta[0, 0] - 0.8) < 0.01 and abs(theta[0, 1] - 1.3) < 0.03
+
+
+def test_filters_reset_while_the_axis_sticks():
+    filters = np.ones((2, 4))
+    values = np.full((2, 4), 3.0)
+    out = filter_axis(filters, values, np.array([True, False]), 0.5)
+    assert out[0].tolist() == [2.0] * 4 and out[1].tolist() == [0.0] * 4
+    assert sliding(np.array([0.01, 0.5, -0.5, 0.4]), np.array([0.0, -0.3, -0.3, 0.3]),
+                   0.05).tolist() == [False, False, True, True]
 
 
 def test_estimate_is_clipped_to_the_known_bounds():
     cfg = EstimatorConfig()
-    theta, p = np.array([1.0]), np.array([1.0])
+    theta, p = np.array([[1.0, 1.0]]), np.array([[1.0, 0.0, 0.1]])
     for _ in range(20):
-        reg = (np.array([30.0]), np.array([10.0]), np.array([True]))  # says s = 3
-        theta, p = update_estimate(theta, p, reg, reg, cfg)
-    assert theta[0] == 1.5
+        reg = (np.array([30.0]), np.array([[10.0, 0.0]]), np.array([True]))  # says s = 3
+        theta, p = update_estimate(theta, p, [reg, reg], cfg)
+    assert theta[0, 0] == 1.5 and theta[0, 1] == 1.0
 
 
 def _drive(fields, n_steps, *, speed=1.0, heading=lambda t: 0.3 * np.sin(t), cfg=None):
@@ -111,3 +167,32 @@ def test_estimate_is_held_at_rest_and_after_stopping():
     assert abs(mu[290] - 0.6) <= 0.01
     assert np.all(np.abs(mu[450:] - mu[450]) == 0.0)  # stopped: held exactly
     assert abs(mu[-1] - 0.6) <= 0.01
+
+
+MISMATCHED = {
+    "heavier, draggier, wider": dataclasses.replace(VEHICLE, weight_lb=110.0,
+                                                    drag_coefficient=1.3, track_gauge_ft=1.68),
+    "lighter, sleeker, narrower": dataclasses.replace(VEHICLE, weight_lb=90.0,
+                                                      drag_coefficient=0.7,
+                                                      track_gauge_ft=1.52),
+}
+
+
+def _estimates(vehicle, friction, slope_deg, noise=None):
+    from agents import design_model as dm
+
+    fields = plane_fields(friction, np.deg2rad(slope_deg))
+    _, _, ctrl = dm.run_closed_loop(
+        [(_config(), 1)], fields, vehicle, lambda t: 0.3 * np.sin(0.7 * t),
+        lambda t: 1.0 + 0.5 * np.sin(0.3 * t), duration=12.0, dt=0.01, noise=noise)
+    return ctrl[500:, 0, MU_HAT]
+
+
+@pytest.mark.parametrize("name", sorted(MISMATCHED))
+@pytest.mark.parametrize("friction, slope", [(0.55, 25.0), (1.45, 0.0)])
+def test_estimate_bias_under_a_mismatched_plant_is_within_5_percent(name, friction, slope):
+    """Issue 12: mass +-10 %, drag +-30 %, gauge +-5 % against the controller's model, with
+    sensor noise on speed (0.02 ft/s) and yaw rate (0.01 rad/s); measured bias is below 1 %."""
+    mu = _estimates(MISMATCHED[name], friction, slope, noise=(0.02, 0.01, 3))
+    assert abs(mu.mean() / friction - 1.0) <= 0.05
+    assert mu.std() / friction <= 0.03

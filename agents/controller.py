@@ -34,6 +34,7 @@ from agents.estimator import (
     EstimatorConfig,
     axis_values,
     filter_axis,
+    prior_information,
     sliding,
     surge_regression,
     update_estimate,
@@ -56,10 +57,9 @@ STATE_COLUMNS: tuple[str, ...] = (
     "integral_heading",   # lb ft, integrated Ki_h * e_psi
     "integral_speed",     # lb, integrated Ki_u * e_u
     "mu_hat",             # estimated friction multiplier s
-    "mu_cov",             # RLS covariance P11 of mu_hat
     "drag_hat",           # estimated scale k of the model's surge drag
-    "cov_mu_drag",        # RLS covariance P12
-    "drag_cov",           # RLS covariance P22
+    "mass_hat",           # estimated scale q of the model's mass and yaw inertia
+    "info_ss", "info_sk", "info_sq", "info_kk", "info_kq", "info_qq",  # information matrix
     "u_prev",             # ft/s, surge speed at the previous step
     "r_prev",             # rad/s, yaw rate at the previous step
     "accel_surge",        # ft/s^2, filtered surge acceleration (the speed loop's D term)
@@ -70,11 +70,13 @@ STATE_COLUMNS: tuple[str, ...] = (
     "primed",             # 1 once the previous-step columns hold a real step
     "informed",           # 1 once the estimator has used a measurement (0: mu_hat is the prior)
 )
-(I_HEADING, I_SPEED, MU_HAT, MU_COV, DRAG_HAT, COV_MD, DRAG_COV, U_PREV, R_PREV, ACCEL,
- DRIVE_U, DRIVE_R) = range(12)
-SURGE_F = slice(12, 16)
-YAW_F = slice(16, 20)
-PRIMED, INFORMED = 20, 21
+I_HEADING, I_SPEED, MU_HAT, DRAG_HAT, MASS_HAT = range(5)
+THETA = slice(2, 5)
+INFO = slice(5, 11)
+U_PREV, R_PREV, ACCEL, DRIVE_U, DRIVE_R = range(11, 16)
+SURGE_F = slice(16, 20)
+YAW_F = slice(20, 24)
+PRIMED, INFORMED = 24, 25
 WIDTH = len(STATE_COLUMNS)
 
 
@@ -140,9 +142,8 @@ def init_controller(n: int, cfg: ControllerConfig) -> np.ndarray:
     """Initial controller state ``float[n, WIDTH]``: integrators empty, estimate mid-bound."""
     cst = np.zeros((int(n), WIDTH))
     cst[:, MU_HAT] = cfg.estimator.initial
-    cst[:, MU_COV] = cfg.estimator.p0
-    cst[:, DRAG_HAT] = 1.0
-    cst[:, DRAG_COV] = cfg.estimator.drag_p0
+    cst[:, DRAG_HAT] = cst[:, MASS_HAT] = 1.0
+    cst[:, INFO] = prior_information(cfg.estimator, n)
     return cst
 
 
@@ -270,7 +271,7 @@ def measured_weight(normal_force, roll, pitch, nominal: float) -> np.ndarray:
 def _estimate(cst, u, r, normal_force, cfg: ControllerConfig, dt):
     """The estimator's new columns after the step that just ended (see agents.estimator).
 
-    Returns ``(theta float[N, 2], cov float[N, 3], surge filters, yaw filters, informed)``;
+    Returns ``(theta float[N, 3], info float[N, 6], surge filters, yaw filters, informed)``;
     held on a vehicle's first step (nothing is known of the step before it).
     """
     p, ec = cfg.plant, cfg.estimator
@@ -284,15 +285,14 @@ def _estimate(cst, u, r, normal_force, cfg: ControllerConfig, dt):
     yaw_f = filter_axis(cst[:, YAW_F], axis_values(
         cst[:, DRIVE_R], r, cst[:, R_PREV], normal_force, coefficient=p.mu_phi0 * p.turn_arm,
         drag=p.yaw_drag, dt=dt), slide_r, alpha)
-    theta = cst[:, [MU_HAT, DRAG_HAT]]
-    cov = cst[:, [MU_COV, COV_MD, DRAG_COV]]
     measurements = (
         (*surge_regression(surge_f, mass=p.mass, noise=ec.surge_noise), slide_u),
-        (*yaw_regression(yaw_f, inertia=p.inertia, noise=ec.yaw_noise), slide_r),
+        (*yaw_regression(yaw_f, inertia=p.inertia, noise=ec.yaw_noise,
+                         gauge_uncertainty=ec.gauge_uncertainty), slide_r),
     )
-    theta, cov = update_estimate(theta, cov, measurements, ec)
+    theta, info = update_estimate(cst[:, THETA], cst[:, INFO], measurements, ec)
     informed = (cst[:, INFORMED] > 0.5) | slide_u | slide_r
-    return theta, cov, surge_f, yaw_f, informed
+    return theta, info, surge_f, yaw_f, informed
 
 
 def feedforward(mu_hat, normal_force, gravity_surge, speed_cmd, gains,
@@ -350,7 +350,7 @@ def control_step(
     roll, pitch = state[:, S.ROLL], state[:, S.PITCH]
     n_f = state[:, S.NORMAL_FORCE]
     g_x, _, _ = gravity_in_body(roll, pitch, yaw, measured_weight(n_f, roll, pitch, p.weight))
-    theta, cov, surge_f, yaw_f, informed = _estimate(cst, u, r, n_f, cfg, dt)
+    theta, info, surge_f, yaw_f, informed = _estimate(cst, u, r, n_f, cfg, dt)
     mu_hat = theta[:, 0]
     primed = cst[:, PRIMED] > 0.5
     raw_accel = np.where(primed, (u - cst[:, U_PREV]) / dt, 0.0)
@@ -365,8 +365,7 @@ def control_step(
     )
     new = np.empty_like(cst)
     new[:, I_HEADING], new[:, I_SPEED] = integrals[:, 0], integrals[:, 1]
-    new[:, MU_HAT], new[:, DRAG_HAT] = theta[:, 0], theta[:, 1]
-    new[:, MU_COV], new[:, COV_MD], new[:, DRAG_COV] = cov[:, 0], cov[:, 1], cov[:, 2]
+    new[:, THETA], new[:, INFO] = theta, info
     new[:, U_PREV], new[:, R_PREV], new[:, ACCEL] = u, r, accel
     new[:, DRIVE_U] = surge + g_x + p.mass * v * r
     new[:, DRIVE_R] = moment

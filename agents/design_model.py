@@ -1,30 +1,28 @@
-"""The smooth design model the SQP tuner simulates, and its step-plus-disturbance tests.
+"""The smooth design model the SQP tuner simulates, and the same scenarios on the real dynamics.
 
 Inside the optimizer the gains must map smoothly to the objectives, so the design model keeps
 the contact model's structure (NOTES.md) but makes Coulomb friction smooth and integrates it
 linearly-implicitly (stable at dt = 0.01 s even with a steep smoothing)::
 
-    m  du/dt = F - s mu_x0 N_f tanh(u / eps_u) - c_u u |u| + G_x + D_F(t)     (surge, lb)
-    Iz dr/dt = M - s mu_phi0 l_phi N_f tanh(r / eps_r) - c_r r |r| + D_M(t)  (yaw, lb ft)
+    m  du/dt = F - s mu_x0 N_f tanh(u / eps_u) - c_u u |u| + G_x     (surge, lb)
+    Iz dr/dt = M - s mu_phi0 l_phi N_f tanh(r / eps_r) - c_r r |r|  (yaw, lb ft)
     dpsi/dt  = r
 
-with ``s`` the friction multiplier, ``N_f = W cos(slope)`` and ``G_x = -W sin(slope)`` for
-driving straight up an inclined plane.  Sway is not modelled (the sideways friction holds it
-on the slopes the tests use).  The closed loop uses the controller's own law
+with ``s`` the friction multiplier and ``N_f = W cos(slope)``, ``G_x = -W sin(slope)`` for
+driving straight up an inclined plane.  Sway is not modelled (the sideways friction holds it on
+the slopes the tests use).  The closed loop uses the controller's own law
 (:func:`agents.controller.control_law`), so saturation, heading priority and anti-windup are
 exactly those of the vehicle.
 
-Two tests, run side by side on the vehicle axis:
+The tests are :class:`agents.scenarios.Scenario` command histories, all rows (gain vectors x
+scenarios) side by side on the vehicle axis; the design model starts each one in the steady
+state of its warm-up (cruising at ``speed_from``, or at rest with empty integrators).
 
-* ``heading``: cruising at ``cruise_speed``, heading command steps by ``heading_step`` at t = 0;
-  a yaw disturbance moment ``disturbance_moment`` steps in at ``t_disturbance``;
-* ``speed``: from rest with empty integrators (where friction matters: the integrator has to
-  build up the rolling resistance), speed command steps to ``speed_target`` at t = 0; a surge
-  disturbance force ``disturbance_force`` steps in at ``t_disturbance``.
-
-Objectives per test (both tests give three): integrated absolute error (rad s or ft), overshoot
-(fraction of the step, a smooth maximum so the optimizer sees a gradient) and control-rate
-effort (total variation of the loop's output, lb ft or lb, smoothed).
+Objectives per scenario (:func:`objective_names`): the integrated absolute heading error (rad s)
+if the heading command changes, the speed error (ft) if the speed command changes, and for
+steps the overshoot of each (fraction of the step; a smooth maximum inside the optimizer); plus
+the control-rate effort of each loop summed over the scenarios (total variation of M, lb ft,
+and F, lb).
 """
 
 from __future__ import annotations
@@ -34,45 +32,45 @@ from dataclasses import dataclass
 import numpy as np
 
 from agents.controller import ControllerConfig, control_law, friction_feedforward
-
-#: Objective names, in the order of :func:`objectives`' columns.
-OBJECTIVE_NAMES: tuple[str, ...] = (
-    "iae_heading", "overshoot_heading", "effort_heading",
-    "iae_speed", "overshoot_speed", "effort_speed",
-)
+from agents.scenarios import command_histories
 
 
 @dataclass(frozen=True)
-class StepTest:
-    """The step-plus-disturbance test (units: s, rad, ft/s, lb ft, lb).
+class DesignTest:
+    """Settings of the scenario runs (units: s, rad, ft/s).
 
     Attributes:
-        duration: simulated time, s.
+        duration: simulated time after the warm-up, s.
+        warmup: warm-up before the scenario's commands change, s (real dynamics).
         dt: integration and control step, s.
-        t_disturbance: time the disturbance steps in, s.
-        cruise_speed: speed during the heading test, ft/s (the speed test starts at rest).
-        heading_step: heading command step, rad.
-        speed_target: speed command after the step, ft/s.
-        disturbance_moment: yaw disturbance, lb ft.
-        disturbance_force: surge disturbance, lb.
-        slope: inclination of the plane driven straight up, rad.
+        slope: inclination of the design model's plane, driven straight up, rad.
         eps_speed: friction smoothing speed, ft/s.
         eps_yaw_rate: friction smoothing yaw rate, rad/s.
         overshoot_softness: temperature of the smooth maximum, fraction of the step.
     """
 
     duration: float = 6.0
+    warmup: float = 3.0
     dt: float = 0.01
-    t_disturbance: float = 3.0
-    cruise_speed: float = 1.0
-    heading_step: float = np.deg2rad(30.0)
-    speed_target: float = 1.5
-    disturbance_moment: float = 10.0
-    disturbance_force: float = -10.0
     slope: float = 0.0
     eps_speed: float = 0.02
     eps_yaw_rate: float = 0.02
     overshoot_softness: float = 0.002
+
+
+def objective_names(scenarios) -> tuple[str, ...]:
+    """Names of :func:`objectives`' columns for a scenario family."""
+    names = []
+    for sc in scenarios:
+        if sc.turns:
+            names.append(f"{sc.name}:iae_heading")
+        if sc.accelerates:
+            names.append(f"{sc.name}:iae_speed")
+        if sc.has_overshoot and sc.heading_step != 0.0:
+            names.append(f"{sc.name}:overshoot_heading")
+        if sc.has_overshoot and sc.speed_to != sc.speed_from:
+            names.append(f"{sc.name}:overshoot_speed")
+    return tuple(names) + ("effort_heading", "effort_speed")
 
 
 def _implicit_friction(vel, drive, coulomb, drag, inertia, eps, dt):
@@ -86,70 +84,59 @@ def _implicit_friction(vel, drive, coulomb, drag, inertia, eps, dt):
     return vel + dt * force / (inertia + dt * slope)
 
 
-def simulate(gains: np.ndarray, friction: np.ndarray, test: StepTest, cfg: ControllerConfig,
-             compensated: np.ndarray | None = None):
-    """Run both tests for each row of ``gains``.
+def simulate(gains: np.ndarray, friction: np.ndarray, scenarios, test: DesignTest,
+             cfg: ControllerConfig, compensated: np.ndarray | None = None):
+    """Run every scenario for each row of ``gains`` on the design model.
 
     Args:
         gains: float[N, 8] gains (controller order) per row.
         friction: float[N] friction multiplier per row.
+        scenarios: F :class:`agents.scenarios.Scenario`.
         compensated: float[N] multiplier the controller's friction compensation assumes
             (None: the true one, i.e. a converged estimate).
     Returns:
-        dict of float[N, T] traces: ``t``, ``heading`` (rad, heading test), ``moment`` (lb ft),
-        ``speed`` (ft/s, speed test), ``surge`` (lb).
+        dict of float[N, F, T] traces ``heading`` (rad), ``speed`` (ft/s), ``moment`` (lb ft),
+        ``surge`` (lb), the commands ``heading_cmd``, ``speed_cmd`` float[F, T], and ``t``.
     """
-    p = cfg.plant
-    n, steps = gains.shape[0], int(round(test.duration / test.dt))
-    dt = test.dt
+    p, dt = cfg.plant, test.dt
+    n, nf, steps = gains.shape[0], len(scenarios), int(round(test.duration / test.dt))
+    t = np.arange(steps) * dt
+    psi_c, u_c = command_histories(scenarios, t + test.warmup, test.warmup)
     n_f = p.weight * np.cos(test.slope)
     g_x = -p.weight * np.sin(test.slope)
-    f_rolling = friction * p.mu_x0 * n_f
-    m_turning = friction * p.mu_phi0 * p.turn_arm * n_f
-    # two copies of every row: [:n] heading test, [n:] speed test
-    k = np.concatenate([gains, gains])
-    f_c = np.concatenate([f_rolling, f_rolling])
-    m_c = np.concatenate([m_turning, m_turning])
-    psi = np.zeros(2 * n)
-    r = np.zeros(2 * n)
-    u = np.full(2 * n, test.cruise_speed)
-    accel = np.zeros(2 * n)
-    integrals = np.zeros((2 * n, 2))
-    u[n:] = 0.0  # the speed test starts at rest, integrators empty
-    psi_cmd = np.concatenate([np.full(n, test.heading_step), np.zeros(n)])
-    u_cmd = np.concatenate([np.full(n, test.cruise_speed), np.full(n, test.speed_target)])
-    mu_c = np.tile(friction if compensated is None else compensated, 2)
-    ff = None
+    k = np.repeat(gains, nf, axis=0)
+    f_c = np.repeat(friction * p.mu_x0 * n_f, nf)
+    m_c = np.repeat(friction * p.mu_phi0 * p.turn_arm * n_f, nf)
+    mu_c = np.repeat(friction if compensated is None else compensated, nf)
+    u0 = np.tile([sc.speed_from for sc in scenarios], n)
+    psi, r, u, accel = np.zeros(n * nf), np.zeros(n * nf), u0.copy(), np.zeros(n * nf)
+    integrals = np.zeros((n * nf, 2))
+    cruise = u0 > 0.0
+    miss = f_c * np.tanh(u0 / test.eps_speed) - g_x + p.surge_drag * u0 * u0
     if cfg.friction_compensation:
-        ff = friction_feedforward(mu_c * k[:, 6], mu_c * k[:, 7], n_f, g_x, u_cmd, cfg)
-    # the heading test cruises in steady state: the speed integrator holds what the
-    # feedforward misses
-    miss = f_rolling * np.tanh(test.cruise_speed / test.eps_speed) - g_x + (
-        p.surge_drag * test.cruise_speed ** 2)
-    integrals[:n, 1] = miss - (0.0 if ff is None else ff.surge_bias[:n])
-    d_m = np.concatenate([np.full(n, test.disturbance_moment), np.zeros(n)])
-    d_f = np.concatenate([np.zeros(n), np.full(n, test.disturbance_force)])
-    out = {key: np.empty((2 * n, steps)) for key in ("psi", "u", "moment", "surge")}
+        ff0 = friction_feedforward(mu_c * k[:, 6], mu_c * k[:, 7], n_f, g_x, u0, cfg)
+        miss = miss - ff0.surge_bias
+    integrals[:, 1] = np.where(cruise, miss, 0.0)  # steady cruise: the integrator holds it
+    out = {key: np.empty((n * nf, steps)) for key in ("heading", "speed", "moment", "surge")}
     alpha = dt / (cfg.accel_filter_tau + dt)
     for i in range(steps):
-        on = float(i * dt >= test.t_disturbance)
-        integrals, surge, moment = control_law(
-            integrals, psi_cmd - psi, r, u_cmd - u, accel, k, cfg, dt, ff
-        )
-        r = _implicit_friction(r, moment + on * d_m, m_c, p.yaw_drag, p.inertia,
-                               test.eps_yaw_rate, dt)
+        h_cmd, s_cmd = np.tile(psi_c[:, i], n), np.tile(u_c[:, i], n)
+        ff = None
+        if cfg.friction_compensation:
+            ff = friction_feedforward(mu_c * k[:, 6], mu_c * k[:, 7], n_f, g_x, s_cmd, cfg)
+        integrals, surge, moment = control_law(integrals, h_cmd - psi, r, s_cmd - u, accel, k,
+                                               cfg, dt, ff)
+        r = _implicit_friction(r, moment, m_c, p.yaw_drag, p.inertia, test.eps_yaw_rate, dt)
         psi = psi + dt * r
-        u_new = _implicit_friction(u, surge + g_x + on * d_f, f_c, p.surge_drag, p.mass,
+        u_new = _implicit_friction(u, surge + g_x, f_c, p.surge_drag, p.mass,
                                    test.eps_speed, dt)
         accel = accel + alpha * ((u_new - u) / dt - accel)
         u = u_new
-        out["psi"][:, i], out["u"][:, i] = psi, u
+        out["heading"][:, i], out["speed"][:, i] = psi, u
         out["moment"][:, i], out["surge"][:, i] = moment, surge
-    return {
-        "t": (np.arange(steps) + 1) * dt,
-        "heading": out["psi"][:n], "moment": out["moment"][:n],
-        "speed": out["u"][n:], "surge": out["surge"][n:],
-    }
+    traces = {key: v.reshape(n, nf, steps) for key, v in out.items()}
+    traces.update(t=t + dt, heading_cmd=psi_c, speed_cmd=u_c)
+    return traces
 
 
 def smooth_max(x: np.ndarray, softness: float) -> np.ndarray:
@@ -165,33 +152,58 @@ def _total_variation(signal: np.ndarray, scale: float) -> np.ndarray:
     return np.sqrt(d * d + (1e-3 * scale) ** 2).sum(axis=-1)
 
 
-def objectives(traces: dict, test: StepTest, *, smooth: bool = True) -> np.ndarray:
-    """The six design objectives float[N, 6] (:data:`OBJECTIVE_NAMES`) of simulated traces.
+def scenario_metrics(heading, speed, heading_cmd, speed_cmd, scenarios, dt, *,
+                     smooth_softness: float | None = None) -> np.ndarray:
+    """IAE and overshoot of traces float[..., F, T] against their commands float[F, T]:
+    float[..., F, 4] in :data:`METRIC_NAMES` order (rad s, fraction, ft, fraction).
+
+    Overshoot is the largest excursion beyond the final command in the direction of the step,
+    as a fraction of the step (0 for profiles and unchanged loops); ``smooth_softness`` gives
+    a log-sum-exp smooth maximum instead of the plain one.
+    """
+    e_h, e_u = heading - heading_cmd, speed - speed_cmd
+    d_h = np.array([sc.heading_step if sc.has_overshoot else 0.0 for sc in scenarios])
+    d_u = np.array([sc.speed_to - sc.speed_from if sc.has_overshoot else 0.0
+                    for sc in scenarios])
+
+    def over(err, step):
+        rel = err * (np.sign(step) / np.where(step != 0.0, np.abs(step), 1.0))[:, None]
+        if smooth_softness is None:
+            peak = np.maximum(rel.max(axis=-1), 0.0)
+        else:
+            peak = smooth_max(rel, smooth_softness)
+        return np.where(step != 0.0, peak, 0.0)
+
+    return np.stack([np.abs(e_h).sum(axis=-1) * dt, over(e_h, d_h),
+                     np.abs(e_u).sum(axis=-1) * dt, over(e_u, d_u)], axis=-1)
+
+
+def objectives(traces: dict, scenarios, test: DesignTest, *, smooth: bool = True) -> np.ndarray:
+    """The design objectives float[N, K] (:func:`objective_names`) of simulated traces.
 
     ``smooth=False`` gives the exact overshoot (plain maximum) for reporting.
     """
-    dt, t = test.dt, traces["t"]
-    before = t < test.t_disturbance
-    e_psi = traces["heading"] - test.heading_step
-    e_u = traces["speed"] - test.speed_target
-    du = test.speed_target
-    rel_psi = e_psi[:, before] / test.heading_step
-    rel_u = e_u[:, before] / du
-    if smooth:
-        os_psi = smooth_max(rel_psi, test.overshoot_softness)
-        os_u = smooth_max(rel_u, test.overshoot_softness)
-    else:
-        os_psi = np.maximum(rel_psi.max(axis=-1), 0.0)
-        os_u = np.maximum(rel_u.max(axis=-1), 0.0)
-    return np.stack([
-        np.abs(e_psi).sum(axis=-1) * dt, os_psi, _total_variation(traces["moment"], 100.0),
-        np.abs(e_u).sum(axis=-1) * dt, os_u, _total_variation(traces["surge"], 100.0),
-    ], axis=-1)
+    m = scenario_metrics(traces["heading"], traces["speed"], traces["heading_cmd"],
+                         traces["speed_cmd"], scenarios, test.dt,
+                         smooth_softness=test.overshoot_softness if smooth else None)
+    cols = []
+    for f, sc in enumerate(scenarios):
+        if sc.turns:
+            cols.append(m[:, f, 0])
+        if sc.accelerates:
+            cols.append(m[:, f, 2])
+        if sc.has_overshoot and sc.heading_step != 0.0:
+            cols.append(m[:, f, 1])
+        if sc.has_overshoot and sc.speed_to != sc.speed_from:
+            cols.append(m[:, f, 3])
+    cols.append(_total_variation(traces["moment"], 100.0).sum(axis=-1))
+    cols.append(_total_variation(traces["surge"], 100.0).sum(axis=-1))
+    return np.stack(cols, axis=-1)
 
 
-def evaluate(gains: np.ndarray, friction: np.ndarray, test: StepTest, cfg: ControllerConfig,
+def evaluate(gains: np.ndarray, friction, scenarios, test: DesignTest, cfg: ControllerConfig,
              *, smooth: bool = True, compensated: float | None = None) -> np.ndarray:
-    """Objectives float[N, 6] of gain rows float[N, 8] at multipliers float[N].
+    """Objectives float[N, K] of gain rows float[N, 8] at multipliers float[N].
 
     ``compensated``: the multiplier the friction compensation assumes (None: the true one,
     the adaptive controller with a converged estimate; 1.0: the fixed controller).
@@ -199,12 +211,13 @@ def evaluate(gains: np.ndarray, friction: np.ndarray, test: StepTest, cfg: Contr
     gains = np.atleast_2d(np.asarray(gains, float))
     friction = np.broadcast_to(np.asarray(friction, float), (gains.shape[0],))
     comp = None if compensated is None else np.full(gains.shape[0], float(compensated))
-    return objectives(simulate(gains, friction, test, cfg, comp), test, smooth=smooth)
+    traces = simulate(gains, friction, scenarios, test, cfg, comp)
+    return objectives(traces, scenarios, test, smooth=smooth)
 
 
-# --- the same tests on the real dynamics (world.dynamics.step) -----------------------------
+# --- the same scenarios on the real dynamics (world.dynamics.step) ---------------------------
 
-#: Columns of :func:`real_step_metrics` rows.
+#: Columns of :func:`scenario_metrics` and :func:`family_metrics` rows.
 METRIC_NAMES: tuple[str, ...] = (
     "iae_heading", "overshoot_heading", "iae_speed", "overshoot_speed",
 )
@@ -269,31 +282,39 @@ def run_closed_loop(groups, fields, vehicle, heading_cmd, speed_cmd, *, duration
     return (np.arange(steps) + 1) * dt, states, ctrl
 
 
-def real_step_metrics(groups, vehicle, friction: float, slope: float, test: StepTest,
-                      *, warmup: float = 3.0, duration: float = 6.0) -> np.ndarray:
-    """Heading and speed step responses on the real dynamics, float[n, 4].
+def family_metrics(groups, vehicle, friction: float, slope: float, scenarios,
+                   test: DesignTest, *, noise=None) -> np.ndarray:
+    """Every scenario on the real dynamics, float[n, F, 4] (:data:`METRIC_NAMES`).
 
-    Heading: cruise at ``test.cruise_speed`` up the plane for ``warmup`` s, then the heading
-    command steps by ``test.heading_step``; IAE (rad s) and overshoot (fraction of the step)
-    over the ``duration`` s after the step.  Speed: from rest, fresh controller, the speed
-    command steps to ``test.speed_target``; IAE (ft) and overshoot over ``duration`` s.
-    ``groups`` as in :func:`run_closed_loop`.  Columns: :data:`METRIC_NAMES`.
+    Each ``(config, count)`` group's vehicles are replicated once per scenario (row
+    ``vehicle * F + scenario``) and all run side by side, from rest on a plane rising along +X
+    at ``slope`` rad with a uniform friction multiplier; the metrics cover the ``duration`` s
+    after the warm-up.  A group whose ANNFL gives per-vehicle rows must give them for
+    ``count * F`` vehicles.  ``noise`` as in :func:`run_closed_loop`.
     """
     from world import state as S
 
     fields = plane_fields(friction, slope)
-    step_h = test.heading_step
-    t, st, _ = run_closed_loop(groups, fields, vehicle,
-                               lambda t: step_h if t >= warmup else 0.0,
-                               lambda t: test.cruise_speed, duration=warmup + duration,
-                               dt=test.dt)
-    after = t > warmup + 0.5 * test.dt
-    e_h = st[after, :, S.YAW] - step_h
-    _, st2, _ = run_closed_loop(groups, fields, vehicle, lambda t: 0.0,
-                                lambda t: test.speed_target, duration=duration, dt=test.dt)
-    e_u = st2[:, :, S.U] - test.speed_target
-    return np.stack([
-        np.abs(e_h).sum(axis=0) * test.dt, np.maximum(e_h.max(axis=0) / step_h, 0.0),
-        np.abs(e_u).sum(axis=0) * test.dt,
-        np.maximum(e_u.max(axis=0) / test.speed_target, 0.0),
-    ], axis=-1)
+    nf = len(scenarios)
+    steps = int(round((test.warmup + test.duration) / test.dt))
+    t = np.arange(steps) * test.dt
+    psi_c, u_c = command_histories(scenarios, t, test.warmup)
+    n = sum(int(k) for _, k in groups)
+    runs = [(c, int(k) * nf) for c, k in groups]
+    t_out, st, _ = run_closed_loop(
+        runs, fields, vehicle, lambda tt: np.tile(psi_c[:, int(round(tt / test.dt))], n),
+        lambda tt: np.tile(u_c[:, int(round(tt / test.dt))], n),
+        duration=test.warmup + test.duration, dt=test.dt, noise=noise)
+    # state i is after step i, under the commands of step i
+    after = t >= test.warmup - 1e-9
+    heading = st[after, :, S.YAW].T.reshape(n, nf, -1)
+    speed = st[after, :, S.U].T.reshape(n, nf, -1)
+    return scenario_metrics(heading, speed, psi_c[:, after], u_c[:, after], scenarios,
+                            test.dt)
+
+
+def relevant_metrics(scenarios) -> np.ndarray:
+    """bool[F, 4]: the :data:`METRIC_NAMES` entries that mean something for each scenario
+    (the IAE of a loop whose command changes, the overshoot of a stepped loop)."""
+    return np.array([[sc.turns, sc.has_overshoot and sc.heading_step != 0.0, sc.accelerates,
+                      sc.has_overshoot and sc.speed_to != sc.speed_from] for sc in scenarios])

@@ -25,7 +25,8 @@ zero, started together, so the filtered balance holds exactly however the speed 
 it sticks, Coulomb friction is static and says nothing about ``s``: the filters are reset and the
 estimate is *held*.  The filtered balances are linear regressions ``y = phi . theta`` in
 ``theta = (s, k)``, fed one after the other to a two-parameter recursive least-squares estimator
-with exponential forgetting; ``s`` is clipped to its known bounds, ``k`` to a plausible range.
+with directional forgetting (:func:`rls2_update`); ``s`` is clipped to its known bounds, ``k``
+to a plausible range.
 
 All functions are pure, elementwise and vectorized over a leading vehicle axis (no reductions,
 so a row's result does not depend on the batch).
@@ -46,26 +47,31 @@ class EstimatorConfig:
         bounds: known bounds of the multiplier (dimensionless), the estimate is clipped to them.
         initial: estimate before any informative motion (dimensionless), the mid-bound.
         forgetting: RLS forgetting factor per informative measurement (0 < lambda <= 1).
-        p0: initial variance of the multiplier estimate (dimensionless^2).
-        p_max: upper bound on the variances, so forgetting cannot blow them up.
+        p0: prior variance of the multiplier (dimensionless^2): prior information 1 / p0.
         min_speed: |u| below which the surge balance is not used, ft/s.
         min_yaw_rate: |r| below which the yaw balance is not used, rad/s.
         surge_noise: assumed residual of the filtered surge balance, lb (weights the balances).
         yaw_noise: assumed residual of the filtered yaw balance, lb ft.
+        gauge_uncertainty: relative uncertainty of the model's track gauge (adds to the yaw
+            balance's assumed residual in proportion to the moment).
         filter_tau: time constant of the state-variable filter, s.
-        drag_p0: initial variance of the surge-drag scale k (dimensionless^2).
+        drag_p0: prior variance of the surge-drag scale k (dimensionless^2).
         drag_bounds: plausible range of the drag scale k.
+        mass_p0: prior variance of the mass scale q (mass and yaw inertia, dimensionless^2).
+        mass_bounds: plausible range of the mass scale q.
     """
 
     bounds: tuple[float, float] = (0.5, 1.5)
     initial: float = 1.0
-    forgetting: float = 0.998
+    forgetting: float = 0.995
     p0: float = 1.0
-    p_max: float = 10.0
     min_speed: float = 0.05
     min_yaw_rate: float = 0.02
     surge_noise: float = 1.0
-    yaw_noise: float = 20.0
+    yaw_noise: float = 1.0
+    gauge_uncertainty: float = 0.05
+    mass_p0: float = 0.01
+    mass_bounds: tuple[float, float] = (0.5, 2.0)
     filter_tau: float = 0.2
     drag_p0: float = 0.1
     drag_bounds: tuple[float, float] = (0.3, 3.0)
@@ -88,45 +94,69 @@ def filter_axis(filters: np.ndarray, values: np.ndarray, active: np.ndarray,
     return np.where(active[:, None], lowpass(filters, values, alpha), 0.0)
 
 
-def rls2_update(theta, p, y, phi, active, *, forgetting: float, p_max: float):
-    """One two-parameter RLS step ``y ~ phi . theta`` where ``active``; elsewhere hold.
+def _sym3(r):
+    """The six entries (a, b, c, d, e, f) of a symmetric 3 x 3 ``[[a b c] [b d e] [c e f]]``."""
+    return tuple(r[:, k] for k in range(6))
+
+
+def _matvec3(r, x1, x2, x3):
+    a, b, c, d, e, f = r
+    return a * x1 + b * x2 + c * x3, b * x1 + d * x2 + e * x3, c * x1 + e * x2 + f * x3
+
+
+def _solve3(r, y1, y2, y3):
+    """``R^-1 y`` by the adjugate (elementwise over rows)."""
+    a, b, c, d, e, f = r
+    a11, a12, a13 = d * f - e * e, c * e - b * f, b * e - c * d
+    a22, a23, a33 = a * f - c * c, b * c - a * e, a * d - b * b
+    det = a * a11 + b * a12 + c * a13
+    return ((a11 * y1 + a12 * y2 + a13 * y3) / det, (a12 * y1 + a22 * y2 + a23 * y3) / det,
+            (a13 * y1 + a23 * y2 + a33 * y3) / det)
+
+
+def rls3_update(theta, info, y, phi, active, *, forgetting: float):
+    """One three-parameter least-squares step ``y ~ phi . theta`` with *directional*
+    forgetting, where ``active``; elsewhere hold.
+
+    Information form: ``R`` (float[N, 6], the entries of a symmetric 3 x 3) and ``b = R
+    theta``.  Old information is forgotten only along the direction ``u = phi / |phi|`` that the
+    new measurement excites (``R <- R - (1 - lambda) R u u^T R / (u^T R u)``, ``b`` alike, which
+    keeps ``b = R theta`` for consistent data); then the measurement is added (``R += phi
+    phi^T``, ``b += phi y``).  Information in directions the data does not excite (cruising at
+    one speed cannot tell friction from drag) is kept, not forgotten, so the estimate does not
+    drift along them.  Written out elementwise (no reductions: batch-independent bits).
 
     Args:
-        theta: float[N, 2] estimate; p: float[N, 3] covariance ``(P11, P12, P22)``.
-        y: float[N] measurement; phi: float[N, 2] regressor (already noise-normalized).
+        theta: float[N, 3] estimate; info: float[N, 6] information matrix.
+        y: float[N] measurement; phi: float[N, 3] regressor (already noise-normalized).
         active: bool[N], rows whose measurement is informative.
     Returns:
-        ``(theta, p)`` after the update (written out elementwise: no reductions).
+        ``(theta, info)`` after the update.
     """
-    p11, p12, p22 = p[:, 0], p[:, 1], p[:, 2]
-    f1, f2 = phi[:, 0], phi[:, 1]
-    g1 = p11 * f1 + p12 * f2
-    g2 = p12 * f1 + p22 * f2
-    denom = forgetting + f1 * g1 + f2 * g2
-    k1, k2 = g1 / denom, g2 / denom
-    err = y - (f1 * theta[:, 0] + f2 * theta[:, 1])
-    new_theta = np.stack([theta[:, 0] + k1 * err, theta[:, 1] + k2 * err], axis=-1)
-    n11 = np.minimum((p11 - k1 * g1) / forgetting, p_max)
-    n22 = np.minimum((p22 - k2 * g2) / forgetting, p_max)
-    bound = np.sqrt(np.maximum(n11 * n22, 0.0))
-    n12 = np.clip((p12 - k1 * g2) / forgetting, -bound, bound)
-    new_p = np.stack([n11, n12, n22], axis=-1)
-    return np.where(active[:, None], new_theta, theta), np.where(active[:, None], new_p, p)
+    r = _sym3(info)
+    f1, f2, f3 = phi[:, 0], phi[:, 1], phi[:, 2]
+    norm = np.sqrt(f1 * f1 + f2 * f2 + f3 * f3)
+    safe = np.where(norm > 0.0, norm, 1.0)
+    u1, u2, u3 = f1 / safe, f2 / safe, f3 / safe
+    ru1, ru2, ru3 = _matvec3(r, u1, u2, u3)
+    uru = u1 * ru1 + u2 * ru2 + u3 * ru3
+    b1, b2, b3 = _matvec3(r, theta[:, 0], theta[:, 1], theta[:, 2])
+    ub = u1 * b1 + u2 * b2 + u3 * b3
+    c = (1.0 - forgetting) / np.where(uru > 0.0, uru, 1.0)
+    ru, ff = (ru1, ru2, ru3), (f1, f2, f3)
+    pairs = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
+    new_r = tuple(r[k] - c * ru[i] * ru[j] + ff[i] * ff[j] for k, (i, j) in enumerate(pairs))
+    nb = (b1 - c * ru1 * ub + f1 * y, b2 - c * ru2 * ub + f2 * y, b3 - c * ru3 * ub + f3 * y)
+    new_theta = np.stack(_solve3(new_r, *nb), axis=-1)
+    ok = (active & (norm > 0.0))[:, None]
+    return np.where(ok, new_theta, theta), np.where(ok, np.stack(new_r, axis=-1), info)
 
 
-def rls_update(theta, p, y, phi, active, *, forgetting: float, p_max: float):
-    """One scalar RLS step ``y ~ phi * theta`` where ``active``; elsewhere hold theta and p.
-
-    Args:
-        theta, p: float[N] current estimate and covariance.
-        y, phi: float[N] measurement and regressor (same units, already noise-normalized).
-        active: bool[N], rows whose measurement is informative.
-    """
-    denom = forgetting + phi * phi * p
-    gain = p * phi / denom
-    theta_new = theta + gain * (y - phi * theta)
-    p_new = np.minimum((p - gain * phi * p) / forgetting, p_max)
-    return np.where(active, theta_new, theta), np.where(active, p_new, p)
+def prior_information(cfg: EstimatorConfig, n: int) -> np.ndarray:
+    """float[n, 6]: the prior information ``diag(1 / p0, 1 / drag_p0, 1 / mass_p0)``."""
+    info = np.zeros((int(n), 6))
+    info[:, 0], info[:, 3], info[:, 5] = 1.0 / cfg.p0, 1.0 / cfg.drag_p0, 1.0 / cfg.mass_p0
+    return info
 
 
 #: Columns of a surge-filter block: filtered drive (lb), filtered acceleration (ft/s^2),
@@ -155,34 +185,38 @@ def axis_values(drive, speed, previous, normal_force, *, coefficient: float, dra
 
 
 def surge_regression(filters, *, mass: float, noise: float):
-    """``(y float[N], phi float[N, 2])`` of the filtered surge balance, noise-normalized:
-    ``drive_f - m a_f = s friction_f + k drag_f``."""
-    y = (filters[:, 0] - mass * filters[:, 1]) / noise
-    return y, np.stack([filters[:, 2], filters[:, 3]], axis=-1) / noise
+    """``(y float[N], phi float[N, 3])`` of the filtered surge balance, noise-normalized:
+    ``drive_f = s friction_f + k drag_f + q m a_f`` (q: the mass scale)."""
+    y = filters[:, 0] / noise
+    return y, np.stack([filters[:, 2], filters[:, 3], mass * filters[:, 1]], axis=-1) / noise
 
 
-def yaw_regression(filters, *, inertia: float, noise: float):
-    """``(y, phi)`` of the filtered yaw balance (the yaw drag is known):
-    ``moment_f - Iz a_f - drag_f = s friction_f``."""
-    y = (filters[:, 0] - inertia * filters[:, 1] - filters[:, 3]) / noise
-    return y, np.stack([filters[:, 2] / noise, np.zeros_like(y)], axis=-1)
+def yaw_regression(filters, *, inertia: float, noise: float, gauge_uncertainty: float = 0.0):
+    """``(y, phi)`` of the filtered yaw balance (the yaw drag is known; the inertia scales
+    with the mass): ``moment_f - drag_f = s friction_f + q Iz a_f``.
+
+    The residual's assumed size is ``noise + gauge_uncertainty |moment_f|`` (lb ft): the
+    commanded moment is only as good as the model's track gauge.
+    """
+    sigma = noise + gauge_uncertainty * np.abs(filters[:, 0])
+    y = (filters[:, 0] - filters[:, 3]) / sigma
+    phi = np.stack([filters[:, 2], np.zeros_like(y), inertia * filters[:, 1]], axis=-1)
+    return y, phi / sigma[:, None]
 
 
-def update_estimate(theta, p, measurements, cfg: EstimatorConfig):
-    """Feed ``(y, phi, active)`` measurements to the two-parameter RLS, clip to the bounds.
+def update_estimate(theta, info, measurements, cfg: EstimatorConfig):
+    """Feed ``(y, phi, active)`` measurements to the three-parameter least squares, clip.
 
     Args:
-        theta: float[N, 2] ``(s, k)``; p: float[N, 3] covariance.
-        measurements: iterable of ``(y float[N], phi float[N, 2], active bool[N])``.
+        theta: float[N, 3] ``(s, k, q)``; info: float[N, 6] information matrix.
+        measurements: iterable of ``(y float[N], phi float[N, 3], active bool[N])``.
     Returns:
-        ``(theta, p)`` after the updates, ``s`` inside ``cfg.bounds``, ``k`` inside
-        ``cfg.drag_bounds``.
+        ``(theta, info)`` after the updates, ``s`` inside ``cfg.bounds``, ``k`` inside
+        ``cfg.drag_bounds``, ``q`` inside ``cfg.mass_bounds``.
     """
     lo, hi = cfg.bounds
-    k_lo, k_hi = cfg.drag_bounds
     for y, phi, active in measurements:
-        theta, p = rls2_update(theta, p, y, phi, active, forgetting=cfg.forgetting,
-                               p_max=cfg.p_max)
-        theta = np.stack([np.clip(theta[:, 0], lo, hi), np.clip(theta[:, 1], k_lo, k_hi)],
-                         axis=-1)
-    return theta, p
+        theta, info = rls3_update(theta, info, y, phi, active, forgetting=cfg.forgetting)
+        theta = np.stack([np.clip(theta[:, 0], lo, hi), np.clip(theta[:, 1], *cfg.drag_bounds),
+                          np.clip(theta[:, 2], *cfg.mass_bounds)], axis=-1)
+    return theta, info

@@ -83,7 +83,7 @@ def load_config(cls, gains_yaml, annfl_fz, *, adaptive, plant):
         raise GainsError(f"{path}: fixed_gains.{missing[0]}: missing")
     plant_names = [f.name for f in dataclasses.fields(PlantModel)]
     est_names = [f.name for f in dataclasses.fields(EstimatorConfig)
-                 if f.name not in ("bounds", "drag_bounds")]
+                 if not f.name.endswith("bounds")]
     limits = _section(path, data, "limits", ("integral_limit_heading", "integral_limit_speed",
                                                "accel_filter_tau"))
     if plant is None:

@@ -3,9 +3,10 @@ gains' refinement (stage 1b, :func:`refine_fixed`), the check and refinement of 
 (:func:`verify_deltas`) and the final check of the fitted ANNFL (:func:`check_annfl`).
 
 The SQP design (:mod:`agents.tune`) optimizes the design model, which cannot stick; here every
-candidate runs on the real dynamics (:func:`agents.design_model.real_step_metrics`) on each of
-the spec's slopes, against the fixed controller as baseline, all candidates of a step side by
-side in one batch.  All functions are pure apart from the optional ``progress`` callback.
+candidate runs the spec's whole scenario family on the real dynamics
+(:func:`agents.design_model.family_metrics`) on each of the spec's slopes, against the fixed
+controller as baseline, all candidates and scenarios of a step side by side in one batch.
+All functions are pure apart from the optional ``progress`` callback.
 """
 
 from __future__ import annotations
@@ -69,52 +70,77 @@ def _candidates(spec: TuneSpec, fixed, delta, friction: float):
     return pairs, eq[None, :] + blend * (np.asarray(delta, float) - eq)[None, :]
 
 
-def _real_metrics(spec: TuneSpec, fixed, rows: np.ndarray, friction: float) -> np.ndarray:
-    """Real-dynamics metrics float[slopes, 1 + P, 4]: the fixed controller first, then the
+def _real_metrics(spec: TuneSpec, fixed, rows: np.ndarray, friction: float, *,
+                  as_fixed: bool = False) -> np.ndarray:
+    """Real-dynamics metrics float[slopes, 1 + P, F, 4]: the fixed controller first, then the
     adaptive one with each delta row (constant: the ANNFL's value once converged)."""
-    cfg = adaptive_config(spec, fixed, lambda mu: rows)
+    per_vehicle = np.repeat(rows, len(spec.scenarios), axis=0)
+    if as_fixed:  # fixed controllers with the gains fixed + row (one gain row per vehicle)
+        cfg = fixed_config(spec, np.asarray(fixed, float)[None, :] + per_vehicle)
+    else:
+        cfg = adaptive_config(spec, fixed, lambda mu: per_vehicle)
     return _on_slopes(spec, [(fixed_config(spec, fixed), 1), (cfg, len(rows))], friction)
 
 
 def _on_slopes(spec: TuneSpec, runs, friction: float) -> np.ndarray:
-    """:func:`agents.design_model.real_step_metrics` of ``runs`` (``(config, count)`` pairs) on
-    each of the spec's slopes: float[slopes, sum of counts, 4]."""
-    return np.stack([dm.real_step_metrics(runs, spec.vehicle, friction, np.deg2rad(slope),
-                                          spec.test)
+    """:func:`agents.design_model.family_metrics` of ``runs`` (``(config, count)`` pairs) on
+    each of the spec's slopes: float[slopes, sum of counts, F, 4]."""
+    return np.stack([dm.family_metrics(runs, spec.vehicle, friction, np.deg2rad(slope),
+                                       spec.scenarios, spec.test)
                      for slope in spec.verify_slopes_deg])
 
 
-def _judge(metrics: np.ndarray) -> np.ndarray:
+def _judge(metrics: np.ndarray, relevant: np.ndarray, baseline=None) -> np.ndarray:
     """Score float[P] of candidates (lower is better; inf if any metric is worse than fixed).
 
-    The score is the mean over slopes of the heading and speed IAE relative to the fixed
-    controller's; "worse" is judged with :data:`STRICT_TOL`.
+    ``metrics`` float[slopes, 1 + P, F, 4] (baseline first), ``relevant`` bool[F, 4]
+    (:func:`agents.design_model.relevant_metrics`).  The score is the mean, over slopes and
+    scenarios, of the relevant IAEs relative to the fixed controller's; "worse" (any relevant
+    metric on any slope and scenario) is judged with :data:`STRICT_TOL` against ``baseline``
+    (float[slopes, F, 4]; None: the fixed controller's, ``metrics[:, 0]``).
     """
-    base, cand = metrics[:, :1], metrics[:, 1:]
-    ok = np.all(no_worse(cand, base, STRICT_TOL), axis=(0, 2))
-    ratio = (cand[..., [0, 2]] / np.maximum(base[..., [0, 2]], 1e-12)).mean(axis=(0, 2))
-    return np.where(ok, ratio, np.inf)
+    base = metrics[:, :1] if baseline is None else baseline[:, None]
+    cand = metrics[:, 1:]
+    ok = np.all(no_worse(cand, base, STRICT_TOL) | ~relevant, axis=(0, 2, 3))
+    iae = relevant & np.array([True, False, True, False])
+    ratio = cand / np.maximum(base, 1e-12)
+    score = (ratio * iae).sum(axis=(2, 3)).mean(axis=0) / iae.sum()
+    return np.where(ok, score, np.inf)
 
 
 #: Gains the real-dynamics refinement moves (all but kd_speed, which the SQP drives to ~0).
 REFINED = (0, 1, 2, 3, 4, 6, 7)
 
 
-def verify_point(spec: TuneSpec, fixed, delta, friction: float) -> VerifyReport:
+def verify_point(spec: TuneSpec, fixed, delta, friction: float, *,
+                 blend: bool = True) -> VerifyReport:
     """Check and refine one grid point's deltas on the real dynamics.
 
     The baseline is the fixed controller (fixed gains, nominal friction compensation).
     1. Each loop's SQP deltas are blended towards the fixed-equivalent ones; all pairs of blend
        factors run side by side in one batch.  The best-scoring pair (:func:`_judge`) among
        those where no metric on any slope is worse than the baseline's is kept; (0, 0), the
-       fixed-equivalent deltas, if none qualifies.
+       fixed-equivalent deltas, if none qualifies.  At s = 1 nothing is searched: the
+       deltas are zero there by construction (``blend=False`` searches from ``delta`` itself,
+       the fixed design's own refinement).
     2. Compass search on the real dynamics from there: each refined gain moved by
        +-``refine_step`` of its fixed value, all moves in one batch, the best accepted if it
        improves the score, the step halved otherwise; ``refine_rounds`` rounds.
     """
+    relevant = dm.relevant_metrics(spec.scenarios)
+    if friction == 1.0 and blend:  # the nominal point: the fixed design, zero deltas
+        zero = np.zeros(N_GAINS)
+        m = _real_metrics(spec, fixed, zero[None, :], friction)
+        return VerifyReport(1.0, (0.0, 0.0), m[:, 0], m[:, 1], zero,
+                            float(_judge(m, relevant)[0]))
     pairs, rows = _candidates(spec, fixed, delta, friction)
-    metrics = _real_metrics(spec, fixed, rows, friction)
-    score = _judge(metrics)
+    if not blend:
+        pairs, rows = pairs[:1], rows[:1]
+    metrics = _real_metrics(spec, fixed, rows, friction, as_fixed=not blend)
+    # the fixed-equivalent deltas (pair (0, 0), row 0) reproduce the fixed controller up to
+    # the estimator's start-up transient: "no worse" is judged against the larger of the two
+    baseline = metrics[:, 0] if not blend else np.maximum(metrics[:, 0], metrics[:, 1])
+    score = _judge(metrics, relevant, baseline)
     k = int(np.argmin(score)) if np.isfinite(score).any() else 0
     best, best_score, best_metrics = rows[k], score[k], metrics[:, 1 + k]
     step = spec.refine_step
@@ -122,8 +148,8 @@ def verify_point(spec: TuneSpec, fixed, delta, friction: float) -> VerifyReport:
         moves = [best + sign * step * np.eye(N_GAINS)[i] * max(abs(fixed[i]), 1e-9)
                  for i in REFINED for sign in (1.0, -1.0)]
         moves = np.array([m for m in moves if np.all(fixed + m >= 0.0)])
-        m = _real_metrics(spec, fixed, moves, friction)
-        sc = _judge(m)
+        m = _real_metrics(spec, fixed, moves, friction, as_fixed=not blend)
+        sc = _judge(m, relevant, baseline)
         j = int(np.argmin(sc))
         if sc[j] < best_score - 1e-4:
             best, best_score, best_metrics = moves[j], sc[j], m[:, 1 + j]
@@ -154,19 +180,28 @@ def check_annfl(spec: TuneSpec, fixed, table, progress: Progress | None = None):
 
     table, reset = np.array(table, float), []
     base = fixed_config(spec, fixed)
+    relevant = dm.relevant_metrics(spec.scenarios)
+    eq_table = np.array([fixed_equivalent(fixed, s) for s in spec.grid])
+    eq_system = build_system(spec.grid, eq_table, DELTA_NAMES, bounds=spec.bounds)
+    eq_cfg = adaptive_config(spec, fixed, lambda mu: evaluate(eq_system, mu))
     for npass in range(3):
         system = build_system(spec.grid, table, DELTA_NAMES, bounds=spec.bounds)
         cfg = adaptive_config(spec, fixed, lambda mu, s=system: evaluate(s, mu))
         worse = []
         for i, s in enumerate(spec.grid):
-            m = _on_slopes(spec, [(base, 1), (cfg, 1)], s)
-            if not np.all(no_worse(m[:, 1], m[:, 0])):
+            # baseline: the fixed controller, or the fixed-equivalent ANNFL where the
+            # estimator's start-up transient makes that one larger
+            m = _on_slopes(spec, [(base, 1), (eq_cfg, 1), (cfg, 1)], s)
+            baseline = np.maximum(m[:, 0], m[:, 1])
+            if not np.all(no_worse(m[:, 2], baseline) | ~relevant):
                 worse.append(i)
         if progress:
             progress("check", npass + 1, 3, f"ANNFL worse than fixed at grid points {worse}")
         if not worse:
             break
         for i in worse:
+            if spec.grid[i] == 1.0:  # already the fixed design: the transient's tolerance
+                continue
             table[i] = fixed_equivalent(fixed, spec.grid[i])
         reset += worse
     return table, sorted(set(reset))
@@ -179,7 +214,7 @@ def refine_fixed(spec: TuneSpec, fixed, progress: Progress | None = None) -> np.
     controller gets the same refinement on the real dynamics as the delta-gains (nowhere
     worse than the SQP design on any slope), which keeps the adaptive-vs-fixed comparison fair.
     """
-    rep = verify_point(spec, fixed, np.zeros(N_GAINS), 1.0)
+    rep = verify_point(spec, fixed, np.zeros(N_GAINS), 1.0, blend=False)
     if progress:
         progress("fixed", 2, 2, f"real-dynamics refinement at friction 1.0: IAE ratio "
                  f"{rep.score:.3f}")

@@ -9,19 +9,22 @@ design), solved by sequential quadratic programming (``scipy.optimize.minimize``
 
 The gains are parametrized multiplicatively, ``K = K_ref * exp(y)``: every gain stays positive,
 and the six gains, which differ by three orders of magnitude, get one common scale.  The
-objectives ``J`` are those of the design model's step-plus-disturbance tests
-(:mod:`agents.design_model`): IAE, overshoot and control-rate effort for the heading and the speed
-loop.  The weights are the goals themselves (``w = G``), so ``gamma`` is the worst relative
+objectives ``J`` are those of the design model on the spec's whole scenario family
+(:mod:`agents.design_model`, :mod:`agents.scenarios`): the IAE and overshoot of every scenario
+and the control-rate effort of each loop.  The weights are the goals themselves (``w = G``),
+so ``gamma`` is the worst relative
 over- (or, below zero, under-) attainment.  Gradients are forward differences, all perturbed
 gain vectors simulated in one batched run.
 
 Stage 1, fixed PID: goals ``G = J(K_init, s = 1)`` (a pole-placement start), so the SQP improves
 the worst objective of the start at nominal friction.
-Stage 2, delta-gains: at each grid multiplier ``s_j`` the goals are the *nominal response
-pattern* ``J(K_fixed, s = 1)`` (the paper: the PID "establishes a desired system response
-pattern", the ANNFL restores it under uncertainty), with the extra hard constraints that IAE and
-overshoot are no worse than the fixed gains' at that multiplier.  Each point is started from
-``y = 0`` and from ``n_starts - 1`` random points drawn from ``numpy.random.default_rng(seed)``.
+Stage 2, delta-gains: at each grid multiplier ``s_j`` other than 1 the goals are the *nominal
+response pattern* ``J(K_fixed, s = 1)`` (the paper: the PID "establishes a desired system
+response pattern", the ANNFL restores it under uncertainty), with the extra hard constraints
+that every IAE and overshoot of the family is no worse than the fixed gains' at that
+multiplier.  At ``s = 1`` the deltas are zero by construction: there the adaptive controller
+is the fixed design.  Each point is started from its inner neighbour's solution and from
+``n_starts - 1`` random points drawn from ``numpy.random.default_rng(seed)``.
 A point whose optimizer fails is reported with its status and falls back to zero deltas
 unless its last iterate is feasible and better.
 
@@ -55,14 +58,19 @@ from agents.refine import (
 from agents.tune_spec import Progress, TuneSpec, fixed_config
 
 __all__ = [
-    "LOOSE_TOL", "NO_WORSE", "REFINED", "STRICT_TOL", "PointReport", "Progress", "TuneResult",
+    "LOOSE_TOL", "REFINED", "STRICT_TOL", "PointReport", "Progress", "TuneResult",
     "TuneSpec", "VerifyReport", "check_annfl", "continuation_order", "design_deltas",
     "design_fixed", "design_point", "fixed_equivalent", "gains_dict", "goal_attainment",
-    "no_worse", "refine_fixed", "start_gains", "tune", "verify_deltas", "verify_point",
+    "no_worse", "no_worse_indices", "refine_fixed", "start_gains", "tune", "verify_deltas",
+    "verify_point",
 ]
 
-#: Objectives that must not get worse than the fixed gains' (indices into OBJECTIVE_NAMES).
-NO_WORSE = (0, 1, 3, 4)
+
+
+def no_worse_indices(spec: TuneSpec) -> np.ndarray:
+    """Objectives that must not get worse than the fixed gains' (all but the efforts)."""
+    return np.array([i for i, n in enumerate(spec.objective_names)
+                     if not n.startswith("effort")])
 
 
 @dataclass(frozen=True)
@@ -112,8 +120,8 @@ class _Problem:
         if key != self._key:
             h = self.spec.fd_step
             ys = np.vstack([y, y + h * np.eye(y.size)])
-            j = dm.evaluate(self.k_ref * np.exp(ys), self.friction, self.spec.test, self.cfg,
-                            compensated=self.compensated)
+            j = dm.evaluate(self.k_ref * np.exp(ys), self.friction, self.spec.scenarios,
+                            self.spec.test, self.cfg, compensated=self.compensated)
             self._key, self._val = key, (j[0], (j[1:] - j[0]).T / h)
         return self._val
 
@@ -159,7 +167,7 @@ def goal_attainment(problem: _Problem, y0, goals, weights, *, y_bounds, limits=N
 
 
 def _weights(spec: TuneSpec, goals: np.ndarray) -> np.ndarray:
-    return np.maximum(np.abs(goals), np.asarray(spec.weight_floor))
+    return np.maximum(np.abs(goals), spec.weight_floor())
 
 
 def design_fixed(spec: TuneSpec, progress: Progress | None = None):
@@ -174,7 +182,7 @@ def design_fixed(spec: TuneSpec, progress: Progress | None = None):
     k0 = start_gains(spec.plant, spec.start_bandwidth)
     problem = _Problem(k0, 1.0, spec, fixed_config(spec, k0))
     j_start = problem.values_and_jacobian(np.zeros(N_GAINS))[0].copy()
-    goals = j_start * np.asarray(spec.goal_factors)
+    goals = j_start * spec.goal_factors()
     y = np.zeros(N_GAINS)
     for npass in (1, 2):
         if progress:
@@ -187,8 +195,10 @@ def design_fixed(spec: TuneSpec, progress: Progress | None = None):
                      f"{res.nit} iterations, gamma {res.x[N_GAINS]:+.3f}")
         goals = problem.values_and_jacobian(y)[0].copy()
     gains = k0 * np.exp(y)
-    j = dm.evaluate(gains, 1.0, spec.test, fixed_config(spec, gains), smooth=False)[0]
-    j0 = dm.evaluate(k0, 1.0, spec.test, fixed_config(spec, k0), smooth=False)[0]
+    j = dm.evaluate(gains, 1.0, spec.scenarios, spec.test, fixed_config(spec, gains),
+                    smooth=False)[0]
+    j0 = dm.evaluate(k0, 1.0, spec.scenarios, spec.test, fixed_config(spec, k0),
+                     smooth=False)[0]
     report = PointReport(1.0, bool(res.success), int(res.status), str(res.message),
                          int(res.nit), float(res.x[N_GAINS]),
                          "optimum" if res.success else "last_iterate", tuple(j), tuple(j0))
@@ -204,7 +214,7 @@ def design_point(spec, fixed, friction, goals, y_start, rng) -> tuple[np.ndarray
     problem = _Problem(fixed, friction, spec, fixed_config(spec, fixed))
     nominal = _Problem(fixed, friction, spec, fixed_config(spec, fixed), compensated=1.0)
     j_fixed = nominal.values_and_jacobian(np.zeros(N_GAINS))[0].copy()
-    idx = np.array(NO_WORSE)
+    idx = no_worse_indices(spec)
     weights = _weights(spec, goals)
     starts = [np.asarray(y_start, float)]
     pid = np.arange(N_GAINS) < 6  # random starts move the PID gains only
@@ -226,11 +236,21 @@ def design_point(spec, fixed, friction, goals, y_start, rng) -> tuple[np.ndarray
     else:
         used, y = "fallback_zero", np.zeros(N_GAINS)
     cfg = fixed_config(spec, fixed)
-    exact = dm.evaluate(fixed * np.exp(y), friction, spec.test, cfg, smooth=False)[0]
-    exact_fixed = dm.evaluate(fixed, friction, spec.test, cfg, smooth=False, compensated=1.0)[0]
+    exact = dm.evaluate(fixed * np.exp(y), friction, spec.scenarios, spec.test, cfg,
+                        smooth=False)[0]
+    exact_fixed = dm.evaluate(fixed, friction, spec.scenarios, spec.test, cfg, smooth=False,
+                              compensated=1.0)[0]
     return y, PointReport(float(friction), bool(best.success), int(best.status),
                           str(best.message), int(best.nit), float(best.x[N_GAINS]), used,
                           tuple(exact), tuple(exact_fixed))
+
+
+def nominal_report(spec: TuneSpec, fixed) -> PointReport:
+    """The grid point s = 1: no optimization, the deltas are zero by construction."""
+    j = dm.evaluate(fixed, 1.0, spec.scenarios, spec.test, fixed_config(spec, fixed),
+                    smooth=False)[0]
+    return PointReport(1.0, True, 0, "nominal point: zero deltas by construction", 0, 0.0,
+                       "nominal", tuple(j), tuple(j))
 
 
 def continuation_order(grid) -> list[int]:
@@ -249,11 +269,16 @@ def design_deltas(spec: TuneSpec, fixed: np.ndarray, progress: Progress | None =
     from its inner neighbour's solution, which keeps the gain table smooth in ``s``.
     """
     rng = np.random.default_rng(spec.seed)
-    goals = dm.evaluate(fixed, 1.0, spec.test, fixed_config(spec, fixed))[0]
+    goals = dm.evaluate(fixed, 1.0, spec.scenarios, spec.test, fixed_config(spec, fixed))[0]
     order = continuation_order(spec.grid)
     ys, reports = {}, {}
     for done, i in enumerate(order, start=1):
         s = spec.grid[i]
+        if s == 1.0:  # the nominal point: the fixed design itself, zero deltas
+            ys[i], reports[i] = np.zeros(N_GAINS), nominal_report(spec, fixed)
+            if progress:
+                progress("delta", done, len(order), "friction 1.000: zero deltas (nominal)")
+            continue
         inner = [j for j in ys if abs(spec.grid[j] - 1.0) < abs(s - 1.0)]
         y0 = ys[min(inner, key=lambda j: abs(spec.grid[j] - s))] if inner else np.zeros(N_GAINS)
         ys[i], reports[i] = design_point(spec, fixed, s, goals, y0, rng)

@@ -25,7 +25,10 @@ def add_parser(subparsers) -> None:
     """Register ``uucv tune``."""
     p = subparsers.add_parser("tune", help="design the PID + ANNFL controller (SQP)",
                               description=__doc__.splitlines()[0])
-    p.add_argument("--quick", action="store_true", help="coarse grid (3 friction multipliers)")
+    p.add_argument("--quick", action="store_true",
+                   help="the spec file's quick section (3 friction multipliers, fewer scenarios)")
+    p.add_argument("--spec", type=Path, default=None,
+                   help="tuning spec file: the design family (default missions/tune/paper.yaml)")
     p.add_argument("--seed", type=int, default=0, help="seed of the random SQP starts")
     p.add_argument("--gains", type=Path, default=None,
                    help=f"gains YAML to write (default {DEFAULT_GAINS})")
@@ -72,12 +75,15 @@ def run(args: argparse.Namespace) -> int:
 
     import fuzzylang
     from agents.tune import TuneSpec, tune
+    from agents.tune_spec import DEFAULT_SPEC
 
     if args.seed < 0:
         raise UucvError(f"uucv tune: --seed: expected an integer >= 0, got {args.seed}")
     gains_path, annfl_path = _paths(args)
-    spec = TuneSpec.quick(seed=args.seed) if args.quick else TuneSpec(seed=args.seed)
-    command = "uucv tune" + (" --quick" if args.quick else "") + f" --seed {args.seed}"
+    spec_path = args.spec or DEFAULT_SPEC
+    spec = TuneSpec.from_file(spec_path, quick=args.quick, seed=args.seed)
+    command = ("uucv tune" + (f" --spec {args.spec}" if args.spec else "")
+               + (" --quick" if args.quick else "") + f" --seed {args.seed}")
     result = tune(spec, progress=_progress)
     rel = os.path.relpath(annfl_path, gains_path.parent).replace(os.sep, "/")
     doc = gains_document(result, command=command, annfl_path=rel)
@@ -100,17 +106,14 @@ def _r(x) -> float:
     return float(f"{float(x):.6g}")
 
 
-def _point_dict(rep, ver=None) -> dict:
+def _point_dict(rep, names, ver=None) -> dict:
     """One grid point's record for the gains YAML's ``design`` section."""
-    from agents.design_model import OBJECTIVE_NAMES
-
     d = {"friction": _r(rep.friction), "success": rep.success, "status": rep.status,
          "message": rep.message, "iterations": rep.iterations, "gamma": _r(rep.gamma),
          "used": rep.used,
-         "design_objectives": dict(zip(OBJECTIVE_NAMES, map(_r, rep.objectives),
-                                       strict=True)),
-         "design_objectives_fixed": dict(zip(OBJECTIVE_NAMES,
-                                             map(_r, rep.objectives_fixed), strict=True))}
+         "design_objectives": dict(zip(names, map(_r, rep.objectives), strict=True)),
+         "design_objectives_fixed": dict(zip(names, map(_r, rep.objectives_fixed),
+                                             strict=True))}
     if ver is not None:
         d["real_dynamics_scale"] = {"heading": ver.scale[0], "speed": ver.scale[1]}
         d["real_dynamics_iae_ratio"] = _r(ver.score)
@@ -126,12 +129,15 @@ def gains_document(result, *, command: str, annfl_path: str) -> dict:
     from agents.tune import gains_dict
 
     spec = result.spec
+    names = spec.objective_names
     est = {k: v for k, v in dataclasses.asdict(EstimatorConfig()).items()
-           if k not in ("bounds", "drag_bounds")}
+           if not k.endswith("bounds")}
     cfg = ControllerConfig(fixed_gains=result.fixed)
     return {
         "format": GAINS_FORMAT,
         "provenance": {"command": command, "seed": spec.seed, "tool": "agents.tune",
+                       "spec": Path(spec.source).name if spec.source else "",
+                       "scenarios": [s.name for s in spec.scenarios],
                        "grid": [_r(s) for s in spec.grid],
                        "verify_slopes_deg": list(spec.verify_slopes_deg)},
         "adaptive": True,
@@ -143,9 +149,9 @@ def gains_document(result, *, command: str, annfl_path: str) -> dict:
                    "integral_limit_speed": cfg.integral_limit_speed,
                    "accel_filter_tau": cfg.accel_filter_tau},
         "design": {
-            "fixed": _point_dict(result.fixed_report),
-            "points": [_point_dict(p, v) for p, v in zip(result.reports, result.verify,
-                                                          strict=True)],
+            "fixed": _point_dict(result.fixed_report, names),
+            "points": [_point_dict(p, names, v) for p, v in zip(result.reports, result.verify,
+                                                                 strict=True)],
             "reset_by_final_check": [_r(spec.grid[i]) for i in result.reset],
             "sqp_delta_table": [[_r(v) for v in row] for row in result.sqp_table],
             "delta_table": [[_r(v) for v in row] for row in result.table],

@@ -1,19 +1,37 @@
 """What ``uucv tune`` designs for (:class:`TuneSpec`), shared by the SQP design
-(:mod:`agents.tune`) and the real-dynamics refinement (:mod:`agents.refine`)."""
+(:mod:`agents.tune`) and the real-dynamics refinement (:mod:`agents.refine`), and the tuning
+spec file that states the design family (``missions/tune/paper.yaml``, format
+``uucv-tune-spec/1``)."""
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from agents import design_model as dm
 from agents.controller import ControllerConfig, PlantModel
+from agents.scenarios import Scenario, scenario_from_mapping
+from uucv_common.errors import UucvError
 from world.vehicle import VehicleParams
 
 #: ``progress(stage, done, total, message)``: the tuner's only side effect.
 Progress = Callable[[str, int, int, str], None]
+SPEC_FORMAT = "uucv-tune-spec/1"
+DEFAULT_SPEC = Path(__file__).resolve().parents[1] / "missions" / "tune" / "paper.yaml"
+
+#: Goal factor and weight floor per objective kind (the suffix of the objective's name).
+GOAL_FACTORS = {"iae": 0.8, "overshoot": 0.5, "effort": 1.0}
+WEIGHT_FLOORS = {"iae": 0.01, "overshoot": 0.02, "effort": 1.0}
+
+
+def objective_kind(name: str) -> str:
+    """``iae``, ``overshoot`` or ``effort`` of an objective name (design_model)."""
+    tail = name.rsplit(":", 1)[-1]
+    return tail.split("_", 1)[0]
 
 
 @dataclass(frozen=True)
@@ -21,9 +39,11 @@ class TuneSpec:
     """What ``uucv tune`` designs for.
 
     Attributes:
-        grid: friction multipliers of the delta-gain table (inside ``bounds``).
+        scenarios: the design family (:class:`agents.scenarios.Scenario`).
+        grid: friction multipliers of the delta-gain table (inside ``bounds``; must hold 1.0,
+            where the deltas are zero by construction).
         bounds: the known friction bounds.
-        test: the design model's step-plus-disturbance test.
+        test: run settings of the scenarios (design model and real dynamics).
         vehicle: the vehicle (world.vehicle.VehicleParams) of the real-dynamics check; the
             controller's nominal model is derived from it.
         verify_slopes_deg: slopes of the real-dynamics check of every grid point, degrees.
@@ -35,16 +55,20 @@ class TuneSpec:
         log_range: |y| bound of the multiplicative gain parameters (K = K_ref exp(y)).
         fd_step: forward-difference step in y.
         maxiter: SLSQP iterations per problem.
-        n_starts: starting points per grid point (the first is y = 0).
+        n_starts: starting points per grid point (the first is the inner neighbour's).
         seed: seed of the random starting points.
-        goal_factors: stage-1 goals as fractions of the start design's objectives.
-        weight_floor: smallest weight per objective (goals of zero overshoot stay usable).
         regularization: ridge on y in stage 2 (prefers the smallest gain change), 1/unit y^2.
+        source: the spec file this came from (provenance), or "" for the built-in defaults.
     """
 
+    scenarios: tuple[Scenario, ...] = (
+        Scenario("heading+30@1.0", heading_step=np.deg2rad(30.0), speed_from=1.0,
+                 speed_to=1.0),
+        Scenario("speed0-1.5", speed_from=0.0, speed_to=1.5),
+    )
     grid: tuple[float, ...] = tuple(np.round(np.linspace(0.5, 1.5, 9), 4))
     bounds: tuple[float, float] = (0.5, 1.5)
-    test: dm.StepTest = field(default_factory=dm.StepTest)
+    test: dm.DesignTest = field(default_factory=dm.DesignTest)
     vehicle: VehicleParams = field(default_factory=VehicleParams)
     verify_slopes_deg: tuple[float, ...] = (0.0, 18.0, 36.0)
     verify_scales: tuple[float, ...] = (1.0, 0.75, 0.5, 0.25)
@@ -56,20 +80,112 @@ class TuneSpec:
     maxiter: int = 60
     n_starts: int = 2
     seed: int = 0
-    goal_factors: tuple[float, ...] = (0.8, 0.5, 1.0, 0.8, 0.5, 1.0)
-    weight_floor: tuple[float, ...] = (0.01, 0.02, 1.0, 0.01, 0.02, 1.0)
     regularization: float = 1e-3
+    source: str = ""
 
     @property
     def plant(self) -> PlantModel:
         """The controller's nominal model of :attr:`vehicle`."""
         return PlantModel.from_vehicle(self.vehicle)
 
+    @property
+    def objective_names(self) -> tuple[str, ...]:
+        return dm.objective_names(self.scenarios)
+
+    def goal_factors(self) -> np.ndarray:
+        """Stage-1 goals as fractions of the start design's objectives, float[K]."""
+        return np.array([GOAL_FACTORS[objective_kind(n)] for n in self.objective_names])
+
+    def weight_floor(self) -> np.ndarray:
+        """Smallest goal-attainment weight per objective, float[K]."""
+        return np.array([WEIGHT_FLOORS[objective_kind(n)] for n in self.objective_names])
+
+    @classmethod
+    def from_file(cls, path=DEFAULT_SPEC, *, quick: bool = False, seed: int = 0) -> TuneSpec:
+        """The spec a tuning spec file states (its ``quick:`` section with ``quick``)."""
+        return load_spec(cls, Path(path), quick=quick, seed=seed)
+
     @classmethod
     def quick(cls, seed: int = 0, **kw) -> TuneSpec:
-        """A coarse grid for the test suite (3 points, one start, fewer iterations)."""
-        return cls(grid=(0.5, 1.0, 1.5), maxiter=15, n_starts=1, seed=seed,
-                   verify_slopes_deg=(0.0,), verify_scales=(1.0, 0.5), refine_rounds=1, **kw)
+        """The default spec file's quick section (3 points, a subset of the family)."""
+        spec = cls.from_file(DEFAULT_SPEC, quick=True, seed=seed)
+        return dataclasses.replace(spec, **kw)
+
+
+_NUMBERS = ("refine_rounds", "maxiter", "n_starts", "refine_step", "log_range",
+            "regularization")
+
+
+def _numbers(path, d: dict, key: str) -> tuple[float, ...]:
+    v = d[key]
+    if not isinstance(v, list) or not v or not all(
+            isinstance(x, int | float) and not isinstance(x, bool) for x in v):
+        raise UucvError(f"{path}: {key}: expected a non-empty list of numbers")
+    return tuple(float(x) for x in v)
+
+
+def _apply(path, base: dict, d: dict, where: str, known_scenarios=None) -> dict:
+    """Spec fields of one mapping (top level or ``quick``) onto ``base``."""
+    known = {"grid", "verify_slopes_deg", "verify_scales", "scenarios", *_NUMBERS}
+    extra = {"format", "quick"} if where == "" else set()
+    unknown = sorted(set(d) - known - extra)
+    if unknown:
+        raise UucvError(f"{path}: {where}{unknown[0]}: unknown field")
+    out = dict(base)
+    for key in ("grid", "verify_slopes_deg", "verify_scales"):
+        if key in d:
+            out[key] = _numbers(path, d, key)
+    for key in _NUMBERS:
+        if key in d:
+            v = d[key]
+            if isinstance(v, bool) or not isinstance(v, int | float) or v < 0:
+                raise UucvError(f"{path}: {where}{key}: expected a number >= 0, got {v!r}")
+            out[key] = int(v) if key in ("refine_rounds", "maxiter", "n_starts") else float(v)
+    if "scenarios" in d:
+        items = d["scenarios"]
+        if not isinstance(items, list) or not items:
+            raise UucvError(f"{path}: {where}scenarios: expected a non-empty list")
+        if known_scenarios is None:
+            out["scenarios"] = tuple(scenario_from_mapping(s, f"{path}: scenarios[{i}]")
+                                     for i, s in enumerate(items))
+        else:
+            for i, name in enumerate(items):
+                if name not in known_scenarios:
+                    raise UucvError(f"{path}: {where}scenarios[{i}]: no scenario named "
+                                    f"{name!r} in scenarios")
+            out["scenarios"] = tuple(known_scenarios[n] for n in items)
+    return out
+
+
+def load_spec(cls, path: Path, *, quick: bool, seed: int) -> TuneSpec:
+    """Read and validate a tuning spec file (errors: one-line UucvError naming the field)."""
+    import yaml
+
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise UucvError(f"{path}: cannot read: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise UucvError(f"{path}: not valid YAML: {str(exc).splitlines()[0]}") from None
+    if not isinstance(data, dict) or data.get("format") != SPEC_FORMAT:
+        raise UucvError(f"{path}: format: expected {SPEC_FORMAT!r}")
+    if "scenarios" not in data:
+        raise UucvError(f"{path}: scenarios: missing")
+    fields = _apply(path, {}, data, "")
+    names = [s.name for s in fields["scenarios"]]
+    if len(set(names)) != len(names):
+        raise UucvError(f"{path}: scenarios: names must be unique")
+    if quick:
+        q = data.get("quick", {})
+        if not isinstance(q, dict):
+            raise UucvError(f"{path}: quick: expected a mapping")
+        fields = _apply(path, fields, q, "quick.", dict(zip(names, fields["scenarios"],
+                                                             strict=True)))
+    spec = cls(seed=seed, source=str(path), **fields)
+    lo, hi = spec.bounds
+    if 1.0 not in spec.grid or min(spec.grid) < lo or max(spec.grid) > hi:
+        raise UucvError(f"{path}: grid: must hold 1.0 and lie inside [{lo}, {hi}]")
+    return spec
 
 
 def fixed_config(spec: TuneSpec, gains) -> ControllerConfig:

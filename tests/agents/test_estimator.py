@@ -13,8 +13,8 @@ from agents.estimator import (
     EstimatorConfig,
     axis_values,
     filter_axis,
-    rls2_update,
-    rls_update,
+    prior_information,
+    rls3_update,
     sliding,
     surge_regression,
     update_estimate,
@@ -33,38 +33,47 @@ def _config(**kw) -> ControllerConfig:
                             adaptive=True, **kw)
 
 
-def test_rls_recovers_a_scalar_exactly_from_noise_free_data():
-    theta, p = np.array([1.0]), np.array([1.0])
-    for phi in (3.0, -2.0, 5.0, 1.0):
-        theta, p = rls_update(theta, p, np.array([0.7 * phi]), np.array([phi]),
-                              np.array([True]), forgetting=1.0, p_max=10.0)
-    # with P0 = 1 the RLS estimate is (theta0 + sum phi y) / (1 + sum phi^2)
-    phis = np.array([3.0, -2.0, 5.0, 1.0])
-    expected = (1.0 + 0.7 * (phis ** 2).sum()) / (1.0 + (phis ** 2).sum())
-    assert theta[0] == pytest.approx(expected, rel=1e-12)
-    assert p[0] == pytest.approx(1.0 / (1.0 + (phis ** 2).sum()), rel=1e-12)
+def _prior(n=1):
+    return np.tile([1.0, 1.0, 1.0], (n, 1)), prior_information(EstimatorConfig(), n)
 
 
-def test_rls_holds_inactive_rows():
-    theta, p = rls_update(np.array([1.0, 1.0]), np.array([1.0, 1.0]), np.array([5.0, 5.0]),
-                          np.array([2.0, 2.0]), np.array([False, True]), forgetting=0.9,
-                          p_max=10.0)
-    assert theta[0] == 1.0 and p[0] == 1.0
-    assert theta[1] != 1.0
-
-
-def test_two_parameter_rls_recovers_both_parameters_from_noise_free_data():
+def test_least_squares_recovers_three_parameters_from_noise_free_data():
     rng = np.random.default_rng(0)
-    theta, p = np.array([[1.0, 1.0]]), np.array([[100.0, 0.0, 100.0]])
+    theta = np.ones((1, 3))
+    info = prior_information(EstimatorConfig(p0=1e6, drag_p0=1e6, mass_p0=1e6), 1)
     for _ in range(30):
-        phi = rng.uniform(-3, 3, (1, 2))
-        y = phi[:, 0] * 0.7 + phi[:, 1] * 1.3
-        theta, p = rls2_update(theta, p, y, phi, np.array([True]), forgetting=1.0,
-                               p_max=1e3)
-    np.testing.assert_allclose(theta[0], [0.7, 1.3], rtol=1e-4)
-    held, held_p = rls2_update(theta, p, np.array([9.0]), np.array([[1.0, 1.0]]),
-                               np.array([False]), forgetting=0.9, p_max=1e3)
-    assert held.tolist() == theta.tolist() and held_p.tolist() == p.tolist()
+        phi = rng.uniform(-3, 3, (1, 3))
+        y = phi @ np.array([0.7, 1.3, 0.9])
+        theta, info = rls3_update(theta, info, y, phi, np.array([True]), forgetting=1.0)
+    # the estimate is (R0 theta0 + sum phi y) / (R0 + sum phi phi^T): with a negligible prior
+    # R0 = 1e-6 I, the batch least-squares solution, i.e. the truth
+    np.testing.assert_allclose(theta[0], [0.7, 1.3, 0.9], rtol=1e-4)
+
+
+def test_least_squares_holds_inactive_rows():
+    theta, info = _prior(2)
+    new, new_info = rls3_update(theta, info, np.array([9.0, 9.0]), np.ones((2, 3)),
+                                np.array([False, True]), forgetting=0.9)
+    assert new[0].tolist() == theta[0].tolist() and new_info[0].tolist() == info[0].tolist()
+    assert new[1].tolist() != theta[1].tolist()
+
+
+def test_directional_forgetting_keeps_what_the_data_does_not_excite():
+    """Cruising at one speed excites one direction only: the estimate must not drift along
+    the others, however long it lasts (exponential forgetting would let it)."""
+    theta, info = _prior()
+    rng = np.random.default_rng(1)
+    for _ in range(50):  # rich data first: s = 0.6, k = 1.2, q = 1.0
+        phi = rng.uniform(-3, 3, (1, 3))
+        theta, info = rls3_update(theta, info, phi @ np.array([0.6, 1.2, 1.0]), phi,
+                                  np.array([True]), forgetting=0.99)
+    before = theta.copy()
+    phi = np.array([[2.0, 1.0, 0.0]])
+    for _ in range(5000):  # then one direction, consistent data, slightly noisy
+        y = phi @ np.array([0.6, 1.2, 1.0]) + rng.normal(0, 0.01, 1)
+        theta, info = rls3_update(theta, info, y, phi, np.array([True]), forgetting=0.99)
+    np.testing.assert_allclose(theta, before, atol=0.01)
+    assert np.all(np.isfinite(info)) and info[0, 0] < 1e5
 
 
 def _synthetic_surge(s, k, *, mass=3.0, drag=2.0, rolling=10.0, dt=0.01, sub=20):
@@ -95,7 +104,7 @@ def test_filtered_regression_needs_no_knowledge_of_the_integrator():
     dt = 0.01
     alpha = dt / (cfg.filter_tau + dt)
     filters = np.zeros((1, 4))
-    theta, p = np.array([[1.0, 1.0]]), np.array([[cfg.p0, 0.0, cfg.drag_p0]])
+    theta, p = np.ones((1, 3)), prior_information(cfg, 1)
     for i in range(1, us.size):
         u, prev = us[i:i + 1], us[i - 1:i]
         active = sliding(u, prev, cfg.min_speed)
@@ -105,6 +114,7 @@ def test_filtered_regression_needs_no_knowledge_of_the_integrator():
         y, phi = surge_regression(filters, mass=3.0, noise=1.0)
         theta, p = update_estimate(theta, p, [(y, phi, active)], cfg)
     assert abs(theta[0, 0] - 0.8) < 0.01 and abs(theta[0, 1] - 1.3) < 0.03
+    assert abs(theta[0, 2] - 1.0) < 0.02
 
 
 def test_filters_reset_while_the_axis_sticks():
@@ -118,11 +128,12 @@ def test_filters_reset_while_the_axis_sticks():
 
 def test_estimate_is_clipped_to_the_known_bounds():
     cfg = EstimatorConfig()
-    theta, p = np.array([[1.0, 1.0]]), np.array([[1.0, 0.0, 0.1]])
+    theta, p = _prior()
     for _ in range(20):
-        reg = (np.array([30.0]), np.array([[10.0, 0.0]]), np.array([True]))  # says s = 3
+        reg = (np.array([30.0]), np.array([[10.0, 0.0, 0.0]]), np.array([True]))  # s = 3
         theta, p = update_estimate(theta, p, [reg, reg], cfg)
-    assert theta[0, 0] == 1.5 and theta[0, 1] == 1.0
+    assert theta[0, 0] == 1.5
+    assert theta[0, 1:] == pytest.approx([1.0, 1.0], abs=1e-12)  # unexcited: kept
 
 
 def _drive(fields, n_steps, *, speed=1.0, heading=lambda t: 0.3 * np.sin(t), cfg=None):

@@ -1,0 +1,31 @@
+# What `uucv tune` designs the PID + ANNFL controller for (agents/tune_spec.py reads this file).
+# The design family: every scenario below runs at every grid multiplier, in the SQP's design
+# model on flat ground and on the real dynamics on every verify slope.  The validation suite
+# (benchmarks/bench_controller.py) uses other steps, speeds, ramps, frictions and plants that
+# are NOT in this file.  Headings in degrees, speeds in ft/s, times in s.
+format: uucv-tune-spec/1
+grid: [0.5, 0.625, 0.75, 0.875, 1.0, 1.125, 1.25, 1.375, 1.5]
+verify_slopes_deg: [0.0, 18.0, 36.0]
+scenarios:
+  # heading steps of several sizes and both signs, at several cruise speeds
+  - {name: heading+30@1.0, heading_step_deg: 30, speed_from: 1.0}
+  - {name: heading-30@1.0, heading_step_deg: -30, speed_from: 1.0}
+  - {name: heading+10@0.5, heading_step_deg: 10, speed_from: 0.5}
+  - {name: heading-60@1.5, heading_step_deg: -60, speed_from: 1.5}
+  # speed steps from and to several speeds
+  - {name: speed0-1.5, speed_from: 0.0, speed_to: 1.5}
+  - {name: speed0-0.5, speed_from: 0.0, speed_to: 0.5}
+  - {name: speed1.0-2.0, speed_from: 1.0, speed_to: 2.0}
+  - {name: speed1.5-0.5, speed_from: 1.5, speed_to: 0.5}
+  # the formation's own command profiles (1 s guidance period)
+  - {name: leader, kind: leader, speed_from: 1.5, t0_s: 20}
+  - {name: follower, kind: follower, heading_step_deg: 15, speed_from: 1.0, speed_to: 2.0, seed: 7}
+# `uucv tune --quick`: a subset for the test suite and a first look
+quick:
+  grid: [0.5, 1.0, 1.5]
+  verify_slopes_deg: [0.0]
+  scenarios: [heading+30@1.0, speed0-1.5, speed0-0.5, follower]
+  maxiter: 15
+  n_starts: 1
+  verify_scales: [1.0, 0.5]
+  refine_rounds: 1

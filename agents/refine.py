@@ -26,6 +26,17 @@ from agents.tune_spec import Progress, TuneSpec, adaptive_config, fixed_config
 #: checked (and the test suite asserts) with the loose one.
 STRICT_TOL = (5e-4, 2e-5)
 LOOSE_TOL = (1e-3, 3e-5)
+#: Overshoot (fraction of the step) allowed whatever the fixed controller's: the issue's goal
+#: is an overshoot of at most 1 %, so a candidate may overshoot up to that even where the fixed
+#: controller creeps in without any (under-compensated high friction).
+OVERSHOOT_ALLOWED = 0.01
+
+
+def allowance(baseline: np.ndarray) -> np.ndarray:
+    """The baseline metrics float[..., 4] with each overshoot raised to at least
+    :data:`OVERSHOOT_ALLOWED` (the IAEs unchanged)."""
+    floor = np.array([0.0, OVERSHOOT_ALLOWED, 0.0, OVERSHOOT_ALLOWED])
+    return np.maximum(baseline, floor)
 
 
 def no_worse(candidate: np.ndarray, fixed: np.ndarray, tol=LOOSE_TOL) -> np.ndarray:
@@ -37,9 +48,11 @@ def no_worse(candidate: np.ndarray, fixed: np.ndarray, tol=LOOSE_TOL) -> np.ndar
 class VerifyReport:
     """The real-dynamics check of one grid point's delta-gains.
 
-    ``scale`` is the (heading, speed) pair of blend factors finally applied: 1 = the SQP's
+    ``scale`` is the (heading, speed) pair of options finally applied: 1 = the SQP's
     deltas, 0 = the *fixed-equivalent* deltas (no PID change, friction compensation brought
-    back to what the fixed controller feeds forward), in between a linear blend.  The metric
+    back to what the fixed controller feeds forward), in between a linear blend; -1 = zero
+    deltas (PID unchanged, the estimated friction compensated in full), -0.5 half-way between
+    that and the fixed-equivalent.  The metric
     arrays are float[slopes, 4] (:data:`agents.design_model.METRIC_NAMES`).
     """
 
@@ -60,14 +73,26 @@ def fixed_equivalent(fixed, friction: float) -> np.ndarray:
 
 
 def _candidates(spec: TuneSpec, fixed, delta, friction: float):
-    """Blend pairs float[P, 2] and their delta rows float[P, 8]."""
-    levels = np.array((0.0,) + tuple(spec.verify_scales))
-    pairs = np.array([(a, b) for a in levels for b in levels])
+    """Blend pairs float[P, 2] and their delta rows float[P, 8].
+
+    Per loop, the options are the fixed-equivalent deltas blended towards the SQP's by each
+    factor ``(0,) + verify_scales`` (0: fixed-equivalent, 1: the SQP's), plus two that keep
+    the PID gains and compensate the *estimated* friction: fully (zero deltas, coded -1) and
+    half-way between that and the fixed-equivalent (coded -0.5).
+    """
+    levels = (0.0,) + tuple(spec.verify_scales) + (-1.0, -0.5)
     eq = fixed_equivalent(fixed, friction)
-    blend = np.zeros((len(pairs), N_GAINS))
-    blend[:, list(HEADING_GAINS)] = pairs[:, :1]
-    blend[:, list(SPEED_GAINS)] = pairs[:, 1:]
-    return pairs, eq[None, :] + blend * (np.asarray(delta, float) - eq)[None, :]
+    delta = np.asarray(delta, float)
+
+    def option(level):
+        return eq * (1.0 + level) if level < 0.0 else eq + level * (delta - eq)
+
+    pairs = np.array([(a, b) for a in levels for b in levels])
+    rows = np.zeros((len(pairs), N_GAINS))
+    for k, (a, b) in enumerate(pairs):
+        rows[k, list(HEADING_GAINS)] = option(a)[list(HEADING_GAINS)]
+        rows[k, list(SPEED_GAINS)] = option(b)[list(SPEED_GAINS)]
+    return pairs, rows
 
 
 def _real_metrics(spec: TuneSpec, fixed, rows: np.ndarray, friction: float, *,
@@ -99,7 +124,7 @@ def _judge(metrics: np.ndarray, relevant: np.ndarray, baseline=None) -> np.ndarr
     metric on any slope and scenario) is judged with :data:`STRICT_TOL` against ``baseline``
     (float[slopes, F, 4]; None: the fixed controller's, ``metrics[:, 0]``).
     """
-    base = metrics[:, :1] if baseline is None else baseline[:, None]
+    base = allowance(metrics[:, :1] if baseline is None else baseline[:, None])
     cand = metrics[:, 1:]
     ok = np.all(no_worse(cand, base, STRICT_TOL) | ~relevant, axis=(0, 2, 3))
     iae = relevant & np.array([True, False, True, False])
@@ -192,7 +217,7 @@ def check_annfl(spec: TuneSpec, fixed, table, progress: Progress | None = None):
             # baseline: the fixed controller, or the fixed-equivalent ANNFL where the
             # estimator's start-up transient makes that one larger
             m = _on_slopes(spec, [(base, 1), (eq_cfg, 1), (cfg, 1)], s)
-            baseline = np.maximum(m[:, 0], m[:, 1])
+            baseline = allowance(np.maximum(m[:, 0], m[:, 1]))
             if not np.all(no_worse(m[:, 2], baseline) | ~relevant):
                 worse.append(i)
         if progress:

@@ -60,8 +60,11 @@ class Scenario:
 
     @property
     def accelerates(self) -> bool:
-        """The speed command changes (its IAE is a design objective)."""
-        return self.kind != "step" or self.speed_to != self.speed_from
+        """The speed command changes (its IAE is a design objective); the leader's is
+        constant."""
+        if self.kind == "leader":
+            return False
+        return self.kind == "follower" or self.speed_to != self.speed_from
 
     @property
     def has_overshoot(self) -> bool:

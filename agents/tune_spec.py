@@ -172,6 +172,7 @@ def load_spec(cls, path: Path, *, quick: bool, seed: int) -> TuneSpec:
     if "scenarios" not in data:
         raise UucvError(f"{path}: scenarios: missing")
     fields = _apply(path, {}, data, "")
+    _check_grid(path, fields.get("grid", TuneSpec.grid), "")
     names = [s.name for s in fields["scenarios"]]
     if len(set(names)) != len(names):
         raise UucvError(f"{path}: scenarios: names must be unique")
@@ -181,11 +182,14 @@ def load_spec(cls, path: Path, *, quick: bool, seed: int) -> TuneSpec:
             raise UucvError(f"{path}: quick: expected a mapping")
         fields = _apply(path, fields, q, "quick.", dict(zip(names, fields["scenarios"],
                                                              strict=True)))
-    spec = cls(seed=seed, source=str(path), **fields)
-    lo, hi = spec.bounds
-    if 1.0 not in spec.grid or min(spec.grid) < lo or max(spec.grid) > hi:
-        raise UucvError(f"{path}: grid: must hold 1.0 and lie inside [{lo}, {hi}]")
-    return spec
+        _check_grid(path, fields.get("grid", TuneSpec.grid), "quick.")
+    return cls(seed=seed, source=str(path), **fields)
+
+
+def _check_grid(path, grid, where: str) -> None:
+    lo, hi = TuneSpec.bounds
+    if 1.0 not in grid or min(grid) < lo or max(grid) > hi:
+        raise UucvError(f"{path}: {where}grid: must hold 1.0 and lie inside [{lo}, {hi}]")
 
 
 def fixed_config(spec: TuneSpec, gains) -> ControllerConfig:

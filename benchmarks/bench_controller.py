@@ -152,14 +152,21 @@ def detail_table(runs) -> list[str]:
 
 
 def estimator_table(runs) -> list[str]:
-    lines = ["| plant | " + " | ".join(f"s = {s:g}" for s in FRICTIONS) + " |",
-             "|---|" + "---|" * len(FRICTIONS)]
+    """Bias of the mean estimate (and its spread) per plant and friction over every scenario
+    and slope, then the worst single scenario's mean bias."""
+    lines = ["| plant | " + " | ".join(f"s = {s:g}" for s in FRICTIONS) + " | worst scenario |",
+             "|---|" + "---|" * (len(FRICTIONS) + 1)]
     for plant in PLANTS:
-        cells = []
+        cells, worst = [], (0.0, "")
         for s in FRICTIONS:
-            mu = np.concatenate([runs[plant, s, a][1].ravel() for a in SLOPES_DEG])
+            mu = np.stack([runs[plant, s, a][1] for a in SLOPES_DEG])  # [slopes, T, F]
             cells.append(f"{100 * (mu.mean() / s - 1):+.1f} % (sd {100 * mu.std() / s:.1f})")
-        lines.append(f"| {plant} | " + " | ".join(cells) + " |")
+            per = mu.mean(axis=(0, 1)) / s - 1.0
+            f = int(np.argmax(np.abs(per)))
+            if abs(per[f]) > abs(worst[0]):
+                worst = (per[f], f"{VALIDATION[f].name} at s = {s:g}")
+        lines.append(f"| {plant} | " + " | ".join(cells)
+                     + f" | {100 * worst[0]:+.1f} % ({worst[1]}) |")
     return lines
 
 

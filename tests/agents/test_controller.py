@@ -24,6 +24,7 @@ from agents.controller import (
     init_controller,
     wrap_angle,
 )
+from agents.scenarios import Scenario
 from uucv_common.errors import UucvError
 from world import state as S
 from world.vehicle import VehicleParams
@@ -149,38 +150,51 @@ def test_missing_gains_file(tmp_path):
 
 # --- behaviour on the real dynamics ----------------------------------------------------------
 
+STEP_SCENARIOS = (
+    Scenario("heading+30@1.0", heading_step=np.deg2rad(30.0), speed_from=1.0, speed_to=1.0),
+    Scenario("speed0-1.5", speed_from=0.0, speed_to=1.5),
+)
+
+
 @pytest.fixture(scope="module")
 def step_table(adaptive):
-    """metrics[friction, slope, controller (fixed, adaptive), METRIC_NAMES]."""
+    """metrics[friction, slope, controller (fixed, adaptive), scenario, METRIC_NAMES]."""
     fixed = adaptive.with_mode(False)
-    test = dm.StepTest()
-    return np.array([[dm.real_step_metrics([(fixed, 1), (adaptive, 1)], VEHICLE, s,
-                                           np.deg2rad(a), test)
+    return np.array([[dm.family_metrics([(fixed, 1), (adaptive, 1)], VEHICLE, s,
+                                        np.deg2rad(a), STEP_SCENARIOS, dm.DesignTest())
                       for a in SLOPES_DEG] for s in FRICTIONS])
 
 
+def _loop_iae(table):
+    """float[..., 2]: heading IAE of the heading step, speed IAE of the speed step."""
+    return np.stack([table[..., 0, 0], table[..., 1, 2]], axis=-1)
+
+
 def test_adaptive_is_no_worse_than_fixed_anywhere(step_table):
-    fixed, adaptive = step_table[:, :, 0], step_table[:, :, 1]
+    fixed, adaptive = _loop_iae(step_table[:, :, 0]), _loop_iae(step_table[:, :, 1])
     # no worse: within 0.1 % + 3e-5 (the estimator's start-up transient, agents.tune.LOOSE_TOL)
     assert np.all(adaptive <= fixed * (1 + 1e-3) + 3e-5)
 
 
+def test_adaptive_equals_fixed_at_nominal_friction(step_table):
+    i = FRICTIONS.index(1.0)
+    np.testing.assert_allclose(step_table[i, :, 1], step_table[i, :, 0], rtol=1e-3, atol=3e-5)
+
+
 def test_adaptive_is_clearly_better_at_the_extremes(step_table):
-    fixed, adaptive = step_table[:, :, 0], step_table[:, :, 1]
+    fixed, adaptive = _loop_iae(step_table[:, :, 0]), _loop_iae(step_table[:, :, 1])
     for i in (0, len(FRICTIONS) - 1):  # multipliers 0.5 and 1.5
         # summed heading + speed IAE improves by at least 5 % on every slope
-        iae_f = fixed[i, :, 0] / fixed[2, :, 0] + fixed[i, :, 2] / fixed[2, :, 2]
-        iae_a = adaptive[i, :, 0] / fixed[2, :, 0] + adaptive[i, :, 2] / fixed[2, :, 2]
-        assert np.all(iae_a <= 0.95 * iae_f), (FRICTIONS[i], iae_f, iae_a)
+        assert np.all(adaptive[i].sum(-1) <= 0.95 * fixed[i].sum(-1)), FRICTIONS[i]
 
 
 def test_step_responses_are_sane(step_table):
     # 30 deg heading step: IAE below a 1 s lag (0.52 rad s), overshoot below 15 %;
     # 0 -> 1.5 ft/s from rest: IAE below a 0.5 s lag (0.75 ft), overshoot below 15 %
-    assert np.all(step_table[..., 0] < np.deg2rad(30.0))
-    assert np.all(step_table[..., 1] < 0.15)
-    assert np.all(step_table[..., 2] < 0.75)
-    assert np.all(step_table[..., 3] < 0.15)
+    assert np.all(step_table[..., 0, 0] < np.deg2rad(30.0))
+    assert np.all(step_table[..., 0, 1] < 0.15)
+    assert np.all(step_table[..., 1, 2] < 0.75)
+    assert np.all(step_table[..., 1, 3] < 0.15)
 
 
 @pytest.mark.parametrize("friction", [0.5, 1.5])
@@ -218,3 +232,24 @@ def test_formation_command_pattern_is_tracked(adaptive, friction):
     e_u = st[ends, 0, S.U] - speed
     assert np.sqrt(np.mean(e_h ** 2)) < 1.5 and np.abs(e_h).max() < 3.0
     assert np.sqrt(np.mean(e_u ** 2)) < 0.05
+
+
+# --- structure (issue 10) --------------------------------------------------------------------
+
+def test_gains_module_does_not_import_the_controller():
+    import subprocess
+    import sys
+
+    code = ("import sys, agents.gains; "
+            "print('agents.controller' in sys.modules, 'agents.plant' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         cwd=ROOT, check=True).stdout.split()
+    assert out == ["False", "True"]
+
+
+def test_plant_model_is_derived_from_the_vehicle_parameters():
+    assert PlantModel() == PlantModel.from_vehicle(VehicleParams())
+    heavy = VehicleParams(weight_lb=110.0, length_ft=2.5)
+    p = PlantModel.from_vehicle(heavy)
+    assert p.mass == heavy.mass_slug and p.inertia == heavy.iz_slug_ft2
+    assert p.turn_arm == heavy.turn_arm_ft and p.yaw_drag == heavy.yaw_drag_lb_ft_s2

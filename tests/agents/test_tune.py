@@ -11,7 +11,10 @@ import pytest
 from agents import design_model as dm
 from agents import tune as T
 from agents.controller import N_GAINS, ControllerConfig, PlantModel
+from agents.scenarios import Scenario, commands
+from agents.tune_spec import DEFAULT_SPEC
 from uucv.cli import main
+from uucv_common.errors import UucvError
 
 
 class _Toy:
@@ -81,20 +84,23 @@ def test_design_model_objectives_respond_to_friction_as_expected():
     spec = T.TuneSpec()
     cfg = ControllerConfig(fixed_gains=T.start_gains(spec.plant, (4.0, 3.0)), plant=spec.plant,
                            adaptive=False, friction_compensation=False)
-    j = dm.evaluate(np.tile(cfg.fixed_gains, (2, 1)), np.array([0.5, 1.5]), spec.test, cfg,
-                    smooth=False)
+    j = dm.evaluate(np.tile(cfg.fixed_gains, (2, 1)), np.array([0.5, 1.5]), spec.scenarios,
+                    spec.test, cfg, smooth=False)
+    names = spec.objective_names
+    assert names[:4] == ("heading+30@1.0:iae_heading", "heading+30@1.0:overshoot_heading",
+                         "speed0-1.5:iae_speed", "speed0-1.5:overshoot_speed")
     # without compensation, more turning friction damps the heading step (less overshoot) and
     # more rolling resistance slows the speed step from rest (more IAE)
     assert j[1, 1] < j[0, 1]
-    assert j[1, 3] > j[0, 3]
+    assert j[1, 2] > j[0, 2]
     assert np.all(np.isfinite(j)) and np.all(j >= 0)
 
 
 def test_a_failed_point_is_reported_not_hidden():
     spec = T.TuneSpec(maxiter=1, n_starts=1)
     fixed = T.start_gains(spec.plant, spec.start_bandwidth)
-    goals = dm.evaluate(fixed, 1.0, spec.test, ControllerConfig(fixed_gains=fixed,
-                                                                plant=spec.plant))[0]
+    goals = dm.evaluate(fixed, 1.0, spec.scenarios, spec.test,
+                        ControllerConfig(fixed_gains=fixed, plant=spec.plant))[0]
     _, rep = T.design_point(spec, fixed, 1.5, goals, np.zeros(N_GAINS),
                             np.random.default_rng(0))
     assert not rep.success and rep.status == 9 and "Iteration limit" in rep.message
@@ -104,8 +110,8 @@ def test_a_failed_point_is_reported_not_hidden():
 def test_design_is_deterministic_for_a_seed():
     spec = T.TuneSpec(maxiter=8, n_starts=2, seed=3)
     fixed = T.start_gains(spec.plant, spec.start_bandwidth)
-    goals = dm.evaluate(fixed, 1.0, spec.test, ControllerConfig(fixed_gains=fixed,
-                                                                plant=spec.plant))[0]
+    goals = dm.evaluate(fixed, 1.0, spec.scenarios, spec.test,
+                        ControllerConfig(fixed_gains=fixed, plant=spec.plant))[0]
     runs = [T.design_point(spec, fixed, 0.6, goals, np.zeros(N_GAINS),
                            np.random.default_rng(spec.seed))[0] for _ in range(2)]
     assert np.array_equal(runs[0], runs[1])
@@ -126,6 +132,8 @@ def test_uucv_tune_quick_writes_loadable_files(tmp_path, capsys):
     assert cfg.adaptive and cfg.fixed_gains.shape == (N_GAINS,)
     deltas = cfg.annfl(np.array([0.5, 1.0, 1.5]))
     assert deltas.shape == (3, N_GAINS) and np.all(np.isfinite(deltas))
+    assert np.all(deltas[1] == 0.0)  # at nominal friction the adaptive controller is the fixed
+    assert "scenarios:" in text and "follower" in text  # the family is recorded
     for name in ("status", "message", "used", "real_dynamics_scale"):
         assert text.count(f"{name}:") >= 3  # one record per grid point
 
@@ -133,3 +141,55 @@ def test_uucv_tune_quick_writes_loadable_files(tmp_path, capsys):
 def test_uucv_tune_rejects_a_negative_seed(capsys):
     assert main(["tune", "--quick", "--seed", "-1"]) == 2
     assert "--seed" in capsys.readouterr().err
+
+
+# --- the tuning spec file and its scenarios ---------------------------------------------------
+
+def test_the_committed_spec_states_the_design_family():
+    spec = T.TuneSpec.from_file()
+    names = [s.name for s in spec.scenarios]
+    assert {"heading-30@1.0", "speed1.5-0.5", "leader", "follower"} <= set(names)
+    assert 1.0 in spec.grid and spec.verify_slopes_deg == (0.0, 18.0, 36.0)
+    quick = T.TuneSpec.from_file(quick=True, seed=4)
+    assert quick.grid == (0.5, 1.0, 1.5) and quick.seed == 4 and len(quick.scenarios) == 4
+
+
+@pytest.mark.parametrize("edit, field", [
+    (lambda t: t.replace("format: uucv-tune-spec/1", "format: x"), "format"),
+    (lambda t: t.replace("heading_step_deg: 30,", "heading_step_deg: thirty,", 1),
+     "scenarios[0].heading_step_deg"),
+    (lambda t: t.replace("kind: leader", "kind: wanderer"), "scenarios[8].kind"),
+    (lambda t: t.replace("[heading+30@1.0, speed0-1.5", "[nope, speed0-1.5"),
+     "quick.scenarios[0]"),
+    (lambda t: t.replace("grid: [0.5, 0.625, 0.75, 0.875, 1.0,", "grid: [0.5, 0.625,"), "grid"),
+    (lambda t: t.replace("verify_slopes_deg: [0.0, 18.0", "verify_slope: [0.0, 18.0"),
+     "verify_slope"),
+])
+def test_bad_spec_files_name_the_file_and_field(tmp_path, edit, field, capsys):
+    bad = tmp_path / "spec.yaml"
+    bad.write_text(edit(DEFAULT_SPEC.read_text()))
+    with pytest.raises(UucvError) as err:
+        T.TuneSpec.from_file(bad, quick=True)
+    message = str(err.value)
+    assert "\n" not in message and "spec.yaml" in message and field in message
+    assert main(["tune", "--quick", "--spec", str(bad), "--out-dir", str(tmp_path)]) == 2
+    assert field in capsys.readouterr().err
+
+
+def test_scenario_commands():
+    t = np.arange(0.0, 9.0, 0.5)
+    step = Scenario("s", heading_step=0.5, speed_from=1.0, speed_to=2.0)
+    psi, u = commands(step, t, 3.0)
+    assert psi.tolist() == [0.0] * 6 + [0.5] * 12 and u.tolist() == [1.0] * 6 + [2.0] * 12
+    ramp = Scenario("r", heading_step=0.5, speed_from=0.0, speed_to=1.0, ramp=2.0)
+    psi, u = commands(ramp, np.array([2.0, 3.0, 4.0, 5.0, 6.0]), 3.0)
+    assert psi.tolist() == [0.0, 0.0, 0.25, 0.5, 0.5] and u.tolist() == [0.0, 0.0, 0.5, 1.0, 1.0]
+    follower = Scenario("f", kind="follower", heading_step=0.3, speed_from=1.0, speed_to=2.0,
+                        seed=5)
+    psi, u = commands(follower, t, 3.0)
+    assert np.all(np.abs(psi) <= 0.3) and np.all((u >= 1.0) & (u <= 2.0))
+    assert np.array_equal(commands(follower, t, 3.0)[0], psi)  # deterministic for its seed
+    assert len(set(psi[6:].tolist())) == 6  # a new command every 1 s guidance period
+    leader = Scenario("l", kind="leader", speed_from=1.5, t0=20.0)
+    psi, u = commands(leader, t, 3.0)
+    assert psi[0] == 0.0 and np.all(u == 1.5) and psi[-1] != 0.0

@@ -26,6 +26,9 @@ from agents.tune_spec import Progress, TuneSpec, adaptive_config, fixed_config
 #: checked (and the test suite asserts) with the loose one.
 STRICT_TOL = (5e-4, 2e-5)
 LOOSE_TOL = (1e-3, 3e-5)
+#: The final check of the fitted ANNFL runs the estimator from its prior: while the estimate
+#: converges the deltas move through the table, so the check allows 1 % on the IAEs.
+CHECK_TOL = (1e-2, 3e-5)
 #: Overshoot (fraction of the step) allowed whatever the fixed controller's: the issue's goal
 #: is an overshoot of at most 1 %, so a candidate may overshoot up to that even where the fixed
 #: controller creeps in without any (under-compensated high friction).
@@ -218,7 +221,7 @@ def check_annfl(spec: TuneSpec, fixed, table, progress: Progress | None = None):
             # estimator's start-up transient makes that one larger
             m = _on_slopes(spec, [(base, 1), (eq_cfg, 1), (cfg, 1)], s)
             baseline = allowance(np.maximum(m[:, 0], m[:, 1]))
-            if not np.all(no_worse(m[:, 2], baseline) | ~relevant):
+            if not np.all(no_worse(m[:, 2], baseline, CHECK_TOL) | ~relevant):
                 worse.append(i)
         if progress:
             progress("check", npass + 1, 3, f"ANNFL worse than fixed at grid points {worse}")

@@ -62,6 +62,9 @@ def _report_lines(result) -> list[str]:
     for p, v in zip(result.reports, result.verify, strict=True):
         lines.append(f"{p.friction:8.3f}  {p.status:6d}  {p.iterations:5d}  {p.gamma:+.4f}  "
                      f"{p.used:14s}  ({v.scale[0]:g}, {v.scale[1]:g})")
+    if result.reset:
+        lines.append("reset to the fixed-equivalent deltas by the final ANNFL check: "
+                     + ", ".join(f"{result.spec.grid[i]:g}" for i in result.reset))
     failed = [p for p in result.reports if not p.success]
     lines.append(f"{len(failed)} of {len(result.reports)} grid points failed to converge"
                  + ("" if not failed else ": " + ", ".join(f"{p.friction:g} ({p.message})"

@@ -4,6 +4,18 @@ provenance:
   command: uucv tune --seed 0
   seed: 0
   tool: agents.tune
+  spec: paper.yaml
+  scenarios:
+  - heading+30@1.0
+  - heading-30@1.0
+  - heading+10@0.5
+  - heading-60@1.5
+  - speed0-1.5
+  - speed0-0.5
+  - speed1.0-2.0
+  - speed1.5-0.5
+  - leader
+  - follower
   grid:
   - 0.5
   - 0.625
@@ -32,23 +44,26 @@ plant:
   surge_drag: 1.99
   yaw_drag: 2.73526
 fixed_gains:
-  kp_heading: 252.504
-  ki_heading: 97.9463
-  kd_heading: 25.2354
-  kp_speed: 26.4858
-  ki_speed: 22.7558
-  kd_speed: 0.0210318
+  kp_heading: 219.332
+  ki_heading: 120.808
+  kd_heading: 22.8695
+  kp_speed: 37.545
+  ki_speed: 21.9014
+  kd_speed: 0.15427
   ff_heading: 1.0
-  ff_speed: 0.6
+  ff_speed: 1.0
 estimator:
   initial: 1.0
   forgetting: 0.995
   p0: 1.0
-  p_max: 10.0
   min_speed: 0.05
   min_yaw_rate: 0.02
   surge_noise: 1.0
   yaw_noise: 1.0
+  gauge_uncertainty: 0.05
+  mass_p0: 0.01
+  filter_tau: 0.2
+  drag_p0: 0.1
 limits:
   integral_limit_heading: 60.0
   integral_limit_speed: 100.0
@@ -63,389 +78,690 @@ design:
     gamma: 0.0
     used: optimum
     design_objectives:
-      iae_heading: 0.207548
-      overshoot_heading: 0.0576966
-      effort_heading: 209.015
-      iae_speed: 0.621842
-      overshoot_speed: 0.0573454
-      effort_speed: 101.637
+      heading+30@1.0:iae_heading: 0.20464
+      heading+30@1.0:overshoot_heading: 0.0715577
+      heading-30@1.0:iae_heading: 0.20464
+      heading-30@1.0:overshoot_heading: 0.0715577
+      heading+10@0.5:iae_heading: 0.0843477
+      heading+10@0.5:overshoot_heading: 0.0873623
+      heading-60@1.5:iae_heading: 0.396981
+      heading-60@1.5:overshoot_heading: 0.0618509
+      speed0-1.5:iae_speed: 0.271101
+      speed0-1.5:overshoot_speed: 0.0556792
+      speed0-0.5:iae_speed: 0.0972059
+      speed0-0.5:overshoot_speed: 0.0662486
+      speed1.0-2.0:iae_speed: 0.160941
+      speed1.0-2.0:overshoot_speed: 0.0476972
+      speed1.5-0.5:iae_speed: 0.178184
+      speed1.5-0.5:overshoot_speed: 0.0612914
+      leader:iae_heading: 0.0256155
+      follower:iae_heading: 0.280713
+      follower:iae_speed: 0.173082
+      effort_heading: 1683.82
+      effort_speed: 823.945
     design_objectives_fixed:
-      iae_heading: 0.306004
-      overshoot_heading: 0.175917
-      effort_heading: 183.196
-      iae_speed: 0.67702
-      overshoot_speed: 0.104986
-      effort_speed: 88.5248
+      heading+30@1.0:iae_heading: 0.319712
+      heading+30@1.0:overshoot_heading: 0.175917
+      heading-30@1.0:iae_heading: 0.319712
+      heading-30@1.0:overshoot_heading: 0.175917
+      heading+10@0.5:iae_heading: 0.125451
+      heading+10@0.5:overshoot_heading: 0.16
+      heading-60@1.5:iae_heading: 0.562127
+      heading-60@1.5:overshoot_heading: 0.177721
+      speed0-1.5:iae_speed: 0.336175
+      speed0-1.5:overshoot_speed: 0.104986
+      speed0-0.5:iae_speed: 0.12144
+      speed0-0.5:overshoot_speed: 0.12947
+      speed1.0-2.0:iae_speed: 0.200167
+      speed1.0-2.0:overshoot_speed: 0.0892667
+      speed1.5-0.5:iae_speed: 0.223336
+      speed1.5-0.5:overshoot_speed: 0.120875
+      leader:iae_heading: 0.0280649
+      follower:iae_heading: 0.417488
+      follower:iae_speed: 0.241773
+      effort_heading: 1475.86
+      effort_speed: 723.333
   points:
   - friction: 0.5
     success: true
     status: 0
     message: Optimization terminated successfully
-    iterations: 26
-    gamma: -0.0226267
+    iterations: 11
+    gamma: 0.112751
     used: optimum
     design_objectives:
-      iae_heading: 0.136153
-      overshoot_heading: 0.0304388
-      effort_heading: 232.898
-      iae_speed: 0.540241
-      overshoot_speed: 0.0
-      effort_speed: 95.8732
+      heading+30@1.0:iae_heading: 0.132349
+      heading+30@1.0:overshoot_heading: 0.0462422
+      heading-30@1.0:iae_heading: 0.132349
+      heading-30@1.0:overshoot_heading: 0.0462422
+      heading+10@0.5:iae_heading: 0.0470685
+      heading+10@0.5:overshoot_heading: 0.055088
+      heading-60@1.5:iae_heading: 0.270145
+      heading-60@1.5:overshoot_heading: 0.0318741
+      speed0-1.5:iae_speed: 0.203751
+      speed0-1.5:overshoot_speed: 0.0335711
+      speed0-0.5:iae_speed: 0.0718227
+      speed0-0.5:overshoot_speed: 0.0382537
+      speed1.0-2.0:iae_speed: 0.122327
+      speed1.0-2.0:overshoot_speed: 0.0294094
+      speed1.5-0.5:iae_speed: 0.133732
+      speed1.5-0.5:overshoot_speed: 0.0358656
+      leader:iae_heading: 0.0146798
+      follower:iae_heading: 0.167926
+      follower:iae_speed: 0.122997
+      effort_heading: 2145.3
+      effort_speed: 896.715
     design_objectives_fixed:
-      iae_heading: 0.13886
-      overshoot_heading: 0.0340815
-      effort_heading: 247.663
-      iae_speed: 0.64217
-      overshoot_speed: 0.0721399
-      effort_speed: 102.54
+      heading+30@1.0:iae_heading: 0.138129
+      heading+30@1.0:overshoot_heading: 0.0510214
+      heading-30@1.0:iae_heading: 0.138129
+      heading-30@1.0:overshoot_heading: 0.0510214
+      heading+10@0.5:iae_heading: 0.0470685
+      heading+10@0.5:overshoot_heading: 0.0550748
+      heading-60@1.5:iae_heading: 0.277511
+      heading-60@1.5:overshoot_heading: 0.0353121
+      speed0-1.5:iae_speed: 0.389992
+      speed0-1.5:overshoot_speed: 0.0982091
+      speed0-0.5:iae_speed: 0.267721
+      speed0-0.5:overshoot_speed: 0.251927
+      speed1.0-2.0:iae_speed: 0.122422
+      speed1.0-2.0:overshoot_speed: 0.0298597
+      speed1.5-0.5:iae_speed: 0.133732
+      speed1.5-0.5:overshoot_speed: 0.0363888
+      leader:iae_heading: 0.0146798
+      follower:iae_heading: 0.169504
+      follower:iae_speed: 0.123494
+      effort_heading: 2115.62
+      effort_speed: 898.764
     real_dynamics_scale:
-      heading: 0.75
-      speed: 1.0
-    real_dynamics_iae_ratio: 0.539561
+      heading: 0.0
+      speed: 0.0
+    real_dynamics_iae_ratio: 0.834601
   - friction: 0.625
     success: true
     status: 0
     message: Optimization terminated successfully
-    iterations: 14
-    gamma: -0.0519344
+    iterations: 13
+    gamma: 0.0796763
     used: optimum
     design_objectives:
-      iae_heading: 0.141468
-      overshoot_heading: 0.0193771
-      effort_heading: 225.914
-      iae_speed: 0.524041
-      overshoot_speed: 0.0
-      effort_speed: 92.9983
+      heading+30@1.0:iae_heading: 0.137453
+      heading+30@1.0:overshoot_heading: 0.0461044
+      heading-30@1.0:iae_heading: 0.137453
+      heading-30@1.0:overshoot_heading: 0.0461044
+      heading+10@0.5:iae_heading: 0.0499698
+      heading+10@0.5:overshoot_heading: 0.0557212
+      heading-60@1.5:iae_heading: 0.284651
+      heading-60@1.5:overshoot_heading: 0.0352098
+      speed0-1.5:iae_speed: 0.204399
+      speed0-1.5:overshoot_speed: 0.0342835
+      speed0-0.5:iae_speed: 0.0719821
+      speed0-0.5:overshoot_speed: 0.0390164
+      speed1.0-2.0:iae_speed: 0.121965
+      speed1.0-2.0:overshoot_speed: 0.0298687
+      speed1.5-0.5:iae_speed: 0.133181
+      speed1.5-0.5:overshoot_speed: 0.0363765
+      leader:iae_heading: 0.0166137
+      follower:iae_heading: 0.178548
+      follower:iae_speed: 0.123115
+      effort_heading: 2081.53
+      effort_speed: 902.113
     design_objectives_fixed:
-      iae_heading: 0.142288
-      overshoot_heading: 0.0338149
-      effort_heading: 246.005
-      iae_speed: 0.613744
-      overshoot_speed: 0.0529253
-      effort_speed: 101.43
+      heading+30@1.0:iae_heading: 0.142139
+      heading+30@1.0:overshoot_heading: 0.0502188
+      heading-30@1.0:iae_heading: 0.142139
+      heading-30@1.0:overshoot_heading: 0.0502188
+      heading+10@0.5:iae_heading: 0.0499698
+      heading+10@0.5:overshoot_heading: 0.055718
+      heading-60@1.5:iae_heading: 0.285207
+      heading-60@1.5:overshoot_heading: 0.0353569
+      speed0-1.5:iae_speed: 0.343415
+      speed0-1.5:overshoot_speed: 0.0822167
+      speed0-0.5:iae_speed: 0.217032
+      speed0-0.5:overshoot_speed: 0.197964
+      speed1.0-2.0:iae_speed: 0.122422
+      speed1.0-2.0:overshoot_speed: 0.0298597
+      speed1.5-0.5:iae_speed: 0.133732
+      speed1.5-0.5:overshoot_speed: 0.0363888
+      leader:iae_heading: 0.0166137
+      follower:iae_heading: 0.178926
+      follower:iae_speed: 0.123494
+      effort_heading: 2078.95
+      effort_speed: 908.246
     real_dynamics_scale:
-      heading: 0.75
-      speed: 0.75
-    real_dynamics_iae_ratio: 0.532017
+      heading: 0.25
+      speed: 0.0
+    real_dynamics_iae_ratio: 0.81955
   - friction: 0.75
     success: true
     status: 0
     message: Optimization terminated successfully
-    iterations: 19
-    gamma: -0.0733767
+    iterations: 14
+    gamma: 0.0567553
     used: optimum
     design_objectives:
-      iae_heading: 0.138269
-      overshoot_heading: 0.015669
-      effort_heading: 220.804
-      iae_speed: 0.512189
-      overshoot_speed: 0.0
-      effort_speed: 90.895
+      heading+30@1.0:iae_heading: 0.14226
+      heading+30@1.0:overshoot_heading: 0.0450593
+      heading-30@1.0:iae_heading: 0.14226
+      heading-30@1.0:overshoot_heading: 0.0450593
+      heading+10@0.5:iae_heading: 0.0536361
+      heading+10@0.5:overshoot_heading: 0.0565475
+      heading-60@1.5:iae_heading: 0.293289
+      heading-60@1.5:overshoot_heading: 0.0348207
+      speed0-1.5:iae_speed: 0.206249
+      speed0-1.5:overshoot_speed: 0.0344393
+      speed0-0.5:iae_speed: 0.072727
+      speed0-0.5:overshoot_speed: 0.0392574
+      speed1.0-2.0:iae_speed: 0.12242
+      speed1.0-2.0:overshoot_speed: 0.029852
+      speed1.5-0.5:iae_speed: 0.133732
+      speed1.5-0.5:overshoot_speed: 0.0363795
+      leader:iae_heading: 0.0186352
+      follower:iae_heading: 0.189111
+      follower:iae_speed: 0.123486
+      effort_heading: 2037.34
+      effort_speed: 910.726
     design_objectives_fixed:
-      iae_heading: 0.141886
-      overshoot_heading: 0.0310444
-      effort_heading: 243.415
-      iae_speed: 0.587493
-      overshoot_speed: 0.0341056
-      effort_speed: 100.32
+      heading+30@1.0:iae_heading: 0.146474
+      heading+30@1.0:overshoot_heading: 0.049394
+      heading-30@1.0:iae_heading: 0.146474
+      heading-30@1.0:overshoot_heading: 0.049394
+      heading+10@0.5:iae_heading: 0.0536361
+      heading+10@0.5:overshoot_heading: 0.0571764
+      heading-60@1.5:iae_heading: 0.293289
+      heading-60@1.5:overshoot_heading: 0.0353301
+      speed0-1.5:iae_speed: 0.2974
+      speed0-1.5:overshoot_speed: 0.0662737
+      speed0-0.5:iae_speed: 0.167327
+      speed0-0.5:overshoot_speed: 0.144361
+      speed1.0-2.0:iae_speed: 0.122422
+      speed1.0-2.0:overshoot_speed: 0.0298597
+      speed1.5-0.5:iae_speed: 0.133732
+      speed1.5-0.5:overshoot_speed: 0.0363888
+      leader:iae_heading: 0.0186352
+      follower:iae_heading: 0.189931
+      follower:iae_speed: 0.123494
+      effort_heading: 2035.38
+      effort_speed: 914.702
     real_dynamics_scale:
-      heading: 0.5
-      speed: 0.5
-    real_dynamics_iae_ratio: 0.612711
-  - friction: 0.875
-    success: false
-    status: 9
-    message: Iteration limit reached
-    iterations: 60
-    gamma: -0.0888017
-    used: last_iterate
-    design_objectives:
-      iae_heading: 0.135967
-      overshoot_heading: 0.0135074
-      effort_heading: 217.129
-      iae_speed: 0.503663
-      overshoot_speed: 0.0
-      effort_speed: 89.3819
-    design_objectives_fixed:
-      iae_heading: 0.145455
-      overshoot_heading: 0.0310424
-      effort_heading: 241.008
-      iae_speed: 0.56489
-      overshoot_speed: 0.0159808
-      effort_speed: 99.2071
-    real_dynamics_scale:
-      heading: 0.5
-      speed: 0.25
-    real_dynamics_iae_ratio: 0.69415
-  - friction: 1.0
-    success: false
-    status: 9
-    message: Iteration limit reached
-    iterations: 60
-    gamma: -0.0997133
-    used: last_iterate
-    design_objectives:
-      iae_heading: 0.134339
-      overshoot_heading: 0.0115874
-      effort_heading: 214.648
-      iae_speed: 0.497631
-      overshoot_speed: 0.0
-      effort_speed: 88.3116
-    design_objectives_fixed:
-      iae_heading: 0.149218
-      overshoot_heading: 0.031201
-      effort_heading: 238.289
-      iae_speed: 0.552748
-      overshoot_speed: 0.0
-      effort_speed: 98.0927
-    real_dynamics_scale:
-      heading: 0.25
+      heading: 0.0
       speed: 0.0
-    real_dynamics_iae_ratio: 0.846598
-  - friction: 1.125
+    real_dynamics_iae_ratio: 0.783339
+  - friction: 0.875
     success: true
     status: 0
     message: Optimization terminated successfully
-    iterations: 21
-    gamma: -0.0365803
+    iterations: 12
+    gamma: 0.0282354
     used: optimum
     design_objectives:
-      iae_heading: 0.143759
-      overshoot_heading: 0.0229865
-      effort_heading: 229.573
-      iae_speed: 0.532528
-      overshoot_speed: 0.0
-      effort_speed: 94.5045
+      heading+30@1.0:iae_heading: 0.146982
+      heading+30@1.0:overshoot_heading: 0.0450591
+      heading-30@1.0:iae_heading: 0.146982
+      heading-30@1.0:overshoot_heading: 0.0450591
+      heading+10@0.5:iae_heading: 0.0583398
+      heading+10@0.5:overshoot_heading: 0.0596512
+      heading-60@1.5:iae_heading: 0.295189
+      heading-60@1.5:overshoot_heading: 0.0322058
+      speed0-1.5:iae_speed: 0.207156
+      speed0-1.5:overshoot_speed: 0.0345706
+      speed0-0.5:iae_speed: 0.0731375
+      speed0-0.5:overshoot_speed: 0.0394518
+      speed1.0-2.0:iae_speed: 0.122422
+      speed1.0-2.0:overshoot_speed: 0.029844
+      speed1.5-0.5:iae_speed: 0.133732
+      speed1.5-0.5:overshoot_speed: 0.0363675
+      leader:iae_heading: 0.0208419
+      follower:iae_heading: 0.20284
+      follower:iae_speed: 0.12348
+      effort_heading: 1982.36
+      effort_speed: 919.199
     design_objectives_fixed:
-      iae_heading: 0.15349
-      overshoot_heading: 0.0316231
-      effort_heading: 235.117
-      iae_speed: 0.607096
-      overshoot_speed: 0.0
-      effort_speed: 96.9762
+      heading+30@1.0:iae_heading: 0.146982
+      heading+30@1.0:overshoot_heading: 0.0450591
+      heading-30@1.0:iae_heading: 0.146982
+      heading-30@1.0:overshoot_heading: 0.0450591
+      heading+10@0.5:iae_heading: 0.0583398
+      heading+10@0.5:overshoot_heading: 0.0596512
+      heading-60@1.5:iae_heading: 0.295189
+      heading-60@1.5:overshoot_heading: 0.0322058
+      speed0-1.5:iae_speed: 0.252096
+      speed0-1.5:overshoot_speed: 0.0504168
+      speed0-0.5:iae_speed: 0.119093
+      speed0-0.5:overshoot_speed: 0.0913964
+      speed1.0-2.0:iae_speed: 0.122422
+      speed1.0-2.0:overshoot_speed: 0.0298597
+      speed1.5-0.5:iae_speed: 0.133732
+      speed1.5-0.5:overshoot_speed: 0.0363888
+      leader:iae_heading: 0.0208419
+      follower:iae_heading: 0.20284
+      follower:iae_speed: 0.123494
+      effort_heading: 1982.36
+      effort_speed: 921.41
     real_dynamics_scale:
-      heading: 0.25
+      heading: 0.0
       speed: 0.0
-    real_dynamics_iae_ratio: 0.852697
+    real_dynamics_iae_ratio: 0.736613
+  - friction: 1.0
+    success: true
+    status: 0
+    message: 'nominal point: zero deltas by construction'
+    iterations: 0
+    gamma: 0.0
+    used: nominal
+    design_objectives:
+      heading+30@1.0:iae_heading: 0.151923
+      heading+30@1.0:overshoot_heading: 0.0445175
+      heading-30@1.0:iae_heading: 0.151923
+      heading-30@1.0:overshoot_heading: 0.0445175
+      heading+10@0.5:iae_heading: 0.064432
+      heading+10@0.5:overshoot_heading: 0.0634474
+      heading-60@1.5:iae_heading: 0.304276
+      heading-60@1.5:overshoot_heading: 0.0321424
+      speed0-1.5:iae_speed: 0.207935
+      speed0-1.5:overshoot_speed: 0.0347101
+      speed0-0.5:iae_speed: 0.073529
+      speed0-0.5:overshoot_speed: 0.0396724
+      speed1.0-2.0:iae_speed: 0.122422
+      speed1.0-2.0:overshoot_speed: 0.0298597
+      speed1.5-0.5:iae_speed: 0.133732
+      speed1.5-0.5:overshoot_speed: 0.0363888
+      leader:iae_heading: 0.0231924
+      follower:iae_heading: 0.217708
+      follower:iae_speed: 0.123494
+      effort_heading: 1927.92
+      effort_speed: 930.696
+    design_objectives_fixed:
+      heading+30@1.0:iae_heading: 0.151923
+      heading+30@1.0:overshoot_heading: 0.0445175
+      heading-30@1.0:iae_heading: 0.151923
+      heading-30@1.0:overshoot_heading: 0.0445175
+      heading+10@0.5:iae_heading: 0.064432
+      heading+10@0.5:overshoot_heading: 0.0634474
+      heading-60@1.5:iae_heading: 0.304276
+      heading-60@1.5:overshoot_heading: 0.0321424
+      speed0-1.5:iae_speed: 0.207935
+      speed0-1.5:overshoot_speed: 0.0347101
+      speed0-0.5:iae_speed: 0.073529
+      speed0-0.5:overshoot_speed: 0.0396724
+      speed1.0-2.0:iae_speed: 0.122422
+      speed1.0-2.0:overshoot_speed: 0.0298597
+      speed1.5-0.5:iae_speed: 0.133732
+      speed1.5-0.5:overshoot_speed: 0.0363888
+      leader:iae_heading: 0.0231924
+      follower:iae_heading: 0.217708
+      follower:iae_speed: 0.123494
+      effort_heading: 1927.92
+      effort_speed: 930.696
+    real_dynamics_scale:
+      heading: 0.0
+      speed: 0.0
+    real_dynamics_iae_ratio: 0.999782
+  - friction: 1.125
+    success: false
+    status: 9
+    message: Iteration limit reached
+    iterations: 60
+    gamma: 0.0195604
+    used: fallback_zero
+    design_objectives:
+      heading+30@1.0:iae_heading: 0.153993
+      heading+30@1.0:overshoot_heading: 0.0448697
+      heading-30@1.0:iae_heading: 0.153993
+      heading-30@1.0:overshoot_heading: 0.0448697
+      heading+10@0.5:iae_heading: 0.0659443
+      heading+10@0.5:overshoot_heading: 0.0646223
+      heading-60@1.5:iae_heading: 0.304035
+      heading-60@1.5:overshoot_heading: 0.0301725
+      speed0-1.5:iae_speed: 0.20861
+      speed0-1.5:overshoot_speed: 0.034815
+      speed0-0.5:iae_speed: 0.0738992
+      speed0-0.5:overshoot_speed: 0.0398593
+      speed1.0-2.0:iae_speed: 0.122422
+      speed1.0-2.0:overshoot_speed: 0.0298597
+      speed1.5-0.5:iae_speed: 0.133732
+      speed1.5-0.5:overshoot_speed: 0.0363888
+      leader:iae_heading: 0.0235474
+      follower:iae_heading: 0.220669
+      follower:iae_speed: 0.123494
+      effort_heading: 1963.5
+      effort_speed: 942.584
+    design_objectives_fixed:
+      heading+30@1.0:iae_heading: 0.157296
+      heading+30@1.0:overshoot_heading: 0.0441577
+      heading-30@1.0:iae_heading: 0.157296
+      heading-30@1.0:overshoot_heading: 0.0441577
+      heading+10@0.5:iae_heading: 0.0724877
+      heading+10@0.5:overshoot_heading: 0.0691099
+      heading-60@1.5:iae_heading: 0.31383
+      heading-60@1.5:overshoot_heading: 0.0320191
+      speed0-1.5:iae_speed: 0.165582
+      speed0-1.5:overshoot_speed: 0.0192558
+      speed0-0.5:iae_speed: 0.0517566
+      speed0-0.5:overshoot_speed: 0.0
+      speed1.0-2.0:iae_speed: 0.122422
+      speed1.0-2.0:overshoot_speed: 0.0298597
+      speed1.5-0.5:iae_speed: 0.133732
+      speed1.5-0.5:overshoot_speed: 0.0363888
+      leader:iae_heading: 0.0257442
+      follower:iae_heading: 0.235471
+      follower:iae_speed: 0.123494
+      effort_heading: 1872.98
+      effort_speed: 938.573
+    real_dynamics_scale:
+      heading: 0.0
+      speed: 0.0
+    real_dynamics_iae_ratio: 0.815088
   - friction: 1.25
     success: true
     status: 0
     message: Optimization terminated successfully
-    iterations: 18
-    gamma: 0.0267863
+    iterations: 28
+    gamma: 0.0405766
     used: optimum
     design_objectives:
-      iae_heading: 0.148267
-      overshoot_heading: 0.0299993
-      effort_heading: 239.947
-      iae_speed: 0.567554
-      overshoot_speed: 0.0
-      effort_speed: 100.72
+      heading+30@1.0:iae_heading: 0.154138
+      heading+30@1.0:overshoot_heading: 0.0401221
+      heading-30@1.0:iae_heading: 0.154138
+      heading-30@1.0:overshoot_heading: 0.0401221
+      heading+10@0.5:iae_heading: 0.0670465
+      heading+10@0.5:overshoot_heading: 0.0617436
+      heading-60@1.5:iae_heading: 0.314255
+      heading-60@1.5:overshoot_heading: 0.0294243
+      speed0-1.5:iae_speed: 0.123453
+      speed0-1.5:overshoot_speed: 0.00298054
+      speed0-0.5:iae_speed: 0.0765125
+      speed0-0.5:overshoot_speed: 0.0
+      speed1.0-2.0:iae_speed: 0.103149
+      speed1.0-2.0:overshoot_speed: 0.0117508
+      speed1.5-0.5:iae_speed: 0.115738
+      speed1.5-0.5:overshoot_speed: 0.0144203
+      leader:iae_heading: 0.0241334
+      follower:iae_heading: 0.220437
+      follower:iae_speed: 0.102236
+      effort_heading: 2006.15
+      effort_speed: 968.46
     design_objectives_fixed:
-      iae_heading: 0.158815
-      overshoot_heading: 0.0324761
-      effort_heading: 230.918
-      iae_speed: 0.661446
-      overshoot_speed: 0.0
-      effort_speed: 95.8573
+      heading+30@1.0:iae_heading: 0.16311
+      heading+30@1.0:overshoot_heading: 0.0441611
+      heading-30@1.0:iae_heading: 0.16311
+      heading-30@1.0:overshoot_heading: 0.0441611
+      heading+10@0.5:iae_heading: 0.0834531
+      heading+10@0.5:overshoot_heading: 0.0775697
+      heading-60@1.5:iae_heading: 0.317073
+      heading-60@1.5:overshoot_heading: 0.0293187
+      speed0-1.5:iae_speed: 0.126889
+      speed0-1.5:overshoot_speed: 0.00433489
+      speed0-0.5:iae_speed: 0.107037
+      speed0-0.5:overshoot_speed: 0.0
+      speed1.0-2.0:iae_speed: 0.122422
+      speed1.0-2.0:overshoot_speed: 0.0298597
+      speed1.5-0.5:iae_speed: 0.133732
+      speed1.5-0.5:overshoot_speed: 0.0363888
+      leader:iae_heading: 0.0285756
+      follower:iae_heading: 0.259545
+      follower:iae_speed: 0.123494
+      effort_heading: 1817.19
+      effort_speed: 942.99
     real_dynamics_scale:
-      heading: 0.5
+      heading: 0.0
       speed: 0.0
-    real_dynamics_iae_ratio: 0.751294
+    real_dynamics_iae_ratio: 0.840587
   - friction: 1.375
     success: true
     status: 0
     message: Optimization terminated successfully
-    iterations: 14
-    gamma: 0.0761461
+    iterations: 58
+    gamma: 0.0793428
     used: optimum
     design_objectives:
-      iae_heading: 0.150027
-      overshoot_heading: 0.0305737
-      effort_heading: 241.029
-      iae_speed: 0.594837
-      overshoot_speed: 0.0
-      effort_speed: 105.562
+      heading+30@1.0:iae_heading: 0.161805
+      heading+30@1.0:overshoot_heading: 0.0422034
+      heading-30@1.0:iae_heading: 0.161805
+      heading-30@1.0:overshoot_heading: 0.0422034
+      heading+10@0.5:iae_heading: 0.0663984
+      heading+10@0.5:overshoot_heading: 0.0587053
+      heading-60@1.5:iae_heading: 0.323638
+      heading-60@1.5:overshoot_heading: 0.0295145
+      speed0-1.5:iae_speed: 0.116119
+      speed0-1.5:overshoot_speed: 0.0
+      speed0-0.5:iae_speed: 0.079363
+      speed0-0.5:overshoot_speed: 0.0
+      speed1.0-2.0:iae_speed: 0.0701955
+      speed1.0-2.0:overshoot_speed: 0.00354893
+      speed1.5-0.5:iae_speed: 0.0780417
+      speed1.5-0.5:overshoot_speed: 0.00429656
+      leader:iae_heading: 0.0250325
+      follower:iae_heading: 0.218895
+      follower:iae_speed: 0.0807712
+      effort_heading: 2080.89
+      effort_speed: 1004.54
     design_objectives_fixed:
-      iae_heading: 0.165885
-      overshoot_heading: 0.0339736
-      effort_heading: 225.891
-      iae_speed: 0.7158
-      overshoot_speed: 0.0
-      effort_speed: 94.7358
+      heading+30@1.0:iae_heading: 0.170054
+      heading+30@1.0:overshoot_heading: 0.0448163
+      heading-30@1.0:iae_heading: 0.170054
+      heading-30@1.0:overshoot_heading: 0.0448163
+      heading+10@0.5:iae_heading: 0.0988513
+      heading+10@0.5:overshoot_heading: 0.0904058
+      heading-60@1.5:iae_heading: 0.327559
+      heading-60@1.5:overshoot_heading: 0.0294053
+      speed0-1.5:iae_speed: 0.154502
+      speed0-1.5:overshoot_speed: 0.0
+      speed0-0.5:iae_speed: 0.162322
+      speed0-0.5:overshoot_speed: 0.0
+      speed1.0-2.0:iae_speed: 0.122422
+      speed1.0-2.0:overshoot_speed: 0.0298597
+      speed1.5-0.5:iae_speed: 0.133732
+      speed1.5-0.5:overshoot_speed: 0.0363888
+      leader:iae_heading: 0.0316493
+      follower:iae_heading: 0.287519
+      follower:iae_speed: 0.123494
+      effort_heading: 1768.83
+      effort_speed: 953.429
     real_dynamics_scale:
-      heading: 0.75
-      speed: 0.0
-    real_dynamics_iae_ratio: 0.641483
-  - friction: 1.5
-    success: true
-    status: 0
-    message: Optimization terminated successfully
-    iterations: 16
-    gamma: 0.119061
-    used: optimum
-    design_objectives:
-      iae_heading: 0.148926
-      overshoot_heading: 0.0291776
-      effort_heading: 241.605
-      iae_speed: 0.618558
-      overshoot_speed: 0.0
-      effort_speed: 109.772
-    design_objectives_fixed:
-      iae_heading: 0.173944
-      overshoot_heading: 0.0333351
-      effort_heading: 219.509
-      iae_speed: 0.770158
-      overshoot_speed: 0.0
-      effort_speed: 93.6117
-    real_dynamics_scale:
-      heading: 1.0
+      heading: 0.0
       speed: 1.0
-    real_dynamics_iae_ratio: 0.513243
-  reset_by_final_check: []
+    real_dynamics_iae_ratio: 0.719842
+  - friction: 1.5
+    success: false
+    status: 9
+    message: Iteration limit reached
+    iterations: 60
+    gamma: 0.15294
+    used: last_iterate
+    design_objectives:
+      heading+30@1.0:iae_heading: 0.155115
+      heading+30@1.0:overshoot_heading: 0.0428922
+      heading-30@1.0:iae_heading: 0.155115
+      heading-30@1.0:overshoot_heading: 0.0428922
+      heading+10@0.5:iae_heading: 0.065236
+      heading+10@0.5:overshoot_heading: 0.0609886
+      heading-60@1.5:iae_heading: 0.30978
+      heading-60@1.5:overshoot_heading: 0.0279563
+      speed0-1.5:iae_speed: 0.116238
+      speed0-1.5:overshoot_speed: 0.0
+      speed0-0.5:iae_speed: 0.0847745
+      speed0-0.5:overshoot_speed: 0.0
+      speed1.0-2.0:iae_speed: 0.0548722
+      speed1.0-2.0:overshoot_speed: 0.00248215
+      speed1.5-0.5:iae_speed: 0.0599235
+      speed1.5-0.5:overshoot_speed: 0.00290771
+      leader:iae_heading: 0.0267394
+      follower:iae_heading: 0.216419
+      follower:iae_speed: 0.0680121
+      effort_heading: 2169.16
+      effort_speed: 1073.04
+    design_objectives_fixed:
+      heading+30@1.0:iae_heading: 0.179138
+      heading+30@1.0:overshoot_heading: 0.0464511
+      heading-30@1.0:iae_heading: 0.179138
+      heading-30@1.0:overshoot_heading: 0.0464511
+      heading+10@0.5:iae_heading: 0.121946
+      heading+10@0.5:overshoot_heading: 0.11123
+      heading-60@1.5:iae_heading: 0.331003
+      heading-60@1.5:overshoot_heading: 0.0277469
+      speed0-1.5:iae_speed: 0.209068
+      speed0-1.5:overshoot_speed: 0.0
+      speed0-0.5:iae_speed: 0.217612
+      speed0-0.5:overshoot_speed: 0.0
+      speed1.0-2.0:iae_speed: 0.122422
+      speed1.0-2.0:overshoot_speed: 0.0298597
+      speed1.5-0.5:iae_speed: 0.133732
+      speed1.5-0.5:overshoot_speed: 0.0363888
+      leader:iae_heading: 0.035041
+      follower:iae_heading: 0.314883
+      follower:iae_speed: 0.123494
+      effort_heading: 1706.67
+      effort_speed: 961.771
+    real_dynamics_scale:
+      heading: 0.0
+      speed: 1.0
+    real_dynamics_iae_ratio: 0.687198
+  reset_by_final_check:
+  - 1.375
   sqp_delta_table:
-  - - 17.4158
-    - -2.37867
-    - -5.26833
-    - -1.03722
-    - 2.11521
-    - -0.00748573
-    - -0.131982
-    - -0.518799
-  - - 54.9587
-    - -38.1784
-    - 10.758
-    - -2.13755
-    - 5.59154
-    - -0.00712631
-    - 0.00126217
-    - -0.518799
-  - - 85.8139
-    - -52.0137
-    - 17.8826
-    - -2.76209
-    - 8.74665
-    - -0.00693341
-    - -0.00474132
-    - -0.518799
-  - - 98.3345
-    - -60.1857
-    - 21.7381
-    - -3.02191
-    - 11.6738
-    - -0.0064404
-    - 0.0517313
-    - -0.518799
-  - - 106.406
-    - -64.1643
-    - 23.6014
-    - -3.00616
-    - 14.434
-    - -0.00475183
-    - 0.0176763
-    - -0.518799
-  - - 35.7118
-    - -26.3579
-    - 7.65101
-    - 1.41255
-    - 13.8735
-    - -0.00543824
-    - 0.0929446
-    - -0.518718
-  - - 0.0771763
-    - -0.0709081
-    - 0.0154428
-    - 5.62104
-    - 12.4319
-    - -0.00450485
-    - 0.00020534
-    - -0.48189
-  - - 0.0560136
-    - -0.0514714
-    - 0.0112077
-    - 8.93681
-    - 11.3572
-    - -0.00436647
-    - 0.000149035
-    - -0.441647
-  - - 0.0441799
-    - -0.0406005
-    - 0.00883973
-    - 11.8069
-    - 10.3411
-    - -0.00422967
-    - 0.00011755
-    - -0.399646
+  - - 65.5469
+    - 35.5931
+    - 7.04506
+    - -0.112152
+    - -0.439414
+    - -0.0106735
+    - 0.5
+    - -8.65411e-11
+  - - 13.4213
+    - 7.26545
+    - 1.35831
+    - 0.136472
+    - 0.154034
+    - -0.00284261
+    - 0.5
+    - -8.26337e-05
+  - - 2.27098
+    - -0.874347
+    - 0.27759
+    - -9.00964e-05
+    - -0.00654164
+    - -1.26898e-05
+    - 0.3293
+    - -6.37146e-12
+  - - 6.2338e-12
+    - 4.80163e-12
+    - 6.75382e-13
+    - 0.0139413
+    - -0.00521806
+    - 0.00129114
+    - 0.142857
+    - -5.01821e-14
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+  - - -6.71028
+    - -15.4165
+    - 0.297056
+    - 1.28107
+    - -13.5734
+    - -0.0180288
+    - 0.0736299
+    - -0.0645826
+  - - -49.2661
+    - -40.9912
+    - -3.89676
+    - 6.10074
+    - -18.9374
+    - -0.0924264
+    - 0.330809
+    - -0.0390203
+  - - -86.6526
+    - -47.4747
+    - -11.2289
+    - 16.2229
+    - -18.9374
+    - -0.104848
+    - 0.421365
+    - -0.0482638
   delta_table:
-  - - 13.0618
-    - -40.9625
-    - -3.95125
-    - -1.03722
-    - 2.11521
-    - -0.00748573
-    - 0.551013
-    - -0.518799
-  - - 41.2191
-    - -28.6338
-    - 3.0214
-    - 8.99115
-    - 4.19366
-    - -0.00534473
-    - 0.150947
-    - -0.179099
-  - - 42.9069
-    - -26.0068
-    - 3.89421
-    - 9.21327
-    - 8.92448
-    - -0.0034667
-    - 0.164296
-    - -0.159399
-  - - 49.1672
-    - -30.0929
-    - 10.8691
-    - 15.136
-    - 2.91845
-    - -0.0016101
-    - 0.0972942
-    - 0.054586
-  - - 26.6016
-    - -16.0411
-    - 5.90035
-    - 15.8915
-    - 4.55116
+  - - 0.0
     - 0.0
-    - 0.00441906
+    - -4.57391
+    - 7.509
     - 0.0
-  - - 8.92796
-    - -6.58946
-    - 1.91275
-    - 10.5943
-    - 9.10231
     - 0.0
-    - -0.0600972
-    - -0.0666667
-  - - 0.0385882
-    - -0.035454
-    - 0.00772142
-    - 10.5943
-    - 4.55116
+    - 1.0
+    - 0.6
+  - - 3.35532
+    - 1.81636
+    - -4.23433
+    - 15.018
     - 0.0
-    - -0.0998973
-    - 2.77556e-17
-  - - 0.0420102
-    - -0.0386036
-    - 0.00840581
-    - 5.29716
-    - 9.10231
     - 0.0
-    - -0.06807
-    - -0.0436364
-  - - 0.0441799
-    - -0.0406005
-    - 0.00883973
-    - 11.8069
-    - 14.8923
-    - -0.00422967
-    - 0.00011755
-    - -0.0396456
+    - 0.575
+    - 0.4
+  - - 43.8664
+    - 0.0
+    - 0.0
+    - 15.018
+    - 0.0
+    - 0.0
+    - 0.333333
+    - 0.133333
+  - - 43.8664
+    - 0.0
+    - 0.0
+    - 15.018
+    - 0.0
+    - 0.0
+    - 0.142857
+    - -0.0571429
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+  - - 0.0
+    - 0.0
+    - -4.57391
+    - 22.527
+    - 0.0
+    - 0.0
+    - -0.111111
+    - -0.111111
+  - - 0.0
+    - 0.0
+    - -4.57391
+    - 22.527
+    - 0.0
+    - 0.0
+    - -0.2
+    - -0.2
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.272727
+    - -0.272727
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 46.2589
+    - -18.9374
+    - -0.104848
+    - -0.333333
+    - -0.0482638

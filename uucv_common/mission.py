@@ -11,27 +11,22 @@ is described in ``missions/README.md``; :meth:`Mission.with_overrides` applies t
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from agents.formation import FormationParams, build_topology, chain_leaders
+from uucv_common import limits
 from uucv_common.errors import UucvError
+from uucv_common.section import MissionError, Section, describe
+from uucv_common.strict_yaml import YamlError, load_yaml
 from world.vehicle import VehicleParams
 
-_MISSING = object()
 #: Relative tolerance when checking that periods are whole multiples of dt.
 _MULTIPLE_TOL = 1e-9
-
-
-class MissionError(UucvError):
-    """A mission file that cannot be used; the message is ``file: field: problem``."""
 
 
 @dataclass(frozen=True)
@@ -126,6 +121,11 @@ class Mission:
                 raise MissionError(f"--duration: expected seconds > 0, got {duration_s}")
             if duration_s < m.dt_s:
                 raise MissionError(f"--duration: {duration_s:g} s is shorter than dt {m.dt_s:g} s")
+            problem = limits.steps_problem("--duration", duration_s, m.dt_s) or (
+                limits.record_problem(count=m.formation.count, duration_s=duration_s,
+                                      dt_s=m.dt_s, output_period_s=m.output_period_s))
+            if problem:
+                raise MissionError(f"{m.path}: --duration: {problem}")
             m = dataclasses.replace(m, duration_s=float(duration_s))
         return m
 
@@ -139,23 +139,28 @@ def derived_seeds(seed: int) -> tuple[int, int]:
 def load_mission(path: str | Path) -> Mission:
     """Read and validate a mission YAML file (see ``missions/README.md``)."""
     path = Path(path)
+    text = read_text(path, "mission file")
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise MissionError(f"{path}: cannot read mission file: {exc.strerror}") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise MissionError(f"{path}: invalid YAML: {_yaml_problem(exc)}") from None
+        data = load_yaml(text, str(path))
+    except YamlError as exc:
+        raise MissionError(str(exc)) from None
     return parse_mission(data, path)
 
 
-def _yaml_problem(exc: yaml.YAMLError) -> str:
-    mark = getattr(exc, "problem_mark", None)
-    problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-    if mark is not None:
-        return f"line {mark.line + 1}, column {mark.column + 1}: {problem}"
-    return problem
+def read_text(path: Path, what: str, field: str = "") -> str:
+    """The UTF-8 text of ``path``; unreadable or not UTF-8 -> :class:`MissionError`."""
+    where = f"{path}: {field + ': ' if field else ''}"
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise MissionError(f"{where}cannot read {what}: {exc.strerror or exc}") from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        bom = " (it starts with a UTF-16 byte-order mark)" if data[:2] in (
+            b"\xff\xfe", b"\xfe\xff") else ""
+        raise MissionError(f"{where}{what} is not UTF-8 text: byte {exc.start} "
+                           f"(0x{data[exc.start]:02x}){bom}; save it as UTF-8") from None
 
 
 def parse_mission(data: Any, path: Path) -> Mission:
@@ -165,15 +170,21 @@ def parse_mission(data: Any, path: Path) -> Mission:
     seed = top.integer("seed", lo=0)
     dt = top.number("dt_s", lo=0.0, lo_open=True, hi=1.0)
     duration = top.number("duration_s", lo=dt)
+    limits.check_steps(top, "duration_s", duration, dt)
     field = _read_field(top.section("field"), seed)
-    formation = _read_formation(top.section("formation"), base, dt, field)
+    vehicle = _read_vehicle(top.section("vehicle"), field)
+    formation = _read_formation(top.section("formation"), base, dt, field, vehicle)
     output_period = top.number("output_period_s", formation.params.guidance_period_s,
                                lo=0.0, lo_open=True)
     _check_multiple(top, "output_period_s", output_period, dt)
+    problem = limits.record_problem(count=formation.count, duration_s=duration, dt_s=dt,
+                                    output_period_s=output_period)
+    if problem:
+        top.fail("output_period_s", problem)
     controller = top.section("controller")
-    gains, annfl = controller.file("gains", base), controller.file("annfl", base)
+    gains = controller.file("gains", base, utf8=True)
+    annfl = controller.file("annfl", base)
     controller.done()
-    vehicle = _read_vehicle(top.section("vehicle"))
     heading = top.section("leader_heading")
     coefficients = heading.numbers("coefficients_rad")
     heading.done()
@@ -184,6 +195,7 @@ def parse_mission(data: Any, path: Path) -> Mission:
 
 
 def _check_multiple(sec: Section, key: str, period: float, dt: float) -> None:
+    limits.check_steps(sec, key, period, dt)
     ratio = period / dt
     sec.require(key, abs(ratio - round(ratio)) <= _MULTIPLE_TOL * ratio and round(ratio) >= 1,
                 f"must be a whole multiple of dt_s ({dt:g} s), got {period:g}")
@@ -194,40 +206,66 @@ def _read_field(sec: Section, seed: int) -> FieldConfig:
     for i, v in enumerate(size):
         sec.require(f"size_ft[{i}]", v > 0, f"must be > 0, got {v:g}")
     z_range = sec.interval("z_range_ft")
+    for i, v in enumerate(z_range):
+        sec.require(f"z_range_ft[{i}]", abs(v) <= limits.MAX_ABS_HEIGHT_FT,
+                    f"heights must lie within +/-{limits.MAX_ABS_HEIGHT_FT:g} ft, got {v:g}")
     t_seed, f_seed = derived_seeds(seed)
     terrain = sec.section("terrain", {})
     knots = terrain.number("knot_spacing_ft", 100.0, lo=1.0)
+    limits.check_knots(terrain, "knot_spacing_ft", size, knots, limits.MAX_TERRAIN_KNOTS)
     terrain_seed = terrain.integer("seed", t_seed, lo=0)
     terrain.done()
     friction = sec.section("friction")
     bounds = friction.interval("bounds", lo=0.0, strict=False)
     friction.require("bounds", bounds[0] > 0, f"lower bound must be > 0, got {bounds[0]:g}")
     f_knots = friction.number("knot_spacing_ft", 50.0, lo=1.0)
+    limits.check_knots(friction, "knot_spacing_ft", size, f_knots, limits.MAX_FRICTION_KNOTS)
     friction_seed = friction.integer("seed", f_seed, lo=0)
     friction.done()
     sec.done()
     return FieldConfig(tuple(size), z_range, knots, terrain_seed, bounds, f_knots, friction_seed)
 
 
-def _read_vehicle(sec: Section) -> VehicleParams:
+def _read_vehicle(sec: Section, field: FieldConfig) -> VehicleParams:
     """The ``vehicle:`` mapping: known parameter names to numbers (defaults for the rest)."""
     known = {f.name for f in dataclasses.fields(VehicleParams)}
     for key in list(sec.data):
         if str(key) in known:
-            sec.number(str(key), lo=0.0)
+            sec.number(str(key), lo=0.0, hi=limits.MAX_VEHICLE_PARAMETER)
     sec.seen.update(known)
     sec.done()
     try:
-        return VehicleParams.from_mapping(dict(sec.data), source=f"{sec.path}: vehicle")
+        vehicle = VehicleParams.from_mapping(dict(sec.data), source=f"{sec.path}: vehicle")
     except UucvError as exc:
         raise MissionError(str(exc).replace(": vehicle: ", ": vehicle.", 1)) from None
+    smallest = min(field.size_ft)
+    for key in ("length_ft", "width_ft"):
+        size = getattr(vehicle, key)
+        sec.require(key, size < smallest,
+                    f"a {size:g} ft vehicle does not fit in the {field.size_ft[0]:g} x "
+                    f"{field.size_ft[1]:g} ft field")
+    _check_derived_finite(sec, vehicle)
+    return vehicle
 
 
-def _read_formation(sec: Section, base: Path, dt: float, field: FieldConfig) -> FormationConfig:
-    count = sec.integer("count", lo=1)
+def _check_derived_finite(sec: Section, vehicle: VehicleParams) -> None:
+    """Derived values (mass, inertia, drag) must not overflow: name the property that does."""
+    for name in dir(type(vehicle)):
+        if isinstance(getattr(type(vehicle), name), property):
+            value = getattr(vehicle, name)
+            sec.require("", math.isfinite(value),
+                        f"the derived {name} overflows ({value}); use physical sizes and weights")
+
+
+def _read_formation(sec: Section, base: Path, dt: float, field: FieldConfig,
+                    vehicle: VehicleParams) -> FormationConfig:
+    count = sec.integer("count", lo=1, hi=limits.MAX_VEHICLES)
     leader = sec.integer("leader", (count - 1) // 2, lo=0, hi=count - 1)
     leaders = _read_topology(sec, count, leader)
     initial = sec.number("initial_spacing_ft", lo=0.0, lo_open=True)
+    sec.require("initial_spacing_ft", count == 1 or initial > vehicle.width_ft,
+                f"{initial:g} ft is not more than the vehicle width ({vehicle.width_ft:g} ft): "
+                "the vehicles would start on top of each other")
     desired = sec.number("desired_spacing_ft", lo=0.0, lo_open=True)
     start = sec.section("start", {})
     x0 = start.number("x_ft", 50.0)
@@ -281,139 +319,3 @@ def _check_inside(sec: Section, field: FieldConfig, x0: float, y0: float, spacin
     lo, hi = y0 - spacing * leader, y0 + spacing * (count - 1 - leader)
     sec.require("y_ft", 0 < lo and hi < h,
                 f"the vehicles would start at Y {lo:g}..{hi:g} ft, outside the field (0, {h:g})")
-
-
-# --- a small reader for validated YAML mappings ----------------------------------------------
-
-
-def describe(value: Any) -> str:
-    """A short representation of a bad value for an error message."""
-    text = repr(value)
-    return text if len(text) <= 40 else text[:37] + "..."
-
-
-class Section:
-    """One mapping of a mission document, at dotted path ``prefix`` in file ``path``."""
-
-    def __init__(self, data: Any, path: Path | str, prefix: str = "") -> None:
-        self.path = str(path)
-        self.prefix = prefix
-        if not isinstance(data, Mapping):
-            self.fail("", f"expected a mapping, got {describe(data)}")
-        self.data = data
-        self.seen: set[str] = set()
-
-    def field(self, key: str) -> str:
-        """The dotted name of ``key`` in this section."""
-        return f"{self.prefix}.{key}" if self.prefix else key
-
-    def fail(self, key: str, message: str) -> None:
-        """Raise a :class:`MissionError` about ``key`` (or the section itself if empty)."""
-        name = self.field(key) if key else (self.prefix or "<top level>")
-        raise MissionError(f"{self.path}: {name}: {message}")
-
-    def raw(self, key: str, default: Any = _MISSING) -> Any:
-        """The value at ``key``; missing and no default -> error."""
-        self.seen.add(key)
-        if key in self.data:
-            return self.data[key]
-        if default is _MISSING:
-            self.fail(key, "required field is missing")
-        return default
-
-    def section(self, key: str, default: Any = _MISSING) -> Section:
-        """The sub-mapping at ``key`` (an empty one if missing and ``default`` is ``{}``)."""
-        return Section(self.raw(key, default), self.path, self.field(key))
-
-    def number(self, key: str, default: Any = _MISSING, *, lo: float | None = None,
-               hi: float | None = None, lo_open: bool = False) -> float:
-        """A finite real number in [lo, hi] (``(lo, hi]`` with ``lo_open``)."""
-        value = self.raw(key, default)
-        return self.check_number(key, value, lo=lo, hi=hi, lo_open=lo_open)
-
-    def check_number(self, key, value, *, lo=None, hi=None, lo_open=False) -> float:
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            self.fail(key, f"expected a number, got {describe(value)}")
-        value = float(value)
-        if not math.isfinite(value):
-            self.fail(key, f"expected a finite number, got {value}")
-        if lo is not None and (value <= lo if lo_open else value < lo):
-            self.fail(key, f"must be {'>' if lo_open else '>='} {lo:g}, got {value:g}")
-        if hi is not None and value > hi:
-            self.fail(key, f"must be <= {hi:g}, got {value:g}")
-        return value
-
-    def integer(self, key: str, default: Any = _MISSING, *, lo: int | None = None,
-                hi: int | None = None) -> int:
-        """An integer in [lo, hi]."""
-        value = self.raw(key, default)
-        if isinstance(value, bool) or not isinstance(value, int):
-            self.fail(key, f"expected an integer, got {describe(value)}")
-        if lo is not None and value < lo:
-            self.fail(key, f"must be >= {lo}, got {value}")
-        if hi is not None and value > hi:
-            self.fail(key, f"must be <= {hi}, got {value}")
-        return int(value)
-
-    def boolean(self, key: str, default: Any = _MISSING) -> bool:
-        value = self.raw(key, default)
-        if not isinstance(value, bool):
-            self.fail(key, f"expected true or false, got {describe(value)}")
-        return value
-
-    def string(self, key: str, default: Any = _MISSING) -> str:
-        value = self.raw(key, default)
-        if not isinstance(value, str) or not value:
-            self.fail(key, f"expected a non-empty string, got {describe(value)}")
-        return value
-
-    def numbers(self, key: str, default: Any = _MISSING, *, length: int | None = None
-                ) -> tuple[float, ...]:
-        """A list of finite numbers (exactly ``length`` long if given)."""
-        value = self.raw(key, default)
-        if not isinstance(value, list | tuple):
-            self.fail(key, f"expected a list of numbers, got {describe(value)}")
-        if length is not None and len(value) != length:
-            self.fail(key, f"expected {length} numbers, got {len(value)}")
-        if not value:
-            self.fail(key, "expected at least one number, got an empty list")
-        return tuple(self.check_number(f"{key}[{i}]", v) for i, v in enumerate(value))
-
-    def interval(self, key: str, default: Any = _MISSING, *, lo: float | None = None,
-                 strict: bool = True) -> tuple[float, float]:
-        """A pair ``[a, b]`` with ``a < b`` (``a <= b`` if not ``strict``), both >= lo."""
-        a, b = self.numbers(key, default, length=2)
-        if lo is not None and a < lo:
-            self.fail(key, f"lower bound must be >= {lo:g}, got {a:g}")
-        if (a >= b) if strict else (a > b):
-            self.fail(key, f"expected [low, high] with low {'<' if strict else '<='} high, "
-                      f"got [{a:g}, {b:g}]")
-        return a, b
-
-    def file(self, key: str, base: Path, default: Any = _MISSING) -> Path:
-        """A path to an existing file, relative paths resolved against ``base`` (a folder)."""
-        value = self.string(key, default)
-        path = Path(value)
-        if not path.is_absolute():
-            path = base / path
-        if not path.is_file():
-            self.fail(key, f"file not found: {path}")
-        return path
-
-    def require(self, key: str, ok: bool, message: str) -> None:
-        """Fail with ``message`` about ``key`` unless ``ok``."""
-        if not ok:
-            self.fail(key, message)
-
-    def done(self) -> None:
-        """Reject keys that were never read (unknown fields), suggesting the closest known one."""
-        for key in self.data:
-            if key not in self.seen:
-                hint = _closest(str(key), self.seen)
-                extra = f" (did you mean '{hint}'?)" if hint else ""
-                self.fail(str(key), "unknown field" + extra)
-
-
-def _closest(key: str, known: set[str]) -> str | None:
-    match = difflib.get_close_matches(key, sorted(known), n=1, cutoff=0.6)
-    return match[0] if match else None

@@ -1,0 +1,239 @@
+"""Hostile mission files (issue 9, items 1-7 and the smaller ones): each gives one line naming
+the file and the field, exit 2 from ``uucv sim``, fast, and leaves no output folder behind."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import pytest
+
+from uucv import cli
+from uucv_common import limits
+from uucv_common.mission import MissionError, load_mission
+from uucv_common.strict_yaml import MAX_DEPTH, MAX_NODES
+
+MISSIONS = Path(__file__).resolve().parents[2] / "missions"
+PAPER = MISSIONS / "paper.yaml"
+
+
+def paper_text() -> str:
+    """missions/paper.yaml with its rule and gains files named by absolute paths."""
+    text = PAPER.read_text(encoding="utf-8")
+    for rel in ("gains/paper.yaml", "rules/annfl_paper.fz", "rules/formation_heading.fz"):
+        text = text.replace(f" {rel}", f" {MISSIONS / rel}")
+    return text
+
+
+def edited(old: str, new: str) -> str:
+    text = paper_text()
+    assert old in text, old
+    return text.replace(old, new, 1)
+
+
+def write(tmp_path: Path, text: str | bytes, name: str = "m.yaml") -> Path:
+    path = tmp_path / name
+    if isinstance(text, bytes):
+        path.write_bytes(text)
+    else:
+        path.write_text(text, encoding="utf-8")
+    return path
+
+
+def error_of(path: Path) -> str:
+    with pytest.raises(MissionError) as info:
+        load_mission(path)
+    message = str(info.value)
+    assert "\n" not in message
+    assert message.startswith(f"{path}: ")
+    return message
+
+
+def sim_exit(path: Path, tmp_path: Path, *extra: str, capsys) -> str:
+    """Run ``uucv sim`` in-process: exit 2, one stderr line, no output folder created."""
+    out = tmp_path / "out"
+    assert cli.main(["sim", str(path), "--out", str(out), "--quiet", *extra]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    assert not out.exists()
+    return err[0]
+
+
+# --- 1. runs that overflow or never finish ----------------------------------------------------
+
+@pytest.mark.parametrize(("old", "new", "field"), [
+    ("output_period_s: 1.0 ", "output_period_s: 1.0e+308 ", "output_period_s"),
+    ("guidance_period_s: 1.0", "guidance_period_s: 1.0e+308", "formation.guidance_period_s"),
+    ("dt_s: 0.01 ", "dt_s: 1.0e-320 ", "duration_s"),
+    ("duration_s: 240.0 ", "duration_s: 1.0e+300 ", "duration_s"),
+])
+def test_step_counts_that_overflow_or_never_finish_are_refused(tmp_path, old, new, field, capsys):
+    path = write(tmp_path, edited(old, new))
+    message = error_of(path)
+    assert f": {field}: " in message
+    assert f"at most {limits.MAX_STEPS:,} steps" in message
+    assert sim_exit(path, tmp_path, capsys=capsys).startswith(f"uucv: {path}: {field}: ")
+
+
+@pytest.mark.parametrize("value", ["1e308", "1e300", "1e7"])
+def test_duration_flag_that_never_finishes_is_refused(tmp_path, value, capsys):
+    path = write(tmp_path, paper_text())
+    line = sim_exit(path, tmp_path, "--duration", value, capsys=capsys)
+    assert line.startswith(f"uucv: {path}: --duration: ")
+    assert "shorten --duration" in line
+
+
+# --- 2. not UTF-8 ------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("data", [
+    paper_text().replace("name: paper", "name: caf\u00e9").encode("latin-1"),
+    paper_text().encode("utf-16"),
+])
+def test_mission_not_utf8(tmp_path, data, capsys):
+    path = write(tmp_path, data)
+    message = error_of(path)
+    assert "not UTF-8 text" in message and "save it as UTF-8" in message
+    sim_exit(path, tmp_path, capsys=capsys)
+
+
+def test_gains_file_not_utf8_is_named(tmp_path):
+    gains = tmp_path / "gains.yaml"
+    gains.write_bytes((MISSIONS / "gains/paper.yaml").read_text().encode("utf-16"))
+    path = write(tmp_path, edited(f" {MISSIONS / 'gains/paper.yaml'}", f" {gains}"))
+    message = error_of(path)
+    assert f": controller.gains: {gains} is not UTF-8 text" in message
+
+
+# --- 3., 4. deep nesting and alias bombs ---------------------------------------------------------
+
+@pytest.mark.parametrize("depth", [MAX_DEPTH + 1, 100_000])
+def test_deep_nesting_is_refused_fast(tmp_path, depth, capsys):
+    path = write(tmp_path, edited("name: paper", "name: " + "[" * depth + "]" * depth))
+    start = time.perf_counter()
+    message = error_of(path)
+    assert time.perf_counter() - start < 5.0  # generous: it stops at MAX_DEPTH levels
+    assert f"nested more than {MAX_DEPTH} levels deep" in message
+    sim_exit(path, tmp_path, capsys=capsys)
+
+
+def test_nesting_within_the_limit_reaches_the_schema(tmp_path):
+    path = write(tmp_path, edited("name: paper", "name: " + "[" * 40 + "]" * 40))
+    assert ": name: expected a non-empty string" in error_of(path)
+
+
+def billion_laughs(levels: int = 20) -> str:
+    lines = ["a0: &a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol, lol]"]
+    for i in range(1, levels):
+        lines.append(f"a{i}: &a{i} [" + ", ".join([f"*a{i - 1}"] * 10) + "]")
+    return "\n".join(lines)
+
+
+def test_alias_bomb_is_refused_within_a_small_budget(tmp_path, capsys):
+    text = paper_text().replace("name: paper\n", "") + "\n" + billion_laughs() + "\nname: *a19\n"
+    path = write(tmp_path, text)
+    message = error_of(path)
+    assert f"more than {MAX_NODES:,} values through aliases" in message
+    sim_exit(path, tmp_path, capsys=capsys)
+
+
+def test_self_referencing_alias_is_refused(tmp_path):
+    path = write(tmp_path, edited("name: paper", "name: &x [*x]"))
+    assert "through aliases" in error_of(path)
+
+
+def test_small_aliases_still_work(tmp_path):
+    text = edited("  v_max_ft_s: 2.0", "  v_max_ft_s: &vmax 2.0\n  extra_alias_user: *vmax")
+    path = write(tmp_path, text)
+    assert "formation.extra_alias_user: unknown field" in error_of(path)
+
+
+# --- 5., 6. sizes that cannot be built ---------------------------------------------------------
+
+@pytest.mark.parametrize(("old", "new", "field", "hint"), [
+    ("size_ft: [500.0, 300.0]", "size_ft: [1e300, 300]", "field.terrain.knot_spacing_ft",
+     "set field.terrain.knot_spacing_ft"),
+    ("size_ft: [500.0, 300.0]", "size_ft: [1e7, 1e7]", "field.terrain.knot_spacing_ft",
+     "shrink field.size_ft"),
+    ("size_ft: [500.0, 300.0]", "size_ft: [5000, 3000]\n  terrain: {knot_spacing_ft: 1}",
+     "field.terrain.knot_spacing_ft", "at least"),
+    ("knot_spacing_ft: 50.0", "knot_spacing_ft: 1.0", "field.friction.knot_spacing_ft", None),
+    ("count: 5", "count: 1000000000000000000000000000000", "formation.count", "must be <="),
+    ("length_ft: 2.3", "length_ft: 1e300", "vehicle.length_ft", "must be <= 1e+06"),
+    ("length_ft: 2.3", "length_ft: 400", "vehicle.length_ft", "does not fit"),
+    ("height_ft: 1.0", "height_ft: 1e300", "vehicle.height_ft", "must be <= 1e+06"),
+    ("initial_spacing_ft: 24.0", "initial_spacing_ft: 1e-300", "formation.initial_spacing_ft",
+     "on top of each other"),
+    ("z_range_ft: [0.0, 30.0]", "z_range_ft: [0, 1e300]", "field.z_range_ft[1]", "within"),
+], ids=["size-1e300", "size-1e7", "knots-1ft", "friction-knots", "count-1e30", "length-1e300", "length-400",
+        "height-1e300", "spacing-1e-300", "z-1e300"])
+def test_sizes_that_cannot_be_built_are_refused_before_allocating(tmp_path, old, new, field,
+                                                                  hint, capsys):
+    text = paper_text()
+    if "terrain: {" in new:  # replace the whole terrain block
+        text = text.replace("  terrain:\n    knot_spacing_ft: 100.0  # coarse knots: slopes of a "
+                            "few tens of degrees at most\n", "")
+    if old == "knot_spacing_ft: 50.0":
+        text = text.replace("size_ft: [500.0, 300.0]", "size_ft: [5000.0, 3000.0]")
+    path = write(tmp_path, text.replace(old, new, 1))
+    message = error_of(path)
+    assert f"{path}: {field}: " in message
+    if hint:
+        assert hint in message
+    sim_exit(path, tmp_path, capsys=capsys)
+
+
+def test_record_too_large_says_what_to_change(tmp_path):
+    text = edited("count: 5", "count: 100000").replace("size_ft: [500.0, 300.0]",
+                                                       "size_ft: [5000.0, 30000000.0]")
+    text = text.replace("knot_spacing_ft: 100.0", "knot_spacing_ft: 30000.0")
+    text = text.replace("knot_spacing_ft: 50.0", "knot_spacing_ft: 30000.0")
+    text = text.replace("y_ft: 150.0", "y_ft: 1000000.0")
+    text = text.replace("output_period_s: 1.0 ", "output_period_s: 0.01 ")
+    message = error_of(write(tmp_path, text))
+    assert ": output_period_s: " in message and "GiB of record" in message
+    assert "raise output_period_s" in message
+
+
+# --- 7. duplicate keys, at any depth ------------------------------------------------------------
+
+@pytest.mark.parametrize(("old", "new", "field"), [
+    ("seed: 1 ", "seed: 1\nseed: 7 ", "seed"),
+    ("  count: 5", "  count: 5\n  count: 3", "formation.count"),
+    ("  terrain:\n    knot_spacing_ft: 100.0", "  terrain:\n    knot_spacing_ft: 100.0\n"
+     "    knot_spacing_ft: 50.0", "field.terrain.knot_spacing_ft"),
+    ("start: {x_ft: 50.0,", "start: {x_ft: 50.0, x_ft: 60.0,", "formation.start.x_ft"),
+])
+def test_duplicate_keys_are_errors_at_any_depth(tmp_path, old, new, field, capsys):
+    path = write(tmp_path, edited(old, new))
+    message = error_of(path)
+    assert message.startswith(f"{path}: {field}: duplicate key (line ")
+    sim_exit(path, tmp_path, capsys=capsys)
+
+
+# --- YAML 1.1 quirks --------------------------------------------------------------------------
+
+def test_exponent_without_a_dot_is_a_number(tmp_path):
+    m = load_mission(write(tmp_path, edited("dt_s: 0.01 ", "dt_s: 1e-2 ")))
+    assert m.dt_s == 0.01
+
+
+def test_sexagesimal_is_not_a_number(tmp_path):
+    message = error_of(write(tmp_path, edited("duration_s: 240.0 ", "duration_s: 4:00 ")))
+    assert "duration_s: expected a number, got '4:00'" in message
+
+
+def test_leading_zero_is_decimal(tmp_path):
+    assert load_mission(write(tmp_path, edited("seed: 1 ", "seed: 010 "))).seed == 10
+
+
+# --- overlapping starts --------------------------------------------------------------------------
+
+def test_start_spacing_below_the_vehicle_width_is_refused(tmp_path):
+    message = error_of(write(tmp_path, edited("initial_spacing_ft: 24.0",
+                                              "initial_spacing_ft: 0.5")))
+    assert ": formation.initial_spacing_ft: 0.5 ft is not more than the vehicle width" in message
+
+
+def test_the_paper_mission_still_loads():
+    m = load_mission(PAPER)
+    assert (m.n_steps, m.formation.count) == (24_000, 5)

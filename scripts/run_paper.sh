@@ -1,11 +1,9 @@
 #!/usr/bin/env bash
-# Install uucv into .venv and run the paper's mission; results land in results/paper/.
+# Install uucv into .venv (the locked versions) and run the paper's mission; results land in
+# results/paper/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-PY=${PYTHON:-python3}
-[ -x .venv/bin/python ] || "$PY" -m venv .venv
-.venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q -e '.[plot]'
+bash scripts/install.sh .venv main --with-uucv
 OUT=${OUT:-results/paper}
 .venv/bin/uucv fuzzy check missions/rules/formation_heading.fz
 .venv/bin/uucv sim missions/paper.yaml --out "$OUT" --rrd "$@"

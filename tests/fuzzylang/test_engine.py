@@ -16,7 +16,7 @@ from fuzzylang import model as M
 from uucv_common.errors import UucvError
 
 ROOT = Path(__file__).resolve().parents[2]
-REF_PYTHON = Path(os.environ.get("UUCV_FUZZYLITE_PYTHON", ROOT / ".venv-ref/bin/python"))
+REF_PYTHON = Path(os.environ.get("UUCV_FUZZYLITE_PYTHON") or ROOT / ".venv-ref/bin/python")
 REF_SCRIPT = ROOT / "benchmarks/_fuzzylite_bench.py"
 
 DY = "NVL NL NM NS ZR PS PM PL PVL".split()
@@ -442,15 +442,13 @@ def test_single_point_path_with_or_hedges_weights_and_two_outputs():
     assert np.isfinite(vec[:, 0]).all()
 
 
-EXAMPLES = sorted((ROOT / ".venv-ref/lib/python3.11/site-packages/fuzzylite/examples").rglob(
-    "*.fll"))
-
-
 @pytest.mark.reference
-@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
-def test_single_point_path_equals_batch_on_fuzzylite_examples(path):
+def test_single_point_path_equals_batch_on_fuzzylite_examples(fll_example):
+    """``fll_example``: every example engine of the reference environment (tests/fuzzylang/
+    conftest.py finds them through the reference interpreter, wherever its venv lives)."""
     from fuzzylang import fll
 
+    path = fll_example
     c = engine.compile(fll.read(path))
     x = np.loadtxt(path.with_suffix(".fld"), skiprows=1, ndmin=2)[::37, : len(c.input_names)]
     vec = engine.infer(c, np.repeat(x, engine.SMALL_BATCH + 1, axis=0))[:: engine.SMALL_BATCH + 1]
@@ -459,5 +457,5 @@ def test_single_point_path_equals_batch_on_fuzzylite_examples(path):
 
 
 @pytest.mark.reference
-def test_fuzzylite_examples_are_present():
-    assert len(EXAMPLES) == 61, "pyfuzzylite's examples (.venv-ref) are missing"
+def test_fuzzylite_examples_are_present(fuzzylite_ref):
+    assert len(sorted(fuzzylite_ref.examples_dir().rglob("*.fll"))) == 61

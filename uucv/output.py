@@ -2,15 +2,22 @@
 
 Both read a :class:`uucv.result.SimResult` only.  Numbers are written with 10 significant
 digits (well below the simulation's own resolution); a missing metric is JSON ``null``.
+Each file is written to a temporary name beside its final one and renamed when complete
+(:func:`atomic_file`): a failure or a signal mid-write leaves the final name untouched.
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import math
+import os
+import shutil
+import tempfile
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 import numpy as np
 
@@ -27,6 +34,45 @@ HEADER: tuple[str, ...] = ("t_s", "id", *(name for name, _ in TRAJECTORY_COLUMNS
                            "heading_cmd_rad", "speed_cmd_ft_s", "mode")
 
 
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+@contextlib.contextmanager
+def atomic_file(path: Path, *, newline: str | None = None) -> Iterator[IO[str]]:
+    """A text file open for writing at a temporary name, renamed to ``path`` on success.
+
+    On any exception (OSError, KeyboardInterrupt, ...) the temporary file is deleted and
+    ``path`` is left as it was.  The data are flushed to disk before the rename.
+    """
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
+    try:
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual permissions
+        with os.fdopen(fd, "w", encoding="utf-8", newline=newline) as fh:
+            yield fh
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+@contextlib.contextmanager
+def staging_dir(out: Path) -> Iterator[Path]:
+    """A hidden temporary folder inside ``out`` for writers that take a folder; removed
+    (with whatever is left in it) on exit."""
+    stage = Path(tempfile.mkdtemp(prefix=".uucv-staging-", dir=out))
+    try:
+        yield stage
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+
+
 def _num(value: float) -> str:
     return f"{value:.10g}"
 
@@ -34,7 +80,7 @@ def _num(value: float) -> str:
 def write_trajectories(result: SimResult, path: Path) -> Path:
     """One row per vehicle per recorded step: t, id, pose, body velocities, commands, mode."""
     cols = [c for _, c in TRAJECTORY_COLUMNS]
-    with open(path, "w", newline="", encoding="utf-8") as fh:
+    with atomic_file(path, newline="") as fh:
         writer = csv.writer(fh)
         writer.writerow(HEADER)
         for i, t in enumerate(result.t):
@@ -62,7 +108,9 @@ def write_summary(result: SimResult, path: Path) -> Path:
     """``summary.json``: the metrics of :mod:`uucv.metrics`, run information and the events."""
     doc = dict(result.summary)
     doc["events"] = list(result.events)
-    path.write_text(json.dumps(_jsonable(doc), indent=2) + "\n", encoding="utf-8")
+    text = json.dumps(_jsonable(doc), indent=2) + "\n"
+    with atomic_file(path) as fh:
+        fh.write(text)
     return path
 
 

@@ -3,13 +3,24 @@
 Writes ``trajectories.csv`` and ``summary.json`` first (so nothing computed is lost), then the
 paper's figures (``uucv.figures``) and, with ``--rrd``, the rerun recording
 (``uucv.recording``).  A progress bar goes to stderr; the summary to stdout.
+
+Every file is written under a temporary name and renamed when complete
+(:mod:`uucv.output`), so a full disk, a write error or a signal never leaves a truncated file
+under a final name.  Outputs of an earlier run into the same folder that this run does not
+write again (figures after ``--no-figures``, ``recording.rrd`` without ``--rrd``) are
+removed, and each removal is reported.  SIGTERM is handled like Ctrl-C: what was computed is
+written, marked interrupted, and the exit status is 128 + the signal (130, 143).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
+import os
+import signal
 import sys
+import tempfile
 import time
 from pathlib import Path
 from typing import TextIO
@@ -71,15 +82,54 @@ class ProgressBar:
         return "[" + "#" * done + "." * (self.width - done) + "]"
 
 
-def _output_dir(path: str) -> Path:
+#: Every file ``uucv sim`` may write into --out (figures added from uucv.figures).
+DATA_FILES = ("trajectories.csv", "summary.json")
+RECORDING_FILE = "recording.rrd"
+FIGURE_FILES = ("fig4_1_heading.png", "fig4_2_trajectories.png", "fig4_3_spacing.png")
+
+
+def _output_dir(path: str) -> tuple[Path, bool]:
+    """The --out folder, created if missing and checked writable: (folder, created here)."""
+    if not path.strip():
+        raise UucvError("--out: empty folder name (use --out . for the current folder)")
     out = Path(path)
     if out.exists() and not out.is_dir():
         raise UucvError(f"--out: {out} exists and is not a folder")
+    created = not out.exists()
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise UucvError(f"--out: cannot create {out}: {exc.strerror}") from None
-    return out
+        raise UucvError(f"--out: cannot create {out}: {exc.strerror or exc}") from None
+    try:  # fail now, not after a long run
+        with tempfile.TemporaryFile(dir=out):
+            pass
+    except OSError as exc:
+        _remove_if_empty(out, created)
+        raise UucvError(f"--out: cannot write into {out}: {exc.strerror or exc}") from None
+    return out, created
+
+
+def _remove_if_empty(out: Path, created: bool) -> None:
+    """Remove the --out folder this run created when nothing was written into it."""
+    if created:
+        with contextlib.suppress(OSError):
+            out.rmdir()
+
+
+def remove_stale(out: Path, written: list[Path], err: TextIO) -> None:
+    """Delete outputs of an earlier run that this run did not write again; report each."""
+    names = {p.name for p in written}
+    for name in (*DATA_FILES, *FIGURE_FILES, RECORDING_FILE):
+        stale = out / name
+        if name not in names and stale.is_file():
+            try:
+                stale.unlink()
+            except OSError as exc:
+                err.write(f"uucv: warning: {stale} is from an earlier run and could not be "
+                          f"removed: {exc.strerror or exc}\n")
+            else:
+                err.write(f"uucv: removed {stale}: from an earlier run, not written by this "
+                          "one\n")
 
 
 def _optional(module: str, function: str):
@@ -91,24 +141,36 @@ def _optional(module: str, function: str):
 
 
 def write_extras(result, out: Path, *, figures: bool, rrd: bool, err: TextIO) -> list[Path]:
-    """Figures and recording; a missing module or plotting library is reported, not fatal."""
+    """Figures and recording; a missing module or plotting library is reported, not fatal.
+
+    Both are written into a hidden staging folder inside ``out`` and renamed into place one
+    by one when complete.
+    """
+    from uucv.output import staging_dir
+
     written: list[Path] = []
-    if figures:
-        write_figures, why = _optional("uucv.figures", "write_figures")
-        if write_figures is None:
-            err.write(f"uucv: figures skipped: {why}; install the plot extra "
-                      "(pip install -e '.[plot]')\n")
-        else:
-            written += list(write_figures(result, out))
-    if rrd:
-        write_recording, why = _optional("uucv.recording", "write_recording")
-        if write_recording is None:
-            err.write(f"uucv: recording skipped: {why}\n")
-        else:
-            path = out / "recording.rrd"
-            write_recording(result, path)
-            written.append(path)
+    with staging_dir(out) as stage:
+        if figures:
+            write_figures, why = _optional("uucv.figures", "write_figures")
+            if write_figures is None:
+                err.write(f"uucv: figures skipped: {why}; install the plot extra "
+                          "(pip install -e '.[plot]')\n")
+            else:
+                written += [_commit(p, out) for p in write_figures(result, stage)]
+        if rrd:
+            write_recording, why = _optional("uucv.recording", "write_recording")
+            if write_recording is None:
+                err.write(f"uucv: recording skipped: {why}\n")
+            else:
+                write_recording(result, stage / RECORDING_FILE)
+                written.append(_commit(stage / RECORDING_FILE, out))
     return written
+
+
+def _commit(staged: Path, out: Path) -> Path:
+    final = out / Path(staged).name
+    os.replace(staged, final)
+    return final
 
 
 def format_summary(summary: dict) -> list[str]:
@@ -122,20 +184,65 @@ def format_summary(summary: dict) -> list[str]:
     return lines
 
 
+@contextlib.contextmanager
+def sigterm_as_interrupt():
+    """While active, SIGTERM raises KeyboardInterrupt (so the run stops like on Ctrl-C);
+    yields a list that holds the signal number once one arrived."""
+    caught: list[int] = []
+
+    def handler(signum, frame):
+        caught.append(signum)
+        raise KeyboardInterrupt
+
+    try:
+        previous = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread: leave signals alone
+        yield caught
+        return
+    try:
+        yield caught
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _exit_status(caught: list[int]) -> int:
+    return 128 + (caught[0] if caught else signal.SIGINT)
+
+
 def cmd_sim(args: argparse.Namespace, *, out_stream: TextIO | None = None,
             err_stream: TextIO | None = None) -> int:
-    from uucv import output, sim
     from uucv_common.mission import load_mission
 
     out_stream = out_stream or sys.stdout
     err_stream = err_stream or sys.stderr
-    mission = load_mission(args.mission).with_overrides(seed=args.seed, duration_s=args.duration)
-    out = _output_dir(args.out)
+    with sigterm_as_interrupt() as caught:
+        try:
+            mission = load_mission(args.mission).with_overrides(seed=args.seed,
+                                                                duration_s=args.duration)
+            out, created = _output_dir(args.out)
+            try:
+                return _run_and_write(args, mission, out, out_stream, err_stream, caught)
+            finally:
+                _remove_if_empty(out, created)
+        except KeyboardInterrupt:
+            name = "terminated" if caught else "interrupted"
+            print(f"uucv: {name} before anything was computed; nothing written",
+                  file=err_stream)
+            return _exit_status(caught)
+
+
+def _run_and_write(args, mission, out: Path, out_stream: TextIO, err_stream: TextIO,
+                   caught: list[int]) -> int:
+    from uucv import sim
+
     progress = None if args.quiet else ProgressBar(err_stream, mission.dt_s)
-    result = sim.run(mission, progress=progress)
-    files = [output.write_trajectories(result, out / "trajectories.csv"),
-             output.write_summary(result, out / "summary.json")]
-    files += write_extras(result, out, figures=not args.no_figures, rrd=args.rrd, err=err_stream)
+    try:
+        result = sim.run(mission, progress=progress)
+    except UucvError as exc:
+        text = str(exc)
+        raise UucvError(text if text.startswith(str(mission.path)) else
+                        f"{mission.path}: the run failed: {text}") from None
+    files = _write_all(result, out, args, err_stream)
     print(f"{mission.name}: seed {mission.seed}, {mission.duration_s:g} s, "
           f"{result.n_vehicles} vehicles", file=out_stream)
     for line in format_summary(result.summary):
@@ -143,7 +250,25 @@ def cmd_sim(args: argparse.Namespace, *, out_stream: TextIO | None = None,
     print(f"wrote {len(files)} files to {out}/: " + ", ".join(p.name for p in files),
           file=out_stream)
     if result.summary.get("interrupted"):
-        print(f"uucv: interrupted at t = {result.t[-1]:g} s; partial results written",
+        name = "terminated" if caught else "interrupted"
+        print(f"uucv: {name} at t = {result.t[-1]:g} s; partial results written",
               file=err_stream)
-        return 130
+        return _exit_status(caught)
     return 0
+
+
+def _write_all(result, out: Path, args, err_stream: TextIO) -> list[Path]:
+    """Every output file, each complete under its final name or absent; then stale removal."""
+    from uucv import output
+
+    try:
+        files = [output.write_trajectories(result, out / DATA_FILES[0]),
+                 output.write_summary(result, out / DATA_FILES[1])]
+        files += write_extras(result, out, figures=not args.no_figures, rrd=args.rrd,
+                              err=err_stream)
+    except OSError as exc:
+        where = getattr(exc, "filename", None) or out
+        raise UucvError(f"--out: cannot write {where}: {exc.strerror or exc}; the files "
+                        "written completely before it are kept") from None
+    remove_stale(out, files, err_stream)
+    return files

@@ -164,8 +164,8 @@ def test_small_aliases_still_work(tmp_path):
     ("initial_spacing_ft: 24.0", "initial_spacing_ft: 1e-300", "formation.initial_spacing_ft",
      "on top of each other"),
     ("z_range_ft: [0.0, 30.0]", "z_range_ft: [0, 1e300]", "field.z_range_ft[1]", "within"),
-], ids=["size-1e300", "size-1e7", "knots-1ft", "friction-knots", "count-1e30", "length-1e300", "length-400",
-        "height-1e300", "spacing-1e-300", "z-1e300"])
+], ids=["size-1e300", "size-1e7", "knots-1ft", "friction-knots", "count-1e30", "length-1e300",
+        "length-400", "height-1e300", "spacing-1e-300", "z-1e300"])
 def test_sizes_that_cannot_be_built_are_refused_before_allocating(tmp_path, old, new, field,
                                                                   hint, capsys):
     text = paper_text()

@@ -3,25 +3,25 @@
 Both read a :class:`uucv.result.SimResult` only.  Numbers are written with 10 significant
 digits (well below the simulation's own resolution); a missing metric is JSON ``null``.
 Each file is written to a temporary name beside its final one and renamed when complete
-(:func:`atomic_file`): a failure or a signal mid-write leaves the final name untouched.
+(:func:`uucv_common.files.atomic_file`): a failure or a signal mid-write leaves the final
+name untouched.
 """
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import json
 import math
-import os
-import shutil
-import tempfile
-from collections.abc import Iterator
 from pathlib import Path
-from typing import IO, Any
+from typing import Any
 
 import numpy as np
 
 from uucv.result import MODE_NAMES, SimResult
+from uucv_common.files import atomic_file, staging_dir
+
+__all__ = ["HEADER", "TRAJECTORY_COLUMNS", "atomic_file", "read_trajectories", "staging_dir",
+           "write_summary", "write_trajectories"]
 from world import state as S
 
 #: trajectories.csv columns: (header, state column or None for the extra ones).
@@ -32,45 +32,6 @@ TRAJECTORY_COLUMNS: tuple[tuple[str, int | None], ...] = (
 )
 HEADER: tuple[str, ...] = ("t_s", "id", *(name for name, _ in TRAJECTORY_COLUMNS),
                            "heading_cmd_rad", "speed_cmd_ft_s", "mode")
-
-
-def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
-@contextlib.contextmanager
-def atomic_file(path: Path, *, newline: str | None = None) -> Iterator[IO[str]]:
-    """A text file open for writing at a temporary name, renamed to ``path`` on success.
-
-    On any exception (OSError, KeyboardInterrupt, ...) the temporary file is deleted and
-    ``path`` is left as it was.  The data are flushed to disk before the rename.
-    """
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
-    try:
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual permissions
-        with os.fdopen(fd, "w", encoding="utf-8", newline=newline) as fh:
-            yield fh
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-
-
-@contextlib.contextmanager
-def staging_dir(out: Path) -> Iterator[Path]:
-    """A hidden temporary folder inside ``out`` for writers that take a folder; removed
-    (with whatever is left in it) on exit."""
-    stage = Path(tempfile.mkdtemp(prefix=".uucv-staging-", dir=out))
-    try:
-        yield stage
-    finally:
-        shutil.rmtree(stage, ignore_errors=True)
 
 
 def _num(value: float) -> str:

@@ -1,0 +1,62 @@
+"""Files written whole or not at all: a temporary name beside the final one, then a rename.
+
+:func:`atomic_file` is used by every writer of the shells (``uucv sim``'s outputs, ``uucv fuzzy
+convert``, ``uucv tune``), so a full disk, a write error or a signal mid-write never leaves a
+truncated file under a final name.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import shutil
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+from typing import IO
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+@contextlib.contextmanager
+def atomic_file(path: Path, *, newline: str | None = None) -> Iterator[IO[str]]:
+    """A text file open for writing at a temporary name, renamed to ``path`` on success.
+
+    On any exception (OSError, KeyboardInterrupt, ...) the temporary file is deleted and
+    ``path`` is left as it was.  The data are flushed to disk before the rename.
+    """
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
+    try:
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual permissions
+        with os.fdopen(fd, "w", encoding="utf-8", newline=newline) as fh:
+            yield fh
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+@contextlib.contextmanager
+def staging_dir(out: Path) -> Iterator[Path]:
+    """A hidden temporary folder inside ``out`` for writers that take a folder; removed
+    (with whatever is left in it) on exit."""
+    stage = Path(tempfile.mkdtemp(prefix=".uucv-staging-", dir=out))
+    try:
+        yield stage
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+
+
+def write_text_atomic(path: str | Path, text: str) -> Path:
+    """Write ``text`` (UTF-8) to ``path`` through :func:`atomic_file`."""
+    with atomic_file(Path(path)) as fh:
+        fh.write(text)
+    return Path(path)

@@ -6,9 +6,15 @@
   different terms of the same output variable;
 * :func:`uncovered_regions`: points of a grid over the input space where no rule fires for an
   output.  It runs the compiled engine on the grid over :func:`firing_system`, whose outputs
-  are the sums of their activation degrees, NaN where no rule gives them any.
+  are the sums of their activation degrees, NaN where no rule gives them any;
+* :func:`nonfinite_outputs`: grid points where rules fire but the output is NaN or infinite
+  (a term or a range that overflows: ``spike(0.5, 1e-300)``, a range of +-1e308).
 
 :func:`check` runs them all.  Every function is pure: a System in, a list of warnings out.
+The cost is linear in the number of rules: the grid shrinks when the rules would make
+``points x rules`` exceed :data:`GRID_WORK` (never below :data:`MIN_GRID_POINTS`; the
+warning says the grid's size), and the engine is fed rows in blocks of at most
+:data:`BLOCK_WORK` / rules, so memory does not grow with ``points x rules`` either.
 """
 
 from __future__ import annotations
@@ -23,6 +29,13 @@ from fuzzylang import model as m
 
 #: Default number of grid points over the whole input space for :func:`uncovered_regions`.
 GRID_POINTS = 20_000
+#: Most rule evaluations (grid points x rules) a sampled check may do.
+GRID_WORK = 20_000_000
+#: Fewest grid points a sampled check uses, however many rules there are.
+MIN_GRID_POINTS = 400
+#: Most (rows x rules) handed to the engine at once (its activations are rows x rules floats,
+#: 128 MB at this bound; fewer, larger blocks save the engine's per-rule overhead per call).
+BLOCK_WORK = 16_000_000
 
 
 @dataclass(frozen=True)
@@ -168,28 +181,84 @@ def _region(x: np.ndarray, dead: np.ndarray, names: tuple[str, ...]) -> str:
     return f"within {box}"
 
 
-def uncovered_regions(system: m.System, points: int = GRID_POINTS) -> list[CheckWarning]:
-    """For each output, the grid points where no rule gives it any activation."""
+def grid_points(system: m.System, points: int = GRID_POINTS) -> int:
+    """Points of the sampled checks' grid: ``points``, fewer when there are many rules."""
+    n_rules = max(1, len(system.rules))
+    return int(max(MIN_GRID_POINTS, min(points, GRID_WORK // n_rules)))
+
+
+def infer_in_blocks(system: m.System, x: np.ndarray, engine=None) -> np.ndarray:
+    """``fuzzylang.infer`` of ``system`` (or its compiled ``engine``) on the rows of x, a
+    bounded number of rows at a time."""
     import fuzzylang  # the engine, imported late: fuzzylang/__init__ imports this package
 
+    engine = fuzzylang.compile(system) if engine is None else engine
+    rows = max(16, BLOCK_WORK // max(1, len(system.rules)))
+    return np.concatenate([fuzzylang.infer(engine, x[i:i + rows])
+                           for i in range(0, len(x), rows)]) if len(x) else np.empty((0, 0))
+
+
+def _example(system: m.System, x: np.ndarray, mask: np.ndarray) -> str:
+    return ", ".join(f"{n}={val:.4g}" for n, val in
+                     zip(system.input_names, x[np.argmax(mask)], strict=True))
+
+
+def uncovered_regions(system: m.System, points: int = GRID_POINTS, *,
+                      firing: np.ndarray | None = None, x: np.ndarray | None = None
+                      ) -> list[CheckWarning]:
+    """For each output, the grid points where no rule gives it any activation.
+
+    ``x`` and ``firing`` (the :func:`firing_system`'s outputs on it) may be given by a caller
+    that already computed them.
+    """
     if not system.inputs or not system.outputs:
         return []
-    x, _ = input_grid(system, points)
-    y = fuzzylang.infer(fuzzylang.compile(firing_system(system)), x)
+    if x is None:
+        x, _ = input_grid(system, grid_points(system, points))
+    if firing is None:
+        firing = infer_in_blocks(firing_system(system), x)
     out = []
     for k, v in enumerate(system.outputs):
-        dead = np.isnan(y[:, k])
+        dead = np.isnan(firing[:, k])
         if not dead.any():
             continue
-        example = ", ".join(f"{n}={val:.4g}" for n, val in
-                            zip(system.input_names, x[np.argmax(dead)], strict=True))
         out.append(CheckWarning(
             "no-rule-fires", f"no rule fires for output '{v.name}' on {dead.mean():.1%} of an "
             f"input grid of {len(x)} points ({_region(x, dead, system.input_names)}), "
-            f"e.g. at {example}", v.pos))
+            f"e.g. at {_example(system, x, dead)}", v.pos))
     return out
 
 
-def check(system: m.System, points: int = GRID_POINTS) -> list[CheckWarning]:
-    """All warnings for a system, in a stable order."""
-    return unused_terms(system) + duplicate_rules(system) + uncovered_regions(system, points)
+def nonfinite_outputs(system: m.System, x: np.ndarray, firing: np.ndarray, engine=None
+                      ) -> list[CheckWarning]:
+    """For each output, the grid points where rules fire but the output is NaN or infinite.
+
+    ``engine``: the system already compiled (saves compiling it again)."""
+    if not system.inputs or not system.outputs or not len(x):
+        return []
+    with np.errstate(all="ignore"):
+        y = infer_in_blocks(system, x, engine)
+    out = []
+    for k, v in enumerate(system.outputs):
+        bad = ~np.isnan(firing[:, k]) & ~np.isfinite(y[:, k])
+        if not bad.any():
+            continue
+        kind = "infinite" if np.isinf(y[bad, k]).all() else "NaN"
+        out.append(CheckWarning(
+            "nonfinite-output", f"output '{v.name}' is {kind} on {bad.mean():.1%} of an input "
+            f"grid of {len(x)} points although rules fire there, e.g. at "
+            f"{_example(system, x, bad)}: a term or the range overflows or divides by about 0 "
+            "(check very small widths and very large bounds)", v.pos))
+    return out
+
+
+def check(system: m.System, points: int = GRID_POINTS, *, engine=None) -> list[CheckWarning]:
+    """All warnings for a system, in a stable order (``engine``: the system compiled)."""
+    found = unused_terms(system) + duplicate_rules(system)
+    if not system.inputs or not system.outputs:
+        return found
+    x, _ = input_grid(system, grid_points(system, points))
+    with np.errstate(all="ignore"):  # NaN and overflow are what the checks report
+        firing = infer_in_blocks(firing_system(system), x)
+    return (found + uncovered_regions(system, points, firing=firing, x=x)
+            + nonfinite_outputs(system, x, firing, engine))

@@ -17,6 +17,7 @@ import argparse
 import csv
 import io
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -59,24 +60,48 @@ def load_system(path: str, *, lenient: bool = False) -> m.System:
     return fuzzylang.load(path, strict=not lenient)
 
 
-def save_system(system: m.System, path: str) -> None:
-    """Write a System as .fz or .fll, chosen by the extension of ``path``."""
+def render_system(system: m.System, path: str) -> str:
+    """The text of ``system`` in the format of ``path``'s extension."""
     ext = _extension(path)
     try:
         if ext == ".fll":
             from fuzzylang import fll
 
-            text = fll.dumps(system)
-        else:
-            import fuzzylang
+            return fll.dumps(system)
+        import fuzzylang
 
-            text = fuzzylang.dumps(system)
+        return fuzzylang.dumps(system)
     except UucvError as exc:  # a system the format cannot express: name the file
         raise FuzzyCliError(f"{path}: {getattr(exc, 'message', exc)}") from None
+
+
+def save_system(system: m.System, path: str) -> None:
+    """Write a System as .fz or .fll, chosen by the extension of ``path`` (atomically)."""
+    _write(path, render_system(system, path))
+
+
+def _write(path: str, text: str) -> None:
+    from uucv_common.files import write_text_atomic
+
     try:
-        Path(path).write_text(text, encoding="utf-8")
+        write_text_atomic(path, text)
     except OSError as exc:
         raise FuzzyCliError(f"{path}: cannot write: {exc.strerror or exc}") from None
+
+
+def reread(text: str, path: str) -> m.System:
+    """Read back ``text`` written for ``path`` exactly as ``uucv fuzzy check path`` would, and
+    compile it; raises the reader's or the engine's UucvError."""
+    import fuzzylang
+
+    if _extension(path) == ".fll":
+        from fuzzylang import fll
+
+        system = fll.loads(text, source=path)
+    else:
+        system = fuzzylang.loads(text, source=path)
+    fuzzylang.compile(system)
+    return system
 
 
 def _compile(system: m.System, path: str):
@@ -111,8 +136,8 @@ def cmd_check(args: argparse.Namespace) -> int:
     from fuzzylang import checks
 
     system = load_system(args.file, lenient=args.lenient)
-    _compile(system, args.file)  # compile errors are errors, not warnings
-    warnings = checks.check(system)
+    engine = _compile(system, args.file)  # compile errors are errors, not warnings
+    warnings = checks.check(system, engine=engine)
     out = sys.stdout
     for line in summary(system):
         print(line, file=out)
@@ -145,11 +170,19 @@ def parse_sets(system: m.System, sets: list[str], path: str):
         if name not in system.input_names:
             raise FuzzyCliError(f"{path}: --set {item}: unknown input variable '{name}' "
                                 f"(inputs: {', '.join(system.input_names)}){_hint(name, system)}")
+        _once(name, values, item, path)
         values[name] = _number(value.strip(), f"{path}: --set {name}")
     missing = [n for n in system.input_names if n not in values]
     if missing:
         raise FuzzyCliError(f"{path}: --set: missing input variable(s) {', '.join(missing)}")
     return np.array([[values[n] for n in system.input_names]], dtype=float)
+
+
+def _once(name: str, seen: dict, item: str, path: str) -> None:
+    """A second ``--set`` of the same input is an error, not a silent override."""
+    if name in seen:
+        raise FuzzyCliError(f"{path}: --set {item}: input '{name}' is already set "
+                            f"(to {seen[name]:g}); give each input once")
 
 
 def _hint(name: str, system: m.System) -> str:
@@ -217,10 +250,31 @@ def cmd_eval(args: argparse.Namespace) -> int:
 # --------------------------------------------------------------------------- convert / plots
 
 
+def _same_file(a: str, b: str) -> bool:
+    """Whether two paths name one file, however spelled (``./x``, symlinks, hard links)."""
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # b does not exist (yet): compare the resolved spellings
+        return Path(a).resolve() == Path(b).resolve()
+
+
 def cmd_convert(args: argparse.Namespace) -> int:
+    """Convert, then read the result back as ``check`` would: refuse what it would reject."""
     _extension(args.output)
     system = load_system(args.input, lenient=args.lenient)
-    save_system(system, args.output)
+    if _same_file(args.input, args.output):
+        raise FuzzyCliError(f"{args.output}: is the input file {args.input}; converting onto "
+                            "the source would overwrite it (and drop its comments): choose "
+                            "another output")
+    _compile(system, args.input)
+    text = render_system(system, args.output)
+    try:
+        reread(text, args.output)
+    except UucvError as exc:
+        why = getattr(exc, "message", None) or str(exc).splitlines()[0]
+        raise FuzzyCliError(f"{args.input}: not converted: `uucv fuzzy check` would reject "
+                            f"the {Path(args.output).suffix} file: {why}") from None
+    _write(args.output, text)
     print(f"wrote {args.output}", file=sys.stderr)
     return 0
 
@@ -238,9 +292,11 @@ def cmd_surface(args: argparse.Namespace) -> int:
     fixed = {}
     for item in args.set or []:
         name, _, value = item.partition("=")
+        name = name.strip()
         if name not in system.input_names:
             raise FuzzyCliError(f"{args.file}: --set {item}: unknown input variable '{name}'"
                                 f"{_hint(name, system)}")
+        _once(name, fixed, item, args.file)
         fixed[name] = _number(value, f"{args.file}: --set {name}")
     fig = plotting.surface_figure(system, _compile(system, args.file), x_name=args.x,
                                   y_name=args.y, output=args.output, fixed=fixed,

@@ -29,6 +29,7 @@ from fuzzylang.fll_spec import (
     suggest,
     swap_sigmoid_pair,
 )
+from fuzzylang.limits import MAX_RESOLUTION, resolution_message
 
 _SUGENO_SHAPES = frozenset({"constant", "linear", "function"})
 _COMPARATORS = ("<", "<=", "==", "!=", ">=", ">")
@@ -224,9 +225,11 @@ class Reader:
             if len(parts) > 2:
                 raise self.at(item, f"expected '{parts[0]} [resolution]'")
             if len(parts) == 2:
-                if not parts[1].isdigit() or int(parts[1]) < 1:
+                if not parts[1].isdigit() or (len(parts[1]) < 12 and int(parts[1]) < 1):
                     raise self.at(item, f"resolution must be a positive integer, got '{parts[1]}'",
                                   len(parts[0]) + 1)
+                if len(parts[1]) >= 12 or int(parts[1]) > MAX_RESOLUTION:
+                    raise self.at(item, resolution_message(parts[1]), len(parts[0]) + 1)
                 return name, int(parts[1])
             return name, None if "exact" in item.tags else FUZZYLITE_RESOLUTION
         if name is not None and len(parts) > 1:
@@ -260,11 +263,18 @@ class Reader:
             elif item.key == "activation":
                 f["activation"], f["activation_param"] = self.activation(item)
             elif item.key == "rule":
-                f["rules"].append(RuleParser(self, item, variables).rule())
+                f["rules"].append(self.rule(item, variables))
             else:
                 raise self.at_key(item, f"'{item.key}' is not a key of RuleBlock")
         f["rules"] = tuple(f["rules"])
         return m.RuleBlock(**f) if enabled else None
+
+    def rule(self, item: Line, variables) -> m.Rule:
+        def error(message: str, offset: int) -> FuzzyError:
+            return self.at(item, message, offset)
+
+        return RuleParser(item.value, line=item.line, column=item.column, variables=variables,
+                          error=error).rule()
 
     def activation(self, item: Line) -> tuple[str, tuple]:
         name = self.pick(item, FLL_ACTIVATIONS, "activation", True) or "general"

@@ -8,37 +8,49 @@ the first, the writer the second).
 
 from __future__ import annotations
 
+import math
 import re
+from collections.abc import Callable, Mapping
 from dataclasses import replace
-from typing import TYPE_CHECKING
 
 from fuzzylang import model as m
 from fuzzylang.errors import FuzzyError
 from fuzzylang.fll_spec import suggest
-
-if TYPE_CHECKING:
-    from fuzzylang.fll_read import Line, Reader
+from fuzzylang.limits import MAX_PAREN_DEPTH, MAX_RULE_DEPTH, depth_message, paren_message
 
 _TOKEN = re.compile(r"\(|\)|[^\s()]+")
 
+#: ``error(message, offset)``: the reader's FuzzyError at ``offset`` characters into the rule.
+ErrorAt = Callable[[str, int], FuzzyError]
+
 
 class RuleParser:
-    """Recursive descent over one FLL rule: ``if A then B [with w]``; ``and`` binds tighter."""
+    """Recursive descent over one FLL rule: ``if A then B [with w]``; ``and`` binds tighter.
 
-    def __init__(self, reader: Reader, item: Line, variables) -> None:
-        self.reader, self.item, self.variables = reader, item, variables
-        self.tokens = [(t.group(), t.start()) for t in _TOKEN.finditer(item.value)]
+    ``text`` is the rule (the value of its ``rule:`` line), starting at ``line``:``column``;
+    ``variables`` maps each name to (is output, variable); ``error`` builds the reader's
+    positioned errors.  Chains are loops, parentheses recurse: both are bounded by
+    :mod:`fuzzylang.limits`, so no rule reaches Python's recursion limit.
+    """
+
+    def __init__(self, text: str, *, line: int, column: int,
+                 variables: Mapping[str, tuple[bool, m.InputVariable]], error: ErrorAt) -> None:
+        self.text, self.line, self.column = text, line, column
+        self.variables, self.error = variables, error
+        self.tokens = [(t.group(), t.start()) for t in _TOKEN.finditer(text)]
         self.i = 0
+        self.parens = 0
+        self.depth: dict[int, int] = {}  # id(connective) -> its depth
 
     def peek(self) -> str | None:
         return self.tokens[self.i][0] if self.i < len(self.tokens) else None
 
     def offset(self) -> int:
-        """Characters from the line's value to the current token (its end after the last)."""
-        return self.tokens[self.i][1] if self.i < len(self.tokens) else len(self.item.value)
+        """Characters from the rule's start to the current token (its end after the last)."""
+        return self.tokens[self.i][1] if self.i < len(self.tokens) else len(self.text)
 
     def fail(self, message: str) -> FuzzyError:
-        return self.reader.at(self.item, message, self.offset())
+        return self.error(message, self.offset())
 
     def expect(self, word: str) -> None:
         if self.peek() != word:
@@ -46,7 +58,7 @@ class RuleParser:
         self.i += 1
 
     def pos(self) -> m.Pos:
-        return m.Pos(self.item.line, self.item.column + self.offset())
+        return m.Pos(self.line, self.column + self.offset())
 
     def rule(self) -> m.Rule:
         pos = self.pos()
@@ -63,7 +75,7 @@ class RuleParser:
             self.i += 1
             if self.peek() is None:
                 raise self.fail("expected the rule weight after 'with'")
-            weight = self.reader.number(self.item, self.peek(), self.tokens[self.i][1])
+            weight = self.number(self.peek())
             self.i += 1
         if self.peek() is not None:
             raise self.fail(f"unexpected '{self.peek()}' after the rule")
@@ -75,20 +87,37 @@ class RuleParser:
     def conjunction(self) -> m.Expr:
         return self.chain("and", self.atom)
 
+    def number(self, token: str) -> float:
+        try:
+            value = float(token)
+        except ValueError:
+            raise self.fail(f"expected a number, got '{token}'") from None
+        return math.nan if math.isnan(value) else value  # one NaN object (see fll_read)
+
     def chain(self, op: str, operand) -> m.Expr:
         """``operand (op operand)*`` as a left-associative tree of ``op`` connectives."""
         left = operand()
         while self.peek() == op:
             pos = self.pos()
             self.i += 1
-            left = m.Connective(op, left, operand(), pos=pos)
+            at = self.offset()
+            right = operand()
+            depth = 1 + max(self.depth.get(id(left), 0), self.depth.get(id(right), 0))
+            if depth > MAX_RULE_DEPTH:
+                raise self.error(depth_message(), at)
+            left = m.Connective(op, left, right, pos=pos)
+            self.depth[id(left)] = depth
         return left
 
     def atom(self) -> m.Expr:
         if self.peek() == "(":
+            self.parens += 1
+            if self.parens > MAX_PAREN_DEPTH:
+                raise self.fail(paren_message())
             self.i += 1
             inner = self.disjunction()
             self.expect(")")
+            self.parens -= 1
             return inner
         return self.proposition(outputs_only=False)
 

@@ -3,20 +3,30 @@
 ``parse(text, source)`` returns a :class:`fuzzylang.syntax.Document`.  Every lark error
 (unexpected character, unexpected token, unexpected end of file) becomes one
 :class:`FuzzyError` with ``source:line:column``, the source line, a caret, and what the parser
-expected there, in words rather than lark's terminal names.
+expected there, in words rather than lark's terminal names.  Rules nested deeper than
+:mod:`fuzzylang.limits` allows are refused at the offending operand or parenthesis.
+
+Building the LALR tables from the grammar takes 50-65 ms, so the built parser is cached on
+disk (:mod:`fuzzylang.parser_cache`); a missing, stale, corrupt or unwritable cache only
+means building it again.
 """
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import gc
+import re
 from pathlib import Path
 
 from lark import Lark, Token, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 from lark.exceptions import VisitError
 from lark.lexer import PatternStr
 
+from fuzzylang import parser_cache
 from fuzzylang.errors import FuzzyError, did_you_mean
-from fuzzylang.syntax import Document, ToSyntax
+from fuzzylang.limits import MAX_PAREN_DEPTH, depth_message, paren_message
+from fuzzylang.syntax import Document, RuleTooDeep, ToSyntax
 
 __all__ = ["parse", "GRAMMAR_PATH"]
 
@@ -46,15 +56,23 @@ _FOUND_WORDS = {
 }
 
 
+#: lark options of the parser (part of the cache key).
+LARK_OPTIONS = {"parser": "lalr", "propagate_positions": True, "maybe_placeholders": True}
+
+
+def build_lark(*, cache_dir: Path | None | str = "default") -> Lark:
+    """The parser of ``grammar.lark``, loaded from the cache in ``cache_dir`` when a valid
+    entry is there, else built (and stored there when possible).  ``None``: no cache."""
+    grammar = GRAMMAR_PATH.read_text(encoding="utf-8")
+    if cache_dir == "default":
+        cache_dir = parser_cache.default_dir()
+    return parser_cache.load_or_build(grammar, LARK_OPTIONS, cache_dir)
+
+
 @functools.lru_cache(maxsize=1)
 def _lark() -> Lark:
-    """The parser, built once (lark's LALR tables are immutable once built)."""
-    return Lark(
-        GRAMMAR_PATH.read_text(encoding="utf-8"),
-        parser="lalr",
-        propagate_positions=True,
-        maybe_placeholders=True,
-    )
+    """The parser, built once per process (lark's LALR tables are immutable once built)."""
+    return build_lark()
 
 
 @functools.lru_cache(maxsize=1)
@@ -67,17 +85,53 @@ def parse(text: str, source: str = "<string>") -> Document:
     """Parse .fz ``text`` (from file ``source``) into a syntax tree; raises FuzzyError."""
     if text.startswith("\ufeff"):
         text = text[1:]
+    _check_parentheses(text, source)
     try:
-        tree = _lark().parse(text + "\n")
-        return ToSyntax().transform(tree)
+        with _gc_paused():
+            tree = _lark().parse(text + "\n")
+            return ToSyntax().transform(tree)
     except UnexpectedInput as exc:
         raise _translate(exc, text, source) from None
-    except VisitError as exc:  # pragma: no cover - the transformer raises nothing by design
-        message = f"internal error building the syntax tree: {exc.orig_exc}"
-        raise FuzzyError(message, path=source) from exc
-    except RecursionError:
-        raise FuzzyError("expression nested too deeply", path=source, line=1, column=1,
-                         source_line=_line(text, 1)) from None
+    except VisitError as exc:
+        if isinstance(exc.orig_exc, RuleTooDeep):
+            pos = exc.orig_exc.pos
+            raise _error(depth_message(), source, text, pos.line, pos.column) from None
+        message = f"internal error building the syntax tree: {exc.orig_exc}"  # pragma: no cover
+        raise FuzzyError(message, path=source) from exc  # pragma: no cover
+
+
+@contextlib.contextmanager
+def _gc_paused():
+    """Pause the cyclic garbage collector while building the trees: they hold no cycles,
+    and its passes over a heap of millions of new nodes cost a quarter of a big file's load."""
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
+#: What can hold a parenthesis that is not one: strings, back-quoted names, comments.
+_PAREN_SCAN = re.compile(r'"(?:[^"\\\n]|\\.)*"|`[^`\n]+`|#[^\n]*|[()]')
+
+
+def _check_parentheses(text: str, source: str) -> None:
+    """Parentheses nested deeper than MAX_PAREN_DEPTH: an error at the first one too deep."""
+    if text.count("(") <= MAX_PAREN_DEPTH:
+        return
+    depth = 0
+    for match in _PAREN_SCAN.finditer(text):
+        token = match.group()
+        if token == "(":
+            depth += 1
+            if depth > MAX_PAREN_DEPTH:
+                line = text.count("\n", 0, match.start()) + 1
+                column = match.start() - (text.rfind("\n", 0, match.start()) + 1) + 1
+                raise _error(paren_message(), source, text, line, column)
+        elif token == ")":
+            depth = max(0, depth - 1)
 
 
 def _line(text: str, line: int) -> str:

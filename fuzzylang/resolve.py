@@ -24,6 +24,7 @@ from fuzzylang import model as m
 from fuzzylang import syntax as s
 from fuzzylang.errors import FuzzyError, did_you_mean
 from fuzzylang.formula import FormulaError, compile_formula
+from fuzzylang.limits import MAX_RESOLUTION, resolution_message
 from fuzzylang.resolve_rules import Scope, resolve_block
 from fuzzylang.resolve_terms import check_term_params
 
@@ -324,6 +325,8 @@ def _defuzzifier(ctx: _Context, st: s.Setting | None, kind: str, sugeno_terms: b
         raise ctx.error(res.pos, f"{name} takes no resolution (only integrating defuzzifiers do)")
     if not (math.isfinite(res.value) and res.value == int(res.value) and res.value >= 2):
         raise ctx.error(res.pos, f"resolution must be a whole number >= 2, got {res.text}")
+    if res.value > MAX_RESOLUTION:
+        raise ctx.error(res.pos, resolution_message(res.text))
     return name, int(res.value)
 
 

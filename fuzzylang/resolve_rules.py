@@ -9,7 +9,7 @@ A rule table expands row by row, left to right, into
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from fuzzylang import model as m
@@ -29,6 +29,14 @@ class Scope:
     ctx: Any  # fuzzylang.resolve._Context
     inputs: dict[str, m.InputVariable]
     outputs: dict[str, m.OutputVariable]
+    #: variable name -> its term names, built on first use (a rule costs O(1), not O(terms)).
+    term_names: dict[str, frozenset[str]] = field(default_factory=dict)
+
+    def terms_of(self, variable) -> frozenset[str]:
+        names = self.term_names.get(variable.name)
+        if names is None:
+            names = self.term_names[variable.name] = frozenset(t.name for t in variable.terms)
+        return names
 
     def condition_variable(self, name: s.Name) -> m.InputVariable | m.OutputVariable:
         """A variable a rule condition may test (inputs; outputs too when not strict)."""
@@ -65,7 +73,7 @@ class Scope:
         variable = (self.conclusion_variable(p.variable) if conclusion
                     else self.condition_variable(p.variable))
         *hedge_words, last = p.words
-        terms = {t.name for t in variable.terms}
+        terms = self.terms_of(variable)
         term = ""
         if last.text == "any" and "any" not in terms:
             if conclusion:

@@ -86,16 +86,29 @@ class State:
         return w.T, present.T
 
 
-def _lookup(names: list[str], name: str, what: str, system=None, pos=None) -> int:
-    """Index of ``name``; the last one if repeated (fuzzylite resolves names by a dict)."""
-    for i in range(len(names) - 1, -1, -1):
-        if names[i] == name:
-            return i
-    raise error(f"unknown {what} {name!r}", system, pos)
+class _Names:
+    """Name -> index tables of one system, built once per compile (the last of repeated names
+    but for inputs, as before), so compiling a rule costs O(1) per proposition, not O(terms)."""
+
+    def __init__(self, system: model.System) -> None:
+        n_in = len(system.inputs)  # inputs: the first of a repeated name (as list.index)
+        self.inputs = {system.inputs[i].name: i for i in range(n_in - 1, -1, -1)}
+        self.outputs = {v.name: i for i, v in enumerate(system.outputs)}
+        self.input_terms = [{t.name: j for j, t in enumerate(v.terms)} for v in system.inputs]
+        self.output_terms = [{t.name: j for j, t in enumerate(v.terms)} for v in system.outputs]
+
+    @staticmethod
+    def find(table: dict[str, int], name: str, what: str, system, pos) -> int:
+        index = table.get(name)
+        if index is None:
+            raise error(f"unknown {what} {name!r}", system, pos)
+        return index
 
 
-def compile_expr(expr: model.Expr, system: model.System, block: model.RuleBlock):
+def compile_expr(expr: model.Expr, system: model.System, block: model.RuleBlock,
+                 names: _Names | None = None):
     """Compile an antecedent to ``f(state, n) -> float[N]``."""
+    names = _Names(system) if names is None else names
     if isinstance(expr, model.Connective):
         op = block.conjunction if expr.op == "and" else block.disjunction
         table = TNORMS if expr.op == "and" else SNORMS
@@ -106,28 +119,25 @@ def compile_expr(expr: model.Expr, system: model.System, block: model.RuleBlock)
         if op not in table:
             raise error(f"unknown operator {op!r} in rule block {block.name!r}", system,
                         block.pos)
-        fn, left = table[op], compile_expr(expr.left, system, block)
-        right = compile_expr(expr.right, system, block)
+        fn, left = table[op], compile_expr(expr.left, system, block, names)
+        right = compile_expr(expr.right, system, block, names)
         return lambda state, n: fn(left(state, n), right(state, n))
-    return _compile_is(expr, system)
+    return _compile_is(expr, system, names)
 
 
-def _compile_is(prop: model.Is, system: model.System):
+def _compile_is(prop: model.Is, system: model.System, names: _Names):
     for h in prop.hedges:
         if h not in HEDGES:
             raise error(f"unknown hedge {h!r}", system, prop.pos)
     hedges = prop.hedges
     if hedges and hedges[-1] == "any":
         return lambda state, n: apply_hedges(hedges, np.full(n, np.nan))
-    in_names = [v.name for v in system.inputs]
-    out_names = [v.name for v in system.outputs]
-    if prop.variable in in_names:
-        v = in_names.index(prop.variable)
-        t = _lookup([t.name for t in system.inputs[v].terms], prop.term, "term", system,
-                    prop.pos)
+    if prop.variable in names.inputs:
+        v = names.inputs[prop.variable]
+        t = names.find(names.input_terms[v], prop.term, "term", system, prop.pos)
         return lambda state, n: apply_hedges(hedges, state.mu[v][:, t])
-    o = _lookup(out_names, prop.variable, "variable", system, prop.pos)
-    t = _lookup([t.name for t in system.outputs[o].terms], prop.term, "term", system, prop.pos)
+    o = names.find(names.outputs, prop.variable, "variable", system, prop.pos)
+    t = names.find(names.output_terms[o], prop.term, "term", system, prop.pos)
     return lambda state, n: apply_hedges(hedges, state.grouped(o, t, n)[0])
 
 
@@ -147,7 +157,6 @@ class CompiledBlock:
 
 
 def compile_block(block: model.RuleBlock, system: model.System) -> CompiledBlock:
-    out_names = [v.name for v in system.outputs]
     if block.implication is not None and block.implication not in TNORMS:
         raise error(f"unknown implication {block.implication!r}", system, block.pos)
     if block.activation not in ACTIVATION_NAMES:
@@ -157,15 +166,16 @@ def compile_block(block: model.RuleBlock, system: model.System) -> CompiledBlock
             len(param) != 2 or str(param[0]) not in _COMPARE):
         raise error(f"threshold activation takes a comparison ({' '.join(_COMPARE)}) and a "
                     f"value, got {param!r}", system, block.pos)
+    names = _Names(system)
     rules = []
     for rule in block.rules:
         cons = []
         for c in rule.consequents:
-            o = _lookup(out_names, c.variable, "output variable", system, c.pos)
-            t = _lookup([t.name for t in system.outputs[o].terms], c.term, "term", system, c.pos)
+            o = names.find(names.outputs, c.variable, "output variable", system, c.pos)
+            t = names.find(names.output_terms[o], c.term, "term", system, c.pos)
             cons.append((o, t, tuple(c.hedges)))
-        rules.append(CompiledRule(compile_expr(rule.antecedent, system, block), rule.weight,
-                                  tuple(cons)))
+        rules.append(CompiledRule(compile_expr(rule.antecedent, system, block, names),
+                                  rule.weight, tuple(cons)))
     return CompiledBlock(tuple(rules), block.implication, block.activation,
                          tuple(block.activation_param))
 

@@ -8,11 +8,14 @@ numbers and operators and builds the ``fuzzylang.model`` objects.  Every node ca
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal
 
-from lark import Token, Transformer, v_args
+from lark import Token
+from lark.exceptions import GrammarError, VisitError
+from lark.visitors import Transformer_NonRecursive
 
+from fuzzylang.limits import MAX_RULE_DEPTH
 from fuzzylang.model import Pos
 
 __all__ = [
@@ -118,6 +121,8 @@ class Connective:
     left: Expr
     right: Expr
     pos: Pos
+    #: Connectives on the longest path from here down to a proposition (1 for ``a and b``).
+    depth: int = field(default=1, compare=False)
 
 
 Expr = Proposition | Connective
@@ -231,9 +236,43 @@ def _number(token: Token) -> Number:
     return Number(float(str(token)), str(token), token_pos(token))
 
 
-@v_args(meta=True)
-class ToSyntax(Transformer):
-    """Builds the :class:`Document` from lark's parse tree (method names = grammar rules)."""
+class RuleTooDeep(Exception):
+    """An antecedent deeper than :data:`fuzzylang.limits.MAX_RULE_DEPTH`; ``pos`` is the
+    operand where the limit is passed (``fuzzylang.parser`` turns it into a FuzzyError)."""
+
+    def __init__(self, pos: Pos) -> None:
+        super().__init__(pos)
+        self.pos = pos
+
+
+def _connective(op: str, meta, left: Expr, right: Expr) -> Connective:
+    depth = 1 + max(getattr(left, "depth", 0), getattr(right, "depth", 0))
+    if depth > MAX_RULE_DEPTH:
+        raise RuleTooDeep(right.pos if getattr(left, "depth", 0) >= getattr(right, "depth", 0)
+                          else left.pos)
+    return Connective(op, left, right, _meta_pos(meta), depth)
+
+
+class ToSyntax(Transformer_NonRecursive):
+    """Builds the :class:`Document` from lark's parse tree (method names = grammar rules).
+
+    Non-recursive, so a long ``and`` chain (a deep left-nested tree) reaches the depth check
+    of :func:`_connective` instead of Python's recursion limit.  Rule methods take
+    ``(meta, children)``; they are called directly rather than through ``lark.v_args``,
+    whose wrapper is rebuilt at every node (a third of the time of a large file).
+    """
+
+    def _call_userfunc(self, tree, new_children=None):
+        children = new_children if new_children is not None else tree.children
+        method = getattr(type(self), tree.data, None)
+        if method is None:
+            return self.__default__(tree.data, children, tree.meta)
+        try:
+            return method(self, tree.meta, children)
+        except GrammarError:
+            raise
+        except Exception as exc:
+            raise VisitError(tree.data, tree, exc) from exc
 
     # tokens
     def NAME(self, token):
@@ -344,10 +383,10 @@ class ToSyntax(Transformer):
         return Proposition(variable, tuple(words), _meta_pos(meta))
 
     def and_op(self, meta, children):
-        return Connective("and", children[0], children[1], _meta_pos(meta))
+        return _connective("and", meta, children[0], children[1])
 
     def or_op(self, meta, children):
-        return Connective("or", children[0], children[1], _meta_pos(meta))
+        return _connective("or", meta, children[0], children[1])
 
     def rule(self, meta, children):
         weight = None

@@ -259,12 +259,12 @@ def test_load_of_a_missing_or_binary_file(tmp_path):
 
 def test_deep_nesting_is_an_error_not_a_crash():
     rule = "if " + "(" * 3000 + "x is A" + ")" * 3000 + " then y is L\n"
-    try:
-        s = fuzzylang.loads(HEAD + "rules\n    " + rule)
-    except FuzzyError as err:
-        assert "nested too deeply" in err.message
-    else:
-        assert s.rules[0].antecedent.term == "A"
+    text = HEAD + "rules\n    " + rule
+    with pytest.raises(FuzzyError) as info:
+        fuzzylang.loads(text)
+    err = info.value
+    assert err.message == "parentheses nested more than 50 deep"
+    assert (err.line, err.column) == (text.count("\n"), 5 + 3 + 50)  # the 51st '('
 
 
 def test_cli_check_prints_one_clean_message(tmp_path, capsys):

@@ -1,11 +1,16 @@
 """Design the PID + ANNFL controller (`uucv tune`) and write its gains and rule files.
 
-    uucv tune                      # full grid (9 multipliers), writes missions/gains/paper.yaml
-                                   # and missions/rules/annfl_paper.fz
+    uucv tune                      # full grid (9 multipliers), writes results/tune/gains/paper.yaml
+                                   # and results/tune/rules/annfl_paper.fz
+    uucv tune --install            # ... and replaces the shipped missions/gains/paper.yaml and
+                                   # missions/rules/annfl_paper.fz instead (an explicit choice)
     uucv tune --quick --out-dir D  # coarse grid (3 multipliers), for tests and a first look
 
 Progress goes to stderr, the per-point optimizer report to stdout.  The output is deterministic
-for a given ``--seed`` (no dates in the files).
+for a given ``--seed`` (no dates in the files).  A design with grid points whose optimizer did
+not converge is not written (exit 1) unless ``--accept-unconverged`` is given; then the gains
+file records ``provenance.converged: false`` and the failed points.  Both files are written to
+temporary names and renamed when complete.
 """
 
 from __future__ import annotations
@@ -17,8 +22,13 @@ from pathlib import Path
 
 from uucv_common.errors import UucvError
 
+#: Where ``uucv tune`` writes by default (a results folder, never the shipped files).
+DEFAULT_OUT_DIR = Path("results/tune")
+#: The shipped files, replaced only with ``--install``.
 DEFAULT_GAINS = Path("missions/gains/paper.yaml")
 DEFAULT_ANNFL = Path("missions/rules/annfl_paper.fz")
+#: Exit status of a design that did not converge (and was therefore not written).
+EXIT_UNCONVERGED = 1
 
 
 def add_parser(subparsers) -> None:
@@ -28,22 +38,42 @@ def add_parser(subparsers) -> None:
     p.add_argument("--quick", action="store_true", help="coarse grid (3 friction multipliers)")
     p.add_argument("--seed", type=int, default=0, help="seed of the random SQP starts")
     p.add_argument("--gains", type=Path, default=None,
-                   help=f"gains YAML to write (default {DEFAULT_GAINS})")
+                   help="gains YAML to write (default OUT_DIR/gains/paper.yaml)")
     p.add_argument("--annfl", type=Path, default=None,
-                   help=f"ANNFL rule file to write (default {DEFAULT_ANNFL})")
-    p.add_argument("--out-dir", type=Path, default=None,
-                   help="write gains/paper.yaml and rules/annfl_paper.fz under this folder")
+                   help="ANNFL rule file to write (default OUT_DIR/rules/annfl_paper.fz)")
+    p.add_argument("--out-dir", type=_folder, default=None,
+                   help=f"write gains/paper.yaml and rules/annfl_paper.fz under this folder "
+                        f"(default {DEFAULT_OUT_DIR})")
+    p.add_argument("--install", action="store_true",
+                   help=f"replace the shipped {DEFAULT_GAINS} and {DEFAULT_ANNFL}")
+    p.add_argument("--accept-unconverged", action="store_true",
+                   help="write the design even if grid points failed to converge (marked so)")
     p.set_defaults(func=run)
 
 
+def _folder(text: str) -> Path:
+    """An --out-dir value; an empty one is an error (it would silently mean '.')."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("empty folder name (use --out-dir . for the current "
+                                         "folder)")
+    return Path(text)
+
+
 def _paths(args) -> tuple[Path, Path]:
-    if args.out_dir is not None:
-        base = args.out_dir
-        gains = args.gains or base / "gains" / DEFAULT_GAINS.name
-        annfl = args.annfl or base / "rules" / DEFAULT_ANNFL.name
-    else:
-        gains, annfl = args.gains or DEFAULT_GAINS, args.annfl or DEFAULT_ANNFL
+    if args.install:
+        if args.out_dir is not None or args.gains is not None or args.annfl is not None:
+            raise UucvError("tune: --install replaces the shipped files; it takes no --out-dir, "
+                            "--gains or --annfl")
+        return DEFAULT_GAINS, DEFAULT_ANNFL
+    base = DEFAULT_OUT_DIR if args.out_dir is None else args.out_dir
+    gains = args.gains or base / "gains" / DEFAULT_GAINS.name
+    annfl = args.annfl or base / "rules" / DEFAULT_ANNFL.name
     return gains, annfl
+
+
+def failed_points(result) -> list:
+    """The grid points (and the fixed design) whose optimizer did not converge."""
+    return [p for p in (result.fixed_report, *result.reports) if not p.success]
 
 
 def _progress(stage: str, done: int, total: int, message: str) -> None:
@@ -67,7 +97,7 @@ def _report_lines(result) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the design and write the files."""
+    """Run the design and write the files (unless it did not converge, see the module doc)."""
     import yaml
 
     import fuzzylang
@@ -79,20 +109,40 @@ def run(args: argparse.Namespace) -> int:
     spec = TuneSpec.quick(seed=args.seed) if args.quick else TuneSpec(seed=args.seed)
     command = "uucv tune" + (" --quick" if args.quick else "") + f" --seed {args.seed}"
     result = tune(spec, progress=_progress)
+    print("\n".join(_report_lines(result)))
+    failed = failed_points(result)
+    if failed and not args.accept_unconverged:
+        print(f"uucv tune: {len(failed)} design point(s) did not converge; nothing written "
+              "(rerun with more iterations, or pass --accept-unconverged to write it marked "
+              "as not converged)", file=sys.stderr)
+        return EXIT_UNCONVERGED
     rel = os.path.relpath(annfl_path, gains_path.parent).replace(os.sep, "/")
     doc = gains_document(result, command=command, annfl_path=rel)
+    doc["provenance"]["converged"] = not failed
+    if failed:
+        doc["provenance"]["failed_points"] = [
+            "fixed" if p is result.fixed_report else _r(p.friction) for p in failed]
     text = fuzzylang.dumps(annfl_system(result, command=command))
+    mark = "" if not failed else " NOT CONVERGED (written with --accept-unconverged)."
+    header = f"# Controller gains written by `{command}` (agents/tune.py). Do not edit.{mark}\n"
+    _write_both(gains_path, header + yaml.safe_dump(doc, sort_keys=False, width=100),
+                annfl_path, text)
+    print(f"wrote {gains_path} and {annfl_path}")
+    return 0
+
+
+def _write_both(gains_path: Path, gains_text: str, annfl_path: Path, annfl_text: str) -> None:
+    """Both files through temporary names; one line for any write error."""
+    from uucv_common.files import write_text_atomic
+
     try:
         gains_path.parent.mkdir(parents=True, exist_ok=True)
         annfl_path.parent.mkdir(parents=True, exist_ok=True)
-        header = f"# Controller gains written by `{command}` (agents/tune.py). Do not edit.\n"
-        gains_path.write_text(header + yaml.safe_dump(doc, sort_keys=False, width=100))
-        annfl_path.write_text(text)
+        write_text_atomic(annfl_path, annfl_text)  # the rule file first: the gains name it
+        write_text_atomic(gains_path, gains_text)
     except OSError as exc:
-        raise UucvError(f"uucv tune: cannot write {exc.filename}: {exc.strerror}") from None
-    print("\n".join(_report_lines(result)))
-    print(f"wrote {gains_path} and {annfl_path}")
-    return 0
+        raise UucvError(f"uucv tune: cannot write {exc.filename or gains_path}: "
+                        f"{exc.strerror or exc}") from None
 
 
 def _r(x) -> float:

@@ -114,7 +114,7 @@ def test_design_is_deterministic_for_a_seed():
 def test_uucv_tune_quick_writes_loadable_files(tmp_path, capsys):
     """The quick mode end to end (coarse grid; also the determinism of the written files is
     implied by the absence of dates: the text depends only on the computation)."""
-    assert main(["tune", "--quick", "--out-dir", str(tmp_path)]) == 0
+    assert main(["tune", "--quick", "--out-dir", str(tmp_path), "--accept-unconverged"]) == 0
     out, err = capsys.readouterr()
     assert "[delta 3/3]" in err and "[verify 3/3]" in err  # progress on stderr
     assert "grid points failed to converge" in out  # per-point report on stdout

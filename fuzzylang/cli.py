@@ -219,6 +219,18 @@ def read_csv(system: m.System, text: str, path: str, source: str = "<stdin>"):
     return x
 
 
+def _stdin_text() -> str:
+    """Standard input as UTF-8 text; other bytes are a one-line error, not a traceback."""
+    data = sys.stdin.buffer.read() if hasattr(sys.stdin, "buffer") else sys.stdin.read()
+    if isinstance(data, str):
+        return data
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise FuzzyCliError(f"<stdin>: CSV is not UTF-8 text (byte {exc.start}); save it as "
+                            "UTF-8") from None
+
+
 def _fmt(v: float) -> str:
     return "nan" if math.isnan(v) else repr(float(v))
 
@@ -239,7 +251,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
     if args.set:
         x = parse_sets(system, args.set, args.file)
     else:
-        x = read_csv(system, sys.stdin.read(), args.file)
+        x = read_csv(system, _stdin_text(), args.file)
     # Rows are consecutive steps, as in fuzzylite's FLD: lock-previous carries between them.
     stateful = any(v.lock_previous for v in system.outputs)
     y = infer_stream(engine, x) if stateful else infer(engine, x)

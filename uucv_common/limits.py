@@ -26,6 +26,10 @@ MAX_RECORD_BYTES = 2 * 1024**3
 MAX_ABS_HEIGHT_FT = 100_000.0
 #: Largest value of any ``vehicle:`` parameter (ft, lb, ...): beyond it the dynamics overflow.
 MAX_VEHICLE_PARAMETER = 1e6
+#: Fastest formation speed, ft/s (the paper's crawlers drive at 1.5).
+MAX_SPEED_FT_S = 100.0
+#: Largest heading the leader's polynomial may reach during a run, rad.
+MAX_HEADING_RAD = 1e6
 #: Bytes per recorded vehicle row: 11 state columns, heading, speed, mode (float64 each).
 _ROW_BYTES = 8 * 14
 #: Bytes per control step kept at full rate (the leader's heading command and yaw).

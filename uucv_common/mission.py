@@ -183,15 +183,39 @@ def parse_mission(data: Any, path: Path) -> Mission:
         top.fail("output_period_s", problem)
     controller = top.section("controller")
     gains = controller.file("gains", base, utf8=True)
+    _check_yaml_file(controller, "gains", gains)
     annfl = controller.file("annfl", base)
     controller.done()
     heading = top.section("leader_heading")
     coefficients = heading.numbers("coefficients_rad")
+    _check_polynomial(heading, "coefficients_rad", coefficients, duration)
     heading.done()
     name = top.string("name", path.stem)
     top.done()
     return Mission(path, name, seed, duration, dt, output_period, field, vehicle, gains, annfl,
                    formation, coefficients)
+
+
+def _check_yaml_file(sec: Section, key: str, path: Path) -> None:
+    """A YAML file the mission names must pass the same strict reading (duplicate keys,
+    nesting, aliases) as the mission itself."""
+    try:
+        load_yaml(path.read_text(encoding="utf-8"), str(path))
+    except YamlError as exc:
+        sec.fail(key, str(exc))
+
+
+def _check_polynomial(sec: Section, key: str, coefficients: tuple[float, ...],
+                      duration: float) -> None:
+    """The heading polynomial must stay finite over the run: sum |C_i| T^i < inf."""
+    try:
+        bound = math.fsum(abs(c) * duration ** i for i, c in enumerate(coefficients))
+    except OverflowError:
+        bound = math.inf
+    sec.require(key, math.isfinite(bound) and bound <= limits.MAX_HEADING_RAD,
+                f"the polynomial reaches {bound:.3g} rad within duration_s {duration:g} s "
+                f"(at most {limits.MAX_HEADING_RAD:g}): use smaller coefficients or a shorter "
+                "run")
 
 
 def _check_multiple(sec: Section, key: str, period: float, dt: float) -> None:
@@ -274,7 +298,7 @@ def _read_formation(sec: Section, base: Path, dt: float, field: FieldConfig,
     _check_inside(start, field, x0, y0, initial, count, leader)
     start.done()
     v_nom = sec.number("v_nom_ft_s", lo=0.0, lo_open=True)
-    v_max = sec.number("v_max_ft_s", lo=v_nom)
+    v_max = sec.number("v_max_ft_s", lo=v_nom, hi=limits.MAX_SPEED_FT_S)
     v_min = sec.number("v_min_ft_s", lo=0.0, lo_open=True, hi=v_nom)
     period = sec.number("guidance_period_s", lo=dt)
     _check_multiple(sec, "guidance_period_s", period, dt)

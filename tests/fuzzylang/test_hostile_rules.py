@@ -322,3 +322,14 @@ def test_check_work_is_bounded_for_many_rules(monkeypatch):
     assert sum(calls) <= 2 * (points + 1) * 1.01  # the firing system and the system itself
     assert max(calls) * n_rules <= max(checks.BLOCK_WORK, 16 * n_rules)
     assert [w.kind for w in warnings if w.kind == "no-rule-fires"] == ["no-rule-fires"]
+
+
+def test_eval_csv_that_is_not_utf8_is_one_line(monkeypatch, capsys):
+    import io
+    import sys
+
+    stdin = io.TextIOWrapper(io.BytesIO(b"dY,RtY\n0.3,1\xe9\n"), encoding="utf-8")
+    monkeypatch.setattr(sys, "stdin", stdin)
+    code, out, err = run(capsys, "fuzzy", "eval", str(HEADING))
+    assert code == 2 and out == ""
+    assert err == "uucv: <stdin>: CSV is not UTF-8 text (byte 12); save it as UTF-8\n"

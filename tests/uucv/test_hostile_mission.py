@@ -237,3 +237,26 @@ def test_start_spacing_below_the_vehicle_width_is_refused(tmp_path):
 def test_the_paper_mission_still_loads():
     m = load_mission(PAPER)
     assert (m.n_steps, m.formation.count) == (24_000, 5)
+
+
+# --- files the mission names, speeds and the heading polynomial ----------------------------------
+
+def test_gains_file_with_a_duplicate_key_is_named(tmp_path):
+    gains = tmp_path / "gains.yaml"
+    text = (MISSIONS / "gains/paper.yaml").read_text(encoding="utf-8")
+    gains.write_text(text.replace("adaptive: true", "adaptive: true\nadaptive: false", 1),
+                     encoding="utf-8")
+    assert "adaptive: false" in gains.read_text()
+    message = error_of(write(tmp_path, edited(f" {MISSIONS / 'gains/paper.yaml'}", f" {gains}")))
+    assert f": controller.gains: {gains}: adaptive: duplicate key (line " in message
+
+
+def test_heading_polynomial_that_overflows_is_refused(tmp_path):
+    message = error_of(write(tmp_path, edited("coefficients_rad: [0.0, 0.0,",
+                                              "coefficients_rad: [0.0, 1e308,")))
+    assert ": leader_heading.coefficients_rad: the polynomial reaches inf rad" in message
+
+
+def test_speeds_beyond_the_bound_are_refused(tmp_path):
+    message = error_of(write(tmp_path, edited("v_max_ft_s: 2.0", "v_max_ft_s: 1e300")))
+    assert f": formation.v_max_ft_s: must be <= {limits.MAX_SPEED_FT_S:g}" in message

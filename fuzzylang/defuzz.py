@@ -9,6 +9,11 @@ rule), as ``mu[N, R]`` with the grid ``x[R]`` in output units, and return ``floa
 - smallest/mean/largest of maximum: min/mean/max of the grid points where mu equals its
   (positive) maximum.
 
+Sums over the grid are :func:`row_sum`, a fixed pairwise tree of elementwise additions, not
+``mu @ x`` (BLAS picks kernels, and so the order of additions, by the number of rows) nor
+``ndarray.sum`` (its pairwise blocking depends on the layout): a row's value is then the same
+whatever the other rows of the call, down to the last bit.
+
 A row whose set is empty (all zero) gives NaN, which the engine replaces by the output's default.
 The weighted defuzzifiers (weighted average and sum) live in the engine because they need the
 rule consequents, not a sampled set.
@@ -26,9 +31,29 @@ def midpoints(lo: float, hi: float, resolution: int) -> np.ndarray:
     return lo + (np.arange(resolution) + 0.5) * ((hi - lo) / resolution)
 
 
+def row_sum(values: np.ndarray) -> np.ndarray:
+    """Sums of the rows of ``values[N, R]`` (R >= 1) by a fixed pairwise tree: float[N].
+
+    Each level adds the first half of the columns to the second (an odd last column is
+    carried over), so the order of additions depends on R only, never on N.
+    """
+    v = np.asarray(values, dtype=float)
+    while v.shape[1] > 1:
+        half = v.shape[1] // 2
+        paired = v[:, :half] + v[:, half : 2 * half]
+        v = np.concatenate([paired, v[:, 2 * half :]], axis=1) if v.shape[1] % 2 else paired
+    return v[:, 0].copy()
+
+
 def centroid(x: np.ndarray, mu: np.ndarray) -> np.ndarray:
     with np.errstate(all="ignore"):
-        return (mu @ x) / mu.sum(axis=1)
+        return row_sum(mu * x) / row_sum(mu)
+
+
+def _mean_where(x: np.ndarray, chosen: np.ndarray) -> np.ndarray:
+    """Mean of the grid points ``x[R]`` where ``chosen[N, R]`` (NaN where none is)."""
+    with np.errstate(all="ignore"):
+        return row_sum(np.where(chosen, x, 0.0)) / row_sum(chosen.astype(float))
 
 
 def bisector(x: np.ndarray, mu: np.ndarray) -> np.ndarray:
@@ -37,7 +62,7 @@ def bisector(x: np.ndarray, mu: np.ndarray) -> np.ndarray:
         area = np.nancumsum(mu, axis=1)
         gap = np.abs(area / area[:, -1:] - 0.5)
         best = gap == gap.min(axis=1, keepdims=True)
-        return np.nanmean(np.where(best, x, np.nan), axis=1)
+        return _mean_where(x, best)
 
 
 def _of_maximum(reduce):
@@ -45,13 +70,15 @@ def _of_maximum(reduce):
         with np.errstate(all="ignore"), warnings.catch_warnings():
             warnings.simplefilter("ignore")
             top = (mu > 0.0) & (mu == mu.max(axis=1, keepdims=True))
+            if reduce is None:
+                return _mean_where(x, top)
             return reduce(np.where(top, x, np.nan), axis=1)
 
     return defuzzify
 
 
 smallest_of_maximum = _of_maximum(np.nanmin)
-mean_of_maximum = _of_maximum(np.nanmean)
+mean_of_maximum = _of_maximum(None)
 largest_of_maximum = _of_maximum(np.nanmax)
 
 #: integral defuzzifier name -> f(x[R], mu[N, R]) -> float[N].

@@ -38,10 +38,12 @@ import math
 
 import numpy as np
 
+from fuzzylang.erfc import erfc_float
 from fuzzylang.exact_pl import pack_indices
 
 _SQRT2 = math.sqrt(2.0)
 _SQRT_HALF_PI = math.sqrt(math.pi / 2.0)
+_INF = math.inf
 
 
 def pack_active(W: np.ndarray, means: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -77,8 +79,12 @@ def centroid(W: np.ndarray, means, sigma: float, height: float, lo: float, hi: f
         implication: "min" (clipping) or "product" (scaling).
 
     Returns:
-        float[N] centroid (output units); NaN where every degree is 0.
+        float[N] centroid (output units); NaN where every degree is 0.  A row's value does
+        not depend on the other rows and equals :func:`centroid_one` on it, bit for bit.
     """
+    from scipy.special import erfc  # here, not at import: the single-point path (which
+    # computes the same function with fuzzylang.erfc) must not pay scipy's start-up time
+
     W, m = pack_active(np.asarray(W, dtype=float), np.asarray(means, dtype=float))
     product = implication == "product"
     with np.errstate(all="ignore"):
@@ -101,58 +107,60 @@ def centroid(W: np.ndarray, means, sigma: float, height: float, lo: float, hi: f
                                  np.minimum(mid, m[k] - d[j]))
                 np.minimum(right[j], s, out=right[j])
                 np.maximum(left[k], s, out=left[k])
-        gain = W if product else 1.0
-        area, moment = _clipped_gaussian_integral(left, right, W, m, d, sigma, height, gain)
-        return moment.sum(axis=0) / area.sum(axis=0)
+        area, moment = _slot_integrals(left, right, W, m, d, sigma, height, product, erfc)
+        total_area = total_moment = 0.0  # slot by slot from +0.0 (spare slots add +0.0)
+        for j in range(A):
+            active = W[j] > 0.0
+            total_area = total_area + np.where(active, area[j], 0.0)
+            total_moment = total_moment + np.where(active, moment[j], 0.0)
+        return total_moment / total_area
 
 
-def _erf_diff(u, v):
+def _slot_integrals(a, b, W, m, d, sigma, height, product, erfc):
+    """Area and first moment of each slot's curve over its interval ``[a, b]`` (a >= b: 0).
+
+    The curve is ``min(W, gain height g)`` with plateau half-width ``d`` (0: no plateau),
+    ``gain = W`` for product implication, else 1.  Elementwise only, so every row is
+    independent; :func:`_slot_integral_one` is the same sequence of operations on floats.
+    """
+    p_lo, p_hi = m - d, m + d  # plateau
+    t1 = np.minimum(b, p_lo)  # left tail [a, t1]
+    t2 = np.maximum(a, p_hi)  # right tail [t2, b]
+    u, v = np.maximum(a, p_lo), np.minimum(b, p_hi)  # plateau part [u, v]
+    scale = 1.0 / (sigma * _SQRT2)
+    za, z1, z2, zb = ((x - m) * scale for x in (a, t1, t2, b))
+    ga, g1, g2, gb = (np.exp(-np.square(z)) for z in (za, z1, z2, zb))
+    left_ok = t1 > a
+    right_ok = b > t2
+    flat_ok = (v - u > 0.0) & (not product)
+    k_area = height * sigma * _SQRT_HALF_PI
+    k_mom = height * sigma * sigma
+    tail_area = (np.where(left_ok, _erf_diff(za, z1, erfc), 0.0)
+                 + np.where(right_ok, _erf_diff(z2, zb, erfc), 0.0))
+    tail_mom = np.where(left_ok, ga - g1, 0.0) + np.where(right_ok, g2 - gb, 0.0)
+    plateau_area = np.where(flat_ok, W * (v - u), 0.0)
+    plateau_mom = np.where(flat_ok, plateau_area * (0.5 * (u + v)), 0.0)
+    gain = W if product else 1.0
+    area = gain * k_area * tail_area + plateau_area
+    moment = gain * (m * k_area * tail_area + k_mom * tail_mom) + plateau_mom
+    return area, moment
+
+
+def _erf_diff(u, v, erfc):
     """erf(v) - erf(u) for u <= v without cancellation far out in the tails.
 
     Reflected so that the interval leans to the positive side, then erfc(u) - erfc(v): both
     terms are tiny where the plain difference of erf values near +-1 would lose digits.
     """
-    from scipy.special import erfc  # here, not at import: an agent's single-point path
-    # (math.erfc) must not pay scipy's start-up time
-
     flip = (u + v) < 0.0
-    lo = np.where(flip, -v, u)
-    hi = np.where(flip, -u, v)
-    return erfc(lo) - erfc(hi)
+    return erfc(np.where(flip, -v, u)) - erfc(np.where(flip, -u, v))
 
 
 def _erf_diff_one(u: float, v: float) -> float:
     """:func:`_erf_diff` on floats."""
     if u + v < 0.0:
         u, v = -v, -u
-    return math.erfc(u) - math.erfc(v)
-
-
-def _clipped_gaussian_integral(a, b, W, m, d, sigma, height, gain=1.0):
-    """Area and first moment of ``min(W, gain height g)`` over ``[a, b]`` (a >= b -> 0).
-
-    ``d`` is the plateau half-width (0: no plateau); ``gain`` scales the gaussian tails.
-    """
-    p_lo, p_hi = m - d, m + d  # plateau
-    t1 = np.minimum(b, p_lo)  # left tail [a, t1]
-    t2 = np.maximum(a, p_hi)  # right tail [t2, b]
-    plateau = np.maximum(0.0, np.minimum(b, p_hi) - np.maximum(a, p_lo))
-    scale = 1.0 / (sigma * _SQRT2)
-    za, z1, z2, zb = ((v - m) * scale for v in (a, t1, t2, b))
-    ga, g1, g2, gb = (np.exp(-np.square(z)) for z in (za, z1, z2, zb))
-    left_ok = t1 > a
-    right_ok = b > t2
-    k_area = height * sigma * _SQRT_HALF_PI
-    k_mom = height * sigma * sigma
-    tail_area = np.where(left_ok, _erf_diff(za, z1), 0.0)
-    tail_area = tail_area + np.where(right_ok, _erf_diff(z2, zb), 0.0)
-    tail_mom = np.where(left_ok, ga - g1, 0.0) + np.where(right_ok, g2 - gb, 0.0)
-    plateau_area = np.where(plateau > 0.0, W * plateau, 0.0)
-    plateau_mid = 0.5 * (np.minimum(b, p_hi) + np.maximum(a, p_lo))
-    plateau_mom = np.where(plateau > 0.0, plateau_area * plateau_mid, 0.0)
-    area = gain * k_area * tail_area + plateau_area
-    moment = gain * (m * k_area * tail_area + k_mom * tail_mom) + plateau_mom
-    return area, moment
+    return erfc_float(u) - erfc_float(v)
 
 
 def centroid_one(W, means, sigma: float, height: float, lo: float, hi: float,
@@ -160,14 +168,16 @@ def centroid_one(W, means, sigma: float, height: float, lo: float, hi: float,
     """:func:`centroid` for one point: ``W`` and ``means`` are sequences of the active terms.
 
     ``W`` must hold positive degrees only, in ascending-mean order (``means`` likewise).
-    Returns NaN when ``W`` is empty.
+    Returns NaN when ``W`` is empty.  The same operations as :func:`centroid` on Python floats
+    (exp and log through numpy, whose kernels differ from the C library's), so the result
+    equals :func:`centroid`'s row bit for bit.
     """
     n = len(W)
     if n == 0:
         return math.nan
     product = implication == "product"
     log_h = math.log(height)
-    log_w = [math.log(w) for w in W]
+    log_w = np.log(np.array(W, dtype=float)).tolist()
     d = [0.0] * n if product else [sigma * math.sqrt(max(0.0, 2.0 * (log_h - lw)))
                                    for lw in log_w]
     left = [lo] * n
@@ -177,49 +187,57 @@ def centroid_one(W, means, sigma: float, height: float, lo: float, hi: float,
         for k in range(j + 1, n):
             mid = 0.5 * (mj + means[k])
             if product:
-                if means[k] > mj:
-                    s = mid + sigma * sigma * (log_w[j] - log_w[k]) / (means[k] - mj)
-                else:
-                    s = math.inf if wj >= W[k] else -math.inf
+                s = _INF if wj >= W[k] else -_INF
+                if means[k] != mj:
+                    t = mid + sigma * sigma * (log_w[j] - log_w[k]) / (means[k] - mj)
+                    if math.isfinite(t):
+                        s = t
             elif wj >= W[k]:
-                s = mj + d[k]
-                if s < mid:
-                    s = mid
+                s = max(mid, mj + d[k])
             else:
-                s = means[k] - d[j]
-                if s > mid:
-                    s = mid
+                s = min(mid, means[k] - d[j])
             if s < right[j]:
                 right[j] = s
             if s > left[k]:
                 left[k] = s
+    pieces = [_slot_pieces(left[j], right[j], means[j], d[j], sigma) for j in range(n)]
+    g = np.exp(np.array([z for p in pieces for z in p[0]], dtype=float)).tolist()
+    total_area = total_moment = 0.0
+    for j in range(n):
+        area, moment = _slot_integral_one(pieces[j], g[4 * j : 4 * j + 4], W[j], means[j],
+                                          sigma, height, product)
+        total_area += area
+        total_moment += moment
+    if total_area == 0.0:  # as numpy divides (the batched path): 0/0 NaN, x/0 inf
+        with np.errstate(all="ignore"):
+            return float(np.float64(total_moment) / total_area)
+    return total_moment / total_area
+
+
+def _slot_pieces(a: float, b: float, m: float, d: float, sigma: float):
+    """(exp arguments -z^2, z values, flags) of one slot, as :func:`_slot_integrals`."""
+    p_lo, p_hi = m - d, m + d
+    t1 = min(b, p_lo)
+    t2 = max(a, p_hi)
+    u, v = max(a, p_lo), min(b, p_hi)
     scale = 1.0 / (sigma * _SQRT2)
+    z = [(x - m) * scale for x in (a, t1, t2, b)]
+    return [-(zi * zi) for zi in z], z, (t1 > a, b > t2), (u, v)
+
+
+def _slot_integral_one(pieces, g, w, m, sigma, height, product):
+    """:func:`_slot_integrals` for one slot, on floats (``g``: exp of the 4 arguments)."""
+    _, (za, z1, z2, zb), (left_ok, right_ok), (u, v) = pieces
+    ga, g1, g2, gb = g
+    flat_ok = v - u > 0.0 and not product
     k_area = height * sigma * _SQRT_HALF_PI
     k_mom = height * sigma * sigma
-    erf_diff, exp_ = _erf_diff_one, math.exp
-    area = moment = 0.0
-    for j in range(n):
-        a, b = left[j], right[j]
-        if a >= b:
-            continue
-        w, mj, dj = W[j], means[j], d[j]
-        gain = w if product else 1.0
-        p_lo, p_hi = mj - dj, mj + dj
-        if a < p_lo:  # left tail [a, min(b, p_lo)]
-            t = b if b < p_lo else p_lo
-            za, zt = (a - mj) * scale, (t - mj) * scale
-            ta = gain * k_area * erf_diff(za, zt)
-            area += ta
-            moment += mj * ta + gain * k_mom * (exp_(-za * za) - exp_(-zt * zt))
-        if b > p_hi:  # right tail [max(a, p_hi), b]
-            t = a if a > p_hi else p_hi
-            zt, zb = (t - mj) * scale, (b - mj) * scale
-            tb = gain * k_area * erf_diff(zt, zb)
-            area += tb
-            moment += mj * tb + gain * k_mom * (exp_(-zt * zt) - exp_(-zb * zb))
-        u = a if a > p_lo else p_lo
-        v = b if b < p_hi else p_hi
-        if v > u and not product:
-            area += w * (v - u)
-            moment += w * (v - u) * 0.5 * (u + v)
-    return moment / area if area > 0.0 else math.nan
+    tail_area = ((_erf_diff_one(za, z1) if left_ok else 0.0)
+                 + (_erf_diff_one(z2, zb) if right_ok else 0.0))
+    tail_mom = ((ga - g1) if left_ok else 0.0) + ((g2 - gb) if right_ok else 0.0)
+    plateau_area = w * (v - u) if flat_ok else 0.0
+    plateau_mom = plateau_area * (0.5 * (u + v)) if flat_ok else 0.0
+    gain = w if product else 1.0
+    area = gain * k_area * tail_area + plateau_area
+    moment = gain * (m * k_area * tail_area + k_mom * tail_mom) + plateau_mom
+    return area, moment

@@ -23,20 +23,22 @@ import math
 import numpy as np
 
 from fuzzylang.exact import _erf_diff
-from fuzzylang.exact_pl import pack_indices
+from fuzzylang.exact_pl import ordered_sum, pack_indices
 
 _SQRT2 = math.sqrt(2.0)
 _SQRT_HALF_PI = math.sqrt(math.pi / 2.0)
 
 
-def _crossings(m, s, amp, level):
-    """Candidate switch points, float[P, N] (NaN where a root does not exist)."""
+def _crossings(m, s, amp, level, active):
+    """Candidate switch points, float[P, N] (NaN where a root does not exist or a spare slot
+    takes part, so that a row's points do not depend on the batch's largest active count)."""
     out = []
     inv = 1.0 / (2.0 * s * s)  # [A, N]
     A = m.shape[0]
     for j in range(A):
         for k in range(A):  # tail of j meets the plateau of k (k == j: its own edges)
             reach = s[j] * np.sqrt(2.0 * np.log(amp[j] / level[k]))
+            reach = np.where(active[j] & active[k], reach, np.nan)
             out += [m[j] - reach, m[j] + reach]
         for k in range(j + 1, A):  # two tails: qa y^2 + qb y + qc = 0
             qa = inv[j] - inv[k]
@@ -47,7 +49,8 @@ def _crossings(m, s, amp, level):
             with np.errstate(all="ignore"):
                 one = np.where(linear, -qc / qb, (-qb - root) / (2.0 * qa))
                 two = np.where(linear, np.nan, (-qb + root) / (2.0 * qa))
-            out += [one, two]
+            both = active[j] & active[k]
+            out += [np.where(both, one, np.nan), np.where(both, two, np.nan)]
     return np.stack(out)
 
 
@@ -70,6 +73,8 @@ def centroid(W, means, sigmas, heights, lo: float, hi: float, implication: str =
     Returns:
         float[N] centroid (output units); NaN where every degree is 0.
     """
+    from scipy.special import erfc
+
     W, index = pack_indices(np.asarray(W, dtype=float))
     m = np.asarray(means, dtype=float)[index]
     s = np.abs(np.asarray(sigmas, dtype=float))[index]
@@ -80,7 +85,7 @@ def centroid(W, means, sigmas, heights, lo: float, hi: float, implication: str =
     else:
         amp, level = np.where(active, h, 0.0), W
     with np.errstate(all="ignore"):
-        points = _crossings(m, s, amp, level)
+        points = _crossings(m, s, amp, level, active)
         n = W.shape[1]
         points = np.concatenate([points, np.full((1, n), lo), np.full((1, n), hi)])
         points = np.where(np.isfinite(points), np.clip(points, lo, hi), lo)
@@ -95,10 +100,10 @@ def centroid(W, means, sigmas, heights, lo: float, hi: float, implication: str =
         t_m, t_s, t_amp = (_pick(v, top) for v in (m, s, amp))
         scale = 1.0 / (t_s * _SQRT2)
         za, zb = (a - t_m) * scale, (b - t_m) * scale
-        tail_area = t_amp * t_s * _SQRT_HALF_PI * _erf_diff(za, zb)
+        tail_area = t_amp * t_s * _SQRT_HALF_PI * _erf_diff(za, zb, erfc)
         tail_mom = t_m * tail_area + t_amp * t_s * t_s * (np.exp(-za * za) - np.exp(-zb * zb))
         flat = t_level < t_tail  # the plateau is on top
         width = b - a
         area = np.where(width > 0.0, np.where(flat, t_level * width, tail_area), 0.0)
         moment = np.where(width > 0.0, np.where(flat, t_level * width * mid, tail_mom), 0.0)
-        return moment.sum(axis=1) / area.sum(axis=1)
+        return ordered_sum(moment) / ordered_sum(area)

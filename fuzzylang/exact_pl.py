@@ -44,6 +44,19 @@ def pack_indices(W: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return packed, index
 
 
+def ordered_sum(values: np.ndarray) -> np.ndarray:
+    """Row sums of ``values[N, M]``, column by column from +0.0 (float[N]).
+
+    numpy's ``sum`` adds pairwise in blocks whose grouping depends on the length and layout,
+    so a row padded with zeros (its batch has more active terms) or a single row could round
+    differently; here zeros anywhere leave a row's sum unchanged, bit for bit.
+    """
+    total = np.zeros(values.shape[0])
+    for i in range(values.shape[1]):
+        total = total + values[:, i]
+    return total
+
+
 def _lines(a, b, c, d, h, top):
     """(intercept, slope) of each term's rising edge, plateau and falling edge: [3, A, N]."""
     with np.errstate(all="ignore"):
@@ -55,10 +68,16 @@ def _lines(a, b, c, d, h, top):
 
 
 def _candidates(a, b, c, d, h, top, lo: float, hi: float) -> np.ndarray:
-    """Sorted candidate corners of the envelope, float[N, M], clipped to [lo, hi]."""
+    """Sorted candidate corners of the envelope, float[N, M], clipped to [lo, hi].
+
+    Points of spare slots (top 0) are put at ``lo``: they then only add empty intervals, so a
+    row's pieces do not depend on the batch's largest active count.
+    """
+    active = top > 0.0
     with np.errstate(all="ignore"):
         frac = top / h
-        own = [a, a + (b - a) * frac, d - (d - c) * frac, d]
+        own = [np.where(active, p, np.nan) for p in (a, a + (b - a) * frac, d - (d - c) * frac,
+                                                     d)]
         intercept, slope = _lines(a, b, c, d, h, top)
         crossings = []
         A = top.shape[0]
@@ -66,7 +85,8 @@ def _candidates(a, b, c, d, h, top, lo: float, hi: float) -> np.ndarray:
             for k in range(j + 1, A):
                 num = intercept[None, :, k] - intercept[:, None, j]  # [3, 3, N]
                 den = slope[:, None, j] - slope[None, :, k]
-                crossings.append((num / den).reshape(9, -1))
+                both = active[j] & active[k]
+                crossings.append(np.where(both, num / den, np.nan).reshape(9, -1))
     n = top.shape[1]
     points = np.concatenate([np.concatenate(own, axis=0)] + crossings
                             + [np.full((1, n), lo), np.full((1, n), hi)], axis=0)
@@ -107,11 +127,13 @@ def centroid(W: np.ndarray, corners: np.ndarray, heights: np.ndarray, lo: float,
     x = _candidates(a, b, c, d, h, top, lo, hi)
     x1, x2 = x[:, :-1], x[:, 1:]
     mid, half = 0.5 * (x1 + x2), 0.5 * (x2 - x1)
-    nodes = np.concatenate([mid - 2.0 * _GAUSS * half, mid + 2.0 * _GAUSS * half], axis=1)
-    mu = _envelope(nodes, a, b, c, d, h, top)
-    weight = np.concatenate([half, half], axis=1)
+    y1, y2 = mid - 2.0 * _GAUSS * half, mid + 2.0 * _GAUSS * half
+    mu1, mu2 = np.split(_envelope(np.concatenate([y1, y2], axis=1), a, b, c, d, h, top), 2,
+                        axis=1)
     with np.errstate(all="ignore"):
-        return (weight * nodes * mu).sum(axis=1) / (weight * mu).sum(axis=1)
+        area = half * mu1 + half * mu2
+        moment = half * y1 * mu1 + half * y2 * mu2
+        return ordered_sum(moment) / ordered_sum(area)
 
 
 #: output shapes this module integrates, with their corners as a trapezoid.

@@ -211,7 +211,9 @@ def run_block(block: CompiledBlock, state: State, n: int) -> None:
         masks = positive & (rank < limit)
     elif method == "proportional":
         with np.errstate(all="ignore"):
-            total = np.where(positive, degrees, 0.0).sum(axis=1, keepdims=True)
+            total = np.zeros((n, 1))  # rule by rule: a row's sum does not depend on the batch
+            for r in range(degrees.shape[1]):
+                total = total + np.where(positive[:, r : r + 1], degrees[:, r : r + 1], 0.0)
             degrees = degrees / total
         masks = positive
     else:

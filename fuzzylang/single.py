@@ -15,9 +15,16 @@ so systems of the common form run here instead:
   average/sum of constant and linear terms.
 
 :func:`plan` returns a callable ``x[n_in] -> float[n_out]`` or None when the system is outside
-that form; a NaN input defers to the vectorized engine.  The numbers equal the vectorized
-path's to rounding.  ``SinglePlan.pure`` tells whether a call touches numpy at all (the
-engine then also runs batches of a few rows here).
+that form; for a row it cannot take (a NaN input) a call returns None and the engine runs
+the vectorized path.  The numbers equal the vectorized path's bit for bit: every step repeats
+the vectorized operations on floats in the same order (memberships, t-norms in the
+antecedent's order, aggregation in rule order, weighted sums in term order), and whatever
+needs a transcendental function the C library computes differently from numpy (gaussian,
+bell and sigmoid memberships, exp and log in the closed-form centroid) goes through numpy.
+``SinglePlan.pure`` tells whether a call touches numpy at all (the engine then also runs
+batches of a few rows here).
+
+This module reads the compiled plans (``fuzzylang.plans``) and never the engine.
 """
 
 from __future__ import annotations
@@ -30,6 +37,7 @@ import numpy as np
 
 from fuzzylang import defuzz, exact, exact_gauss, exact_pl, model, terms
 from fuzzylang.operators import TNORMS
+from fuzzylang.plans import FALLBACK_RESOLUTION
 
 _INF = math.inf
 
@@ -50,19 +58,6 @@ def _trapezoid(x, a, b, c, d):
     return (x - a) / (b - a) if x < b else (d - x) / (d - c)
 
 
-def _gaussian(x, mean, sigma):
-    return math.exp(-((x - mean) ** 2) / (2.0 * sigma * sigma))
-
-
-def _bell(x, center, width, slope):
-    return 1.0 / (1.0 + abs((x - center) / width) ** (2.0 * slope))
-
-
-def _sigmoid(x, inflection, slope):
-    z = -slope * (x - inflection)
-    return 0.0 if z > 700.0 else 1.0 / (1.0 + math.exp(z))
-
-
 def _rectangle(x, start, end):
     return 1.0 if min(start, end) <= x <= max(start, end) else 0.0
 
@@ -75,23 +70,21 @@ def _ramp(x, start, end):
     return 0.0 if x >= start else 1.0 if x <= end else (start - x) / (start - end)
 
 
-#: shape -> scalar membership f(x, *params) (height not applied).
+#: shape -> scalar membership f(x, *params) (height not applied): the shapes whose numpy
+#: formula uses only correctly rounded operations, written out on floats.
 SCALAR_SHAPES = {
     "triangle": _triangle,
     "trapezoid": _trapezoid,
-    "gaussian": _gaussian,
-    "bell": _bell,
-    "sigmoid": _sigmoid,
     "rectangle": _rectangle,
     "ramp": _ramp,
 }
 _T = {"min": min, "product": lambda a, b: a * b}
 _S = {"max": max, "probabilistic_sum": lambda a, b: a + b - a * b,
       "unbounded_sum": lambda a, b: a + b}
-_HEDGE = {
+_HEDGE = {  # the operations of fuzzylang.operators, in the same order
     "very": lambda x: x * x,
     "somewhat": math.sqrt,
-    "extremely": lambda x: 2.0 * x * x if x <= 0.5 else 1.0 - 2.0 * (1.0 - x) ** 2,
+    "extremely": lambda x: 2.0 * (x * x) if x <= 0.5 else 1.0 - 2.0 * ((1.0 - x) * (1.0 - x)),
     "seldom": lambda x: math.sqrt(0.5 * x) if x <= 0.5 else 1.0 - math.sqrt(0.5 * (1.0 - x)),
     "not": lambda x: 1.0 - x,
     "any": lambda x: 1.0,
@@ -143,13 +136,17 @@ def _hedge(hedges, d):
     return d
 
 
-def _conjuncts(expr):
-    """The propositions of an and-only tree, or None."""
+def _conjuncts(expr, left_deep: bool = False):
+    """The propositions of an and-only tree, left to right, or None.
+
+    ``left_deep``: only ``((a and b) and c) ...`` trees, whose vectorized evaluation is the
+    left-to-right fold (needed when the conjunction does not round the same in any order).
+    """
     if isinstance(expr, model.Is):
         return [expr]
-    if expr.op != "and":
+    if expr.op != "and" or (left_deep and not isinstance(expr.right, model.Is)):
         return None
-    left, right = _conjuncts(expr.left), _conjuncts(expr.right)
+    left, right = _conjuncts(expr.left, left_deep), _conjuncts(expr.right, left_deep)
     return None if left is None or right is None else left + right
 
 
@@ -176,12 +173,10 @@ def _closure(expr, in_index, term_index, block):
 class SinglePlan:
     """Callable single-point evaluator (see the module docstring)."""
 
-    def __init__(self, compiled):
-        system = compiled.system
-        self.compiled = compiled
+    def __init__(self, system: model.System, inputs, outputs):
         self.n_in = len(system.inputs)
         self.inputs = []
-        for p in compiled.inputs:
+        for p in inputs:
             fns = []
             for t in p.terms:
                 fns.append((*_support(t.shape, t.params), _scalar_shape(t.shape), t.params,
@@ -193,15 +188,17 @@ class SinglePlan:
         out_index = {v.name: i for i, v in enumerate(system.outputs)}
         self.table: dict[tuple, list] = {}
         self.others: list = []
+        order = itertools.count()  # rule index over all blocks: the vectorized firing order
         for block in system.blocks:
             if block.activation != "general":
                 raise _Unsupported
             for rule in block.rules:
+                index = next(order)
                 cons = tuple(
                     (out_index[c.variable], out_terms[out_index[c.variable]][c.term], c.hedges)
                     for c in rule.consequents
                 )
-                props = _conjuncts(rule.antecedent)
+                props = _conjuncts(rule.antecedent, left_deep=block.conjunction != "min")
                 vars_ = [p.variable for p in props] if props is not None else []
                 table_ok = (
                     props is not None
@@ -214,24 +211,32 @@ class SinglePlan:
                     for p in props:
                         v = in_index[p.variable]
                         key[v] = term_index[v][p.term]
-                    used = tuple(v for v in range(self.n_in) if key[v] >= 0)
-                    if not used:
-                        raise _Unsupported
-                    entry = (_T[block.conjunction], rule.weight, cons, used)
+                    used = tuple(in_index[p.variable] for p in props)  # the antecedent's order
+                    entry = (_T[block.conjunction], rule.weight, cons, used, index)
                     self.table.setdefault(tuple(key), []).append(entry)
                 else:
                     fn = _closure(rule.antecedent, in_index, term_index, block)
-                    self.others.append((fn, rule.weight, cons))
-        self.outputs = [self._output(p) for p in compiled.outputs]
+                    self.others.append((fn, rule.weight, cons, index))
+        concluded = [sorted({t for _, _, cs, *_ in self._rules() for o2, t, _ in cs if o2 == o})
+                     for o in range(len(outputs))]
+        self.outputs = [self._output(p, concluded[o]) for o, p in enumerate(outputs)]
         #: True when no step calls numpy (then a few rows are cheaper here than vectorized)
-        self.pure = all(t.shape in SCALAR_SHAPES for p in compiled.inputs for t in p.terms) and all(
+        self.pure = all(t.shape in SCALAR_SHAPES for p in inputs for t in p.terms) and all(
             spec[0] in ("exact", "weighted") for spec in self.outputs)
         # inputs some rule leaves out need the "any term" wildcard (-1) in the combinations
         self.wildcard = [any(key[v] < 0 for key in self.table) for v in range(self.n_in)]
         self.windows = [_window(fns) for _, _, _, fns in self.inputs]
 
+    def _rules(self):
+        """Every compiled rule entry (table and closures)."""
+        for entries in self.table.values():
+            for tnorm, weight, cons, _, index in entries:
+                yield tnorm, weight, cons, index
+        for fn, weight, cons, index in self.others:
+            yield fn, weight, cons, index
+
     @staticmethod
-    def _output(plan):
+    def _output(plan, concluded):
         var = plan.var
         if plan.closed_form is not None and plan.closed_form[0] == "gaussian":
             _, order, means, sigma, height, implication = plan.closed_form
@@ -240,7 +245,7 @@ class SinglePlan:
         if plan.closed_form is not None:  # one-row numpy closed forms
             return (plan.closed_form[0], plan.closed_form[1:], len(plan.terms), var)
         if var.defuzzifier in defuzz.INTEGRAL:
-            return SinglePlan._grid_output(plan)
+            return SinglePlan._grid_output(plan, concluded)
         if var.defuzzifier in ("weighted_average", "weighted_sum") and not plan.tsukamoto:
             agg = var.aggregation or "unbounded_sum"
             if agg not in _S or any(t.shape not in ("constant", "linear") for t in plan.terms):
@@ -249,10 +254,8 @@ class SinglePlan:
         raise _Unsupported
 
     @staticmethod
-    def _grid_output(plan):
+    def _grid_output(plan, concluded):
         """Integral defuzzifier on the grid, max aggregation, one implication: numpy on R points."""
-        from fuzzylang.engine import FALLBACK_RESOLUTION
-
         var = plan.var
         implications = set(plan.implications)
         shapes_ok = all(t.shape in terms.MEMBERSHIP for t in plan.terms)
@@ -261,15 +264,14 @@ class SinglePlan:
         x = defuzz.midpoints(var.lo, var.hi, plan.resolution or FALLBACK_RESOLUTION)
         G = np.array([t.fn(x, {}) for t in plan.terms])  # [K, R], heights applied
         tnorm = TNORMS[implications.pop()]
-        return ("grid", x, G, tnorm, defuzz.INTEGRAL[var.defuzzifier], var)
+        return ("grid", x, G, tnorm, defuzz.INTEGRAL[var.defuzzifier], concluded, var)
 
-    def __call__(self, x) -> np.ndarray:
+    def __call__(self, x) -> np.ndarray | None:
+        """Outputs float[n_out] for inputs x[n_in]; None for a row the vectorized path takes."""
         xs = x.tolist() if isinstance(x, np.ndarray) else [float(v) for v in x]
         bad = len(xs) != self.n_in or any(v != v for v in xs)
         if bad or (xs and not isinstance(xs[0], float)):
-            from fuzzylang.engine import _run
-
-            return _run(self.compiled, np.asarray(x, dtype=float).reshape(1, -1))[0]
+            return None
         need_all = bool(self.others)
         mu, active, values = [], [], []
         for i, (lo, hi, lock, fns) in enumerate(self.inputs):
@@ -294,24 +296,25 @@ class SinglePlan:
             active.append(found)
             if need_all:
                 mu.append([h * f(v, *p) for _, _, f, p, h in fns])
-        fired = []  # (degree, consequents)
+        fired = []  # (rule index, degree, consequents)
         get = self.table.get
         for key in itertools.product(*active):
             entries = get(key)
             if entries:
-                for tnorm, weight, cons, used in entries:
+                for tnorm, weight, cons, used, index in entries:
                     d = active[used[0]][key[used[0]]]
                     for v in used[1:]:
                         d = tnorm(d, active[v][key[v]])
-                    fired.append((weight * d, cons))
-        for fn, weight, cons in self.others:
-            fired.append((weight * fn(mu), cons))
+                    fired.append((index, weight * d, cons))
+        for fn, weight, cons, index in self.others:
+            fired.append((index, weight * fn(mu), cons))
+        fired.sort(key=_first)  # aggregate in rule order, as the vectorized path does
         return self._defuzzify(fired, values)
 
     def _defuzzify(self, fired, xs) -> np.ndarray:
         groups = [dict() for _ in self.outputs]
         aggs = [o[1] if o[0] == "weighted" else max for o in self.outputs]
-        for degree, cons in fired:
+        for _, degree, cons in fired:
             for o, t, hedges in cons:
                 d = _hedge(hedges, degree) if hedges else degree
                 if not 0.0 <= d < _INF:  # NaN, inf or negative: fuzzylite's rule
@@ -344,17 +347,16 @@ class SinglePlan:
             else:
                 means, sigmas, heights, implication = args
                 value = float(fn(W, means, sigmas, heights, var.lo, var.hi, implication)[0])
-        elif kind == "grid":
-            _, x, G, tnorm, defuzzify, _ = spec
+        elif kind == "grid":  # every concluded term, in term order, as the vectorized path
+            _, x, G, tnorm, defuzzify, concluded, _ = spec
             mu = np.zeros_like(x)
-            for t, w in group.items():
-                if w > 0.0:
-                    np.maximum(mu, tnorm(w, G[t]), out=mu)
+            for t in concluded:
+                mu = np.maximum(mu, tnorm(group.get(t, 0.0), G[t]))
             value = float(defuzzify(x, mu[None, :])[0])
         else:
             _, _, terms, _ = spec
             num = den = 0.0
-            for t, w in group.items():
+            for t, w in sorted(group.items()):  # term order, as the vectorized path
                 shape, params = terms[t]
                 if shape == "constant":
                     z = params[0]
@@ -373,9 +375,14 @@ class SinglePlan:
         return value
 
 
-def plan(compiled) -> SinglePlan | None:
-    """A single-point evaluator for ``compiled``, or None if the system needs the full engine."""
+def _first(item):
+    return item[0]
+
+
+def plan(system: model.System, inputs, outputs) -> SinglePlan | None:
+    """A single-point evaluator for a system's compiled input and output plans
+    (``fuzzylang.plans``), or None if the system needs the vectorized engine."""
     try:
-        return SinglePlan(compiled)
+        return SinglePlan(system, inputs, outputs)
     except (_Unsupported, KeyError):
         return None

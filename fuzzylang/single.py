@@ -78,8 +78,20 @@ SCALAR_SHAPES = {
     "rectangle": _rectangle,
     "ramp": _ramp,
 }
-_T = {"min": min, "product": lambda a, b: a * b}
-_S = {"max": max, "probabilistic_sum": lambda a, b: a + b - a * b,
+
+
+def _fmin(a: float, b: float) -> float:
+    """``np.minimum`` on floats: NaN propagates, a tie gives ``b`` (Python's min drops NaN)."""
+    return a if a < b or a != a else b
+
+
+def _fmax(a: float, b: float) -> float:
+    """``np.maximum`` on floats: NaN propagates, a tie gives ``b``."""
+    return a if a > b or a != a else b
+
+
+_T = {"min": _fmin, "product": lambda a, b: a * b}
+_S = {"max": _fmax, "probabilistic_sum": lambda a, b: a + b - a * b,
       "unbounded_sum": lambda a, b: a + b}
 _HEDGE = {  # the operations of fuzzylang.operators, in the same order
     "very": lambda x: x * x,
@@ -313,7 +325,7 @@ class SinglePlan:
 
     def _defuzzify(self, fired, xs) -> np.ndarray:
         groups = [dict() for _ in self.outputs]
-        aggs = [o[1] if o[0] == "weighted" else max for o in self.outputs]
+        aggs = [o[1] if o[0] == "weighted" else _fmax for o in self.outputs]
         for _, degree, cons in fired:
             for o, t, hedges in cons:
                 d = _hedge(hedges, degree) if hedges else degree
@@ -321,7 +333,7 @@ class SinglePlan:
                     d = _finite_degree(d)
                 g = groups[o]
                 prev = g.get(t)
-                g[t] = d if prev is None else aggs[o](prev, d)
+                g[t] = aggs[o](0.0 if prev is None else prev, d)  # from 0, as vectorized
         y = np.empty(len(self.outputs))
         for o, spec in enumerate(self.outputs):
             y[o] = self._finish(spec, groups[o], xs)

@@ -145,20 +145,38 @@ def build_topology(
 
 
 def _depth_order(leaders: np.ndarray) -> list[int]:
-    """Vehicle indices, group leader first, each after its own leader (``ValueError`` on cycles)."""
+    """Vehicle indices, group leader first, each after its own leader (``ValueError`` on cycles).
+
+    Breadth first: the vehicles one link from the group leader, then two links, ..., each
+    level in index order.  Linear in the number of vehicles (a children list per vehicle,
+    then one pass per level and one bucketing pass).
+    """
     n = leaders.size
+    lead = [int(v) for v in leaders.tolist()]
+    for k, leader in enumerate(lead):
+        if not -1 <= leader < n or leader == k:
+            raise ValueError(f"vehicle {k}: leader {leader} is not another vehicle")
+    if -1 not in lead:
+        raise ValueError("no vehicle has leader -1 (the group leader)")
+    root = lead.index(-1)
+    children: list[list[int]] = [[] for _ in range(n)]
+    for k, leader in enumerate(lead):
+        if leader >= 0:
+            children[leader].append(k)
+    depth = [-1] * n
+    depth[root] = 0
+    level, levels = [root], 1
+    while level:
+        level = [c for p in level for c in children[p]]
+        for c in level:
+            depth[c] = levels
+        levels += bool(level)
+    if min(depth) < 0:
+        raise ValueError("the leaders do not form a tree (a cycle or a detached vehicle)")
+    buckets: list[list[int]] = [[] for _ in range(levels)]
     for k in range(n):
-        if not -1 <= leaders[k] < n or leaders[k] == k:
-            raise ValueError(f"vehicle {k}: leader {int(leaders[k])} is not another vehicle")
-    order = [int(np.flatnonzero(leaders < 0)[0])]
-    placed = set(order)
-    while len(order) < n:
-        ready = [k for k in range(n) if k not in placed and int(leaders[k]) in placed]
-        if not ready:
-            raise ValueError("the leaders do not form a tree (a cycle or a detached vehicle)")
-        order.extend(ready)
-        placed.update(ready)
-    return order
+        buckets[depth[k]].append(k)
+    return [k for bucket in buckets for k in bucket]
 
 
 # --- centralized mode (eq. 3.1-3.5) -------------------------------------------------------------

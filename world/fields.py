@@ -224,6 +224,12 @@ class Field:
         shape, (_, fx, fy) = self._query(x, y, 1)
         return np.stack(unit_normal(fx, fy), axis=-1).reshape(*shape, 3)
 
+    def height_grid(self, xs, ys) -> np.ndarray:
+        """float[Nx, Ny]: :meth:`height` on the grid ``xs[Nx] x ys[Ny]`` (ft), bit for bit as
+        on its meshgrid (``indexing="ij"``), in a few passes."""
+        return spline.evaluate_grid(self._coef, np.ravel(xs), np.ravel(ys), self._hx, self._hy,
+                                    self._ncx, self._ncy)
+
     def contains(self, x, y) -> np.ndarray:
         """bool[...]: True where (x, y) lies inside the field (edges included)."""
         x = np.asarray(x, dtype=np.float64)
@@ -274,20 +280,21 @@ def spline_extremes(field: Field, *, samples_per_cell: int = 24, candidates: int
 
     Dense sampling, then a vectorized shrinking-grid search around the best few samples of
     each sign (a 9 x 9 local grid clipped to the field, halved ``levels`` times), so interior
-    and edge extremes are found alike.  numpy only.
+    and edge extremes are found alike.  numpy only, linear in the number of cells: the dense
+    samples are a tensor grid (:meth:`Field.height_grid`) and the best few are selected, not
+    sorted (:func:`_smallest`, the same samples as a stable sort would give).
     """
     nx, ny = field.spec.shape
     (x0, x1), (y0, y1) = field.x_range, field.y_range
-    gx, gy = np.meshgrid(np.linspace(x0, x1, (nx - 1) * samples_per_cell + 1),
-                         np.linspace(y0, y1, (ny - 1) * samples_per_cell + 1), indexing="ij")
-    gx, gy = gx.ravel(), gy.ravel()
-    z = field.height(gx, gy)
+    xs = np.linspace(x0, x1, (nx - 1) * samples_per_cell + 1)
+    ys = np.linspace(y0, y1, (ny - 1) * samples_per_cell + 1)
+    z = field.height_grid(xs, ys).ravel()  # sample k at (xs[k // len(ys)], ys[k % len(ys)])
     offsets = np.linspace(-1.0, 1.0, 9)
     ox, oy = (o.ravel() for o in np.meshgrid(offsets, offsets, indexing="ij"))
     result = []
     for sign in (1.0, -1.0):
-        best = np.argsort(sign * z, kind="stable")[:candidates]
-        px, py = gx[best], gy[best]
+        best = _smallest(sign * z, candidates)
+        px, py = xs[best // ys.size], ys[best % ys.size]
         half_x, half_y = (x1 - x0) / (nx - 1) / samples_per_cell, (y1 - y0) / (ny - 1) / (
             samples_per_cell)
         for _ in range(levels):
@@ -300,6 +307,18 @@ def spline_extremes(field: Field, *, samples_per_cell: int = 24, candidates: int
         values = np.concatenate([sign * field.height(px, py), sign * z[best]])
         result.append(sign * float(values.min()))
     return result[0], result[1]
+
+
+def _smallest(v: np.ndarray, k: int) -> np.ndarray:
+    """Indices of the ``k`` smallest values of ``v`` in the order of a stable sort (ties by
+    index), i.e. ``np.argsort(v, kind="stable")[:k]``, in linear time (no NaN in ``v``)."""
+    if v.size <= k:
+        return np.argsort(v, kind="stable")
+    kth = v[np.argpartition(v, k - 1)[k - 1]]  # the k-th smallest value
+    below = np.flatnonzero(v < kth)
+    tied = np.flatnonzero(v == kth)[: k - below.size]
+    chosen = np.concatenate([below, tied])
+    return chosen[np.lexsort((chosen, v[chosen]))]
 
 
 def random_terrain_spec(

@@ -147,3 +147,43 @@ def evaluate(
     f_ts = bs[1] + t * (2.0 * bs[2] + t * (3.0 * bs[3]))
     f_ss = bss[0] + t * (bss[1] + t * (bss[2] + t * bss[3]))
     return f, fx, fy, f_tt / (hx * hx), f_ts / (hx * hy), f_ss / (hy * hy)
+
+
+#: Points per block in :func:`evaluate_grid` (a few hundred kB per temporary array).
+_GRID_BLOCK = 1 << 15
+
+
+def axis_coordinates(v: np.ndarray, h: float, nc: int) -> tuple[np.ndarray, np.ndarray]:
+    """Cell index and local coordinate along one axis: :func:`cell_coordinates` per axis.
+
+    Returns (index int[N], local float[N]), the same numbers :func:`cell_coordinates` gives
+    for that axis.
+    """
+    g = v / h
+    i = np.minimum(np.fmax(g, 0.0), nc - 1).astype(np.intp)
+    return i, g - i
+
+
+def evaluate_grid(
+    coef: np.ndarray, x: np.ndarray, y: np.ndarray, hx: float, hy: float, ncx: int, ncy: int,
+) -> np.ndarray:
+    """Spline values on the tensor grid ``x[Nx] x y[Ny]``: float[Nx, Ny], ``[i, j]`` at
+    ``(x[i], y[j])``.
+
+    Bit-identical to :func:`evaluate` (order 0) on the meshgrid of the same points: the same
+    operations per point, but the inner Horner polynomial in ``s`` depends on the cell column
+    and ``y`` only, so it is computed once per (cell column, y) and shared by every ``x``:
+    about 5 array passes over the grid instead of 30, and no [16, Nx Ny] gather.
+    """
+    ix, t = axis_coordinates(np.asarray(x, dtype=np.float64), hx, ncx)
+    iy, s = axis_coordinates(np.asarray(y, dtype=np.float64), hy, ncy)
+    cols = np.arange(ncx)[:, None] * ncy + iy[None, :]  # [ncx, Ny] cell of each column, y
+    a = coef[:, cols]  # [16, ncx, Ny]
+    b = [a[4 * i] + s * (a[4 * i + 1] + s * (a[4 * i + 2] + s * a[4 * i + 3])) for i in range(4)]
+    out = np.empty((ix.size, iy.size))
+    step = max(1, _GRID_BLOCK // max(1, iy.size))  # rows of x per block: cache-sized passes
+    for start in range(0, ix.size, step):
+        rows = slice(start, start + step)
+        c, tc = ix[rows], t[rows, None]  # each x's own cell column
+        out[rows] = b[0][c] + tc * (b[1][c] + tc * (b[2][c] + tc * b[3][c]))
+    return out

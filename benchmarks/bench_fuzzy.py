@@ -18,6 +18,11 @@ on the same inputs, varied per call:
 Accuracy is the max |difference| from a 10^5-division midpoint-rule reference (uucv's grid
 path at resolution 100,000, itself checked against fuzzylite in tests/fuzzylang/test_engine.py).
 Timings are the best of a few repeats; ratios are against the naive baseline of the same run.
+
+``--against REV`` instead compares uucv's own numbers with those of another revision of this
+repository (``git archive REV``), both measured in the same run, alternating, in fresh
+interpreters: batched throughput, single-point latency, and the share of rows where the
+batched result differs from ``infer_one`` in any bit.
 """
 
 from __future__ import annotations
@@ -202,6 +207,74 @@ def simpful_sim(system: M.System):
     return call
 
 
+# --- against another revision ------------------------------------------------------------------
+
+_AGAINST_CHILD = r"""
+import json, sys, time
+sys.path.insert(0, sys.argv[1])  # this tree's packages, not the installed ones
+import numpy as np
+import fuzzylang
+from fuzzylang import engine
+
+compiled = engine.compile(fuzzylang.load(sys.argv[2]))
+rng = np.random.default_rng(3)
+x = np.column_stack([rng.uniform(v.lo, v.hi, 10_000) for v in compiled.system.inputs])
+
+
+def best(fn, repeats):
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+rows = list(x[:2000])
+batch = engine.infer(compiled, x)
+one = np.array([engine.infer_one(compiled, row) for row in rows])
+differ = np.mean((batch[:2000].view(np.int64) != one.view(np.int64)).any(axis=1))
+print(json.dumps({
+    "module": fuzzylang.__file__,
+    "batch": {n: n / best(lambda n=n: engine.infer(compiled, x[:n]), 5)
+              for n in (100, 1000, 10_000)},
+    "single_us": best(lambda: [engine.infer_one(compiled, r) for r in rows], 3) / 2000 * 1e6,
+    "differ": float(differ),
+}))
+"""
+
+
+def against(rev: str, rounds: int) -> int:
+    """Print uucv's numbers at ``rev`` and in the working tree, measured alternately."""
+    archive = subprocess.run(["git", "-C", str(ROOT), "archive", rev], capture_output=True,
+                             check=True).stdout
+    with tempfile.TemporaryDirectory() as tmp:
+        subprocess.run(["tar", "-x", "-C", tmp], input=archive, check=True)
+        trees = {rev: tmp, "working tree": str(ROOT)}
+        runs: dict[str, list[dict]] = {name: [] for name in trees}
+        for _ in range(rounds):
+            for name, tree in trees.items():
+                out = subprocess.run([sys.executable, "-c", _AGAINST_CHILD, tree, str(RULES)],
+                                     check=True, capture_output=True, text=True, timeout=600)
+                runs[name].append(json.loads(out.stdout))
+    sizes = list(runs[rev][0]["batch"])
+    print("| uucv | " + " | ".join(f"batch {int(n):,} (inferences/s)" for n in sizes)
+          + " | single call (us) | rows where infer != infer_one |")
+    print("|---|" + "---:|" * (len(sizes) + 2))
+    best = {}
+    for name, results in runs.items():
+        tp = {n: max(r["batch"][n] for r in results) for n in sizes}
+        single = min(r["single_us"] for r in results)
+        best[name] = (tp, single)
+        print(f"| {name} | " + " | ".join(f"{tp[n]:,.0f}" for n in sizes)
+              + f" | {single:.1f} | {100 * results[0]['differ']:.1f} % |")
+    (tp0, s0), (tp1, s1) = best[rev], best["working tree"]
+    print(f"| ratio working tree / {rev} | " + " | ".join(f"{tp1[n] / tp0[n]:.2f}x"
+                                                        for n in sizes)
+          + f" | {s1 / s0:.2f}x | |")
+    return 0
+
+
 # --- the run ------------------------------------------------------------------------------------
 
 
@@ -209,10 +282,14 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer samples (about 20 s)")
     parser.add_argument("--pin", action="store_true", help="pin the run to one CPU")
+    parser.add_argument("--against", metavar="REV", help="compare uucv with git revision REV")
+    parser.add_argument("--rounds", type=int, default=3, help="alternations for --against")
     args = parser.parse_args(argv)
     if args.pin and hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
     print(f"load average before the run: {os.getloadavg()[0]:.2f}", file=sys.stderr)
+    if args.against:
+        return against(args.against, args.rounds)
     q = args.quick
     system = fuzzylang.load(RULES)
     compiled = engine.compile(system)

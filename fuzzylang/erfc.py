@@ -36,16 +36,7 @@ _MAXLOG = 7.09782712893383996843e2  # ln(largest double)
 
 
 # Horner's rule written out (highest power first; a loop costs 3x more per call).
-
-
-def _p(x: float, c=_P) -> float:
-    acc = (((c[0] * x + c[1]) * x + c[2]) * x + c[3]) * x + c[4]
-    return (((acc * x + c[5]) * x + c[6]) * x + c[7]) * x + c[8]
-
-
-def _q(x: float, c=_Q) -> float:
-    acc = (((x + c[0]) * x + c[1]) * x + c[2]) * x + c[3]
-    return (((acc * x + c[4]) * x + c[5]) * x + c[6]) * x + c[7]
+# P and Q are written out in erfc_float.
 
 
 def _r(x: float, c=_R) -> float:
@@ -76,19 +67,31 @@ def erf_float(x: float) -> float:
     return x * _t(z) / _u(z)
 
 
-def erfc_float(a: float) -> float:
-    """erfc(a) = 1 - erf(a) (dimensionless), equal to ``scipy.special.erfc(a)`` bit for bit."""
+def erfc_float(a: float, P=_P, Q=_Q, T=_T, U=_U) -> float:
+    """erfc(a) = 1 - erf(a) (dimensionless), equal to ``scipy.special.erfc(a)`` bit for bit.
+
+    The branches of :func:`erf_float` and the polynomials are written out here: the
+    single-point centroid calls this a few times per inference.
+    """
     if a != a:
         return a
     x = -a if a < 0.0 else a
-    if x < 1.0:
-        return 1.0 - erf_float(a)
+    if x < 1.0:  # 1 - erf(a), erf(a) = x T(x^2) / U(x^2), odd
+        z = x * x
+        t = (((T[0] * z + T[1]) * z + T[2]) * z + T[3]) * z + T[4]
+        u = ((((z + U[0]) * z + U[1]) * z + U[2]) * z + U[3]) * z + U[4]
+        e = x * t / u
+        return 1.0 - (-e if a < 0.0 else e)
     z = -a * a
     if z < -_MAXLOG:
         return 2.0 if a < 0.0 else 0.0
     z = math.exp(z)
     if x < 8.0:
-        y = (z * _p(x)) / _q(x)
+        p = (((P[0] * x + P[1]) * x + P[2]) * x + P[3]) * x + P[4]
+        p = (((p * x + P[5]) * x + P[6]) * x + P[7]) * x + P[8]
+        q = (((x + Q[0]) * x + Q[1]) * x + Q[2]) * x + Q[3]
+        q = (((q * x + Q[4]) * x + Q[5]) * x + Q[6]) * x + Q[7]
+        y = (z * p) / q
     else:
         y = (z * _r(x)) / _s(x)
     if a < 0.0:

@@ -177,7 +177,7 @@ def centroid_one(W, means, sigma: float, height: float, lo: float, hi: float,
         return math.nan
     product = implication == "product"
     log_h = math.log(height)
-    log_w = np.log(np.array(W, dtype=float)).tolist()
+    log_w = np.log(W).tolist()  # numpy's log, as the vectorized path (not math.log)
     d = [0.0] * n if product else [sigma * math.sqrt(max(0.0, 2.0 * (log_h - lw)))
                                    for lw in log_w]
     left = [lo] * n
@@ -201,7 +201,7 @@ def centroid_one(W, means, sigma: float, height: float, lo: float, hi: float,
             if s > left[k]:
                 left[k] = s
     pieces = [_slot_pieces(left[j], right[j], means[j], d[j], sigma) for j in range(n)]
-    g = np.exp(np.array([z for p in pieces for z in p[0]], dtype=float)).tolist()
+    g = np.exp([z for p in pieces for z in p[0]]).tolist()  # numpy's exp, as vectorized
     total_area = total_moment = 0.0
     for j in range(n):
         area, moment = _slot_integral_one(pieces[j], g[4 * j : 4 * j + 4], W[j], means[j],

@@ -169,8 +169,9 @@ def centroid_one(W, means, sigma: float, height: float, lo: float, hi: float,
 
     ``W`` must hold positive degrees only, in ascending-mean order (``means`` likewise).
     Returns NaN when ``W`` is empty.  The same operations as :func:`centroid` on Python floats
-    (exp and log through numpy, whose kernels differ from the C library's), so the result
-    equals :func:`centroid`'s row bit for bit.
+    (exp and log through numpy, whose kernels differ from the C library's; minima and maxima
+    as numpy's, which keep the second operand on a tie), so the result equals
+    :func:`centroid`'s row bit for bit.
     """
     n = len(W)
     if n == 0:
@@ -178,7 +179,7 @@ def centroid_one(W, means, sigma: float, height: float, lo: float, hi: float,
     product = implication == "product"
     log_h = math.log(height)
     log_w = np.log(W).tolist()  # numpy's log, as the vectorized path (not math.log)
-    d = [0.0] * n if product else [sigma * math.sqrt(max(0.0, 2.0 * (log_h - lw)))
+    d = [0.0] * n if product else [sigma * math.sqrt(_max(0.0, 2.0 * (log_h - lw)))
                                    for lw in log_w]
     left = [lo] * n
     right = [hi] * n
@@ -193,51 +194,47 @@ def centroid_one(W, means, sigma: float, height: float, lo: float, hi: float,
                     if math.isfinite(t):
                         s = t
             elif wj >= W[k]:
-                s = max(mid, mj + d[k])
+                s = _max(mid, mj + d[k])
             else:
-                s = min(mid, means[k] - d[j])
-            if s < right[j]:
-                right[j] = s
-            if s > left[k]:
-                left[k] = s
-    pieces = [_slot_pieces(left[j], right[j], means[j], d[j], sigma) for j in range(n)]
-    g = np.exp([z for p in pieces for z in p[0]]).tolist()  # numpy's exp, as vectorized
+                s = _min(mid, means[k] - d[j])
+            right[j] = _min(right[j], s)
+            left[k] = _max(left[k], s)
+    scale = 1.0 / (sigma * _SQRT2)
+    pieces, args = [], []
+    for j in range(n):  # as _slot_integrals, slot by slot
+        a, b, m, dj = left[j], right[j], means[j], d[j]
+        p_lo, p_hi = m - dj, m + dj
+        t1, t2 = _min(b, p_lo), _max(a, p_hi)
+        z = ((a - m) * scale, (t1 - m) * scale, (t2 - m) * scale, (b - m) * scale)
+        pieces.append((z, t1 > a, b > t2, _max(a, p_lo), _min(b, p_hi)))
+        args += [-(zi * zi) for zi in z]
+    g = np.exp(args).tolist()  # numpy's exp, as the vectorized path
+    k_area = height * sigma * _SQRT_HALF_PI
+    k_mom = height * sigma * sigma
     total_area = total_moment = 0.0
-    for j in range(n):
-        area, moment = _slot_integral_one(pieces[j], g[4 * j : 4 * j + 4], W[j], means[j],
-                                          sigma, height, product)
-        total_area += area
-        total_moment += moment
+    for j, ((za, z1, z2, zb), left_ok, right_ok, u, v) in enumerate(pieces):
+        ga, g1, g2, gb = g[4 * j : 4 * j + 4]
+        w, m = W[j], means[j]
+        flat_ok = v - u > 0.0 and not product
+        tail_area = ((_erf_diff_one(za, z1) if left_ok else 0.0)
+                     + (_erf_diff_one(z2, zb) if right_ok else 0.0))
+        tail_mom = ((ga - g1) if left_ok else 0.0) + ((g2 - gb) if right_ok else 0.0)
+        plateau_area = w * (v - u) if flat_ok else 0.0
+        plateau_mom = plateau_area * (0.5 * (u + v)) if flat_ok else 0.0
+        gain = w if product else 1.0
+        total_area += gain * k_area * tail_area + plateau_area
+        total_moment += gain * (m * k_area * tail_area + k_mom * tail_mom) + plateau_mom
     if total_area == 0.0:  # as numpy divides (the batched path): 0/0 NaN, x/0 inf
         with np.errstate(all="ignore"):
             return float(np.float64(total_moment) / total_area)
     return total_moment / total_area
 
 
-def _slot_pieces(a: float, b: float, m: float, d: float, sigma: float):
-    """(exp arguments -z^2, z values, flags) of one slot, as :func:`_slot_integrals`."""
-    p_lo, p_hi = m - d, m + d
-    t1 = min(b, p_lo)
-    t2 = max(a, p_hi)
-    u, v = max(a, p_lo), min(b, p_hi)
-    scale = 1.0 / (sigma * _SQRT2)
-    z = [(x - m) * scale for x in (a, t1, t2, b)]
-    return [-(zi * zi) for zi in z], z, (t1 > a, b > t2), (u, v)
+def _min(a: float, b: float) -> float:
+    """``np.minimum`` on floats (NaN propagates, a tie gives ``b``)."""
+    return a if a < b or a != a else b
 
 
-def _slot_integral_one(pieces, g, w, m, sigma, height, product):
-    """:func:`_slot_integrals` for one slot, on floats (``g``: exp of the 4 arguments)."""
-    _, (za, z1, z2, zb), (left_ok, right_ok), (u, v) = pieces
-    ga, g1, g2, gb = g
-    flat_ok = v - u > 0.0 and not product
-    k_area = height * sigma * _SQRT_HALF_PI
-    k_mom = height * sigma * sigma
-    tail_area = ((_erf_diff_one(za, z1) if left_ok else 0.0)
-                 + (_erf_diff_one(z2, zb) if right_ok else 0.0))
-    tail_mom = ((ga - g1) if left_ok else 0.0) + ((g2 - gb) if right_ok else 0.0)
-    plateau_area = w * (v - u) if flat_ok else 0.0
-    plateau_mom = plateau_area * (0.5 * (u + v)) if flat_ok else 0.0
-    gain = w if product else 1.0
-    area = gain * k_area * tail_area + plateau_area
-    moment = gain * (m * k_area * tail_area + k_mom * tail_mom) + plateau_mom
-    return area, moment
+def _max(a: float, b: float) -> float:
+    """``np.maximum`` on floats (NaN propagates, a tie gives ``b``)."""
+    return a if a > b or a != a else b

@@ -255,7 +255,7 @@ def random_system(seed: int) -> M.System:
 
 
 def test_generated_systems_batch_equals_single_point():
-    checked, kinds, closed, single = 0, set(), set(), 0
+    checked, kinds, closed, single, no_rule_fired, huge = 0, set(), set(), 0, 0, 0
     for seed in range(120):
         system = random_system(seed)
         try:
@@ -263,14 +263,22 @@ def test_generated_systems_batch_equals_single_point():
         except engine.EngineError:
             continue
         rng = np.random.default_rng(seed)
-        check_system(compiled, edge_rows(system, rng, 24), rng)
+        x = edge_rows(system, rng, 24)
+        cheap = all(p.closed_form is not None or p.resolution is None and p.var.defuzzifier
+                    in ("weighted_average", "weighted_sum") for p in compiled.outputs)
+        big = (1000, 10_000) if cheap and huge < 12 else (1000,)
+        huge += len(big) == 2
+        check_system(compiled, x, rng, big=big)
         checked += 1
         kinds.add(system.kind)
         closed |= {p.closed_form[0] for p in compiled.outputs if p.closed_form is not None}
         single += compiled.single is not None
+        y = engine.infer(compiled, x[~np.isnan(x).any(axis=1)])
+        no_rule_fired += int(np.isnan(y).any())  # rows where nothing fired: NaN (no default)
     assert checked >= 85 and kinds == {"mamdani", "sugeno", "tsukamoto"}
     assert closed == {"gaussian", "gaussian_general", "piecewise_linear"}
     assert single >= 30  # the single-point path itself took part, not only its fallback
+    assert no_rule_fired >= 10 and huge == 12
 
 
 # --- pyfuzzylite's example engines ----------------------------------------------------------

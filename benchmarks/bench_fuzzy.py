@@ -22,7 +22,7 @@ Timings are the best of a few repeats; ratios are against the naive baseline of 
 ``--against REV`` instead compares uucv's own numbers with those of another revision of this
 repository (``git archive REV``), both measured in the same run, alternating, in fresh
 interpreters: batched throughput, single-point latency, and the share of rows where the
-batched result differs from ``infer_one`` in any bit.
+batched result differs from ``infer_one`` in any bit (``--clock cpu``: thread CPU time).
 """
 
 from __future__ import annotations
@@ -221,12 +221,15 @@ rng = np.random.default_rng(3)
 x = np.column_stack([rng.uniform(v.lo, v.hi, 10_000) for v in compiled.system.inputs])
 
 
+clock = time.thread_time if sys.argv[3] == "cpu" else time.perf_counter
+
+
 def best(fn, repeats):
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = clock()
         fn()
-        times.append(time.perf_counter() - start)
+        times.append(clock() - start)
     return min(times)
 
 
@@ -236,7 +239,7 @@ one = np.array([engine.infer_one(compiled, row) for row in rows])
 differ = np.mean((batch[:2000].view(np.int64) != one.view(np.int64)).any(axis=1))
 print(json.dumps({
     "module": fuzzylang.__file__,
-    "batch": {n: n / best(lambda n=n: engine.infer(compiled, x[:n]), 5)
+    "batch": {n: n / best(lambda n=n: engine.infer(compiled, x[:n]), 20)
               for n in (100, 1000, 10_000)},
     "single_us": best(lambda: [engine.infer_one(compiled, r) for r in rows], 3) / 2000 * 1e6,
     "differ": float(differ),
@@ -244,8 +247,9 @@ print(json.dumps({
 """
 
 
-def against(rev: str, rounds: int) -> int:
-    """Print uucv's numbers at ``rev`` and in the working tree, measured alternately."""
+def against(rev: str, rounds: int, clock: str) -> int:
+    """Print uucv's numbers at ``rev`` and in the working tree, measured alternately
+    (``clock``: "wall" or "cpu", the thread's CPU time, less disturbed on a shared machine)."""
     archive = subprocess.run(["git", "-C", str(ROOT), "archive", rev], capture_output=True,
                              check=True).stdout
     with tempfile.TemporaryDirectory() as tmp:
@@ -254,7 +258,8 @@ def against(rev: str, rounds: int) -> int:
         runs: dict[str, list[dict]] = {name: [] for name in trees}
         for _ in range(rounds):
             for name, tree in trees.items():
-                out = subprocess.run([sys.executable, "-c", _AGAINST_CHILD, tree, str(RULES)],
+                out = subprocess.run([sys.executable, "-c", _AGAINST_CHILD, tree, str(RULES),
+                                      clock],
                                      check=True, capture_output=True, text=True, timeout=600)
                 runs[name].append(json.loads(out.stdout))
     sizes = list(runs[rev][0]["batch"])
@@ -284,12 +289,14 @@ def main(argv=None) -> int:
     parser.add_argument("--pin", action="store_true", help="pin the run to one CPU")
     parser.add_argument("--against", metavar="REV", help="compare uucv with git revision REV")
     parser.add_argument("--rounds", type=int, default=3, help="alternations for --against")
+    parser.add_argument("--clock", choices=("wall", "cpu"), default="wall",
+                        help="--against: wall time or the thread's CPU time")
     args = parser.parse_args(argv)
     if args.pin and hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
     print(f"load average before the run: {os.getloadavg()[0]:.2f}", file=sys.stderr)
     if args.against:
-        return against(args.against, args.rounds)
+        return against(args.against, args.rounds, args.clock)
     q = args.quick
     system = fuzzylang.load(RULES)
     compiled = engine.compile(system)

@@ -108,11 +108,12 @@ def centroid(W: np.ndarray, means, sigma: float, height: float, lo: float, hi: f
                 np.minimum(right[j], s, out=right[j])
                 np.maximum(left[k], s, out=left[k])
         area, moment = _slot_integrals(left, right, W, m, d, sigma, height, product, erfc)
-        total_area = total_moment = 0.0  # slot by slot from +0.0 (spare slots add +0.0)
-        for j in range(A):
-            active = W[j] > 0.0
-            total_area = total_area + np.where(active, area[j], 0.0)
-            total_moment = total_moment + np.where(active, moment[j], 0.0)
+        active = W > 0.0
+        area, moment = np.where(active, area, 0.0), np.where(active, moment, 0.0)
+        total_area, total_moment = 0.0 + area[0], 0.0 + moment[0]  # slot by slot from +0.0:
+        for j in range(1, A):  # the spare slots add +0.0, which changes no sum
+            total_area += area[j]
+            total_moment += moment[j]
         return total_moment / total_area
 
 

@@ -29,7 +29,9 @@ D = inf and an empty interval, so inactive terms drop out on their own; all-zero
 :func:`centroid` works on arrays ``W[N, K]`` after packing each sample's active terms first
 (:func:`pack_active`, term-major so every pairwise step is one contiguous vector operation),
 so the pairwise work is ``A (A - 1) / 2`` for the ``A`` active terms, not ``K^2``;
-:func:`centroid_one` is the same algorithm on Python floats for a single point.
+:func:`centroid_one` is the same sequence of operations on Python floats for a single point,
+so both give the same bits (numpy's exp and log in both; scipy's erfc algorithm, which
+``fuzzylang.erfc`` reproduces on floats without importing scipy).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The paper's heading system (missions/rules/formation_heading.fz) against the paper, NOTES.md."""
+"""The paper's heading system (missions/rules/formation_heading.fz) against docs/paper.md."""
 
 from __future__ import annotations
 
@@ -11,13 +11,14 @@ import fuzzylang
 
 ROOT = Path(__file__).resolve().parents[2]
 RULE_FILE = ROOT / "missions" / "rules" / "formation_heading.fz"
-NOTES = ROOT.parent / "shared" / "paper" / "NOTES.md"
+PAPER_DOC = ROOT / "docs" / "paper.md"
 
 DY_TERMS = ("NVL", "NL", "NM", "NS", "ZR", "PS", "PM", "PL", "PVL")
 RT_TERMS = ("VInc", "Inc", "Same", "Dec", "VDec")
 OUT_TERMS = ("NVLH", "NLH", "NMH", "NSH", "ZrH", "PSH", "PMH", "PLH", "PVLH")
 
-# The corrected Table 3.1 (NOTES.md), typed in by hand: rows dY, columns RtY.
+# The corrected Table 3.1 (docs/paper.md#table-31-corrected), typed in by hand:
+# rows dY, columns RtY.
 TABLE_3_1 = {
     "NVL": ("ZrH", "PVLH", "PVLH", "PLH", "PMH"),
     "NL": ("ZrH", "PVLH", "PLH", "PMH", "PSH"),
@@ -113,16 +114,52 @@ def test_rule_table_is_odd_symmetric(system):
         assert table[_mirror(row), col] == _mirror(out)
 
 
-def test_table_matches_notes_md_when_present():
-    """NOTES.md lives outside the repository; compare with it wherever it is available."""
-    if not NOTES.is_file():
-        return
-    rows = {}
-    for line in NOTES.read_text(encoding="utf-8").splitlines():
-        cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if len(cells) == 6 and cells[0] in DY_TERMS:
-            rows[cells[0]] = tuple(cells[1:])
+def _markdown_cells(line: str) -> list[str]:
+    """The cells of one markdown table row, stripped of spaces and backticks."""
+    return [c.strip().strip("`").strip() for c in line.strip().strip("|").split("|")]
+
+
+def _paper_doc_table(text: str) -> tuple[tuple[str, ...], dict[str, tuple[str, ...]]]:
+    """(column names, {row name: cells}) of the one table headed ``dY \\ RtY`` in ``text``."""
+    lines = text.splitlines()
+    starts = [i for i, line in enumerate(lines)
+              if line.lstrip().startswith("|") and _markdown_cells(line)[0] == "dY \\ RtY"]
+    if len(starts) != 1:
+        raise ValueError(f"expected one 'dY \\ RtY' table, found {len(starts)}")
+    header = _markdown_cells(lines[starts[0]])
+    separator = lines[starts[0] + 1] if starts[0] + 1 < len(lines) else ""
+    if "-" not in separator or not set(separator.strip()) <= set("|-: "):
+        raise ValueError(f"no separator row below the header, got {separator!r}")
+    rows: dict[str, tuple[str, ...]] = {}
+    for line in lines[starts[0] + 2:]:
+        if not line.lstrip().startswith("|"):
+            break
+        cells = _markdown_cells(line)
+        if len(cells) != len(header) or cells[0] in rows:
+            raise ValueError(f"row {line!r}: {len(cells)} cells for {len(header)} columns, "
+                             f"or a repeated row name")
+        rows[cells[0]] = tuple(cells[1:])
+    return tuple(header[1:]), rows
+
+
+def test_paper_doc_table_parser_reads_a_small_table():
+    text = ("intro\n\n| dY \\ RtY | A | B |\n|---|:-:|---|\n| r1 | `x` | y |\n| r2 | z | w |\n"
+            "\nafter\n")
+    assert _paper_doc_table(text) == (("A", "B"), {"r1": ("x", "y"), "r2": ("z", "w")})
+    with pytest.raises(ValueError, match="found 2"):
+        _paper_doc_table(text + text)
+    with pytest.raises(ValueError, match="cells"):
+        _paper_doc_table(text.replace("| r2 | z | w |", "| r2 | z |"))
+
+
+def test_rule_file_matches_the_table_in_docs_paper_md(system):
+    """The rule file, the hand-typed table and docs/paper.md's corrected Table 3.1 agree."""
+    columns, rows = _paper_doc_table(PAPER_DOC.read_text(encoding="utf-8"))
+    assert columns == RT_TERMS
+    assert tuple(rows) == DY_TERMS
     assert rows == TABLE_3_1
+    documented = {(r, c): rows[r][j] for r in DY_TERMS for j, c in enumerate(RT_TERMS)}
+    assert _table(system) == documented
 
 
 def _trapezoid(x, a, b, c, d):

@@ -3,7 +3,7 @@
 # side of the middle leader, so spacing errors have further to travel.  Schema: README.md here.
 name: nine_abreast
 seed: 1                     # terrain and friction seeds are spawned from it (`--seed N`)
-duration_s: 240.0           # T (NOTES.md); `--duration S` overrides it
+duration_s: 240.0           # T (a project choice, docs/paper.md); `--duration S` overrides it
 dt_s: 0.01                  # control and dynamics step
 output_period_s: 1.0        # one trajectories.csv row per vehicle per guidance step
 
@@ -16,7 +16,7 @@ field:
     bounds: [0.5, 1.5]      # multiplier of the nominal friction coefficients
     knot_spacing_ft: 50.0
 
-vehicle:                    # section 4 and NOTES.md; derived values are computed by world
+vehicle:                    # section 4 (docs/paper.md#vehicle-parameters); world derives the rest
   weight_lb: 100.0
   length_ft: 2.3
   width_ft: 2.0
@@ -38,8 +38,9 @@ formation:
   v_min_ft_s: 0.5
   guidance_period_s: 1.0
   rules: rules/formation_heading.fz
-  dy_scale_ft: 9.0          # dY = 1 at 9 ft = 6 V_nom dt_g (NOTES' 3 V_nom dt_g = 4.5 ft gives
-                            # a 0.5 ft limit cycle on the real dynamics; docs/reproduction.md)
+  dy_scale_ft: 9.0          # dY = 1 at 9 ft = 6 V_nom dt_g (the default 3 V_nom dt_g = 4.5 ft gives
+                            # a 0.5 ft limit cycle on the real dynamics;
+                            # docs/paper.md#decentralized-mode-choices)
   along_track_trim:         # extension, not in the paper
     enabled: true
     gain_per_s: 0.2

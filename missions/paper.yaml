@@ -1,10 +1,11 @@
 # The paper's scenario (section 4): five UUCVs on a random 500 x 300 ft field, heights 0-30 ft,
 # friction multiplier 0.5-1.5; the leader follows a 6th-order heading polynomial at 1.5 ft/s;
-# start abreast 24 ft apart, desired spacing 27 ft.  Values the paper leaves out follow
-# ../shared/paper/NOTES.md; docs/reproduction.md lists every such choice.  Schema: README.md here.
+# start abreast 24 ft apart, desired spacing 27 ft.  Every value's origin (the paper, derived,
+# or a project choice where the paper gives none) is in docs/paper.md#parameter-values, every
+# choice in docs/paper.md#choices-where-the-paper-is-silent.  Schema: README.md here.
 name: paper
 seed: 1                     # terrain and friction seeds are spawned from it (`--seed N`)
-duration_s: 240.0           # T (NOTES.md); `--duration S` overrides it
+duration_s: 240.0           # T (a project choice, docs/paper.md); `--duration S` overrides it
 dt_s: 0.01                  # control and dynamics step
 output_period_s: 1.0        # one trajectories.csv row per vehicle per guidance step
 
@@ -17,7 +18,7 @@ field:
     bounds: [0.5, 1.5]      # multiplier of the nominal friction coefficients
     knot_spacing_ft: 50.0
 
-vehicle:                    # section 4 and NOTES.md; derived values are computed by world
+vehicle:                    # section 4 (docs/paper.md#vehicle-parameters); world derives the rest
   weight_lb: 100.0
   length_ft: 2.3
   width_ft: 2.0
@@ -39,8 +40,9 @@ formation:
   v_min_ft_s: 0.5
   guidance_period_s: 1.0
   rules: rules/formation_heading.fz
-  dy_scale_ft: 9.0          # dY = 1 at 9 ft = 6 V_nom dt_g (NOTES' 3 V_nom dt_g = 4.5 ft gives
-                            # a 0.5 ft limit cycle on the real dynamics; docs/reproduction.md)
+  dy_scale_ft: 9.0          # dY = 1 at 9 ft = 6 V_nom dt_g (the default 3 V_nom dt_g = 4.5 ft gives
+                            # a 0.5 ft limit cycle on the real dynamics;
+                            # docs/paper.md#decentralized-mode-choices)
   along_track_trim:         # extension, not in the paper
     enabled: false
     gain_per_s: 0.2

@@ -238,8 +238,8 @@ def _log_static(rr: Any, rec: Any, result: SimResult) -> None:
                         ("band_high", (150, 200, 150))):
         rec.log(f"plots/spacing/y/{name}", rr.SeriesLines(colors=[color], names=[name]),
                 static=True)
-    for name, color in (("command", (0, 0, 0)), ("actual", (214, 39, 40)),
-                        ("error", (214, 39, 40))):
+    for name, color in (("command", (200, 200, 200)), ("actual", (214, 39, 40)),
+                        ("error", (255, 127, 14))):
         rec.log(f"plots/heading/{name}", rr.SeriesLines(colors=[color], names=[name]),
                 static=True)
 

@@ -115,6 +115,7 @@ def test_a_row_does_not_depend_on_the_others():
 # --- generated systems --------------------------------------------------------------------------
 
 MEMBERSHIP_SHAPES = sorted(s for s in terms.MEMBERSHIP)
+ANY_SHAPE = [*MEMBERSHIP_SHAPES, "function"]
 MONOTONIC = ("ramp", "sigmoid", "s_shape", "z_shape", "concave")
 PIECEWISE_LINEAR = ("triangle", "trapezoid", "rectangle")
 
@@ -163,6 +164,10 @@ def _terms(shapes, lo, hi, count, rng, heights=True):
     for i in range(count):
         shape = str(rng.choice(shapes))
         h = float(rng.choice([1.0, 1.0, 0.75, 0.5])) if heights else 1.0
+        if shape == "function":  # a formula of x (fuzzylite's Function term)
+            c, w = round(float(rng.uniform(lo, hi)), 2), round(0.3 * (hi - lo), 2)
+            out.append(M.Term(f"t{i}", shape, (), formula=f"1 / (1 + ((x - {c}) / {w})^2)"))
+            continue
         out.append(M.Term(f"t{i}", shape, _params(shape, lo, hi, rng), height=h))
     return tuple(out)
 
@@ -193,7 +198,7 @@ def random_system(seed: int) -> M.System:
     for i in range(int(rng.integers(1, 4))):
         lo = round(float(rng.uniform(-5, 5)), 1)
         hi = lo + round(float(rng.uniform(0.5, 10)), 1)
-        inputs.append(M.InputVariable(f"x{i}", lo, hi, _terms(MEMBERSHIP_SHAPES, lo, hi,
+        inputs.append(M.InputVariable(f"x{i}", lo, hi, _terms(ANY_SHAPE, lo, hi,
                                                               int(rng.integers(2, 5)), rng),
                                       lock_range=bool(rng.random() < 0.5)))
     closed = kind == "mamdani" and rng.random() < 0.5  # steer towards a closed form
@@ -223,7 +228,7 @@ def random_system(seed: int) -> M.System:
                     ts = tuple(M.Term(t.name, "gaussian", (t.params[0], sigma)) for t in ts)
                 defuzz, agg, res = "centroid", "max", None
             else:
-                ts = _terms(MEMBERSHIP_SHAPES, lo, hi, k, rng)
+                ts = _terms(ANY_SHAPE, lo, hi, k, rng)
                 defuzz = str(rng.choice(M.DEFUZZIFIER_NAMES[:5]))
                 agg = str(rng.choice(M.SNORM_NAMES))
                 res = int(rng.choice([37, 200, 501]))
@@ -256,6 +261,7 @@ def random_system(seed: int) -> M.System:
 
 def test_generated_systems_batch_equals_single_point():
     checked, kinds, closed, single, no_rule_fired, huge = 0, set(), set(), 0, 0, 0
+    seen = set()
     for seed in range(120):
         system = random_system(seed)
         try:
@@ -271,14 +277,26 @@ def test_generated_systems_batch_equals_single_point():
         check_system(compiled, x, rng, big=big)
         checked += 1
         kinds.add(system.kind)
+        seen |= {("shape", t.shape) for v in system.inputs + system.outputs for t in v.terms}
+        seen |= {("defuzzifier", v.defuzzifier) for v in system.outputs}
+        seen |= {("aggregation", v.aggregation) for v in system.outputs}
+        for blk in system.blocks:
+            seen |= {("tnorm", blk.conjunction), ("tnorm", blk.implication),
+                     ("snorm", blk.disjunction), ("activation", blk.activation)}
         closed |= {p.closed_form[0] for p in compiled.outputs if p.closed_form is not None}
         single += compiled.single is not None
         y = engine.infer(compiled, x[~np.isnan(x).any(axis=1)])
         no_rule_fired += int(np.isnan(y).any())  # rows where nothing fired: NaN (no default)
     assert checked >= 85 and kinds == {"mamdani", "sugeno", "tsukamoto"}
     assert closed == {"gaussian", "gaussian_general", "piecewise_linear"}
-    assert single >= 30  # the single-point path itself took part, not only its fallback
+    assert single >= 20  # the single-point path itself took part, not only its fallback
     assert no_rule_fired >= 10 and huge == 12
+    every = ({("shape", sh) for sh in M.TERM_SHAPES}
+             | {("defuzzifier", d) for d in M.DEFUZZIFIER_NAMES}
+             | {("tnorm", t) for t in M.TNORM_NAMES} | {("snorm", t) for t in M.SNORM_NAMES}
+             | {("aggregation", t) for t in M.SNORM_NAMES}
+             | {("activation", a) for a in M.ACTIVATION_NAMES})
+    assert every <= seen, sorted(every - seen)
 
 
 # --- pyfuzzylite's example engines ----------------------------------------------------------

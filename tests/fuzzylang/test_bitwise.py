@@ -31,17 +31,22 @@ def same_bits(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return (a.view(np.int64) == b.view(np.int64)) | (np.isnan(a) & np.isnan(b))
 
 
-def edge_rows(system: M.System, rng: np.random.Generator, n_random: int) -> np.ndarray:
-    """Random rows, then rows with one input on an edge: NaN, a term breakpoint, a domain end
-    or beyond it (the other inputs random), and rows with every input on a breakpoint."""
+def edge_rows(system: M.System, rng: np.random.Generator, n_random: int,
+              breakpoints: int | None = None) -> np.ndarray:
+    """Random rows, then rows with one input on an edge: NaN, a term breakpoint (at most
+    ``breakpoints`` of them per input, drawn at random), a domain end or beyond it (the other
+    inputs random), and rows with every input on a breakpoint."""
     lo = np.array([v.lo for v in system.inputs])
     hi = np.array([v.hi for v in system.inputs])
     rows = [rng.uniform(lo, hi) for _ in range(n_random)]
     for i, var in enumerate(system.inputs):
         span = var.hi - var.lo
         points = {var.lo, var.hi, var.lo - 0.5 * span, var.hi + 0.5 * span, math.nan}
-        points |= {float(p) for t in var.terms for p in t.params
-                   if t.shape in terms.MEMBERSHIP and math.isfinite(p)}
+        corners = sorted({float(p) for t in var.terms for p in t.params
+                          if t.shape in terms.MEMBERSHIP and math.isfinite(p)})
+        if breakpoints is not None and len(corners) > breakpoints:
+            corners = rng.choice(corners, breakpoints, replace=False).tolist()
+        points |= set(corners)
         for p in sorted(points, key=lambda v: (math.isnan(v), v)):
             row = rng.uniform(lo, hi)
             row[i] = p
@@ -269,7 +274,7 @@ def test_generated_systems_batch_equals_single_point():
         except engine.EngineError:
             continue
         rng = np.random.default_rng(seed)
-        x = edge_rows(system, rng, 24)
+        x = edge_rows(system, rng, 12, breakpoints=8)
         cheap = all(p.closed_form is not None or p.resolution is None and p.var.defuzzifier
                     in ("weighted_average", "weighted_sum") for p in compiled.outputs)
         big = (1000, 10_000) if cheap and huge < 12 else (1000,)

@@ -1,19 +1,27 @@
 """How ``uucv fuzzy check``'s work grows with the number of rules (issue 9: checks linear).
 
-    .venv/bin/python benchmarks/bench_checks.py [--max-rules 160000]
+    .venv/bin/python benchmarks/bench_checks.py [--max-rules 160000] [--against SRC]
 
 Generates table-like .fz files of n = 2,500 ... max rules (two inputs of sqrt(n) triangles
-each, every pair a rule), then times parse + resolve, compile and :func:`fuzzylang.checks.check`
-on each and prints the time per rule relative to the smallest file (a ratio near 1 means linear;
-a quadratic check doubles it with every doubling of n).  Timings are of this machine and this
-run only.
+each, every pair a rule), then, each in a fresh process, times parse + resolve, compile and
+:func:`fuzzylang.checks.check` and reads the process's peak memory.  It prints the check's time
+per rule relative to the smallest file (near 1: linear; a quadratic check doubles it with every
+doubling of n).  ``--against SRC`` runs the same in a source tree SRC (e.g. ``git archive`` of
+another revision unpacked in /tmp) in the same run, as the baseline.  Timings are of this
+machine and this run only.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import math
+import os
+import resource
+import subprocess
+import sys
 import time
+from pathlib import Path
 
 
 def table_system(n_rules: int) -> str:
@@ -43,27 +51,46 @@ def measure(n_rules: int) -> dict[str, float]:
     t2 = time.perf_counter()
     warnings = checks.check(system)
     t3 = time.perf_counter()
+    peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # KiB on Linux
     return {"rules": len(system.rules), "load_s": t1 - t0, "compile_s": t2 - t1,
-            "check_s": t3 - t2, "warnings": len(warnings)}
+            "check_s": t3 - t2, "warnings": len(warnings), "peak_mb": peak_mb}
+
+
+def measure_in_child(n_rules: int, src: Path | None) -> dict[str, float]:
+    """:func:`measure` in a fresh interpreter (peak memory per size), in ``src`` if given."""
+    env = dict(os.environ)
+    if src is not None:
+        env["PYTHONPATH"] = str(src)
+    out = subprocess.run([sys.executable, __file__, "--one", str(n_rules)], env=env,
+                         cwd=src or Path.cwd(), capture_output=True, text=True, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--max-rules", type=int, default=40_000)
+    parser.add_argument("--against", type=Path, help="baseline source tree, measured too")
+    parser.add_argument("--one", type=int, help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.one:
+        print(json.dumps(measure(args.one)))
+        return
     sizes, n = [], 2_500
     while n <= args.max_rules:
         sizes.append(n)
         n *= 4
-    base = None
-    print(f"{'rules':>8} {'load s':>8} {'compile s':>10} {'check s':>8} {'check us/rule':>14} "
-          f"{'ratio':>6}")
-    for size in sizes:
-        r = measure(size)
-        per_rule = r["check_s"] / r["rules"]
-        base = base or per_rule
-        print(f"{r['rules']:>8} {r['load_s']:>8.2f} {r['compile_s']:>10.2f} {r['check_s']:>8.2f} "
-              f"{1e6 * per_rule:>14.1f} {per_rule / base:>6.2f}")
+    trees = [("this", None)] + ([("baseline", args.against.resolve())] if args.against else [])
+    print(f"{'tree':>8} {'rules':>8} {'load s':>8} {'compile s':>10} {'check s':>8} "
+          f"{'check us/rule':>14} {'ratio':>6} {'peak MB':>8}")
+    for name, src in trees:
+        base = None
+        for size in sizes:
+            r = measure_in_child(size, src)
+            per_rule = r["check_s"] / r["rules"]
+            base = base or per_rule
+            print(f"{name:>8} {r['rules']:>8} {r['load_s']:>8.2f} {r['compile_s']:>10.2f} "
+                  f"{r['check_s']:>8.2f} {1e6 * per_rule:>14.1f} {per_rule / base:>6.2f} "
+                  f"{r['peak_mb']:>8.0f}", flush=True)
 
 
 if __name__ == "__main__":

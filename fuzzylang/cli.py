@@ -297,6 +297,35 @@ def _png(path: str) -> str:
     return path
 
 
+def _save_figure(fig, path: str) -> None:
+    """The image through a temporary file beside ``path``, renamed when complete."""
+    import contextlib
+    import tempfile
+
+    from fuzzylang import plotting
+    from uucv_common.files import default_mode
+
+    target = Path(path)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix,
+                                   dir=target.parent if str(target.parent) else ".")
+    except OSError as exc:
+        raise FuzzyCliError(f"{path}: cannot write: {exc.strerror or exc}") from None
+    os.close(fd)
+    try:
+        plotting.save(fig, tmp)
+        os.chmod(tmp, default_mode())
+        os.replace(tmp, target)
+    except BaseException as exc:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        if isinstance(exc, UucvError | OSError):  # name the file the user asked for
+            why = getattr(exc, "strerror", None) or str(exc).replace(tmp, path)
+            raise FuzzyCliError(why if why.startswith(path) else f"{path}: cannot write: {why}"
+                                ) from None
+        raise
+
+
 def cmd_surface(args: argparse.Namespace) -> int:
     from fuzzylang import plotting
 
@@ -313,7 +342,7 @@ def cmd_surface(args: argparse.Namespace) -> int:
     fig = plotting.surface_figure(system, _compile(system, args.file), x_name=args.x,
                                   y_name=args.y, output=args.output, fixed=fixed,
                                   points=args.points, path=args.file)
-    plotting.save(fig, _png(args.out))
+    _save_figure(fig, _png(args.out))
     print(f"wrote {args.out}", file=sys.stderr)
     return 0
 
@@ -323,7 +352,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
 
     system = load_system(args.file, lenient=args.lenient)
     fig = plotting.terms_figure(system)
-    plotting.save(fig, _png(args.out))
+    _save_figure(fig, _png(args.out))
     print(f"wrote {args.out}", file=sys.stderr)
     return 0
 

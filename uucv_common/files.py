@@ -22,6 +22,11 @@ def _umask() -> int:
     return mask
 
 
+def default_mode() -> int:
+    """The permissions a plain ``open(path, "w")`` would give a new file (0o666 & ~umask)."""
+    return 0o666 & ~_umask()
+
+
 @contextlib.contextmanager
 def atomic_file(path: Path, *, newline: str | None = None) -> Iterator[IO[str]]:
     """A text file open for writing at a temporary name, renamed to ``path`` on success.
@@ -32,7 +37,7 @@ def atomic_file(path: Path, *, newline: str | None = None) -> Iterator[IO[str]]:
     path = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
     try:
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual permissions
+        os.chmod(tmp, default_mode())  # mkstemp makes 0600; give the usual permissions
         with os.fdopen(fd, "w", encoding="utf-8", newline=newline) as fh:
             yield fh
             fh.flush()

@@ -333,3 +333,24 @@ def test_eval_csv_that_is_not_utf8_is_one_line(monkeypatch, capsys):
     code, out, err = run(capsys, "fuzzy", "eval", str(HEADING))
     assert code == 2 and out == ""
     assert err == "uucv: <stdin>: CSV is not UTF-8 text (byte 12); save it as UTF-8\n"
+
+
+def test_a_failed_plot_leaves_no_partial_image(tmp_path, capsys, monkeypatch):
+    from fuzzylang import plotting
+
+    def broken(fig, path):  # as plotting.save reports a full disk, half the file written
+        Path(path).write_bytes(b"\x89PNG half")
+        raise plotting.UucvError(f"{path}: cannot write: No space left on device")
+
+    monkeypatch.setattr(plotting, "save", broken)
+    out = tmp_path / "terms.png"
+    code, _, err = run(capsys, "fuzzy", "plot", str(HEADING), "-o", str(out))
+    assert code == 2
+    assert err == f"uucv: {out}: cannot write: No space left on device\n"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_plot_writes_a_whole_image(tmp_path, capsys):
+    out = tmp_path / "terms.png"
+    assert cli.main(["fuzzy", "plot", str(HEADING), "-o", str(out)]) == 0
+    assert out.read_bytes().startswith(b"\x89PNG") and len(list(tmp_path.iterdir())) == 1

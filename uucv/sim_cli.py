@@ -215,24 +215,28 @@ def cmd_sim(args: argparse.Namespace, *, out_stream: TextIO | None = None,
 
     out_stream = out_stream or sys.stdout
     err_stream = err_stream or sys.stderr
+    phase = ["run"]
     with sigterm_as_interrupt() as caught:
         try:
             mission = load_mission(args.mission).with_overrides(seed=args.seed,
                                                                 duration_s=args.duration)
             out, created = _output_dir(args.out)
             try:
-                return _run_and_write(args, mission, out, out_stream, err_stream, caught)
+                return _run_and_write(args, mission, out, out_stream, err_stream, caught,
+                                      phase)
             finally:
                 _remove_if_empty(out, created)
         except KeyboardInterrupt:
             name = "terminated" if caught else "interrupted"
-            print(f"uucv: {name} before anything was computed; nothing written",
-                  file=err_stream)
+            what = ("while writing the results: the files already written are complete, the "
+                    "one being written was discarded" if phase[0] == "write" else
+                    "before anything was computed; nothing written")
+            print(f"uucv: {name} {what}", file=err_stream)
             return _exit_status(caught)
 
 
 def _run_and_write(args, mission, out: Path, out_stream: TextIO, err_stream: TextIO,
-                   caught: list[int]) -> int:
+                   caught: list[int], phase: list[str]) -> int:
     from uucv import sim
 
     progress = None if args.quiet else ProgressBar(err_stream, mission.dt_s)
@@ -242,6 +246,10 @@ def _run_and_write(args, mission, out: Path, out_stream: TextIO, err_stream: Tex
         text = str(exc)
         raise UucvError(text if text.startswith(str(mission.path)) else
                         f"{mission.path}: the run failed: {text}") from None
+    if result.summary.get("interrupted"):
+        result.summary["interrupted_by"] = signal.Signals(caught[0] if caught else
+                                                          signal.SIGINT).name
+    phase[0] = "write"
     files = _write_all(result, out, args, err_stream)
     print(f"{mission.name}: seed {mission.seed}, {mission.duration_s:g} s, "
           f"{result.n_vehicles} vehicles", file=out_stream)

@@ -74,6 +74,9 @@ def test_ctrl_c_during_the_csv_write_leaves_no_truncated_file(tmp_path, monkeypa
     out = tmp_path / "out"
     monkeypatch.setattr(output, "_num", fail_after(100, KeyboardInterrupt()))
     assert run_cli(out) == 130
+    assert one_line(capsys) == ("uucv: interrupted while writing the results: the files "
+                                "already written are complete, the one being written was "
+                                "discarded")
     assert not (out / "trajectories.csv").exists()
     assert not out.exists() or leftovers(out) == []
 
@@ -154,7 +157,7 @@ def test_sigterm_mid_run_writes_the_partial_result_and_exits_143(tmp_path):
     assert proc.returncode == 143, err
     assert "uucv: terminated at t = " in err and "Traceback" not in err
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["interrupted"] is True
+    assert summary["interrupted"] is True and summary["interrupted_by"] == "SIGTERM"
     header, numbers, _ = output.read_trajectories(out / "trajectories.csv")
     assert numbers.shape[0] % 5 == 0 and numbers.shape[0] >= 5  # whole rows of 5 vehicles
     assert leftovers(out) == []

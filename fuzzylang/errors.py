@@ -1,8 +1,10 @@
 """The error every fuzzylang front-end failure raises: :class:`FuzzyError`.
 
 ``str(error)`` is ``path:line:column: message`` followed by the offending source line and a
-caret line under the column, the shape compilers use.  Errors without a position (a file
-that cannot be read, a model the printer cannot write) are just ``path: message``.
+caret line under the column, the shape compilers use.  A source line longer than
+:data:`SHOWN_WIDTH` characters is shown as a window around the column (``...`` marks the cut),
+so a hostile 100,000-character line gives three short lines.  Errors without a position (a
+file that cannot be read, a model the printer cannot write) are just ``path: message``.
 """
 
 from __future__ import annotations
@@ -13,6 +15,9 @@ from collections.abc import Iterable
 from uucv_common.errors import UucvError
 
 __all__ = ["FuzzyError", "did_you_mean"]
+
+#: Longest source line shown in full under an error; longer ones are cut around the column.
+SHOWN_WIDTH = 400
 
 
 class FuzzyError(UucvError):
@@ -51,7 +56,8 @@ class FuzzyError(UucvError):
     def _render(self) -> str:
         if self.line is None or self.source_line is None:
             return self.short
-        return f"{self.short}\n{self.source_line}\n{caret_line(self.source_line, self.column or 1)}"
+        shown, column = shown_window(self.source_line, self.column or 1)
+        return f"{self.short}\n{shown}\n{caret_line(shown, column)}"
 
     def __str__(self) -> str:
         return self._render()
@@ -62,6 +68,18 @@ class FuzzyError(UucvError):
 
 def _rebuild(message, path, line, column, source_line) -> FuzzyError:
     return FuzzyError(message, path=path, line=line, column=column, source_line=source_line)
+
+
+def shown_window(source_line: str, column: int, width: int = SHOWN_WIDTH) -> tuple[str, int]:
+    """(the part of ``source_line`` to show, the column within it): all of it when it is at
+    most ``width`` long, else ``width`` characters around ``column`` with ``...`` at the cuts."""
+    if len(source_line) <= width:
+        return source_line, column
+    start = max(0, min(column - 1 - width // 2, len(source_line) - width))
+    text = source_line[start:start + width]
+    head = "..." if start > 0 else ""
+    tail = "..." if start + width < len(source_line) else ""
+    return head + text + tail, column - start + len(head)
 
 
 def caret_line(source_line: str, column: int) -> str:

@@ -354,3 +354,14 @@ def test_plot_writes_a_whole_image(tmp_path, capsys):
     out = tmp_path / "terms.png"
     assert cli.main(["fuzzy", "plot", str(HEADING), "-o", str(out)]) == 0
     assert out.read_bytes().startswith(b"\x89PNG") and len(list(tmp_path.iterdir())) == 1
+
+
+def test_a_huge_source_line_is_shown_as_a_window_around_the_column():
+    from fuzzylang.errors import SHOWN_WIDTH, FuzzyError
+
+    line = "a" * 50_000 + "X" + "b" * 50_000
+    err = FuzzyError("bad", path="f.fz", line=3, column=50_001, source_line=line)
+    short, shown, caret = str(err).split("\n")
+    assert short == "f.fz:3:50001: bad"
+    assert len(shown) <= SHOWN_WIDTH + 6 and shown.startswith("...") and shown.endswith("...")
+    assert shown[len(caret) - 1] == "X" and caret.strip() == "^"

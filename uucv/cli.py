@@ -3,7 +3,9 @@
 A sub-command module exposes ``add_parser(subparsers) -> None`` (which sets ``func`` on its
 parser via ``set_defaults``) and its function takes the parsed ``argparse.Namespace`` and
 returns an exit code.  User errors raise :class:`uucv_common.errors.UucvError`; this module prints
-them as ``uucv: <message>`` on stderr and exits 2, never with a traceback.
+them as ``uucv: <message>`` on stderr and exits 2, never with a traceback.  As a last resort,
+an OSError (a full disk, a folder that vanished) or a MemoryError that a command did not turn
+into a UucvError is printed in one line too, with exit status 1.
 """
 
 from __future__ import annotations
@@ -61,6 +63,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return 0
+    except OSError as exc:
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"uucv: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 1
+    except MemoryError:
+        print("uucv: out of memory; try a smaller input", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

@@ -161,3 +161,30 @@ def test_sigterm_mid_run_writes_the_partial_result_and_exits_143(tmp_path):
     header, numbers, _ = output.read_trajectories(out / "trajectories.csv")
     assert numbers.shape[0] % 5 == 0 and numbers.shape[0] >= 5  # whole rows of 5 vehicles
     assert leftovers(out) == []
+
+
+@pytest.mark.parametrize(("exc", "line"), [
+    (OSError(errno.ENOSPC, "No space left on device", "/x/y.csv"),
+     "uucv: /x/y.csv: No space left on device"),
+    (MemoryError(), "uucv: out of memory; try a smaller input"),
+])
+def test_unhandled_os_and_memory_errors_are_one_line(monkeypatch, capsys, exc, line):
+    def boom(args):
+        raise exc
+
+    monkeypatch.setattr(cli, "build_parser", _parser_calling(boom))
+    assert cli.main(["sim", str(PAPER), "--out", "x"]) == 1
+    assert one_line(capsys) == line
+
+
+def _parser_calling(func):
+    real = cli.build_parser
+
+    def build():
+        parser = real()
+        parser.set_defaults(func=func)
+        sub = parser._subparsers._group_actions[0].choices["sim"]  # argparse keeps them here
+        sub.set_defaults(func=func)
+        return parser
+
+    return build

@@ -326,6 +326,9 @@ def _read_topology(sec: Section, count: int, leader: int) -> tuple[int, ...]:
         sec.fail("topology", f"expected 'chain' or a list of leader indices, got {describe(value)}")
     sec.require("topology", len(value) == count,
                 f"expected {count} leader indices (one per vehicle), got {len(value)}")
+    for i, v in enumerate(value):
+        sec.require(f"topology[{i}]", -1 <= v < count,
+                    f"expected a vehicle index 0..{count - 1} or -1, got {describe(v)}")
     sec.require("topology", value[leader] == -1,
                 f"the group leader (vehicle {leader}) must have leader -1, got {value[leader]}")
     try:

@@ -76,7 +76,10 @@ class Section:
     def check_number(self, key, value, *, lo=None, hi=None, lo_open=False) -> float:
         if isinstance(value, bool) or not isinstance(value, int | float):
             self.fail(key, f"expected a number, got {describe(value)}")
-        value = float(value)
+        try:
+            value = float(value)
+        except OverflowError:  # an integer beyond the float range
+            value = math.inf
         if not math.isfinite(value):
             self.fail(key, f"expected a finite number, got {value}")
         if lo is not None and (value <= lo if lo_open else value < lo):

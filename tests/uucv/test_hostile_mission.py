@@ -260,3 +260,15 @@ def test_heading_polynomial_that_overflows_is_refused(tmp_path):
 def test_speeds_beyond_the_bound_are_refused(tmp_path):
     message = error_of(write(tmp_path, edited("v_max_ft_s: 2.0", "v_max_ft_s: 1e300")))
     assert f": formation.v_max_ft_s: must be <= {limits.MAX_SPEED_FT_S:g}" in message
+
+
+def test_an_integer_beyond_the_float_range_is_not_finite(tmp_path):
+    message = error_of(write(tmp_path, edited("duration_s: 240.0 ", "duration_s: 1" + "0" * 400
+                                              + " ")))
+    assert ": duration_s: expected a finite number, got inf" in message
+
+
+@pytest.mark.parametrize("index", ["1" + "0" * 400, "99999999999999999999", "5"])
+def test_topology_indices_out_of_range_are_named(tmp_path, index):
+    path = write(tmp_path, edited("topology: chain", f"topology: [1, {index}, -1, 2, 3]"))
+    assert ": formation.topology[1]: expected a vehicle index 0..4 or -1, got " in error_of(path)

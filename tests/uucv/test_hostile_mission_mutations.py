@@ -36,9 +36,12 @@ def billion_laughs(levels: int) -> str:
 
 
 TEXT = paper_text()
+#: The paper's mission, and the same with an explicit topology list (numbers to mutate).
+TEXTS = [TEXT, TEXT.replace("topology: chain", "topology: [1, 2, -1, 2, 3]")]
 NUMBER = re.compile(r"(?<![\w.])[-+]?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?(?![\w.])")
 EXTREMES = ["1e308", "1.0e+308", "1.0e-320", "1e300", "-1e300", "nan", ".inf", "-.inf", "1e-2",
-            "1:00", "010", "0x10", "1" + "0" * 30, "-0", "0", "1e-300", "[1, 2]", "~", "true"]
+            "1:00", "010", "0x10", "1" + "0" * 30, "1" + "0" * 400, "-0", "0", "1e-300", "[1, 2]",
+            "~", "true", "99999999999999999999"]
 OPS = st.lists(st.tuples(st.integers(0, 5), st.integers(0, 10**6), st.integers(0, 10**3)),
                min_size=1, max_size=3)
 
@@ -72,10 +75,10 @@ def mutate(text: str, ops) -> bytes:
 
 @settings(max_examples=150, deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
-@given(OPS)
-def test_mutated_missions_load_within_limits_or_fail_in_one_line(tmp_path_factory, ops):
+@given(st.sampled_from(TEXTS), OPS)
+def test_mutated_missions_load_within_limits_or_fail_in_one_line(tmp_path_factory, text, ops):
     path = tmp_path_factory.mktemp("m") / "m.yaml"
-    path.write_bytes(mutate(TEXT, ops))
+    path.write_bytes(mutate(text, ops))
     try:
         mission = load_mission(path)
     except MissionError as exc:

@@ -28,8 +28,9 @@ MAX_ABS_HEIGHT_FT = 100_000.0
 MAX_VEHICLE_PARAMETER = 1e6
 #: Fastest formation speed, ft/s (the paper's crawlers drive at 1.5).
 MAX_SPEED_FT_S = 100.0
-#: Largest heading the leader's polynomial may reach during a run, rad.
-MAX_HEADING_RAD = 1e6
+#: Largest heading the leader's polynomial may reach during a run, rad (beyond it an angle
+#: has no digits left below one turn; the paper's reaches about 500 rad in 240 s).
+MAX_HEADING_RAD = 1e12
 #: Bytes per recorded vehicle row: 11 state columns, heading, speed, mode (float64 each).
 _ROW_BYTES = 8 * 14
 #: Bytes per control step kept at full rate (the leader's heading command and yaw).

@@ -124,6 +124,7 @@ class Mission:
             problem = limits.steps_problem("--duration", duration_s, m.dt_s) or (
                 limits.record_problem(count=m.formation.count, duration_s=duration_s,
                                       dt_s=m.dt_s, output_period_s=m.output_period_s))
+            problem = problem or _polynomial_problem(m.heading_coefficients, duration_s)
             if problem:
                 raise MissionError(f"{m.path}: --duration: {problem}")
             m = dataclasses.replace(m, duration_s=float(duration_s))
@@ -205,17 +206,24 @@ def _check_yaml_file(sec: Section, key: str, path: Path) -> None:
         sec.fail(key, str(exc))
 
 
-def _check_polynomial(sec: Section, key: str, coefficients: tuple[float, ...],
-                      duration: float) -> None:
-    """The heading polynomial must stay finite over the run: sum |C_i| T^i < inf."""
+def _polynomial_problem(coefficients: tuple[float, ...], duration: float) -> str | None:
+    """Why the heading polynomial cannot be evaluated over the run (sum |C_i| T^i), or None."""
     try:
         bound = math.fsum(abs(c) * duration ** i for i, c in enumerate(coefficients))
     except OverflowError:
         bound = math.inf
-    sec.require(key, math.isfinite(bound) and bound <= limits.MAX_HEADING_RAD,
-                f"the polynomial reaches {bound:.3g} rad within duration_s {duration:g} s "
-                f"(at most {limits.MAX_HEADING_RAD:g}): use smaller coefficients or a shorter "
-                "run")
+    if math.isfinite(bound) and bound <= limits.MAX_HEADING_RAD:
+        return None
+    return (f"the heading polynomial reaches {bound:.3g} rad within {duration:g} s (at most "
+            f"{limits.MAX_HEADING_RAD:g}): use smaller coefficients or a shorter run")
+
+
+def _check_polynomial(sec: Section, key: str, coefficients: tuple[float, ...],
+                      duration: float) -> None:
+    """The heading polynomial must stay finite over the run."""
+    problem = _polynomial_problem(coefficients, duration)
+    if problem:
+        sec.fail(key, problem)
 
 
 def _check_multiple(sec: Section, key: str, period: float, dt: float) -> None:

@@ -254,7 +254,13 @@ def test_gains_file_with_a_duplicate_key_is_named(tmp_path):
 def test_heading_polynomial_that_overflows_is_refused(tmp_path):
     message = error_of(write(tmp_path, edited("coefficients_rad: [0.0, 0.0,",
                                               "coefficients_rad: [0.0, 1e308,")))
-    assert ": leader_heading.coefficients_rad: the polynomial reaches inf rad" in message
+    assert ": leader_heading.coefficients_rad: the heading polynomial reaches inf rad" in message
+
+
+def test_duration_flag_checks_the_heading_polynomial_too(tmp_path, capsys):
+    path = write(tmp_path, paper_text())
+    line = sim_exit(path, tmp_path, "--duration", "100000", capsys=capsys)
+    assert line.startswith(f"uucv: {path}: --duration: the heading polynomial reaches ")
 
 
 def test_speeds_beyond_the_bound_are_refused(tmp_path):

@@ -17,19 +17,17 @@ import argparse
 import csv
 import io
 import math
-import os
 import sys
 from pathlib import Path
 
 from fuzzylang import model as m
+from fuzzylang.cli_files import FuzzyCliError, same_file, save_figure, stdin_text, write_text
 from uucv_common.errors import UucvError
 
+__all__ = ["FuzzyCliError", "add_parser", "load_system", "parse_sets", "read_csv",
+           "render_system", "save_system", "summary", "write_csv"]
+
 EXTENSIONS = (".fz", ".fll")
-
-
-class FuzzyCliError(UucvError):
-    """A bad command-line input of ``uucv fuzzy`` (file, flag, CSV)."""
-
 
 # --------------------------------------------------------------------------- files
 
@@ -77,16 +75,7 @@ def render_system(system: m.System, path: str) -> str:
 
 def save_system(system: m.System, path: str) -> None:
     """Write a System as .fz or .fll, chosen by the extension of ``path`` (atomically)."""
-    _write(path, render_system(system, path))
-
-
-def _write(path: str, text: str) -> None:
-    from uucv_common.files import write_text_atomic
-
-    try:
-        write_text_atomic(path, text)
-    except OSError as exc:
-        raise FuzzyCliError(f"{path}: cannot write: {exc.strerror or exc}") from None
+    write_text(path, render_system(system, path))
 
 
 def reread(text: str, path: str) -> m.System:
@@ -219,18 +208,6 @@ def read_csv(system: m.System, text: str, path: str, source: str = "<stdin>"):
     return x
 
 
-def _stdin_text() -> str:
-    """Standard input as UTF-8 text; other bytes are a one-line error, not a traceback."""
-    data = sys.stdin.buffer.read() if hasattr(sys.stdin, "buffer") else sys.stdin.read()
-    if isinstance(data, str):
-        return data
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise FuzzyCliError(f"<stdin>: CSV is not UTF-8 text (byte {exc.start}); save it as "
-                            "UTF-8") from None
-
-
 def _fmt(v: float) -> str:
     return "nan" if math.isnan(v) else repr(float(v))
 
@@ -251,7 +228,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
     if args.set:
         x = parse_sets(system, args.set, args.file)
     else:
-        x = read_csv(system, _stdin_text(), args.file)
+        x = read_csv(system, stdin_text(), args.file)
     # Rows are consecutive steps, as in fuzzylite's FLD: lock-previous carries between them.
     stateful = any(v.lock_previous for v in system.outputs)
     y = infer_stream(engine, x) if stateful else infer(engine, x)
@@ -262,19 +239,11 @@ def cmd_eval(args: argparse.Namespace) -> int:
 # --------------------------------------------------------------------------- convert / plots
 
 
-def _same_file(a: str, b: str) -> bool:
-    """Whether two paths name one file, however spelled (``./x``, symlinks, hard links)."""
-    try:
-        return os.path.samefile(a, b)
-    except OSError:  # b does not exist (yet): compare the resolved spellings
-        return Path(a).resolve() == Path(b).resolve()
-
-
 def cmd_convert(args: argparse.Namespace) -> int:
     """Convert, then read the result back as ``check`` would: refuse what it would reject."""
     _extension(args.output)
     system = load_system(args.input, lenient=args.lenient)
-    if _same_file(args.input, args.output):
+    if same_file(args.input, args.output):
         raise FuzzyCliError(f"{args.output}: is the input file {args.input}; converting onto "
                             "the source would overwrite it (and drop its comments): choose "
                             "another output")
@@ -286,7 +255,7 @@ def cmd_convert(args: argparse.Namespace) -> int:
         why = getattr(exc, "message", None) or str(exc).splitlines()[0]
         raise FuzzyCliError(f"{args.input}: not converted: `uucv fuzzy check` would reject "
                             f"the {Path(args.output).suffix} file: {why}") from None
-    _write(args.output, text)
+    write_text(args.output, text)
     print(f"wrote {args.output}", file=sys.stderr)
     return 0
 
@@ -295,35 +264,6 @@ def _png(path: str) -> str:
     if Path(path).suffix.lower() not in (".png", ".svg", ".pdf"):
         raise FuzzyCliError(f"{path}: unknown image extension (expected .png, .svg or .pdf)")
     return path
-
-
-def _save_figure(fig, path: str) -> None:
-    """The image through a temporary file beside ``path``, renamed when complete."""
-    import contextlib
-    import tempfile
-
-    from fuzzylang import plotting
-    from uucv_common.files import default_mode
-
-    target = Path(path)
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix,
-                                   dir=target.parent if str(target.parent) else ".")
-    except OSError as exc:
-        raise FuzzyCliError(f"{path}: cannot write: {exc.strerror or exc}") from None
-    os.close(fd)
-    try:
-        plotting.save(fig, tmp)
-        os.chmod(tmp, default_mode())
-        os.replace(tmp, target)
-    except BaseException as exc:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        if isinstance(exc, UucvError | OSError):  # name the file the user asked for
-            why = getattr(exc, "strerror", None) or str(exc).replace(tmp, path)
-            raise FuzzyCliError(why if why.startswith(path) else f"{path}: cannot write: {why}"
-                                ) from None
-        raise
 
 
 def cmd_surface(args: argparse.Namespace) -> int:
@@ -342,7 +282,7 @@ def cmd_surface(args: argparse.Namespace) -> int:
     fig = plotting.surface_figure(system, _compile(system, args.file), x_name=args.x,
                                   y_name=args.y, output=args.output, fixed=fixed,
                                   points=args.points, path=args.file)
-    _save_figure(fig, _png(args.out))
+    save_figure(fig, _png(args.out))
     print(f"wrote {args.out}", file=sys.stderr)
     return 0
 
@@ -352,7 +292,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
 
     system = load_system(args.file, lenient=args.lenient)
     fig = plotting.terms_figure(system)
-    _save_figure(fig, _png(args.out))
+    save_figure(fig, _png(args.out))
     print(f"wrote {args.out}", file=sys.stderr)
     return 0
 

@@ -64,6 +64,7 @@ class Reader:
     def __init__(self, text: str, source: str) -> None:
         self.text_lines = text.splitlines()
         self.source = source
+        self.term_names: dict[str, frozenset[str]] = {}  # shared by every rule's parser
 
     # ---- errors
     def fail(self, message: str, line: int, column: int) -> FuzzyError:
@@ -274,7 +275,7 @@ class Reader:
             return self.at(item, message, offset)
 
         return RuleParser(item.value, line=item.line, column=item.column, variables=variables,
-                          error=error).rule()
+                          error=error, term_names=self.term_names).rule()
 
     def activation(self, item: Line) -> tuple[str, tuple]:
         name = self.pick(item, FLL_ACTIVATIONS, "activation", True) or "general"

@@ -34,9 +34,12 @@ class RuleParser:
     """
 
     def __init__(self, text: str, *, line: int, column: int,
-                 variables: Mapping[str, tuple[bool, m.InputVariable]], error: ErrorAt) -> None:
+                 variables: Mapping[str, tuple[bool, m.InputVariable]], error: ErrorAt,
+                 term_names: dict[str, frozenset[str]] | None = None) -> None:
         self.text, self.line, self.column = text, line, column
         self.variables, self.error = variables, error
+        #: variable name -> its term names, shared by the rules of one file (O(1) lookups)
+        self.names_cache = {} if term_names is None else term_names
         self.tokens = [(t.group(), t.start()) for t in _TOKEN.finditer(text)]
         self.i = 0
         self.parens = 0
@@ -86,6 +89,12 @@ class RuleParser:
 
     def conjunction(self) -> m.Expr:
         return self.chain("and", self.atom)
+
+    def term_names(self, variable) -> frozenset[str]:
+        names = self.names_cache.get(variable.name)
+        if names is None:
+            names = self.names_cache[variable.name] = frozenset(t.name for t in variable.terms)
+        return names
 
     def number(self, token: str) -> float:
         try:
@@ -139,9 +148,9 @@ class RuleParser:
             self.i += 1
             if hedges[-1] == "any":  # fuzzylite: 'any' takes no term and ends the proposition
                 return m.Is(variable.name, "", tuple(hedges), pos=pos)
-        terms = [t.name for t in variable.terms]
-        if self.peek() not in terms:
+        if self.peek() not in self.term_names(variable):
             got = self.peek() or "end of rule"
+            terms = [t.name for t in variable.terms]
             raise self.fail(f"unknown term '{got}' of variable '{variable.name}'"
                             f"{suggest(got, terms)}")
         term = self.peek()

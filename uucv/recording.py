@@ -195,7 +195,7 @@ def default_blueprint() -> Any:
     world = rrb.Tabs(rrb.Spatial3DView(origin="world", name="mission field"),
                      rrb.Spatial2DView(origin="maps/friction", name="friction multiplier"))
     return rrb.Blueprint(rrb.Horizontal(world, plots, column_shares=[3, 2]),
-                         rrb.TimePanel(expanded=True), collapse_panels=False)
+                         rrb.TimePanel(state="expanded"), collapse_panels=False)
 
 
 def _attach_file(rec: Any, path: Path) -> Path:
@@ -238,8 +238,8 @@ def _log_static(rr: Any, rec: Any, result: SimResult) -> None:
                         ("band_high", (150, 200, 150))):
         rec.log(f"plots/spacing/y/{name}", rr.SeriesLines(colors=[color], names=[name]),
                 static=True)
-    for name, color in (("command", (0, 0, 0)), ("actual", (214, 39, 40)),
-                        ("error", (214, 39, 40))):
+    for name, color in (("command", (200, 200, 200)), ("actual", (214, 39, 40)),
+                        ("error", (255, 127, 14))):
         rec.log(f"plots/heading/{name}", rr.SeriesLines(colors=[color], names=[name]),
                 static=True)
 

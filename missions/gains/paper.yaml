@@ -1,4 +1,4 @@
-# Controller gains written by `uucv tune --seed 0` (agents/tune.py). Do not edit.
+# Controller gains written by `uucv tune --seed 0` (agents/tune.py). Do not edit. NOT CONVERGED (written with --accept-unconverged).
 format: uucv-gains/1
 provenance:
   command: uucv tune --seed 0
@@ -30,6 +30,10 @@ provenance:
   - 0.0
   - 18.0
   - 36.0
+  converged: false
+  failed_points:
+  - 1.125
+  - 1.5
 adaptive: true
 annfl: ../rules/annfl_paper.fz
 plant:

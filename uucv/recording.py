@@ -195,7 +195,7 @@ def default_blueprint() -> Any:
     world = rrb.Tabs(rrb.Spatial3DView(origin="world", name="mission field"),
                      rrb.Spatial2DView(origin="maps/friction", name="friction multiplier"))
     return rrb.Blueprint(rrb.Horizontal(world, plots, column_shares=[3, 2]),
-                         rrb.TimePanel(expanded=True), collapse_panels=False)
+                         rrb.TimePanel(state="expanded"), collapse_panels=False)
 
 
 def _attach_file(rec: Any, path: Path) -> Path:

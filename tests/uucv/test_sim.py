@@ -76,9 +76,18 @@ def test_run_is_deterministic_and_equals_the_pure_step_loop(run_seed, paper):
     res = run_seed(1, TEST_S)
     ctx = sim.prepare(paper.with_overrides(seed=1, duration_s=10.0))
     state = sim.initial_state(ctx)
-    for _ in range(1000):
-        state = sim.sim_step(state, ctx)
+    for _ in range(10):
+        state, _, _ = sim.sim_period(state, ctx)
+    assert state.k == 1000
     np.testing.assert_array_equal(state.vehicles, res.states[10])
+
+
+def test_the_last_row_is_at_the_duration(paper):
+    """Issue 9: --duration 2.5 with a 1 s output period ends the record at t = 2.5 s."""
+    res = sim.run(paper.with_overrides(duration_s=2.5))
+    np.testing.assert_array_equal(res.t, [0.0, 1.0, 2.0, 2.5])
+    assert res.summary["duration_s"] == 2.5 and res.fine_t.shape == (250,)
+    assert np.isfinite(res.states).all() and np.isfinite(res.heading_cmd).all()
 
 
 def test_seed_changes_the_field(run_seed, paper):
@@ -215,20 +224,22 @@ def test_heading_system_matches_inputs_by_name(paper, tmp_path):
 
 def test_guidance_of_each_follower_alone_equals_the_batch(paper):
     """What the distributed runtime relies on: a follower's commands do not depend on the batch."""
+    from agents.vehicle_step import VehicleRows, guidance_update
+
     ctx = sim.prepare(paper.with_overrides(duration_s=10.0))
     state = sim.initial_state(ctx)
-    for _ in range(650):  # decentralized by now, mid-way between two guidance steps
-        state = sim.sim_step(state, ctx)
-    g = state.guidance
-    assert g.mode == MODE_DECENTRALIZED
-    batch = sim.guidance_step(g, state.vehicles, 700, ctx)
-    topo = ctx.topology
-    pose = state.vehicles[:, [S.X, S.Y, S.YAW]]
-    for i, k in enumerate(topo.followers):
-        j = topo.leaders[k]
-        h, v, dy = F.decentralized_commands(pose[[k]], pose[[j]], topo.side[[k]],
-                                            g.dy_prev[[i]], ctx.fuzzy_heading, ctx.params)
-        assert (h[0], v[0], dy[0]) == (batch.heading_cmd[k], batch.speed_cmd[k], batch.dy_prev[i])
+    for _ in range(7):  # decentralized by now
+        state, _, command = sim.sim_period(state, ctx)
+    assert command.mode == MODE_DECENTRALIZED
+    batch, command = sim.guidance_instant(state, ctx)
+    links, rows = ctx.links, state.rows
+    nav = rows.nav()
+    for k in range(5):
+        alone = VehicleRows(rows.ids[[k]], rows.dynamics[[k]], rows.controller[[k]],
+                            rows.memory[[k]])
+        memory = guidance_update(alone, nav[[max(links.leaders[k], 0)]], links, command, 700,
+                                 ctx.plan, ctx.vehicle.heading_system)
+        np.testing.assert_array_equal(memory[0], batch.rows.memory[k])
 
 
 def test_reaching_the_field_edge_is_an_event_not_a_crash(paper):

@@ -1,0 +1,174 @@
+"""What every participant of a formation knows in common: the plan and who follows whom.
+
+Pure data and functions shared by the central board (:mod:`agents.board_step`) and each
+vehicle's own step (:mod:`agents.vehicle_step`):
+
+* :class:`Plan`: the mission's formation settings, the group leader's heading polynomial and
+  the control step, i.e. everything a vehicle needs to take over as group leader;
+* :class:`Links`: the formation's leader-follower links after vehicles were lost.  With every
+  vehicle alive they are the mission's topology; a lost vehicle's followers re-link to the
+  nearest vehicle still alive up the chain (the desired spacing scaled by the number of links
+  skipped), and a lost group leader hands the plan to its nearest follower (:func:`relink`).
+
+Units: ft, s, rad.  Arrays have a leading vehicle axis ``N`` (all vehicles of the mission).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from agents import formation as F
+
+#: Values of the guidance mode (``uucv.result`` uses the same numbers).
+MODE_CENTRALIZED = 0
+MODE_DECENTRALIZED = 1
+
+
+@dataclass(frozen=True)
+class Plan:
+    """The formation's plan, known to the board and to every vehicle.
+
+    Attributes:
+        params: formation settings (spacing, speeds, guidance period).
+        heading_coefficients: the group leader's heading polynomial C0..Cn, rad / s^i.
+        dt: the control step, s.
+        steps_per_guidance: control steps per guidance period.
+        steps_per_output: control steps per recorded row.
+        n_steps: control steps of the whole run.
+        topology: the mission's leader-follower topology (at the start positions).
+    """
+
+    params: F.FormationParams
+    heading_coefficients: tuple[float, ...]
+    dt: float
+    steps_per_guidance: int
+    steps_per_output: int
+    n_steps: int
+    topology: F.Topology
+
+    @classmethod
+    def from_mission(cls, mission) -> Plan:
+        """The plan of a ``uucv_common.mission.Mission``."""
+        return cls(mission.formation.params, tuple(mission.heading_coefficients), mission.dt_s,
+                   mission.steps_per_guidance, mission.steps_per_output, mission.n_steps,
+                   mission.topology())
+
+    @property
+    def n_vehicles(self) -> int:
+        return int(self.topology.leaders.size)
+
+    def leader_command(self, k: int) -> float:
+        """The group leader's heading command at control step ``k``, rad."""
+        return float(F.leader_heading(k * self.dt, self.heading_coefficients))
+
+    def is_guidance_step(self, k: int) -> bool:
+        return k % self.steps_per_guidance == 0
+
+
+@dataclass(frozen=True)
+class Links:
+    """The leader-follower links in force.
+
+    Attributes:
+        root: the group leader (the vehicle that follows the plan).
+        leaders: int[N], each vehicle's leader; -1 for the root and for lost vehicles.
+        side: float[N], +1 on the +Y side of its leader, -1 on the -Y side, 0 for no leader.
+        spacing_ft: float[N], the desired Y spacing from its leader, ft (0 for no leader).
+        alive: bool[N], vehicles still in the formation.
+    """
+
+    root: int
+    leaders: np.ndarray
+    side: np.ndarray
+    spacing_ft: np.ndarray
+    alive: np.ndarray
+
+    @property
+    def followers(self) -> np.ndarray:
+        """int[F], the alive vehicles that follow a leader."""
+        return np.flatnonzero(self.leaders >= 0)
+
+
+def _depths(leaders: np.ndarray) -> np.ndarray:
+    """int[N], number of links from each vehicle up to the group leader (linear time)."""
+    n = leaders.size
+    depth = np.full(n, -1, dtype=np.int64)
+    for start in range(n):
+        path = []
+        k = start
+        while k >= 0 and depth[k] < 0:
+            path.append(k)
+            k = int(leaders[k])
+        base = -1 if k < 0 else int(depth[k])
+        for offset, v in enumerate(reversed(path), start=1):
+            depth[v] = base + offset
+    return depth
+
+
+def _ancestors(k: int, leaders: np.ndarray) -> list[int]:
+    """k's leader, its leader's leader, ..., up to the group leader."""
+    chain = []
+    k = int(leaders[k])
+    while k >= 0:
+        chain.append(k)
+        k = int(leaders[k])
+    return chain
+
+
+def _hops(a: int, b: int, leaders: np.ndarray) -> int:
+    """Number of links between vehicles a and b in the mission's tree."""
+    up_a = {v: i for i, v in enumerate([a, *_ancestors(a, leaders)])}
+    for j, v in enumerate([b, *_ancestors(b, leaders)]):
+        if v in up_a:
+            return up_a[v] + j
+    raise ValueError(f"vehicles {a} and {b} are not in one tree")
+
+
+def promoted_root(topo: F.Topology, alive: np.ndarray) -> int:
+    """The vehicle that follows the plan: the group leader, or once it is lost the alive
+    vehicle nearest to it in the tree (fewest links, then smallest |offset|, then index)."""
+    if alive[topo.leader]:
+        return topo.leader
+    candidates = np.flatnonzero(alive)
+    if candidates.size == 0:
+        raise ValueError("no vehicle is alive")
+    depth = _depths(topo.leaders)
+    keys = [(int(depth[k]), abs(float(topo.target_offset_ft[k])), int(k)) for k in candidates]
+    return min(keys)[2]
+
+
+def relink(topo: F.Topology, alive: np.ndarray, desired_spacing_ft: float) -> Links:
+    """The links in force when only the ``alive`` vehicles (bool[N]) remain.
+
+    Each alive follower follows its nearest alive ancestor (or the promoted root when none is
+    left); its side is where it stands relative to that leader in the mission's formation and
+    its desired spacing is ``desired_spacing_ft`` times the links between them.  With every
+    vehicle alive the result is the mission's topology exactly (same side values, spacing
+    ``1 * desired``).
+    """
+    alive = np.asarray(alive, dtype=bool)
+    root = promoted_root(topo, alive)
+    n = alive.size
+    leaders = np.full(n, -1, dtype=np.int64)
+    side = np.zeros(n)
+    spacing = np.zeros(n)
+    offset = topo.target_offset_ft
+    for k in np.flatnonzero(alive):
+        if k == root:
+            continue
+        lead = next((a for a in _ancestors(int(k), topo.leaders) if alive[a]), root)
+        leaders[k] = lead
+        if lead == topo.leaders[k]:
+            side[k] = topo.side[k]
+            spacing[k] = desired_spacing_ft
+        else:
+            side[k] = np.sign(offset[k] - offset[lead])
+            spacing[k] = desired_spacing_ft * _hops(int(k), int(lead), topo.leaders)
+    return Links(int(root), leaders, side, spacing, alive)
+
+
+def mission_links(topo: F.Topology, desired_spacing_ft: float) -> Links:
+    """The links with every vehicle alive (the mission's own topology)."""
+    return relink(topo, np.ones(topo.leaders.size, dtype=bool), desired_spacing_ft)

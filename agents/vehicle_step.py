@@ -1,0 +1,206 @@
+"""One vehicle's own step between two guidance instants: pure, over a vehicle axis.
+
+What an agent process runs for its vehicle, and what ``uucv sim`` runs for all vehicles at
+once (a row stepped alone or in a batch gives the same bits):
+
+1. :func:`guidance_update` at a guidance instant: the vehicle's new commands from the board's
+   command (centralized mode) or, in decentralized mode, from its own navigation data and its
+   leader's at the same instant (eq. 3.6-3.7, the Table 3.1 fuzzy system); the group leader
+   follows the plan (its heading polynomial at V_nom);
+2. :func:`control_period`: the vehicle's controller and dynamics through the guidance period,
+   step by step, returning the new rows and a :class:`Trace` of what the record needs (the
+   rows at output instants, the group leader's yaw at every step, boundary arrivals).
+
+A vehicle's rows: its dynamics state (``world.state``), its controller state
+(``agents.controller``) and its guidance memory (:data:`MEMORY_COLUMNS`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from agents import formation as F
+from agents.board_step import BoardCommand
+from agents.controller import ControllerConfig, control_step
+from agents.guidance import MODE_CENTRALIZED, MODE_DECENTRALIZED, Links, Plan
+from world import state as S
+from world.dynamics import step as dynamics_step
+
+#: Columns of the guidance memory ``float[N, MEMORY_WIDTH]``.
+MEMORY_COLUMNS: tuple[str, ...] = (
+    "mode",         # MODE_CENTRALIZED or MODE_DECENTRALIZED
+    "heading_cmd",  # rad, the heading in force (the group leader's is replaced at every step)
+    "speed_cmd",    # ft/s, the speed in force
+    "dy_prev",      # ft, spacing error dY at the last guidance instant (followers)
+)
+MODE, HEADING_CMD, SPEED_CMD, DY_PREV = range(4)
+MEMORY_WIDTH = len(MEMORY_COLUMNS)
+
+#: The Table 3.1 heading system: float[F, 2] (dY, RtY) -> float[F] (normalized output).
+HeadingSystem = Callable[[np.ndarray], np.ndarray]
+
+
+@dataclass(frozen=True)
+class VehicleRows:
+    """The state of ``N`` vehicles (one row each; ``ids`` are their mission indices)."""
+
+    ids: np.ndarray  # int[N]
+    dynamics: np.ndarray  # float[N, world.state.WIDTH]
+    controller: np.ndarray  # float[N, agents.controller.WIDTH]
+    memory: np.ndarray  # float[N, MEMORY_WIDTH]
+
+    def nav(self) -> np.ndarray:
+        """float[N, 3], the navigation data (X ft, Y ft, yaw rad) published to the others."""
+        return self.dynamics[:, [S.X, S.Y, S.YAW]]
+
+
+@dataclass(frozen=True)
+class VehicleConfig:
+    """What one vehicle runs with (its own controller and rule files may differ per vehicle)."""
+
+    controller: ControllerConfig
+    heading_system: HeadingSystem
+    vehicle: object  # world.vehicle.VehicleParams
+    fields: object  # world.fields.Fields
+
+
+@dataclass(frozen=True)
+class Trace:
+    """What a :func:`control_period` leaves for the record.
+
+    Attributes:
+        steps: int[R], control steps of the output instants in the period.
+        states: float[R, N, world.state.WIDTH], the rows at those steps.
+        heading: float[R, N], headings in force from those steps on, rad.
+        speed: float[R, N], speeds in force, ft/s.
+        mode: int8[R, N], modes in force.
+        root_yaw: float[P], the group leader's yaw before each control step of the period (empty
+            when none of the rows is the group leader).
+        edges: (step, vehicle id) of each arrival at the field boundary in the period (the step
+            whose dynamics stopped the vehicle).
+    """
+
+    steps: np.ndarray
+    states: np.ndarray
+    heading: np.ndarray
+    speed: np.ndarray
+    mode: np.ndarray
+    root_yaw: np.ndarray
+    edges: tuple[tuple[int, int], ...]
+
+
+def initial_memory(n: int) -> np.ndarray:
+    """Guidance memory before the first instant: centralized, no command yet."""
+    memory = np.zeros((n, MEMORY_WIDTH))
+    memory[:, MODE] = MODE_CENTRALIZED
+    return memory
+
+
+def guidance_update(rows: VehicleRows, leader_nav: np.ndarray, links: Links,
+                    command: BoardCommand, k: int, plan: Plan,
+                    heading_system: HeadingSystem) -> np.ndarray:
+    """The rows' new guidance memory at guidance step ``k``.
+
+    Args:
+        rows: the vehicles (their own navigation data and memory).
+        leader_nav: float[N, 3], each row's leader's navigation data at step k (rows without a
+            leader, or in centralized mode, are not read).
+        links: the links in force.
+        command: the board's command at step k (indexed by mission id).
+        k: control step index of the instant.
+        plan: the formation's plan.
+        heading_system: the Table 3.1 system (one for all rows; see :func:`guidance_by_system`).
+    """
+    memory = rows.memory.copy()
+    ids = rows.ids
+    if command.mode == MODE_CENTRALIZED:
+        memory[:, MODE] = MODE_CENTRALIZED
+        memory[:, HEADING_CMD] = command.heading[ids]
+        memory[:, SPEED_CMD] = command.speed[ids]
+        memory[:, DY_PREV] = command.dy[ids]
+        return memory
+    memory[:, MODE] = MODE_DECENTRALIZED
+    is_root = ids == links.root
+    follows = links.leaders[ids] >= 0
+    if follows.any():
+        f = np.flatnonzero(follows)
+        fid = ids[f]
+        heading, speed, dy = decentralized_commands(
+            rows.nav()[f], leader_nav[f], links.side[fid], links.spacing_ft[fid],
+            memory[f, DY_PREV], heading_system, plan.params)
+        memory[f, HEADING_CMD], memory[f, SPEED_CMD], memory[f, DY_PREV] = heading, speed, dy
+    memory[is_root, HEADING_CMD] = plan.leader_command(k)
+    memory[is_root, SPEED_CMD] = plan.params.v_nom
+    return memory
+
+
+def decentralized_commands(own_nav, leader_nav, side, spacing_ft, dy_prev,
+                           heading_system: HeadingSystem, params: F.FormationParams):
+    """Eq. 3.6-3.7 for F followers: (heading rad, speed ft/s, dY ft), each float[F].
+
+    As ``agents.formation.decentralized_commands`` with a desired spacing per follower
+    (``spacing_ft``, ft), which a re-linked follower needs.
+    """
+    dy = F.spacing_error(own_nav[:, 1], leader_nav[:, 1], side, spacing_ft)
+    out = heading_system(F.fuzzy_inputs(dy, dy_prev, params))
+    heading = F.follower_heading(out, leader_nav[:, 2], side)
+    if params.trim_enabled:
+        lag = F.along_track_lag(own_nav[:, 0], leader_nav[:, 0])
+        speed = F.trimmed_speed(lag, heading, leader_nav[:, 2], params)
+    else:
+        speed = np.full(dy.shape, params.v_nom)
+    return heading, speed, dy
+
+
+def commands_at(rows: VehicleRows, k: int, root: int, plan: Plan) -> tuple[np.ndarray, ...]:
+    """(heading rad, speed ft/s) in force during control step ``k``, float[N] each."""
+    heading = rows.memory[:, HEADING_CMD].copy()
+    heading[rows.ids == root] = plan.leader_command(k)
+    return heading, np.ascontiguousarray(rows.memory[:, SPEED_CMD])
+
+
+def control_period(rows: VehicleRows, k0: int, n_steps: int, root: int, plan: Plan,
+                   config: VehicleConfig) -> tuple[VehicleRows, Trace]:
+    """Step the rows' controllers and dynamics ``n_steps`` control steps from step ``k0``.
+
+    ``root`` is the group leader's mission id: its heading command is the plan's polynomial
+    at every step.  Returns the rows at step ``k0 + n_steps`` and the period's :class:`Trace`.
+    """
+    dyn, cst = rows.dynamics, rows.controller
+    out_steps, out_states, out_heading, out_speed = [], [], [], []
+    root_row = np.flatnonzero(rows.ids == root)
+    root_yaw = []
+    edges: list[tuple[int, int]] = []
+    dt = plan.dt
+    for k in range(k0, k0 + n_steps):
+        current = VehicleRows(rows.ids, dyn, cst, rows.memory)
+        heading, speed = commands_at(current, k, root, plan)
+        if root_row.size:
+            root_yaw.append(dyn[root_row[0], S.YAW])
+        if k % plan.steps_per_output == 0:
+            out_steps.append(k)
+            out_states.append(dyn)
+            out_heading.append(heading)
+            out_speed.append(speed)
+        cst, forces = control_step(cst, dyn, heading, speed, config.controller, dt)
+        new = dynamics_step(dyn, forces, config.fields, config.vehicle, dt)
+        arrived = S.edge_arrivals(dyn, new)
+        edges.extend((k, int(rows.ids[i])) for i in np.flatnonzero(arrived))
+        dyn = new
+    n, r = rows.ids.size, len(out_steps)
+    mode = np.repeat(rows.memory[None, :, MODE].astype(np.int8), r, axis=0)
+    trace = Trace(np.array(out_steps, dtype=np.int64),
+                  np.array(out_states).reshape(r, n, S.WIDTH),
+                  np.array(out_heading).reshape(r, n), np.array(out_speed).reshape(r, n),
+                  mode, np.array(root_yaw, dtype=float), tuple(edges))
+    return VehicleRows(rows.ids, dyn, cst, rows.memory), trace
+
+
+def final_row(rows: VehicleRows, k: int, root: int, plan: Plan) -> tuple[np.ndarray, ...]:
+    """(state float[N, W], heading float[N], speed float[N], mode int8[N]) recorded at the
+    end of a run, step ``k``: the state reached and the commands in force."""
+    heading, speed = commands_at(rows, k, root, plan)
+    return rows.dynamics, heading, speed, rows.memory[:, MODE].astype(np.int8)

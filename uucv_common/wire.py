@@ -1,0 +1,392 @@
+"""The runtime's wire messages: compact little-endian binary, strictly validated (no zenoh here).
+
+Every message starts with the same 20-byte header::
+
+    magic b"UV" | version u8 | kind u8 | run u64 | sender u32 | step u32
+
+``run`` is the 64-bit digest of the run's name (:func:`run_key`), ``sender`` the vehicle id
+(or :data:`WORLD` / :data:`BOARD`), ``step`` the control step index the message is about.
+The bodies (docs/protocol.md):
+
+* :class:`StateMsg` (vehicle -> everyone): its state row at ``step``, the commands in force,
+  and the trace of the period that ended there (rows at output instants, the group leader's
+  yaw at each step, boundary arrivals);
+* :class:`ClockMsg` (world -> everyone): "every vehicle alive reported step ``step``", the
+  alive flags, and whether the run ends there;
+* :class:`CommandMsg` (board -> vehicles): the board's mode and per-vehicle commands;
+* :class:`EventMsg` (vehicle -> world): a notable event (rules reloaded or rejected) as text.
+
+Decoding checks everything (:class:`Expect`): size, magic, version, kind, run, sender, step
+window, finiteness and ranges.  A bad message raises :class:`WireError`, whose ``kind`` names
+the problem (one of :data:`REJECT_KINDS`) so receivers can count them.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+import struct
+from dataclasses import dataclass
+
+import numpy as np
+
+from uucv_common.errors import UucvError
+
+MAGIC = b"UV"
+VERSION = 1
+#: Message kinds.
+STATE, CLOCK, COMMAND, EVENT = 1, 2, 3, 4
+#: Sender ids of the two singleton processes (vehicles are 0 .. N-1).
+WORLD = 0xFFFF_FFFF
+BOARD = 0xFFFF_FFFE
+#: Width of a vehicle state row (``world.state.WIDTH``; checked in the tests).
+STATE_WIDTH = 11
+#: Why a message was rejected (the counters' keys).
+REJECT_KINDS: tuple[str, ...] = ("truncated", "magic", "version", "kind", "run", "sender",
+                                 "past", "future", "nan", "range", "malformed")
+#: Flags of a clock message.
+CLOCK_END = 1
+
+_HEADER = struct.Struct("<2sBBQII")
+_ROW = struct.Struct("<I11dddB")
+_STATE_HEAD = struct.Struct("<I11dddB")  # period start, state, heading, speed, mode
+_COUNT = struct.Struct("<H")
+_RUN_NAME = re.compile(r"[A-Za-z0-9_-]{1,40}")
+#: Limits of the values a healthy vehicle can report.
+_SPEED_LIMIT = 100.0  # ft/s and rad/s
+_ANGLE_LIMIT = 1e4  # rad (yaw is continuous)
+_FORCE_LIMIT = 1e6  # lb
+
+
+class WireError(UucvError):
+    """A rejected message; ``kind`` is one of :data:`REJECT_KINDS`."""
+
+    def __init__(self, kind: str, message: str) -> None:
+        super().__init__(f"wire: {kind}: {message}")
+        self.kind = kind
+
+
+def run_key(run: str) -> int:
+    """The 64-bit digest of a run name (letters, digits, ``_`` and ``-``; up to 40)."""
+    check_run_name(run)
+    return int.from_bytes(hashlib.blake2b(run.encode(), digest_size=8).digest(), "little")
+
+
+def check_run_name(run: str) -> str:
+    if not isinstance(run, str) or not _RUN_NAME.fullmatch(run):
+        raise UucvError(f"--run: expected 1-40 letters, digits, '_' or '-', got {run!r}")
+    return run
+
+
+@dataclass(frozen=True)
+class Expect:
+    """What a receiver accepts.
+
+    Attributes:
+        run: :func:`run_key` of its run.
+        n_vehicles: vehicles of the mission.
+        field_size_ft: (X, Y) size of the field, ft (positions must lie on it).
+        n_steps: control steps of the run (no step beyond it).
+    """
+
+    run: int
+    n_vehicles: int
+    field_size_ft: tuple[float, float]
+    n_steps: int
+
+
+@dataclass(frozen=True)
+class Header:
+    kind: int
+    run: int
+    sender: int
+    step: int
+
+
+@dataclass(frozen=True)
+class StateMsg:
+    """A vehicle's report at control step ``step`` (see the module docstring)."""
+
+    sender: int
+    step: int
+    period_start: int
+    state: np.ndarray  # float[11]
+    heading: float
+    speed: float
+    mode: int
+    row_steps: np.ndarray  # int[R]
+    row_states: np.ndarray  # float[R, 11]
+    row_heading: np.ndarray  # float[R]
+    row_speed: np.ndarray  # float[R]
+    row_mode: np.ndarray  # int8[R]
+    root_yaw: np.ndarray  # float[P] (empty unless the sender is the group leader)
+    edges: np.ndarray  # int[E], steps whose dynamics stopped the vehicle at the boundary
+
+
+@dataclass(frozen=True)
+class ClockMsg:
+    step: int
+    end: bool
+    alive: np.ndarray  # bool[N]
+
+
+@dataclass(frozen=True)
+class CommandMsg:
+    step: int
+    mode: int
+    heading: np.ndarray  # float[N]
+    speed: np.ndarray
+    dy: np.ndarray
+
+
+@dataclass(frozen=True)
+class EventMsg:
+    sender: int
+    step: int
+    event: str
+    text: str
+
+
+# --- encoding -----------------------------------------------------------------------------------
+
+
+def _header(kind: int, run: int, sender: int, step: int) -> bytes:
+    return _HEADER.pack(MAGIC, VERSION, kind, run, sender, step)
+
+
+def encode_state(run: int, msg: StateMsg) -> bytes:
+    parts = [_header(STATE, run, msg.sender, msg.step),
+             _STATE_HEAD.pack(msg.period_start, *map(float, msg.state), float(msg.heading),
+                              float(msg.speed), int(msg.mode)),
+             _COUNT.pack(len(msg.row_steps))]
+    for i, step in enumerate(msg.row_steps):
+        parts.append(_ROW.pack(int(step), *map(float, msg.row_states[i]),
+                               float(msg.row_heading[i]), float(msg.row_speed[i]),
+                               int(msg.row_mode[i])))
+    parts.append(_COUNT.pack(len(msg.root_yaw)))
+    parts.append(np.asarray(msg.root_yaw, dtype="<f8").tobytes())
+    parts.append(_COUNT.pack(len(msg.edges)))
+    parts.append(np.asarray(msg.edges, dtype="<u4").tobytes())
+    return b"".join(parts)
+
+
+def encode_clock(run: int, msg: ClockMsg) -> bytes:
+    alive = np.asarray(msg.alive, dtype=bool).astype(np.uint8)
+    return (_header(CLOCK, run, WORLD, msg.step) + bytes([CLOCK_END if msg.end else 0])
+            + _COUNT.pack(alive.size) + alive.tobytes())
+
+
+def encode_command(run: int, msg: CommandMsg) -> bytes:
+    table = np.column_stack([msg.heading, msg.speed, msg.dy]).astype("<f8")
+    return (_header(COMMAND, run, BOARD, msg.step) + bytes([int(msg.mode)])
+            + _COUNT.pack(table.shape[0]) + table.tobytes())
+
+
+def encode_event(run: int, msg: EventMsg) -> bytes:
+    body = (msg.event + "\n" + msg.text).encode("utf-8")[:4000]
+    return _header(EVENT, run, msg.sender, msg.step) + _COUNT.pack(len(body)) + body
+
+
+# --- decoding -----------------------------------------------------------------------------------
+
+
+class _Reader:
+    def __init__(self, data: bytes) -> None:
+        self.data = memoryview(data)
+        self.pos = 0
+
+    def take(self, n: int) -> memoryview:
+        if n < 0 or self.pos + n > len(self.data):
+            raise WireError("truncated", f"needs {self.pos + n} bytes, got {len(self.data)}")
+        out = self.data[self.pos:self.pos + n]
+        self.pos += n
+        return out
+
+    def unpack(self, fmt: struct.Struct) -> tuple:
+        return fmt.unpack(self.take(fmt.size))
+
+    def count(self, limit: int, what: str) -> int:
+        (n,) = self.unpack(_COUNT)
+        if n > limit:
+            raise WireError("malformed", f"{n} {what}, at most {limit}")
+        return n
+
+    def end(self) -> None:
+        if self.pos != len(self.data):
+            raise WireError("malformed", f"{len(self.data) - self.pos} bytes after the message")
+
+
+def read_header(payload: bytes, expect: Expect) -> tuple[Header, _Reader]:
+    """The checked header (magic, version, run) and a reader positioned after it."""
+    if not isinstance(payload, bytes | bytearray | memoryview):
+        raise WireError("malformed", f"payload of type {type(payload).__name__}")
+    r = _Reader(bytes(payload))
+    magic, version, kind, run, sender, step = r.unpack(_HEADER)
+    if magic != MAGIC:
+        raise WireError("magic", f"starts with {bytes(magic)!r}, not {MAGIC!r}")
+    if version != VERSION:
+        raise WireError("version", f"version {version}, this build speaks {VERSION}")
+    if kind not in (STATE, CLOCK, COMMAND, EVENT):
+        raise WireError("kind", f"unknown message kind {kind}")
+    if run != expect.run:
+        raise WireError("run", f"run {run:016x} is not this run's {expect.run:016x}")
+    if step > expect.n_steps:
+        raise WireError("future", f"step {step} is beyond the run's {expect.n_steps}")
+    return Header(kind, run, sender, step), r
+
+
+def _check_step(step: int, lo: int | None, hi: int | None) -> None:
+    if lo is not None and step < lo:
+        raise WireError("past", f"step {step}, expected {lo} or later")
+    if hi is not None and step > hi:
+        raise WireError("future", f"step {step}, expected {hi} at the latest")
+
+
+def _expect_kind(h: Header, kind: int, sender: int | None) -> None:
+    if h.kind != kind:
+        raise WireError("kind", f"message kind {h.kind} on a kind-{kind} key")
+    if sender is not None and h.sender != sender:
+        raise WireError("sender", f"sender {h.sender}, expected {sender}")
+
+
+def _finite(values: np.ndarray, what: str) -> None:
+    if not np.isfinite(values).all():
+        raise WireError("nan", f"{what} is not finite")
+
+
+def _check_state_row(row: np.ndarray, expect: Expect, what: str) -> None:
+    _finite(row, what)
+    sx, sy = expect.field_size_ft
+    x, y = row[0], row[1]
+    if not (-1.0 <= x <= sx + 1.0 and -1.0 <= y <= sy + 1.0):
+        raise WireError("range", f"{what}: position ({x:g}, {y:g}) ft is off the field")
+    if np.abs(row[3:5]).max() > np.pi or abs(row[5]) > _ANGLE_LIMIT:
+        raise WireError("range", f"{what}: attitude out of range")
+    if np.abs(row[6:9]).max() > _SPEED_LIMIT:
+        raise WireError("range", f"{what}: speed out of range")
+    if abs(row[9]) > _FORCE_LIMIT or row[10] not in (0.0, 1.0):
+        raise WireError("range", f"{what}: normal force or edge flag out of range")
+
+
+def _check_command(heading: float, speed: float, mode: int, what: str) -> None:
+    _finite(np.array([heading, speed]), what)
+    if abs(heading) > _ANGLE_LIMIT or abs(speed) > _SPEED_LIMIT:
+        raise WireError("range", f"{what}: heading or speed out of range")
+    if mode not in (0, 1):
+        raise WireError("range", f"{what}: mode {mode}")
+
+
+def decode_state(payload: bytes, expect: Expect, *, sender: int | None = None,
+                 steps: tuple[int | None, int | None] = (None, None)) -> StateMsg:
+    """A vehicle's :class:`StateMsg` (``sender`` and the step window ``steps`` checked)."""
+    h, r = read_header(payload, expect)
+    _expect_kind(h, STATE, sender)
+    if h.sender >= expect.n_vehicles:
+        raise WireError("sender", f"vehicle {h.sender} is not in the mission")
+    _check_step(h.step, *steps)
+    head = r.unpack(_STATE_HEAD)
+    start, state = head[0], np.array(head[1:12])
+    heading, speed, mode = head[12], head[13], head[14]
+    if start > h.step:
+        raise WireError("malformed", f"period starts at {start}, after step {h.step}")
+    _check_state_row(state, expect, "state")
+    _check_command(heading, speed, mode, "command")
+    period = h.step - start
+    n_rows = r.count(period, "rows")
+    rows = [r.unpack(_ROW) for _ in range(n_rows)]
+    row_steps = np.array([row[0] for row in rows], dtype=np.int64)
+    if rows and not (np.all(np.diff(row_steps) > 0) and start <= row_steps[0]
+                     and row_steps[-1] < h.step):
+        raise WireError("malformed", "row steps outside the period or out of order")
+    row_states = np.array([row[1:12] for row in rows], dtype=float).reshape(n_rows, STATE_WIDTH)
+    for i in range(n_rows):
+        _check_state_row(row_states[i], expect, f"row {i}")
+        _check_command(rows[i][12], rows[i][13], rows[i][14], f"row {i}")
+    n_yaw = r.count(period, "yaw samples")
+    if n_yaw not in (0, period):
+        raise WireError("malformed", f"{n_yaw} yaw samples for a {period}-step period")
+    yaw = np.frombuffer(r.take(8 * n_yaw), dtype="<f8").astype(float)
+    _finite(yaw, "yaw")
+    n_edges = r.count(period, "boundary arrivals")
+    edges = np.frombuffer(r.take(4 * n_edges), dtype="<u4").astype(np.int64)
+    if n_edges and not ((edges >= start) & (edges < h.step)).all():
+        raise WireError("malformed", "boundary arrival outside the period")
+    r.end()
+    return StateMsg(h.sender, h.step, start, state, heading, speed, mode, row_steps, row_states,
+                    np.array([row[12] for row in rows], dtype=float),
+                    np.array([row[13] for row in rows], dtype=float),
+                    np.array([row[14] for row in rows], dtype=np.int8), yaw, edges)
+
+
+def decode_clock(payload: bytes, expect: Expect, *,
+                 steps: tuple[int | None, int | None] = (None, None)) -> ClockMsg:
+    h, r = read_header(payload, expect)
+    _expect_kind(h, CLOCK, WORLD)
+    _check_step(h.step, *steps)
+    (flags,) = r.unpack(struct.Struct("<B"))
+    if flags & ~CLOCK_END:
+        raise WireError("malformed", f"unknown clock flags {flags:#x}")
+    n = r.count(expect.n_vehicles, "alive flags")
+    if n != expect.n_vehicles:
+        raise WireError("malformed", f"{n} alive flags for {expect.n_vehicles} vehicles")
+    alive = np.frombuffer(r.take(n), dtype=np.uint8)
+    if (alive > 1).any():
+        raise WireError("range", "alive flags must be 0 or 1")
+    r.end()
+    return ClockMsg(h.step, bool(flags & CLOCK_END), alive.astype(bool))
+
+
+def decode_command(payload: bytes, expect: Expect, *,
+                   steps: tuple[int | None, int | None] = (None, None)) -> CommandMsg:
+    h, r = read_header(payload, expect)
+    _expect_kind(h, COMMAND, BOARD)
+    _check_step(h.step, *steps)
+    (mode,) = r.unpack(struct.Struct("<B"))
+    n = r.count(expect.n_vehicles, "vehicles")
+    if n != expect.n_vehicles:
+        raise WireError("malformed", f"commands for {n} vehicles, the mission has "
+                        f"{expect.n_vehicles}")
+    table = np.frombuffer(r.take(24 * n), dtype="<f8").reshape(n, 3).astype(float)
+    r.end()
+    for i in range(n):
+        _check_command(table[i, 0], table[i, 1], mode, f"vehicle {i}")
+    _finite(table[:, 2], "dy")
+    if np.abs(table[:, 2]).max(initial=0.0) > 1e5:
+        raise WireError("range", "dy out of range")
+    return CommandMsg(h.step, mode, table[:, 0].copy(), table[:, 1].copy(), table[:, 2].copy())
+
+
+def decode_event(payload: bytes, expect: Expect, *, sender: int | None = None) -> EventMsg:
+    h, r = read_header(payload, expect)
+    _expect_kind(h, EVENT, sender)
+    if h.sender >= expect.n_vehicles:
+        raise WireError("sender", f"vehicle {h.sender} is not in the mission")
+    n = r.count(4000, "bytes of text")
+    try:
+        text = bytes(r.take(n)).decode("utf-8")
+    except UnicodeDecodeError:
+        raise WireError("malformed", "event text is not UTF-8") from None
+    r.end()
+    event, _, detail = text.partition("\n")
+    if event not in ("rules_reloaded", "rules_rejected"):
+        raise WireError("malformed", f"unknown event {event[:20]!r}")
+    return EventMsg(h.sender, h.step, event, detail)
+
+
+class RejectCounter:
+    """Counts rejected messages by kind; reports the first of each kind once (``log``)."""
+
+    def __init__(self, log=None) -> None:
+        self.counts: dict[str, int] = {}
+        self.log = log
+
+    def reject(self, key: str, error: WireError) -> None:
+        first = error.kind not in self.counts
+        self.counts[error.kind] = self.counts.get(error.kind, 0) + 1
+        if first and self.log is not None:
+            self.log(f"rejected a message on {key}: {error} (further '{error.kind}' "
+                     "rejections are only counted)")
+
+    @property
+    def total(self) -> int:
+        return sum(self.counts.values())

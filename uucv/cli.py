@@ -1,7 +1,8 @@
 """The ``uucv`` command: one sub-command per feature, each defined in its own module.
 
-A sub-command module exposes ``add_parser(subparsers) -> None`` (which sets ``func`` on its
-parser via ``set_defaults``) and its function takes the parsed ``argparse.Namespace`` and
+The modules are imported explicitly below (no lookup by name).  A sub-command module
+exposes ``add_parser(subparsers) -> None`` (which sets ``func`` on its parser via
+``set_defaults``) and its function takes the parsed ``argparse.Namespace`` and
 returns an exit code.  User errors raise :class:`uucv_common.errors.UucvError`; this module prints
 them as ``uucv: <message>`` on stderr and exits 2, never with a traceback.
 """
@@ -9,18 +10,16 @@ them as ``uucv: <message>`` on stderr and exits 2, never with a traceback.
 from __future__ import annotations
 
 import argparse
-import importlib
 import sys
 from collections.abc import Sequence
 
+from agents import tune_cli
+from fuzzylang import cli as fuzzy_cli
+from uucv import runtime_cli, sim_cli
 from uucv_common.errors import UucvError
 
-#: Modules that contribute sub-commands, imported only when the parser is built.
-COMMAND_MODULES: tuple[str, ...] = (
-    "fuzzylang.cli",
-    "agents.tune_cli",
-    "uucv.sim_cli",
-)
+#: Modules that contribute sub-commands, in the order of ``uucv --help``.
+COMMAND_MODULES = (fuzzy_cli, tune_cli, sim_cli, runtime_cli)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -38,13 +37,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    for name in COMMAND_MODULES:
-        try:
-            module = importlib.import_module(name)
-        except ModuleNotFoundError as exc:  # a feature not built yet
-            if exc.name != name:
-                raise
-            continue
+    for module in COMMAND_MODULES:
         module.add_parser(sub)
     return parser
 

@@ -26,22 +26,18 @@ from typing import Any
 import numpy as np
 
 from agents.board_step import BoardCommand, board_step
-from agents.controller import ControllerConfig, PlantModel, init_controller
 from agents.guidance import MODE_DECENTRALIZED, Links, Plan, mission_links
-from agents.heading_rules import HeadingRulesError
-from agents.heading_rules import load_heading_system as _load_rules
+from agents.setup import controller_config, initial_rows, load_heading_system
 from agents.vehicle_step import (
     VehicleConfig,
     VehicleRows,
     control_period,
     final_row,
     guidance_update,
-    initial_memory,
 )
 from uucv.result import MODE_CENTRALIZED, SimResult
 from uucv.run_record import RunRecord
-from uucv_common.mission import Mission, MissionError
-from world import state as S
+from uucv_common.mission import Mission
 from world.fields import Fields, build_field, random_friction_spec, random_terrain_spec
 
 #: ``progress(step, total)``: called at every guidance step and once at the end.
@@ -100,24 +96,6 @@ def field_specs(mission: Mission):
     return terrain, friction
 
 
-def load_heading_system(mission: Mission, path=None) -> Callable[[np.ndarray], np.ndarray]:
-    """The Table 3.1 system of ``formation.rules`` (or ``path``) as ``float[F, 2] -> float[F]``.
-
-    See :mod:`agents.heading_rules` (each row evaluated on its own).
-    """
-    path = mission.formation.rules if path is None else path
-    try:
-        return _load_rules(path, field=f"{mission.path}: formation.rules")
-    except HeadingRulesError as exc:
-        raise MissionError(str(exc)) from None
-
-
-def controller_config(mission: Mission) -> ControllerConfig:
-    """The vehicle's controller: it knows its own build, never the friction field."""
-    return ControllerConfig.from_files(mission.gains, mission.annfl,
-                                       plant=PlantModel.from_vehicle(mission.vehicle))
-
-
 def prepare(mission: Mission, *, fields: Fields | None = None) -> SimContext:
     """Build fields, controller and fuzzy system of a mission (the slow, once-only part)."""
     fields = build_fields(mission) if fields is None else fields
@@ -126,17 +104,6 @@ def prepare(mission: Mission, *, fields: Fields | None = None) -> SimContext:
     plan = Plan.from_mission(mission)
     return SimContext(mission, fields, vehicle, plan,
                       mission_links(plan.topology, plan.params.desired_spacing_ft))
-
-
-def initial_rows(mission: Mission, ids: np.ndarray, fields: Fields,
-                 controller: ControllerConfig) -> VehicleRows:
-    """Vehicles ``ids`` at rest at their start positions; guidance not yet evaluated."""
-    x, y = mission.start_positions()
-    ids = np.asarray(ids, dtype=np.int64)
-    dynamics = S.make_state(x=x[ids], y=y[ids], yaw=mission.formation.start_heading_rad,
-                            fields=fields, weight_lb=mission.vehicle.weight_lb)
-    return VehicleRows(ids, dynamics, init_controller(ids.size, controller),
-                       initial_memory(ids.size))
 
 
 def initial_state(ctx: SimContext) -> SimState:

@@ -44,8 +44,9 @@ STATE_WIDTH = 11
 #: Why a message was rejected (the counters' keys).
 REJECT_KINDS: tuple[str, ...] = ("truncated", "magic", "version", "kind", "run", "sender",
                                  "past", "future", "nan", "range", "malformed")
-#: Flags of a clock message.
+#: Flags of a clock message: the run ends at this step; the run starts (handshake done).
 CLOCK_END = 1
+CLOCK_START = 2
 
 _HEADER = struct.Struct("<2sBBQII")
 _ROW = struct.Struct("<I11dddB")
@@ -128,6 +129,7 @@ class ClockMsg:
     step: int
     end: bool
     alive: np.ndarray  # bool[N]
+    start: bool = False
 
 
 @dataclass(frozen=True)
@@ -172,7 +174,8 @@ def encode_state(run: int, msg: StateMsg) -> bytes:
 
 def encode_clock(run: int, msg: ClockMsg) -> bytes:
     alive = np.asarray(msg.alive, dtype=bool).astype(np.uint8)
-    return (_header(CLOCK, run, WORLD, msg.step) + bytes([CLOCK_END if msg.end else 0])
+    flags = (CLOCK_END if msg.end else 0) | (CLOCK_START if msg.start else 0)
+    return (_header(CLOCK, run, WORLD, msg.step) + bytes([flags])
             + _COUNT.pack(alive.size) + alive.tobytes())
 
 
@@ -324,7 +327,7 @@ def decode_clock(payload: bytes, expect: Expect, *,
     _expect_kind(h, CLOCK, WORLD)
     _check_step(h.step, *steps)
     (flags,) = r.unpack(struct.Struct("<B"))
-    if flags & ~CLOCK_END:
+    if flags & ~(CLOCK_END | CLOCK_START):
         raise WireError("malformed", f"unknown clock flags {flags:#x}")
     n = r.count(expect.n_vehicles, "alive flags")
     if n != expect.n_vehicles:
@@ -333,7 +336,8 @@ def decode_clock(payload: bytes, expect: Expect, *,
     if (alive > 1).any():
         raise WireError("range", "alive flags must be 0 or 1")
     r.end()
-    return ClockMsg(h.step, bool(flags & CLOCK_END), alive.astype(bool))
+    return ClockMsg(h.step, bool(flags & CLOCK_END), alive.astype(bool),
+                    bool(flags & CLOCK_START))
 
 
 def decode_command(payload: bytes, expect: Expect, *,

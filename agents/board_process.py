@@ -1,0 +1,120 @@
+"""``uucv board MISSION``: the central command control board as its own process.
+
+At each guidance instant k it waits for the world's clock of k (which lists the vehicles still
+alive), reads their states of k, runs :func:`agents.board_step.board_step` (eq. 3.1-3.5 and
+the switch rule; the same function ``uucv sim`` runs) and publishes its command of k.  After
+the switch the command only says "decentralized" (the vehicles still wait for it: it is how
+they know the board is there).
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from agents.board_step import board_step
+from agents.guidance import MODE_CENTRALIZED, Plan, relink
+from uucv_common import bus
+from uucv_common import wire as W
+from uucv_common.runtime import RunSpec
+from world import state as S
+
+#: Exit status when the world was lost (the run could not finish).
+EXIT_WORLD_LOST = 3
+
+
+def main(conf: Any, spec: RunSpec, *, log: Callable[[str], None] | None = None) -> int:
+    """Run the board of ``spec`` on the bus ``conf`` (a ``zenoh.Config``)."""
+    log = log or (lambda text: print(text, file=sys.stderr, flush=True))
+    with bus.open_session(conf) as session:
+        board = Board(session, spec, log)
+        try:
+            return board.run()
+        finally:
+            board.close()
+
+
+class Board:
+    def __init__(self, session: Any, spec: RunSpec, log: Callable[[str], None]) -> None:
+        self.session, self.spec, self.log = session, spec, log
+        self.keys = bus.Keys(spec.run)
+        self.plan = Plan.from_mission(spec.mission)
+        self.expect = spec.expect()
+        self.mailbox = bus.Mailbox(W.RejectCounter(log))
+        self.k = 0
+        self.peers = bus.Peers(session, self.keys, self.mailbox.notify)
+        self._declared = [session.declare_subscriber(self.keys.clock, self._on_clock),
+                          session.declare_subscriber(self.keys.state("*"), self._on_state)]
+        self.publisher = bus.publisher(session, self.keys.command)
+        self._declared.append(self.publisher)
+        self.token = session.liveliness().declare_token(self.keys.alive("board"))
+
+    def _window(self) -> tuple[int, int]:
+        return self.k, self.k + self.plan.steps_per_guidance
+
+    def _on_clock(self, sample: Any) -> None:
+        payload = sample.payload.to_bytes()
+
+        def decode():
+            msg = W.decode_clock(payload, self.expect, steps=self._window())
+            return ("start" if msg.start else "clock", W.WORLD, msg.step, msg)
+
+        self.mailbox.receive(str(sample.key_expr), decode)
+
+    def _on_state(self, sample: Any) -> None:
+        key = str(sample.key_expr)
+        payload = sample.payload.to_bytes()
+
+        def decode():
+            text = self.keys.id_of(key)
+            if not text.isdigit():
+                raise W.WireError("sender", f"state key names {text[:20]!r}, not a vehicle id")
+            msg = W.decode_state(payload, self.expect, sender=int(text), steps=self._window())
+            return ("state", msg.sender, msg.step, msg)
+
+        self.mailbox.receive(key, decode)
+
+    def _world_lost(self) -> bool:
+        return self.peers.lost("world")
+
+    def run(self) -> int:
+        plan, timeouts = self.plan, self.spec.timeouts
+        if self.mailbox.wait([("start", W.WORLD, 0)], timeouts.start, self._world_lost) is None:
+            self.log("board: no start from the world")
+            return EXIT_WORLD_LOST
+        mode = MODE_CENTRALIZED
+        nav = np.zeros((plan.n_vehicles, 3))
+        while True:
+            got = self.mailbox.wait([("clock", W.WORLD, self.k)], timeouts.step,
+                                    self._world_lost)
+            if got is None:
+                self.log(f"board: the world is lost or silent at t = {self.k * plan.dt:g} s")
+                return EXIT_WORLD_LOST
+            clock = got[("clock", W.WORLD, self.k)]
+            if clock.end:
+                return 0
+            alive = np.flatnonzero(clock.alive)
+            keys = [("state", int(v), self.k) for v in alive]
+            got = self.mailbox.wait(keys, timeouts.step, self._world_lost)
+            if got is None:
+                self.log(f"board: vehicle states of t = {self.k * plan.dt:g} s missing")
+                return EXIT_WORLD_LOST
+            for (_, v, _), msg in got.items():
+                nav[v] = msg.state[[S.X, S.Y, S.YAW]]
+            links = relink(plan.topology, clock.alive, plan.params.desired_spacing_ft)
+            command = board_step(mode, nav, links, self.k, plan)
+            mode = command.mode
+            self.publisher.put(W.encode_command(self.spec.key, W.CommandMsg(
+                self.k, command.mode, command.heading, command.speed, command.dy)))
+            self.k += min(plan.steps_per_guidance, plan.n_steps - self.k)
+            self.mailbox.drop_before(self.k)
+
+    def close(self) -> None:
+        if self.mailbox.counter.total:
+            self.log(f"board: rejected messages: {self.mailbox.counter.counts}")
+        for entity in [self.token, *self._declared]:
+            entity.undeclare()
+        self.peers.undeclare()

@@ -1,0 +1,237 @@
+"""``uucv run MISSION``: the launcher (like a ROS 2 launch file) of a distributed run.
+
+It starts the world (the router, listening on a loopback port only), the board and one agent
+process per vehicle, all in one process group; prefixes their log lines (``[agent 3] ...``);
+shows one progress line; and takes everything down cleanly when the world finishes, when a
+process fails and on Ctrl-C (the world is told first, so what was recorded is written).
+Exit status: 0 when every process succeeded, 130 on Ctrl-C, else the first failure's (or 1).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import secrets
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TextIO
+
+#: How long the others may take to finish once the world is done, s.
+GRACE_S = 5.0
+_PR_SET_PDEATHSIG = 1
+
+
+@dataclass(frozen=True)
+class LaunchOptions:
+    mission: Path
+    n_vehicles: int
+    out: Path
+    seed: int | None = None
+    duration: float | None = None
+    rrd: bool = False
+    viewer: bool = False
+    figures: bool = True
+    watch_rules: bool = False
+    quiet: bool = False
+    port: int = 0
+    step_timeout: float = 10.0
+    run: str = ""
+    #: Extra arguments per process name ("world", "board", "agent 3"), for experiments.
+    extra: dict[str, list[str]] = field(default_factory=dict)
+
+
+def free_port() -> int:
+    """A TCP port on 127.0.0.1 that is free now."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def commands(opts: LaunchOptions, run: str, port: int) -> dict[str, list[str]]:
+    """The command line of every process, by name."""
+    endpoint = f"tcp/127.0.0.1:{port}"
+    base = [sys.executable, "-m", "uucv"]
+    common = [str(opts.mission), "--run", run, "--step-timeout", f"{opts.step_timeout:g}"]
+    if opts.seed is not None:
+        common += ["--seed", str(opts.seed)]
+    if opts.duration is not None:
+        common += ["--duration", repr(float(opts.duration))]
+    world = [*base, "world", *common, "--out", str(opts.out), "--listen", endpoint,
+             "--progress-lines"]
+    if opts.rrd:
+        world += ["--rrd", str(opts.out / "recording.rrd")]
+    if opts.viewer:
+        world += ["--viewer"]
+    if not opts.figures:
+        world += ["--no-figures"]
+    cmds = {"world": world, "board": [*base, "board", *common, "--connect", endpoint]}
+    for k in range(opts.n_vehicles):
+        agent = [*base, "agent", *common, "--id", str(k), "--connect", endpoint]
+        if opts.watch_rules:
+            agent.append("--watch-rules")
+        cmds[f"agent {k}"] = agent
+    for name, extra in opts.extra.items():
+        cmds[name] = cmds[name] + list(extra)
+    return cmds
+
+
+def _die_with_parent() -> None:
+    """In the child: get SIGTERM if the launcher dies (no orphans even after kill -9)."""
+    try:
+        ctypes.CDLL(None).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+    except (OSError, AttributeError):
+        pass
+
+
+class Progress:
+    """One progress line on a terminal; a line per 10 % otherwise."""
+
+    def __init__(self, stream: TextIO, dt: float | None, quiet: bool) -> None:
+        self.stream, self.quiet = stream, quiet
+        self.tty = stream.isatty()
+        self.start = time.monotonic()
+        self.last_decile = -1
+        self.lock = threading.Lock()
+
+    def update(self, k: int, total: int) -> None:
+        if self.quiet:
+            return
+        frac = k / total if total else 1.0
+        bar = "#" * int(round(30 * frac))
+        text = (f"run [{bar:.<30}] {100 * frac:3.0f}%  step {k} / {total}  "
+                f"({time.monotonic() - self.start:4.1f} s elapsed)")
+        with self.lock:
+            if self.tty:
+                self.stream.write("\r" + text + ("\n" if k >= total else ""))
+            elif int(10 * frac) > self.last_decile:
+                self.last_decile = int(10 * frac)
+                self.stream.write(text + "\n")
+            self.stream.flush()
+
+    def log(self, line: str) -> None:
+        with self.lock:
+            self.stream.write(("\r\033[K" if self.tty else "") + line + "\n")
+            self.stream.flush()
+
+
+def _pump(name: str, proc: subprocess.Popen, progress: Progress) -> None:
+    """Forward a child's output, prefixed with its name; progress lines feed the bar."""
+    assert proc.stdout is not None
+    for raw in proc.stdout:
+        line = raw.decode("utf-8", "replace").rstrip("\n")
+        if line.startswith("@progress "):
+            try:
+                k, total = map(int, line.split()[1:3])
+            except ValueError:
+                continue
+            progress.update(k, total)
+        elif line:
+            progress.log(f"[{name}] {line}")
+
+
+def _status_text(code: int) -> str:
+    return f"killed by signal {-code}" if code < 0 else f"exit status {code}"
+
+
+def launch(opts: LaunchOptions, *, stream: TextIO | None = None) -> int:
+    """Run the mission as processes; returns the launcher's exit status."""
+    stream = stream or sys.stderr
+    opts.out.mkdir(parents=True, exist_ok=True)
+    run = opts.run or f"r{secrets.token_hex(6)}"
+    cmds = commands(opts, run, opts.port or free_port())
+    progress = Progress(stream, None, opts.quiet)
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    procs: dict[str, subprocess.Popen] = {}
+    pumps = []
+    group = 0
+    interrupted = False
+    try:
+        for name, cmd in cmds.items():
+            procs[name] = subprocess.Popen(
+                cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                env=env, process_group=group, preexec_fn=_die_with_parent)
+            group = group or procs[name].pid
+            pump = threading.Thread(target=_pump, args=(name, procs[name], progress), daemon=True)
+            pump.start()
+            pumps.append(pump)
+        failures = _supervise(procs, progress)
+    except KeyboardInterrupt:
+        interrupted = True
+        progress.log("[launch] interrupted: stopping the world first (it writes what was "
+                     "recorded), then the others")
+        failures = {}
+        _stop_world_then_all(procs)
+    finally:
+        _stop_group(procs, group)
+        for pump in pumps:
+            pump.join(timeout=2.0)
+    if interrupted:
+        return 130
+    world = procs["world"].returncode
+    for name, code in failures.items():
+        progress.log(f"[launch] {name}: {_status_text(code)}")
+    if world not in (0, None):
+        return world if world > 0 else 1
+    return 1 if failures else 0
+
+
+def _supervise(procs: dict[str, subprocess.Popen], progress: Progress) -> dict[str, int]:
+    """Wait for the world to finish; returns the processes that failed, with their status."""
+    failures: dict[str, int] = {}
+    world = procs["world"]
+    reported: set[str] = set()
+    while world.poll() is None:
+        for name, proc in procs.items():
+            code = proc.poll()
+            if code not in (None, 0) and name not in reported:
+                reported.add(name)
+                failures[name] = code
+                progress.log(f"[launch] {name} died ({_status_text(code)})")
+                if code == 2:  # bad input: the run cannot go on
+                    progress.log("[launch] stopping the run")
+                    _stop_world_then_all(procs)
+                    return failures
+        time.sleep(0.02)
+    deadline = time.monotonic() + GRACE_S
+    for proc in procs.values():
+        try:
+            proc.wait(timeout=max(0.0, deadline - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            pass
+    for name, proc in procs.items():
+        code = proc.poll()
+        if code not in (None, 0):
+            failures.setdefault(name, code)
+    if world.returncode not in (0,):
+        failures.setdefault("world", world.returncode)
+    return failures
+
+
+def _stop_world_then_all(procs: dict[str, subprocess.Popen]) -> None:
+    world = procs.get("world")
+    if world is not None and world.poll() is None:
+        world.send_signal(signal.SIGINT)
+        try:
+            world.wait(timeout=30.0)
+        except subprocess.TimeoutExpired:
+            pass
+
+
+def _stop_group(procs: dict[str, subprocess.Popen], group: int) -> None:
+    """SIGTERM then SIGKILL whatever is still running (only our own children, by PID)."""
+    alive = [p for p in procs.values() if p.poll() is None]
+    for p in alive:
+        p.send_signal(signal.SIGTERM)
+    deadline = time.monotonic() + 3.0
+    for p in alive:
+        try:
+            p.wait(timeout=max(0.0, deadline - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait()

@@ -1,0 +1,154 @@
+"""``uucv world``, ``uucv board``, ``uucv agent`` and ``uucv run``: the distributed runtime's
+command lines.  argparse lives here only; each command builds its typed arguments and calls
+the process's ``main(conf, ...)`` (``world.process``, ``agents.board_process``,
+``agents.process``) or the launcher (``uucv.launch``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from uucv_common.errors import UucvError
+
+#: The run name when none is given (``--run``): processes started by hand find each other.
+DEFAULT_RUN = "default"
+
+
+def add_connection_flags(p: argparse.ArgumentParser) -> None:
+    """The flags every process shares: which run, and how it joins the bus."""
+    g = p.add_argument_group("bus")
+    g.add_argument("--run", default=DEFAULT_RUN, metavar="NAME",
+                   help="run name: the key prefix uucv/NAME/ (several runs can share a router)")
+    g.add_argument("--connect", action="append", default=[], metavar="ENDPOINT",
+                   help="zenoh endpoint to connect to, e.g. tcp/127.0.0.1:7447 (repeatable)")
+    g.add_argument("--listen", action="append", default=[], metavar="ENDPOINT",
+                   help="zenoh endpoint to listen on (the process then routes for others)")
+    g.add_argument("--zenoh-config", metavar="FILE", help="zenoh JSON5 configuration file")
+    g.add_argument("--step-timeout", type=float, default=10.0, metavar="S",
+                   help="a peer silent this long at a lock-step instant is dead (default 10)")
+    g.add_argument("--start-timeout", type=float, default=60.0, metavar="S",
+                   help="how long to wait for the others at start-up (default 60)")
+
+
+def add_mission_flags(p: argparse.ArgumentParser) -> None:
+    p.add_argument("mission", help="mission YAML file (e.g. missions/paper.yaml)")
+    p.add_argument("--seed", type=int, metavar="N",
+                   help="replace the mission's seed (terrain and friction)")
+    p.add_argument("--duration", type=float, metavar="S", help="replace the duration, s")
+
+
+def add_parser(subparsers) -> None:
+    w = subparsers.add_parser("world", help="the world process (fields, clock, record)",
+                              description="Serve the fields, own the clock and write the "
+                                          "run's files (the same as uucv sim's).")
+    add_mission_flags(w)
+    w.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    w.add_argument("--rrd", metavar="FILE", help="save the rerun recording to FILE")
+    w.add_argument("--viewer", action="store_true", help="spawn a rerun viewer")
+    w.add_argument("--connect-viewer", metavar="URL", help="send the recording to a viewer")
+    w.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    w.add_argument("--quiet", action="store_true", help="no progress bar")
+    w.add_argument("--progress-lines", action="store_true", help=argparse.SUPPRESS)
+    add_connection_flags(w)
+    w.set_defaults(func=cmd_world)
+
+    b = subparsers.add_parser("board", help="the central command control board process",
+                              description="The board: centralized commands, then the switch.")
+    add_mission_flags(b)
+    add_connection_flags(b)
+    b.set_defaults(func=cmd_board)
+
+    a = subparsers.add_parser("agent", help="one vehicle's process",
+                              description="One vehicle: its dynamics, controller and rules.")
+    add_mission_flags(a)
+    a.add_argument("--id", type=int, required=True, metavar="K", help="the vehicle's index")
+    a.add_argument("--watch-rules", action="store_true",
+                   help="reload the rule file at the next guidance step after it changes")
+    add_connection_flags(a)
+    a.set_defaults(func=cmd_agent)
+
+    r = subparsers.add_parser("run", help="run a mission as one process per vehicle",
+                              description="Start world, board and one agent per vehicle on a "
+                                          "loopback bus; stop them all at the end, on an "
+                                          "error or on Ctrl-C.")
+    add_mission_flags(r)
+    r.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    r.add_argument("--rrd", action="store_true", help="also write the rerun recording.rrd")
+    r.add_argument("--viewer", action="store_true", help="spawn a rerun viewer at the end")
+    r.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    r.add_argument("--watch-rules", action="store_true", help="agents reload changed rules")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.add_argument("--port", type=int, default=0, metavar="P",
+                   help="loopback port of the world's router (default: a free one)")
+    r.add_argument("--step-timeout", type=float, default=10.0, metavar="S",
+                   help="a process silent this long at a lock-step instant is dead")
+    r.set_defaults(func=cmd_run)
+
+
+def _spec(args: argparse.Namespace):
+    from uucv_common import wire
+    from uucv_common.mission import load_mission
+    from uucv_common.runtime import RunSpec, Timeouts
+
+    for name in ("step_timeout", "start_timeout"):
+        value = getattr(args, name, None)
+        if value is not None and not value > 0:
+            raise UucvError(f"--{name.replace('_', '-')}: expected seconds > 0, got {value:g}")
+    mission = load_mission(args.mission).with_overrides(seed=args.seed, duration_s=args.duration)
+    timeouts = Timeouts(start=getattr(args, "start_timeout", 60.0), step=args.step_timeout)
+    return RunSpec(mission, wire.check_run_name(args.run), timeouts)
+
+
+def _conf(args: argparse.Namespace, *, world: bool = False):
+    """The ``zenoh.Config`` of the connection flags."""
+    from uucv_common.bus import Connection
+
+    return Connection(tuple(args.connect), tuple(args.listen), args.zenoh_config).zenoh_config(
+        default_listen=world, connect_timeout_s=args.start_timeout)
+
+
+def cmd_world(args: argparse.Namespace) -> int:
+    from uucv.sim_cli import ProgressBar, _output_dir
+    from world import process
+    from world.process import WorldOutput
+
+    spec = _spec(args)
+    out = _output_dir(args.out)
+    conf = _conf(args, world=True)
+    if args.progress_lines:
+        def progress(k: int, total: int) -> None:
+            print(f"@progress {k} {total}", file=sys.stderr, flush=True)
+    else:
+        progress = None if args.quiet else ProgressBar(sys.stderr, spec.mission.dt_s)
+    output = WorldOutput(out, figures=not args.no_figures,
+                         rrd=Path(args.rrd) if args.rrd else None, viewer=args.viewer,
+                         connect_viewer=args.connect_viewer)
+    return process.main(conf, spec, output, progress=progress)
+
+
+def cmd_board(args: argparse.Namespace) -> int:
+    from agents import board_process
+
+    return board_process.main(_conf(args), _spec(args))
+
+
+def cmd_agent(args: argparse.Namespace) -> int:
+    from agents import process
+
+    spec = _spec(args)
+    return process.main(_conf(args), spec, args.id,
+                        watch_rules=args.watch_rules)
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from uucv import launch
+
+    args.run = DEFAULT_RUN
+    spec = _spec(args)  # checks the mission and flags before anything starts
+    return launch.launch(launch.LaunchOptions(
+        mission=Path(args.mission), n_vehicles=spec.n_vehicles, out=Path(args.out),
+        seed=args.seed, duration=args.duration, rrd=args.rrd, viewer=args.viewer,
+        figures=not args.no_figures, watch_rules=args.watch_rules, quiet=args.quiet,
+        port=args.port, step_timeout=args.step_timeout))

@@ -1,0 +1,255 @@
+"""The runtime's Zenoh plumbing shared by the world, board and agent processes.
+
+Only this module and the process modules import zenoh.  What it gives:
+
+* :class:`Connection`: the shared connection flags (``--connect``, ``--listen``,
+  ``--zenoh-config``) turned into a ``zenoh.Config`` with multicast scouting off and explicit
+  loopback endpoints by default (nothing listens beyond 127.0.0.1 unless asked);
+* :class:`Keys`: every key expression of a run, under the prefix ``uucv/<run>/``;
+* :class:`Mailbox`: what subscriber callbacks received, validated by ``uucv_common.wire``,
+  waited on with a timeout (callbacks only: never an undrained FIFO channel);
+* :class:`Peers`: the liveliness of the other processes.
+"""
+
+from __future__ import annotations
+
+import json
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from uucv_common import wire as W
+from uucv_common.errors import UucvError
+
+#: Where the world listens and the others connect by default (loopback only).
+DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
+
+
+class BusError(UucvError):
+    """A connection that cannot be made, or a peer that does not answer in time."""
+
+
+@dataclass(frozen=True)
+class Connection:
+    """How a process joins the bus.
+
+    Attributes:
+        connect: endpoints to connect to (``tcp/host:port``).
+        listen: endpoints to listen on (the process then routes for the others).
+        config_file: a zenoh JSON5 configuration file, applied first (flags override it).
+    """
+
+    connect: tuple[str, ...] = ()
+    listen: tuple[str, ...] = ()
+    config_file: str | None = None
+
+    def zenoh_config(self, *, default_listen: bool = False, connect_timeout_s: float = 60.0
+                     ) -> Any:
+        """A ``zenoh.Config``: a router if it listens, else a client of ``connect``.
+
+        With neither flag, the world (``default_listen``) listens on :data:`DEFAULT_ENDPOINT`
+        and the others connect to it, retrying for up to ``connect_timeout_s``.
+        """
+        import zenoh
+
+        if self.config_file is not None:
+            path = Path(self.config_file)
+            if not path.is_file():
+                raise BusError(f"--zenoh-config: file not found: {path}")
+            try:
+                conf = zenoh.Config.from_file(str(path))
+            except Exception as exc:  # zenoh.ZError: a bad file
+                raise BusError(f"--zenoh-config: {path}: {zenoh_message(exc)}") from None
+        else:
+            conf = zenoh.Config()
+        listen, connect = list(self.listen), list(self.connect)
+        if self.config_file is None and not listen and not connect:
+            (listen if default_listen else connect).append(DEFAULT_ENDPOINT)
+        try:
+            if self.config_file is None or listen or connect:
+                conf.insert_json5("mode", json.dumps("router" if listen else "client"))
+            conf.insert_json5("scouting/multicast/enabled", "false")
+            if listen:
+                conf.insert_json5("listen/endpoints", json.dumps(listen))
+            if connect:
+                conf.insert_json5("connect/endpoints", json.dumps(connect))
+                conf.insert_json5("connect/timeout_ms", str(int(connect_timeout_s * 1000)))
+        except Exception as exc:
+            raise BusError(f"--connect/--listen: {zenoh_message(exc)}") from None
+        return conf
+
+
+def open_session(conf: Any) -> Any:
+    """``zenoh.open(conf)`` with a one-line error when the endpoint cannot be used."""
+    import zenoh
+
+    try:
+        return zenoh.open(conf)
+    except Exception as exc:  # zenoh.ZError
+        raise BusError(f"cannot join the bus: {zenoh_message(exc)}") from None
+
+
+def zenoh_message(exc: BaseException) -> str:
+    """The first line of a zenoh error, without the Rust source location."""
+    text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    return text.split(" at /", 1)[0].rstrip(" .!")
+
+
+@dataclass(frozen=True)
+class Keys:
+    """The key expressions of run ``run``."""
+
+    run: str
+
+    @property
+    def prefix(self) -> str:
+        return f"uucv/{self.run}"
+
+    def state(self, vehicle: int | str) -> str:
+        return f"{self.prefix}/state/{vehicle}"
+
+    @property
+    def clock(self) -> str:
+        return f"{self.prefix}/clock"
+
+    @property
+    def command(self) -> str:
+        return f"{self.prefix}/command"
+
+    def event(self, vehicle: int | str) -> str:
+        return f"{self.prefix}/event/{vehicle}"
+
+    @property
+    def fields(self) -> str:
+        return f"{self.prefix}/fields"
+
+    def alive(self, who: str) -> str:
+        """``world``, ``board`` or ``vehicle/<k>``."""
+        return f"{self.prefix}/alive/{who}"
+
+    def id_of(self, key: str) -> str:
+        """The last path element of a key (a vehicle id on state and event keys)."""
+        return str(key).rsplit("/", 1)[-1]
+
+
+def publisher(session: Any, key: str) -> Any:
+    """A publisher for lock-step traffic: reliable, and blocking rather than dropping."""
+    import zenoh
+
+    return session.declare_publisher(key, congestion_control=zenoh.CongestionControl.BLOCK,
+                                     reliability=zenoh.Reliability.RELIABLE)
+
+
+@dataclass
+class Mailbox:
+    """Validated messages by (kind, sender, step), filled from callbacks; waits with timeouts."""
+
+    counter: W.RejectCounter
+    items: dict[tuple[str, int, int], Any] = field(default_factory=dict)
+    cond: threading.Condition = field(default_factory=threading.Condition)
+    duplicates: int = 0
+
+    def put(self, kind: str, sender: int, step: int, msg: Any) -> None:
+        with self.cond:
+            key = (kind, sender, step)
+            if key in self.items:
+                self.duplicates += 1
+                return
+            self.items[key] = msg
+            self.cond.notify_all()
+
+    def receive(self, key_expr: str, decode: Callable[[], tuple[str, int, int, Any]]) -> None:
+        """Run ``decode`` (which raises ``WireError``) and store its message, or count it."""
+        try:
+            kind, sender, step, msg = decode()
+        except W.WireError as exc:
+            with self.cond:
+                self.counter.reject(key_expr, exc)
+            return
+        self.put(kind, sender, step, msg)
+
+    def wait(self, keys: list[tuple[str, int, int]], timeout: float,
+             interrupt: Callable[[], bool] | None = None) -> dict[tuple, Any] | None:
+        """The messages at ``keys`` once all have arrived; None on timeout or ``interrupt()``."""
+        deadline = time.monotonic() + timeout
+        with self.cond:
+            while True:
+                missing = [k for k in keys if k not in self.items]
+                if not missing:
+                    return {k: self.items[k] for k in keys}
+                left = deadline - time.monotonic()
+                if left <= 0 or (interrupt is not None and interrupt()):
+                    return None
+                self.cond.wait(min(left, 0.05))
+
+    def missing(self, keys: list[tuple[str, int, int]]) -> list[tuple[str, int, int]]:
+        with self.cond:
+            return [k for k in keys if k not in self.items]
+
+    def drop_before(self, step: int) -> None:
+        """Forget messages about steps before ``step`` (the window moved on)."""
+        with self.cond:
+            for key in [k for k in self.items if k[2] < step]:
+                del self.items[key]
+
+    def notify(self) -> None:
+        with self.cond:
+            self.cond.notify_all()
+
+
+class Peers:
+    """Which processes of the run are alive (liveliness tokens), with change callbacks."""
+
+    def __init__(self, session: Any, keys: Keys, on_change: Callable[[], None]) -> None:
+        self.keys = keys
+        self.present: set[str] = set()
+        self.gone: set[str] = set()
+        self.lock = threading.Lock()
+        self.on_change = on_change
+        self.subscriber = session.liveliness().declare_subscriber(
+            keys.alive("**"), self._sample, history=True)
+
+    def _sample(self, sample: Any) -> None:
+        import zenoh
+
+        who = str(sample.key_expr).removeprefix(self.keys.alive(""))
+        with self.lock:
+            if sample.kind == zenoh.SampleKind.PUT:
+                self.present.add(who)
+            else:
+                self.present.discard(who)
+                self.gone.add(who)
+        self.on_change()
+
+    def alive(self, who: str) -> bool:
+        with self.lock:
+            return who in self.present
+
+    def lost(self, who: str) -> bool:
+        with self.lock:
+            return who in self.gone and who not in self.present
+
+    def undeclare(self) -> None:
+        self.subscriber.undeclare()
+
+
+def query_fields(session: Any, keys: Keys, timeout: float) -> dict[str, Any]:
+    """The world's field description (JSON), retried until it answers or ``timeout`` s pass."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        for reply in session.get(keys.fields, timeout=min(2.0, timeout)):
+            if reply.ok is None:
+                continue
+            try:
+                doc = json.loads(reply.ok.payload.to_bytes())
+            except ValueError:
+                raise BusError(f"{keys.fields}: the world's field description is not JSON"
+                               ) from None
+            if isinstance(doc, dict):
+                return doc
+        time.sleep(0.05)
+    raise BusError(f"no world answered on {keys.fields} within {timeout:g} s "
+                   "(is `uucv world` running with the same --run and endpoints?)")

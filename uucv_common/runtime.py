@@ -1,0 +1,89 @@
+"""What the world, board and agent processes share, without zenoh: the run's identity and
+timeouts, the field description the world serves, and the vehicle report built from a trace.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from uucv_common import wire as W
+from uucv_common.errors import UucvError
+
+#: Version of the field description served by the world.
+DESCRIPTION_FORMAT = "uucv-run/1"
+
+
+@dataclass(frozen=True)
+class Timeouts:
+    """How long a process waits, s.
+
+    Attributes:
+        start: for the others to join, and for the world to answer (at start-up).
+        step: for a message of the current lock-step instant; a peer silent for longer is
+            treated as dead (a hung process).
+    """
+
+    start: float = 60.0
+    step: float = 10.0
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run of a mission on the bus."""
+
+    mission: Any  # uucv_common.mission.Mission (overrides applied)
+    run: str
+    timeouts: Timeouts = Timeouts()
+
+    @property
+    def key(self) -> int:
+        return W.run_key(self.run)
+
+    @property
+    def n_vehicles(self) -> int:
+        return self.mission.formation.count
+
+    def expect(self) -> W.Expect:
+        m = self.mission
+        return W.Expect(self.key, m.formation.count, tuple(m.field.size_ft), m.n_steps)
+
+
+def describe_run(spec: RunSpec, fields: Any) -> dict[str, Any]:
+    """The world's description of the run: mission identity and the fields' specs (JSON)."""
+    m = spec.mission
+    return {"format": DESCRIPTION_FORMAT, "mission": m.name, "seed": m.seed,
+            "n_vehicles": m.formation.count, "n_steps": m.n_steps, "dt_s": m.dt_s,
+            "fields": fields.to_dict()}
+
+
+def check_description(doc: dict[str, Any], spec: RunSpec, source: str) -> dict[str, Any]:
+    """The fields part of a description, after checking it is this process's mission."""
+    m = spec.mission
+    if doc.get("format") != DESCRIPTION_FORMAT:
+        raise UucvError(f"{source}: description format {doc.get('format')!r}, expected "
+                        f"{DESCRIPTION_FORMAT!r}")
+    mine = {"mission": m.name, "seed": m.seed, "n_vehicles": m.formation.count,
+            "n_steps": m.n_steps, "dt_s": m.dt_s}
+    for key, value in mine.items():
+        if doc.get(key) != value:
+            raise UucvError(f"{source}: the world runs {key} = {doc.get(key)!r}, this process "
+                            f"{value!r} (same mission file, --seed and --duration everywhere)")
+    return doc["fields"]
+
+
+def state_message(vehicle: int, k: int, period_start: int, row: Any, heading: float,
+                  speed: float, mode: int, trace: Any | None) -> W.StateMsg:
+    """Vehicle ``vehicle``'s report at step ``k``: its row (``world.state``), the commands in
+    force at k, and the trace of the period ``[period_start, k)`` (None: no period yet)."""
+    if trace is None:
+        empty = np.zeros(0)
+        return W.StateMsg(vehicle, k, period_start, row, heading, speed, mode,
+                          np.zeros(0, np.int64), np.zeros((0, W.STATE_WIDTH)), empty, empty,
+                          np.zeros(0, np.int8), empty, np.zeros(0, np.int64))
+    return W.StateMsg(vehicle, k, period_start, row, heading, speed, mode, trace.steps,
+                      trace.states[:, 0], trace.heading[:, 0], trace.speed[:, 0],
+                      trace.mode[:, 0], trace.root_yaw,
+                      np.array([step for step, _ in trace.edges], dtype=np.int64))

@@ -1,0 +1,312 @@
+"""``uucv world MISSION``: the world process of a distributed run.
+
+It builds the terrain and friction fields from the mission's seeds and serves their
+description to the agents (a queryable), owns the clock, subscribes to every vehicle's state
+and writes the same ``trajectories.csv``, ``summary.json`` and figures as ``uucv sim``, and
+the rerun recording.  The clock, at each guidance instant k: once every vehicle still alive
+has reported its state of k, publish "clock k" with the alive flags (docs/protocol.md).
+
+A vehicle whose liveliness token disappears (its process died) or that stays silent longer
+than the step timeout (a hung process) is lost: an event in the record, and the clock's alive
+flags tell the others, whose followers re-link up the chain.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from agents.guidance import MODE_DECENTRALIZED, Plan
+from uucv.run_record import RunRecord
+from uucv_common import bus
+from uucv_common import wire as W
+from uucv_common.runtime import RunSpec, describe_run
+
+#: Exit status when the run could not finish (the board was lost, no vehicle left).
+EXIT_INCOMPLETE = 3
+#: Order of events recorded at the same time (as ``uucv sim`` appends them).
+_EVENT_RANK = {"mode_switch": 0, "boundary": 1}
+
+
+@dataclass(frozen=True)
+class WorldOutput:
+    """What the world writes at the end of the run."""
+
+    out: Path
+    figures: bool = True
+    rrd: Path | None = None
+    viewer: bool = False
+    connect_viewer: str | None = None
+
+
+def main(conf: Any, spec: RunSpec, output: WorldOutput, *,
+         progress: Callable[[int, int], None] | None = None,
+         log: Callable[[str], None] | None = None) -> int:
+    """Run the world of ``spec`` on the bus ``conf``; returns 0, 130 (Ctrl-C) or 3."""
+    from uucv.sim import build_fields
+
+    log = log or (lambda text: print(text, file=sys.stderr, flush=True))
+    fields = build_fields(spec.mission)
+    with bus.open_session(conf) as session:
+        world = World(session, spec, fields, log)
+        try:
+            status = world.run(progress)
+        finally:
+            world.close()
+    return write_outputs(world, output, status, log)
+
+
+class World:
+    def __init__(self, session: Any, spec: RunSpec, fields: Any, log: Callable[[str], None]
+                 ) -> None:
+        self.session, self.spec, self.fields, self.log = session, spec, fields, log
+        self.keys = bus.Keys(spec.run)
+        self.plan = Plan.from_mission(spec.mission)
+        self.expect = spec.expect()
+        self.mailbox = bus.Mailbox(W.RejectCounter(log))
+        self.record = RunRecord(self.plan)
+        self.k = 0
+        self.alive = np.ones(self.plan.n_vehicles, dtype=bool)
+        self.board_modes: dict[int, int] = {}
+        self.description = json.dumps(describe_run(spec, fields)).encode()
+        self.peers = bus.Peers(session, self.keys, self.mailbox.notify)
+        k = self.keys
+        self._declared = [
+            session.declare_queryable(k.fields, self._on_query),
+            session.declare_subscriber(k.state("*"), self._on_state),
+            session.declare_subscriber(k.command, self._on_command),
+            session.declare_subscriber(k.event("*"), self._on_event),
+        ]
+        self.publisher = bus.publisher(session, k.clock)
+        self._declared.append(self.publisher)
+        self.token = session.liveliness().declare_token(k.alive("world"))
+
+    # --- callbacks --------------------------------------------------------------------------
+
+    def _on_query(self, query: Any) -> None:
+        query.reply(self.keys.fields, self.description)
+
+    def _window(self) -> tuple[int, int]:
+        return self.k, self.k + self.plan.steps_per_guidance
+
+    def _on_state(self, sample: Any) -> None:
+        key = str(sample.key_expr)
+        payload = sample.payload.to_bytes()
+
+        def decode():
+            text = self.keys.id_of(key)
+            if not text.isdigit():
+                raise W.WireError("sender", f"state key names {text[:20]!r}, not a vehicle id")
+            msg = W.decode_state(payload, self.expect, sender=int(text), steps=self._window())
+            return ("state", msg.sender, msg.step, msg)
+
+        self.mailbox.receive(key, decode)
+
+    def _on_command(self, sample: Any) -> None:
+        key = str(sample.key_expr)
+        try:
+            msg = W.decode_command(sample.payload.to_bytes(), self.expect,
+                                   steps=(self.k - self.plan.steps_per_guidance, None))
+        except W.WireError as exc:
+            with self.mailbox.cond:
+                self.mailbox.counter.reject(key, exc)
+            return
+        with self.mailbox.cond:
+            self.board_modes.setdefault(msg.step, msg.mode)
+
+    def _on_event(self, sample: Any) -> None:
+        key = str(sample.key_expr)
+        text = self.keys.id_of(key)
+        try:
+            if not text.isdigit():
+                raise W.WireError("sender", f"event key names {text[:20]!r}, not a vehicle id")
+            msg = W.decode_event(sample.payload.to_bytes(), self.expect, sender=int(text))
+        except W.WireError as exc:
+            with self.mailbox.cond:
+                self.mailbox.counter.reject(key, exc)
+            return
+        with self.mailbox.cond:
+            self.record.event(msg.step * self.plan.dt, msg.event, vehicle=msg.sender,
+                              detail=msg.text)
+        self.log(f"world: vehicle {msg.sender}: {msg.text}")
+
+    # --- the run ----------------------------------------------------------------------------
+
+    def _everyone_joined(self) -> bool:
+        names = ["board"] + [f"vehicle/{v}" for v in range(self.plan.n_vehicles)]
+        return all(self.peers.alive(n) for n in names)
+
+    def _wait_for_everyone(self) -> bool:
+        deadline = time.monotonic() + self.spec.timeouts.start
+        while not self._everyone_joined():
+            if time.monotonic() > deadline:
+                missing = [n for n in ["board"] + [f"vehicle/{v}" for v in
+                                                   range(self.plan.n_vehicles)]
+                           if not self.peers.alive(n)]
+                self.log(f"world: not joined after {self.spec.timeouts.start:g} s: "
+                         + ", ".join(missing))
+                return False
+            with self.mailbox.cond:
+                self.mailbox.cond.wait(0.05)
+        return True
+
+    def run(self, progress: Callable[[int, int], None] | None) -> str:
+        """Drive the clock to the end; returns "done", "interrupted" or "incomplete"."""
+        plan = self.plan
+        try:
+            if not self._wait_for_everyone():
+                return "incomplete"
+            self._clock(0, start=True)
+            while True:
+                if progress is not None:
+                    progress(self.k, plan.n_steps)
+                if not self._collect_states():
+                    return "incomplete"
+                end = self.k == plan.n_steps
+                self._clock(self.k, end=end)
+                if end:
+                    self._wait_for_commands()
+                    return "done"
+                self.k += min(plan.steps_per_guidance, plan.n_steps - self.k)
+                self.mailbox.drop_before(self.k)
+        except KeyboardInterrupt:
+            return "interrupted"
+
+    def _clock(self, k: int, *, start: bool = False, end: bool = False) -> None:
+        msg = W.ClockMsg(k, end, self.alive.copy(), start)
+        self.publisher.put(W.encode_clock(self.spec.key, msg))
+
+    def _collect_states(self) -> bool:
+        """Wait for the state of instant k from every vehicle alive (losing the dead)."""
+        step_timeout = self.spec.timeouts.step
+        deadline = time.monotonic() + step_timeout
+        while True:
+            if self.peers.lost("board"):
+                self.log(f"world: the board was lost at t = {self.k * self.plan.dt:g} s")
+                self.record.event(self.k * self.plan.dt, "process_lost", process="board")
+                return False
+            wanted = [("state", int(v), self.k) for v in np.flatnonzero(self.alive)]
+            got = self.mailbox.wait(wanted, 0.05)
+            if got is not None:
+                self._record_states(got)
+                return True
+            for _, v, _ in self.mailbox.missing(wanted):
+                if self.peers.lost(f"vehicle/{v}"):
+                    self._lose(v, "its process exited")
+                elif time.monotonic() > deadline:
+                    self._lose(v, f"silent for {step_timeout:g} s")
+            if not self.alive.any():
+                return False
+
+    def _lose(self, v: int, why: str) -> None:
+        t = self.k * self.plan.dt
+        self.alive[v] = False
+        self.log(f"world: vehicle {v} lost at t = {t:g} s ({why})")
+        self.record.event(t, "vehicle_lost", vehicle=int(v), reason=why)
+
+    def _record_states(self, got: dict[tuple, Any]) -> None:
+        plan, rec = self.plan, self.record
+        for (_, v, _), msg in sorted(got.items()):
+            for i, step in enumerate(msg.row_steps):
+                rec.add_row(int(step), [v], msg.row_states[i], msg.row_heading[i],
+                            msg.row_speed[i], msg.row_mode[i])
+            for i, yaw in enumerate(msg.root_yaw):
+                rec.leader_yaw[msg.period_start + i] = float(yaw)
+            rec.edge_events([(int(step), v) for step in msg.edges])
+            if self.k == plan.n_steps:
+                rec.add_row(self.k, [v], msg.state, msg.heading, msg.speed, msg.mode)
+        rec.steps_done = self.k
+
+    def _wait_for_commands(self) -> None:
+        """The board's commands of every instant (for the mode switch event), briefly."""
+        instants = range(0, self.plan.n_steps, self.plan.steps_per_guidance)
+        deadline = time.monotonic() + 2.0
+        with self.mailbox.cond:
+            while any(k not in self.board_modes for k in instants) and \
+                    time.monotonic() < deadline:
+                self.mailbox.cond.wait(0.02)
+
+    def switch_event(self) -> None:
+        for k in sorted(self.board_modes):
+            if self.board_modes[k] == MODE_DECENTRALIZED:
+                self.record.event(k * self.plan.dt, "mode_switch",
+                                  **{"from": "centralized", "to": "decentralized"})
+                return
+
+    def close(self) -> None:
+        counts = self.mailbox.counter.counts
+        if counts:
+            self.log(f"world: rejected messages: {counts}")
+        for entity in [self.token, *self._declared]:
+            entity.undeclare()
+        self.peers.undeclare()
+
+
+def _event_key(event: dict[str, Any]) -> tuple:
+    return (event["t"], _EVENT_RANK.get(event["kind"], 2), event.get("vehicle", -1))
+
+
+def write_outputs(world: World, output: WorldOutput, status: str,
+                  log: Callable[[str], None]) -> int:
+    """The record's files (the same as ``uucv sim``'s); returns the exit status."""
+    from uucv import output as files
+    from uucv.sim import run_info
+    from uucv.sim_cli import write_extras
+
+    rec, plan = world.record, world.plan
+    if not rec.rows:
+        log("world: nothing was recorded")
+        return 130 if status == "interrupted" else EXIT_INCOMPLETE
+    world.switch_event()
+    if status != "done":
+        rec.event(rec.steps_done * plan.dt, "interrupted")
+    rec.events.sort(key=_event_key)
+    result = rec.result(world.fields, field_size_ft=world.spec.mission.field.size_ft,
+                        run_info=run_info(world.spec.mission), interrupted=status != "done")
+    out = output.out
+    out.mkdir(parents=True, exist_ok=True)
+    written = [files.write_trajectories(result, out / "trajectories.csv"),
+               files.write_summary(result, out / "summary.json"),
+               _write_runtime(world, out / "runtime.json")]
+    written += write_extras(result, out, figures=output.figures, rrd=False, err=sys.stderr)
+    if output.rrd is not None or output.viewer or output.connect_viewer:
+        written += _log_to_rerun(result, output)
+    log(f"world: wrote {len(written)} files to {out}/: " + ", ".join(p.name for p in written))
+    return {"done": 0, "interrupted": 130}.get(status, EXIT_INCOMPLETE)
+
+
+def _write_runtime(world: World, path: Path) -> Path:
+    """``runtime.json``: what only a distributed run has (run name, losses, rejections)."""
+    doc = {"run": world.spec.run, "status": "complete" if world.alive.all() else "degraded",
+           "lost_vehicles": np.flatnonzero(~world.alive).tolist(),
+           "rejected_messages": dict(sorted(world.mailbox.counter.counts.items())),
+           "duplicate_messages": world.mailbox.duplicates}
+    path.write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
+    return path
+
+
+def _log_to_rerun(result, output: WorldOutput) -> list[Path]:
+    """The run in rerun: saved to ``--rrd``, and/or sent to a viewer."""
+    from uucv.recording import write_recording
+
+    written = []
+    if output.rrd is not None:
+        written.append(write_recording(result, output.rrd))
+    if output.viewer or output.connect_viewer:
+        import rerun as rr
+
+        rec = rr.RecordingStream("uucv")
+        rec.set_log_time_enabled(False)
+        if output.viewer:
+            rec.spawn(connect=True)
+        else:
+            rec.connect_grpc(output.connect_viewer)
+        write_recording(result, None, recording=rec)
+    return written

@@ -15,6 +15,7 @@ brakes to a stop (its own controller, speed command 0) instead of driving blind.
 from __future__ import annotations
 
 import sys
+import time
 from collections.abc import Callable
 from typing import Any
 
@@ -45,6 +46,8 @@ EXIT_BRAKED = 3
 BRAKE_LIMIT_S = 30.0
 #: Speed under which a braking vehicle counts as stopped, ft/s.
 STOPPED_FT_S = 0.02
+#: How long a lost world or board's last messages are still waited for, s.
+LOSS_GRACE_S = 0.3
 
 
 def main(conf: Any, spec: RunSpec, vehicle: int, *, watch_rules: bool = False,
@@ -82,6 +85,7 @@ class Agent:
         self.mailbox = bus.Mailbox(W.RejectCounter(log))
         self.watch_rules = watch_rules
         self.k = 0
+        self._lost_since: float | None = None
         self._declared: list[Any] = []
         self.peers = bus.Peers(session, self.keys, self.mailbox.notify)
         self._subscribe()
@@ -236,7 +240,14 @@ class Agent:
         self.event_publisher.put(W.encode_event(self.spec.key, msg))
 
     def _boss_lost(self) -> bool:
-        return self.peers.lost("world") or self.peers.lost("board")
+        """The world or the board is gone (and was gone for a moment: what they sent just
+        before leaving is still taken)."""
+        if not (self.peers.lost("world") or self.peers.lost("board")):
+            self._lost_since = None
+            return False
+        now = time.monotonic()
+        self._lost_since = self._lost_since or now
+        return now - self._lost_since > LOSS_GRACE_S
 
     def _brake(self, rows: VehicleRows, config: VehicleConfig, why: str) -> int:
         """Stop the vehicle with its own controller (speed 0, heading held)."""

@@ -173,6 +173,7 @@ class World:
                 self._clock(self.k, end=end)
                 if end:
                     self._wait_for_commands()
+                    self._wait_for_everyone_to_leave()
                     return "done"
                 self.k += min(plan.steps_per_guidance, plan.n_steps - self.k)
                 self.mailbox.drop_before(self.k)
@@ -231,6 +232,14 @@ class World:
         with self.mailbox.cond:
             while any(k not in self.board_modes for k in instants) and \
                     time.monotonic() < deadline:
+                self.mailbox.cond.wait(0.02)
+
+    def _wait_for_everyone_to_leave(self, timeout: float = 5.0) -> None:
+        """Stay (and route) until the others got the last clock and left, briefly."""
+        names = ["board"] + [f"vehicle/{v}" for v in np.flatnonzero(self.alive)]
+        deadline = time.monotonic() + timeout
+        with self.mailbox.cond:
+            while any(self.peers.alive(n) for n in names) and time.monotonic() < deadline:
                 self.mailbox.cond.wait(0.02)
 
     def switch_event(self) -> None:

@@ -1,0 +1,42 @@
+"""THE test of the distributed runtime: `uucv run` writes what `uucv sim` writes, byte for byte."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+PAPER = ROOT / "missions" / "paper.yaml"
+NINE = ROOT / "missions" / "nine_abreast.yaml"
+
+
+@pytest.mark.parametrize(("mission", "args"), [
+    (PAPER, ("--duration", "3.5")),
+    (PAPER, ("--duration", "2", "--seed", "7")),
+    (NINE, ("--duration", "2")),
+])
+def test_run_writes_the_same_files_as_sim(tmp_path, uucv, sim_out, mission, args):
+    out = tmp_path / "run"
+    done = uucv("run", str(mission.relative_to(ROOT)), "--out", str(out), "--no-figures",
+                *args)
+    assert done.returncode == 0, done.stderr
+    reference = sim_out(mission, *args)
+    assert (out / "trajectories.csv").read_bytes() == \
+        (reference / "trajectories.csv").read_bytes()
+    assert (out / "summary.json").read_text() == (reference / "summary.json").read_text()
+    runtime = json.loads((out / "runtime.json").read_text())
+    assert runtime["status"] == "complete" and runtime["lost_vehicles"] == []
+    assert runtime["rejected_messages"] == {}
+    # The launcher's log: prefixed process lines and one progress line (10 % steps off a tty).
+    assert "[world] world: wrote" in done.stderr
+    assert "100%" in done.stderr and "Traceback" not in done.stderr
+
+
+def test_run_rejects_a_bad_mission_before_starting_anything(tmp_path, uucv):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(PAPER.read_text().replace("count: 5", "count: five"))
+    done = uucv("run", str(bad), "--out", str(tmp_path / "o"))
+    assert done.returncode == 2
+    assert done.stderr == f"uucv: {bad}: formation.count: expected an integer, got 'five'\n"

@@ -10,7 +10,7 @@ import numpy as np
 from agents.controller import ControllerConfig, PlantModel, init_controller
 from agents.heading_rules import HeadingRulesError
 from agents.heading_rules import load_heading_system as _load_rules
-from agents.vehicle_step import VehicleRows, initial_memory
+from agents.vehicle_step import RulesByVehicle, VehicleRows, initial_memory
 from uucv_common.mission import Mission, MissionError
 from world import state as S
 
@@ -35,6 +35,15 @@ def load_heading_system(mission: Mission, path=None) -> Callable[[np.ndarray], n
         return _load_rules(path, field=f"{mission.path}: formation.rules")
     except HeadingRulesError as exc:
         raise MissionError(str(exc)) from None
+
+
+def heading_rules(mission: Mission) -> Callable[[np.ndarray], np.ndarray] | RulesByVehicle:
+    """The heading system of every vehicle: one for all, or per vehicle (``vehicles:``)."""
+    default = load_heading_system(mission)
+    own = getattr(mission, "vehicle_rules", None) or {}
+    if not own:
+        return default
+    return RulesByVehicle(default, {k: load_heading_system(mission, p) for k, p in own.items()})
 
 
 def initial_rows(mission: Mission, ids: np.ndarray, fields, controller: ControllerConfig

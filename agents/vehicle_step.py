@@ -17,7 +17,7 @@ A vehicle's rows: its dynamics state (``world.state``), its controller state
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -41,6 +41,29 @@ MEMORY_WIDTH = len(MEMORY_COLUMNS)
 
 #: The Table 3.1 heading system: float[F, 2] (dY, RtY) -> float[F] (normalized output).
 HeadingSystem = Callable[[np.ndarray], np.ndarray]
+
+
+@dataclass(frozen=True)
+class RulesByVehicle:
+    """Heading systems per vehicle: ``own`` (mission id -> system) and a ``default``."""
+
+    default: HeadingSystem
+    own: Mapping[int, HeadingSystem]
+
+    def evaluate(self, x: np.ndarray, ids: np.ndarray) -> np.ndarray:
+        """Each row of ``x`` through the system of vehicle ``ids[row]``."""
+        out = np.empty(x.shape[0])
+        chosen = np.array([self.own.get(int(i), self.default) for i in ids], dtype=object)
+        for system in {id(s): s for s in chosen}.values():
+            rows = np.flatnonzero([c is system for c in chosen])
+            out[rows] = system(x[rows])
+        return out
+
+
+def _system_for(rules: HeadingSystem | RulesByVehicle, ids: np.ndarray) -> HeadingSystem:
+    if isinstance(rules, RulesByVehicle):
+        return lambda x: rules.evaluate(x, ids)
+    return rules
 
 
 @dataclass(frozen=True)
@@ -101,7 +124,7 @@ def initial_memory(n: int) -> np.ndarray:
 
 def guidance_update(rows: VehicleRows, leader_nav: np.ndarray, links: Links,
                     command: BoardCommand, k: int, plan: Plan,
-                    heading_system: HeadingSystem) -> np.ndarray:
+                    heading_system: HeadingSystem | RulesByVehicle) -> np.ndarray:
     """The rows' new guidance memory at guidance step ``k``.
 
     Args:
@@ -112,7 +135,7 @@ def guidance_update(rows: VehicleRows, leader_nav: np.ndarray, links: Links,
         command: the board's command at step k (indexed by mission id).
         k: control step index of the instant.
         plan: the formation's plan.
-        heading_system: the Table 3.1 system (one for all rows; see :func:`guidance_by_system`).
+        heading_system: the Table 3.1 system, one for all rows or :class:`RulesByVehicle`.
     """
     memory = rows.memory.copy()
     ids = rows.ids
@@ -130,7 +153,7 @@ def guidance_update(rows: VehicleRows, leader_nav: np.ndarray, links: Links,
         fid = ids[f]
         heading, speed, dy = decentralized_commands(
             rows.nav()[f], leader_nav[f], links.side[fid], links.spacing_ft[fid],
-            memory[f, DY_PREV], heading_system, plan.params)
+            memory[f, DY_PREV], _system_for(heading_system, fid), plan.params)
         memory[f, HEADING_CMD], memory[f, SPEED_CMD], memory[f, DY_PREV] = heading, speed, dy
     memory[is_root, HEADING_CMD] = plan.leader_command(k)
     memory[is_root, SPEED_CMD] = plan.params.v_nom

@@ -84,6 +84,8 @@ def add_parser(subparsers) -> None:
                    help="loopback port of the world's router (default: a free one)")
     r.add_argument("--step-timeout", type=float, default=10.0, metavar="S",
                    help="a process silent this long at a lock-step instant is dead")
+    r.add_argument("--run", default="", metavar="NAME",
+                   help="run name (key prefix uucv/NAME/; default: a random one)")
     r.set_defaults(func=cmd_run)
 
 
@@ -145,10 +147,11 @@ def cmd_agent(args: argparse.Namespace) -> int:
 def cmd_run(args: argparse.Namespace) -> int:
     from uucv import launch
 
-    args.run = DEFAULT_RUN
+    run = args.run
+    args.run = run or DEFAULT_RUN
     spec = _spec(args)  # checks the mission and flags before anything starts
     return launch.launch(launch.LaunchOptions(
         mission=Path(args.mission), n_vehicles=spec.n_vehicles, out=Path(args.out),
         seed=args.seed, duration=args.duration, rrd=args.rrd, viewer=args.viewer,
         figures=not args.no_figures, watch_rules=args.watch_rules, quiet=args.quiet,
-        port=args.port, step_timeout=args.step_timeout))
+        port=args.port, step_timeout=args.step_timeout, run=run))

@@ -27,7 +27,12 @@ import numpy as np
 
 from agents.board_step import BoardCommand, board_step
 from agents.guidance import MODE_DECENTRALIZED, Links, Plan, mission_links
-from agents.setup import controller_config, initial_rows, load_heading_system
+from agents.setup import (  # noqa: F401 (load_heading_system re-exported)
+    controller_config,
+    heading_rules,
+    initial_rows,
+    load_heading_system,
+)
 from agents.vehicle_step import (
     VehicleConfig,
     VehicleRows,
@@ -99,7 +104,7 @@ def field_specs(mission: Mission):
 def prepare(mission: Mission, *, fields: Fields | None = None) -> SimContext:
     """Build fields, controller and fuzzy system of a mission (the slow, once-only part)."""
     fields = build_fields(mission) if fields is None else fields
-    vehicle = VehicleConfig(controller_config(mission), load_heading_system(mission),
+    vehicle = VehicleConfig(controller_config(mission), heading_rules(mission),
                             mission.vehicle, fields)
     plan = Plan.from_mission(mission)
     return SimContext(mission, fields, vehicle, plan,

@@ -77,6 +77,9 @@ class Connection:
             if connect:
                 conf.insert_json5("connect/endpoints", json.dumps(connect))
                 conf.insert_json5("connect/timeout_ms", str(int(connect_timeout_s * 1000)))
+                # Retry soon: at start-up the world's router comes up a moment after us.
+                conf.insert_json5("connect/retry", "{period_init_ms: 50, period_max_ms: 500, "
+                                  "period_increase_factor: 1.5}")
         except Exception as exc:
             raise BusError(f"--connect/--listen: {zenoh_message(exc)}") from None
         return conf

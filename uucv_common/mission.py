@@ -82,6 +82,8 @@ class Mission:
     annfl: Path
     formation: FormationConfig
     heading_coefficients: tuple[float, ...]
+    #: Vehicles with their own heading rule file (``vehicles: {3: {rules: ...}}``).
+    vehicle_rules: Mapping[int, Path] = dataclasses.field(default_factory=dict)
 
     @property
     def n_steps(self) -> int:
@@ -178,9 +180,26 @@ def parse_mission(data: Any, path: Path) -> Mission:
     coefficients = heading.numbers("coefficients_rad")
     heading.done()
     name = top.string("name", path.stem)
+    vehicle_rules = _read_vehicles(top, base, formation.count)
     top.done()
     return Mission(path, name, seed, duration, dt, output_period, field, vehicle, gains, annfl,
-                   formation, coefficients)
+                   formation, coefficients, vehicle_rules)
+
+
+def _read_vehicles(top: Section, base: Path, count: int) -> dict[int, Path]:
+    """``vehicles:``: per-vehicle settings by index; today each may name its own ``rules``."""
+    data = top.raw("vehicles", {})
+    if not isinstance(data, Mapping):
+        top.fail("vehicles", f"expected a mapping of vehicle index -> settings, got "
+                 f"{describe(data)}")
+    rules: dict[int, Path] = {}
+    for key, value in data.items():
+        if isinstance(key, bool) or not isinstance(key, int) or not 0 <= key < count:
+            top.fail("vehicles", f"expected vehicle indices 0..{count - 1}, got {describe(key)}")
+        sec = Section(value, top.path, f"vehicles.{key}")
+        rules[key] = sec.file("rules", base)
+        sec.done()
+    return rules
 
 
 def _check_multiple(sec: Section, key: str, period: float, dt: float) -> None:

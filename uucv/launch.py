@@ -160,6 +160,8 @@ def launch(opts: LaunchOptions, *, stream: TextIO | None = None) -> int:
             pump = threading.Thread(target=_pump, args=(name, procs[name], progress), daemon=True)
             pump.start()
             pumps.append(pump)
+        progress.log(f"[launch] run {run}: " + ", ".join(
+            f"{name} (pid {p.pid})" for name, p in procs.items()))
         failures = _supervise(procs, progress)
     except KeyboardInterrupt:
         interrupted = True
@@ -228,6 +230,7 @@ def _stop_group(procs: dict[str, subprocess.Popen], group: int) -> None:
     alive = [p for p in procs.values() if p.poll() is None]
     for p in alive:
         p.send_signal(signal.SIGTERM)
+        p.send_signal(signal.SIGCONT)  # a stopped (hung) process must run to take it
     deadline = time.monotonic() + 3.0
     for p in alive:
         try:

@@ -88,7 +88,7 @@ class Board:
         mode = MODE_CENTRALIZED
         nav = np.zeros((plan.n_vehicles, 3))
         while True:
-            got = self.mailbox.wait([("clock", W.WORLD, self.k)], timeouts.step,
+            got = self.mailbox.wait([("clock", W.WORLD, self.k)], timeouts.upstream,
                                     self._world_lost)
             if got is None:
                 self.log(f"board: the world is lost or silent at t = {self.k * plan.dt:g} s")

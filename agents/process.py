@@ -181,7 +181,8 @@ class Agent:
             root = self._root_guess(links_cache)
             heading, speed = commands_at(rows, self.k, root, plan)
             self._publish_state(rows, heading[0], speed[0], trace, period_start)
-            got = self.mailbox.wait([("clock", W.WORLD, self.k)], timeouts.step, self._boss_lost)
+            got = self.mailbox.wait([("clock", W.WORLD, self.k)], timeouts.upstream,
+                                    self._boss_lost)
             if got is None:
                 return self._brake(rows, config, "the world is lost or silent")
             clock = got[("clock", W.WORLD, self.k)]
@@ -192,7 +193,7 @@ class Agent:
                          f"t = {self.k * plan.dt:g} s; leaving")
                 return EXIT_BRAKED
             links = self._links(clock.alive, links_cache)
-            got = self.mailbox.wait([("command", W.BOARD, self.k)], timeouts.step,
+            got = self.mailbox.wait([("command", W.BOARD, self.k)], timeouts.upstream,
                                     self._boss_lost)
             if got is None:
                 return self._brake(rows, config, "the board is lost or silent")

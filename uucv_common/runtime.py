@@ -29,6 +29,12 @@ class Timeouts:
     start: float = 60.0
     step: float = 10.0
 
+    @property
+    def upstream(self) -> float:
+        """How long agents and the board wait for the world's clock and the board's command,
+        s: longer than the world waits for a silent vehicle (it must declare it lost first)."""
+        return 2.0 * self.step + 1.0
+
 
 @dataclass(frozen=True)
 class RunSpec:

@@ -1,0 +1,173 @@
+"""Faults: a process killed (kill -9) or hung (SIGSTOP) mid-run; each test bounded in time."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+
+from uucv import output
+
+ROOT = Path(__file__).resolve().parents[2]
+PAPER = "missions/paper.yaml"
+
+
+class Launch:
+    """``uucv run`` in the background with its log collected line by line."""
+
+    def __init__(self, out: Path, *args: str) -> None:
+        self.proc = subprocess.Popen(
+            [sys.executable, "-m", "uucv", "run", PAPER, "--out", str(out), "--no-figures",
+             *args], cwd=ROOT, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
+            env=dict(os.environ, RERUN_ANALYTICS="0"))
+        self.lines: list[str] = []
+        self.reader = threading.Thread(target=self._read, daemon=True)
+        self.reader.start()
+
+    def _read(self) -> None:
+        for line in self.proc.stderr:
+            self.lines.append(line)
+
+    @property
+    def log(self) -> str:
+        return "".join(self.lines)
+
+    def pid(self, name: str) -> int:
+        match = re.search(rf"{name} \(pid (\d+)\)", self.wait_for(r"\[launch\] run "))
+        return int(match.group(1))
+
+    def wait_for(self, pattern: str, timeout: float = 90.0) -> str:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            for line in list(self.lines):
+                if re.search(pattern, line):
+                    return line
+            if self.proc.poll() is not None and not self.reader.is_alive():
+                break
+            time.sleep(0.02)
+        raise AssertionError(f"no line matching {pattern!r} in:\n{self.log}")
+
+    def at_step(self, step: int) -> None:
+        """Wait until the run has passed control step ``step``."""
+        deadline = time.monotonic() + 90
+        while time.monotonic() < deadline:
+            done = [int(m.group(1)) for m in re.finditer(r"step (\d+) /", self.log)]
+            if done and max(done) >= step:
+                return
+            time.sleep(0.02)
+        raise AssertionError(self.log)
+
+    def finish(self, timeout: float = 90.0) -> int:
+        try:
+            code = self.proc.wait(timeout=timeout)
+        finally:
+            if self.proc.poll() is None:
+                self.proc.kill()
+        self.reader.join(timeout=5)
+        return code
+
+
+def _events(out: Path, kind: str) -> list[dict]:
+    doc = json.loads((out / "summary.json").read_text())
+    return [e for e in doc["events"] if e["kind"] == kind]
+
+
+def _final_y(out: Path) -> np.ndarray:
+    _, numbers, _ = output.read_trajectories(out / "trajectories.csv")
+    last = numbers[numbers[:, 0] == numbers[-1, 0]]
+    return last[:, 3]
+
+
+def test_a_killed_follower_is_lost_and_its_follower_relinks(tmp_path):
+    out = tmp_path / "run"
+    run = Launch(out, "--duration", "30")
+    pid = run.pid("agent 3")
+    run.at_step(300)
+    os.kill(pid, signal.SIGKILL)
+    code = run.finish()
+    assert code == 1, run.log  # the run completed, but a process failed
+    assert "agent 3 died (killed by signal 9)" in run.log
+    lost = _events(out, "vehicle_lost")
+    assert [e["vehicle"] for e in lost] == [3] and lost[0]["t"] >= 3.0
+    assert "exited" in lost[0]["reason"]
+    runtime = json.loads((out / "runtime.json").read_text())
+    assert runtime["lost_vehicles"] == [3] and runtime["status"] == "degraded"
+    y = _final_y(out)
+    assert np.isnan(y[3])  # nothing is recorded for a lost vehicle
+    assert abs((y[4] - y[2]) - 54.0) < 2.0, y  # vehicle 4 now follows 2, two spacings out
+    assert abs((y[2] - y[1]) - 27.0) < 1.0, y
+
+
+def test_a_killed_leader_hands_the_plan_to_the_next_vehicle(tmp_path):
+    out = tmp_path / "run"
+    run = Launch(out, "--duration", "30")
+    pid = run.pid("agent 2")
+    run.at_step(300)
+    os.kill(pid, signal.SIGKILL)
+    code = run.finish()
+    assert code == 1, run.log
+    assert [e["vehicle"] for e in _events(out, "vehicle_lost")] == [2]
+    y = _final_y(out)
+    assert abs((y[3] - y[1]) - 54.0) < 2.0, y  # 3 follows the promoted vehicle 1
+    assert abs((y[1] - y[0]) - 27.0) < 1.0, y
+    doc = json.loads((out / "summary.json").read_text())
+    assert np.isfinite(doc["leader_heading_rms_deg"])  # vehicle 1 flies the plan
+
+
+def test_a_killed_world_makes_the_vehicles_brake(tmp_path):
+    run = Launch(tmp_path / "run", "--duration", "8")
+    pid = run.pid("world")
+    run.at_step(300)
+    os.kill(pid, signal.SIGKILL)
+    code = run.finish()
+    assert code != 0
+    assert "world died (killed by signal 9)" in run.log or "world: killed by signal 9" in run.log
+    assert run.log.count("braked to a stop") == 5, run.log
+
+
+def test_a_killed_board_makes_the_vehicles_brake_and_the_world_writes(tmp_path):
+    out = tmp_path / "run"
+    run = Launch(out, "--duration", "8")
+    pid = run.pid("board")
+    run.at_step(300)
+    os.kill(pid, signal.SIGKILL)
+    code = run.finish()
+    assert code != 0
+    assert "board died (killed by signal 9)" in run.log
+    assert run.log.count("braked to a stop") == 5, run.log
+    assert [e["process"] for e in _events(out, "process_lost")] == ["board"]
+    assert json.loads((out / "summary.json").read_text())["interrupted"] is True
+
+
+def test_a_hung_follower_is_detected_within_the_step_timeout(tmp_path):
+    out = tmp_path / "run"
+    run = Launch(out, "--duration", "7", "--step-timeout", "1.5")
+    pid = run.pid("agent 4")
+    run.at_step(300)
+    os.kill(pid, signal.SIGSTOP)
+    try:
+        code = run.finish()
+    finally:
+        os.kill(pid, signal.SIGCONT) if _exists(pid) else None
+    lost = _events(out, "vehicle_lost")
+    assert [e["vehicle"] for e in lost] == [4], run.log
+    assert lost[0]["reason"] == "silent for 1.5 s"
+    assert code == 0 or "agent 4" in run.log  # the stopped agent is reported or ended cleanly
+    y = _final_y(out)
+    assert np.isnan(y[4]) and np.isfinite(y[:4]).all()
+
+
+def _exists(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except OSError:
+        return False
+    return True

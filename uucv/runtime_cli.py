@@ -14,6 +14,8 @@ from uucv_common.errors import UucvError
 
 #: The run name when none is given (``--run``): processes started by hand find each other.
 DEFAULT_RUN = "default"
+#: Where ``uucv router`` listens by default (loopback only).
+DEFAULT_LISTEN = "tcp/127.0.0.1:7447"
 
 
 def add_connection_flags(p: argparse.ArgumentParser) -> None:
@@ -68,6 +70,14 @@ def add_parser(subparsers) -> None:
                    help="reload the rule file at the next guidance step after it changes")
     add_connection_flags(a)
     a.set_defaults(func=cmd_agent)
+
+    z = subparsers.add_parser("router", help="a zenoh router for runs across hosts",
+                              description="Route messages between the processes of runs on "
+                                          "several hosts (like zenohd), until Ctrl-C.")
+    z.add_argument("--listen", action="append", default=[], metavar="ENDPOINT",
+                   help=f"endpoint to listen on (default {DEFAULT_LISTEN})")
+    z.add_argument("--zenoh-config", metavar="FILE", help="zenoh JSON5 configuration file")
+    z.set_defaults(func=cmd_router)
 
     r = subparsers.add_parser("run", help="run a mission as one process per vehicle",
                               description="Start world, board and one agent per vehicle on a "
@@ -142,6 +152,14 @@ def cmd_agent(args: argparse.Namespace) -> int:
     spec = _spec(args)
     return process.main(_conf(args), spec, args.id,
                         watch_rules=args.watch_rules)
+
+
+def cmd_router(args: argparse.Namespace) -> int:
+    from uucv_common import bus
+
+    listen = tuple(args.listen) or (DEFAULT_LISTEN,)
+    conf = bus.Connection((), listen, args.zenoh_config).zenoh_config()
+    return bus.router_main(conf, log=lambda text: print(text, file=sys.stderr, flush=True))
 
 
 def cmd_run(args: argparse.Namespace) -> int:

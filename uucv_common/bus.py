@@ -72,7 +72,7 @@ class Connection:
             if self.config_file is None or listen or connect:
                 conf.insert_json5("mode", json.dumps("router" if listen else "client"))
             conf.insert_json5("scouting/multicast/enabled", "false")
-            if listen:
+            if listen or self.config_file is None:  # nothing listens unless asked
                 conf.insert_json5("listen/endpoints", json.dumps(listen))
             if connect:
                 conf.insert_json5("connect/endpoints", json.dumps(connect))
@@ -256,3 +256,19 @@ def query_fields(session: Any, keys: Keys, timeout: float) -> dict[str, Any]:
         time.sleep(0.05)
     raise BusError(f"no world answered on {keys.fields} within {timeout:g} s "
                    "(is `uucv world` running with the same --run and endpoints?)")
+
+
+def router_main(conf: Any, *, log: Callable[[str], None] | None = None,
+                stop: threading.Event | None = None) -> int:
+    """A plain zenoh router (``uucv router``): routes for runs on several hosts until Ctrl-C
+    (or ``stop``).  Any zenoh router (``zenohd``) does the same job."""
+    stop = stop or threading.Event()
+    with open_session(conf):
+        if log is not None:
+            log("router: up")
+        try:
+            while not stop.wait(0.2):
+                pass
+        except KeyboardInterrupt:
+            pass
+    return 0

@@ -1,0 +1,62 @@
+"""The bus helpers without a network: configurations, keys, the mailbox."""
+
+from __future__ import annotations
+
+import json
+import threading
+
+import pytest
+
+from uucv_common import bus
+from uucv_common import wire as W
+
+
+def _get(conf, key):
+    return json.loads(conf.get_json(key))
+
+
+def test_defaults_listen_and_connect_on_loopback_only_with_scouting_off():
+    world = bus.Connection().zenoh_config(default_listen=True)
+    assert _get(world, "mode") == "router"
+    assert _get(world, "listen/endpoints") == ["tcp/127.0.0.1:7447"]
+    assert _get(world, "scouting/multicast/enabled") is False
+    agent = bus.Connection().zenoh_config()
+    assert _get(agent, "mode") == "client"
+    assert _get(agent, "connect/endpoints") == ["tcp/127.0.0.1:7447"]
+    assert _get(agent, "listen/endpoints") == []
+    assert _get(agent, "scouting/multicast/enabled") is False
+
+
+def test_explicit_endpoints_and_bad_files(tmp_path):
+    conf = bus.Connection(connect=("tcp/10.0.0.5:7447",)).zenoh_config()
+    assert _get(conf, "connect/endpoints") == ["tcp/10.0.0.5:7447"]
+    with pytest.raises(bus.BusError, match="--zenoh-config: file not found"):
+        bus.Connection(config_file=str(tmp_path / "nope.json5")).zenoh_config()
+    bad = tmp_path / "bad.json5"
+    bad.write_text("{ mode: ")
+    with pytest.raises(bus.BusError, match="--zenoh-config: .*bad.json5"):
+        bus.Connection(config_file=str(bad)).zenoh_config()
+
+
+def test_keys_live_under_the_run_prefix():
+    keys = bus.Keys("r1")
+    assert keys.state(3) == "uucv/r1/state/3" and keys.clock == "uucv/r1/clock"
+    assert keys.alive("vehicle/2") == "uucv/r1/alive/vehicle/2"
+    assert keys.id_of(keys.event(4)) == "4"
+
+
+def test_mailbox_waits_counts_and_keeps_the_first_of_duplicates():
+    box = bus.Mailbox(W.RejectCounter())
+    assert box.wait([("state", 1, 100)], 0.01) is None
+    threading.Timer(0.05, box.put, args=("state", 1, 100, "a")).start()
+    assert box.wait([("state", 1, 100)], 5.0) == {("state", 1, 100): "a"}
+    box.put("state", 1, 100, "b")
+    assert box.items[("state", 1, 100)] == "a" and box.duplicates == 1
+
+    def bad():
+        raise W.WireError("nan", "x")
+
+    box.receive("uucv/r/state/1", bad)
+    assert box.counter.counts == {"nan": 1}
+    box.drop_before(200)
+    assert not box.items

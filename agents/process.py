@@ -36,7 +36,7 @@ from agents.vehicle_step import (
 )
 from uucv_common import bus
 from uucv_common import wire as W
-from uucv_common.runtime import RunSpec, check_description, state_message
+from uucv_common.runtime import RunSpec, check_description, process_age_s, state_message
 from world import state as S
 from world.fields import Fields
 
@@ -165,6 +165,7 @@ class Agent:
         # every subscription above has reached the router.
         self.token = self.session.liveliness().declare_token(
             self.keys.alive(f"vehicle/{self.id}"))
+        self.ready_age = process_age_s()
         return config, rows
 
     def run(self) -> int:
@@ -186,6 +187,8 @@ class Agent:
             if got is None:
                 return self._brake(rows, config, "the world is lost or silent")
             clock = got[("clock", W.WORLD, self.k)]
+            if self.k == 0:
+                self._log_start()
             if clock.end:
                 return 0
             if not clock.alive[self.id]:
@@ -215,6 +218,12 @@ class Agent:
             period_start, self.k = self.k, self.k + n
             self._last_root = links.root
             self.mailbox.drop_before(self.k)
+
+    def _log_start(self) -> None:
+        age = process_age_s()
+        if age is not None and self.ready_age is not None:
+            self.log(f"vehicle {self.id}: ready {self.ready_age:.3f} s after start, first "
+                     f"step {age:.3f} s after start")
 
     def _root_guess(self, cache: dict[bytes, Links]) -> int:
         return getattr(self, "_last_root", self.plan.topology.leader)

@@ -57,6 +57,20 @@ class RunSpec:
         return W.Expect(self.key, m.formation.count, tuple(m.field.size_ft), m.n_steps)
 
 
+def process_age_s() -> float | None:
+    """Seconds since this process started (Linux ``/proc``; None elsewhere)."""
+    import os
+
+    try:
+        with open("/proc/self/stat", encoding="ascii") as fh:
+            start_ticks = int(fh.read().rsplit(")", 1)[1].split()[19])
+        with open("/proc/uptime", encoding="ascii") as fh:
+            uptime = float(fh.read().split()[0])
+    except (OSError, ValueError, IndexError):
+        return None
+    return uptime - start_ticks / os.sysconf("SC_CLK_TCK")
+
+
 def describe_run(spec: RunSpec, fields: Any) -> dict[str, Any]:
     """The world's description of the run: mission identity and the fields' specs (JSON)."""
     m = spec.mission

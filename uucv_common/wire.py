@@ -24,6 +24,7 @@ the problem (one of :data:`REJECT_KINDS`) so receivers can count them.
 from __future__ import annotations
 
 import hashlib
+import math
 import re
 import struct
 from dataclasses import dataclass
@@ -52,6 +53,12 @@ _HEADER = struct.Struct("<2sBBQII")
 _ROW = struct.Struct("<I11dddB")
 _STATE_HEAD = struct.Struct("<I11dddB")  # period start, state, heading, speed, mode
 _COUNT = struct.Struct("<H")
+_EMPTY_F = np.zeros(0)
+_EMPTY_I = np.zeros(0, dtype=np.int64)
+_EMPTY_ROWS = np.zeros((0, 11))
+_EMPTY_MODE = np.zeros(0, dtype=np.int8)
+for _a in (_EMPTY_F, _EMPTY_I, _EMPTY_ROWS, _EMPTY_MODE):
+    _a.flags.writeable = False
 _RUN_NAME = re.compile(r"[A-Za-z0-9_-]{1,40}")
 #: Limits of the values a healthy vehicle can report.
 _SPEED_LIMIT = 100.0  # ft/s and rad/s
@@ -257,22 +264,25 @@ def _finite(values: np.ndarray, what: str) -> None:
         raise WireError("nan", f"{what} is not finite")
 
 
-def _check_state_row(row: np.ndarray, expect: Expect, what: str) -> None:
-    _finite(row, what)
+def _check_state_row(row: tuple[float, ...], expect: Expect, what: str) -> None:
+    """A state row (11 floats, pure Python: cheaper than numpy at this size)."""
+    if not all(map(math.isfinite, row)):
+        raise WireError("nan", f"{what} is not finite")
     sx, sy = expect.field_size_ft
     x, y = row[0], row[1]
     if not (-1.0 <= x <= sx + 1.0 and -1.0 <= y <= sy + 1.0):
         raise WireError("range", f"{what}: position ({x:g}, {y:g}) ft is off the field")
-    if np.abs(row[3:5]).max() > np.pi or abs(row[5]) > _ANGLE_LIMIT:
+    if max(abs(row[3]), abs(row[4])) > math.pi or abs(row[5]) > _ANGLE_LIMIT:
         raise WireError("range", f"{what}: attitude out of range")
-    if np.abs(row[6:9]).max() > _SPEED_LIMIT:
+    if max(abs(row[6]), abs(row[7]), abs(row[8])) > _SPEED_LIMIT:
         raise WireError("range", f"{what}: speed out of range")
     if abs(row[9]) > _FORCE_LIMIT or row[10] not in (0.0, 1.0):
         raise WireError("range", f"{what}: normal force or edge flag out of range")
 
 
 def _check_command(heading: float, speed: float, mode: int, what: str) -> None:
-    _finite(np.array([heading, speed]), what)
+    if not (math.isfinite(heading) and math.isfinite(speed)):
+        raise WireError("nan", f"{what} is not finite")
     if abs(heading) > _ANGLE_LIMIT or abs(speed) > _SPEED_LIMIT:
         raise WireError("range", f"{what}: heading or speed out of range")
     if mode not in (0, 1):
@@ -288,7 +298,7 @@ def decode_state(payload: bytes, expect: Expect, *, sender: int | None = None,
         raise WireError("sender", f"vehicle {h.sender} is not in the mission")
     _check_step(h.step, *steps)
     head = r.unpack(_STATE_HEAD)
-    start, state = head[0], np.array(head[1:12])
+    start, state = head[0], head[1:12]
     heading, speed, mode = head[12], head[13], head[14]
     if start > h.step:
         raise WireError("malformed", f"period starts at {start}, after step {h.step}")
@@ -297,25 +307,30 @@ def decode_state(payload: bytes, expect: Expect, *, sender: int | None = None,
     period = h.step - start
     n_rows = r.count(period, "rows")
     rows = [r.unpack(_ROW) for _ in range(n_rows)]
-    row_steps = np.array([row[0] for row in rows], dtype=np.int64)
-    if rows and not (np.all(np.diff(row_steps) > 0) and start <= row_steps[0]
-                     and row_steps[-1] < h.step):
+    for i, row in enumerate(rows):
+        _check_state_row(row[1:12], expect, f"row {i}")
+        _check_command(row[12], row[13], row[14], f"row {i}")
+    if rows and not (all(a[0] < b[0] for a, b in zip(rows, rows[1:], strict=False))
+                     and start <= rows[0][0] and rows[-1][0] < h.step):
         raise WireError("malformed", "row steps outside the period or out of order")
-    row_states = np.array([row[1:12] for row in rows], dtype=float).reshape(n_rows, STATE_WIDTH)
-    for i in range(n_rows):
-        _check_state_row(row_states[i], expect, f"row {i}")
-        _check_command(rows[i][12], rows[i][13], rows[i][14], f"row {i}")
     n_yaw = r.count(period, "yaw samples")
     if n_yaw not in (0, period):
         raise WireError("malformed", f"{n_yaw} yaw samples for a {period}-step period")
-    yaw = np.frombuffer(r.take(8 * n_yaw), dtype="<f8").astype(float)
-    _finite(yaw, "yaw")
+    yaw = np.frombuffer(r.take(8 * n_yaw), dtype="<f8").astype(float) if n_yaw else _EMPTY_F
+    if n_yaw:
+        _finite(yaw, "yaw")
     n_edges = r.count(period, "boundary arrivals")
-    edges = np.frombuffer(r.take(4 * n_edges), dtype="<u4").astype(np.int64)
+    edges = (np.frombuffer(r.take(4 * n_edges), dtype="<u4").astype(np.int64) if n_edges
+             else _EMPTY_I)
     if n_edges and not ((edges >= start) & (edges < h.step)).all():
         raise WireError("malformed", "boundary arrival outside the period")
     r.end()
-    return StateMsg(h.sender, h.step, start, state, heading, speed, mode, row_steps, row_states,
+    if not rows:
+        return StateMsg(h.sender, h.step, start, np.array(state), heading, speed, mode,
+                        _EMPTY_I, _EMPTY_ROWS, _EMPTY_F, _EMPTY_F, _EMPTY_MODE, yaw, edges)
+    return StateMsg(h.sender, h.step, start, np.array(state), heading, speed, mode,
+                    np.array([row[0] for row in rows], dtype=np.int64),
+                    np.array([row[1:12] for row in rows], dtype=float),
                     np.array([row[12] for row in rows], dtype=float),
                     np.array([row[13] for row in rows], dtype=float),
                     np.array([row[14] for row in rows], dtype=np.int8), yaw, edges)

@@ -1,0 +1,231 @@
+"""The distributed runtime's costs, each against a baseline measured in the same run.
+
+Usage: ``.venv/bin/python benchmarks/bench_runtime.py [--duration 60] [--periods 50]``
+
+1. The paper mission: ``uucv run`` wall time over ``uucv sim`` wall time (same mission and
+   duration, both as commands from a cold start), and the time from launch to the first
+   lock-step instant (the launcher's "step 0" line).
+2. One agent: its start to "ready" (subscribed, fields fetched, rules compiled, token
+   declared) and to its first step, as it logs them, started alone while the world, the
+   board and the other agents wait for it; its PSS (``/proc/PID/smaps_rollup``) mid-run.
+   The same figures for the agents of ``uucv run``, which all start at once.
+3. Messaging: the cost of one lock-step period for N = 5, 100 and 1,000 vehicles, each sending
+   one state message (encode, put, callback, strict decode, mailbox) beside raw zenoh
+   put/subscribe of the same number of same-size payloads (callback only), on a loopback
+   router in this process.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+ENV = dict(os.environ, RERUN_ANALYTICS="0", PYTHONUNBUFFERED="1")
+
+
+def _load() -> str:
+    with open("/proc/loadavg", encoding="ascii") as fh:
+        return fh.read().split()[0]
+
+
+def bench_mission(duration: float) -> dict:
+    """Wall time of uucv sim and uucv run, launch-to-first-step, agents' start and PSS."""
+    with tempfile.TemporaryDirectory() as tmp:
+        common = ["missions/paper.yaml", "--duration", f"{duration:g}", "--no-figures"]
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "uucv", "sim", *common, "--quiet", "--out",
+                        f"{tmp}/sim"], cwd=ROOT, env=ENV, check=True, capture_output=True)
+        sim_s = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        proc = subprocess.Popen([sys.executable, "-m", "uucv", "run", *common, "--out",
+                                 f"{tmp}/run"], cwd=ROOT, env=ENV, stderr=subprocess.PIPE,
+                                text=True)
+        first_step, pss, lines = None, [], []
+        for line in proc.stderr:
+            lines.append(line)
+            if first_step is None and "step 0 /" in line:
+                first_step = time.perf_counter() - t0
+            if "[launch] run " in line:
+                pids = [int(p) for p in re.findall(r"agent \d+ \(pid (\d+)\)", line)]
+                threading.Timer(max(2.0, 0.5 * sim_s), _sample_pss, (pids, pss)).start()
+        proc.wait()
+        run_s = time.perf_counter() - t0
+        if proc.returncode != 0:
+            raise SystemExit("".join(lines))
+        same = Path(f"{tmp}/sim/trajectories.csv").read_bytes() == \
+            Path(f"{tmp}/run/trajectories.csv").read_bytes()
+    starts = [(float(a), float(b)) for a, b in re.findall(
+        r"ready ([0-9.]+) s after start, first step ([0-9.]+) s", "".join(lines))]
+    return {"duration_s": duration, "sim_wall_s": sim_s, "run_wall_s": run_s,
+            "run_over_sim": run_s / sim_s, "launch_to_first_step_s": first_step,
+            "agent_ready_s": [a for a, _ in starts], "agent_first_step_s": [b for _, b in starts],
+            "agent_pss_mb": pss, "byte_identical": same}
+
+
+def bench_one_agent(settle_s: float = 8.0) -> dict:
+    """One agent started alone, once the world, the board and the other agents wait for it:
+    its start to ready and to first step (as it logs them) and its PSS mid-run."""
+    from uucv.launch import free_port
+
+    endpoint = f"tcp/127.0.0.1:{free_port()}"
+    common = ["missions/paper.yaml", "--duration", "20", "--run", "bench-one"]
+    with tempfile.TemporaryDirectory() as tmp:
+        def start(*args):
+            return subprocess.Popen([sys.executable, "-m", "uucv", *args], cwd=ROOT, env=ENV,
+                                    stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                    text=True)
+
+        others = [start("world", *common, "--out", tmp, "--quiet", "--no-figures", "--listen",
+                        endpoint), start("board", *common, "--connect", endpoint)]
+        others += [start("agent", *common, "--id", str(k), "--connect", endpoint)
+                   for k in range(4)]
+        time.sleep(settle_s)
+        last = start("agent", *common, "--id", "4", "--connect", endpoint)
+        pss: list[float] = []
+        threading.Timer(2.0, _sample_pss, ([last.pid], pss)).start()
+        err = last.communicate(timeout=300)[1]
+        for p in others:
+            p.communicate(timeout=60)
+    match = re.search(r"ready ([0-9.]+) s after start, first step ([0-9.]+) s", err)
+    return {"ready_s": float(match.group(1)), "first_step_s": float(match.group(2)),
+            "pss_mb": pss[0] if pss else None}
+
+
+def _sample_pss(pids: list[int], into: list[float]) -> None:
+    for pid in pids:
+        try:
+            with open(f"/proc/{pid}/smaps_rollup", encoding="ascii") as fh:
+                kb = int(re.search(r"^Pss:\s+(\d+) kB", fh.read(), re.M).group(1))
+            into.append(kb / 1024.0)
+        except (OSError, AttributeError):
+            pass
+
+
+def bench_messaging(sizes: list[int], periods: int) -> list[dict]:
+    """Per-period cost of N state messages: ours (codec + mailbox) vs raw zenoh."""
+    import zenoh
+
+    from uucv.launch import free_port
+    from uucv_common import bus
+    from uucv_common import wire as W
+    from uucv_common.runtime import state_message
+
+    endpoint = f"tcp/127.0.0.1:{free_port()}"
+    router = bus.open_session(bus.Connection(listen=(endpoint,)).zenoh_config())
+    pub_s = bus.open_session(bus.Connection(connect=(endpoint,)).zenoh_config())
+    sub_s = bus.open_session(bus.Connection(connect=(endpoint,)).zenoh_config())
+    rows = []
+    try:
+        for n in sizes:
+            expect = W.Expect(W.run_key("bench"), n, (500.0, 300.0), 10**6)
+            row = np.array([100.0, 150.0, 3.0, 0.0, 0.0, 0.1, 1.5, 0.0, 0.0, 95.0, 0.0])
+            payloads = [W.encode_state(expect.run, state_message(
+                v, 0, 0, row, 0.1, 1.5, 1, None)) for v in range(n)]
+            ours = _period_cost(pub_s, sub_s, n, periods, payloads, expect, decode=True)
+            raw = _period_cost(pub_s, sub_s, n, periods, payloads, expect, decode=False)
+            rows.append({"n": n, "bytes": len(payloads[0]), "ours_ms": 1e3 * ours,
+                         "raw_ms": 1e3 * raw, "ratio": ours / raw})
+    finally:
+        for s in (pub_s, sub_s, router):
+            s.close()
+    del zenoh
+    return rows
+
+
+def _period_cost(pub_s, sub_s, n, periods, payloads, expect, *, decode: bool) -> float:
+    """Median wall time of one period: N puts (one key each) until all N were received."""
+    from uucv_common import bus
+    from uucv_common import wire as W
+
+    got = [0]
+    done = threading.Event()
+    box = bus.Mailbox(W.RejectCounter())
+    step = [0]
+
+    def raw_cb(sample):
+        sample.payload.to_bytes()
+        got[0] += 1
+        if got[0] == n:
+            done.set()
+
+    def our_cb(sample):
+        key, payload = str(sample.key_expr), sample.payload.to_bytes()
+
+        def dec():
+            sender = int(key.rsplit("/", 1)[1])
+            msg = W.decode_state(payload, expect, sender=sender, steps=(0, 0))
+            return ("state", msg.sender, step[0], msg)
+
+        box.receive(key, dec)
+        got[0] += 1
+        if got[0] == n:
+            done.set()
+
+    tag = "ours" if decode else "raw"
+    sub = sub_s.declare_subscriber(f"bench/{tag}/*", our_cb if decode else raw_cb)
+    pubs = [bus.publisher(pub_s, f"bench/{tag}/{v}") for v in range(n)]
+    time.sleep(0.3)  # the declaration reaches the router before the first put
+    times = []
+    for p in range(periods):
+        got[0], step[0] = 0, p
+        done.clear()
+        t0 = time.perf_counter()
+        for v in range(n):
+            pubs[v].put(payloads[v])
+        if not done.wait(30):
+            raise SystemExit(f"{tag}: only {got[0]} of {n} messages arrived")
+        times.append(time.perf_counter() - t0)
+        box.drop_before(p + 1)
+    for pub in pubs:
+        pub.undeclare()
+    sub.undeclare()
+    return float(np.median(times))
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--duration", type=float, default=60.0, help="mission seconds (paper)")
+    ap.add_argument("--periods", type=int, default=50, help="lock-step periods per size")
+    ap.add_argument("--json", action="store_true", help="print JSON only")
+    args = ap.parse_args()
+    load = _load()
+    mission = bench_mission(args.duration)
+    one = bench_one_agent()
+    messaging = bench_messaging([5, 100, 1000], args.periods)
+    doc = {"load_before": load, "mission": mission, "one_agent": one, "messaging": messaging}
+    if args.json:
+        print(json.dumps(doc, indent=2))
+        return
+    print(f"load average before: {load}")
+    m = mission
+    print(f"paper mission, {m['duration_s']:g} s: uucv sim {m['sim_wall_s']:.2f} s, uucv run "
+          f"{m['run_wall_s']:.2f} s, ratio {m['run_over_sim']:.2f} (goal <= 1.5); "
+          f"byte-identical: {m['byte_identical']}")
+    print(f"launch to first step: {m['launch_to_first_step_s']:.2f} s")
+    if m["agent_ready_s"]:
+        print(f"in uucv run (7 processes starting at once): agents ready after median "
+              f"{np.median(m['agent_ready_s']):.3f} s; PSS median "
+              f"{np.median(m['agent_pss_mb']):.1f} MB")
+    print(f"one agent started alone: ready {one['ready_s']:.3f} s, first step "
+          f"{one['first_step_s']:.3f} s after its start (goal <= 0.3 s); PSS "
+          f"{one['pss_mb']:.1f} MB (goal <= 40 MB)")
+    print("\n| vehicles | message bytes | ours ms/period | raw zenoh ms/period | ours / raw |")
+    print("|---:|---:|---:|---:|---:|")
+    for r in messaging:
+        print(f"| {r['n']:,} | {r['bytes']} | {r['ours_ms']:.3f} | {r['raw_ms']:.3f} | "
+              f"{r['ratio']:.2f} |")
+
+
+if __name__ == "__main__":
+    main()

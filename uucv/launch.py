@@ -44,6 +44,9 @@ class LaunchOptions:
     run: str = ""
     #: Extra arguments per process name ("world", "board", "agent 3"), for experiments.
     extra: dict[str, list[str]] = field(default_factory=dict)
+    #: Fork the processes from this one after importing their modules once (fast start, shared
+    #: memory pages); False: start each with a fresh interpreter.
+    fork: bool = True
 
 
 def free_port() -> int:
@@ -79,6 +82,90 @@ def commands(opts: LaunchOptions, run: str, port: int) -> dict[str, list[str]]:
     for name, extra in opts.extra.items():
         cmds[name] = cmds[name] + list(extra)
     return cmds
+
+
+class Forked:
+    """A child forked from this (pre-imported) process, running ``uucv ARGS``: the part of
+    the ``subprocess.Popen`` interface the launcher uses."""
+
+    def __init__(self, argv: list[str], group: int) -> None:
+        read_fd, write_fd = os.pipe()
+        pid = os.fork()
+        if pid == 0:  # the child: never returns
+            _child(argv, group, read_fd, write_fd)
+        os.close(write_fd)
+        try:
+            os.setpgid(pid, group or pid)  # also here: no race with the next child's join
+        except OSError:
+            pass
+        self.pid = pid
+        self.stdout = os.fdopen(read_fd, "rb")
+        self.returncode: int | None = None
+
+    def poll(self) -> int | None:
+        if self.returncode is None:
+            pid, status = os.waitpid(self.pid, os.WNOHANG)
+            if pid == self.pid:
+                self.returncode = os.waitstatus_to_exitcode(status)
+        return self.returncode
+
+    def wait(self, timeout: float | None = None) -> int:
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while self.poll() is None:
+            if deadline is not None and time.monotonic() > deadline:
+                raise subprocess.TimeoutExpired(f"pid {self.pid}", timeout)
+            time.sleep(0.01)
+        return self.returncode
+
+    def send_signal(self, sig: int) -> None:
+        if self.poll() is None:
+            os.kill(self.pid, sig)
+
+    def kill(self) -> None:
+        self.send_signal(signal.SIGKILL)
+
+
+def _child(argv: list[str], group: int, read_fd: int, write_fd: int) -> None:
+    """In a forked child: join the group, send output to the pipe, run the command, exit."""
+    code = 1
+    try:
+        os.setpgid(0, group)
+        _die_with_parent()
+        os.close(read_fd)
+        devnull = os.open(os.devnull, os.O_RDONLY)
+        os.dup2(devnull, 0)
+        os.dup2(write_fd, 1)
+        os.dup2(write_fd, 2)
+        os.close(write_fd)
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        from uucv.cli import main
+
+        code = main(argv)
+    except BaseException:  # noqa: B036 (the child must exit here, whatever happened)
+        import traceback
+
+        traceback.print_exc()
+    finally:
+        try:
+            sys.stdout.flush()
+            sys.stderr.flush()
+        finally:
+            os._exit(code)
+
+
+def preload(mission: Path) -> None:
+    """Import what every process needs (and build the rule parser) once, before forking."""
+    import numpy  # noqa: F401
+    import zenoh  # noqa: F401
+
+    import agents.board_process  # noqa: F401
+    import agents.process  # noqa: F401
+    import world.process  # noqa: F401
+    from fuzzylang.parser import parse
+    from uucv_common.mission import load_mission
+
+    parse(Path(load_mission(mission).formation.rules).read_text(encoding="utf-8"))
 
 
 def _die_with_parent() -> None:
@@ -152,12 +239,20 @@ def launch(opts: LaunchOptions, *, stream: TextIO | None = None) -> int:
     group = 0
     interrupted = False
     try:
-        for name, cmd in cmds.items():
-            procs[name] = subprocess.Popen(
-                cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                env=env, process_group=group, preexec_fn=_die_with_parent)
+        if opts.fork:
+            preload(opts.mission)
+            os.environ["PYTHONUNBUFFERED"] = "1"
+        for name, cmd in cmds.items():  # every child first, then the threads (fork-safe)
+            if opts.fork:
+                procs[name] = Forked(cmd[3:], group)
+            else:
+                procs[name] = subprocess.Popen(
+                    cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                    stdin=subprocess.DEVNULL, env=env, process_group=group,
+                    preexec_fn=_die_with_parent)
             group = group or procs[name].pid
-            pump = threading.Thread(target=_pump, args=(name, procs[name], progress), daemon=True)
+        for name, proc in procs.items():
+            pump = threading.Thread(target=_pump, args=(name, proc, progress), daemon=True)
             pump.start()
             pumps.append(pump)
         progress.log(f"[launch] run {run}: " + ", ".join(

@@ -42,6 +42,7 @@ class LaunchOptions:
     port: int = 0
     step_timeout: float = 10.0
     run: str = ""
+    realtime: float | None = None
     #: Extra arguments per process name ("world", "board", "agent 3"), for experiments.
     extra: dict[str, list[str]] = field(default_factory=dict)
     #: Fork the processes from this one after importing their modules once (fast start, shared
@@ -73,6 +74,8 @@ def commands(opts: LaunchOptions, run: str, port: int) -> dict[str, list[str]]:
         world += ["--viewer"]
     if not opts.figures:
         world += ["--no-figures"]
+    if opts.realtime is not None:
+        world += ["--realtime", repr(float(opts.realtime))]
     cmds = {"world": world, "board": [*base, "board", *common, "--connect", endpoint]}
     for k in range(opts.n_vehicles):
         agent = [*base, "agent", *common, "--id", str(k), "--connect", endpoint]

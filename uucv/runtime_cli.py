@@ -34,6 +34,11 @@ def add_connection_flags(p: argparse.ArgumentParser) -> None:
                    help="how long to wait for the others at start-up (default 60)")
 
 
+def _add_realtime(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--realtime", type=float, nargs="?", const=1.0, metavar="FACTOR",
+                   help="pace the run to the wall clock, FACTOR x real time (default 1)")
+
+
 def add_mission_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("mission", help="mission YAML file (e.g. missions/paper.yaml)")
     p.add_argument("--seed", type=int, metavar="N",
@@ -53,6 +58,7 @@ def add_parser(subparsers) -> None:
     w.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     w.add_argument("--quiet", action="store_true", help="no progress bar")
     w.add_argument("--progress-lines", action="store_true", help=argparse.SUPPRESS)
+    _add_realtime(w)
     add_connection_flags(w)
     w.set_defaults(func=cmd_world)
 
@@ -94,6 +100,7 @@ def add_parser(subparsers) -> None:
                    help="loopback port of the world's router (default: a free one)")
     r.add_argument("--step-timeout", type=float, default=10.0, metavar="S",
                    help="a process silent this long at a lock-step instant is dead")
+    _add_realtime(r)
     r.add_argument("--run", default="", metavar="NAME",
                    help="run name (key prefix uucv/NAME/; default: a random one)")
     r.set_defaults(func=cmd_run)
@@ -137,7 +144,14 @@ def cmd_world(args: argparse.Namespace) -> int:
     output = WorldOutput(out, figures=not args.no_figures,
                          rrd=Path(args.rrd) if args.rrd else None, viewer=args.viewer,
                          connect_viewer=args.connect_viewer)
-    return process.main(conf, spec, output, progress=progress)
+    return process.main(conf, spec, output, progress=progress,
+                        realtime=_realtime(args.realtime))
+
+
+def _realtime(value: float | None) -> float | None:
+    if value is not None and not (value > 0 and value < float("inf")):
+        raise UucvError(f"--realtime: expected a factor > 0, got {value:g}")
+    return value
 
 
 def cmd_board(args: argparse.Namespace) -> int:
@@ -172,4 +186,5 @@ def cmd_run(args: argparse.Namespace) -> int:
         mission=Path(args.mission), n_vehicles=spec.n_vehicles, out=Path(args.out),
         seed=args.seed, duration=args.duration, rrd=args.rrd, viewer=args.viewer,
         figures=not args.no_figures, watch_rules=args.watch_rules, quiet=args.quiet,
-        port=args.port, step_timeout=args.step_timeout, run=run))
+        port=args.port, step_timeout=args.step_timeout, run=run,
+        realtime=_realtime(args.realtime)))

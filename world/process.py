@@ -48,14 +48,24 @@ class WorldOutput:
 
 def main(conf: Any, spec: RunSpec, output: WorldOutput, *,
          progress: Callable[[int, int], None] | None = None,
-         log: Callable[[str], None] | None = None) -> int:
-    """Run the world of ``spec`` on the bus ``conf``; returns 0, 130 (Ctrl-C) or 3."""
+         log: Callable[[str], None] | None = None, realtime: float | None = None) -> int:
+    """Run the world of ``spec`` on the bus ``conf``; returns 0, 130 (Ctrl-C) or 3.
+
+    ``realtime``: pace the clock to the wall clock, ``realtime`` simulated seconds per second
+    (the same messages, only later); None runs as fast as the machine allows.
+    """
     from uucv.sim import build_fields
 
     log = log or (lambda text: print(text, file=sys.stderr, flush=True))
     fields = build_fields(spec.mission)
+    live = None
+    if output.rrd is not None or output.viewer or output.connect_viewer:
+        from world.live import LiveRecording
+
+        live = LiveRecording(rrd=output.rrd, viewer=output.viewer,
+                             connect_viewer=output.connect_viewer)
     with bus.open_session(conf) as session:
-        world = World(session, spec, fields, log)
+        world = World(session, spec, fields, log, realtime=realtime, live=live)
         try:
             status = world.run(progress)
         finally:
@@ -64,9 +74,12 @@ def main(conf: Any, spec: RunSpec, output: WorldOutput, *,
 
 
 class World:
-    def __init__(self, session: Any, spec: RunSpec, fields: Any, log: Callable[[str], None]
-                 ) -> None:
+    def __init__(self, session: Any, spec: RunSpec, fields: Any, log: Callable[[str], None],
+                 *, realtime: float | None = None, live: Any = None) -> None:
         self.session, self.spec, self.fields, self.log = session, spec, fields, log
+        self.live = live
+        self.realtime = realtime
+        self.wall_start = 0.0
         self.keys = bus.Keys(spec.run)
         self.plan = Plan.from_mission(spec.mission)
         self.expect = spec.expect()
@@ -163,6 +176,7 @@ class World:
         try:
             if not self._wait_for_everyone():
                 return "incomplete"
+            self.wall_start = time.monotonic()
             self._clock(0, start=True)
             while True:
                 if progress is not None:
@@ -181,6 +195,10 @@ class World:
             return "interrupted"
 
     def _clock(self, k: int, *, start: bool = False, end: bool = False) -> None:
+        if self.realtime is not None and not start:
+            lag = self.wall_start + k * self.plan.dt / self.realtime - time.monotonic()
+            if lag > 0:
+                time.sleep(lag)
         msg = W.ClockMsg(k, end, self.alive.copy(), start)
         self.publisher.put(W.encode_clock(self.spec.key, msg))
 
@@ -224,6 +242,10 @@ class World:
             if self.k == plan.n_steps:
                 rec.add_row(self.k, [v], msg.state, msg.heading, msg.speed, msg.mode)
         rec.steps_done = self.k
+        if self.live is not None:
+            ids = np.array(sorted(v for _, v, _ in got))
+            self.live.instant(self.k * plan.dt, ids,
+                              np.array([got[("state", int(v), self.k)].state for v in ids]))
 
     def _wait_for_commands(self) -> None:
         """The board's commands of every instant (for the mode switch event), briefly."""
@@ -285,8 +307,9 @@ def write_outputs(world: World, output: WorldOutput, status: str,
                files.write_summary(result, out / "summary.json"),
                _write_runtime(world, out / "runtime.json")]
     written += write_extras(result, out, figures=output.figures, rrd=False, err=sys.stderr)
-    if output.rrd is not None or output.viewer or output.connect_viewer:
-        written += _log_to_rerun(result, output)
+    if world.live is not None:
+        rrd = world.live.finish(result)
+        written += [rrd] if rrd is not None else []
     log(f"world: wrote {len(written)} files to {out}/: " + ", ".join(p.name for p in written))
     return {"done": 0, "interrupted": 130}.get(status, EXIT_INCOMPLETE)
 
@@ -299,23 +322,3 @@ def _write_runtime(world: World, path: Path) -> Path:
            "duplicate_messages": world.mailbox.duplicates}
     path.write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
     return path
-
-
-def _log_to_rerun(result, output: WorldOutput) -> list[Path]:
-    """The run in rerun: saved to ``--rrd``, and/or sent to a viewer."""
-    from uucv.recording import write_recording
-
-    written = []
-    if output.rrd is not None:
-        written.append(write_recording(result, output.rrd))
-    if output.viewer or output.connect_viewer:
-        import rerun as rr
-
-        rec = rr.RecordingStream("uucv")
-        rec.set_log_time_enabled(False)
-        if output.viewer:
-            rec.spawn(connect=True)
-        else:
-            rec.connect_grpc(output.connect_viewer)
-        write_recording(result, None, recording=rec)
-    return written

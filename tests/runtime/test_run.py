@@ -40,3 +40,18 @@ def test_run_rejects_a_bad_mission_before_starting_anything(tmp_path, uucv):
     done = uucv("run", str(bad), "--out", str(tmp_path / "o"))
     assert done.returncode == 2
     assert done.stderr == f"uucv: {bad}: formation.count: expected an integer, got 'five'\n"
+
+
+def test_the_world_logs_the_run_to_rerun(tmp_path, uucv):
+    from rerun.chunk import RrdReader
+
+    out = tmp_path / "run"
+    done = uucv("run", "missions/paper.yaml", "--out", str(out), "--no-figures", "--rrd",
+                "--duration", "2", "--realtime", "8")
+    assert done.returncode == 0, done.stderr
+    entities: dict[str, int] = {}
+    for chunk in RrdReader(out / "recording.rrd").stream().to_chunks():
+        entities[chunk.entity_path] = entities.get(chunk.entity_path, 0) + chunk.num_rows
+    assert entities.get("/world/live", 0) == 3  # one row per lock-step instant, t = 0, 1, 2
+    for path in ("/world/terrain", "/world/vehicles/2", "/plots/heading/command"):
+        assert path in entities, sorted(entities)

@@ -1,0 +1,62 @@
+"""The world's rerun recording, logged live as the run goes (a process module: imports rerun).
+
+At every lock-step instant the vehicles' positions go to ``world/live`` (one point per
+vehicle, labelled with its id, on the ``time`` timeline); at the end the whole record goes to
+the same stream with ``uucv.recording.write_recording`` (terrain, boxes, tracks, the paper's
+plots, events), so the saved ``.rrd`` holds the same entities as ``uucv sim --rrd`` plus the
+live points.  Sinks: a file (``--rrd FILE``), a spawned viewer (``--viewer``) or a running
+viewer (``--connect-viewer URL``), in any combination.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from uucv.recording import TIMELINE, RecordingError, default_blueprint
+from world import state as S
+
+
+class LiveRecording:
+    """A rerun stream with the chosen sinks attached."""
+
+    def __init__(self, *, rrd: Path | None = None, viewer: bool = False,
+                 connect_viewer: str | None = None) -> None:
+        import rerun as rr
+
+        self.rr = rr
+        self.rec = rr.RecordingStream("uucv")
+        self.rec.set_log_time_enabled(False)  # simulation time only
+        sinks: list[Any] = []
+        if rrd is not None:
+            try:
+                rrd.parent.mkdir(parents=True, exist_ok=True)
+                with open(rrd, "wb"):
+                    pass  # fail here, clearly, rather than in rerun's writer thread
+            except OSError as exc:
+                raise RecordingError(f"--rrd: {rrd}: cannot write: {exc.strerror}") from None
+            sinks.append(rr.FileSink(str(rrd)))
+        if viewer:
+            rr.spawn(connect=False)
+            sinks.append(rr.GrpcSink())
+        if connect_viewer:
+            sinks.append(rr.GrpcSink(connect_viewer))
+        self.rrd = rrd
+        self.rec.set_sinks(*sinks, default_blueprint=default_blueprint())
+
+    def instant(self, t: float, ids: np.ndarray, states: np.ndarray) -> None:
+        """The vehicles ``ids`` at time ``t`` s (their state rows, ``world.state``)."""
+        self.rec.set_time(TIMELINE, duration=float(t))
+        self.rec.log("world/live", self.rr.Points3D(
+            states[:, [S.X, S.Y, S.Z]], labels=[str(int(k)) for k in ids], radii=0.8))
+
+    def finish(self, result) -> Path | None:
+        """Log the whole record and close the sinks; returns the ``.rrd`` path if any."""
+        from uucv.recording import write_recording
+
+        write_recording(result, None, recording=self.rec)
+        self.rec.flush()
+        self.rec.disconnect()
+        return self.rrd

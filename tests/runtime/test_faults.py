@@ -171,3 +171,21 @@ def _exists(pid: int) -> bool:
     except OSError:
         return False
     return True
+
+
+def test_ctrl_c_stops_everything_and_writes_what_was_recorded(tmp_path):
+    out = tmp_path / "run"
+    run = Launch(out, "--duration", "60")
+    line = run.wait_for(r"\[launch\] run ")
+    pids = [int(p) for p in re.findall(r"\(pid (\d+)\)", line)]
+    run.at_step(300)
+    run.proc.send_signal(signal.SIGINT)
+    code = run.finish()
+    assert code == 130, run.log
+    doc = json.loads((out / "summary.json").read_text())
+    assert doc["interrupted"] is True and 3.0 <= doc["duration_s"] < 60.0
+    assert _events(out, "interrupted")
+    _, numbers, _ = output.read_trajectories(out / "trajectories.csv")
+    assert numbers.shape[0] >= 4 * 5 and np.isfinite(numbers).all()
+    time.sleep(0.5)
+    assert [p for p in pids if _exists(p)] == []  # no orphans

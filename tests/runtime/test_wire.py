@@ -142,3 +142,18 @@ def test_run_names_are_checked():
     with pytest.raises(W.UucvError, match="--run"):
         W.run_key("bad/name")
     assert W.STATE_WIDTH == S.WIDTH
+
+
+def test_the_pure_core_and_the_codecs_import_no_zenoh_or_rerun():
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = ("import sys, json; import agents.vehicle_step, agents.board_step, agents.guidance, "
+            "uucv_common.wire, uucv_common.runtime, uucv.sim, uucv.cli; "
+            "print(json.dumps([m for m in ('zenoh', 'rerun') if m in sys.modules]))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          cwd=Path(__file__).resolve().parents[2], timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout) == []

@@ -88,7 +88,7 @@ def _final_y(out: Path) -> np.ndarray:
 
 def test_a_killed_follower_is_lost_and_its_follower_relinks(tmp_path):
     out = tmp_path / "run"
-    run = Launch(out, "--duration", "30")
+    run = Launch(out, "--duration", "20")
     pid = run.pid("agent 3")
     run.at_step(300)
     os.kill(pid, signal.SIGKILL)
@@ -108,7 +108,7 @@ def test_a_killed_follower_is_lost_and_its_follower_relinks(tmp_path):
 
 def test_a_killed_leader_hands_the_plan_to_the_next_vehicle(tmp_path):
     out = tmp_path / "run"
-    run = Launch(out, "--duration", "30")
+    run = Launch(out, "--duration", "20")
     pid = run.pid("agent 2")
     run.at_step(300)
     os.kill(pid, signal.SIGKILL)
@@ -149,7 +149,7 @@ def test_a_killed_board_makes_the_vehicles_brake_and_the_world_writes(tmp_path):
 
 def test_a_hung_follower_is_detected_within_the_step_timeout(tmp_path):
     out = tmp_path / "run"
-    run = Launch(out, "--duration", "7", "--step-timeout", "1.5")
+    run = Launch(out, "--duration", "5", "--step-timeout", "1.5")
     pid = run.pid("agent 4")
     run.at_step(300)
     os.kill(pid, signal.SIGSTOP)

@@ -22,8 +22,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TextIO
 
-#: How long the others may take to finish once the world is done, s.
-GRACE_S = 5.0
+#: How long the others may take to finish once the world is done, s (the world itself waits
+#: for them to leave before it exits, so this is only for the stragglers).
+GRACE_S = 1.5
+BRAKE_GRACE_S = 10.0
 _PR_SET_PDEATHSIG = 1
 
 
@@ -298,7 +300,8 @@ def _supervise(procs: dict[str, subprocess.Popen], progress: Progress) -> dict[s
                     _stop_world_then_all(procs)
                     return failures
         time.sleep(0.02)
-    deadline = time.monotonic() + GRACE_S
+    # After a failed world the vehicles brake to a stop first: give them longer.
+    deadline = time.monotonic() + (GRACE_S if world.returncode == 0 else BRAKE_GRACE_S)
     for proc in procs.values():
         try:
             proc.wait(timeout=max(0.0, deadline - time.monotonic()))

@@ -85,6 +85,7 @@ class Agent:
         self.mailbox = bus.Mailbox(W.RejectCounter(log))
         self.watch_rules = watch_rules
         self.k = 0
+        self._root = self.plan.topology.leader  # the vehicle following the plan
         self._lost_since: float | None = None
         self._declared: list[Any] = []
         self.peers = bus.Peers(session, self.keys, self.mailbox.notify)
@@ -179,8 +180,7 @@ class Agent:
         trace, period_start = None, 0
         links_cache: dict[bytes, Links] = {}
         while True:
-            root = self._root_guess(links_cache)
-            heading, speed = commands_at(rows, self.k, root, plan)
+            heading, speed = commands_at(rows, self.k, self._root, plan)
             self._publish_state(rows, heading[0], speed[0], trace, period_start)
             got = self.mailbox.wait([("clock", W.WORLD, self.k)], timeouts.upstream,
                                     self._boss_lost)
@@ -216,7 +216,7 @@ class Agent:
             n = min(plan.steps_per_guidance, total - self.k)
             rows, trace = control_period(rows, self.k, n, links.root, plan, config)
             period_start, self.k = self.k, self.k + n
-            self._last_root = links.root
+            self._root = links.root
             self.mailbox.drop_before(self.k)
 
     def _log_start(self) -> None:
@@ -224,9 +224,6 @@ class Agent:
         if age is not None and self.ready_age is not None:
             self.log(f"vehicle {self.id}: ready {self.ready_age:.3f} s after start, first "
                      f"step {age:.3f} s after start")
-
-    def _root_guess(self, cache: dict[bytes, Links]) -> int:
-        return getattr(self, "_last_root", self.plan.topology.leader)
 
     def _links(self, alive: np.ndarray, cache: dict[bytes, Links]) -> Links:
         key = alive.tobytes()

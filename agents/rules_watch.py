@@ -9,7 +9,6 @@ vehicle keeps its last good rules.  Either way :meth:`poll` returns the event fo
 from __future__ import annotations
 
 import os
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -39,10 +38,6 @@ class RulesWatch:
     def system(self, x: np.ndarray) -> np.ndarray:
         """The rules in force: float[F, 2] (dY, RtY) -> float[F]."""
         return self._system(x)
-
-    @property
-    def current(self) -> Callable[[np.ndarray], np.ndarray]:
-        return self._system
 
     def poll(self) -> tuple[str, str] | None:
         """Reload if the file changed; returns (event kind, one-line text) or None."""

@@ -18,7 +18,7 @@ import subprocess
 import sys
 import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TextIO
 
@@ -45,8 +45,6 @@ class LaunchOptions:
     step_timeout: float = 10.0
     run: str = ""
     realtime: float | None = None
-    #: Extra arguments per process name ("world", "board", "agent 3"), for experiments.
-    extra: dict[str, list[str]] = field(default_factory=dict)
     #: Fork the processes from this one after importing their modules once (fast start, shared
     #: memory pages); False: start each with a fresh interpreter.
     fork: bool = True
@@ -84,8 +82,6 @@ def commands(opts: LaunchOptions, run: str, port: int) -> dict[str, list[str]]:
         if opts.watch_rules:
             agent.append("--watch-rules")
         cmds[f"agent {k}"] = agent
-    for name, extra in opts.extra.items():
-        cmds[name] = cmds[name] + list(extra)
     return cmds
 
 
@@ -184,7 +180,7 @@ def _die_with_parent() -> None:
 class Progress:
     """One progress line on a terminal; a line per 10 % otherwise."""
 
-    def __init__(self, stream: TextIO, dt: float | None, quiet: bool) -> None:
+    def __init__(self, stream: TextIO, quiet: bool) -> None:
         self.stream, self.quiet = stream, quiet
         self.tty = stream.isatty()
         self.start = time.monotonic()
@@ -237,7 +233,7 @@ def launch(opts: LaunchOptions, *, stream: TextIO | None = None) -> int:
     opts.out.mkdir(parents=True, exist_ok=True)
     run = opts.run or f"r{secrets.token_hex(6)}"
     cmds = commands(opts, run, opts.port or free_port())
-    progress = Progress(stream, None, opts.quiet)
+    progress = Progress(stream, opts.quiet)
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     procs: dict[str, subprocess.Popen] = {}
     pumps = []
@@ -270,7 +266,7 @@ def launch(opts: LaunchOptions, *, stream: TextIO | None = None) -> int:
         failures = {}
         _stop_world_then_all(procs)
     finally:
-        _stop_group(procs, group)
+        _stop_all(procs)
         for pump in pumps:
             pump.join(timeout=2.0)
     if interrupted:
@@ -326,7 +322,7 @@ def _stop_world_then_all(procs: dict[str, subprocess.Popen]) -> None:
             pass
 
 
-def _stop_group(procs: dict[str, subprocess.Popen], group: int) -> None:
+def _stop_all(procs: dict[str, subprocess.Popen]) -> None:
     """SIGTERM then SIGKILL whatever is still running (only our own children, by PID)."""
     alive = [p for p in procs.values() if p.poll() is None]
     for p in alive:

@@ -55,3 +55,23 @@ def test_the_world_logs_the_run_to_rerun(tmp_path, uucv):
     assert entities.get("/world/live", 0) == 3  # one row per lock-step instant, t = 0, 1, 2
     for path in ("/world/terrain", "/world/vehicles/2", "/plots/heading/command"):
         assert path in entities, sorted(entities)
+
+
+def test_run_matches_sim_with_output_instants_between_guidance_instants(tmp_path, uucv):
+    """Rows every 0.3 s (three per guidance period, never on one at 0.9, 1.2, ...) and a run
+    that ends between two guidance instants (2.5 s): the last row is at 2.5 s in both."""
+    text = PAPER.read_text().replace("output_period_s: 1.0", "output_period_s: 0.3")
+    for rel in ("gains/paper.yaml", "rules/annfl_paper.fz", "rules/formation_heading.fz"):
+        text = text.replace(f": {rel}", f": {ROOT / 'missions' / rel}")
+    mission = tmp_path / "fine.yaml"
+    mission.write_text(text)
+    args = ("--duration", "2.5", "--no-figures")
+    sim = uucv("sim", str(mission), "--out", str(tmp_path / "sim"), "--quiet", *args)
+    run = uucv("run", str(mission), "--out", str(tmp_path / "run"), *args)
+    assert sim.returncode == 0 and run.returncode == 0, run.stderr
+    ours = (tmp_path / "run" / "trajectories.csv").read_text()
+    assert ours == (tmp_path / "sim" / "trajectories.csv").read_text()
+    times = sorted({float(line.split(",")[0]) for line in ours.splitlines()[1:]})
+    assert times == [0.0, 0.3, 0.6, 0.9, 1.2, 1.5, 1.8, 2.1, 2.4, 2.5]
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["duration_s"] == 2.5

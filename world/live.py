@@ -4,8 +4,8 @@ At every lock-step instant the vehicles' positions go to ``world/live`` (one poi
 vehicle, labelled with its id, on the ``time`` timeline); at the end the whole record goes to
 the same stream with ``uucv.recording.write_recording`` (terrain, boxes, tracks, the paper's
 plots, events), so the saved ``.rrd`` holds the same entities as ``uucv sim --rrd`` plus the
-live points.  Sinks: a file (``--rrd FILE``), a spawned viewer (``--viewer``) or a running
-viewer (``--connect-viewer URL``), in any combination.
+live points.  Sinks: a file (``--rrd FILE``), a spawned viewer (``--viewer``, bound to
+127.0.0.1) or a running viewer (``--connect-viewer URL``), in any combination.
 """
 
 from __future__ import annotations
@@ -17,6 +17,26 @@ import numpy as np
 
 from uucv.recording import TIMELINE, RecordingError, default_blueprint
 from world import state as S
+
+#: Port of a viewer spawned with ``--viewer``.
+VIEWER_PORT = 9876
+
+
+def spawn_viewer(port: int = VIEWER_PORT) -> str:
+    """Start a rerun viewer bound to 127.0.0.1 only (``rr.spawn`` binds every interface) and
+    return the URL to stream to; the viewer outlives the run."""
+    import shutil
+    import subprocess
+    import sys
+
+    exe = Path(sys.executable).with_name("rerun")
+    exe = str(exe) if exe.exists() else shutil.which("rerun")
+    if exe is None:
+        raise RecordingError("--viewer: no rerun executable found (pip install rerun-sdk)")
+    subprocess.Popen([exe, "--port", str(port), "--bind", "127.0.0.1"],
+                     stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                     stderr=subprocess.DEVNULL, start_new_session=True)
+    return f"rerun+http://127.0.0.1:{port}/proxy"
 
 
 class LiveRecording:
@@ -39,8 +59,7 @@ class LiveRecording:
                 raise RecordingError(f"--rrd: {rrd}: cannot write: {exc.strerror}") from None
             sinks.append(rr.FileSink(str(rrd)))
         if viewer:
-            rr.spawn(connect=False)
-            sinks.append(rr.GrpcSink())
+            sinks.append(rr.GrpcSink(spawn_viewer()))
         if connect_viewer:
             sinks.append(rr.GrpcSink(connect_viewer))
         self.rrd = rrd

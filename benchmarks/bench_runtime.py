@@ -198,11 +198,16 @@ def main() -> None:
     ap.add_argument("--duration", type=float, default=60.0, help="mission seconds (paper)")
     ap.add_argument("--periods", type=int, default=50, help="lock-step periods per size")
     ap.add_argument("--json", action="store_true", help="print JSON only")
+    ap.add_argument("--messaging-only", action="store_true", help="only the messaging table")
     args = ap.parse_args()
     load = _load()
+    messaging = bench_messaging([5, 100, 1000], args.periods)
+    if args.messaging_only:
+        print(f"load average before: {load}")
+        _print_messaging(messaging)
+        return
     mission = bench_mission(args.duration)
     one = bench_one_agent()
-    messaging = bench_messaging([5, 100, 1000], args.periods)
     doc = {"load_before": load, "mission": mission, "one_agent": one, "messaging": messaging}
     if args.json:
         print(json.dumps(doc, indent=2))
@@ -220,6 +225,10 @@ def main() -> None:
     print(f"one agent started alone: ready {one['ready_s']:.3f} s, first step "
           f"{one['first_step_s']:.3f} s after its start (goal <= 0.3 s); PSS "
           f"{one['pss_mb']:.1f} MB (goal <= 40 MB)")
+    _print_messaging(messaging)
+
+
+def _print_messaging(messaging: list[dict]) -> None:
     print("\n| vehicles | message bytes | ours ms/period | raw zenoh ms/period | ours / raw |")
     print("|---:|---:|---:|---:|---:|")
     for r in messaging:

@@ -202,18 +202,24 @@ def encode_event(run: int, msg: EventMsg) -> bytes:
 
 class _Reader:
     def __init__(self, data: bytes) -> None:
-        self.data = memoryview(data)
+        self.data = data
         self.pos = 0
 
-    def take(self, n: int) -> memoryview:
+    def _need(self, n: int) -> None:
         if n < 0 or self.pos + n > len(self.data):
             raise WireError("truncated", f"needs {self.pos + n} bytes, got {len(self.data)}")
+
+    def take(self, n: int) -> bytes:
+        self._need(n)
         out = self.data[self.pos:self.pos + n]
         self.pos += n
         return out
 
     def unpack(self, fmt: struct.Struct) -> tuple:
-        return fmt.unpack(self.take(fmt.size))
+        self._need(fmt.size)
+        out = fmt.unpack_from(self.data, self.pos)
+        self.pos += fmt.size
+        return out
 
     def count(self, limit: int, what: str) -> int:
         (n,) = self.unpack(_COUNT)
@@ -230,7 +236,7 @@ def read_header(payload: bytes, expect: Expect) -> tuple[Header, _Reader]:
     """The checked header (magic, version, run) and a reader positioned after it."""
     if not isinstance(payload, bytes | bytearray | memoryview):
         raise WireError("malformed", f"payload of type {type(payload).__name__}")
-    r = _Reader(bytes(payload))
+    r = _Reader(payload if type(payload) is bytes else bytes(payload))
     magic, version, kind, run, sender, step = r.unpack(_HEADER)
     if magic != MAGIC:
         raise WireError("magic", f"starts with {bytes(magic)!r}, not {MAGIC!r}")

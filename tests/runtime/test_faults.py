@@ -189,3 +189,20 @@ def test_ctrl_c_stops_everything_and_writes_what_was_recorded(tmp_path):
     assert numbers.shape[0] >= 4 * 5 and np.isfinite(numbers).all()
     time.sleep(0.5)
     assert [p for p in pids if _exists(p)] == []  # no orphans
+
+
+def test_a_hung_world_makes_the_vehicles_brake(tmp_path):
+    run = Launch(tmp_path / "run", "--duration", "20", "--step-timeout", "1")
+    pid = run.pid("world")
+    run.at_step(300)
+    os.kill(pid, signal.SIGSTOP)
+    try:
+        for k in range(5):
+            run.wait_for(rf"agent {k} died \(exit status 3\)", timeout=30)
+    finally:
+        os.kill(pid, signal.SIGCONT)
+    run.finish()
+    # The board notices first (it waits for the clock only) and leaves; either way every
+    # vehicle brakes to a stop within 2 x 1 + 1 s of silence.
+    assert "board: the world is lost or silent" in run.log
+    assert run.log.count("braked to a stop") == 5, run.log

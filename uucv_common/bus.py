@@ -72,6 +72,8 @@ class Connection:
             if self.config_file is None or listen or connect:
                 conf.insert_json5("mode", json.dumps("router" if listen else "client"))
             conf.insert_json5("scouting/multicast/enabled", "false")
+            # Nothing to scout with multicast off: do not wait for it (0.5 s by default).
+            conf.insert_json5("scouting/delay", "0")
             if listen or self.config_file is None:  # nothing listens unless asked
                 conf.insert_json5("listen/endpoints", json.dumps(listen))
             if connect:

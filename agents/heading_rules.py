@@ -1,9 +1,9 @@
 """The Table 3.1 heading system of a rule file, as the function a vehicle's guidance calls.
 
 Kept behind one function, :func:`heading_system_of`, so the way rows are evaluated can change
-in one place: today each row is evaluated on its own with ``fuzzylang.infer_one`` (a
-follower's command must not depend on the batch it is evaluated in, and the batched
-``fuzzylang.infer`` may still differ from it in the last bit).
+in one place.  Rows are evaluated together with the batched ``fuzzylang.infer``, which gives
+every row the same bits as ``fuzzylang.infer_one`` on it alone (tests/fuzzylang/
+test_bitwise.py), so a follower's command does not depend on the batch it is evaluated in.
 """
 
 from __future__ import annotations
@@ -32,8 +32,7 @@ def heading_system_of(engine) -> Callable[[np.ndarray], np.ndarray]:
     columns = np.argsort(order)  # our (dY, RtY) columns placed in the file's input order
 
     def heading_system(x: np.ndarray) -> np.ndarray:
-        rows = x[:, columns]
-        return np.array([fuzzylang.infer_one(engine, row)[0] for row in rows], dtype=float)
+        return fuzzylang.infer(engine, np.ascontiguousarray(x[:, columns]))[:, 0]
 
     return heading_system
 

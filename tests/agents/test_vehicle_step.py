@@ -146,3 +146,25 @@ def test_plan_knows_the_leader_command(ctx):
     assert isinstance(ctx.plan, Plan)
     assert ctx.plan.leader_command(0) == 0.0
     assert ctx.plan.is_guidance_step(300) and not ctx.plan.is_guidance_step(301)
+
+
+def test_rules_of_their_own_per_vehicle_alone_equal_the_batch(ctx, many_rows):
+    from agents.heading_rules import load_heading_system
+    from agents.vehicle_step import RulesByVehicle
+
+    cautious = load_heading_system(Path(PAPER).parent / "rules" / "cautious.fz")
+    rules = RulesByVehicle(ctx.vehicle.heading_system, {3: cautious, 0: cautious})
+    command = BoardCommand(MODE_DECENTRALIZED, *np.zeros((3, ctx.plan.n_vehicles)))
+    nav = many_rows.nav()
+    leader_nav = nav[::-1].copy()
+    batch = guidance_update(many_rows, leader_nav, ctx.links, command, 600, ctx.plan, rules)
+    plain = guidance_update(many_rows, leader_nav, ctx.links, command, 600, ctx.plan,
+                            ctx.vehicle.heading_system)
+    for i in range(many_rows.ids.size):
+        own = cautious if many_rows.ids[i] in (0, 3) else ctx.vehicle.heading_system
+        alone = guidance_update(_row(many_rows, i), leader_nav[[i]], ctx.links, command, 600,
+                                ctx.plan, own)
+        np.testing.assert_array_equal(alone[0], batch[i])
+    own_rows = np.isin(many_rows.ids, [0, 3])
+    assert (batch[own_rows, HEADING_CMD] != plain[own_rows, HEADING_CMD]).any()
+    np.testing.assert_array_equal(batch[~own_rows], plain[~own_rows])

@@ -57,12 +57,19 @@ def main(conf: Any, spec: RunSpec, vehicle: int, *, watch_rules: bool = False,
     Returns 0 when the run ended normally, :data:`EXIT_BRAKED` after braking to a stop.
     """
     log = log or _stderr
+    check_vehicle_id(spec, vehicle)
     with bus.open_session(conf) as session:
         agent = Agent(session, spec, vehicle, log, watch_rules=watch_rules)
         try:
             return agent.run()
         finally:
             agent.close()
+
+
+def check_vehicle_id(spec: RunSpec, vehicle: int) -> None:
+    count = spec.mission.formation.count
+    if not 0 <= vehicle < count:
+        raise W.UucvError(f"--id: vehicle {vehicle} is not in the mission (0..{count - 1})")
 
 
 def _stderr(text: str) -> None:
@@ -74,10 +81,7 @@ class Agent:
 
     def __init__(self, session: Any, spec: RunSpec, vehicle: int, log: Callable[[str], None],
                  *, watch_rules: bool = False) -> None:
-        m = spec.mission
-        if not 0 <= vehicle < m.formation.count:
-            raise W.UucvError(f"--id: vehicle {vehicle} is not in the mission "
-                              f"(0..{m.formation.count - 1})")
+        check_vehicle_id(spec, vehicle)
         self.session, self.spec, self.id, self.log = session, spec, vehicle, log
         self.keys = bus.Keys(spec.run)
         self.plan = Plan.from_mission(m)

@@ -178,12 +178,14 @@ def cmd_router(args: argparse.Namespace) -> int:
 
 def cmd_run(args: argparse.Namespace) -> int:
     from uucv import launch
+    from uucv.sim_cli import _output_dir
 
     run = args.run
     args.run = run or DEFAULT_RUN
     spec = _spec(args)  # checks the mission and flags before anything starts
+    out = _output_dir(args.out)
     return launch.launch(launch.LaunchOptions(
-        mission=Path(args.mission), n_vehicles=spec.n_vehicles, out=Path(args.out),
+        mission=Path(args.mission), n_vehicles=spec.n_vehicles, out=out,
         seed=args.seed, duration=args.duration, rrd=args.rrd, viewer=args.viewer,
         figures=not args.no_figures, watch_rules=args.watch_rules, quiet=args.quiet,
         port=args.port, step_timeout=args.step_timeout, run=run,

@@ -84,7 +84,7 @@ class Agent:
         check_vehicle_id(spec, vehicle)
         self.session, self.spec, self.id, self.log = session, spec, vehicle, log
         self.keys = bus.Keys(spec.run)
-        self.plan = Plan.from_mission(m)
+        self.plan = Plan.from_mission(spec.mission)
         self.expect = spec.expect()
         self.mailbox = bus.Mailbox(W.RejectCounter(log))
         self.watch_rules = watch_rules

@@ -23,7 +23,7 @@ def controller_config(mission: Mission) -> ControllerConfig:
 
 def rules_path(mission: Mission, vehicle: int | None = None) -> Path:
     """The heading rule file of ``vehicle`` (its own if the mission gives one)."""
-    own = getattr(mission, "vehicle_rules", None) or {}
+    own = mission.vehicle_rules
     return Path(own.get(vehicle, mission.formation.rules))
 
 
@@ -40,7 +40,7 @@ def load_heading_system(mission: Mission, path=None) -> Callable[[np.ndarray], n
 def heading_rules(mission: Mission) -> Callable[[np.ndarray], np.ndarray] | RulesByVehicle:
     """The heading system of every vehicle: one for all, or per vehicle (``vehicles:``)."""
     default = load_heading_system(mission)
-    own = getattr(mission, "vehicle_rules", None) or {}
+    own = mission.vehicle_rules
     if not own:
         return default
     return RulesByVehicle(default, {k: load_heading_system(mission, p) for k, p in own.items()})

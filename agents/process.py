@@ -163,7 +163,9 @@ class Agent:
                                   source=self.keys.fields)
         m = self.spec.mission
         controller = controller_config(m)
-        self.rules = RulesWatch(m, rules_path(m, self.id), watching=self.watch_rules)
+        own = self.id in m.vehicle_rules
+        self.rules = RulesWatch(m, rules_path(m, self.id), watching=self.watch_rules,
+                                field=f"vehicles.{self.id}.rules" if own else "formation.rules")
         config = VehicleConfig(controller, self.rules.system, m.vehicle, fields)
         rows = initial_rows(m, np.array([self.id]), fields, controller)
         # Declared last: the world starts the run once every token is there, and by then

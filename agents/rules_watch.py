@@ -23,9 +23,10 @@ RULES_REJECTED = "rules_rejected"
 class RulesWatch:
     """The heading system in force and the file it came from."""
 
-    def __init__(self, mission, path: Path, *, watching: bool) -> None:
-        self.mission, self.path, self.watching = mission, Path(path), watching
-        self._system = load_heading_system(mission, self.path)
+    def __init__(self, mission, path: Path, *, watching: bool,
+                 field: str = "formation.rules") -> None:
+        self.mission, self.path, self.watching, self.field = mission, Path(path), watching, field
+        self._system = load_heading_system(mission, self.path, field=field)
         self._stamp = self._file_stamp()
 
     def _file_stamp(self) -> tuple[int, int] | None:
@@ -48,7 +49,7 @@ class RulesWatch:
             return None
         self._stamp = stamp
         try:
-            system = load_heading_system(self.mission, self.path)
+            system = load_heading_system(self.mission, self.path, field=self.field)
         except UucvError as exc:
             first = str(exc).splitlines()[0]
             return RULES_REJECTED, f"{first} (keeping the last good rules)"

@@ -27,12 +27,13 @@ def rules_path(mission: Mission, vehicle: int | None = None) -> Path:
     return Path(own.get(vehicle, mission.formation.rules))
 
 
-def load_heading_system(mission: Mission, path=None) -> Callable[[np.ndarray], np.ndarray]:
-    """The Table 3.1 system of ``formation.rules`` (or ``path``) as ``float[F, 2] -> float[F]``
-    (see :mod:`agents.heading_rules`: each row evaluated on its own)."""
+def load_heading_system(mission: Mission, path=None, *, field: str = "formation.rules"
+                        ) -> Callable[[np.ndarray], np.ndarray]:
+    """The Table 3.1 system of ``formation.rules`` (or ``path``, the mission's ``field``) as
+    ``float[F, 2] -> float[F]`` (see :mod:`agents.heading_rules`)."""
     path = mission.formation.rules if path is None else path
     try:
-        return _load_rules(path, field=f"{mission.path}: formation.rules")
+        return _load_rules(path, field=f"{mission.path}: {field}")
     except HeadingRulesError as exc:
         raise MissionError(str(exc)) from None
 
@@ -43,7 +44,8 @@ def heading_rules(mission: Mission) -> Callable[[np.ndarray], np.ndarray] | Rule
     own = mission.vehicle_rules
     if not own:
         return default
-    return RulesByVehicle(default, {k: load_heading_system(mission, p) for k, p in own.items()})
+    return RulesByVehicle(default, {k: load_heading_system(mission, p, field=f"vehicles.{k}.rules")
+                                    for k, p in own.items()})
 
 
 def initial_rows(mission: Mission, ids: np.ndarray, fields, controller: ControllerConfig

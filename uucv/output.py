@@ -2,6 +2,9 @@
 
 Both read a :class:`uucv.result.SimResult` only.  Numbers are written with 10 significant
 digits (well below the simulation's own resolution); a missing metric is JSON ``null``.
+Each file is written to a temporary name beside its final one and renamed when complete
+(:func:`uucv_common.files.atomic_file`): a failure or a signal mid-write leaves the final
+name untouched.
 """
 
 from __future__ import annotations
@@ -15,6 +18,10 @@ from typing import Any
 import numpy as np
 
 from uucv.result import MODE_NAMES, SimResult
+from uucv_common.files import atomic_file, staging_dir
+
+__all__ = ["HEADER", "TRAJECTORY_COLUMNS", "atomic_file", "read_trajectories", "staging_dir",
+           "write_summary", "write_trajectories"]
 from world import state as S
 
 #: trajectories.csv columns: (header, state column or None for the extra ones).
@@ -34,7 +41,7 @@ def _num(value: float) -> str:
 def write_trajectories(result: SimResult, path: Path) -> Path:
     """One row per vehicle per recorded step: t, id, pose, body velocities, commands, mode."""
     cols = [c for _, c in TRAJECTORY_COLUMNS]
-    with open(path, "w", newline="", encoding="utf-8") as fh:
+    with atomic_file(path, newline="") as fh:
         writer = csv.writer(fh)
         writer.writerow(HEADER)
         for i, t in enumerate(result.t):
@@ -62,7 +69,9 @@ def write_summary(result: SimResult, path: Path) -> Path:
     """``summary.json``: the metrics of :mod:`uucv.metrics`, run information and the events."""
     doc = dict(result.summary)
     doc["events"] = list(result.events)
-    path.write_text(json.dumps(_jsonable(doc), indent=2) + "\n", encoding="utf-8")
+    text = json.dumps(_jsonable(doc), indent=2) + "\n"
+    with atomic_file(path) as fh:
+        fh.write(text)
     return path
 
 

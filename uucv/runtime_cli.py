@@ -134,7 +134,7 @@ def cmd_world(args: argparse.Namespace) -> int:
     from world.process import WorldOutput
 
     spec = _spec(args)
-    out = _output_dir(args.out)
+    out, _ = _output_dir(args.out)
     conf = _conf(args, world=True)
     if args.progress_lines:
         def progress(k: int, total: int) -> None:
@@ -183,7 +183,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     run = args.run
     args.run = run or DEFAULT_RUN
     spec = _spec(args)  # checks the mission and flags before anything starts
-    out = _output_dir(args.out)
+    out, _ = _output_dir(args.out)
     return launch.launch(launch.LaunchOptions(
         mission=Path(args.mission), n_vehicles=spec.n_vehicles, out=out,
         seed=args.seed, duration=args.duration, rrd=args.rrd, viewer=args.viewer,

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# Install uucv into .venv (the locked versions) and run the paper's mission; results land in
-# results/paper/.
+# Install uucv into .venv (the locked versions) and run the paper's mission with the distributed
+# runtime (world, board and one process per vehicle over Zenoh on loopback); results land in
+# results/paper/.  Extra arguments go to `uucv run` (e.g. --seed 3, --duration 60).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install.sh .venv main --with-uucv
 OUT=${OUT:-results/paper}
 .venv/bin/uucv fuzzy check missions/rules/formation_heading.fz
-.venv/bin/uucv sim missions/paper.yaml --out "$OUT" --rrd "$@"
+.venv/bin/uucv run missions/paper.yaml --out "$OUT" --rrd "$@"
 echo
 echo "Results in $OUT/:"
 echo "  summary.json          switch time, spacing errors, settling time, heading error, ..."

@@ -1,0 +1,77 @@
+"""THE test of the distributed runtime: `uucv run` writes what `uucv sim` writes, byte for byte."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+PAPER = ROOT / "missions" / "paper.yaml"
+NINE = ROOT / "missions" / "nine_abreast.yaml"
+
+
+@pytest.mark.parametrize(("mission", "args"), [
+    (PAPER, ("--duration", "3.5")),
+    (PAPER, ("--duration", "2", "--seed", "7")),
+    (NINE, ("--duration", "2")),
+])
+def test_run_writes_the_same_files_as_sim(tmp_path, uucv, sim_out, mission, args):
+    out = tmp_path / "run"
+    done = uucv("run", str(mission.relative_to(ROOT)), "--out", str(out), "--no-figures",
+                *args)
+    assert done.returncode == 0, done.stderr
+    reference = sim_out(mission, *args)
+    assert (out / "trajectories.csv").read_bytes() == \
+        (reference / "trajectories.csv").read_bytes()
+    assert (out / "summary.json").read_text() == (reference / "summary.json").read_text()
+    runtime = json.loads((out / "runtime.json").read_text())
+    assert runtime["status"] == "complete" and runtime["lost_vehicles"] == []
+    assert runtime["rejected_messages"] == {}
+    # The launcher's log: prefixed process lines and one progress line (10 % steps off a tty).
+    assert "[world] world: wrote" in done.stderr
+    assert "100%" in done.stderr and "Traceback" not in done.stderr
+
+
+def test_run_rejects_a_bad_mission_before_starting_anything(tmp_path, uucv):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(PAPER.read_text().replace("count: 5", "count: five"))
+    done = uucv("run", str(bad), "--out", str(tmp_path / "o"))
+    assert done.returncode == 2
+    assert done.stderr == f"uucv: {bad}: formation.count: expected an integer, got 'five'\n"
+
+
+def test_the_world_logs_the_run_to_rerun(tmp_path, uucv):
+    from rerun.chunk import RrdReader
+
+    out = tmp_path / "run"
+    done = uucv("run", "missions/paper.yaml", "--out", str(out), "--no-figures", "--rrd",
+                "--duration", "2", "--realtime", "8")
+    assert done.returncode == 0, done.stderr
+    entities: dict[str, int] = {}
+    for chunk in RrdReader(out / "recording.rrd").stream().to_chunks():
+        entities[chunk.entity_path] = entities.get(chunk.entity_path, 0) + chunk.num_rows
+    assert entities.get("/world/live", 0) == 3  # one row per lock-step instant, t = 0, 1, 2
+    for path in ("/world/terrain", "/world/vehicles/2", "/plots/heading/command"):
+        assert path in entities, sorted(entities)
+
+
+def test_run_matches_sim_with_output_instants_between_guidance_instants(tmp_path, uucv):
+    """Rows every 0.3 s (three per guidance period, never on one at 0.9, 1.2, ...) and a run
+    that ends between two guidance instants (2.5 s): the last row is at 2.5 s in both."""
+    text = PAPER.read_text().replace("output_period_s: 1.0", "output_period_s: 0.3")
+    for rel in ("gains/paper.yaml", "rules/annfl_paper.fz", "rules/formation_heading.fz"):
+        text = text.replace(f": {rel}", f": {ROOT / 'missions' / rel}")
+    mission = tmp_path / "fine.yaml"
+    mission.write_text(text)
+    args = ("--duration", "2.5", "--no-figures")
+    sim = uucv("sim", str(mission), "--out", str(tmp_path / "sim"), "--quiet", *args)
+    run = uucv("run", str(mission), "--out", str(tmp_path / "run"), *args)
+    assert sim.returncode == 0 and run.returncode == 0, run.stderr
+    ours = (tmp_path / "run" / "trajectories.csv").read_text()
+    assert ours == (tmp_path / "sim" / "trajectories.csv").read_text()
+    times = sorted({float(line.split(",")[0]) for line in ours.splitlines()[1:]})
+    assert times == [0.0, 0.3, 0.6, 0.9, 1.2, 1.5, 1.8, 2.1, 2.4, 2.5]
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["duration_s"] == 2.5

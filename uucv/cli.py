@@ -20,6 +20,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "fuzzylang.cli",
     "agents.tune_cli",
     "uucv.sim_cli",
+    "uucv.sweep_cli",
 )
 
 

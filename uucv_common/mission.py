@@ -139,12 +139,16 @@ def derived_seeds(seed: int) -> tuple[int, int]:
 def load_mission(path: str | Path) -> Mission:
     """Read and validate a mission YAML file (see ``missions/README.md``)."""
     path = Path(path)
+    return parse_mission(load_document(path), path)
+
+
+def load_document(path: Path) -> Any:
+    """The mission file's YAML document, not yet validated (``uucv sweep`` edits it first)."""
     text = read_text(path, "mission file")
     try:
-        data = load_yaml(text, str(path))
+        return load_yaml(text, str(path))
     except YamlError as exc:
         raise MissionError(str(exc)) from None
-    return parse_mission(data, path)
 
 
 def read_text(path: Path, what: str, field: str = "") -> str:

@@ -1,0 +1,142 @@
+"""``uucv sweep MISSION --seeds 1-100 [--set KEY=VALUE ...] --out DIR``: many runs, one table.
+
+Writes ``DIR/results.csv`` (one row per run: mission file, seed, overrides, status, error and
+every metric of the run's summary.json), rewritten after each run, and ``DIR/summary.png``
+(the distributions of the metrics) at the end.  Started again into the same DIR, it skips
+the runs already there (``--retry-failed`` runs the failed ones again).  A progress line goes
+to stderr.  Exit status: 0 when every run succeeded, 1 when some failed, 2 for bad input,
+130 on Ctrl-C (the finished rows are kept).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from pathlib import Path
+from typing import TextIO
+
+from uucv_common.errors import UucvError
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "sweep", help="run a mission over many seeds and parameters; one results table",
+        description="Run MISSION once per seed (with the --set overrides) and write one row "
+                    "per run to DIR/results.csv, and DIR/summary.png. Runs already in "
+                    "results.csv are skipped.")
+    p.add_argument("mission", help="mission YAML file (e.g. missions/paper.yaml)")
+    p.add_argument("--seeds", required=True, metavar="LIST",
+                   help="seeds: N, A-B or a comma-separated list of them (e.g. 1-100)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="sets",
+                   help="override a mission value for every run, dotted key "
+                        "(formation.v_nom_ft_s=1.2); repeatable, each key once")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--duration", type=float, metavar="S", help="replace the duration, s")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--jobs", type=int, default=1, metavar="N",
+                       help="local worker processes (default 1: in this process)")
+    where.add_argument("--scheduler", metavar="ADDRESS",
+                       help="a dask.distributed scheduler (tcp://host:8786), or 'local' for "
+                            "a LocalCluster on this machine")
+    p.add_argument("--retry-failed", action="store_true",
+                   help="run again the runs that failed last time")
+    p.add_argument("--no-figure", action="store_true", help="skip summary.png")
+    p.add_argument("--quiet", action="store_true", help="no progress line")
+    p.set_defaults(func=cmd_sweep)
+
+
+class SweepProgress:
+    """``sweep [####......]  12/100 runs  1 failed  (34 s, about 250 s left)``."""
+
+    def __init__(self, stream: TextIO, width: int = 30) -> None:
+        self.stream, self.width = stream, width
+        self.tty = stream.isatty()
+        self.start = time.monotonic()
+
+    def __call__(self, done: int, total: int, failed: int) -> None:
+        elapsed = time.monotonic() - self.start
+        frac = done / total if total else 1.0
+        bar = "#" * int(round(self.width * frac))
+        left = f", about {elapsed / done * (total - done):.0f} s left" if done else ""
+        text = (f"sweep [{bar:.<{self.width}}] {done:4d}/{total} runs  {failed} failed  "
+                f"({elapsed:.0f} s{left})")
+        if self.tty:
+            self.stream.write("\r" + text + ("\n" if done >= total else ""))
+        else:
+            self.stream.write(text + "\n")
+        self.stream.flush()
+
+
+def _executor(args):
+    from uucv import sweep
+
+    if args.scheduler is not None:
+        return sweep.DaskExecutor(args.scheduler)
+    if args.jobs < 1:
+        raise UucvError(f"sweep: --jobs: expected an integer >= 1, got {args.jobs}")
+    if args.jobs > (os.cpu_count() or 1) * 4:
+        raise UucvError(f"sweep: --jobs: {args.jobs} processes on {os.cpu_count()} cores; "
+                        "use at most four per core")
+    return sweep.SerialExecutor() if args.jobs == 1 else sweep.ProcessExecutor(args.jobs)
+
+
+def _out_dir(text: str) -> Path:
+    if not text.strip():
+        raise UucvError("sweep: --out: empty folder name")
+    out = Path(text)
+    if out.exists() and not out.is_dir():
+        raise UucvError(f"sweep: --out: {out} exists and is not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UucvError(f"sweep: --out: cannot create {out}: {exc.strerror or exc}") from None
+    return out
+
+
+def cmd_sweep(args, *, err: TextIO | None = None) -> int:
+    from uucv import sweep
+    from uucv_common.mission import load_mission
+
+    err = sys.stderr if err is None else err
+    seeds = sweep.parse_seeds(args.seeds)
+    overrides = sweep.parse_overrides(args.sets)
+    specs = [sweep.RunSpec(seed, overrides) for seed in seeds]
+    # Check the mission and the overrides once, before any run starts.
+    load_mission(args.mission)
+    sweep.mission_of(args.mission, specs[0], args.duration)
+    out = _out_dir(args.out)
+    executor = _executor(args)
+    progress = None if args.quiet else SweepProgress(err)
+    interrupted = False
+    try:
+        rows = sweep.run_sweep(args.mission, specs, out, executor=executor,
+                               duration_s=args.duration, retry_failed=args.retry_failed,
+                               progress=progress)
+    except KeyboardInterrupt:
+        interrupted = True
+        rows = sweep.read_results(out / sweep.RESULTS_FILE)
+    finally:
+        executor.close()
+    wanted = {sweep.spec_key(args.mission, s) for s in specs}
+    mine = [r for r in rows if sweep.row_key(r) in wanted]
+    failed = [r for r in mine if r["status"] != "ok"]
+    if not args.no_figure and mine and not interrupted:
+        _write_figure(mine, out, err)
+    print(f"{len(mine) - len(failed)} of {len(specs)} runs ok, {len(failed)} failed; "
+          f"results in {out / sweep.RESULTS_FILE}")
+    for row in failed[:5]:
+        print(f"  seed {row['seed']}: {row['error']}")
+    if interrupted:
+        err.write("uucv: sweep interrupted; the finished runs are in results.csv\n")
+        return 130
+    return 1 if failed else 0
+
+
+def _write_figure(rows, out: Path, err: TextIO) -> None:
+    try:
+        from uucv import sweep_figure
+    except ImportError as exc:
+        err.write(f"uucv: summary.png skipped: {exc}\n")
+        return
+    sweep_figure.write(rows, out / "summary.png")

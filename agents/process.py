@@ -1,33 +1,45 @@
-"""``uucv agent MISSION --id K``: one vehicle as its own process on the bus.
+"""``uucv agent MISSION --id K`` / ``--ids 0-999``: vehicles as participants on the bus.
 
-The vehicle fetches the field description from the world, loads its own controller and rule
-files, and from then on knows the other vehicles only through their messages.  Lock-step at
-the guidance period (docs/protocol.md): at each guidance instant k it publishes its state,
-waits for the world's clock of k (every vehicle alive has reported k), the board's command of
-k and, in decentralized mode, its leader's state of k; then it runs
-:func:`agents.vehicle_step.guidance_update` and :func:`agents.vehicle_step.control_period`
-(the same functions ``uucv sim`` runs) through the period.
+One process hosts one vehicle (``--id``) or many (``--ids``, an agent host).  A host steps
+its vehicles together over the vehicle axis with the same pure functions ``uucv sim`` runs,
+while each vehicle stays its own participant on the wire: its own state and event keys, its
+own liveliness token, and its leader's state taken from the bus when the leader lives in
+another process (from the host's own rows, the same bits, when it lives here).  A follower
+cannot tell where its leader runs.
 
-If the world or the board dies or stays silent longer than the step timeout, the vehicle
-brakes to a stop (its own controller, speed command 0) instead of driving blind.
+Every vehicle fetches the field description from the world, loads its own controller and
+rule files, and from then on knows the other vehicles only through their messages.
+Lock-step at the guidance period (docs/protocol.md): at each guidance instant k the host
+publishes each vehicle's state, waits for the world's clock of k (every vehicle alive has
+reported k), the board's command of k and, in decentralized mode, the states of k of its
+vehicles' leaders hosted elsewhere; then it runs :func:`agents.vehicle_step.guidance_update`
+and :func:`agents.vehicle_step.control_period` through the period.
+
+If the world or the board dies or stays silent longer than the step timeout, the vehicles
+brake to a stop (their own controllers, speed command 0) instead of driving blind.  A host
+that dies takes all its vehicles with it: their tokens go together and the world loses each
+of them (its followers re-link, as for a single lost vehicle).
 """
 
 from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from agents.guidance import MODE_DECENTRALIZED, Links, Plan, relink
+from agents.hosting import edges_by_vehicle, format_ids, row_report, vehicles_to_watch
 from agents.rules_watch import RulesWatch
 from agents.setup import controller_config, initial_rows, rules_path
 from agents.vehicle_step import (
     HEADING_CMD,
     MODE,
     SPEED_CMD,
+    RulesByVehicle,
     VehicleConfig,
     VehicleRows,
     commands_at,
@@ -36,7 +48,7 @@ from agents.vehicle_step import (
 )
 from uucv_common import bus
 from uucv_common import wire as W
-from uucv_common.runtime import RunSpec, check_description, process_age_s, state_message
+from uucv_common.runtime import RunSpec, check_description, process_age_s
 from world import state as S
 from world.fields import Fields
 
@@ -48,17 +60,21 @@ BRAKE_LIMIT_S = 30.0
 STOPPED_FT_S = 0.02
 #: How long a lost world or board's last messages are still waited for, s.
 LOSS_GRACE_S = 0.3
+#: Up to this many other vehicles' state keys are subscribed one by one; beyond, one
+#: wildcard subscriber whose callback ignores the vehicles not watched.
+KEYED_SUBSCRIPTIONS = 64
 
 
-def main(conf: Any, spec: RunSpec, vehicle: int, *, watch_rules: bool = False,
-         log: Callable[[str], None] | None = None) -> int:
-    """Run vehicle ``vehicle`` of ``spec`` on the bus ``conf`` (a ``zenoh.Config``).
+def main(conf: Any, spec: RunSpec, vehicles: int | Sequence[int], *,
+         watch_rules: bool = False, log: Callable[[str], None] | None = None) -> int:
+    """Run vehicle(s) ``vehicles`` of ``spec`` on the bus ``conf`` (a ``zenoh.Config``).
 
-    Returns 0 when the run ended normally, :data:`EXIT_BRAKED` after braking to a stop.
+    Returns 0 when the run ended normally, :data:`EXIT_BRAKED` after braking to a stop (or
+    when the world counted every vehicle of this process as lost).
     """
     log = log or _stderr
     with bus.open_session(conf) as session:
-        agent = Agent(session, spec, vehicle, log, watch_rules=watch_rules)
+        agent = Agent(session, spec, vehicles, log, watch_rules=watch_rules)
         try:
             return agent.run()
         finally:
@@ -70,15 +86,21 @@ def _stderr(text: str) -> None:
 
 
 class Agent:
-    """The vehicle's participant on the bus: subscriptions, liveliness and the lock-step loop."""
+    """The participants of the hosted vehicles: subscriptions, one token and one pair of
+    publishers per vehicle, and the lock-step loop over all of them at once."""
 
-    def __init__(self, session: Any, spec: RunSpec, vehicle: int, log: Callable[[str], None],
-                 *, watch_rules: bool = False) -> None:
+    def __init__(self, session: Any, spec: RunSpec, vehicles: int | Sequence[int],
+                 log: Callable[[str], None], *, watch_rules: bool = False) -> None:
         m = spec.mission
-        if not 0 <= vehicle < m.formation.count:
-            raise W.UucvError(f"--id: vehicle {vehicle} is not in the mission "
+        ids = np.unique(np.atleast_1d(np.asarray(vehicles, dtype=np.int64)))
+        bad = ids[(ids < 0) | (ids >= m.formation.count)]
+        if ids.size == 0 or bad.size:
+            shown = int(bad[0]) if bad.size else "none"
+            raise W.UucvError(f"--id: vehicle {shown} is not in the mission "
                               f"(0..{m.formation.count - 1})")
-        self.session, self.spec, self.id, self.log = session, spec, vehicle, log
+        self.session, self.spec, self.ids, self.log = session, spec, ids, log
+        self.name = (f"vehicle {int(ids[0])}" if ids.size == 1
+                     else f"vehicles {format_ids(ids)}")
         self.keys = bus.Keys(spec.run)
         self.plan = Plan.from_mission(m)
         self.expect = spec.expect()
@@ -88,9 +110,9 @@ class Agent:
         self._root = self.plan.topology.leader  # the vehicle following the plan
         self._lost_since: float | None = None
         self._declared: list[Any] = []
+        self.tokens: dict[int, Any] = {}
         self.peers = bus.Peers(session, self.keys, self.mailbox.notify)
         self._subscribe()
-        self.token = None
 
     # --- subscriptions --------------------------------------------------------------------
 
@@ -98,24 +120,17 @@ class Agent:
         s, k = self.session, self.keys
         self._declared.append(s.declare_subscriber(k.clock, self._on_clock))
         self._declared.append(s.declare_subscriber(k.command, self._on_command))
-        # The vehicle's chain up to the group leader: whom it may have to follow.
         topo = self.plan.topology
-        chain = [int(topo.leaders[self.id])] if topo.leaders[self.id] >= 0 else []
-        while chain and topo.leaders[chain[-1]] >= 0:
-            chain.append(int(topo.leaders[chain[-1]]))
-        others = set(chain) | {v for v in range(self.plan.n_vehicles) if v != self.id
-                               and self._may_lead(v)}
-        for v in sorted(others):
-            self._declared.append(s.declare_subscriber(k.state(v), self._on_state))
-        self.publisher = bus.publisher(s, k.state(self.id))
-        self.event_publisher = bus.publisher(s, k.event(self.id))
-        self._declared += [self.publisher, self.event_publisher]
-
-    def _may_lead(self, v: int) -> bool:
-        """Vehicles that can become this one's leader: ancestors, and the group leader's
-        followers (one of them is promoted if the group leader is lost)."""
-        topo = self.plan.topology
-        return int(topo.leaders[v]) == topo.leader or v == topo.leader
+        watched = vehicles_to_watch(topo.leaders, topo.leader, self.ids)
+        self.watched = frozenset(int(v) for v in watched)
+        if watched.size <= KEYED_SUBSCRIPTIONS:
+            for v in watched:
+                self._declared.append(s.declare_subscriber(k.state(int(v)), self._on_state))
+        else:
+            self._declared.append(s.declare_subscriber(k.state("*"), self._on_state))
+        self.publishers = {int(v): bus.publisher(s, k.state(int(v))) for v in self.ids}
+        self.event_publishers = {int(v): bus.publisher(s, k.event(int(v))) for v in self.ids}
+        self._declared += [*self.publishers.values(), *self.event_publishers.values()]
 
     def _window(self) -> tuple[int, int]:
         return self.k, self.k + self.plan.steps_per_guidance
@@ -142,10 +157,13 @@ class Agent:
 
     def _on_state(self, sample: Any) -> None:
         key = str(sample.key_expr)
+        text = self.keys.id_of(key)
+        if text.isdigit() and int(text) not in self.watched:
+            return  # a wildcard subscription: a vehicle this host never follows (or its own)
         payload = sample.payload.to_bytes()
 
         def decode():
-            sender = _vehicle_of(self.keys.id_of(key))
+            sender = _vehicle_of(text)
             msg = W.decode_state(payload, self.expect, sender=sender, steps=self._window())
             return ("state", msg.sender, msg.step, msg)
 
@@ -159,15 +177,30 @@ class Agent:
                                   source=self.keys.fields)
         m = self.spec.mission
         controller = controller_config(m)
-        self.rules = RulesWatch(m, rules_path(m, self.id), watching=self.watch_rules)
-        config = VehicleConfig(controller, self.rules.system, m.vehicle, fields)
-        rows = initial_rows(m, np.array([self.id]), fields, controller)
+        self._load_rules()
+        config = VehicleConfig(controller, self.heading_system, m.vehicle, fields)
+        rows = initial_rows(m, self.ids, fields, controller)
         # Declared last: the world starts the run once every token is there, and by then
         # every subscription above has reached the router.
-        self.token = self.session.liveliness().declare_token(
-            self.keys.alive(f"vehicle/{self.id}"))
+        for v in self.ids:
+            self.tokens[int(v)] = self.session.liveliness().declare_token(
+                self.keys.alive(f"vehicle/{int(v)}"))
         self.ready_age = process_age_s()
         return config, rows
+
+    def _load_rules(self) -> None:
+        """One :class:`RulesWatch` per rule file of the hosted vehicles."""
+        m = self.spec.mission
+        self.rule_paths = {int(v): rules_path(m, int(v)) for v in self.ids}
+        self.rules = {p: RulesWatch(m, p, watching=self.watch_rules)
+                      for p in dict.fromkeys(self.rule_paths.values())}
+        systems = {p: w.system for p, w in self.rules.items()}  # one bound method per file
+        if len(systems) == 1:
+            self.heading_system = next(iter(systems.values()))
+        else:
+            default = systems.get(Path(m.formation.rules), next(iter(systems.values())))
+            self.heading_system = RulesByVehicle(
+                default, {v: systems[p] for v, p in self.rule_paths.items()})
 
     def run(self) -> int:
         config, rows = self._start()
@@ -177,11 +210,11 @@ class Agent:
         if start is None:
             return self._brake(rows, config, "no start from the world")
         plan, total = self.plan, self.plan.n_steps
-        trace, period_start = None, 0
+        trace, period_start, period_root = None, 0, self._root
         links_cache: dict[bytes, Links] = {}
         while True:
             heading, speed = commands_at(rows, self.k, self._root, plan)
-            self._publish_state(rows, heading[0], speed[0], trace, period_start)
+            self._publish_states(rows, heading, speed, trace, period_start, period_root)
             got = self.mailbox.wait([("clock", W.WORLD, self.k)], timeouts.upstream,
                                     self._boss_lost)
             if got is None:
@@ -191,9 +224,8 @@ class Agent:
                 self._log_start()
             if clock.end:
                 return 0
-            if not clock.alive[self.id]:
-                self.log(f"vehicle {self.id}: the world counts this vehicle as lost at "
-                         f"t = {self.k * plan.dt:g} s; leaving")
+            rows = self._drop_lost(rows, clock.alive)
+            if rows.ids.size == 0:
                 return EXIT_BRAKED
             links = self._links(clock.alive, links_cache)
             got = self.mailbox.wait([("command", W.BOARD, self.k)], timeouts.upstream,
@@ -201,28 +233,61 @@ class Agent:
             if got is None:
                 return self._brake(rows, config, "the board is lost or silent")
             command = got[("command", W.BOARD, self.k)]
-            leader_nav = np.zeros((1, 3))
-            lead = int(links.leaders[self.id])
-            if command.mode == MODE_DECENTRALIZED and lead >= 0:
-                got = self.mailbox.wait([("state", lead, self.k)], timeouts.step,
-                                        self._boss_lost)
-                if got is None:
-                    return self._brake(rows, config, f"no state of leader {lead}")
-                leader_nav = got[("state", lead, self.k)].state[[S.X, S.Y, S.YAW]][None, :]
-            self._reload_rules(config)
+            leader_nav = self._leader_nav(rows, links, command.mode)
+            if leader_nav is None:
+                return self._brake(rows, config, "no state of a leader")
+            self._reload_rules()
             memory = guidance_update(rows, leader_nav, links, _as_board(command), self.k, plan,
-                                     self.rules.system)
+                                     config.heading_system)
             rows = VehicleRows(rows.ids, rows.dynamics, rows.controller, memory)
             n = min(plan.steps_per_guidance, total - self.k)
             rows, trace = control_period(rows, self.k, n, links.root, plan, config)
-            period_start, self.k = self.k, self.k + n
+            period_start, period_root, self.k = self.k, links.root, self.k + n
             self._root = links.root
             self.mailbox.drop_before(self.k)
+
+    def _leader_nav(self, rows: VehicleRows, links: Links, mode: int) -> np.ndarray | None:
+        """float[N, 3], each row's leader's navigation data at k (zeros where not read):
+        from this host's own rows when the leader is here, else from its state message."""
+        nav = np.zeros((rows.ids.size, 3))
+        if mode != MODE_DECENTRALIZED:
+            return nav
+        leads = links.leaders[rows.ids]
+        here = np.searchsorted(rows.ids, leads).clip(0, rows.ids.size - 1)
+        local = (leads >= 0) & (rows.ids[here] == leads)
+        nav[local] = rows.dynamics[here[local]][:, [S.X, S.Y, S.YAW]]
+        remote = np.flatnonzero((leads >= 0) & ~local)
+        if remote.size == 0:
+            return nav
+        wanted = [("state", int(v), self.k) for v in np.unique(leads[remote])]
+        got = self.mailbox.wait(wanted, self.spec.timeouts.step, self._boss_lost)
+        if got is None:
+            missing = [v for _, v, _ in self.mailbox.missing(wanted)]
+            self.log(f"{self.name}: no state of leader(s) {missing[:5]} at t = "
+                     f"{self.k * self.plan.dt:g} s")
+            return None
+        for i in remote:
+            nav[i] = got[("state", int(leads[i]), self.k)].state[[S.X, S.Y, S.YAW]]
+        return nav
+
+    def _drop_lost(self, rows: VehicleRows, alive: np.ndarray) -> VehicleRows:
+        """Leave out the vehicles the world counts as lost (they leave the bus)."""
+        keep = alive[rows.ids]
+        if keep.all():
+            return rows
+        for v in rows.ids[~keep]:
+            self.log(f"vehicle {int(v)}: the world counts this vehicle as lost at "
+                     f"t = {self.k * self.plan.dt:g} s; leaving")
+            token = self.tokens.pop(int(v), None)
+            if token is not None:
+                token.undeclare()
+        return VehicleRows(rows.ids[keep], rows.dynamics[keep], rows.controller[keep],
+                           rows.memory[keep])
 
     def _log_start(self) -> None:
         age = process_age_s()
         if age is not None and self.ready_age is not None:
-            self.log(f"vehicle {self.id}: ready {self.ready_age:.3f} s after start, first "
+            self.log(f"{self.name}: ready {self.ready_age:.3f} s after start, first "
                      f"step {age:.3f} s after start")
 
     def _links(self, alive: np.ndarray, cache: dict[bytes, Links]) -> Links:
@@ -231,20 +296,26 @@ class Agent:
             cache[key] = relink(self.plan.topology, alive, self.plan.params.desired_spacing_ft)
         return cache[key]
 
-    def _publish_state(self, rows: VehicleRows, heading: float, speed: float, trace,
-                       period_start: int) -> None:
-        msg = state_message(self.id, self.k, period_start, rows.dynamics[0], heading, speed,
-                            int(rows.memory[0, MODE]), trace)
-        self.publisher.put(W.encode_state(self.spec.key, msg))
+    def _publish_states(self, rows: VehicleRows, heading: np.ndarray, speed: np.ndarray,
+                        trace, period_start: int, period_root: int) -> None:
+        """Each vehicle's own state message, on its own key."""
+        edges = edges_by_vehicle(trace.edges) if trace is not None else {}
+        modes = rows.memory[:, MODE].astype(int)
+        for i, v in enumerate(rows.ids.tolist()):
+            msg = row_report(v, i, self.k, period_start, rows.dynamics[i], float(heading[i]),
+                             float(speed[i]), int(modes[i]), trace, period_root, edges)
+            self.publishers[v].put(W.encode_state(self.spec.key, msg))
 
-    def _reload_rules(self, config: VehicleConfig) -> None:
-        event = self.rules.poll()
-        if event is None:
-            return
-        kind, text = event
-        self.log(f"vehicle {self.id}: {text}")
-        msg = W.EventMsg(self.id, self.k, kind, text)
-        self.event_publisher.put(W.encode_event(self.spec.key, msg))
+    def _reload_rules(self) -> None:
+        for path, watch in self.rules.items():
+            event = watch.poll()
+            if event is None:
+                continue
+            kind, text = event
+            for v in [v for v, p in self.rule_paths.items() if p == path and v in self.tokens]:
+                self.log(f"vehicle {v}: {text}")
+                msg = W.EventMsg(v, self.k, kind, text)
+                self.event_publishers[v].put(W.encode_event(self.spec.key, msg))
 
     def _boss_lost(self) -> bool:
         """The world or the board is gone (and was gone for a moment: what they sent just
@@ -257,27 +328,28 @@ class Agent:
         return now - self._lost_since > LOSS_GRACE_S
 
     def _brake(self, rows: VehicleRows, config: VehicleConfig, why: str) -> int:
-        """Stop the vehicle with its own controller (speed 0, heading held)."""
+        """Stop the vehicles with their own controllers (speed 0, heading held)."""
         t0 = self.k * self.plan.dt
         memory = rows.memory.copy()
         memory[:, HEADING_CMD] = rows.dynamics[:, S.YAW]
         memory[:, SPEED_CMD] = 0.0
         rows = VehicleRows(rows.ids, rows.dynamics, rows.controller, memory)
         k, limit = self.k, self.k + int(round(BRAKE_LIMIT_S / self.plan.dt))
-        while k < limit and abs(rows.dynamics[0, S.U]) > STOPPED_FT_S:
+        while k < limit and np.abs(rows.dynamics[:, S.U]).max() > STOPPED_FT_S:
             rows, _ = control_period(rows, k, 10, -1, self.plan, config)
             k += 10
-        self.log(f"vehicle {self.id}: {why} at t = {t0:g} s; braked to a stop in "
-                 f"{(k - self.k) * self.plan.dt:g} s (u = {rows.dynamics[0, S.U]:.3f} ft/s)")
+        self.log(f"{self.name}: {why} at t = {t0:g} s; braked to a stop in "
+                 f"{(k - self.k) * self.plan.dt:g} s "
+                 f"(|u| <= {np.abs(rows.dynamics[:, S.U]).max():.3f} ft/s)")
         return EXIT_BRAKED
 
     def close(self) -> None:
         """Undeclare everything before the session closes."""
         if self.mailbox.counter.total:
-            self.log(f"vehicle {self.id}: rejected messages: {self.mailbox.counter.counts}")
-        for entity in [self.token, *self._declared]:
-            if entity is not None:
-                entity.undeclare()
+            self.log(f"{self.name}: rejected messages: {self.mailbox.counter.counts}")
+        for entity in [*self.tokens.values(), *self._declared]:
+            entity.undeclare()
+        self.tokens.clear()
         self.peers.undeclare()
 
 

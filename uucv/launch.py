@@ -1,7 +1,8 @@
 """``uucv run MISSION``: the launcher (like a ROS 2 launch file) of a distributed run.
 
-It starts the world (the router, listening on a loopback port only), the board and one agent
-process per vehicle, all in one process group; prefixes their log lines (``[agent 3] ...``);
+It starts the world (the router, listening on a loopback port only), the board and the agent
+processes (one per vehicle, or agent hosts of many: ``--processes``), all in one process
+group; prefixes their log lines (``[agent 3] ...``);
 shows one progress line; and takes everything down cleanly when the world finishes, when a
 process fails and on Ctrl-C (the world is told first, so what was recorded is written).
 Exit status: 0 when every process succeeded, 130 on Ctrl-C, else the first failure's (or 1).
@@ -45,6 +46,9 @@ class LaunchOptions:
     step_timeout: float = 10.0
     run: str = ""
     realtime: float | None = None
+    #: Agent processes: one per vehicle when equal to ``n_vehicles`` (None: that), else
+    #: agent hosts of contiguous blocks of vehicles (``agents.hosting.split_ids``).
+    processes: int | None = None
     #: Fork the processes from this one after importing their modules once (fast start, shared
     #: memory pages); False: start each with a fresh interpreter.
     fork: bool = True
@@ -77,11 +81,17 @@ def commands(opts: LaunchOptions, run: str, port: int) -> dict[str, list[str]]:
     if opts.realtime is not None:
         world += ["--realtime", repr(float(opts.realtime))]
     cmds = {"world": world, "board": [*base, "board", *common, "--connect", endpoint]}
-    for k in range(opts.n_vehicles):
-        agent = [*base, "agent", *common, "--id", str(k), "--connect", endpoint]
+    from agents.hosting import format_ids, split_ids
+
+    for block in split_ids(opts.n_vehicles, opts.processes or opts.n_vehicles):
+        if block.size == 1:
+            name, who = f"agent {int(block[0])}", ["--id", str(int(block[0]))]
+        else:
+            name, who = f"agents {format_ids(block)}", ["--ids", format_ids(block)]
+        agent = [*base, "agent", *common, *who, "--connect", endpoint]
         if opts.watch_rules:
             agent.append("--watch-rules")
-        cmds[f"agent {k}"] = agent
+        cmds[name] = agent
     return cmds
 
 

@@ -68,10 +68,15 @@ def add_parser(subparsers) -> None:
     add_connection_flags(b)
     b.set_defaults(func=cmd_board)
 
-    a = subparsers.add_parser("agent", help="one vehicle's process",
-                              description="One vehicle: its dynamics, controller and rules.")
+    a = subparsers.add_parser("agent", help="one vehicle's process, or an agent host",
+                              description="One vehicle (--id), or an agent host of many "
+                                          "(--ids) stepped together, each vehicle its own "
+                                          "participant on the bus.")
     add_mission_flags(a)
-    a.add_argument("--id", type=int, required=True, metavar="K", help="the vehicle's index")
+    who = a.add_mutually_exclusive_group(required=True)
+    who.add_argument("--id", type=int, metavar="K", help="the vehicle's index")
+    who.add_argument("--ids", metavar="IDS",
+                     help="the vehicles of an agent host: 0-999, or 0-4,7,9-11")
     a.add_argument("--watch-rules", action="store_true",
                    help="reload the rule file at the next guidance step after it changes")
     add_connection_flags(a)
@@ -96,6 +101,9 @@ def add_parser(subparsers) -> None:
     r.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     r.add_argument("--watch-rules", action="store_true", help="agents reload changed rules")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.add_argument("--processes", type=int, metavar="N",
+                   help="agent processes (default: one per vehicle up to 8 vehicles per "
+                        "core, else one agent host per core)")
     r.add_argument("--port", type=int, default=0, metavar="P",
                    help="loopback port of the world's router (default: a free one)")
     r.add_argument("--step-timeout", type=float, default=10.0, metavar="S",
@@ -134,7 +142,7 @@ def cmd_world(args: argparse.Namespace) -> int:
     from world.process import WorldOutput
 
     spec = _spec(args)
-    out = _output_dir(args.out)
+    out, _ = _output_dir(args.out)
     conf = _conf(args, world=True)
     if args.progress_lines:
         def progress(k: int, total: int) -> None:
@@ -162,10 +170,12 @@ def cmd_board(args: argparse.Namespace) -> int:
 
 def cmd_agent(args: argparse.Namespace) -> int:
     from agents import process
+    from agents.hosting import parse_ids
 
     spec = _spec(args)
-    return process.main(_conf(args), spec, args.id,
-                        watch_rules=args.watch_rules)
+    vehicles = (parse_ids(args.ids, spec.n_vehicles) if args.ids is not None
+                else [args.id])
+    return process.main(_conf(args), spec, vehicles, watch_rules=args.watch_rules)
 
 
 def cmd_router(args: argparse.Namespace) -> int:
@@ -181,10 +191,15 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     run = args.run
     args.run = run or DEFAULT_RUN
+    from agents.hosting import default_processes, split_ids
+
     spec = _spec(args)  # checks the mission and flags before anything starts
+    processes = args.processes or default_processes(spec.n_vehicles)
+    if args.processes is not None:
+        split_ids(spec.n_vehicles, args.processes)  # a one-line error when out of range
     return launch.launch(launch.LaunchOptions(
         mission=Path(args.mission), n_vehicles=spec.n_vehicles, out=Path(args.out),
         seed=args.seed, duration=args.duration, rrd=args.rrd, viewer=args.viewer,
         figures=not args.no_figures, watch_rules=args.watch_rules, quiet=args.quiet,
         port=args.port, step_timeout=args.step_timeout, run=run,
-        realtime=_realtime(args.realtime)))
+        realtime=_realtime(args.realtime), processes=processes))

@@ -1,0 +1,141 @@
+"""What an agent host needs besides the step functions: pure helpers, no zenoh.
+
+An agent host (``uucv agent MISSION --ids 0-999``) steps many vehicles together over the
+vehicle axis, while each vehicle stays its own participant on the wire.  This module holds
+the parts of that which are plain data:
+
+* :func:`parse_ids`: the ``--ids`` syntax (``0-999``, ``3``, ``0-4,7,9-11``);
+* :func:`split_ids`: how ``uucv run --processes N`` spreads the vehicles (contiguous blocks);
+* :func:`default_processes`: the launcher's default number of agent processes;
+* :func:`vehicles_to_watch`: whose states a set of vehicles may need (their chains up to the
+  group leader and the group leader's direct followers), in linear time;
+* :func:`row_report`: one vehicle's :class:`uucv_common.wire.StateMsg` from a batch's rows and
+  :class:`agents.vehicle_step.Trace` (the same message a one-vehicle agent sends).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from uucv_common import wire as W
+from uucv_common.errors import UucvError
+
+#: ``uucv run`` starts one process per vehicle up to this many vehicles per core ...
+ONE_PER_VEHICLE_PER_CORE = 8
+#: ... and beyond that one agent host per core.
+HOSTS_PER_CORE = 1
+
+
+def parse_ids(text: str, n_vehicles: int, *, flag: str = "--ids") -> np.ndarray:
+    """Sorted unique vehicle ids of ``text`` (``0-999``, ``3``, ``0-4,7``): int64[K].
+
+    Raises UucvError (one line naming ``flag``) on bad syntax or an id outside the mission.
+    """
+    ids: set[int] = set()
+    for part in str(text).split(","):
+        part = part.strip()
+        lo, sep, hi = part.partition("-")
+        try:
+            a = int(lo)
+            b = int(hi) if sep else a
+        except ValueError:
+            raise UucvError(f"{flag}: expected ids like 0-999 or 0,3,5-7, got {text!r}"
+                            ) from None
+        if a < 0 or b < a:
+            raise UucvError(f"{flag}: bad range {part!r} in {text!r}")
+        if b >= n_vehicles:
+            raise UucvError(f"{flag}: vehicle {b} is not in the mission (0..{n_vehicles - 1})")
+        ids.update(range(a, b + 1))
+    return np.array(sorted(ids), dtype=np.int64)
+
+
+def format_ids(ids) -> str:
+    """The ``--ids`` text of sorted ids (ranges joined by commas)."""
+    ids = [int(i) for i in ids]
+    parts, start = [], None
+    for i, v in enumerate(ids):
+        if start is None:
+            start = v
+        if i + 1 == len(ids) or ids[i + 1] != v + 1:
+            parts.append(str(v) if v == start else f"{start}-{v}")
+            start = None
+    return ",".join(parts)
+
+
+def usable_cores() -> int:
+    """CPU cores this process may run on."""
+    import os
+
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
+def default_processes(n_vehicles: int, cores: int | None = None) -> int:
+    """The launcher's default number of agent processes for ``n_vehicles`` vehicles.
+
+    One process per vehicle while there are at most :data:`ONE_PER_VEHICLE_PER_CORE` vehicles
+    per core (16 on a 2-core machine); beyond that :data:`HOSTS_PER_CORE` agent host per core
+    (a host steps its vehicles as one batch, so its cost per vehicle is far lower).
+    """
+    cores = usable_cores() if cores is None else max(1, int(cores))
+    if n_vehicles <= ONE_PER_VEHICLE_PER_CORE * cores:
+        return n_vehicles
+    return min(n_vehicles, HOSTS_PER_CORE * cores)
+
+
+def split_ids(n_vehicles: int, processes: int) -> list[np.ndarray]:
+    """``processes`` contiguous blocks of the vehicle ids, sizes differing by at most one."""
+    if not 1 <= processes <= n_vehicles:
+        raise UucvError(f"--processes: expected 1..{n_vehicles} (the mission's vehicles), "
+                        f"got {processes}")
+    return [b.astype(np.int64) for b in np.array_split(np.arange(n_vehicles), processes)]
+
+
+def vehicles_to_watch(leaders: np.ndarray, group_leader: int, ids) -> np.ndarray:
+    """Sorted ids of the vehicles whose states ``ids`` may have to follow, hosted elsewhere.
+
+    Each vehicle may follow any vehicle up its chain (after losses) or, once the group leader
+    is lost, the group leader's promoted direct follower.  Linear in the mission's size: a
+    chain is walked up only until it meets a vehicle already seen.
+    """
+    leaders = np.asarray(leaders)
+    mine = set(int(i) for i in ids)
+    seen: set[int] = set()
+    for v in mine:
+        k = int(leaders[v])
+        while k >= 0 and k not in seen:
+            seen.add(k)
+            k = int(leaders[k])
+    seen.add(int(group_leader))
+    seen.update(int(v) for v in np.flatnonzero(leaders == group_leader))
+    return np.array(sorted(seen - mine), dtype=np.int64)
+
+
+def edges_by_vehicle(edges) -> dict[int, list[int]]:
+    """{vehicle id: [steps]} of a trace's boundary arrivals."""
+    out: dict[int, list[int]] = {}
+    for step, v in edges:
+        out.setdefault(int(v), []).append(int(step))
+    return out
+
+
+def row_report(vehicle: int, row: int, k: int, period_start: int, dynamics: np.ndarray,
+               heading: float, speed: float, mode: int, trace, period_root: int,
+               edges: dict[int, list[int]]) -> W.StateMsg:
+    """Vehicle ``vehicle`` (row ``row`` of the batch)'s state message at step ``k``.
+
+    ``trace`` is the batch's trace of the period ``[period_start, k)`` (None before the first
+    period); the group leader's yaw goes with the message of ``period_root`` only.
+    """
+    empty = np.zeros(0)
+    if trace is None:
+        return W.StateMsg(vehicle, k, period_start, dynamics, heading, speed, mode,
+                          np.zeros(0, np.int64), np.zeros((0, W.STATE_WIDTH)), empty, empty,
+                          np.zeros(0, np.int8), empty, np.zeros(0, np.int64))
+    root_yaw = trace.root_yaw if vehicle == period_root else empty
+    return W.StateMsg(vehicle, k, period_start, dynamics, heading, speed, mode, trace.steps,
+                      trace.states[:, row], trace.heading[:, row], trace.speed[:, row],
+                      trace.mode[:, row], root_yaw,
+                      np.array(edges.get(vehicle, []), dtype=np.int64))

@@ -206,3 +206,26 @@ def test_a_hung_world_makes_the_vehicles_brake(tmp_path):
     # vehicle brakes to a stop within 2 x 1 + 1 s of silence.
     assert "board: the world is lost or silent" in run.log
     assert run.log.count("braked to a stop") == 5, run.log
+
+
+def test_a_killed_host_loses_all_its_vehicles_and_the_rest_relink(tmp_path):
+    """paper.yaml over 3 processes: {0, 1}, {2, 3}, {4}.  Killing the host of the group
+    leader 2 and of 3 loses both; 1 takes over the plan and 4 (in its own process) follows
+    it, three spacings out."""
+    out = tmp_path / "run"
+    run = Launch(out, "--duration", "12", "--processes", "3")
+    pid = run.pid("agents 2-3")
+    run.at_step(300)
+    os.kill(pid, signal.SIGKILL)
+    code = run.finish()
+    assert code == 1, run.log
+    assert "agents 2-3 died (killed by signal 9)" in run.log
+    lost = _events(out, "vehicle_lost")
+    assert sorted(e["vehicle"] for e in lost) == [2, 3], lost
+    assert len({e["t"] for e in lost}) == 1 and lost[0]["t"] >= 3.0
+    runtime = json.loads((out / "runtime.json").read_text())
+    assert runtime["lost_vehicles"] == [2, 3]
+    y = _final_y(out)
+    assert np.isnan(y[2]) and np.isnan(y[3])
+    assert abs((y[4] - y[1]) - 81.0) < 2.0, y
+    assert abs((y[1] - y[0]) - 27.0) < 1.0, y

@@ -1,0 +1,74 @@
+"""The agent hosts' pure helpers: --ids syntax, the split, whom a host watches."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from agents.hosting import (
+    default_processes,
+    format_ids,
+    parse_ids,
+    split_ids,
+    vehicles_to_watch,
+)
+from uucv_common.errors import UucvError
+
+
+def test_parse_ids_reads_ranges_and_lists():
+    assert parse_ids("0-4", 10).tolist() == [0, 1, 2, 3, 4]
+    assert parse_ids("7, 0-2,1", 10).tolist() == [0, 1, 2, 7]
+    assert parse_ids("9", 10).tolist() == [9]
+    for text in ("0-10", "a", "3-1", "-1", ""):
+        with pytest.raises(UucvError, match="--ids"):
+            parse_ids(text, 10)
+
+
+def test_format_ids_round_trips():
+    for ids in ([0], [0, 1, 2], [0, 2, 3, 4, 9], list(range(100))):
+        assert parse_ids(format_ids(ids), 100).tolist() == ids
+    assert format_ids([0, 1, 2, 5, 7, 8]) == "0-2,5,7-8"
+
+
+def test_split_covers_every_vehicle_once_in_balanced_blocks():
+    for n, p in [(9, 1), (9, 2), (9, 7), (10_000, 2), (5, 5)]:
+        blocks = split_ids(n, p)
+        assert len(blocks) == p
+        assert np.concatenate(blocks).tolist() == list(range(n))
+        sizes = [b.size for b in blocks]
+        assert max(sizes) - min(sizes) <= 1
+    with pytest.raises(UucvError, match="--processes: expected 1..5"):
+        split_ids(5, 0)
+
+
+def test_default_is_one_process_per_vehicle_then_one_host_per_core():
+    assert default_processes(5, cores=2) == 5
+    assert default_processes(16, cores=2) == 16
+    assert default_processes(17, cores=2) == 2
+    assert default_processes(10_000, cores=2) == 2
+    assert default_processes(10_000, cores=1) == 1
+    assert default_processes(100, cores=16) == 100
+
+
+def _watch_brute_force(leaders, root, ids):
+    out = set()
+    for v in ids:
+        k = int(leaders[v])
+        while k >= 0:
+            out.add(k)
+            k = int(leaders[k])
+    out |= {root} | {int(v) for v in np.flatnonzero(leaders == root)}
+    return sorted(out - set(ids))
+
+
+def test_vehicles_to_watch_matches_walking_every_chain():
+    rng = np.random.default_rng(3)
+    for _ in range(30):
+        n = int(rng.integers(2, 60))
+        order = rng.permutation(n)  # a random tree: each vehicle follows one earlier in order
+        leaders = np.full(n, -1)
+        for i in range(1, n):
+            leaders[order[i]] = order[rng.integers(0, i)]
+        ids = np.sort(rng.choice(n, size=int(rng.integers(1, n + 1)), replace=False))
+        got = vehicles_to_watch(leaders, int(order[0]), ids).tolist()
+        assert got == _watch_brute_force(leaders, int(order[0]), ids.tolist())

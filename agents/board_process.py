@@ -16,7 +16,8 @@ from typing import Any
 import numpy as np
 
 from agents.board_step import board_step
-from agents.guidance import MODE_CENTRALIZED, Plan, relink
+from agents.guidance import MODE_CENTRALIZED, Plan
+from agents.hosting import links_for
 from uucv_common import bus
 from uucv_common import wire as W
 from uucv_common.runtime import RunSpec
@@ -50,6 +51,9 @@ class Board:
                           session.declare_subscriber(self.keys.state("*"), self._on_state)]
         self.publisher = bus.publisher(session, self.keys.command)
         self._declared.append(self.publisher)
+        # The links with everyone alive, before joining (at 10,000 vehicles not free).
+        self.links_cache: dict[bytes, object] = {}
+        links_for(self.plan, np.ones(self.plan.n_vehicles, dtype=bool), self.links_cache)
         self.token = session.liveliness().declare_token(self.keys.alive("board"))
 
     def _window(self) -> tuple[int, int]:
@@ -104,7 +108,7 @@ class Board:
                 return EXIT_WORLD_LOST
             for (_, v, _), msg in got.items():
                 nav[v] = msg.state[[S.X, S.Y, S.YAW]]
-            links = relink(plan.topology, clock.alive, plan.params.desired_spacing_ft)
+            links = links_for(plan, clock.alive, self.links_cache)
             command = board_step(mode, nav, links, self.k, plan)
             mode = command.mode
             self.publisher.put(W.encode_command(self.spec.key, W.CommandMsg(

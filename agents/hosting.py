@@ -139,3 +139,17 @@ def row_report(vehicle: int, row: int, k: int, period_start: int, dynamics: np.n
                       trace.states[:, row], trace.heading[:, row], trace.speed[:, row],
                       trace.mode[:, row], root_yaw,
                       np.array(edges.get(vehicle, []), dtype=np.int64))
+
+
+def links_for(plan, alive: np.ndarray, cache: dict):
+    """The links in force for the alive flags ``alive`` (bool[N]), computed once per pattern:
+    :func:`agents.guidance.mission_links` while every vehicle is alive, else
+    :func:`agents.guidance.relink` (the same links; the former is the cheap one)."""
+    from agents.guidance import mission_links, relink
+
+    key = np.asarray(alive, dtype=bool).tobytes()
+    if key not in cache:
+        spacing = plan.params.desired_spacing_ft
+        cache[key] = (mission_links(plan.topology, spacing) if np.all(alive)
+                      else relink(plan.topology, alive, spacing))
+    return cache[key]

@@ -31,8 +31,14 @@ from typing import Any
 
 import numpy as np
 
-from agents.guidance import MODE_DECENTRALIZED, Links, Plan, relink
-from agents.hosting import edges_by_vehicle, format_ids, row_report, vehicles_to_watch
+from agents.guidance import MODE_DECENTRALIZED, Links, Plan
+from agents.hosting import (
+    edges_by_vehicle,
+    format_ids,
+    links_for,
+    row_report,
+    vehicles_to_watch,
+)
 from agents.rules_watch import RulesWatch
 from agents.setup import controller_config, initial_rows, rules_path
 from agents.vehicle_step import (
@@ -73,12 +79,24 @@ def main(conf: Any, spec: RunSpec, vehicles: int | Sequence[int], *,
     when the world counted every vehicle of this process as lost).
     """
     log = log or _stderr
+    check_vehicle_ids(spec, vehicles)
     with bus.open_session(conf) as session:
         agent = Agent(session, spec, vehicles, log, watch_rules=watch_rules)
         try:
             return agent.run()
         finally:
             agent.close()
+
+
+def check_vehicle_ids(spec: RunSpec, vehicles: int | Sequence[int]) -> np.ndarray:
+    """Sorted unique ids of ``vehicles``, checked against the mission (before joining)."""
+    count = spec.mission.formation.count
+    ids = np.unique(np.atleast_1d(np.asarray(vehicles, dtype=np.int64)))
+    bad = ids[(ids < 0) | (ids >= count)]
+    if ids.size == 0 or bad.size:
+        shown = int(bad[0]) if bad.size else "none"
+        raise W.UucvError(f"--id: vehicle {shown} is not in the mission (0..{count - 1})")
+    return ids
 
 
 def _stderr(text: str) -> None:
@@ -91,18 +109,12 @@ class Agent:
 
     def __init__(self, session: Any, spec: RunSpec, vehicles: int | Sequence[int],
                  log: Callable[[str], None], *, watch_rules: bool = False) -> None:
-        m = spec.mission
-        ids = np.unique(np.atleast_1d(np.asarray(vehicles, dtype=np.int64)))
-        bad = ids[(ids < 0) | (ids >= m.formation.count)]
-        if ids.size == 0 or bad.size:
-            shown = int(bad[0]) if bad.size else "none"
-            raise W.UucvError(f"--id: vehicle {shown} is not in the mission "
-                              f"(0..{m.formation.count - 1})")
+        ids = check_vehicle_ids(spec, vehicles)
         self.session, self.spec, self.ids, self.log = session, spec, ids, log
         self.name = (f"vehicle {int(ids[0])}" if ids.size == 1
                      else f"vehicles {format_ids(ids)}")
         self.keys = bus.Keys(spec.run)
-        self.plan = Plan.from_mission(m)
+        self.plan = Plan.from_mission(spec.mission)
         self.expect = spec.expect()
         self.mailbox = bus.Mailbox(W.RejectCounter(log))
         self.watch_rules = watch_rules
@@ -180,6 +192,8 @@ class Agent:
         self._load_rules()
         config = VehicleConfig(controller, self.heading_system, m.vehicle, fields)
         rows = initial_rows(m, self.ids, fields, controller)
+        self.links_cache: dict[bytes, Links] = {}
+        links_for(self.plan, np.ones(self.plan.n_vehicles, dtype=bool), self.links_cache)
         # Declared last: the world starts the run once every token is there, and by then
         # every subscription above has reached the router.
         for v in self.ids:
@@ -211,7 +225,6 @@ class Agent:
             return self._brake(rows, config, "no start from the world")
         plan, total = self.plan, self.plan.n_steps
         trace, period_start, period_root = None, 0, self._root
-        links_cache: dict[bytes, Links] = {}
         while True:
             heading, speed = commands_at(rows, self.k, self._root, plan)
             self._publish_states(rows, heading, speed, trace, period_start, period_root)
@@ -227,7 +240,7 @@ class Agent:
             rows = self._drop_lost(rows, clock.alive)
             if rows.ids.size == 0:
                 return EXIT_BRAKED
-            links = self._links(clock.alive, links_cache)
+            links = links_for(self.plan, clock.alive, self.links_cache)
             got = self.mailbox.wait([("command", W.BOARD, self.k)], timeouts.upstream,
                                     self._boss_lost)
             if got is None:
@@ -289,12 +302,6 @@ class Agent:
         if age is not None and self.ready_age is not None:
             self.log(f"{self.name}: ready {self.ready_age:.3f} s after start, first "
                      f"step {age:.3f} s after start")
-
-    def _links(self, alive: np.ndarray, cache: dict[bytes, Links]) -> Links:
-        key = alive.tobytes()
-        if key not in cache:
-            cache[key] = relink(self.plan.topology, alive, self.plan.params.desired_spacing_ft)
-        return cache[key]
 
     def _publish_states(self, rows: VehicleRows, heading: np.ndarray, speed: np.ndarray,
                         trace, period_start: int, period_root: int) -> None:

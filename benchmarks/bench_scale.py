@@ -1,7 +1,7 @@
-"""How the in-process run scales with the number of vehicles (issue 11's scale table).
+"""How the run scales with the number of vehicles (issue 11's scale table).
 
 Usage: ``.venv/bin/python benchmarks/bench_scale.py [--sizes 5,100,1000,10000] [--sim-s 10]
-[--profile]``
+[--profile] [--hosts 2]``
 
 For each size N, a mission made from ``missions/paper.yaml`` with N vehicles abreast in one
 chain (the leader in the middle, 24 ft apart, the field's Y size grown to hold them) runs
@@ -9,15 +9,23 @@ chain (the leader in the middle, 24 ft apart, the field's Y size grown to hold t
 reports, measured in the same run:
 
 - ``fields s``: building the terrain and friction fields (wall clock);
-- ``real-time x``: simulated seconds per wall-clock second of the stepping loop (the run minus
-  ``uucv.sim.prepare``, which loads the controller and rule files once; a small warm-up mission
-  runs first so that imports and caches are not counted);
+- ``real-time x``: simulated seconds per wall-clock second of the stepping loop alone
+  (``uucv.sim.initial_state``, then ``sim_period`` and ``record_period`` to the end, as
+  ``uucv.sim.run`` does; not ``prepare``, which loads the controller, rule files and links
+  once, nor the summary metrics at the end; a small warm-up mission runs first so that imports
+  and caches are not counted);
 - ``us / vehicle-step``: loop time over N x steps;
 - ``vs N=first``: how the per-vehicle-step cost compares with the smallest N (the log-log
   growth: 1.0 means linear total cost);
 - with ``--profile``: for the largest N, the share of the loop spent in the dynamics
   (``world/``), the controller (``agents/controller.py`` and its helpers), fuzzy inference
-  (``fuzzylang/``) and the formation guidance (``agents/formation.py``, ``uucv/sim.py``).
+  (``fuzzylang/``) and the formation guidance (``agents/formation.py``, ``uucv/sim.py``), and
+  the functions with the most own time;
+- with ``--hosts P`` (a comma-separated list allowed): the same missions through ``uucv run
+  --processes P`` over Zenoh (world, board and P agent hosts on loopback): ``real-time x``
+  between the launcher's progress lines of the first lock-step instant and of the last, timed
+  here on arrival (start-up and the final metrics not counted; the run is stopped, by its
+  launcher's PID, once the last instant is reached).
 """
 
 from __future__ import annotations
@@ -25,7 +33,11 @@ from __future__ import annotations
 import argparse
 import cProfile
 import json
+import os
 import pstats
+import re
+import signal
+import subprocess
 import sys
 import tempfile
 import time
@@ -37,6 +49,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from uucv import sim  # noqa: E402
+from uucv.run_record import RunRecord  # noqa: E402
 from uucv_common.mission import load_mission  # noqa: E402
 
 SPACING_FT = 24.0
@@ -68,11 +81,22 @@ GROUPS = (("dynamics", ("world/",)), ("controller", ("agents/controller", "agent
                                                    "agents/guidance", "agents/board")))
 
 
-def profile_shares(mission, fields) -> dict[str, float]:
-    """Share of the stepping loop's own time (tottime) by part of the code."""
+def stepping_loop(ctx) -> None:
+    """The run's loop over the step functions and the record, as ``uucv.sim.run`` does it."""
+    record = RunRecord(ctx.plan)
+    state = sim.initial_state(ctx)
+    while state.k < ctx.plan.n_steps:
+        new, trace, command = sim.sim_period(state, ctx)
+        sim.record_period(record, state.board_mode, command, state.k, trace, state.rows.ids)
+        state = new
+
+
+def profile_shares(ctx) -> tuple[dict[str, float], list[str]]:
+    """Share of the stepping loop's own time (tottime) by part of the code, and the top
+    functions by own time."""
     prof = cProfile.Profile()
     prof.enable()
-    sim.run(mission, fields=fields)
+    stepping_loop(ctx)
     prof.disable()
     stats = pstats.Stats(prof).stats  # {(file, line, fn): (cc, nc, tottime, cumtime, callers)}
     total = sum(v[2] for v in stats.values())
@@ -86,7 +110,11 @@ def profile_shares(mission, fields) -> dict[str, float]:
                 break
         else:
             shares["numpy calls, other"] += tottime
-    return {k: v / total for k, v in shares.items()}
+    top = sorted(stats.items(), key=lambda kv: -kv[1][2])[:12]
+    lines = [f"{100 * v[2] / total:5.1f} % {v[1]:>8} calls  "
+             f"{Path(f).parent.name}/{Path(f).name}:{line}({fn})"
+             for (f, line, fn), v in top]
+    return {k: v / total for k, v in shares.items()}, lines
 
 
 def measure(n: int, sim_s: float, folder: Path) -> dict:
@@ -95,41 +123,102 @@ def measure(n: int, sim_s: float, folder: Path) -> dict:
     fields = sim.build_fields(mission)
     t_fields = time.perf_counter() - t0
     t0 = time.perf_counter()
-    sim.prepare(mission, fields=fields)
+    ctx = sim.prepare(mission, fields=fields)
     t_prepare = time.perf_counter() - t0
     t0 = time.perf_counter()
-    sim.run(mission, fields=fields)
-    t_run = time.perf_counter() - t0 - t_prepare  # the stepping loop and its recording
+    stepping_loop(ctx)
+    t_run = time.perf_counter() - t0
     return {"n": n, "fields_s": t_fields, "prepare_s": t_prepare, "run_s": t_run,
             "rtf": sim_s / t_run,
-            "us_per_vehicle_step": 1e6 * t_run / (n * mission.n_steps),
-            "mission": mission, "fields": fields}
+            "us_per_vehicle_step": 1e6 * t_run / (n * mission.n_steps), "ctx": ctx}
 
 
-def main(sizes: list[int], sim_s: float, profile: bool) -> list[dict]:
-    rows = []
+_PROGRESS = re.compile(r"step (\d+) / (\d+)\s+\(\s*([\d.]+) s elapsed\)")
+
+
+def measure_hosts(n: int, sim_s: float, processes: int, folder: Path,
+                  timeout_s: float = 1800.0) -> dict:
+    """``uucv run --processes`` on the abreast mission: RTF of its lock-step loop."""
+    mission = abreast_mission(n, sim_s, folder)
+    out = folder / f"run_{n}_{processes}"
+    cmd = [sys.executable, "-m", "uucv", "run", str(mission.path), "--out", str(out),
+           "--no-figures", "--processes", str(processes)]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL,
+                            text=True, env=dict(os.environ, RERUN_ANALYTICS="0"))
+    first = last = None
+    t_start = time.perf_counter()
+    try:
+        for line in proc.stderr:
+            match = _PROGRESS.search(line)
+            if match:
+                # Our own clock at the line's arrival (the launcher's is to 0.1 s only).
+                k, total, elapsed = int(match[1]), int(match[2]), time.perf_counter() - t_start
+                if first is None:
+                    first = (k, elapsed)
+                last = (k, elapsed)
+                if k >= total:
+                    break
+            if time.perf_counter() - t_start > timeout_s:
+                break
+    finally:
+        if proc.poll() is None:  # the summary metrics are not measured here: stop the run
+            proc.send_signal(signal.SIGTERM)  # our own launcher; its children follow it
+        try:
+            proc.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+    if first is None or last is None or last[0] == first[0]:
+        return {"n": n, "processes": processes, "rtf": float("nan"),
+                "start_s": float("nan")}
+    steps = last[0] - first[0]
+    loop_s = last[1] - first[1]
+    return {"n": n, "processes": processes, "rtf": steps * mission.dt_s / loop_s,
+            "start_s": first[1], "us_per_vehicle_step": 1e6 * loop_s / (n * steps)}
+
+
+def main(sizes: list[int], sim_s: float, profile: bool, hosts: list[int]) -> list[dict]:
+    rows, host_rows = [], []
     with tempfile.TemporaryDirectory() as tmp:
         measure(2, 1.0, Path(tmp))  # warm-up: imports, lazily built tables
         for n in sizes:
             row = measure(n, sim_s, Path(tmp))
             rows.append(row)
             print(f"N={n}: {row['rtf']:.2f}x real time", file=sys.stderr)
-        shares = profile_shares(rows[-1]["mission"], rows[-1]["fields"]) if profile else None
+        shares, top = profile_shares(rows[-1]["ctx"]) if profile else (None, [])
+        for n in sizes:
+            for p in hosts:
+                r = measure_hosts(n, sim_s, min(p, n), Path(tmp))
+                host_rows.append(r)
+                print(f"N={n}, {r['processes']} hosts: {r['rtf']:.2f}x real time",
+                      file=sys.stderr)
     base = rows[0]["us_per_vehicle_step"]
     print(f"In-process, {sim_s:g} simulated s per size, dt 0.01 s (missions/paper.yaml abreast)")
     print()
-    print(f"| N | fields s | real-time x | us / vehicle-step | vs N={rows[0]['n']} |")
-    print("|---:|---:|---:|---:|---:|")
+    print(f"| N | fields s | prepare s | real-time x | us / vehicle-step | vs N={rows[0]['n']} |")
+    print("|---:|---:|---:|---:|---:|---:|")
     for r in rows:
-        print(f"| {r['n']:,} | {r['fields_s']:.2f} | {r['rtf']:.2f} | "
+        print(f"| {r['n']:,} | {r['fields_s']:.2f} | {r['prepare_s']:.2f} | {r['rtf']:.2f} | "
               f"{r['us_per_vehicle_step']:.2f} | {r['us_per_vehicle_step'] / base:.3f} |")
+    if host_rows:
+        print()
+        print("Through agent hosts over Zenoh (uucv run --processes P, loopback):")
+        print()
+        print("| N | processes | real-time x | us / vehicle-step | to first instant s |")
+        print("|---:|---:|---:|---:|---:|")
+        for r in host_rows:
+            print(f"| {r['n']:,} | {r['processes']} | {r['rtf']:.2f} | "
+                  f"{r.get('us_per_vehicle_step', float('nan')):.2f} | {r['start_s']:.1f} |")
     if shares:
         print()
-        print(f"Profile of N={rows[-1]['n']:,} (share of the run's own time):")
+        print(f"Profile of N={rows[-1]['n']:,} (share of the loop's own time):")
         for name, share in shares.items():
             print(f"- {name}: {100 * share:.0f} %")
-    print(json.dumps([{k: v for k, v in r.items() if k not in ("mission", "fields")}
-                      for r in rows]))
+        print()
+        print("Top functions by own time:")
+        for line in top:
+            print(f"    {line}")
+    print(json.dumps([{k: v for k, v in r.items() if k != "ctx"} for r in rows] + host_rows))
     return rows
 
 
@@ -140,6 +229,8 @@ if __name__ == "__main__":
     parser.add_argument("--sim-s", type=float, default=10.0,
                         help="simulated seconds per size (default: %(default)s)")
     parser.add_argument("--profile", action="store_true", help="profile the largest size")
+    parser.add_argument("--hosts", default="", metavar="P[,P...]",
+                        help="also run each size through uucv run --processes P")
     args = parser.parse_args()
     try:
         sizes = [int(s) for s in args.sizes.split(",") if s.strip()]
@@ -147,4 +238,8 @@ if __name__ == "__main__":
         parser.error(f"--sizes: expected comma-separated integers, got {args.sizes!r}")
     if not sizes or min(sizes) < 1:
         parser.error("--sizes: every size must be >= 1")
-    main(sizes, args.sim_s, args.profile)
+    try:
+        hosts = [int(s) for s in args.hosts.split(",") if s.strip()]
+    except ValueError:
+        parser.error(f"--hosts: expected comma-separated integers, got {args.hosts!r}")
+    main(sizes, args.sim_s, args.profile, hosts)

@@ -176,11 +176,14 @@ def delta_gain_function(system: fm.System, output_names: tuple[str, ...], *,
     table = direct(knots)
     scale = n_cells / (var.hi - var.lo)
 
+    upper = np.ascontiguousarray(table[1:])  # upper[c] == table[c + 1]
+
     def tabulated(mu_hat: np.ndarray) -> np.ndarray:
         pos = (np.clip(mu_hat, var.lo, var.hi) - var.lo) * scale
         cell = np.minimum(pos.astype(np.intp), n_cells - 1)
         w = (pos - cell)[:, None]
-        return table[cell] * (1.0 - w) + table[cell + 1] * w
+        # np.take: the same rows as table[cell] without fancy indexing's overhead.
+        return np.take(table, cell, axis=0) * (1.0 - w) + np.take(upper, cell, axis=0) * w
 
     probe = np.random.default_rng(0).uniform(var.lo, var.hi, check_points)
     exact = direct(probe)

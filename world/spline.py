@@ -130,19 +130,22 @@ def evaluate(
     Returns:
         Tuple of float[N] arrays; derivatives per ft (per ft^2 for second derivatives).
     """
-    a = np.take(coef, cell, axis=1)  # [16, N], C-contiguous rows
-    b = [a[4 * i] + s * (a[4 * i + 1] + s * (a[4 * i + 2] + s * a[4 * i + 3])) for i in range(4)]
+    # a[i, j] is the coefficient of t^i s^j: [4, 4, N].  Each Horner step below runs over the
+    # four rows i at once (one array pass instead of four; the same operations per element,
+    # so the same bits as one polynomial at a time).
+    a = np.take(coef, cell, axis=1).reshape(4, 4, -1)
+    b = a[:, 0] + s * (a[:, 1] + s * (a[:, 2] + s * a[:, 3]))  # [4, N], polynomials in s
     f = b[0] + t * (b[1] + t * (b[2] + t * b[3]))
     if order == 0:
         return (f,)
-    bs = [a[4 * i + 1] + s * (2.0 * a[4 * i + 2] + s * (3.0 * a[4 * i + 3])) for i in range(4)]
+    bs = a[:, 1] + s * (2.0 * a[:, 2] + s * (3.0 * a[:, 3]))
     f_t = b[1] + t * (2.0 * b[2] + t * (3.0 * b[3]))
     f_s = bs[0] + t * (bs[1] + t * (bs[2] + t * bs[3]))
     fx = f_t / hx
     fy = f_s / hy
     if order == 1:
         return f, fx, fy
-    bss = [2.0 * a[4 * i + 2] + s * (6.0 * a[4 * i + 3]) for i in range(4)]
+    bss = 2.0 * a[:, 2] + s * (6.0 * a[:, 3])
     f_tt = 2.0 * b[2] + t * (6.0 * b[3])
     f_ts = bs[1] + t * (2.0 * bs[2] + t * (3.0 * bs[3]))
     f_ss = bss[0] + t * (bss[1] + t * (bss[2] + t * bss[3]))

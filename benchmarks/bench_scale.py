@@ -136,9 +136,22 @@ def measure(n: int, sim_s: float, folder: Path) -> dict:
 _PROGRESS = re.compile(r"step (\d+) / (\d+)\s+\(\s*([\d.]+) s elapsed\)")
 
 
+def total_pss_mb(pids: list[int]) -> float:
+    """Sum of the processes' proportional set sizes (shared pages split between them), MB."""
+    total = 0.0
+    for pid in pids:
+        try:
+            with open(f"/proc/{pid}/smaps_rollup", encoding="ascii") as fh:
+                total += int(re.search(r"^Pss:\s+(\d+) kB", fh.read(), re.M).group(1)) / 1024
+        except (OSError, AttributeError):
+            pass
+    return total
+
+
 def measure_hosts(n: int, sim_s: float, processes: int, folder: Path,
                   timeout_s: float = 1800.0) -> dict:
-    """``uucv run --processes`` on the abreast mission: RTF of its lock-step loop."""
+    """``uucv run --processes`` on the abreast mission: RTF of its lock-step loop, and the
+    total PSS of the launcher's processes at the first lock-step instant."""
     mission = abreast_mission(n, sim_s, folder)
     out = folder / f"run_{n}_{processes}"
     cmd = [sys.executable, "-m", "uucv", "run", str(mission.path), "--out", str(out),
@@ -146,15 +159,20 @@ def measure_hosts(n: int, sim_s: float, processes: int, folder: Path,
     proc = subprocess.Popen(cmd, cwd=ROOT, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL,
                             text=True, env=dict(os.environ, RERUN_ANALYTICS="0"))
     first = last = None
+    pids: list[int] = []
+    pss = float("nan")
     t_start = time.perf_counter()
     try:
         for line in proc.stderr:
+            if line.startswith("[launch] run "):
+                pids = [int(p) for p in re.findall(r"\(pid (\d+)\)", line)]
             match = _PROGRESS.search(line)
             if match:
                 # Our own clock at the line's arrival (the launcher's is to 0.1 s only).
                 k, total, elapsed = int(match[1]), int(match[2]), time.perf_counter() - t_start
                 if first is None:
                     first = (k, elapsed)
+                    pss = total_pss_mb(pids + [proc.pid])
                 last = (k, elapsed)
                 if k >= total:
                     break
@@ -170,15 +188,17 @@ def measure_hosts(n: int, sim_s: float, processes: int, folder: Path,
             proc.wait()
     if first is None or last is None or last[0] == first[0]:
         return {"n": n, "processes": processes, "rtf": float("nan"),
-                "start_s": float("nan")}
+                "start_s": float("nan"), "pss_mb": pss}
     steps = last[0] - first[0]
     loop_s = last[1] - first[1]
     return {"n": n, "processes": processes, "rtf": steps * mission.dt_s / loop_s,
-            "start_s": first[1], "us_per_vehicle_step": 1e6 * loop_s / (n * steps)}
+            "start_s": first[1], "us_per_vehicle_step": 1e6 * loop_s / (n * steps),
+            "pss_mb": pss}
 
 
-def main(sizes: list[int], sim_s: float, profile: bool, hosts: list[int]) -> list[dict]:
-    rows, host_rows = [], []
+def main(sizes: list[int], sim_s: float, profile: bool, hosts: list[int],
+         per_vehicle: list[int] = ()) -> list[dict]:
+    rows, host_rows, pv_rows = [], [], []
     with tempfile.TemporaryDirectory() as tmp:
         measure(2, 1.0, Path(tmp))  # warm-up: imports, lazily built tables
         for n in sizes:
@@ -192,6 +212,11 @@ def main(sizes: list[int], sim_s: float, profile: bool, hosts: list[int]) -> lis
                 host_rows.append(r)
                 print(f"N={n}, {r['processes']} hosts: {r['rtf']:.2f}x real time",
                       file=sys.stderr)
+        for n in per_vehicle:
+            r = measure_hosts(n, sim_s, n, Path(tmp))
+            pv_rows.append(r)
+            print(f"N={n}, one process each: {r['rtf']:.2f}x real time, "
+                  f"{r['pss_mb']:.0f} MB", file=sys.stderr)
     base = rows[0]["us_per_vehicle_step"]
     print(f"In-process, {sim_s:g} simulated s per size, dt 0.01 s (missions/paper.yaml abreast)")
     print()
@@ -204,11 +229,13 @@ def main(sizes: list[int], sim_s: float, profile: bool, hosts: list[int]) -> lis
         print()
         print("Through agent hosts over Zenoh (uucv run --processes P, loopback):")
         print()
-        print("| N | processes | real-time x | us / vehicle-step | to first instant s |")
-        print("|---:|---:|---:|---:|---:|")
-        for r in host_rows:
-            print(f"| {r['n']:,} | {r['processes']} | {r['rtf']:.2f} | "
-                  f"{r.get('us_per_vehicle_step', float('nan')):.2f} | {r['start_s']:.1f} |")
+        _print_runs(host_rows)
+    if pv_rows:
+        print()
+        print("One process per vehicle (uucv run --processes N; PSS of every process of the "
+              "run, launcher included, at the first lock-step instant):")
+        print()
+        _print_runs(pv_rows)
     if shares:
         print()
         print(f"Profile of N={rows[-1]['n']:,} (share of the loop's own time):")
@@ -218,8 +245,18 @@ def main(sizes: list[int], sim_s: float, profile: bool, hosts: list[int]) -> lis
         print("Top functions by own time:")
         for line in top:
             print(f"    {line}")
-    print(json.dumps([{k: v for k, v in r.items() if k != "ctx"} for r in rows] + host_rows))
+    print(json.dumps([{k: v for k, v in r.items() if k != "ctx"} for r in rows] + host_rows
+                     + pv_rows))
     return rows
+
+
+def _print_runs(runs: list[dict]) -> None:
+    print("| N | processes | real-time x | us / vehicle-step | to first instant s | PSS MB |")
+    print("|---:|---:|---:|---:|---:|---:|")
+    for r in runs:
+        print(f"| {r['n']:,} | {r['processes']} | {r['rtf']:.2f} | "
+              f"{r.get('us_per_vehicle_step', float('nan')):.2f} | {r['start_s']:.1f} | "
+              f"{r['pss_mb']:.0f} |")
 
 
 if __name__ == "__main__":
@@ -231,6 +268,8 @@ if __name__ == "__main__":
     parser.add_argument("--profile", action="store_true", help="profile the largest size")
     parser.add_argument("--hosts", default="", metavar="P[,P...]",
                         help="also run each size through uucv run --processes P")
+    parser.add_argument("--per-vehicle", default="", metavar="N[,N...]",
+                        help="also run N vehicles as N processes (lock-step, PSS)")
     args = parser.parse_args()
     try:
         sizes = [int(s) for s in args.sizes.split(",") if s.strip()]
@@ -240,6 +279,7 @@ if __name__ == "__main__":
         parser.error("--sizes: every size must be >= 1")
     try:
         hosts = [int(s) for s in args.hosts.split(",") if s.strip()]
+        per_vehicle = [int(s) for s in args.per_vehicle.split(",") if s.strip()]
     except ValueError:
-        parser.error(f"--hosts: expected comma-separated integers, got {args.hosts!r}")
-    main(sizes, args.sim_s, args.profile, hosts)
+        parser.error("--hosts, --per-vehicle: expected comma-separated integers")
+    main(sizes, args.sim_s, args.profile, hosts, per_vehicle)

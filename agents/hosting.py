@@ -153,3 +153,39 @@ def links_for(plan, alive: np.ndarray, cache: dict):
         cache[key] = (mission_links(plan.topology, spacing) if np.all(alive)
                       else relink(plan.topology, alive, spacing))
     return cache[key]
+
+
+#: Fewest rows per thread worth a thread of their own in :func:`threaded_control_period`.
+MIN_ROWS_PER_THREAD = 256
+
+
+def threaded_control_period(rows, k0: int, n_steps: int, root: int, plan, config, pool,
+                            parts: int):
+    """:func:`agents.vehicle_step.control_period` over ``parts`` contiguous blocks of the rows
+    in the thread pool ``pool``, merged: the same bits as one call (rows are independent).
+
+    numpy releases the GIL inside its array loops, so on a machine with free cores the blocks
+    overlap; with ``parts`` <= 1, or too few rows, this is one plain call.
+    """
+    from agents.vehicle_step import Trace, VehicleRows, control_period
+
+    n = rows.ids.size
+    parts = min(int(parts), n // MIN_ROWS_PER_THREAD)
+    if pool is None or parts <= 1:
+        return control_period(rows, k0, n_steps, root, plan, config)
+    blocks = [slice(int(b[0]), int(b[-1]) + 1)
+              for b in np.array_split(np.arange(n), parts)]
+    futures = [pool.submit(control_period,
+                           VehicleRows(rows.ids[b], rows.dynamics[b], rows.controller[b],
+                                       rows.memory[b]), k0, n_steps, root, plan, config)
+               for b in blocks]
+    done = [f.result() for f in futures]
+    out = VehicleRows(rows.ids, *(np.concatenate([getattr(r, name) for r, _ in done])
+                                  for name in ("dynamics", "controller", "memory")))
+    traces = [t for _, t in done]
+    root_yaw = next((t.root_yaw for t in traces if t.root_yaw.size), traces[0].root_yaw)
+    edges = tuple(sorted((e for t in traces for e in t.edges), key=lambda e: e[0]))
+    trace = Trace(traces[0].steps, *(np.concatenate([getattr(t, name) for t in traces], axis=1)
+                                     for name in ("states", "heading", "speed", "mode")),
+                  root_yaw, edges)
+    return out, trace

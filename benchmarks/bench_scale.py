@@ -14,6 +14,8 @@ reports, measured in the same run:
   ``uucv.sim.run`` does; not ``prepare``, which loads the controller, rule files and links
   once, nor the summary metrics at the end; a small warm-up mission runs first so that imports
   and caches are not counted);
+- ``x per CPU s``: simulated seconds per CPU second of this process in the loop (what the
+  wall clock would give on an otherwise idle core; the machine is shared);
 - ``us / vehicle-step``: loop time over N x steps;
 - ``vs N=first``: how the per-vehicle-step cost compares with the smallest N (the log-log
   growth: 1.0 means linear total cost);
@@ -41,6 +43,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import yaml
@@ -48,6 +51,7 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from agents.hosting import threaded_control_period  # noqa: E402
 from uucv import sim  # noqa: E402
 from uucv.run_record import RunRecord  # noqa: E402
 from uucv_common.mission import load_mission  # noqa: E402
@@ -81,14 +85,28 @@ GROUPS = (("dynamics", ("world/",)), ("controller", ("agents/controller", "agent
                                                    "agents/guidance", "agents/board")))
 
 
-def stepping_loop(ctx) -> None:
-    """The run's loop over the step functions and the record, as ``uucv.sim.run`` does it."""
+def stepping_loop(ctx, threads: int = 1) -> None:
+    """The run's loop over the step functions and the record, as ``uucv.sim.run`` does it;
+    ``threads`` > 1: each period's control steps over that many blocks of vehicles in a
+    thread pool (``agents.hosting.threaded_control_period``, the same bits)."""
     record = RunRecord(ctx.plan)
     state = sim.initial_state(ctx)
-    while state.k < ctx.plan.n_steps:
-        new, trace, command = sim.sim_period(state, ctx)
-        sim.record_period(record, state.board_mode, command, state.k, trace, state.rows.ids)
-        state = new
+    if threads <= 1:
+        while state.k < ctx.plan.n_steps:
+            new, trace, command = sim.sim_period(state, ctx)
+            sim.record_period(record, state.board_mode, command, state.k, trace,
+                              state.rows.ids)
+            state = new
+        return
+    with ThreadPoolExecutor(threads) as pool:
+        while state.k < ctx.plan.n_steps:
+            now, command = sim.guidance_instant(state, ctx)
+            n = min(ctx.plan.steps_per_guidance, ctx.plan.n_steps - now.k)
+            rows, trace = threaded_control_period(now.rows, now.k, n, ctx.links.root,
+                                                  ctx.plan, ctx.vehicle, pool, threads)
+            sim.record_period(record, state.board_mode, command, state.k, trace,
+                              state.rows.ids)
+            state = sim.SimState(now.k + n, rows, now.board_mode)
 
 
 def profile_shares(ctx) -> tuple[dict[str, float], list[str]]:
@@ -117,7 +135,7 @@ def profile_shares(ctx) -> tuple[dict[str, float], list[str]]:
     return {k: v / total for k, v in shares.items()}, lines
 
 
-def measure(n: int, sim_s: float, folder: Path) -> dict:
+def measure(n: int, sim_s: float, folder: Path, threads: int = 1) -> dict:
     mission = abreast_mission(n, sim_s, folder)
     t0 = time.perf_counter()
     fields = sim.build_fields(mission)
@@ -125,11 +143,16 @@ def measure(n: int, sim_s: float, folder: Path) -> dict:
     t0 = time.perf_counter()
     ctx = sim.prepare(mission, fields=fields)
     t_prepare = time.perf_counter() - t0
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     stepping_loop(ctx)
-    t_run = time.perf_counter() - t0
-    return {"n": n, "fields_s": t_fields, "prepare_s": t_prepare, "run_s": t_run,
-            "rtf": sim_s / t_run,
+    t_run, t_cpu = time.perf_counter() - t0, time.process_time() - c0
+    threaded = {}
+    if threads > 1:
+        t0 = time.perf_counter()
+        stepping_loop(ctx, threads)
+        threaded = {"threads": threads, "rtf_threads": sim_s / (time.perf_counter() - t0)}
+    return {**threaded, "n": n, "fields_s": t_fields, "prepare_s": t_prepare, "run_s": t_run,
+            "rtf": sim_s / t_run, "rtf_cpu": sim_s / t_cpu,
             "us_per_vehicle_step": 1e6 * t_run / (n * mission.n_steps), "ctx": ctx}
 
 
@@ -197,12 +220,12 @@ def measure_hosts(n: int, sim_s: float, processes: int, folder: Path,
 
 
 def main(sizes: list[int], sim_s: float, profile: bool, hosts: list[int],
-         per_vehicle: list[int] = ()) -> list[dict]:
+         per_vehicle: list[int] = (), threads: int = 1) -> list[dict]:
     rows, host_rows, pv_rows = [], [], []
     with tempfile.TemporaryDirectory() as tmp:
         measure(2, 1.0, Path(tmp))  # warm-up: imports, lazily built tables
         for n in sizes:
-            row = measure(n, sim_s, Path(tmp))
+            row = measure(n, sim_s, Path(tmp), threads)
             rows.append(row)
             print(f"N={n}: {row['rtf']:.2f}x real time", file=sys.stderr)
         shares, top = profile_shares(rows[-1]["ctx"]) if profile else (None, [])
@@ -220,11 +243,15 @@ def main(sizes: list[int], sim_s: float, profile: bool, hosts: list[int],
     base = rows[0]["us_per_vehicle_step"]
     print(f"In-process, {sim_s:g} simulated s per size, dt 0.01 s (missions/paper.yaml abreast)")
     print()
-    print(f"| N | fields s | prepare s | real-time x | us / vehicle-step | vs N={rows[0]['n']} |")
-    print("|---:|---:|---:|---:|---:|---:|")
+    extra = f" {threads} threads x |" if threads > 1 else ""
+    print(f"| N | fields s | prepare s | real-time x | x per CPU s | us / vehicle-step | "
+          f"vs N={rows[0]['n']} |" + extra)
+    print("|---:|---:|---:|---:|---:|---:|---:|" + ("---:|" if extra else ""))
     for r in rows:
         print(f"| {r['n']:,} | {r['fields_s']:.2f} | {r['prepare_s']:.2f} | {r['rtf']:.2f} | "
-              f"{r['us_per_vehicle_step']:.2f} | {r['us_per_vehicle_step'] / base:.3f} |")
+              f"{r['rtf_cpu']:.2f} | "
+              f"{r['us_per_vehicle_step']:.2f} | {r['us_per_vehicle_step'] / base:.3f} |"
+              + (f" {r['rtf_threads']:.2f} |" if extra else ""))
     if host_rows:
         print()
         print("Through agent hosts over Zenoh (uucv run --processes P, loopback):")
@@ -268,6 +295,8 @@ if __name__ == "__main__":
     parser.add_argument("--profile", action="store_true", help="profile the largest size")
     parser.add_argument("--hosts", default="", metavar="P[,P...]",
                         help="also run each size through uucv run --processes P")
+    parser.add_argument("--threads", type=int, default=1, metavar="T",
+                        help="also step in-process over T blocks of vehicles in threads")
     parser.add_argument("--per-vehicle", default="", metavar="N[,N...]",
                         help="also run N vehicles as N processes (lock-step, PSS)")
     args = parser.parse_args()
@@ -282,4 +311,4 @@ if __name__ == "__main__":
         per_vehicle = [int(s) for s in args.per_vehicle.split(",") if s.strip()]
     except ValueError:
         parser.error("--hosts, --per-vehicle: expected comma-separated integers")
-    main(sizes, args.sim_s, args.profile, hosts, per_vehicle)
+    main(sizes, args.sim_s, args.profile, hosts, per_vehicle, args.threads)

@@ -72,3 +72,33 @@ def test_vehicles_to_watch_matches_walking_every_chain():
         ids = np.sort(rng.choice(n, size=int(rng.integers(1, n + 1)), replace=False))
         got = vehicles_to_watch(leaders, int(order[0]), ids).tolist()
         assert got == _watch_brute_force(leaders, int(order[0]), ids.tolist())
+
+
+def test_threaded_control_period_has_the_bits_of_one_call():
+    from concurrent.futures import ThreadPoolExecutor
+
+    from agents import hosting
+    from agents.vehicle_step import control_period
+    from uucv import sim
+    from uucv_common.mission import load_mission
+
+    mission = load_mission("missions/nine_abreast.yaml").with_overrides(duration_s=2.0)
+    ctx = sim.prepare(mission)
+    state, _ = sim.guidance_instant(sim.initial_state(ctx), ctx)
+    plan = ctx.plan
+    root = ctx.links.root
+    saved = hosting.MIN_ROWS_PER_THREAD
+    hosting.MIN_ROWS_PER_THREAD = 1  # nine rows: let every block have its own thread
+    try:
+        with ThreadPoolExecutor(3) as pool:
+            got_rows, got = hosting.threaded_control_period(state.rows, 0, 100, root, plan,
+                                                            ctx.vehicle, pool, 3)
+    finally:
+        hosting.MIN_ROWS_PER_THREAD = saved
+    want_rows, want = control_period(state.rows, 0, 100, root, plan, ctx.vehicle)
+    for name in ("ids", "dynamics", "controller", "memory"):
+        assert np.array_equal(getattr(got_rows, name), getattr(want_rows, name))
+    for name in ("steps", "states", "heading", "speed", "mode", "root_yaw"):
+        assert getattr(got, name).tobytes() == getattr(want, name).tobytes(), name
+    assert got.edges == want.edges
+    assert want.root_yaw.size == 100

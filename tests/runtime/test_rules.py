@@ -33,7 +33,9 @@ def _mission_copy(tmp_path: Path, extra: str = "", rules: str | None = None) -> 
     return path
 
 
-def test_a_vehicle_may_have_its_own_rules(tmp_path, uucv):
+@pytest.mark.parametrize("processes", [(), ("--processes", "2")])
+def test_a_vehicle_may_have_its_own_rules(tmp_path, uucv, processes):
+    """Also with agent hosts: vehicle 3 shares a host {3, 4} with a vehicle of other rules."""
     cautious = ROOT / "missions" / "rules" / "cautious.fz"
     mission = _mission_copy(tmp_path, f"vehicles:\n  3:\n    rules: {cautious}\n")
     m = load_mission(mission)
@@ -41,8 +43,9 @@ def test_a_vehicle_may_have_its_own_rules(tmp_path, uucv):
     sim = uucv("sim", str(mission), "--out", str(tmp_path / "sim"), "--duration", "6",
                "--quiet", "--no-figures")
     run = uucv("run", str(mission), "--out", str(tmp_path / "run"), "--duration", "6",
-               "--no-figures")
+               "--no-figures", *processes)
     assert sim.returncode == 0 and run.returncode == 0, run.stderr
+    assert ("agents 3-4 (pid" in run.stderr) == bool(processes)
     ours = (tmp_path / "run" / "trajectories.csv").read_bytes()
     assert ours == (tmp_path / "sim" / "trajectories.csv").read_bytes()
     plain = uucv("sim", str(PAPER.relative_to(ROOT)), "--out", str(tmp_path / "plain"),

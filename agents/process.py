@@ -67,7 +67,8 @@ STOPPED_FT_S = 0.02
 #: How long a lost world or board's last messages are still waited for, s.
 LOSS_GRACE_S = 0.3
 #: Up to this many other vehicles' state keys are subscribed one by one; beyond, one
-#: wildcard subscriber whose callback ignores the vehicles not watched.
+#: wildcard subscriber whose callback ignores the vehicles not watched.  Hosts of up to this
+#: many vehicles also declare a publisher per vehicle.
 KEYED_SUBSCRIPTIONS = 64
 
 
@@ -140,9 +141,13 @@ class Agent:
                 self._declared.append(s.declare_subscriber(k.state(int(v)), self._on_state))
         else:
             self._declared.append(s.declare_subscriber(k.state("*"), self._on_state))
-        self.publishers = {int(v): bus.publisher(s, k.state(int(v))) for v in self.ids}
-        self.event_publishers = {int(v): bus.publisher(s, k.event(int(v))) for v in self.ids}
-        self._declared += [*self.publishers.values(), *self.event_publishers.values()]
+        # A declared publisher per vehicle costs about 1 ms to declare (10 s for a host of
+        # 10,000), and saves about 1.5 us per message: big hosts put through the session.
+        if self.ids.size <= KEYED_SUBSCRIPTIONS:
+            self.publishers = {int(v): bus.publisher(s, k.state(int(v))) for v in self.ids}
+            self._declared += list(self.publishers.values())
+        else:
+            self.publishers = {int(v): bus.SessionPut(s, k.state(int(v))) for v in self.ids}
 
     def _window(self) -> tuple[int, int]:
         return self.k, self.k + self.plan.steps_per_guidance
@@ -321,8 +326,9 @@ class Agent:
             kind, text = event
             for v in [v for v, p in self.rule_paths.items() if p == path and v in self.tokens]:
                 self.log(f"vehicle {v}: {text}")
-                msg = W.EventMsg(v, self.k, kind, text)
-                self.event_publishers[v].put(W.encode_event(self.spec.key, msg))
+                msg = W.EventMsg(v, self.k, kind, text)  # rare: no declared publisher
+                bus.SessionPut(self.session, self.keys.event(v)).put(
+                    W.encode_event(self.spec.key, msg))
 
     def _boss_lost(self) -> bool:
         """The world or the board is gone (and was gone for a moment: what they sent just

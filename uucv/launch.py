@@ -61,11 +61,18 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
+def start_timeout(opts: LaunchOptions) -> float:
+    """How long the processes wait for each other at start-up, s: 60 s, plus 10 ms per
+    vehicle (a host of 10,000 declares 10,000 liveliness tokens, about 1 ms each)."""
+    return 60.0 + 0.01 * opts.n_vehicles
+
+
 def commands(opts: LaunchOptions, run: str, port: int) -> dict[str, list[str]]:
     """The command line of every process, by name."""
     endpoint = f"tcp/127.0.0.1:{port}"
     base = [sys.executable, "-m", "uucv"]
-    common = [str(opts.mission), "--run", run, "--step-timeout", f"{opts.step_timeout:g}"]
+    common = [str(opts.mission), "--run", run, "--step-timeout", f"{opts.step_timeout:g}",
+              "--start-timeout", f"{start_timeout(opts):g}"]
     if opts.seed is not None:
         common += ["--seed", str(opts.seed)]
     if opts.duration is not None:

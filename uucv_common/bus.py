@@ -148,6 +148,26 @@ def publisher(session: Any, key: str) -> Any:
                                      reliability=zenoh.Reliability.RELIABLE)
 
 
+#: :meth:`Mailbox.wait` polls every :data:`_POLL_S` s while more keys than this are missing.
+_POLL_ABOVE = 64
+_POLL_S = 0.002
+
+
+@dataclass(frozen=True)
+class SessionPut:
+    """A key's puts through the session, with the lock-step publishers' congestion control
+    (blocking; reliable, zenoh's default for puts): no declaration (cheap for thousands of
+    keys), the same delivery."""
+
+    session: Any
+    key: str
+
+    def put(self, payload: bytes) -> None:
+        import zenoh
+
+        self.session.put(self.key, payload, congestion_control=zenoh.CongestionControl.BLOCK)
+
+
 @dataclass
 class Mailbox:
     """Validated messages by (kind, sender, step), filled from callbacks; waits with timeouts."""
@@ -180,15 +200,25 @@ class Mailbox:
              interrupt: Callable[[], bool] | None = None) -> dict[tuple, Any] | None:
         """The messages at ``keys`` once all have arrived; None on timeout or ``interrupt()``."""
         deadline = time.monotonic() + timeout
+        missing = list(keys)
         with self.cond:
             while True:
-                missing = [k for k in keys if k not in self.items]
+                missing = [k for k in missing if k not in self.items]  # only shrinks
                 if not missing:
                     return {k: self.items[k] for k in keys}
                 left = deadline - time.monotonic()
                 if left <= 0 or (interrupt is not None and interrupt()):
                     return None
-                self.cond.wait(min(left, 0.05))
+                if len(missing) > _POLL_ABOVE:
+                    # Many keys (an agent host's or the world's 10,000 vehicles): look again
+                    # every few ms rather than on every arrival (which costs N^2 per instant).
+                    self.cond.release()
+                    try:
+                        time.sleep(min(left, _POLL_S))
+                    finally:
+                        self.cond.acquire()
+                else:
+                    self.cond.wait(min(left, 0.05))
 
     def missing(self, keys: list[tuple[str, int, int]]) -> list[tuple[str, int, int]]:
         with self.cond:

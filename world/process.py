@@ -152,23 +152,21 @@ class World:
 
     # --- the run ----------------------------------------------------------------------------
 
-    def _everyone_joined(self) -> bool:
-        names = ["board"] + [f"vehicle/{v}" for v in range(self.plan.n_vehicles)]
-        return all(self.peers.alive(n) for n in names)
-
     def _wait_for_everyone(self) -> bool:
+        """Wait for the board's and every vehicle's token (checking only those still
+        missing, every 20 ms: 10,000 tokens arrive in a burst from an agent host)."""
         deadline = time.monotonic() + self.spec.timeouts.start
-        while not self._everyone_joined():
+        missing = ["board"] + [f"vehicle/{v}" for v in range(self.plan.n_vehicles)]
+        while True:
+            missing = [n for n in missing if not self.peers.alive(n)]
+            if not missing:
+                return True
             if time.monotonic() > deadline:
-                missing = [n for n in ["board"] + [f"vehicle/{v}" for v in
-                                                   range(self.plan.n_vehicles)]
-                           if not self.peers.alive(n)]
-                self.log(f"world: not joined after {self.spec.timeouts.start:g} s: "
-                         + ", ".join(missing))
+                shown = ", ".join(missing[:20]) + (f" and {len(missing) - 20} more"
+                                                   if len(missing) > 20 else "")
+                self.log(f"world: not joined after {self.spec.timeouts.start:g} s: {shown}")
                 return False
-            with self.mailbox.cond:
-                self.mailbox.cond.wait(0.05)
-        return True
+            time.sleep(0.02)
 
     def run(self, progress: Callable[[int, int], None] | None) -> str:
         """Drive the clock to the end; returns "done", "interrupted" or "incomplete"."""

@@ -63,8 +63,10 @@ def free_port() -> int:
 
 def start_timeout(opts: LaunchOptions) -> float:
     """How long the processes wait for each other at start-up, s: 60 s, plus 10 ms per
-    vehicle (a host of 10,000 declares 10,000 liveliness tokens, about 1 ms each)."""
-    return 60.0 + 0.01 * opts.n_vehicles
+    vehicle (a host of 10,000 declares 10,000 liveliness tokens, about 1 ms each) and 0.5 s
+    per agent process (each loads its controller and rules, ~0.5 s of CPU, all at once)."""
+    processes = opts.processes or opts.n_vehicles
+    return 60.0 + 0.01 * opts.n_vehicles + 0.5 * processes
 
 
 def commands(opts: LaunchOptions, run: str, port: int) -> dict[str, list[str]]:

@@ -211,7 +211,8 @@ class Agent:
         """One :class:`RulesWatch` per rule file of the hosted vehicles."""
         m = self.spec.mission
         self.rule_paths = {int(v): rules_path(m, int(v)) for v in self.ids}
-        self.rules = {p: RulesWatch(m, p, watching=self.watch_rules)
+        self.rules = {p: RulesWatch(m, p, watching=self.watch_rules,
+                                    field=_rules_field(m, p, self.rule_paths))
                       for p in dict.fromkeys(self.rule_paths.values())}
         systems = {p: w.system for p, w in self.rules.items()}  # one bound method per file
         if len(systems) == 1:
@@ -364,6 +365,12 @@ class Agent:
             entity.undeclare()
         self.tokens.clear()
         self.peers.undeclare()
+
+
+def _rules_field(mission, path: Path, paths: dict[int, Path]) -> str:
+    """The mission field that names rule file ``path`` (for its error messages)."""
+    own = [v for v, p in paths.items() if p == path and v in mission.vehicle_rules]
+    return f"vehicles.{own[0]}.rules" if own else "formation.rules"
 
 
 def _vehicle_of(text: str) -> int:

@@ -180,8 +180,7 @@ def _loop(ctx: SimContext, record: RunRecord, progress: Progress | None) -> bool
             sim = new
             record.steps_done = sim.k
     except KeyboardInterrupt:
-        if not record.rows:
-            raise
+        # The state reached, with the commands in force (before the guidance of that instant).
         record.add_row(sim.k, sim.rows.ids, *final_row(sim.rows, sim.k, ctx.links.root, ctx.plan))
         record.event(record.steps_done * ctx.dt, "interrupted")
         return True

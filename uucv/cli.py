@@ -17,11 +17,11 @@ from collections.abc import Sequence
 
 from agents import tune_cli
 from fuzzylang import cli as fuzzy_cli
-from uucv import runtime_cli, sim_cli
+from uucv import runtime_cli, sim_cli, sweep_cli
 from uucv_common.errors import UucvError
 
 #: Modules that contribute sub-commands, in the order of ``uucv --help``.
-COMMAND_MODULES = (fuzzy_cli, tune_cli, sim_cli, runtime_cli)
+COMMAND_MODULES = (fuzzy_cli, tune_cli, sim_cli, sweep_cli, runtime_cli)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -93,11 +93,33 @@ class Topology:
     leaders: np.ndarray
     side: np.ndarray
     target_offset_ft: np.ndarray
+    #: int[N], each vehicle's group (None: one group, every vehicle in group 0).
+    group: np.ndarray | None = None
+    #: int[G], each group's leader, in group order (None: the one ``leader``).
+    roots: np.ndarray | None = None
 
     @property
     def followers(self) -> np.ndarray:
-        """int[F], indices of every vehicle except the group leader."""
+        """int[F], indices of every vehicle except the group leaders."""
         return np.flatnonzero(self.leaders >= 0)
+
+    @property
+    def group_of(self) -> np.ndarray:
+        """int[N], each vehicle's group index (all 0 for one group)."""
+        if self.group is None:
+            return np.zeros(self.leaders.size, dtype=np.int64)
+        return self.group
+
+    @property
+    def group_roots(self) -> np.ndarray:
+        """int[G], the leader of each group."""
+        if self.roots is None:
+            return np.array([self.leader], dtype=np.int64)
+        return self.roots
+
+    @property
+    def n_groups(self) -> int:
+        return int(self.group_roots.size)
 
 
 def leader_heading(t: np.ndarray | float, coefficients: np.ndarray) -> np.ndarray:
@@ -132,24 +154,56 @@ def build_topology(
     roots = np.flatnonzero(leaders < 0)
     if roots.size != 1:
         raise ValueError(f"exactly one vehicle must have leader -1, found {roots.size}")
-    depth_order = _depth_order(leaders)
-    side = np.zeros(leaders.shape, dtype=float)
-    offset = np.zeros(leaders.shape, dtype=float)
-    for k in depth_order[1:]:
-        dy = y0[k] - y0[leaders[k]]
-        if dy == 0.0:
-            raise ValueError(f"vehicle {k} starts at the same Y as its leader {leaders[k]}")
-        side[k] = np.sign(dy)
-        offset[k] = offset[leaders[k]] + side[k] * desired_spacing_ft
+    side, offset, _ = _sides_and_offsets(leaders, y0, desired_spacing_ft, _depth_order(leaders))
     return Topology(int(roots[0]), leaders, side, offset)
 
 
-def _depth_order(leaders: np.ndarray) -> list[int]:
+def build_forest(leaders: np.ndarray, y0: np.ndarray, desired_spacing_ft: float) -> Topology:
+    """A :class:`Topology` of several groups: every vehicle with leader -1 leads a tree.
+
+    Groups are numbered in the order of their leaders' indices; each vehicle's target offset
+    is measured from its own group leader.  With one root it equals :func:`build_topology`.
+    Linear in the number of vehicles.  ``ValueError`` on a cycle or a bad leader index.
+    """
+    leaders = np.asarray(leaders, dtype=np.int64)
+    y0 = np.asarray(y0, dtype=float)
+    roots = np.flatnonzero(leaders < 0)
+    if roots.size == 0:
+        raise ValueError("no vehicle has leader -1 (a group leader)")
+    order = _depth_order(leaders, forest=True)
+    side, offset, group = _sides_and_offsets(leaders, y0, desired_spacing_ft, order)
+    if roots.size == 1:
+        return Topology(int(roots[0]), leaders, side, offset)
+    return Topology(int(roots[0]), leaders, side, offset, group, roots)
+
+
+def _sides_and_offsets(leaders, y0, desired_spacing_ft, order):
+    """(side float[N], target offset float[N] ft, group int[N]) along a depth order."""
+    side = np.zeros(leaders.shape, dtype=float)
+    offset = np.zeros(leaders.shape, dtype=float)
+    group = np.zeros(leaders.shape, dtype=np.int64)
+    group[leaders < 0] = np.arange(int(np.count_nonzero(leaders < 0)))
+    lead = leaders.tolist()
+    for k in order:
+        parent = lead[k]
+        if parent < 0:
+            continue
+        dy = y0[k] - y0[parent]
+        if dy == 0.0:
+            raise ValueError(f"vehicle {k} starts at the same Y as its leader {parent}")
+        side[k] = np.sign(dy)
+        offset[k] = offset[parent] + side[k] * desired_spacing_ft
+        group[k] = group[parent]
+    return side, offset, group
+
+
+def _depth_order(leaders: np.ndarray, *, forest: bool = False) -> list[int]:
     """Vehicle indices, group leader first, each after its own leader (``ValueError`` on cycles).
 
     Breadth first: the vehicles one link from the group leader, then two links, ..., each
     level in index order.  Linear in the number of vehicles (a children list per vehicle,
-    then one pass per level and one bucketing pass).
+    then one pass per level and one bucketing pass).  With ``forest``, every vehicle with
+    leader -1 starts a tree (the group leaders first, in index order).
     """
     n = leaders.size
     lead = [int(v) for v in leaders.tolist()]
@@ -158,14 +212,15 @@ def _depth_order(leaders: np.ndarray) -> list[int]:
             raise ValueError(f"vehicle {k}: leader {leader} is not another vehicle")
     if -1 not in lead:
         raise ValueError("no vehicle has leader -1 (the group leader)")
-    root = lead.index(-1)
+    level = [k for k, leader in enumerate(lead) if leader < 0] if forest else [lead.index(-1)]
     children: list[list[int]] = [[] for _ in range(n)]
     for k, leader in enumerate(lead):
         if leader >= 0:
             children[leader].append(k)
     depth = [-1] * n
-    depth[root] = 0
-    level, levels = [root], 1
+    for root in level:
+        depth[root] = 0
+    levels = 1
     while level:
         level = [c for p in level for c in children[p]]
         for c in level:

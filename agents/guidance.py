@@ -37,7 +37,11 @@ class Plan:
         steps_per_guidance: control steps per guidance period.
         steps_per_output: control steps per recorded row.
         n_steps: control steps of the whole run.
-        topology: the mission's leader-follower topology (at the start positions).
+        topology: the mission's leader-follower topology (at the start positions; a forest
+            of ``G`` groups for a multi-group mission).
+        group_coefficients: each group's heading polynomial (empty: every group follows
+            ``heading_coefficients``); group g follows ``group_coefficients[g]``.
+        vehicle_width_ft: the vehicles' footprint width (two centres closer than this collide).
     """
 
     params: F.FormationParams
@@ -47,21 +51,50 @@ class Plan:
     steps_per_output: int
     n_steps: int
     topology: F.Topology
+    group_coefficients: tuple[tuple[float, ...], ...] = ()
+    vehicle_width_ft: float = 0.0
 
     @classmethod
     def from_mission(cls, mission) -> Plan:
         """The plan of a ``uucv_common.mission.Mission``."""
         return cls(mission.formation.params, tuple(mission.heading_coefficients), mission.dt_s,
                    mission.steps_per_guidance, mission.steps_per_output, mission.n_steps,
-                   mission.topology())
+                   mission.topology(), tuple(mission.group_plans()),
+                   float(mission.vehicle.width_ft))
 
     @property
     def n_vehicles(self) -> int:
         return int(self.topology.leaders.size)
 
+    @property
+    def n_groups(self) -> int:
+        return self.topology.n_groups
+
     def leader_command(self, k: int) -> float:
-        """The group leader's heading command at control step ``k``, rad."""
-        return float(F.leader_heading(k * self.dt, self.heading_coefficients))
+        """The (first) group leader's heading command at control step ``k``, rad."""
+        coefficients = self.group_coefficients[0] if self.group_coefficients else (
+            self.heading_coefficients)
+        return float(F.leader_heading(k * self.dt, coefficients))
+
+    def group_commands(self, k: int) -> np.ndarray:
+        """float[G], each group leader's heading command at control step ``k``, rad.
+
+        Each distinct polynomial is evaluated once, as :meth:`leader_command` does, so a
+        group's command has the same bits as the group's mission alone.
+        """
+        if not self.group_coefficients:
+            return np.full(self.n_groups, self.leader_command(k))
+        t = k * self.dt
+        values = {c: float(F.leader_heading(t, c)) for c in set(self.group_coefficients)}
+        return np.array([values[c] for c in self.group_coefficients])
+
+    def root_commands(self, roots: np.ndarray, k: int) -> np.ndarray:
+        """float[len(roots)], the heading command of each vehicle following a plan, rad
+        (a promoted vehicle follows its own group's plan)."""
+        roots = np.asarray(roots, dtype=np.int64)
+        if self.n_groups == 1:
+            return np.full(roots.size, self.leader_command(k))
+        return self.group_commands(k)[self.topology.group_of[roots]]
 
     def is_guidance_step(self, k: int) -> bool:
         return k % self.steps_per_guidance == 0
@@ -72,11 +105,12 @@ class Links:
     """The leader-follower links in force.
 
     Attributes:
-        root: the group leader (the vehicle that follows the plan).
-        leaders: int[N], each vehicle's leader; -1 for the root and for lost vehicles.
+        root: the (first) group leader (the vehicle that follows the plan).
+        leaders: int[N], each vehicle's leader; -1 for the roots and for lost vehicles.
         side: float[N], +1 on the +Y side of its leader, -1 on the -Y side, 0 for no leader.
         spacing_ft: float[N], the desired Y spacing from its leader, ft (0 for no leader).
         alive: bool[N], vehicles still in the formation.
+        roots: int[G], every group's vehicle that follows the plan (None: ``[root]``).
     """
 
     root: int
@@ -84,6 +118,12 @@ class Links:
     side: np.ndarray
     spacing_ft: np.ndarray
     alive: np.ndarray
+    roots: np.ndarray | None = None
+
+    @property
+    def all_roots(self) -> np.ndarray:
+        """int[G], the vehicle following each group's plan."""
+        return np.array([self.root], dtype=np.int64) if self.roots is None else self.roots
 
     @property
     def followers(self) -> np.ndarray:
@@ -170,5 +210,15 @@ def relink(topo: F.Topology, alive: np.ndarray, desired_spacing_ft: float) -> Li
 
 
 def mission_links(topo: F.Topology, desired_spacing_ft: float) -> Links:
-    """The links with every vehicle alive (the mission's own topology)."""
-    return relink(topo, np.ones(topo.leaders.size, dtype=bool), desired_spacing_ft)
+    """The links with every vehicle alive (the mission's own topology), in linear time.
+
+    Equal to ``relink`` with every vehicle alive (each follower follows its own leader, on
+    its own side, at the desired spacing); for several groups, every group's leader is a root.
+    """
+    leaders = topo.leaders.astype(np.int64, copy=True)
+    follows = leaders >= 0
+    side = np.where(follows, topo.side, 0.0)
+    spacing = np.where(follows, desired_spacing_ft, 0.0)
+    alive = np.ones(leaders.size, dtype=bool)
+    roots = None if topo.roots is None else topo.roots.copy()
+    return Links(int(topo.leader), leaders, side, spacing, alive, roots)

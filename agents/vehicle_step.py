@@ -139,15 +139,18 @@ def guidance_update(rows: VehicleRows, leader_nav: np.ndarray, links: Links,
     """
     memory = rows.memory.copy()
     ids = rows.ids
-    if command.mode == MODE_CENTRALIZED:
-        memory[:, MODE] = MODE_CENTRALIZED
-        memory[:, HEADING_CMD] = command.heading[ids]
-        memory[:, SPEED_CMD] = command.speed[ids]
-        memory[:, DY_PREV] = command.dy[ids]
+    vehicle_mode = command.vehicle_modes(plan.topology.group_of[ids])
+    memory[:, MODE] = vehicle_mode
+    central = vehicle_mode == MODE_CENTRALIZED
+    if central.any():
+        c = np.flatnonzero(central)
+        memory[c, HEADING_CMD] = command.heading[ids[c]]
+        memory[c, SPEED_CMD] = command.speed[ids[c]]
+        memory[c, DY_PREV] = command.dy[ids[c]]
+    if central.all():
         return memory
-    memory[:, MODE] = MODE_DECENTRALIZED
-    is_root = ids == links.root
-    follows = links.leaders[ids] >= 0
+    is_root = np.isin(ids, links.all_roots) & ~central
+    follows = (links.leaders[ids] >= 0) & ~central
     if follows.any():
         f = np.flatnonzero(follows)
         fid = ids[f]
@@ -155,7 +158,7 @@ def guidance_update(rows: VehicleRows, leader_nav: np.ndarray, links: Links,
             rows.nav()[f], leader_nav[f], links.side[fid], links.spacing_ft[fid],
             memory[f, DY_PREV], _system_for(heading_system, fid), plan.params)
         memory[f, HEADING_CMD], memory[f, SPEED_CMD], memory[f, DY_PREV] = heading, speed, dy
-    memory[is_root, HEADING_CMD] = plan.leader_command(k)
+    memory[is_root, HEADING_CMD] = plan.root_commands(ids[is_root], k)
     memory[is_root, SPEED_CMD] = plan.params.v_nom
     return memory
 
@@ -178,23 +181,32 @@ def decentralized_commands(own_nav, leader_nav, side, spacing_ft, dy_prev,
     return heading, speed, dy
 
 
-def commands_at(rows: VehicleRows, k: int, root: int, plan: Plan) -> tuple[np.ndarray, ...]:
-    """(heading rad, speed ft/s) in force during control step ``k``, float[N] each."""
+def commands_at(rows: VehicleRows, k: int, root, plan: Plan) -> tuple[np.ndarray, ...]:
+    """(heading rad, speed ft/s) in force during control step ``k``, float[N] each.
+
+    ``root``: the mission id of the vehicle following the plan, or int[G] of them (one per
+    group); each follows its own group's heading polynomial.
+    """
     heading = rows.memory[:, HEADING_CMD].copy()
-    heading[rows.ids == root] = plan.leader_command(k)
+    is_root = np.isin(rows.ids, root)
+    if is_root.any():
+        heading[is_root] = plan.root_commands(rows.ids[is_root], k)
     return heading, np.ascontiguousarray(rows.memory[:, SPEED_CMD])
 
 
-def control_period(rows: VehicleRows, k0: int, n_steps: int, root: int, plan: Plan,
-                   config: VehicleConfig) -> tuple[VehicleRows, Trace]:
+def control_period(rows: VehicleRows, k0: int, n_steps: int, root, plan: Plan,
+                   config: VehicleConfig, *, sample_yaw=None) -> tuple[VehicleRows, Trace]:
     """Step the rows' controllers and dynamics ``n_steps`` control steps from step ``k0``.
 
-    ``root`` is the group leader's mission id: its heading command is the plan's polynomial
-    at every step.  Returns the rows at step ``k0 + n_steps`` and the period's :class:`Trace`.
+    ``root`` is the group leader's mission id (or int[G], every group's): its heading
+    command is its plan's polynomial at every step.  The trace's ``root_yaw`` samples the
+    first root among the rows, or with ``sample_yaw`` (row indices, int[K]) those rows:
+    float[P, K].  Returns the rows at step ``k0 + n_steps`` and the period's :class:`Trace`.
     """
     dyn, cst = rows.dynamics, rows.controller
     out_steps, out_states, out_heading, out_speed = [], [], [], []
-    root_row = np.flatnonzero(rows.ids == root)
+    root_row = np.flatnonzero(np.isin(rows.ids, root))[:1] if sample_yaw is None else (
+        np.asarray(sample_yaw, dtype=np.intp))
     root_yaw = []
     edges: list[tuple[int, int]] = []
     dt = plan.dt
@@ -202,7 +214,8 @@ def control_period(rows: VehicleRows, k0: int, n_steps: int, root: int, plan: Pl
         current = VehicleRows(rows.ids, dyn, cst, rows.memory)
         heading, speed = commands_at(current, k, root, plan)
         if root_row.size:
-            root_yaw.append(dyn[root_row[0], S.YAW])
+            root_yaw.append(dyn[root_row[0], S.YAW] if sample_yaw is None else
+                            dyn[root_row, S.YAW])
         if k % plan.steps_per_output == 0:
             out_steps.append(k)
             out_states.append(dyn)
@@ -222,7 +235,7 @@ def control_period(rows: VehicleRows, k0: int, n_steps: int, root: int, plan: Pl
     return VehicleRows(rows.ids, dyn, cst, rows.memory), trace
 
 
-def final_row(rows: VehicleRows, k: int, root: int, plan: Plan) -> tuple[np.ndarray, ...]:
+def final_row(rows: VehicleRows, k: int, root, plan: Plan) -> tuple[np.ndarray, ...]:
     """(state float[N, W], heading float[N], speed float[N], mode int8[N]) recorded at the
     end of a run, step ``k``: the state reached and the commands in force."""
     heading, speed = commands_at(rows, k, root, plan)

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from agents.board_step import BoardCommand, board_step
+from agents.board_step import BoardCommand, board_step, initial_modes
 from agents.guidance import MODE_DECENTRALIZED, Links, Plan, mission_links
 from agents.setup import (  # noqa: F401 (load_heading_system re-exported)
     controller_config,
@@ -74,7 +74,7 @@ class SimState:
 
     k: int
     rows: VehicleRows
-    board_mode: int
+    board_mode: int | np.ndarray  # one mode, or int8[G] (each group's) for several groups
 
     @property
     def vehicles(self) -> np.ndarray:
@@ -115,7 +115,7 @@ def initial_state(ctx: SimContext) -> SimState:
     """Every vehicle at rest at its start position, the formation centralized."""
     ids = np.arange(ctx.plan.n_vehicles)
     return SimState(0, initial_rows(ctx.mission, ids, ctx.fields, ctx.vehicle.controller),
-                    MODE_CENTRALIZED)
+                    initial_modes(ctx.plan))
 
 
 def guidance_instant(sim: SimState, ctx: SimContext) -> tuple[SimState, BoardCommand]:
@@ -128,7 +128,12 @@ def guidance_instant(sim: SimState, ctx: SimContext) -> tuple[SimState, BoardCom
                              ctx.vehicle.heading_system)
     r = sim.rows
     return SimState(sim.k, VehicleRows(r.ids, r.dynamics, r.controller, memory),
-                    command.mode), command
+                    board_modes(command)), command
+
+
+def board_modes(command: BoardCommand) -> int | np.ndarray:
+    """The board's mode after an instant: one int, or each group's (int8[G])."""
+    return command.mode if command.modes is None else command.modes
 
 
 def sim_period(sim: SimState, ctx: SimContext):
@@ -138,7 +143,8 @@ def sim_period(sim: SimState, ctx: SimContext):
     """
     sim, command = guidance_instant(sim, ctx)
     n_steps = min(ctx.plan.steps_per_guidance, ctx.plan.n_steps - sim.k)
-    rows, trace = control_period(sim.rows, sim.k, n_steps, ctx.links.root, ctx.plan, ctx.vehicle)
+    rows, trace = control_period(sim.rows, sim.k, n_steps, ctx.links.all_roots, ctx.plan,
+                                 ctx.vehicle)
     return SimState(sim.k + n_steps, rows, sim.board_mode), trace, command
 
 
@@ -157,10 +163,19 @@ def run(mission: Mission, *, progress: Progress | None = None,
                          run_info=run_info(mission), interrupted=interrupted)
 
 
-def record_period(record: RunRecord, before_mode: int, command: BoardCommand, k0: int,
+def record_period(record: RunRecord, before_mode, command: BoardCommand, k0: int,
                   trace, ids) -> None:
-    """Add one period to the record: the switch (if decided at k0), rows, yaw, arrivals."""
-    if command.mode != before_mode and command.mode == MODE_DECENTRALIZED:
+    """Add one period to the record: the switch (if decided at k0), rows, yaw, arrivals.
+
+    Several groups: one ``mode_switch`` event per group that switched, with its ``group``.
+    """
+    if command.modes is not None:
+        switched = np.flatnonzero((command.modes != np.asarray(before_mode))
+                                  & (command.modes == MODE_DECENTRALIZED))
+        for g in switched:
+            record.event(k0 * record.plan.dt, "mode_switch", group=int(g),
+                         **{"from": "centralized", "to": "decentralized"})
+    elif command.mode != before_mode and command.mode == MODE_DECENTRALIZED:
         record.event(k0 * record.plan.dt, "mode_switch",
                      **{"from": "centralized", "to": "decentralized"})
     record.add_trace(ids, trace, k0)
@@ -182,10 +197,10 @@ def _loop(ctx: SimContext, record: RunRecord, progress: Progress | None) -> bool
     except KeyboardInterrupt:
         if not record.rows:
             raise
-        record.add_row(sim.k, sim.rows.ids, *final_row(sim.rows, sim.k, ctx.links.root, ctx.plan))
+        record.add_row(sim.k, sim.rows.ids, *final_row(sim.rows, sim.k, ctx.links.all_roots, ctx.plan))
         record.event(record.steps_done * ctx.dt, "interrupted")
         return True
-    record.add_row(total, sim.rows.ids, *final_row(sim.rows, total, ctx.links.root, ctx.plan))
+    record.add_row(total, sim.rows.ids, *final_row(sim.rows, total, ctx.links.all_roots, ctx.plan))
     if progress is not None:
         progress(total, total)
     return False

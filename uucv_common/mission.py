@@ -19,10 +19,10 @@ from typing import Any
 
 import numpy as np
 
-from agents.formation import FormationParams, build_topology, chain_leaders
+from agents.formation import FormationParams, build_forest, build_topology, chain_leaders
 from uucv_common import limits
 from uucv_common.errors import UucvError
-from uucv_common.section import MissionError, Section, describe
+from uucv_common.section import MISSING, MissionError, Section, describe
 from uucv_common.strict_yaml import YamlError, load_yaml
 from world.vehicle import VehicleParams
 
@@ -59,6 +59,26 @@ class FormationConfig:
 
 
 @dataclass(frozen=True)
+class GroupsConfig:
+    """Several leader-follower groups (``formation.groups:``), each a copy of the formation.
+
+    Group g's leader starts at ``(start.x_ft + (g // across) pitch_x_ft,
+    start.y_ft + (g % across) pitch_y_ft)``; its vehicles are ``g * count .. g * count +
+    count - 1`` (by increasing start Y within the group).  Group g follows heading
+    polynomial ``heading_coefficients[g % len]`` (empty: the mission's ``leader_heading``).
+    """
+
+    count: int
+    across: int
+    pitch_x_ft: float
+    pitch_y_ft: float
+    heading_coefficients: tuple[tuple[float, ...], ...] = ()
+
+
+ONE_GROUP = GroupsConfig(1, 1, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
 class Mission:
     """One validated mission.  Times in s, lengths in ft, angles in rad.
 
@@ -80,6 +100,25 @@ class Mission:
     heading_coefficients: tuple[float, ...]
     #: Vehicles with their own heading rule file (``vehicles: {3: {rules: ...}}``).
     vehicle_rules: Mapping[int, Path] = dataclasses.field(default_factory=dict)
+    #: The formation's groups (one by default).
+    groups: GroupsConfig = ONE_GROUP
+
+    @property
+    def n_groups(self) -> int:
+        return self.groups.count
+
+    @property
+    def n_vehicles(self) -> int:
+        """Vehicles of the mission: ``formation.count`` per group, times the groups."""
+        return self.formation.count * self.groups.count
+
+    def group_plans(self) -> list[tuple[float, ...]]:
+        """Each group's heading polynomial (empty for one group following the mission's)."""
+        g = self.groups
+        if g.count == 1 and not g.heading_coefficients:
+            return []
+        own = g.heading_coefficients or (tuple(self.heading_coefficients),)
+        return [tuple(own[i % len(own)]) for i in range(g.count)]
 
     @property
     def n_steps(self) -> int:
@@ -97,17 +136,30 @@ class Mission:
         return int(round(self.output_period_s / self.dt_s))
 
     def start_positions(self) -> tuple[np.ndarray, np.ndarray]:
-        """Start (X, Y) of every vehicle: abreast along Y, the leader at ``start.y_ft``, ft."""
-        f = self.formation
+        """Start (X, Y) of every vehicle: abreast along Y, the leader at ``start.y_ft``, ft
+        (several groups: each group so, at its place in the grid of groups)."""
+        f, g = self.formation, self.groups
         k = np.arange(f.count, dtype=float)
         x = np.full(f.count, f.start_x_ft)
-        return x, f.start_y_ft + f.initial_spacing_ft * (k - f.leader)
+        y = f.start_y_ft + f.initial_spacing_ft * (k - f.leader)
+        if g.count == 1:
+            return x, y
+        group = np.arange(g.count)
+        gx = (group // g.across) * g.pitch_x_ft
+        gy = (group % g.across) * g.pitch_y_ft
+        return (x[None, :] + gx[:, None]).ravel(), (y[None, :] + gy[:, None]).ravel()
 
     def topology(self):
-        """The :class:`agents.formation.Topology` of the formation at its start positions."""
+        """The :class:`agents.formation.Topology` of the formation at its start positions
+        (a forest of groups for a multi-group mission)."""
         _, y0 = self.start_positions()
-        f = self.formation
-        return build_topology(np.array(f.leaders), y0, f.params.desired_spacing_ft)
+        f, g = self.formation, self.groups
+        if g.count == 1:
+            return build_topology(np.array(f.leaders), y0, f.params.desired_spacing_ft)
+        one = np.array(f.leaders, dtype=np.int64)
+        offsets = (np.arange(g.count, dtype=np.int64) * f.count)[:, None]
+        leaders = np.where(one[None, :] < 0, -1, one[None, :] + offsets).ravel()
+        return build_forest(leaders, y0, f.params.desired_spacing_ft)
 
     def with_overrides(self, *, seed: int | None = None, duration_s: float | None = None
                        ) -> Mission:
@@ -125,7 +177,7 @@ class Mission:
             if duration_s < m.dt_s:
                 raise MissionError(f"--duration: {duration_s:g} s is shorter than dt {m.dt_s:g} s")
             problem = limits.steps_problem("--duration", duration_s, m.dt_s) or (
-                limits.record_problem(count=m.formation.count, duration_s=duration_s,
+                limits.record_problem(count=m.n_vehicles, duration_s=duration_s,
                                       dt_s=m.dt_s, output_period_s=m.output_period_s))
             if problem:
                 raise MissionError(f"{m.path}: --duration: {problem}")
@@ -180,11 +232,12 @@ def parse_mission(data: Any, path: Path) -> Mission:
     limits.check_steps(top, "duration_s", duration, dt)
     field = _read_field(top.section("field"), seed)
     vehicle = _read_vehicle(top.section("vehicle"), field)
-    formation = _read_formation(top.section("formation"), base, dt, field, vehicle)
+    formation, groups = _read_formation(top.section("formation"), base, dt, field, vehicle)
+    n_vehicles = formation.count * groups.count
     output_period = top.number("output_period_s", formation.params.guidance_period_s,
                                lo=0.0, lo_open=True)
     _check_multiple(top, "output_period_s", output_period, dt)
-    problem = limits.record_problem(count=formation.count, duration_s=duration, dt_s=dt,
+    problem = limits.record_problem(count=n_vehicles, duration_s=duration, dt_s=dt,
                                     output_period_s=output_period)
     if problem:
         top.fail("output_period_s", problem)
@@ -196,10 +249,10 @@ def parse_mission(data: Any, path: Path) -> Mission:
     coefficients = heading.numbers("coefficients_rad")
     heading.done()
     name = top.string("name", path.stem)
-    vehicle_rules = _read_vehicles(top, base, formation.count)
+    vehicle_rules = _read_vehicles(top, base, n_vehicles)
     top.done()
     return Mission(path, name, seed, duration, dt, output_period, field, vehicle, gains, annfl,
-                   formation, coefficients, vehicle_rules)
+                   formation, coefficients, vehicle_rules, groups)
 
 
 def _read_vehicles(top: Section, base: Path, count: int) -> dict[int, Path]:
@@ -282,7 +335,7 @@ def _check_derived_finite(sec: Section, vehicle: VehicleParams) -> None:
 
 
 def _read_formation(sec: Section, base: Path, dt: float, field: FieldConfig,
-                    vehicle: VehicleParams) -> FormationConfig:
+                    vehicle: VehicleParams) -> tuple[FormationConfig, GroupsConfig]:
     count = sec.integer("count", lo=1, hi=limits.MAX_VEHICLES)
     leader = sec.integer("leader", (count - 1) // 2, lo=0, hi=count - 1)
     leaders = _read_topology(sec, count, leader)
@@ -295,7 +348,8 @@ def _read_formation(sec: Section, base: Path, dt: float, field: FieldConfig,
     x0 = start.number("x_ft", 50.0)
     y0 = start.number("y_ft", field.size_ft[1] / 2)
     heading0 = start.number("heading_rad", 0.0, lo=-math.pi, hi=math.pi)
-    _check_inside(start, field, x0, y0, initial, count, leader)
+    groups = _read_groups(sec, count, initial, vehicle)
+    _check_inside(start, field, x0, y0, initial, count, leader, groups)
     start.done()
     v_nom = sec.number("v_nom_ft_s", lo=0.0, lo_open=True)
     v_max = sec.number("v_max_ft_s", lo=v_nom)
@@ -312,7 +366,40 @@ def _read_formation(sec: Section, base: Path, dt: float, field: FieldConfig,
     trim.done()
     sec.done()
     params = FormationParams(desired, v_nom, v_max, v_min, period, dy_scale, trim_on, trim_gain)
-    return FormationConfig(count, leader, leaders, initial, x0, y0, heading0, rules, params)
+    return FormationConfig(count, leader, leaders, initial, x0, y0, heading0, rules,
+                           params), groups
+
+
+def _read_groups(sec: Section, count: int, initial: float, vehicle: VehicleParams
+                 ) -> GroupsConfig:
+    """``formation.groups``: how many copies of the formation, and where (a grid)."""
+    if sec.raw("groups", None) is None:
+        return ONE_GROUP
+    g = sec.section("groups")
+    n = g.integer("count", lo=1, hi=limits.MAX_VEHICLES)
+    g.require("count", n * count <= limits.MAX_VEHICLES,
+              f"{n} groups of {count} are {n * count:,} vehicles, more than "
+              f"{limits.MAX_VEHICLES:,}")
+    across = g.integer("across", n, lo=1, hi=n)
+    width = (count - 1) * initial
+    pitch_y = g.number("pitch_y_ft", lo=0.0, lo_open=True)
+    g.require("pitch_y_ft", across == 1 or pitch_y - width > vehicle.width_ft,
+              f"{pitch_y:g} ft leaves {pitch_y - width:g} ft between neighbouring groups "
+              f"{width:g} ft wide, not more than the vehicle width ({vehicle.width_ft:g} ft)")
+    rows = -(-n // across)
+    pitch_x = g.number("pitch_x_ft", 0.0 if rows == 1 else MISSING, lo=0.0)
+    g.require("pitch_x_ft", rows == 1 or pitch_x > vehicle.length_ft,
+              f"{pitch_x:g} ft between rows of groups is not more than the vehicle length "
+              f"({vehicle.length_ft:g} ft)")
+    plans = g.raw("leader_heading", [])
+    if not isinstance(plans, list) or not all(
+            isinstance(p, list) and p and all(isinstance(c, int | float) and not isinstance(
+                c, bool) and math.isfinite(c) for c in p) for p in plans):
+        g.fail("leader_heading", f"expected a list of coefficient lists ([[C0, C1, ...], "
+               f"...]), got {describe(plans)}")
+    g.done()
+    return GroupsConfig(n, across, float(pitch_x), float(pitch_y),
+                        tuple(tuple(float(c) for c in p) for p in plans))
 
 
 def _read_topology(sec: Section, count: int, leader: int) -> tuple[int, ...]:
@@ -336,10 +423,16 @@ def _read_topology(sec: Section, count: int, leader: int) -> tuple[int, ...]:
 
 
 def _check_inside(sec: Section, field: FieldConfig, x0: float, y0: float, spacing: float,
-                  count: int, leader: int) -> None:
+                  count: int, leader: int, groups: GroupsConfig = ONE_GROUP) -> None:
     """Every start position must lie strictly inside the field."""
     w, h = field.size_ft
     sec.require("x_ft", 0 < x0 < w, f"must be inside the field (0, {w:g}) ft, got {x0:g}")
-    lo, hi = y0 - spacing * leader, y0 + spacing * (count - 1 - leader)
+    rows = -(-groups.count // groups.across)
+    x_last = x0 + (rows - 1) * groups.pitch_x_ft
+    sec.require("x_ft", x_last < w, f"the last row of groups would start at X {x_last:g} ft, "
+                f"outside the field (0, {w:g})")
+    lo = y0 - spacing * leader
+    hi = y0 + spacing * (count - 1 - leader) + (min(groups.count, groups.across) - 1) * (
+        groups.pitch_y_ft)
     sec.require("y_ft", 0 < lo and hi < h,
                 f"the vehicles would start at Y {lo:g}..{hi:g} ft, outside the field (0, {h:g})")

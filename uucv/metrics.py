@@ -80,14 +80,110 @@ def leader_heading_rms_deg(result: SimResult, skip_s: float = HEADING_TRANSIENT_
     return math.degrees(float(np.sqrt(np.mean(err**2))))
 
 
+def nearest_pairs(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(i, j) int[N] each: every point's nearest other point (a KD-tree, n log n)."""
+    from scipy.spatial import cKDTree
+
+    _, nearest = cKDTree(points).query(points, k=2)
+    return np.arange(points.shape[0]), nearest[:, 1]
+
+
 def min_separation_ft(result: SimResult) -> float | None:
-    """Smallest 3-D distance between any two vehicles over the recorded rows, ft."""
+    """Smallest 3-D distance between any two vehicles over the recorded rows, ft.
+
+    Each row's candidate pairs are every vehicle and its nearest neighbour (a KD-tree, so
+    n log n in vehicles); their distances are computed as ``numpy.linalg.norm`` of the
+    difference, so the value has the bits of the all-pairs minimum.
+    """
     n = result.n_vehicles
     if n < 2:
         return None
     p = result.states[:, :, [S.X, S.Y, S.Z]]
-    i, j = np.triu_indices(n, k=1)
-    return float(np.min(np.linalg.norm(p[:, i] - p[:, j], axis=-1)))
+    if n <= 16:  # tiny formations: every pair (as the KD-tree would give)
+        i, j = np.triu_indices(n, k=1)
+        return float(np.min(np.linalg.norm(p[:, i] - p[:, j], axis=-1)))
+    best = np.inf
+    for row in p:
+        if not np.isfinite(row).all():
+            continue
+        i, j = nearest_pairs(row)
+        best = min(best, float(np.min(np.linalg.norm(row[i] - row[j], axis=-1))))
+    return best if math.isfinite(best) else None
+
+
+def collisions(result: SimResult, footprint_ft: float) -> tuple[int, int]:
+    """(pairs, vehicles): vehicle pairs whose centres came closer than ``footprint_ft`` (the
+    vehicle width: their footprints then overlap whatever their headings) in any recorded
+    row, and the vehicles involved.  A KD-tree per row: n log n in vehicles."""
+    from scipy.spatial import cKDTree
+
+    if result.n_vehicles < 2 or footprint_ft <= 0:
+        return 0, 0
+    pairs: set[tuple[int, int]] = set()
+    for row in result.states[:, :, [S.X, S.Y]]:
+        if np.isfinite(row).all():
+            pairs.update(cKDTree(row).query_pairs(footprint_ft, output_type="set"))
+    close = {p for p in pairs if p[0] != p[1]}
+    return len(close), len({v for p in close for v in p})
+
+
+def vehicles_at_edge(result: SimResult) -> int:
+    """Vehicles stopped at the field edge at the end of the run."""
+    return int(np.count_nonzero(result.states[-1, :, S.EDGE] > 0))
+
+
+def group_of(leaders: np.ndarray) -> np.ndarray:
+    """int[N], each vehicle's group (groups numbered by their leaders' index), linear time."""
+    from agents.formation import build_forest
+
+    y0 = np.arange(leaders.size, dtype=float)  # sides do not matter here
+    topo = build_forest(leaders, y0, 1.0)
+    return topo.group_of
+
+
+def link_depths(leaders: np.ndarray) -> np.ndarray:
+    """int[N], links from each vehicle up to its group leader (0 for the leaders)."""
+    from agents.guidance import _depths
+
+    return _depths(np.asarray(leaders, dtype=np.int64))
+
+
+def group_switch_times_s(result: SimResult) -> list[float | None]:
+    """Each group's switch to decentralized, s (None: that group never switched)."""
+    n_groups = int(np.count_nonzero(result.leaders < 0))
+    times: list[float | None] = [None] * n_groups
+    for event in result.events:
+        if event.get("kind") == "mode_switch":
+            g = int(event.get("group", 0))
+            if 0 <= g < n_groups and times[g] is None:
+                times[g] = float(event["t"])
+    if n_groups == 1 and times[0] is None:
+        rows = np.flatnonzero(np.all(result.mode == MODE_DECENTRALIZED, axis=1))
+        times[0] = float(result.t[rows[0]]) if rows.size else None
+    return times
+
+
+def error_by_link(result: SimResult, last: np.ndarray) -> dict[str, Any]:
+    """The spacing error of every link down the chains (last half of the run), ft.
+
+    ``spacing_error_rms_by_depth_ft[d - 1]``: RMS over the links d links from their group
+    leader (both sides, every group); for a single group also ``link_spacing_error_rms_ft``,
+    one value per follower in vehicle order, and ``link_depth`` of each.
+    """
+    followers = np.flatnonzero(result.leaders >= 0)
+    if last.size == 0 or followers.size == 0:
+        return {}
+    depth = link_depths(result.leaders)[followers]
+    rms_link = np.sqrt(np.mean(last**2, axis=0))
+    by_depth = []
+    for d in range(1, int(depth.max()) + 1):
+        cols = depth == d
+        by_depth.append(round(float(np.sqrt(np.mean(last[:, cols] ** 2))), 6))
+    out: dict[str, Any] = {"spacing_error_rms_by_depth_ft": by_depth}
+    if np.count_nonzero(result.leaders < 0) == 1:
+        out["link_spacing_error_rms_ft"] = rms_link.round(6).tolist()
+        out["link_depth"] = depth.tolist()
+    return out
 
 
 def inside_field(result: SimResult, size_ft: tuple[float, float]) -> bool:
@@ -109,14 +205,24 @@ def along_track_lag_ft(result: SimResult) -> np.ndarray:
     return x[:, result.leaders[followers]] - x[:, followers]
 
 
-def summarize(result: SimResult, *, field_size_ft: tuple[float, float]) -> dict[str, Any]:
-    """The ``summary.json`` dictionary (issue 5's keys plus ``along_track_drift_max_ft``)."""
+def summarize(result: SimResult, *, field_size_ft: tuple[float, float],
+              footprint_ft: float = 0.0) -> dict[str, Any]:
+    """The ``summary.json`` dictionary (issue 5's keys plus ``along_track_drift_max_ft``,
+    issue 11's scale metrics and the error down the chains).
+
+    ``switch_time_s`` is when the whole formation is decentralized (the last group's switch);
+    ``group_switch_times_s`` gives each group's.  ``footprint_ft``: two vehicle centres closer
+    than this collide (0: not counted)."""
     errors = spacing_errors(result)
     half = result.t >= result.t[-1] / 2.0
     last = errors[half] if errors.size else errors
     lag = along_track_lag_ft(result)
+    group_switch = group_switch_times_s(result)
+    formation_switch = (None if any(t is None for t in group_switch) else max(group_switch)
+                        ) if len(group_switch) > 1 else switch_time_s(result)
+    pairs, colliding = collisions(result, footprint_ft)
     summary: dict[str, Any] = {
-        "switch_time_s": switch_time_s(result),
+        "switch_time_s": formation_switch,
         "mode_switches": mode_switches(result),
         "spacing_error_rms_ft": _rms(last),
         "spacing_error_max_ft": float(np.max(np.abs(last))) if last.size else None,
@@ -128,7 +234,13 @@ def summarize(result: SimResult, *, field_size_ft: tuple[float, float]) -> dict[
         "final_spacing_ft": (errors[-1] + result.desired_spacing_ft).round(4).tolist(),
         "duration_s": float(result.t[-1]),
         "n_vehicles": result.n_vehicles,
+        "n_groups": len(group_switch),
+        "group_switch_times_s": group_switch,
+        "collision_pairs": pairs,
+        "vehicles_in_collisions": colliding,
+        "vehicles_at_edge": vehicles_at_edge(result),
     }
+    summary.update(error_by_link(result, last))
     return summary
 
 

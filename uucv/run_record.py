@@ -79,7 +79,8 @@ class RunRecord:
             fine_leader_heading_cmd=F.leader_heading(fine_t, plan.heading_coefficients),
             fine_leader_yaw=yaw, fields=fields, events=list(self.events),
         )
-        result.summary.update(summarize(result, field_size_ft=field_size_ft))
+        result.summary.update(summarize(result, field_size_ft=field_size_ft,
+                                         footprint_ft=plan.vehicle_width_ft))
         result.summary.update(run_info)
         result.summary["interrupted"] = interrupted
         return result

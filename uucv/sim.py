@@ -40,7 +40,7 @@ from agents.vehicle_step import (
     final_row,
     guidance_update,
 )
-from uucv.result import MODE_CENTRALIZED, SimResult
+from uucv.result import SimResult
 from uucv.run_record import RunRecord
 from uucv_common.mission import Mission
 from world.fields import Fields, build_field, random_friction_spec, random_terrain_spec
@@ -197,7 +197,8 @@ def _loop(ctx: SimContext, record: RunRecord, progress: Progress | None) -> bool
     except KeyboardInterrupt:
         if not record.rows:
             raise
-        record.add_row(sim.k, sim.rows.ids, *final_row(sim.rows, sim.k, ctx.links.all_roots, ctx.plan))
+        record.add_row(sim.k, sim.rows.ids,
+                       *final_row(sim.rows, sim.k, ctx.links.all_roots, ctx.plan))
         record.event(record.steps_done * ctx.dt, "interrupted")
         return True
     record.add_row(total, sim.rows.ids, *final_row(sim.rows, total, ctx.links.all_roots, ctx.plan))

@@ -246,8 +246,28 @@ def run_sweep(mission_path: str, specs: Sequence[RunSpec], out: Path, *,
     return rows
 
 
+def chunks(specs: Sequence[RunSpec], size: int) -> list[list[RunSpec]]:
+    """The specs in consecutive batches of at most ``size`` (``size`` >= 1)."""
+    return [list(specs[i:i + size]) for i in range(0, len(specs), max(1, size))]
+
+
+def run_specs(mission_path: str, specs: Sequence[RunSpec], duration_s: float | None = None
+              ) -> list[dict]:
+    """Rows of several specs: stepped as one batch where possible (``uucv.sweep_batch``)."""
+    if len(specs) == 1:
+        return [run_one(mission_path, specs[0], duration_s)]
+    from uucv.sweep_batch import run_batch
+
+    return run_batch(mission_path, specs, duration_s)
+
+
 class Executor:
-    """Runs specs somewhere and yields their rows as they finish (any order)."""
+    """Runs specs somewhere and yields their rows as they finish (any order).
+
+    ``batch``: runs stepped together as one batch over the vehicle axis (1: one at a time).
+    """
+
+    batch = 1
 
     def map(self, mission_path: str, specs: Sequence[RunSpec],
             duration_s: float | None) -> Iterator[dict]:
@@ -258,27 +278,31 @@ class Executor:
 
 
 class SerialExecutor(Executor):
-    """One run after the other, in this process."""
+    """One batch after the other, in this process."""
+
+    def __init__(self, batch: int = 1) -> None:
+        self.batch = batch
 
     def map(self, mission_path, specs, duration_s):
-        for spec in specs:
-            yield run_one(mission_path, spec, duration_s)
+        for part in chunks(specs, self.batch):
+            yield from run_specs(mission_path, part, duration_s)
 
 
 class ProcessExecutor(Executor):
-    """A pool of ``jobs`` local worker processes."""
+    """A pool of ``jobs`` local worker processes (each steps a batch at a time)."""
 
-    def __init__(self, jobs: int) -> None:
-        self.jobs = jobs
+    def __init__(self, jobs: int, batch: int = 1) -> None:
+        self.jobs, self.batch = jobs, batch
 
     def map(self, mission_path, specs, duration_s):
         from concurrent.futures import ProcessPoolExecutor, as_completed
 
         with ProcessPoolExecutor(max_workers=self.jobs) as pool:
-            futures = [pool.submit(run_one, mission_path, s, duration_s) for s in specs]
+            futures = [pool.submit(run_specs, mission_path, part, duration_s)
+                       for part in chunks(specs, self.batch)]
             try:
                 for future in as_completed(futures):
-                    yield future.result()
+                    yield from future.result()
             finally:
                 for future in futures:
                     future.cancel()
@@ -288,7 +312,8 @@ class DaskExecutor(Executor):
     """A dask.distributed cluster: ``address`` of a scheduler, or ``"local"`` for a
     LocalCluster of this machine's cores bound to 127.0.0.1 (no dashboard)."""
 
-    def __init__(self, address: str, *, client: Any = None) -> None:
+    def __init__(self, address: str, *, client: Any = None, batch: int = 1) -> None:
+        self.batch = batch
         try:
             from distributed import Client, LocalCluster
         except ImportError:
@@ -311,11 +336,11 @@ class DaskExecutor(Executor):
     def map(self, mission_path, specs, duration_s):
         from distributed import as_completed
 
-        futures = [self.client.submit(run_one, mission_path, s, duration_s, pure=False)
-                   for s in specs]
+        futures = [self.client.submit(run_specs, mission_path, part, duration_s, pure=False)
+                   for part in chunks(specs, self.batch)]
         try:
             for future in as_completed(futures):
-                yield future.result()
+                yield from future.result()
         finally:
             self.client.cancel(futures)
 

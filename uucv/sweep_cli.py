@@ -39,6 +39,10 @@ def add_parser(subparsers) -> None:
     where.add_argument("--scheduler", metavar="ADDRESS",
                        help="a dask.distributed scheduler (tcp://host:8786), or 'local' for "
                             "a LocalCluster on this machine")
+    p.add_argument("--batch", type=int, default=None, metavar="N",
+                   help="runs stepped together as one batch over the vehicle axis "
+                        "(default 32; 1: one at a time); runs whose missions differ in more "
+                        "than the seeds run one at a time")
     p.add_argument("--retry-failed", action="store_true",
                    help="run again the runs that failed last time")
     p.add_argument("--no-figure", action="store_true", help="skip summary.png")
@@ -70,15 +74,21 @@ class SweepProgress:
 
 def _executor(args):
     from uucv import sweep
+    from uucv.sweep_batch import DEFAULT_BATCH
 
+    batch = DEFAULT_BATCH if getattr(args, "batch", None) is None else args.batch
+    if batch < 1:
+        raise UucvError(f"sweep: --batch: expected an integer >= 1, got {batch}")
     if args.scheduler is not None:
-        return sweep.DaskExecutor(args.scheduler)
+        return sweep.DaskExecutor(args.scheduler, batch=batch)
     if args.jobs < 1:
         raise UucvError(f"sweep: --jobs: expected an integer >= 1, got {args.jobs}")
     if args.jobs > (os.cpu_count() or 1) * 4:
         raise UucvError(f"sweep: --jobs: {args.jobs} processes on {os.cpu_count()} cores; "
                         "use at most four per core")
-    return sweep.SerialExecutor() if args.jobs == 1 else sweep.ProcessExecutor(args.jobs)
+    if args.jobs == 1:
+        return sweep.SerialExecutor(batch)
+    return sweep.ProcessExecutor(args.jobs, batch)
 
 
 def _out_dir(text: str) -> Path:

@@ -119,7 +119,7 @@ def _remove_if_empty(out: Path, created: bool) -> None:
 def remove_stale(out: Path, written: list[Path], err: TextIO) -> None:
     """Delete outputs of an earlier run that this run did not write again; report each."""
     names = {p.name for p in written}
-    for name in (*DATA_FILES, *FIGURE_FILES, RECORDING_FILE):
+    for name in (*DATA_FILES, *FIGURE_FILES, "chain_error.png", RECORDING_FILE):
         stale = out / name
         if name not in names and stale.is_file():
             try:
@@ -157,6 +157,11 @@ def write_extras(result, out: Path, *, figures: bool, rrd: bool, err: TextIO) ->
                           "(pip install -e '.[plot]')\n")
             else:
                 written += [_commit(p, out) for p in write_figures(result, stage)]
+                from uucv.figures import write_chain_figure
+
+                chain = write_chain_figure(result, stage)  # long chains only
+                if chain is not None:
+                    written.append(_commit(chain, out))
         if rrd:
             write_recording, why = _optional("uucv.recording", "write_recording")
             if write_recording is None:

@@ -79,3 +79,18 @@ def test_error_grows_down_a_line_by_depth():
     assert summary["link_depth"] == [3, 2, 1, 1, 2, 3]
     np.testing.assert_allclose(summary["link_spacing_error_rms_ft"],
                                [0.5, 0.3, 0.1, 0.1, 0.3, 0.5], atol=1e-6)
+
+
+def test_chain_figure_only_for_long_chains(tmp_path):
+    from uucv import figures
+
+    n, leader = 7, 3
+    leaders = np.array([1, 2, 3, -1, 3, 4, 5])  # three links deep on each side
+    points = np.zeros((5, n, 3))
+    points[..., 1] = 27.0 * (np.arange(n) - leader) + np.linspace(0.5, 0.0, 5)[:, None]
+    path = figures.write_chain_figure(swarm_record(points, leaders), tmp_path)
+    assert path == tmp_path / figures.CHAIN_FIGURE
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    short = np.array([1, 2, -1, 2, 3])  # the paper's: two links deep
+    assert figures.write_chain_figure(swarm_record(points[:, 1:6], short), tmp_path / "x") is None
+    assert not (tmp_path / "x").exists()

@@ -25,7 +25,7 @@ import numpy as np
 from agents import formation as F
 from agents.board_step import BoardCommand
 from agents.controller import ControllerConfig, control_step
-from agents.guidance import MODE_CENTRALIZED, MODE_DECENTRALIZED, Links, Plan
+from agents.guidance import MODE_CENTRALIZED, Links, Plan
 from world import state as S
 from world.dynamics import step as dynamics_step
 

@@ -194,9 +194,7 @@ def _loop(ctx: SimContext, record: RunRecord, progress: Progress | None) -> bool
             record_period(record, sim.board_mode, command, sim.k, trace, sim.rows.ids)
             sim = new
             record.steps_done = sim.k
-    except KeyboardInterrupt:
-        if not record.rows:
-            raise
+    except KeyboardInterrupt:  # even in the first period: the state reached is a record
         record.add_row(sim.k, sim.rows.ids,
                        *final_row(sim.rows, sim.k, ctx.links.all_roots, ctx.plan))
         record.event(record.steps_done * ctx.dt, "interrupted")

@@ -15,6 +15,7 @@ Units: ft, s, rad.  Arrays have a leading vehicle axis ``N`` (all vehicles of th
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -84,9 +85,16 @@ class Plan:
         """
         if not self.group_coefficients:
             return np.full(self.n_groups, self.leader_command(k))
+        distinct, which = self._distinct_plans
         t = k * self.dt
-        values = {c: float(F.leader_heading(t, c)) for c in set(self.group_coefficients)}
-        return np.array([values[c] for c in self.group_coefficients])
+        return np.array([float(F.leader_heading(t, c)) for c in distinct])[which]
+
+    @functools.cached_property
+    def _distinct_plans(self) -> tuple[tuple[tuple[float, ...], ...], np.ndarray]:
+        """(the distinct group polynomials, int[G] which one each group follows)."""
+        distinct = tuple(dict.fromkeys(self.group_coefficients))
+        index = {c: i for i, c in enumerate(distinct)}
+        return distinct, np.array([index[c] for c in self.group_coefficients], dtype=np.intp)
 
     def root_commands(self, roots: np.ndarray, k: int) -> np.ndarray:
         """float[len(roots)], the heading command of each vehicle following a plan, rad

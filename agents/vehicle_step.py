@@ -181,14 +181,21 @@ def decentralized_commands(own_nav, leader_nav, side, spacing_ft, dy_prev,
     return heading, speed, dy
 
 
-def commands_at(rows: VehicleRows, k: int, root, plan: Plan) -> tuple[np.ndarray, ...]:
+def root_mask(ids: np.ndarray, root) -> np.ndarray:
+    """bool[N], the rows whose id is ``root`` (one id, or any of int[G])."""
+    return ids == root if np.ndim(root) == 0 else np.isin(ids, root)
+
+
+def commands_at(rows: VehicleRows, k: int, root, plan: Plan, *,
+                is_root: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
     """(heading rad, speed ft/s) in force during control step ``k``, float[N] each.
 
     ``root``: the mission id of the vehicle following the plan, or int[G] of them (one per
-    group); each follows its own group's heading polynomial.
+    group); each follows its own group's heading polynomial.  ``is_root``: the rows' mask
+    of ``root`` when already known (:func:`root_mask`).
     """
     heading = rows.memory[:, HEADING_CMD].copy()
-    is_root = np.isin(rows.ids, root)
+    is_root = root_mask(rows.ids, root) if is_root is None else is_root
     if is_root.any():
         heading[is_root] = plan.root_commands(rows.ids[is_root], k)
     return heading, np.ascontiguousarray(rows.memory[:, SPEED_CMD])
@@ -205,14 +212,15 @@ def control_period(rows: VehicleRows, k0: int, n_steps: int, root, plan: Plan,
     """
     dyn, cst = rows.dynamics, rows.controller
     out_steps, out_states, out_heading, out_speed = [], [], [], []
-    root_row = np.flatnonzero(np.isin(rows.ids, root))[:1] if sample_yaw is None else (
+    is_root = root_mask(rows.ids, root)
+    root_row = np.flatnonzero(is_root)[:1] if sample_yaw is None else (
         np.asarray(sample_yaw, dtype=np.intp))
     root_yaw = []
     edges: list[tuple[int, int]] = []
     dt = plan.dt
     for k in range(k0, k0 + n_steps):
         current = VehicleRows(rows.ids, dyn, cst, rows.memory)
-        heading, speed = commands_at(current, k, root, plan)
+        heading, speed = commands_at(current, k, root, plan, is_root=is_root)
         if root_row.size:
             root_yaw.append(dyn[root_row[0], S.YAW] if sample_yaw is None else
                             dyn[root_row, S.YAW])

@@ -1,12 +1,14 @@
 """How the in-process run scales with the number of vehicles (issue 11's scale table).
 
-Usage: ``.venv/bin/python benchmarks/bench_scale.py [--sizes 5,100,1000,10000] [--sim-s 10]
-[--profile]``
+Usage: ``.venv/bin/python benchmarks/bench_scale.py [--layout swarm|abreast]
+[--sizes 5,100,1000,10000] [--sim-s 10] [--profile]``
 
-For each size N, a mission made from ``missions/paper.yaml`` with N vehicles abreast in one
-chain (the leader in the middle, 24 ft apart, the field's Y size grown to hold them) runs
-``--sim-s`` simulated seconds through ``uucv.sim.run`` with the fields built beforehand.  It
-reports, measured in the same run:
+For each size N, a mission runs ``--sim-s`` simulated seconds through ``uucv.sim.run`` with the
+fields built beforehand.  ``--layout swarm`` (the default) runs the shipped multi-group
+missions: ``missions/paper.yaml`` for N = 5 and ``missions/swarm-N.yaml`` (N / 5 groups of the
+paper's line) otherwise.  ``--layout abreast`` makes a mission from ``missions/paper.yaml`` with
+N vehicles abreast in one chain (the leader in the middle, 24 ft apart, the field's Y size
+grown to hold them).  It reports, measured in the same run:
 
 - ``fields s``: building the terrain and friction fields (wall clock);
 - ``real-time x``: simulated seconds per wall-clock second of the stepping loop (the run minus
@@ -89,8 +91,18 @@ def profile_shares(mission, fields) -> dict[str, float]:
     return {k: v / total for k, v in shares.items()}
 
 
-def measure(n: int, sim_s: float, folder: Path) -> dict:
-    mission = abreast_mission(n, sim_s, folder)
+def swarm_mission(n: int, sim_s: float, folder: Path):
+    """The shipped mission of ``n`` vehicles (paper.yaml for 5), ``sim_s`` long."""
+    path = ROOT / "missions" / ("paper.yaml" if n == 5 else f"swarm-{n}.yaml")
+    if not path.exists():
+        raise SystemExit(f"--sizes: no mission {path.name} for N = {n} (--layout abreast "
+                         "makes any N)")
+    return load_mission(path).with_overrides(duration_s=float(sim_s))
+
+
+def measure(n: int, sim_s: float, folder: Path, layout: str = "swarm") -> dict:
+    make = swarm_mission if layout == "swarm" and n != 2 else abreast_mission
+    mission = make(n, sim_s, folder)
     t0 = time.perf_counter()
     fields = sim.build_fields(mission)
     t_fields = time.perf_counter() - t0
@@ -106,17 +118,19 @@ def measure(n: int, sim_s: float, folder: Path) -> dict:
             "mission": mission, "fields": fields}
 
 
-def main(sizes: list[int], sim_s: float, profile: bool) -> list[dict]:
+def main(sizes: list[int], sim_s: float, profile: bool, layout: str = "swarm") -> list[dict]:
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         measure(2, 1.0, Path(tmp))  # warm-up: imports, lazily built tables
         for n in sizes:
-            row = measure(n, sim_s, Path(tmp))
+            row = measure(n, sim_s, Path(tmp), layout)
             rows.append(row)
             print(f"N={n}: {row['rtf']:.2f}x real time", file=sys.stderr)
         shares = profile_shares(rows[-1]["mission"], rows[-1]["fields"]) if profile else None
     base = rows[0]["us_per_vehicle_step"]
-    print(f"In-process, {sim_s:g} simulated s per size, dt 0.01 s (missions/paper.yaml abreast)")
+    where = ("missions/paper.yaml and swarm-N.yaml, groups of 5" if layout == "swarm" else
+             "missions/paper.yaml abreast, one chain")
+    print(f"In-process, {sim_s:g} simulated s per size, dt 0.01 s ({where})")
     print()
     print(f"| N | fields s | real-time x | us / vehicle-step | vs N={rows[0]['n']} |")
     print("|---:|---:|---:|---:|---:|")
@@ -140,6 +154,8 @@ if __name__ == "__main__":
     parser.add_argument("--sim-s", type=float, default=10.0,
                         help="simulated seconds per size (default: %(default)s)")
     parser.add_argument("--profile", action="store_true", help="profile the largest size")
+    parser.add_argument("--layout", choices=("swarm", "abreast"), default="swarm",
+                        help="the shipped multi-group missions, or N abreast in one chain")
     args = parser.parse_args()
     try:
         sizes = [int(s) for s in args.sizes.split(",") if s.strip()]
@@ -147,4 +163,4 @@ if __name__ == "__main__":
         parser.error(f"--sizes: expected comma-separated integers, got {args.sizes!r}")
     if not sizes or min(sizes) < 1:
         parser.error("--sizes: every size must be >= 1")
-    main(sizes, args.sim_s, args.profile)
+    main(sizes, args.sim_s, args.profile, args.layout)

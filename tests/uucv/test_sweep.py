@@ -169,6 +169,7 @@ def test_cli_writes_results_and_figure_and_exit_codes(tmp_path, capsys):
     (["--seeds", "1", "--set", "a=1", "--set", "a=2"], "--set a: given twice"),
     (["--seeds", "1", "--set", "formation.v_nom_ft_s=-1"], "formation.v_nom_ft_s"),
     (["--seeds", "1", "--jobs", "0"], "--jobs: expected an integer >= 1"),
+    (["--seeds", "1", "--batch", "0"], "--batch: expected an integer >= 1"),
 ])
 def test_cli_bad_input_is_one_line_exit_2(tmp_path, capsys, extra, message):
     code = cli.main(["sweep", PAPER, "--out", str(tmp_path / "o"), "--quiet", *extra])

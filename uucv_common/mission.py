@@ -179,6 +179,8 @@ class Mission:
             problem = limits.steps_problem("--duration", duration_s, m.dt_s) or (
                 limits.record_problem(count=m.n_vehicles, duration_s=duration_s,
                                       dt_s=m.dt_s, output_period_s=m.output_period_s))
+            for c in (m.heading_coefficients, *m.groups.heading_coefficients):
+                problem = problem or _polynomial_problem(c, duration_s)
             if problem:
                 raise MissionError(f"{m.path}: --duration: {problem}")
             m = dataclasses.replace(m, duration_s=float(duration_s))
@@ -243,11 +245,17 @@ def parse_mission(data: Any, path: Path) -> Mission:
         top.fail("output_period_s", problem)
     controller = top.section("controller")
     gains = controller.file("gains", base, utf8=True)
+    _check_yaml_file(controller, "gains", gains)
     annfl = controller.file("annfl", base)
     controller.done()
     heading = top.section("leader_heading")
     coefficients = heading.numbers("coefficients_rad")
+    _check_polynomial(heading, "coefficients_rad", coefficients, duration)
     heading.done()
+    for i, own in enumerate(groups.heading_coefficients):
+        problem = _polynomial_problem(own, duration)
+        if problem:
+            raise MissionError(f"{path}: formation.groups.leader_heading[{i}]: {problem}")
     name = top.string("name", path.stem)
     vehicle_rules = _read_vehicles(top, base, n_vehicles)
     top.done()
@@ -269,6 +277,35 @@ def _read_vehicles(top: Section, base: Path, count: int) -> dict[int, Path]:
         rules[key] = sec.file("rules", base)
         sec.done()
     return rules
+
+
+def _check_yaml_file(sec: Section, key: str, path: Path) -> None:
+    """A YAML file the mission names must pass the same strict reading (duplicate keys,
+    nesting, aliases) as the mission itself."""
+    try:
+        load_yaml(path.read_text(encoding="utf-8"), str(path))
+    except YamlError as exc:
+        sec.fail(key, str(exc))
+
+
+def _polynomial_problem(coefficients: tuple[float, ...], duration: float) -> str | None:
+    """Why the heading polynomial cannot be evaluated over the run (sum |C_i| T^i), or None."""
+    try:
+        bound = math.fsum(abs(c) * duration ** i for i, c in enumerate(coefficients))
+    except OverflowError:
+        bound = math.inf
+    if math.isfinite(bound) and bound <= limits.MAX_HEADING_RAD:
+        return None
+    return (f"the heading polynomial reaches {bound:.3g} rad within {duration:g} s (at most "
+            f"{limits.MAX_HEADING_RAD:g}): use smaller coefficients or a shorter run")
+
+
+def _check_polynomial(sec: Section, key: str, coefficients: tuple[float, ...],
+                      duration: float) -> None:
+    """The heading polynomial must stay finite over the run."""
+    problem = _polynomial_problem(coefficients, duration)
+    if problem:
+        sec.fail(key, problem)
 
 
 def _check_multiple(sec: Section, key: str, period: float, dt: float) -> None:
@@ -352,7 +389,7 @@ def _read_formation(sec: Section, base: Path, dt: float, field: FieldConfig,
     _check_inside(start, field, x0, y0, initial, count, leader, groups)
     start.done()
     v_nom = sec.number("v_nom_ft_s", lo=0.0, lo_open=True)
-    v_max = sec.number("v_max_ft_s", lo=v_nom)
+    v_max = sec.number("v_max_ft_s", lo=v_nom, hi=limits.MAX_SPEED_FT_S)
     v_min = sec.number("v_min_ft_s", lo=0.0, lo_open=True, hi=v_nom)
     period = sec.number("guidance_period_s", lo=dt)
     _check_multiple(sec, "guidance_period_s", period, dt)
@@ -413,6 +450,9 @@ def _read_topology(sec: Section, count: int, leader: int) -> tuple[int, ...]:
         sec.fail("topology", f"expected 'chain' or a list of leader indices, got {describe(value)}")
     sec.require("topology", len(value) == count,
                 f"expected {count} leader indices (one per vehicle), got {len(value)}")
+    for i, v in enumerate(value):
+        sec.require(f"topology[{i}]", -1 <= v < count,
+                    f"expected a vehicle index 0..{count - 1} or -1, got {describe(v)}")
     sec.require("topology", value[leader] == -1,
                 f"the group leader (vehicle {leader}) must have leader -1, got {value[leader]}")
     try:

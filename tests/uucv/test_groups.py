@@ -101,3 +101,12 @@ def test_uucv_run_refuses_a_multi_group_mission_in_one_line(tmp_path):
     assert done.stderr.count("\n") == 1
     assert "formation.groups: the distributed runtime runs one group" in done.stderr
     assert not any(tmp_path.iterdir())
+
+
+def test_a_group_polynomial_that_overflows_is_refused():
+    def change(doc):
+        three_groups(doc)
+        doc["formation"]["groups"]["leader_heading"] = [[0.0], [0.0, 0.0, 1e12]]
+    with pytest.raises(MissionError, match=r"formation.groups.leader_heading\[1\]: the heading "
+                                           r"polynomial reaches"):
+        mission(change)

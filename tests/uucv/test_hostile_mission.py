@@ -237,3 +237,44 @@ def test_start_spacing_below_the_vehicle_width_is_refused(tmp_path):
 def test_the_paper_mission_still_loads():
     m = load_mission(PAPER)
     assert (m.n_steps, m.formation.count) == (24_000, 5)
+
+
+# --- files the mission names, speeds and the heading polynomial ----------------------------------
+
+def test_gains_file_with_a_duplicate_key_is_named(tmp_path):
+    gains = tmp_path / "gains.yaml"
+    text = (MISSIONS / "gains/paper.yaml").read_text(encoding="utf-8")
+    gains.write_text(text.replace("adaptive: true", "adaptive: true\nadaptive: false", 1),
+                     encoding="utf-8")
+    assert "adaptive: false" in gains.read_text()
+    message = error_of(write(tmp_path, edited(f" {MISSIONS / 'gains/paper.yaml'}", f" {gains}")))
+    assert f": controller.gains: {gains}: adaptive: duplicate key (line " in message
+
+
+def test_heading_polynomial_that_overflows_is_refused(tmp_path):
+    message = error_of(write(tmp_path, edited("coefficients_rad: [0.0, 0.0,",
+                                              "coefficients_rad: [0.0, 1e308,")))
+    assert ": leader_heading.coefficients_rad: the heading polynomial reaches inf rad" in message
+
+
+def test_duration_flag_checks_the_heading_polynomial_too(tmp_path, capsys):
+    path = write(tmp_path, paper_text())
+    line = sim_exit(path, tmp_path, "--duration", "100000", capsys=capsys)
+    assert line.startswith(f"uucv: {path}: --duration: the heading polynomial reaches ")
+
+
+def test_speeds_beyond_the_bound_are_refused(tmp_path):
+    message = error_of(write(tmp_path, edited("v_max_ft_s: 2.0", "v_max_ft_s: 1e300")))
+    assert f": formation.v_max_ft_s: must be <= {limits.MAX_SPEED_FT_S:g}" in message
+
+
+def test_an_integer_beyond_the_float_range_is_not_finite(tmp_path):
+    message = error_of(write(tmp_path, edited("duration_s: 240.0 ", "duration_s: 1" + "0" * 400
+                                              + " ")))
+    assert ": duration_s: expected a finite number, got inf" in message
+
+
+@pytest.mark.parametrize("index", ["1" + "0" * 400, "99999999999999999999", "5"])
+def test_topology_indices_out_of_range_are_named(tmp_path, index):
+    path = write(tmp_path, edited("topology: chain", f"topology: [1, {index}, -1, 2, 3]"))
+    assert ": formation.topology[1]: expected a vehicle index 0..4 or -1, got " in error_of(path)

@@ -137,7 +137,7 @@ def cmd_world(args: argparse.Namespace) -> int:
     from world.process import WorldOutput
 
     spec = _spec(args)
-    out = _output_dir(args.out)
+    out, _ = _output_dir(args.out)
     conf = _conf(args, world=True)
     if args.progress_lines:
         def progress(k: int, total: int) -> None:

@@ -11,7 +11,8 @@ from uucv import cli
 def test_every_feature_module_registers_its_command():
     parser = cli.build_parser()
     commands = parser._subparsers._group_actions[0].choices  # argparse keeps them here
-    assert set(commands) == {"fuzzy", "tune", "sim", "world", "board", "agent", "run", "router"}
+    assert set(commands) == {"fuzzy", "tune", "sim", "world", "board", "agent", "run", "router",
+                             "sweep"}
 
 
 @pytest.mark.parametrize(

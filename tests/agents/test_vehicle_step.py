@@ -168,3 +168,58 @@ def test_rules_of_their_own_per_vehicle_alone_equal_the_batch(ctx, many_rows):
     own_rows = np.isin(many_rows.ids, [0, 3])
     assert (batch[own_rows, HEADING_CMD] != plain[own_rows, HEADING_CMD]).any()
     np.testing.assert_array_equal(batch[~own_rows], plain[~own_rows])
+
+
+def test_mission_links_equal_relink_with_everyone_alive(ctx):
+    for topo in (ctx.topology, chain_topology(51, 25), chain_topology(40, 0)):
+        fast = mission_links(topo, 27.0)
+        slow = relink(topo, np.ones(topo.leaders.size, dtype=bool), 27.0)
+        assert fast.root == slow.root
+        for name in ("leaders", "side", "spacing_ft", "alive"):
+            np.testing.assert_array_equal(getattr(fast, name), getattr(slow, name))
+
+
+def chain_topology(n, leader):
+    from agents import formation as F
+
+    return F.build_topology(F.chain_leaders(n, leader), 24.0 * np.arange(n), 27.0)
+
+
+SWARM = Path(__file__).resolve().parents[2] / "missions" / "swarm-100.yaml"
+
+
+@pytest.fixture(scope="module")
+def swarm():
+    """swarm-100 (20 groups) after 3 s, and a board command with the groups' modes mixed."""
+    c = sim.prepare(load_mission(SWARM).with_overrides(duration_s=10.0))
+    state = sim.initial_state(c)
+    for _ in range(3):
+        state, _, _ = sim.sim_period(state, c)
+    return c, state
+
+
+def test_multi_group_rows_alone_equal_the_batch(swarm):
+    c, state = swarm
+    rows, plan, links = state.rows, c.plan, c.links
+    rng = np.random.default_rng(3)
+    modes = rng.integers(0, 2, plan.n_groups).astype(np.int8)
+    command = BoardCommand(0, *rng.uniform(-1, 1, (3, plan.n_vehicles)), modes)
+    nav = rows.nav()
+    leader_nav = nav[np.maximum(links.leaders[rows.ids], 0)]
+    memory = guidance_update(rows, leader_nav, links, command, 300, plan,
+                             c.vehicle.heading_system)
+    assert set(memory[:, MODE]) == {MODE_CENTRALIZED, MODE_DECENTRALIZED}
+    batch = VehicleRows(rows.ids, rows.dynamics, rows.controller, memory)
+    moved, trace = control_period(batch, 300, 5, links.all_roots, plan, c.vehicle)
+    for i in [0, 2, 7, 12, 47, 52, 99]:  # followers and group leaders of several groups
+        one = _row(rows, i)
+        alone_memory = guidance_update(one, leader_nav[[i]], links, command, 300, plan,
+                                       c.vehicle.heading_system)
+        np.testing.assert_array_equal(alone_memory[0], memory[i])
+        alone, t1 = control_period(_row(batch, i), 300, 5, links.all_roots, plan, c.vehicle)
+        np.testing.assert_array_equal(alone.dynamics[0], moved.dynamics[i])
+        np.testing.assert_array_equal(t1.heading[:, 0], trace.heading[:, i])
+    roots = links.all_roots
+    decentralized_roots = roots[modes[plan.topology.group_of[roots]] == MODE_DECENTRALIZED]
+    np.testing.assert_array_equal(memory[decentralized_roots, HEADING_CMD],
+                                  plan.leader_command(300))

@@ -57,12 +57,19 @@ def main(conf: Any, spec: RunSpec, vehicle: int, *, watch_rules: bool = False,
     Returns 0 when the run ended normally, :data:`EXIT_BRAKED` after braking to a stop.
     """
     log = log or _stderr
+    check_vehicle_id(spec, vehicle)
     with bus.open_session(conf) as session:
         agent = Agent(session, spec, vehicle, log, watch_rules=watch_rules)
         try:
             return agent.run()
         finally:
             agent.close()
+
+
+def check_vehicle_id(spec: RunSpec, vehicle: int) -> None:
+    count = spec.mission.formation.count
+    if not 0 <= vehicle < count:
+        raise W.UucvError(f"--id: vehicle {vehicle} is not in the mission (0..{count - 1})")
 
 
 def _stderr(text: str) -> None:
@@ -74,13 +81,10 @@ class Agent:
 
     def __init__(self, session: Any, spec: RunSpec, vehicle: int, log: Callable[[str], None],
                  *, watch_rules: bool = False) -> None:
-        m = spec.mission
-        if not 0 <= vehicle < m.formation.count:
-            raise W.UucvError(f"--id: vehicle {vehicle} is not in the mission "
-                              f"(0..{m.formation.count - 1})")
+        check_vehicle_id(spec, vehicle)
         self.session, self.spec, self.id, self.log = session, spec, vehicle, log
         self.keys = bus.Keys(spec.run)
-        self.plan = Plan.from_mission(m)
+        self.plan = Plan.from_mission(spec.mission)
         self.expect = spec.expect()
         self.mailbox = bus.Mailbox(W.RejectCounter(log))
         self.watch_rules = watch_rules
@@ -159,7 +163,9 @@ class Agent:
                                   source=self.keys.fields)
         m = self.spec.mission
         controller = controller_config(m)
-        self.rules = RulesWatch(m, rules_path(m, self.id), watching=self.watch_rules)
+        own = self.id in m.vehicle_rules
+        self.rules = RulesWatch(m, rules_path(m, self.id), watching=self.watch_rules,
+                                field=f"vehicles.{self.id}.rules" if own else "formation.rules")
         config = VehicleConfig(controller, self.rules.system, m.vehicle, fields)
         rows = initial_rows(m, np.array([self.id]), fields, controller)
         # Declared last: the world starts the run once every token is there, and by then

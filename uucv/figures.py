@@ -411,7 +411,8 @@ def _draw_chain(result, depth, side, errors, last) -> Any:
                     label=f"depth {d}")
     bottom.set_xlabel("time, s")
     bottom.set_ylabel("RMS spacing error, ft")
-    bottom.set_yscale("log")
+    if (np.sqrt(np.mean(errors**2, axis=1)) > 0).any():
+        bottom.set_yscale("log")
     bottom.grid(True, alpha=0.3)
     bottom.legend(fontsize="small")
     return fig

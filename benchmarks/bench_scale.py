@@ -1,12 +1,14 @@
 """How the run scales with the number of vehicles (issue 11's scale table).
 
-Usage: ``.venv/bin/python benchmarks/bench_scale.py [--sizes 5,100,1000,10000] [--sim-s 10]
-[--profile] [--hosts 2]``
+Usage: ``.venv/bin/python benchmarks/bench_scale.py [--layout swarm|abreast]
+[--sizes 5,100,1000,10000] [--sim-s 10] [--profile] [--hosts 2] [--threads 2]``
 
-For each size N, a mission made from ``missions/paper.yaml`` with N vehicles abreast in one
-chain (the leader in the middle, 24 ft apart, the field's Y size grown to hold them) runs
-``--sim-s`` simulated seconds through ``uucv.sim.run`` with the fields built beforehand.  It
-reports, measured in the same run:
+For each size N, a mission runs ``--sim-s`` simulated seconds through ``uucv.sim.run`` with the
+fields built beforehand.  ``--layout swarm`` (the default) runs the shipped multi-group
+missions: ``missions/paper.yaml`` for N = 5 and ``missions/swarm-N.yaml`` (N / 5 groups of the
+paper's line) otherwise.  ``--layout abreast`` makes a mission from ``missions/paper.yaml`` with
+N vehicles abreast in one chain (the leader in the middle, 24 ft apart, the field's Y size
+grown to hold them).  It reports, measured in the same run:
 
 - ``fields s``: building the terrain and friction fields (wall clock);
 - ``real-time x``: simulated seconds per wall-clock second of the stepping loop alone
@@ -135,8 +137,19 @@ def profile_shares(ctx) -> tuple[dict[str, float], list[str]]:
     return {k: v / total for k, v in shares.items()}, lines
 
 
-def measure(n: int, sim_s: float, folder: Path, threads: int = 1) -> dict:
-    mission = abreast_mission(n, sim_s, folder)
+def swarm_mission(n: int, sim_s: float, folder: Path):
+    """The shipped mission of ``n`` vehicles (paper.yaml for 5), ``sim_s`` long."""
+    path = ROOT / "missions" / ("paper.yaml" if n == 5 else f"swarm-{n}.yaml")
+    if not path.exists():
+        raise SystemExit(f"--sizes: no mission {path.name} for N = {n} (--layout abreast "
+                         "makes any N)")
+    return load_mission(path).with_overrides(duration_s=float(sim_s))
+
+
+def measure(n: int, sim_s: float, folder: Path, threads: int = 1,
+            layout: str = "swarm") -> dict:
+    make = swarm_mission if layout == "swarm" and n != 2 else abreast_mission
+    mission = make(n, sim_s, folder)
     t0 = time.perf_counter()
     fields = sim.build_fields(mission)
     t_fields = time.perf_counter() - t0
@@ -220,12 +233,12 @@ def measure_hosts(n: int, sim_s: float, processes: int, folder: Path,
 
 
 def main(sizes: list[int], sim_s: float, profile: bool, hosts: list[int],
-         per_vehicle: list[int] = (), threads: int = 1) -> list[dict]:
+         per_vehicle: list[int] = (), threads: int = 1, layout: str = "swarm") -> list[dict]:
     rows, host_rows, pv_rows = [], [], []
     with tempfile.TemporaryDirectory() as tmp:
         measure(2, 1.0, Path(tmp))  # warm-up: imports, lazily built tables
         for n in sizes:
-            row = measure(n, sim_s, Path(tmp), threads)
+            row = measure(n, sim_s, Path(tmp), threads, layout)
             rows.append(row)
             print(f"N={n}: {row['rtf']:.2f}x real time", file=sys.stderr)
         shares, top = profile_shares(rows[-1]["ctx"]) if profile else (None, [])
@@ -241,7 +254,9 @@ def main(sizes: list[int], sim_s: float, profile: bool, hosts: list[int],
             print(f"N={n}, one process each: {r['rtf']:.2f}x real time, "
                   f"{r['pss_mb']:.0f} MB", file=sys.stderr)
     base = rows[0]["us_per_vehicle_step"]
-    print(f"In-process, {sim_s:g} simulated s per size, dt 0.01 s (missions/paper.yaml abreast)")
+    where = ("missions/paper.yaml and swarm-N.yaml, groups of 5" if layout == "swarm" else
+             "missions/paper.yaml abreast, one chain")
+    print(f"In-process, {sim_s:g} simulated s per size, dt 0.01 s ({where})")
     print()
     extra = f" {threads} threads x |" if threads > 1 else ""
     print(f"| N | fields s | prepare s | real-time x | x per CPU s | us / vehicle-step | "
@@ -299,6 +314,9 @@ if __name__ == "__main__":
                         help="also step in-process over T blocks of vehicles in threads")
     parser.add_argument("--per-vehicle", default="", metavar="N[,N...]",
                         help="also run N vehicles as N processes (lock-step, PSS)")
+    parser.add_argument("--layout", choices=("swarm", "abreast"), default="swarm",
+                        help="the shipped multi-group missions (uucv sim), or N abreast in one "
+                             "chain; --hosts always runs N abreast (uucv run is single-group)")
     args = parser.parse_args()
     try:
         sizes = [int(s) for s in args.sizes.split(",") if s.strip()]
@@ -311,4 +329,4 @@ if __name__ == "__main__":
         per_vehicle = [int(s) for s in args.per_vehicle.split(",") if s.strip()]
     except ValueError:
         parser.error("--hosts, --per-vehicle: expected comma-separated integers")
-    main(sizes, args.sim_s, args.profile, hosts, per_vehicle, args.threads)
+    main(sizes, args.sim_s, args.profile, hosts, per_vehicle, args.threads, args.layout)

@@ -245,7 +245,8 @@ def control_law(
 def gravity_in_body(roll, pitch, yaw, weight: float):
     """Weight components in body axes and the normal force, lb.
 
-    With R = Rx(roll) Ry(pitch) Rz(yaw) mapping body to fixed components (NOTES.md, eq. 2.9)
+    With R = Rx(roll) Ry(pitch) Rz(yaw) mapping body to fixed components (eq. 2.9;
+    docs/paper.md#errata-in-section-2)
     the weight ``(0, 0, -W)`` has body components ``-W R^T e_Z``.  Returns
     ``(G_x, G_y, N_f)`` with ``N_f = W cos(roll) cos(pitch)`` (curvature term neglected).
     """

@@ -1,8 +1,8 @@
 """The smooth design model the SQP tuner simulates, and the same scenarios on the real dynamics.
 
 Inside the optimizer the gains must map smoothly to the objectives, so the design model keeps
-the contact model's structure (NOTES.md) but makes Coulomb friction smooth and integrates it
-linearly-implicitly (stable at dt = 0.01 s even with a steep smoothing)::
+the contact model's structure (docs/paper.md#model-choices) but makes Coulomb friction smooth
+and integrates it linearly-implicitly (stable at dt = 0.01 s even with a steep smoothing)::
 
     m  du/dt = F - s mu_x0 N_f tanh(u / eps_u) - c_u u |u| + G_x     (surge, lb)
     Iz dr/dt = M - s mu_phi0 l_phi N_f tanh(r / eps_r) - c_r r |r|  (yaw, lb ft)

@@ -4,7 +4,7 @@ The vehicle knows what it applied (its track forces), what it measures of itself
 ``u``, yaw rate ``r``, attitude, and the normal load ``N_f``) and its own nominal model (mass,
 inertia, hull drag, nominal friction coefficients).  It never sees the world's friction field,
 and it does not assume anything about how the world integrates: it fits the *continuous-time*
-balances of the contact model (NOTES.md)::
+balances of the contact model (docs/paper.md#model-choices)::
 
     m  du/dt = F + G_x + m v r - s mu_x0 N_f sign(u) - k c_u u |u|        (surge, lb)
     Iz dr/dt = M             - s mu_phi0 l_phi N_f sign(r) - c_r r |r|    (yaw, lb ft)

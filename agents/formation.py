@@ -1,6 +1,7 @@
 """Leader-follower formation guidance (paper section 3): pure functions over the vehicle axis.
 
-Geometry (NOTES.md): the vehicles stand side by side along the fixed Y axis and move along +X.
+Geometry (docs/paper.md#topology-choices): the vehicles stand side by side along the fixed Y
+axis and move along +X.
 The group leader receives a heading command (a polynomial of time, :func:`leader_heading`) and a
 constant speed.  Every other vehicle follows one *leader* (its neighbour towards the group
 leader) on one *side* of it: ``side = +1`` when the follower is on the +Y side of its leader,

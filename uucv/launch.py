@@ -23,6 +23,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TextIO
 
+from uucv_common.bus import STEP_TIMEOUT_S
+
 #: How long the others may take to finish once the world is done, s (the world itself waits
 #: for them to leave before it exits, so this is only for the stragglers).
 GRACE_S = 1.5
@@ -43,7 +45,7 @@ class LaunchOptions:
     watch_rules: bool = False
     quiet: bool = False
     port: int = 0
-    step_timeout: float = 10.0
+    step_timeout: float = STEP_TIMEOUT_S
     run: str = ""
     realtime: float | None = None
     #: Agent processes: one per vehicle when equal to ``n_vehicles`` (None: that), else

@@ -106,7 +106,7 @@ def friction_image(fields: Any, x_range: tuple[float, float], y_range: tuple[flo
 
 def body_quaternions(roll: np.ndarray, pitch: np.ndarray, yaw: np.ndarray) -> np.ndarray:
     """float[..., 4] quaternions (x, y, z, w) of R = Rx(roll) Ry(pitch) Rz(yaw), body to fixed
-    (eq. 2.9 as corrected in NOTES.md); angles in rad."""
+    (eq. 2.9 as read in docs/paper.md#errata-in-section-2); angles in rad."""
     hr, hp, hy = 0.5 * np.asarray(roll), 0.5 * np.asarray(pitch), 0.5 * np.asarray(yaw)
     cr, sr, cp, sp, cy, sy = np.cos(hr), np.sin(hr), np.cos(hp), np.sin(hp), np.cos(hy), np.sin(hy)
     # qx(roll) * qy(pitch), then * qz(yaw) (Hamilton products written out).

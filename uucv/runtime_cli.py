@@ -10,6 +10,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from uucv_common.bus import STEP_TIMEOUT_S
 from uucv_common.errors import UucvError
 
 #: The run name when none is given (``--run``): processes started by hand find each other.
@@ -28,8 +29,9 @@ def add_connection_flags(p: argparse.ArgumentParser) -> None:
     g.add_argument("--listen", action="append", default=[], metavar="ENDPOINT",
                    help="zenoh endpoint to listen on (the process then routes for others)")
     g.add_argument("--zenoh-config", metavar="FILE", help="zenoh JSON5 configuration file")
-    g.add_argument("--step-timeout", type=float, default=10.0, metavar="S",
-                   help="a peer silent this long at a lock-step instant is dead (default 10)")
+    g.add_argument("--step-timeout", type=float, default=STEP_TIMEOUT_S, metavar="S",
+                   help="a peer silent this long at a lock-step instant is dead (default "
+                        f"{STEP_TIMEOUT_S:g}; kill -9 is seen at once through liveliness)")
     g.add_argument("--start-timeout", type=float, default=60.0, metavar="S",
                    help="how long to wait for the others at start-up (default 60)")
 
@@ -106,7 +108,7 @@ def add_parser(subparsers) -> None:
                         "core, else one agent host per core)")
     r.add_argument("--port", type=int, default=0, metavar="P",
                    help="loopback port of the world's router (default: a free one)")
-    r.add_argument("--step-timeout", type=float, default=10.0, metavar="S",
+    r.add_argument("--step-timeout", type=float, default=STEP_TIMEOUT_S, metavar="S",
                    help="a process silent this long at a lock-step instant is dead")
     _add_realtime(r)
     r.add_argument("--run", default="", metavar="NAME",

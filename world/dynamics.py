@@ -1,4 +1,5 @@
-"""Contact dynamics of a tracked crawler on spline terrain (paper section 2, NOTES model).
+"""Contact dynamics of a tracked crawler on spline terrain (paper section 2;
+docs/paper.md#model-choices).
 
 One call advances every vehicle by ``dt`` with semi-implicit Euler: body velocities first
 (eq. 2.1 with the normal force of eq. 2.3 and Coulomb friction applied by projection; the

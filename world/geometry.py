@@ -1,4 +1,5 @@
-"""Attitude and the body-to-fixed rotation, paper eq. 2.5-2.10 and 2.18-2.19 (NOTES errata).
+"""Attitude and the body-to-fixed rotation, paper eq. 2.5-2.10 and 2.18-2.19
+(docs/paper.md#errata-in-section-2).
 
 R = Rx(roll) Ry(pitch) Rz(yaw) maps body components to fixed ones (eq. 2.9).  Its third
 column, the body e3 axis, is the surface normal N = (S2, -S1 C2, C1 C2) and does not depend
@@ -28,7 +29,8 @@ def attitude_from_normal(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Roll and pitch (rad) that put e3 on the normal: th2 = asin(N_X), th1 = atan2(-N_Y, N_Z).
 
-    This replaces the paper's differential eq. 2.15/2.16 by their exact solution (NOTES).
+    This replaces the paper's differential eq. 2.15/2.16 by their exact solution
+    (docs/paper.md#errata-in-section-2).
     """
     return np.arctan2(-ny, nz), np.arcsin(np.clip(nx, -1.0, 1.0))
 

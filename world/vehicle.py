@@ -1,4 +1,5 @@
-"""Vehicle parameters (paper section 4 and NOTES), from the mission's ``vehicle:`` mapping.
+"""Vehicle parameters (paper section 4; docs/paper.md#vehicle-parameters), from the mission's
+``vehicle:`` mapping.
 
 Units: lb, ft, slug, s.  Derived values (mass, inertia, drag coefficients, turning-friction
 arm) are properties, so a parameter set is just the numbers a mission file states.
@@ -24,12 +25,12 @@ class VehicleParams:
     Attributes:
         weight_lb: W, effective (submerged) weight, lb (paper: 100).
         length_ft, width_ft, height_ft: hull L, B and height, ft (paper: 2.3, 2, 1).
-        track_gauge_ft: b, distance between the track centre lines, ft (NOTES: ~1.6).
-        max_track_force_lb: |F_L|, |F_R| limit applied by the plant, lb (NOTES: ~75).
+        track_gauge_ft: b, distance between the track centre lines, ft (project value: ~1.6).
+        max_track_force_lb: |F_L|, |F_R| limit applied by the plant, lb (project value: ~75).
         mu_x0, mu_y0, mu_phi0: nominal rolling, sideways and turning friction coefficients,
-            multiplied by the friction field s(X, Y) (NOTES: 0.1, 0.6, 0.5; 1, 1, 1 gives the
-            paper's literal reading mu = s).
-        turn_arm_fraction: moment arm of turning friction as a fraction of L (NOTES: 1/4).
+            multiplied by the friction field s(X, Y) (project value: 0.1, 0.6, 0.5; 1, 1, 1
+            gives the paper's literal reading mu = s).
+        turn_arm_fraction: moment arm of turning friction as a fraction of L (project value: 1/4).
         drag_coefficient: C_d of the hull's faces for quadratic hydrodynamic drag (0 = off).
         water_density_slug_ft3: rho of sea water, slug/ft^3.
         gravity_ft_s2: g, ft/s^2.

@@ -27,7 +27,8 @@ TABLE = """ZrH PVLH PVLH PLH PMH | ZrH PVLH PLH PMH PSH | ZrH PLH PMH PSH ZrH | 
 
 
 def paper_system(resolution=None) -> M.System:
-    """The paper's heading system (NOTES.md Table 3.1), built from the model classes."""
+    """The paper's heading system (docs/paper.md#table-31-corrected), built from the model
+    classes."""
     dy = [M.Term("NVL", "trapezoid", (-1.2, -1.2, -1.2, -0.9))]
     dy += [M.Term(n, "triangle", tuple(round(-1.2 + 0.3 * (i + d), 10) for d in (0, 1, 2)))
            for i, n in enumerate(DY[1:-1])]

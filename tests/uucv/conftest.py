@@ -16,7 +16,7 @@ from uucv.result import MODE_CENTRALIZED, MODE_DECENTRALIZED, SimResult
 from world import state as S
 from world.fields import Fields, build_field, random_friction_spec, random_terrain_spec
 
-#: The paper's heading polynomial (NOTES.md), rad, t in s: C0..C6.
+#: The paper's heading polynomial (docs/paper.md#scenario-parameters), rad, t in s: C0..C6.
 HEADING_POLY = (0.0, 0.0, 4.92560e-4, -9.32321e-6, 6.21961e-8, -1.79360e-10, 1.93572e-13)
 
 
@@ -49,7 +49,8 @@ def _synthetic_result(n_steps: int = 241, *, n_vehicles: int = 5, dt: float = 1.
     normal = fields.terrain.normal(x, y)
     states[:, :, S.X], states[:, :, S.Y] = x, y
     states[:, :, S.Z] = fields.terrain.height(x, y)
-    states[:, :, S.PITCH] = np.arcsin(normal[..., 0])  # NOTES.md: th2 = asin(N_X)
+    # docs/paper.md#errata-in-section-2: th2 = asin(N_X)
+    states[:, :, S.PITCH] = np.arcsin(normal[..., 0])
     states[:, :, S.ROLL] = np.arctan2(-normal[..., 1], normal[..., 2])  # th1 = atan2(-N_Y, N_Z)
     states[:, :, S.YAW] = lag[:, None]
     mode = np.where(t[:, None] < t_switch, MODE_CENTRALIZED, MODE_DECENTRALIZED)

@@ -39,7 +39,7 @@ def test_quaternions_match_rx_ry_rz_from_scipy():
 
 
 def test_body_up_axis_is_the_surface_normal_of_notes():
-    # NOTES.md: R e3 = (S2, -S1 C2, C1 C2), independent of yaw.
+    # docs/paper.md#errata-in-section-2: R e3 = (S2, -S1 C2, C1 C2), independent of yaw.
     roll, pitch = np.array([0.3, -0.2]), np.array([0.1, 0.4])
     for yaw in (0.0, 2.0):
         q = recording.body_quaternions(roll, pitch, np.full(2, yaw))

@@ -71,15 +71,8 @@ class Board:
     def _on_state(self, sample: Any) -> None:
         key = str(sample.key_expr)
         payload = sample.payload.to_bytes()
-
-        def decode():
-            text = self.keys.id_of(key)
-            if not text.isdigit():
-                raise W.WireError("sender", f"state key names {text[:20]!r}, not a vehicle id")
-            msg = W.decode_state(payload, self.expect, sender=int(text), steps=self._window())
-            return ("state", msg.sender, msg.step, msg)
-
-        self.mailbox.receive(key, decode)
+        self.mailbox.receive(key, lambda: bus.state_entry(self.keys, key, payload, self.expect,
+                                                          self._window()))
 
     def _world_lost(self) -> bool:
         return self.peers.lost("world")

@@ -178,13 +178,8 @@ class Agent:
         if text.isdigit() and int(text) not in self.watched:
             return  # a wildcard subscription: a vehicle this host never follows (or its own)
         payload = sample.payload.to_bytes()
-
-        def decode():
-            sender = _vehicle_of(text)
-            msg = W.decode_state(payload, self.expect, sender=sender, steps=self._window())
-            return ("state", msg.sender, msg.step, msg)
-
-        self.mailbox.receive(key, decode)
+        self.mailbox.receive(key, lambda: bus.state_entry(self.keys, key, payload, self.expect,
+                                                          self._window()))
 
     # --- the run ----------------------------------------------------------------------------
 
@@ -371,12 +366,6 @@ def _rules_field(mission, path: Path, paths: dict[int, Path]) -> str:
     """The mission field that names rule file ``path`` (for its error messages)."""
     own = [v for v, p in paths.items() if p == path and v in mission.vehicle_rules]
     return f"vehicles.{own[0]}.rules" if own else "formation.rules"
-
-
-def _vehicle_of(text: str) -> int:
-    if not text.isdigit():
-        raise W.WireError("sender", f"state key names {text[:20]!r}, not a vehicle id")
-    return int(text)
 
 
 def _as_board(command: W.CommandMsg):

@@ -143,6 +143,21 @@ class Keys:
         """The last path element of a key (a vehicle id on state and event keys)."""
         return str(key).rsplit("/", 1)[-1]
 
+    def vehicle_of(self, key: str) -> int:
+        """The vehicle id a state or event key names; anything else is a ``WireError``."""
+        text = self.id_of(key)
+        if not text.isdigit():
+            raise W.WireError("sender", f"state key names {text[:20]!r}, not a vehicle id")
+        return int(text)
+
+
+def state_entry(keys: Keys, key: str, payload: bytes, expect: Any,
+                window: tuple[int, int]) -> tuple[str, int, int, Any]:
+    """A vehicle's state message as a :class:`Mailbox` entry ``("state", sender, step, msg)``;
+    the sender is the vehicle its key names, the step must lie in ``window``."""
+    msg = W.decode_state(payload, expect, sender=keys.vehicle_of(key), steps=window)
+    return ("state", msg.sender, msg.step, msg)
+
 
 def publisher(session: Any, key: str) -> Any:
     """A publisher for lock-step traffic: reliable, and blocking rather than dropping."""

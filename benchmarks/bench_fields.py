@@ -20,6 +20,7 @@ import os
 import time
 
 import numpy as np
+from previous import legacy_spline_extremes  # noqa: E402  (benchmarks/previous.py)
 
 from world.fields import (
     Fields,
@@ -31,34 +32,6 @@ from world.fields import (
     random_terrain_spec,
     spline_extremes,
 )
-
-
-def legacy_spline_extremes(field, samples_per_cell=24, candidates=8, levels=48):
-    """The previous implementation (the baseline): meshgrid of every sample, full sort."""
-    nx, ny = field.spec.shape
-    (x0, x1), (y0, y1) = field.x_range, field.y_range
-    gx, gy = np.meshgrid(np.linspace(x0, x1, (nx - 1) * samples_per_cell + 1),
-                         np.linspace(y0, y1, (ny - 1) * samples_per_cell + 1), indexing="ij")
-    gx, gy = gx.ravel(), gy.ravel()
-    z = field.height(gx, gy)
-    offsets = np.linspace(-1.0, 1.0, 9)
-    ox, oy = (o.ravel() for o in np.meshgrid(offsets, offsets, indexing="ij"))
-    result = []
-    for sign in (1.0, -1.0):
-        best = np.argsort(sign * z, kind="stable")[:candidates]
-        px, py = gx[best], gy[best]
-        half_x = (x1 - x0) / (nx - 1) / samples_per_cell
-        half_y = (y1 - y0) / (ny - 1) / samples_per_cell
-        for _ in range(levels):
-            qx = np.clip(px[:, None] + half_x * ox, x0, x1)
-            qy = np.clip(py[:, None] + half_y * oy, y0, y1)
-            k = np.argmin(sign * field.height(qx, qy), axis=1)
-            rows = np.arange(px.size)
-            px, py = qx[rows, k], qy[rows, k]
-            half_x, half_y = 0.5 * half_x, 0.5 * half_y
-        values = np.concatenate([sign * field.height(px, py), sign * z[best]])
-        result.append(sign * float(values.min()))
-    return result[0], result[1]
 
 
 def best_time(fn, repeats: int):

@@ -12,26 +12,9 @@ from __future__ import annotations
 import argparse
 import time
 
-import numpy as np
+from previous import previous_depth_order  # benchmarks/previous.py
 
 from agents import formation as F
-
-
-def previous_depth_order(leaders: np.ndarray) -> list[int]:
-    """The previous implementation (the baseline)."""
-    n = leaders.size
-    for k in range(n):
-        if not -1 <= leaders[k] < n or leaders[k] == k:
-            raise ValueError(f"vehicle {k}: leader {int(leaders[k])} is not another vehicle")
-    order = [int(np.flatnonzero(leaders < 0)[0])]
-    placed = set(order)
-    while len(order) < n:
-        ready = [k for k in range(n) if k not in placed and int(leaders[k]) in placed]
-        if not ready:
-            raise ValueError("the leaders do not form a tree (a cycle or a detached vehicle)")
-        order.extend(ready)
-        placed.update(ready)
-    return order
 
 
 def timed(fn, *args):

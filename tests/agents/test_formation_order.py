@@ -2,27 +2,25 @@
 
 from __future__ import annotations
 
+import importlib.util
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from agents import formation as F
 
 
-def quadratic_depth_order(leaders: np.ndarray) -> list[int]:
-    """The original implementation (one scan of all vehicles per chain level), the oracle."""
-    n = leaders.size
-    for k in range(n):
-        if not -1 <= leaders[k] < n or leaders[k] == k:
-            raise ValueError(f"vehicle {k}: leader {int(leaders[k])} is not another vehicle")
-    order = [int(np.flatnonzero(leaders < 0)[0])]
-    placed = set(order)
-    while len(order) < n:
-        ready = [k for k in range(n) if k not in placed and int(leaders[k]) in placed]
-        if not ready:
-            raise ValueError("the leaders do not form a tree (a cycle or a detached vehicle)")
-        order.extend(ready)
-        placed.update(ready)
-    return order
+def _load_previous():
+    """benchmarks/previous.py, by path (the earlier implementations, our oracle)."""
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "previous.py"
+    spec = importlib.util.spec_from_file_location("uucv_benchmarks_previous", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+quadratic_depth_order = _load_previous().previous_depth_order
 
 
 def random_tree(n: int, rng: np.random.Generator, shape: str) -> np.ndarray:

@@ -9,6 +9,7 @@ points (as float.hex).  The specs rebuilt now must reproduce every bit.
 from __future__ import annotations
 
 import hashlib
+import importlib.util
 import json
 from pathlib import Path
 
@@ -17,6 +18,18 @@ import pytest
 
 from world import fields as W
 from world import spline
+
+
+def _load_previous():
+    """benchmarks/previous.py, by path (the earlier implementations, our oracle)."""
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "previous.py"
+    spec = importlib.util.spec_from_file_location("uucv_benchmarks_previous", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+legacy_spline_extremes = _load_previous().legacy_spline_extremes
 
 REFERENCE = json.loads((Path(__file__).parent / "data" / "field_reference.json").read_text())
 NAMES = ("f", "fx", "fy", "fxx", "fxy", "fyy")
@@ -45,34 +58,6 @@ def test_specs_and_values_are_bit_identical_to_the_reference(ref):
     for name, values in zip(NAMES, field.evaluate(x, y, 2), strict=True):
         assert _hex(values) == ref["values"][name], name
     assert _hex(field.value(x, y)) == ref["value"]
-
-
-def legacy_spline_extremes(field, samples_per_cell=24, candidates=8, levels=48):
-    """The previous implementation (meshgrid of every sample, full stable sort): the oracle."""
-    nx, ny = field.spec.shape
-    (x0, x1), (y0, y1) = field.x_range, field.y_range
-    gx, gy = np.meshgrid(np.linspace(x0, x1, (nx - 1) * samples_per_cell + 1),
-                         np.linspace(y0, y1, (ny - 1) * samples_per_cell + 1), indexing="ij")
-    gx, gy = gx.ravel(), gy.ravel()
-    z = field.height(gx, gy)
-    offsets = np.linspace(-1.0, 1.0, 9)
-    ox, oy = (o.ravel() for o in np.meshgrid(offsets, offsets, indexing="ij"))
-    result = []
-    for sign in (1.0, -1.0):
-        best = np.argsort(sign * z, kind="stable")[:candidates]
-        px, py = gx[best], gy[best]
-        half_x = (x1 - x0) / (nx - 1) / samples_per_cell
-        half_y = (y1 - y0) / (ny - 1) / samples_per_cell
-        for _ in range(levels):
-            qx = np.clip(px[:, None] + half_x * ox, x0, x1)
-            qy = np.clip(py[:, None] + half_y * oy, y0, y1)
-            k = np.argmin(sign * field.height(qx, qy), axis=1)
-            rows = np.arange(px.size)
-            px, py = qx[rows, k], qy[rows, k]
-            half_x, half_y = 0.5 * half_x, 0.5 * half_y
-        values = np.concatenate([sign * field.height(px, py), sign * z[best]])
-        result.append(sign * float(values.min()))
-    return result[0], result[1]
 
 
 @pytest.mark.parametrize("seed", range(6))

@@ -188,6 +188,8 @@ def delta_gain_function(system: fm.System, output_names: tuple[str, ...], *,
     probe = np.random.default_rng(0).uniform(var.lo, var.hi, check_points)
     exact = direct(probe)
     if np.all(np.abs(tabulated(probe) - exact) <= 1e-9 * (1.0 + np.abs(exact))):
+        # What a compiled controller (agents.controller_numba) needs to read the same table.
+        tabulated.table, tabulated.lo, tabulated.hi, tabulated.scale = table, var.lo, var.hi, scale
         return tabulated
     return direct
 

@@ -30,7 +30,6 @@ import math
 import weakref
 
 import numpy as np
-from numba import njit
 
 from agents.controller import (
     ACCEL,
@@ -56,6 +55,28 @@ from world import state as S
 #: First columns of the state's blocks (slices are not numba constants).
 _TH, _INFO, _SF, _YF = THETA.start, INFO.start, SURGE_F.start, YAW_F.start
 assert _INFO == _TH + 3, "theta and info are copied as one block"
+
+try:
+    import numba
+except ImportError as exc:  # the optional ``fast`` extra is not installed
+    numba = None
+    IMPORT_ERROR: str | None = str(exc)
+else:
+    IMPORT_ERROR = None
+
+
+def available() -> bool:
+    """True when numba imports (without it the row functions run as plain, slow Python)."""
+    return numba is not None
+
+
+def _jit(fn):
+    """Compile without the GIL, cached on disk, IEEE semantics (no fastmath; a zero divisor
+    gives inf or NaN as in numpy, never ZeroDivisionError)."""
+    if numba is None:
+        return fn
+    return numba.njit(nogil=True, cache=True, fastmath=False, error_model="numpy")(fn)
+
 
 # --- the configuration as one float vector ---------------------------------------------------
 
@@ -116,7 +137,7 @@ def packed(cfg: ControllerConfig) -> Packed:
 
 # --- numpy's elementwise semantics, one value at a time ---------------------------------------
 
-@njit(nogil=True, cache=True)
+@_jit
 def _maximum(a, b):
     """``np.maximum`` (NaN propagates)."""
     if a != a:
@@ -124,7 +145,7 @@ def _maximum(a, b):
     return a if a >= b else b
 
 
-@njit(nogil=True, cache=True)
+@_jit
 def _clip(x, lo, hi):
     """``np.clip``: ``min(max(x, lo), hi)``, NaN propagates."""
     if x != x:
@@ -133,7 +154,7 @@ def _clip(x, lo, hi):
     return m if m < hi else hi
 
 
-@njit(nogil=True, cache=True)
+@_jit
 def _sign(x):
     """``np.sign``: -1, 0, 1, NaN for NaN."""
     if x > 0.0:
@@ -143,7 +164,7 @@ def _sign(x):
     return x if x != x else 0.0
 
 
-@njit(nogil=True, cache=True)
+@_jit
 def _wrap(angle):
     """``agents.controller.wrap_angle``: ``pi - mod(pi - angle, 2 pi)`` (Python's mod, as numpy)."""
     return math.pi - (math.pi - angle) % (2.0 * math.pi)
@@ -151,7 +172,7 @@ def _wrap(angle):
 
 # --- the estimator (agents.estimator), one row ------------------------------------------------
 
-@njit(nogil=True, cache=True)
+@_jit
 def _solve3(a, b, c, d, e, f, y1, y2, y3):
     a11, a12, a13 = d * f - e * e, c * e - b * f, b * e - c * d
     a22, a23, a33 = a * f - c * c, b * c - a * e, a * d - b * b
@@ -160,7 +181,7 @@ def _solve3(a, b, c, d, e, f, y1, y2, y3):
             (a13 * y1 + a23 * y2 + a33 * y3) / det)
 
 
-@njit(nogil=True, cache=True)
+@_jit
 def _rls3(m, i, y, f1, f2, f3, active, forget):
     """``estimator.rls3_update`` on row ``i`` of ``m`` (its theta and info columns, in place).
 
@@ -191,7 +212,7 @@ def _rls3(m, i, y, f1, f2, f3, active, forget):
     m[i, _INFO + 3], m[i, _INFO + 4], m[i, _INFO + 5] = nd, ne, nf
 
 
-@njit(nogil=True, cache=True)
+@_jit
 def _clip_theta(m, i, p):
     """``update_estimate``'s clipping of (s, k, q) on row ``i`` of ``m``."""
     m[i, _TH] = _clip(m[i, _TH], p[P_S_LO], p[P_S_HI])
@@ -199,7 +220,7 @@ def _clip_theta(m, i, p):
     m[i, _TH + 2] = _clip(m[i, _TH + 2], p[P_Q_LO], p[P_Q_HI])
 
 
-@njit(nogil=True, cache=True)
+@_jit
 def _filters(cst, new, i, col, drive, speed, previous, n_f, coef, drag, dt, active, alpha):
     """``filter_axis(old, axis_values(...), active, alpha)``: the four filters from column
     ``col`` of row ``i``, ``cst`` to ``new``."""
@@ -214,7 +235,7 @@ def _filters(cst, new, i, col, drive, speed, previous, n_f, coef, drag, dt, acti
         new[i, col + k] = old + alpha * (values[k] - old)
 
 
-@njit(nogil=True, cache=True)
+@_jit
 def _estimate_row(cst, new, i, u, r, n_f, p, dt):
     """``controller._estimate`` on row ``i``: writes its theta, info and both filter blocks
     of ``new`` from ``cst``; returns ``informed``."""
@@ -244,12 +265,16 @@ def _estimate_row(cst, new, i, u, r, n_f, p, dt):
 
 # --- gains, feedforward, control law (agents.controller), one row -----------------------------
 
-@njit(nogil=True, cache=True)
+@_jit
 def _gains(p, mode, table, delta, i, mu_hat, informed, g):
     """``scheduled_gains`` into ``g`` float[8]."""
     inf = 1.0 if informed else 0.0
     if mode == DELTA_TABLE:
         pos = (_clip(mu_hat, p[P_TABLE_LO], p[P_TABLE_HI]) - p[P_TABLE_LO]) * p[P_TABLE_SCALE]
+        if pos != pos:  # a NaN estimate: numpy's table read raises IndexError, here NaN gains
+            for k in range(8):
+                g[k] = math.nan
+            return
         cell = min(int(pos), table.shape[0] - 2)
         w = pos - cell
         for k in range(8):
@@ -263,14 +288,14 @@ def _gains(p, mode, table, delta, i, mu_hat, informed, g):
             g[k] = _maximum(p[P_GAINS + k], 0.0)
 
 
-@njit(nogil=True, cache=True)
+@_jit
 def _integrate(integral, rate, unsat, sat, limit, dt):
     """``controller._integrate``: frozen while saturated in the direction of the error."""
     winding = (unsat != sat) and (_sign(rate) == _sign(unsat - sat))
     return _clip(integral if winding else integral + rate * dt, -limit, limit)
 
 
-@njit(nogil=True, cache=True)
+@_jit
 def _control_rows(cst, state, heading_cmd, speed_cmd, p, adaptive, compensation, mode, table,
                   delta, dt):
     n = cst.shape[0]

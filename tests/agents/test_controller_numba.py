@@ -172,6 +172,36 @@ def test_same_bits_as_the_reference_with_libm_functions(paper):
         assert got_f.tobytes() == want_f.tobytes(), name
 
 
+@pytest.mark.usefixtures("libm_reference")
+def test_a_zero_divisor_gives_what_numpy_gives(paper):
+    """No softness (division by zero: tanh(+-inf), 0 / 0) and a singular information matrix:
+    inf and NaN as in numpy (error_model numpy), never ZeroDivisionError."""
+    cfg = dataclasses.replace(paper, compensation_softness_moment=0.0,
+                              compensation_softness_speed=0.0)
+    cst, state, heading, speed = _random_rows(cfg, 200, seed=4)
+    speed[::3] = 0.0
+    for c in (cfg, cfg.with_mode(False)):
+        if not c.adaptive:  # a NaN estimate would make numpy's ANNFL table read raise
+            cst[::5, INFO] = 0.0
+        with np.errstate(all="ignore"):
+            want = ref.control_step(cst, state, heading, speed, c, DT)
+        got = cn.control_step(cst, state, heading, speed, c, DT)
+        assert np.isnan(want[1]).any()
+        for g, w in zip(got, want, strict=True):
+            np.testing.assert_array_equal(g, w)
+    assert np.isnan(want[0][::5, MU_HAT]).any()
+
+
+def test_a_nan_estimate_gives_nan_forces_not_a_table_read_outside(paper):
+    """numpy's tabulated ANNFL raises IndexError on a NaN estimate; the kernel gives NaN."""
+    cst, state, heading, speed = _random_rows(paper, 20, seed=4)
+    cst[:, INFO], cst[:, PRIMED], cst[:, INFORMED] = 0.0, 1.0, 1.0
+    with np.errstate(all="ignore"):
+        new, forces = cn.control_step(cst, state, heading, speed, paper, DT)
+    bad = np.isnan(new[:, MU_HAT])
+    assert bad.any() and np.isnan(forces[bad]).all()
+
+
 def test_within_a_few_ulps_of_the_numpy_reference(paper):
     for name, cfg in _configs(paper).items():
         cst, state, heading, speed = _random_rows(cfg, 400, seed=len(name))

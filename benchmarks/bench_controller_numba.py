@@ -7,7 +7,8 @@ For each batch size the vehicles drive 1 s on a rough random terrain under the n
 controller and ``world.dynamics`` first (so the estimator is informed, rows slide, some tracks
 saturate: a mission's mix of branches), then both ``agents.controller.control_step`` (the
 baseline) and ``agents.controller_numba.control_step`` are timed on that state (best of
-``--blocks`` blocks), after checking that they agree to 4 ulps of each column's scale.  The
+``--blocks`` blocks, in wall time and in this process's CPU time, which moves less with the
+machine's load), after checking that they agree to 4 ulps of each column's scale.  The
 compiled step is also timed on two threads, each stepping half the rows (the kernel releases
 the GIL), as an agent host's thread pool does.  Prints a Markdown table (docs/benchmarks.md).
 """
@@ -53,17 +54,18 @@ def warm_rows(cfg, n: int):
     return cst, state, heading, speed
 
 
-def best_of(fn, blocks: int, block_s: float = 0.2) -> float:
-    """Best mean time of one call over ``blocks`` blocks of about ``block_s`` seconds, s."""
+def best_of(fn, blocks: int, clock=time.perf_counter, block_s: float = 0.2) -> float:
+    """Best mean time of one call over ``blocks`` blocks of about ``block_s`` seconds, s
+    (``clock``: wall time, or ``time.process_time`` for this process's CPU time)."""
     t0 = time.perf_counter()
     fn()
     repeat = max(3, int(block_s / max(time.perf_counter() - t0, 1e-7)))
     best = float("inf")
     for _ in range(blocks):
-        t0 = time.perf_counter()
+        t0 = clock()
         for _ in range(repeat):
             fn()
-        best = min(best, (time.perf_counter() - t0) / repeat)
+        best = min(best, (clock() - t0) / repeat)
     return best
 
 
@@ -94,20 +96,23 @@ def main(gains: Path, sizes: list[int], blocks: int) -> None:
     cn.control_step(*warm_rows(cfg, 1), cfg, DT)
     first_call = time.perf_counter() - t0
     lines = ["| vehicles | numpy us/vehicle-step | numba us/vehicle-step | speed-up | "
-             "numba 2 threads us/vehicle-step | speed-up |", "|---:|---:|---:|---:|---:|---:|"]
+             "speed-up in CPU time | numba 2 threads us/vehicle-step | speed-up |",
+             "|---:|---:|---:|---:|---:|---:|---:|"]
     worst = 0.0
     with ThreadPoolExecutor(2) as pool:
         for n in sizes:
             rows = warm_rows(cfg, n)
             worst = max(worst, check_agreement(cfg, rows))
-            t_np = best_of(lambda: ref.control_step(*rows, cfg, DT), blocks)  # noqa: B023
-            t_nb = best_of(lambda: cn.control_step(*rows, cfg, DT), blocks)  # noqa: B023
+            steps = (lambda: ref.control_step(*rows, cfg, DT),  # noqa: B023
+                     lambda: cn.control_step(*rows, cfg, DT))  # noqa: B023
+            t_np, t_nb = (best_of(f, blocks) for f in steps)
+            c_np, c_nb = (best_of(f, blocks, time.process_time) for f in steps)
             cell = "| |"
             if n >= 100:
                 t_2 = best_of(lambda: two_threads(pool, cfg, rows), blocks)  # noqa: B023
                 cell = f"| {1e6 * t_2 / n:.3f} | {t_np / t_2:.1f}x |"
             lines.append(f"| {n:,} | {1e6 * t_np / n:.3f} | {1e6 * t_nb / n:.3f} | "
-                         f"{t_np / t_nb:.1f}x " + cell)
+                         f"{t_np / t_nb:.1f}x | {c_np / c_nb:.1f}x " + cell)
     print(f"{gains.name}, adaptive; best of {blocks} blocks; numba agrees with numpy to "
           f"{worst:.1f} ulps; first call (compile or cache load) {first_call:.1f} s")
     print()

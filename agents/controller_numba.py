@@ -31,30 +31,33 @@ import weakref
 
 import numpy as np
 
-from agents.controller import (
-    ACCEL,
-    DRIVE_R,
-    DRIVE_U,
-    I_HEADING,
-    I_SPEED,
-    INFO,
-    INFORMED,
-    MU_HAT,
-    N_GAINS,
-    PRIMED,
-    R_PREV,
-    SURGE_F,
-    THETA,
-    U_PREV,
-    WIDTH,
-    YAW_F,
-    ControllerConfig,
-)
-from world import state as S
+from agents import controller as _ref
+from agents.controller import ControllerConfig
+from world import state as _world
 
-#: First columns of the state's blocks (slices are not numba constants).
-_TH, _INFO, _SF, _YF = THETA.start, INFO.start, SURGE_F.start, YAW_F.start
-assert _INFO == _TH + 3, "theta and info are copied as one block"
+# The column layouts the kernel is compiled for, written out here: numba's disk cache is keyed
+# on this file only, so an index read from another module could go stale in a cached kernel.
+# Checked against agents.controller and world.state at import.
+I_HEADING, I_SPEED, MU_HAT, _TH, _INFO = 0, 1, 2, 2, 5
+U_PREV, R_PREV, ACCEL, DRIVE_U, DRIVE_R, _SF, _YF, PRIMED, INFORMED, WIDTH = (
+    11, 12, 13, 14, 15, 16, 20, 24, 25, 26)
+N_GAINS = 8
+ROLL, PITCH, YAW, U, V, R, NORMAL_FORCE, STATE_WIDTH = 3, 4, 5, 6, 7, 8, 9, 11
+_LAYOUT = {
+    _ref: dict(I_HEADING=I_HEADING, I_SPEED=I_SPEED, MU_HAT=MU_HAT, U_PREV=U_PREV,
+               R_PREV=R_PREV, ACCEL=ACCEL, DRIVE_U=DRIVE_U, DRIVE_R=DRIVE_R, PRIMED=PRIMED,
+               INFORMED=INFORMED, WIDTH=WIDTH, N_GAINS=N_GAINS, THETA=slice(_TH, _TH + 3),
+               INFO=slice(_INFO, _INFO + 6), SURGE_F=slice(_SF, _SF + 4),
+               YAW_F=slice(_YF, _YF + 4)),
+    _world: dict(ROLL=ROLL, PITCH=PITCH, YAW=YAW, U=U, V=V, R=R, NORMAL_FORCE=NORMAL_FORCE,
+                 WIDTH=STATE_WIDTH),
+}
+for _module, _names in _LAYOUT.items():
+    for _name, _value in _names.items():
+        if getattr(_module, _name) != _value:
+            raise ImportError(f"agents/controller_numba.py: {_module.__name__}.{_name} is "
+                              f"{getattr(_module, _name)!r}, the kernel was written for "
+                              f"{_value!r}: update the layout here")
 
 try:
     import numba
@@ -131,7 +134,7 @@ def packed(cfg: ControllerConfig) -> Packed:
         return entry[1]
     key = id(cfg)
     pk = Packed(cfg)
-    _PACKED[key] = (weakref.ref(cfg, lambda _ref, k=key: _PACKED.pop(k, None)), pk)
+    _PACKED[key] = (weakref.ref(cfg, lambda _dead, k=key: _PACKED.pop(k, None)), pk)
     return pk
 
 
@@ -304,8 +307,8 @@ def _control_rows(cst, state, heading_cmd, speed_cmd, p, adaptive, compensation,
     g = np.empty(8)
     gauge, f_max = p[P_GAUGE], p[P_FMAX]
     for i in range(n):
-        roll, pitch, yaw = state[i, S.ROLL], state[i, S.PITCH], state[i, S.YAW]
-        u, v, r, n_f = state[i, S.U], state[i, S.V], state[i, S.R], state[i, S.NORMAL_FORCE]
+        roll, pitch, yaw = state[i, ROLL], state[i, PITCH], state[i, YAW]
+        u, v, r, n_f = state[i, U], state[i, V], state[i, R], state[i, NORMAL_FORCE]
         # measured_weight, gravity_in_body (G_x only)
         s1, c1, s2, c2 = math.sin(roll), math.cos(roll), math.sin(pitch), math.cos(pitch)
         s3, c3 = math.sin(yaw), math.cos(yaw)
@@ -375,10 +378,10 @@ def control_step(
     pk = packed(cfg)
     cst = np.ascontiguousarray(cst, dtype=np.float64)
     state = np.ascontiguousarray(state, dtype=np.float64)
-    if cst.ndim != 2 or cst.shape[1] != WIDTH or state.ndim != 2 or state.shape[1] < S.WIDTH \
+    if cst.ndim != 2 or cst.shape[1] != WIDTH or state.ndim != 2 or state.shape[1] < STATE_WIDTH \
             or state.shape[0] != cst.shape[0]:
         raise ValueError(f"control_step: controller state {cst.shape} and world state "
-                         f"{state.shape}: expected float[N, {WIDTH}] and float[N, {S.WIDTH}]")
+                         f"{state.shape}: expected float[N, {WIDTH}] and float[N, {STATE_WIDTH}]")
     n = cst.shape[0]
     heading, speed = _commands(heading_cmd, n), _commands(speed_cmd, n)
     dt = float(dt)

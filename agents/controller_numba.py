@@ -73,12 +73,16 @@ def available() -> bool:
     return numba is not None
 
 
-def _jit(fn):
+def _jit(fn=None, *, inline: str = "always"):
     """Compile without the GIL, cached on disk, IEEE semantics (no fastmath; a zero divisor
-    gives inf or NaN as in numpy, never ZeroDivisionError)."""
+    gives inf or NaN as in numpy, never ZeroDivisionError).  The row helpers are inlined into
+    the loop (numba would otherwise call them, with reference counting of their arrays)."""
+    if fn is None:
+        return lambda f: _jit(f, inline=inline)
     if numba is None:
         return fn
-    return numba.njit(nogil=True, cache=True, fastmath=False, error_model="numpy")(fn)
+    return numba.njit(nogil=True, cache=True, fastmath=False, error_model="numpy",
+                      inline=inline)(fn)
 
 
 # --- the configuration as one float vector ---------------------------------------------------
@@ -298,7 +302,7 @@ def _integrate(integral, rate, unsat, sat, limit, dt):
     return _clip(integral if winding else integral + rate * dt, -limit, limit)
 
 
-@_jit
+@_jit(inline="never")
 def _control_rows(cst, state, heading_cmd, speed_cmd, p, adaptive, compensation, mode, table,
                   delta, dt):
     n = cst.shape[0]

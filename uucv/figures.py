@@ -12,119 +12,60 @@
 Neighbours are the vehicles sorted by their initial Y; each pair is adjacent in that order and
 its offsets are "upper-Y vehicle minus lower-Y vehicle", so the Y offset is the lateral spacing.
 
-The helpers above ``write_figures`` are pure numpy and are shared with ``uucv.recording``.
-matplotlib is imported inside the drawing functions only, and drawing goes through
-``matplotlib.figure.Figure`` with the Agg canvas: no pyplot, no global backend or state.
+The pure numpy helpers are in :mod:`uucv.figures_data` (shared with ``uucv.recording``), the
+canvas and colours in :mod:`uucv.figures_canvas` (matplotlib imported inside the functions only,
+drawing through ``matplotlib.figure.Figure`` with the Agg canvas: no pyplot, no global backend or
+state), and the chain-error figure in :mod:`uucv.figures_chain`; their public names are
+importable from here too.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from uucv import metrics
+from uucv.figures_canvas import (
+    DPI,
+    FigureError,
+    mark_switch,
+    new_figure,
+    pair_colors,
+    save,
+    vehicle_colors,
+)
+from uucv.figures_chain import CHAIN_FIGURE, CHAIN_MIN_DEPTH, write_chain_figure
+from uucv.figures_data import (
+    SPACING_BAND_FT,
+    TERRAIN_STEP_FT,
+    chain_errors,
+    field_extent,
+    leader_heading,
+    neighbour_offsets,
+    neighbour_order,
+    neighbour_pairs,
+    positions,
+    switch_time,
+    terrain_grid,
+    terrain_height,
+    vehicle_label,
+)
 from uucv.result import SimResult
-from uucv_common.errors import UucvError
-from world import state as S
 
-#: Written by :func:`write_chain_figure` for formations with chains this deep or deeper.
-CHAIN_FIGURE = "chain_error.png"
-CHAIN_MIN_DEPTH = 3
+__all__ = [
+    "CHAIN_FIGURE", "CHAIN_MIN_DEPTH", "DPI", "FIGURE_NAMES", "LEGEND_MAX_VEHICLES",
+    "SPACING_BAND_FT", "TERRAIN_STEP_FT", "FigureError", "chain_errors", "field_extent",
+    "leader_heading", "neighbour_offsets", "neighbour_order", "neighbour_pairs", "positions",
+    "switch_time", "terrain_grid", "terrain_height", "vehicle_label", "write_chain_figure",
+    "write_figures",
+]
+
 #: File names written by :func:`write_figures`, in order.
 FIGURE_NAMES = ("fig4_1_heading.png", "fig4_2_trajectories.png", "fig4_3_spacing.png")
-#: Half-width of the spacing tolerance band drawn on the Y panel, ft.
-SPACING_BAND_FT = 1.0
-#: Resolution of the figures, dots per inch.
-DPI = 150
 #: Above this many vehicles, legends name only the leader (and no neighbour pairs).
 LEGEND_MAX_VEHICLES = 10
-#: Terrain grid used for contours, ft between samples.
-TERRAIN_STEP_FT = 2.5
-
-
-class FigureError(UucvError):
-    """A figure could not be written (unwritable output directory, empty result)."""
-
-
-# --- pure helpers (no matplotlib) --------------------------------------------------------------
-
-
-def positions(result: SimResult) -> np.ndarray:
-    """float[T, N, 3]: X, Y, Z of every vehicle at every guidance step, ft."""
-    return result.states[:, :, [S.X, S.Y, S.Z]]
-
-
-def neighbour_order(result: SimResult) -> np.ndarray:
-    """int[N]: vehicle indices sorted by initial Y (ties keep index order)."""
-    return np.argsort(positions(result)[0, :, 1], kind="stable")
-
-
-def neighbour_pairs(result: SimResult) -> np.ndarray:
-    """int[P, 2], P = N - 1: (lower-Y vehicle, upper-Y vehicle), adjacent in initial-Y order."""
-    order = neighbour_order(result)
-    return np.stack([order[:-1], order[1:]], axis=1)
-
-
-def neighbour_offsets(result: SimResult) -> np.ndarray:
-    """float[T, P, 4]: dX, dY, dZ (upper minus lower neighbour) and 3-D distance, ft."""
-    pos = positions(result)
-    pairs = neighbour_pairs(result)
-    d = pos[:, pairs[:, 1], :] - pos[:, pairs[:, 0], :]
-    return np.concatenate([d, np.linalg.norm(d, axis=-1, keepdims=True)], axis=-1)
-
-
-def switch_time(result: SimResult) -> float | None:
-    """Time of the centralized -> decentralized switch, s, as in ``summary.json``
-    (``uucv.metrics.switch_time_s``: the mode-switch event, else the first step at which every
-    vehicle is decentralized; None if the run never switched)."""
-    return metrics.switch_time_s(result)
-
-
-def leader_heading(result: SimResult) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(t s, command rad, error rad) of the leader's heading; the error is actual yaw minus
-    command, wrapped into [-pi, pi).  Sampled at every control step (``fine_*``); a result
-    without control-step samples falls back to the guidance steps."""
-    if len(result.fine_t):
-        t, cmd, yaw = result.fine_t, result.fine_leader_heading_cmd, result.fine_leader_yaw
-    else:
-        t = result.t
-        cmd = result.heading_cmd[:, result.leader]
-        yaw = result.states[:, result.leader, S.YAW]
-    t, cmd, yaw = (np.asarray(a, dtype=float) for a in (t, cmd, yaw))
-    return t, cmd, metrics.wrap_angle(yaw - cmd)
-
-
-def field_extent(fields: Any, pos: np.ndarray) -> tuple[tuple[float, float], tuple[float, float]]:
-    """((x_min, x_max), (y_min, y_max)) of the field, ft: the terrain's ``x_range`` and
-    ``y_range``, or the bounding box of the tracks ``pos`` (float[T, N, 3]) without fields."""
-    if fields is not None:
-        (x0, x1), (y0, y1) = fields.terrain.x_range, fields.terrain.y_range
-        return (float(x0), float(x1)), (float(y0), float(y1))
-    x, y = pos[..., 0], pos[..., 1]
-    return (float(x.min()), float(x.max())), (float(y.min()), float(y.max()))
-
-
-def terrain_height(fields: Any, x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """Seabed height Z at (x, y), ft, from ``fields.terrain.height`` (vectorized)."""
-    return np.asarray(fields.terrain.height(x, y), dtype=float)
-
-
-def terrain_grid(
-    fields: Any, x_range: Sequence[float], y_range: Sequence[float], *, step_ft: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Meshgrid X, Y and height Z over the field, sampled about every ``step_ft`` ft."""
-    nx = max(2, int(round((x_range[1] - x_range[0]) / step_ft)) + 1)
-    ny = max(2, int(round((y_range[1] - y_range[0]) / step_ft)) + 1)
-    gx, gy = np.meshgrid(np.linspace(*x_range, nx), np.linspace(*y_range, ny))
-    return gx, gy, terrain_height(fields, gx, gy)
-
-
-def vehicle_label(result: SimResult, k: int) -> str:
-    """Legend label of vehicle ``k``: 'vehicle k', with '(leader)' for the group leader."""
-    return f"vehicle {k} (leader)" if k == result.leader else f"vehicle {k}"
 
 
 def _legend_label(result: SimResult, k: int) -> str | None:
@@ -154,51 +95,9 @@ def write_figures(result: SimResult, out_dir: str | Path) -> list[Path]:
     paths = []
     for name, draw in zip(FIGURE_NAMES, drawers, strict=True):
         path = out / name
-        _save(draw(result), path)
+        save(draw(result), path)
         paths.append(path)
     return paths
-
-
-def _new_figure(width_in: float, height_in: float) -> Any:
-    """A matplotlib Figure on its own Agg canvas (no pyplot state)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(width_in, height_in), layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
-
-
-def _save(fig: Any, path: Path) -> None:
-    try:
-        fig.savefig(path, dpi=DPI)
-    except OSError as exc:
-        raise FigureError(f"{path}: cannot write the figure: {exc.strerror}") from exc
-
-
-def _vehicle_colors(n: int) -> list[Any]:
-    """One distinct colour per vehicle (tab10, then tab20 beyond ten vehicles)."""
-    from matplotlib import colormaps
-
-    cmap = colormaps["tab10" if n <= 10 else "tab20"]
-    return [cmap(k % cmap.N) for k in range(n)]
-
-
-def _pair_colors(n: int) -> list[Any]:
-    """Neighbour-pair colours from lower to upper Y (viridis), distinct from the vehicles'."""
-    from matplotlib import colormaps
-
-    return [colormaps["viridis"](v) for v in np.linspace(0.0, 0.85, max(n, 1))]
-
-
-def _mark_switch(ax: Any, t_switch: float | None, t_start: float, *, label: bool) -> None:
-    """Shade the centralized phase and draw a line at the switch to decentralized."""
-    if t_switch is None:
-        return
-    ax.axvspan(t_start, t_switch, color="0.88", zorder=0,
-               label="centralized mode" if label else None)
-    ax.axvline(t_switch, color="0.35", ls="--", lw=1.0,
-               label=f"switch to decentralized ({t_switch:.0f} s)" if label else None)
 
 
 def _draw_heading(result: SimResult) -> Any:
@@ -207,16 +106,16 @@ def _draw_heading(result: SimResult) -> Any:
     cmd, err = np.degrees(cmd), np.degrees(err)
     actual = cmd + err  # the actual yaw unwrapped next to the command
     t_switch = switch_time(result)
-    fig = _new_figure(8.0, 5.6)
+    fig = new_figure(8.0, 5.6)
     top, bottom = fig.subplots(2, 1, sharex=True, height_ratios=[2.2, 1.0])
-    _mark_switch(top, t_switch, float(t[0]), label=True)
+    mark_switch(top, t_switch, float(t[0]), label=True)
     top.plot(t, cmd, color="k", ls="--", lw=1.6, label="command (6th-order polynomial)")
     top.plot(t, actual, color="tab:red", lw=1.2, alpha=0.9, label="actual yaw")
     top.set_ylabel("heading (deg)")
     top.set_title(f"Fig 4.1  Heading command and actual heading of the leader "
                   f"(vehicle {result.leader})")
     top.legend(loc="best", fontsize=8, framealpha=0.9)
-    _mark_switch(bottom, t_switch, float(t[0]), label=False)
+    mark_switch(bottom, t_switch, float(t[0]), label=False)
     bottom.axhline(0.0, color="k", lw=0.6)
     bottom.plot(t, err, color="tab:red", lw=1.0)
     rms = metrics.leader_heading_rms_deg(result)
@@ -235,7 +134,7 @@ def _draw_trajectories(result: SimResult) -> Any:
     """Fig 4.2: plan view of terrain height contours with the tracks, and a 3-D view."""
     pos = positions(result)
     x_range, y_range = field_extent(result.fields, pos)
-    fig = _new_figure(9.0, 10.5)
+    fig = new_figure(9.0, 10.5)
     gs = fig.add_gridspec(2, 1, height_ratios=[1.0, 0.85])
     plan = fig.add_subplot(gs[0])
     view = fig.add_subplot(gs[1], projection="3d")
@@ -258,7 +157,7 @@ def _draw_plan(fig: Any, ax: Any, result: SimResult, pos: np.ndarray, grid: Any,
         filled = ax.contourf(gx, gy, gz, levels=15, cmap="gist_earth", alpha=0.85)
         ax.contour(gx, gy, gz, levels=filled.levels, colors="k", linewidths=0.3, alpha=0.4)
         fig.colorbar(filled, ax=ax, label="seabed height Z (ft)", shrink=0.9, pad=0.01)
-    colors = _vehicle_colors(result.n_vehicles)
+    colors = vehicle_colors(result.n_vehicles)
     halo = [patheffects.withStroke(linewidth=3.2, foreground="white")]
     i_switch = _switch_index(result)
     for k in range(result.n_vehicles):
@@ -291,7 +190,7 @@ def _draw_3d(ax: Any, result: SimResult, pos: np.ndarray, grid: Any,
         stride = max(1, int(round(10.0 / TERRAIN_STEP_FT)))  # about 10 ft facets
         ax.plot_surface(gx, gy, gz, rstride=stride, cstride=stride, cmap="gist_earth",
                         alpha=0.6, linewidth=0, edgecolor="none", antialiased=False)
-    colors = _vehicle_colors(result.n_vehicles)
+    colors = vehicle_colors(result.n_vehicles)
     for k in range(result.n_vehicles):
         leader = k == result.leader
         ax.plot(pos[:, k, 0], pos[:, k, 1], pos[:, k, 2] + 0.5, color="k" if leader else colors[k],
@@ -328,16 +227,16 @@ def _draw_spacing(result: SimResult) -> Any:
     offsets = neighbour_offsets(result)
     pairs = neighbour_pairs(result)
     t_switch = switch_time(result)
-    colors = _pair_colors(len(pairs))
+    colors = pair_colors(len(pairs))
     few = result.n_vehicles <= LEGEND_MAX_VEHICLES
-    fig = _new_figure(8.0, 9.0)
+    fig = new_figure(8.0, 9.0)
     axes = fig.subplots(4, 1, sharex=True)
     titles = ("X offset (along track; not held by the paper's scheme)",
               "Y spacing (lateral, held by the formation)",
               "Z offset (height)", "3-D distance sqrt(dX² + dY² + dZ²)")
     ylabels = ("dX (ft)", "dY (ft)", "dZ (ft)", "distance (ft)")
     for j, ax in enumerate(axes):
-        _mark_switch(ax, t_switch, float(t[0]), label=j == 1)
+        mark_switch(ax, t_switch, float(t[0]), label=j == 1)
         for p, (lo, hi) in enumerate(pairs):
             ax.plot(t, offsets[:, p, j], color=colors[p], lw=1.3,
                     label=f"vehicles {hi} - {lo}" if j == 0 and few else None)
@@ -355,64 +254,4 @@ def _draw_spacing(result: SimResult) -> Any:
     axes[-1].set_xlabel("time (s)")
     axes[-1].set_xlim(t[0], t[-1])
     fig.suptitle("Fig 4.3  Mutual distances between neighbouring vehicles in X, Y, Z and 3-D")
-    return fig
-
-
-# --- the error down a long chain (issue 11) ---------------------------------------------------
-
-
-def chain_errors(result: SimResult) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(depth int[F], side float[F], errors float[T, F], last-half mask bool[T]) of every link.
-
-    A link's depth is the number of links from its follower up to the group leader.
-    """
-    followers, side = metrics.follower_sides(result)
-    depth = metrics.link_depths(result.leaders)[followers]
-    return depth, side, metrics.spacing_errors(result), result.t >= result.t[-1] / 2.0
-
-
-def write_chain_figure(result: SimResult, out_dir: str | Path) -> Path | None:
-    """``chain_error.png``: how the spacing error grows down the chain, or None (and nothing
-    written) when no chain is :data:`CHAIN_MIN_DEPTH` links deep or the run is empty."""
-    if len(result.t) == 0 or not (result.leaders >= 0).any():
-        return None
-    depth, side, errors, last = chain_errors(result)
-    if depth.max() < CHAIN_MIN_DEPTH:
-        return None
-    path = Path(out_dir) / CHAIN_FIGURE
-    _save(_draw_chain(result, depth, side, errors, last), path)
-    return path
-
-
-def _draw_chain(result, depth, side, errors, last) -> Any:
-    fig = _new_figure(8.0, 6.5)
-    top, bottom = fig.subplots(2, 1)
-    levels = np.arange(1, int(depth.max()) + 1)
-    for sign, name, marker in ((-1.0, "-Y side", "o"), (1.0, "+Y side", "s")):
-        cols = [np.flatnonzero((depth == d) & (side == sign)) for d in levels]
-        have = [c.size > 0 for c in cols]
-        if not any(have):
-            continue
-        d = levels[have]
-        rms = [np.sqrt(np.mean(errors[last][:, c] ** 2)) for c in cols if c.size]
-        peak = [np.max(np.abs(errors[last][:, c])) for c in cols if c.size]
-        top.plot(d, rms, marker=marker, label=f"RMS, {name}")
-        top.plot(d, peak, marker=marker, ls=":", label=f"max |error|, {name}")
-    top.set_xlabel("link depth (links from the group leader)")
-    top.set_ylabel("spacing error, last half, ft")
-    top.set_title(f"Spacing error down the chain ({result.n_vehicles} vehicles)")
-    top.grid(True, alpha=0.3)
-    top.legend(fontsize="small")
-    shown = sorted({1, int(levels[len(levels) // 2]), int(levels[-1])})
-    colors = _pair_colors(len(shown))
-    for color, d in zip(colors, shown, strict=True):
-        cols = depth == d
-        bottom.plot(result.t, np.sqrt(np.mean(errors[:, cols] ** 2, axis=1)), color=color,
-                    label=f"depth {d}")
-    bottom.set_xlabel("time, s")
-    bottom.set_ylabel("RMS spacing error, ft")
-    if (np.sqrt(np.mean(errors**2, axis=1)) > 0).any():
-        bottom.set_yscale("log")
-    bottom.grid(True, alpha=0.3)
-    bottom.legend(fontsize="small")
     return fig

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -246,6 +247,19 @@ def test_a_row_gives_the_same_bits_alone_in_any_batch_and_order(paper):
     c, f = cn.control_step(cst[big], wide[big][:, :S.WIDTH], heading[big], speed[big], cfg, DT)
     assert c[:300].tobytes() == batch_c.tobytes() and f[-300:].tobytes() == \
         batch_f[big[-300:]].tobytes()
+
+
+def test_threads_on_blocks_of_rows_give_the_bits_of_one_call(paper):
+    """The kernel runs without the GIL: two threads stepping halves at once, same bits."""
+    cst, state, heading, speed = _random_rows(paper, 2000, seed=9)
+    one = cn.control_step(cst, state, heading, speed, paper, DT)
+    with ThreadPoolExecutor(2) as pool:
+        for _ in range(3):
+            parts = [pool.submit(cn.control_step, cst[s], state[s], heading[s], speed[s],
+                                 paper, DT) for s in (slice(0, 1000), slice(1000, None))]
+            (c0, f0), (c1, f1) = (p.result() for p in parts)
+            assert np.concatenate([c0, c1]).tobytes() == one[0].tobytes()
+            assert np.concatenate([f0, f1]).tobytes() == one[1].tobytes()
 
 
 def test_scalar_and_per_row_commands(paper):

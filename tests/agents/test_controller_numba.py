@@ -107,7 +107,10 @@ def _configs(paper: ControllerConfig) -> dict[str, ControllerConfig]:
                                          track_force_limit=60.0, surge_drag=2.5),
         integral_limit_heading=20.0, integral_limit_speed=30.0, accel_filter_tau=0.1,
         compensation_softness_moment=2.0, compensation_softness_speed=0.2,
-        estimator=dataclasses.replace(paper.estimator, forgetting=0.98, gauge_uncertainty=0.1))
+        estimator=dataclasses.replace(
+            paper.estimator, forgetting=0.98, gauge_uncertainty=0.1, bounds=(0.6, 1.4),
+            drag_bounds=(0.5, 2.0), mass_bounds=(0.8, 1.5), min_speed=0.1, min_yaw_rate=0.05,
+            surge_noise=2.0, yaw_noise=0.5, filter_tau=0.1, initial=0.9))
     return out
 
 

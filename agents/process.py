@@ -190,7 +190,7 @@ class Agent:
         m = self.spec.mission
         controller = controller_config(m)
         self._load_rules()
-        config = VehicleConfig(controller, self.heading_system, m.vehicle, fields)
+        config = VehicleConfig(controller, self.heading_system, m.vehicle, fields, m.kernel)
         rows = initial_rows(m, self.ids, fields, controller)
         self.links_cache: dict[bytes, Links] = {}
         links_for(self.plan, np.ones(self.plan.n_vehicles, dtype=bool), self.links_cache)

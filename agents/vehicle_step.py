@@ -24,10 +24,11 @@ import numpy as np
 
 from agents import formation as F
 from agents.board_step import BoardCommand
-from agents.controller import ControllerConfig, control_step
+from agents.controller import ControllerConfig
 from agents.guidance import MODE_CENTRALIZED, Links, Plan
+from agents.kernels import DEFAULT as DEFAULT_KERNEL
+from agents.kernels import step_functions
 from world import state as S
-from world.dynamics import step as dynamics_step
 
 #: Columns of the guidance memory ``float[N, MEMORY_WIDTH]``.
 MEMORY_COLUMNS: tuple[str, ...] = (
@@ -88,6 +89,8 @@ class VehicleConfig:
     heading_system: HeadingSystem
     vehicle: object  # world.vehicle.VehicleParams
     fields: object  # world.fields.Fields
+    #: Implementation of the controller and dynamics steps (``agents.kernels``).
+    kernel: str = DEFAULT_KERNEL
 
 
 @dataclass(frozen=True)
@@ -218,6 +221,7 @@ def control_period(rows: VehicleRows, k0: int, n_steps: int, root, plan: Plan,
     root_yaw = []
     edges: list[tuple[int, int]] = []
     dt = plan.dt
+    control_step, dynamics_step = step_functions(config.kernel)
     for k in range(k0, k0 + n_steps):
         current = VehicleRows(rows.ids, dyn, cst, rows.memory)
         heading, speed = commands_at(current, k, root, plan, is_root=is_root)

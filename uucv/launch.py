@@ -54,6 +54,8 @@ class LaunchOptions:
     #: Fork the processes from this one after importing their modules once (fast start, shared
     #: memory pages); False: start each with a fresh interpreter.
     fork: bool = True
+    #: ``--kernel`` passed on to every process (None: the mission's).
+    kernel: str | None = None
 
 
 def free_port() -> int:
@@ -81,6 +83,8 @@ def commands(opts: LaunchOptions, run: str, port: int) -> dict[str, list[str]]:
         common += ["--seed", str(opts.seed)]
     if opts.duration is not None:
         common += ["--duration", repr(float(opts.duration))]
+    if opts.kernel is not None:
+        common += ["--kernel", opts.kernel]
     world = [*base, "world", *common, "--out", str(opts.out), "--listen", endpoint,
              "--progress-lines"]
     if opts.rrd:

@@ -10,6 +10,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from uucv.sim_cli import add_kernel_flag
 from uucv_common.bus import STEP_TIMEOUT_S
 from uucv_common.errors import UucvError
 
@@ -46,6 +47,7 @@ def add_mission_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, metavar="N",
                    help="replace the mission's seed (terrain and friction)")
     p.add_argument("--duration", type=float, metavar="S", help="replace the duration, s")
+    add_kernel_flag(p)
 
 
 def add_parser(subparsers) -> None:
@@ -125,7 +127,11 @@ def _spec(args: argparse.Namespace):
         value = getattr(args, name, None)
         if value is not None and not value > 0:
             raise UucvError(f"--{name.replace('_', '-')}: expected seconds > 0, got {value:g}")
-    mission = load_mission(args.mission).with_overrides(seed=args.seed, duration_s=args.duration)
+    from agents.kernels import check_kernel
+
+    mission = load_mission(args.mission).with_overrides(seed=args.seed, duration_s=args.duration,
+                                                        kernel=getattr(args, "kernel", None))
+    check_kernel(mission.kernel, f"{mission.path}: kernel")
     if mission.n_groups > 1:
         raise UucvError(f"{mission.path}: formation.groups: the distributed runtime runs one "
                         f"group, this mission has {mission.n_groups}; run it with `uucv sim`")
@@ -209,4 +215,4 @@ def cmd_run(args: argparse.Namespace) -> int:
         seed=args.seed, duration=args.duration, rrd=args.rrd, viewer=args.viewer,
         figures=not args.no_figures, watch_rules=args.watch_rules, quiet=args.quiet,
         port=args.port, step_timeout=args.step_timeout, run=run,
-        realtime=_realtime(args.realtime), processes=processes))
+        realtime=_realtime(args.realtime), processes=processes, kernel=args.kernel))

@@ -27,6 +27,7 @@ import numpy as np
 
 from agents.board_step import BoardCommand, board_step, initial_modes
 from agents.guidance import MODE_DECENTRALIZED, Links, Plan, mission_links
+from agents.kernels import check_kernel
 from agents.setup import (  # noqa: F401 (load_heading_system re-exported)
     controller_config,
     heading_rules,
@@ -102,10 +103,15 @@ def field_specs(mission: Mission):
 
 
 def prepare(mission: Mission, *, fields: Fields | None = None) -> SimContext:
-    """Build fields, controller and fuzzy system of a mission (the slow, once-only part)."""
+    """Build fields, controller and fuzzy system of a mission (the slow, once-only part).
+
+    The mission's ``kernel`` is checked first (a one-line error when numba is asked for and
+    not importable), before anything slow is built.
+    """
+    check_kernel(mission.kernel, f"{mission.path}: kernel")
     fields = build_fields(mission) if fields is None else fields
     vehicle = VehicleConfig(controller_config(mission), heading_rules(mission),
-                            mission.vehicle, fields)
+                            mission.vehicle, fields, mission.kernel)
     plan = Plan.from_mission(mission)
     return SimContext(mission, fields, vehicle, plan,
                       mission_links(plan.topology, plan.params.desired_spacing_ft))
@@ -212,4 +218,4 @@ def run_info(mission: Mission) -> dict[str, Any]:
     return {"mission": mission.name, "mission_file": str(mission.path), "seed": mission.seed,
             "terrain_seed": f.terrain_seed, "friction_seed": f.friction_seed,
             "dt_s": mission.dt_s, "guidance_period_s": mission.formation.params.guidance_period_s,
-            "along_track_trim": mission.formation.params.trim_enabled}
+            "along_track_trim": mission.formation.params.trim_enabled, "kernel": mission.kernel}

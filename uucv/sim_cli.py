@@ -51,10 +51,18 @@ def add_parser(subparsers) -> None:
     p.add_argument("--seed", type=int, metavar="N",
                    help="replace the mission's seed (terrain and friction)")
     p.add_argument("--duration", type=float, metavar="S", help="replace the duration, s")
+    add_kernel_flag(p)
     p.add_argument("--rrd", action="store_true", help="also write the rerun recording.rrd")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_sim)
+
+
+def add_kernel_flag(p: argparse.ArgumentParser) -> None:
+    """``--kernel numpy|numba``: replace the mission's step kernel (``agents.kernels``)."""
+    p.add_argument("--kernel", choices=("numpy", "numba"),
+                   help="replace the mission's step kernel (numpy: the reference; numba: "
+                        "compiled loops, the fast extra)")
 
 
 class ProgressBar:
@@ -223,8 +231,12 @@ def cmd_sim(args: argparse.Namespace, *, out_stream: TextIO | None = None,
     phase = ["run"]
     with sigterm_as_interrupt() as caught:
         try:
-            mission = load_mission(args.mission).with_overrides(seed=args.seed,
-                                                                duration_s=args.duration)
+            mission = load_mission(args.mission).with_overrides(
+                seed=args.seed, duration_s=args.duration, kernel=getattr(args, "kernel", None))
+            if getattr(args, "kernel", None):
+                from agents.kernels import check_kernel
+
+                check_kernel(args.kernel)
             out, created = _output_dir(args.out)
             try:
                 return _run_and_write(args, mission, out, out_stream, err_stream, caught,

@@ -147,7 +147,8 @@ def _prepare(missions: list) -> _Batch:
     if isinstance(rules, RulesByVehicle):
         rules = RulesByVehicle(rules.default, {r * n + k: s for r in range(runs)
                                                for k, s in rules.own.items()})
-    config = VehicleConfig(controller_config(first), rules, first.vehicle, batch_fields)
+    config = VehicleConfig(controller_config(first), rules, first.vehicle, batch_fields,
+                           first.kernel)
     return _Batch(missions, fields, plans, plan, config, n, g)
 
 

@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 from typing import TextIO
 
+from uucv.sim_cli import add_kernel_flag
 from uucv_common.errors import UucvError
 
 
@@ -33,6 +34,7 @@ def add_parser(subparsers) -> None:
                         "(formation.v_nom_ft_s=1.2); repeatable, each key once")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder")
     p.add_argument("--duration", type=float, metavar="S", help="replace the duration, s")
+    add_kernel_flag(p)
     where = p.add_mutually_exclusive_group()
     where.add_argument("--jobs", type=int, default=1, metavar="N",
                        help="local worker processes (default 1: in this process)")
@@ -70,6 +72,18 @@ class SweepProgress:
         else:
             self.stream.write(text + "\n")
         self.stream.flush()
+
+
+def with_kernel(overrides: tuple, kernel: str | None) -> tuple:
+    """The ``--set`` overrides with ``--kernel`` as one more (``kernel=...``): the kernel is
+    then part of each run's spec, so results.csv never mixes the kernels' rows."""
+    if kernel is None:
+        return overrides
+    from agents.kernels import check_kernel
+
+    if "kernel" in dict(overrides):
+        raise UucvError("sweep: --kernel and --set kernel=...: give one of them")
+    return (*overrides, ("kernel", check_kernel(kernel)))
 
 
 def _executor(args):
@@ -110,7 +124,7 @@ def cmd_sweep(args, *, err: TextIO | None = None) -> int:
 
     err = sys.stderr if err is None else err
     seeds = sweep.parse_seeds(args.seeds)
-    overrides = sweep.parse_overrides(args.sets)
+    overrides = with_kernel(sweep.parse_overrides(args.sets), getattr(args, "kernel", None))
     specs = [sweep.RunSpec(seed, overrides) for seed in seeds]
     # Check the mission and the overrides once, before any run starts.
     load_mission(args.mission)

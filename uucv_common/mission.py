@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from agents.formation import FormationParams, build_forest, build_topology, chain_leaders
+from agents.kernels import KERNELS
 from uucv_common import limits
 from uucv_common.errors import UucvError
 from uucv_common.section import MISSING, MissionError, Section, describe
@@ -102,6 +103,8 @@ class Mission:
     vehicle_rules: Mapping[int, Path] = dataclasses.field(default_factory=dict)
     #: The formation's groups (one by default).
     groups: GroupsConfig = ONE_GROUP
+    #: The step functions' implementation (``agents.kernels``): numpy (reference) or numba.
+    kernel: str = "numpy"
 
     @property
     def n_groups(self) -> int:
@@ -161,10 +164,13 @@ class Mission:
         leaders = np.where(one[None, :] < 0, -1, one[None, :] + offsets).ravel()
         return build_forest(leaders, y0, f.params.desired_spacing_ft)
 
-    def with_overrides(self, *, seed: int | None = None, duration_s: float | None = None
-                       ) -> Mission:
-        """The mission with the CLI's ``--seed`` (replaces every field seed) and ``--duration``."""
-        m = self
+    def with_overrides(self, *, seed: int | None = None, duration_s: float | None = None,
+                       kernel: str | None = None) -> Mission:
+        """The mission with the CLI's ``--seed`` (replaces every field seed), ``--duration``
+        and ``--kernel``."""
+        if kernel is not None and kernel not in KERNELS:
+            raise MissionError(f"--kernel: expected {' or '.join(KERNELS)}, got {kernel!r}")
+        m = self if kernel is None else dataclasses.replace(self, kernel=kernel)
         if seed is not None:
             if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
                 raise MissionError(f"--seed: expected an integer >= 0, got {seed!r}")
@@ -258,9 +264,12 @@ def parse_mission(data: Any, path: Path) -> Mission:
             raise MissionError(f"{path}: formation.groups.leader_heading[{i}]: {problem}")
     name = top.string("name", path.stem)
     vehicle_rules = _read_vehicles(top, base, n_vehicles)
+    kernel = top.string("kernel", "numpy")
+    top.require("kernel", kernel in KERNELS,
+                f"expected {' or '.join(KERNELS)}, got {describe(kernel)}")
     top.done()
     return Mission(path, name, seed, duration, dt, output_period, field, vehicle, gains, annfl,
-                   formation, coefficients, vehicle_rules, groups)
+                   formation, coefficients, vehicle_rules, groups, kernel)
 
 
 def _read_vehicles(top: Section, base: Path, count: int) -> dict[int, Path]:

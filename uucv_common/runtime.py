@@ -76,7 +76,7 @@ def describe_run(spec: RunSpec, fields: Any) -> dict[str, Any]:
     m = spec.mission
     return {"format": DESCRIPTION_FORMAT, "mission": m.name, "seed": m.seed,
             "n_vehicles": m.formation.count, "n_steps": m.n_steps, "dt_s": m.dt_s,
-            "fields": fields.to_dict()}
+            "kernel": m.kernel, "fields": fields.to_dict()}
 
 
 def check_description(doc: dict[str, Any], spec: RunSpec, source: str) -> dict[str, Any]:
@@ -86,11 +86,12 @@ def check_description(doc: dict[str, Any], spec: RunSpec, source: str) -> dict[s
         raise UucvError(f"{source}: description format {doc.get('format')!r}, expected "
                         f"{DESCRIPTION_FORMAT!r}")
     mine = {"mission": m.name, "seed": m.seed, "n_vehicles": m.formation.count,
-            "n_steps": m.n_steps, "dt_s": m.dt_s}
+            "n_steps": m.n_steps, "dt_s": m.dt_s, "kernel": m.kernel}
     for key, value in mine.items():
         if doc.get(key) != value:
             raise UucvError(f"{source}: the world runs {key} = {doc.get(key)!r}, this process "
-                            f"{value!r} (same mission file, --seed and --duration everywhere)")
+                            f"{value!r} (same mission file, --seed, --duration and --kernel "
+                            "everywhere)")
     return doc["fields"]
 
 

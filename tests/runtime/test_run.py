@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
 from pathlib import Path
 
@@ -16,6 +17,9 @@ NINE = ROOT / "missions" / "nine_abreast.yaml"
     (PAPER, ("--duration", "3.5")),
     (PAPER, ("--duration", "2", "--seed", "7")),
     (NINE, ("--duration", "2")),
+    pytest.param(PAPER, ("--duration", "2.5", "--kernel", "numba"),  # issue 11
+                 marks=pytest.mark.skipif(importlib.util.find_spec("numba") is None,
+                                          reason="numba (the fast extra) is not installed")),
 ])
 def test_run_writes_the_same_files_as_sim(tmp_path, uucv, sim_out, mission, args):
     out = tmp_path / "run"
@@ -26,6 +30,8 @@ def test_run_writes_the_same_files_as_sim(tmp_path, uucv, sim_out, mission, args
     assert (out / "trajectories.csv").read_bytes() == \
         (reference / "trajectories.csv").read_bytes()
     assert (out / "summary.json").read_text() == (reference / "summary.json").read_text()
+    kernel = args[args.index("--kernel") + 1] if "--kernel" in args else "numpy"
+    assert json.loads((out / "summary.json").read_text())["kernel"] == kernel
     runtime = json.loads((out / "runtime.json").read_text())
     assert runtime["status"] == "complete" and runtime["lost_vehicles"] == []
     assert runtime["rejected_messages"] == {}

@@ -133,13 +133,22 @@ def step_rows(state, forces, out, t_coef, t_off, t_grid, t_cells, f_coef, f_off,
 
 # ---- the compiled kernel ------------------------------------------------------------------
 
-def _jit(fn):
+def _jit(fn=None, **options):
+    """numba.njit with the kernel's options (no fastmath, numpy's error model); identity
+    without numba (the module then only reports that it is unavailable)."""
+    if fn is None:
+        return lambda f: _jit(f, **options)
     if numba is None:
         return fn
-    return numba.njit(nogil=True, cache=True, fastmath=False, error_model="numpy")(fn)
+    return numba.njit(nogil=True, cache=True, fastmath=False, error_model="numpy",
+                      **options)(fn)
 
 
-@_jit
+#: Helpers are inlined into the row loop at numba's level (no calls, no reference counts).
+_inline = _jit(inline="always")
+
+
+@_inline
 def _clip(v, lo, hi):
     """numpy's clip of one float (NaN stays NaN; ``max`` then ``min``)."""
     if v != v:
@@ -148,7 +157,7 @@ def _clip(v, lo, hi):
     return a if a < hi else hi
 
 
-@_jit
+@_inline
 def _coulomb(velocity, impulse):
     """:func:`world.dynamics.coulomb_projection` of one value."""
     if abs(velocity) > impulse:
@@ -156,7 +165,7 @@ def _coulomb(velocity, impulse):
     return 0.0
 
 
-@_jit
+@_inline
 def _cell(x, y, grid, cells):
     """:func:`world.spline.cell_coordinates` of one point: (cell, t, s)."""
     gx = x / grid[0]
@@ -170,7 +179,7 @@ def _cell(x, y, grid, cells):
     return ix * cells[1] + iy, gx - ix, gy - iy
 
 
-@_jit
+@_inline
 def _row_in_s(coef, cell, i, s):
     """Row i of :func:`world.spline.evaluate`: its polynomial in s (b), of the s-derivative
     (bs) and of the second s-derivative (bss)."""
@@ -182,7 +191,7 @@ def _row_in_s(coef, cell, i, s):
             2.0 * a2 + s * (6.0 * a3))
 
 
-@_jit
+@_inline
 def _value(coef, cell, t, s):
     """Order 0 of :func:`world.spline.evaluate`."""
     b0 = coef[0, cell] + s * (coef[1, cell] + s * (coef[2, cell] + s * coef[3, cell]))
@@ -192,7 +201,7 @@ def _value(coef, cell, t, s):
     return b0 + t * (b1 + t * (b2 + t * b3))
 
 
-@_jit
+@_inline
 def _gradient(coef, cell, t, s, grid):
     """Order 1 of :func:`world.spline.evaluate`: (f, f_x, f_y)."""
     b0, bs0, _ = _row_in_s(coef, cell, 0, s)
@@ -205,7 +214,7 @@ def _gradient(coef, cell, t, s, grid):
     return f, f_t / grid[0], f_s / grid[1]
 
 
-@_jit
+@_inline
 def _hessian(coef, cell, t, s, grid):
     """Order 2 of :func:`world.spline.evaluate` without f: (f_x, f_y, f_xx, f_xy, f_yy)."""
     b0, bs0, bss0 = _row_in_s(coef, cell, 0, s)
@@ -221,7 +230,7 @@ def _hessian(coef, cell, t, s, grid):
     return f_t / hx, f_s / hy, f_tt / (hx * hx), f_ts / (hx * hy), f_ss / (hy * hy)
 
 
-@_jit
+@_inline
 def _slide(u, v, row_1, row_2):
     """:func:`world.dynamics.slide_along_edge` of one hit row."""
     norm = row_1 * row_1 + row_2 * row_2

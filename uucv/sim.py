@@ -20,6 +20,7 @@ shell that records a :class:`uucv.result.SimResult`.
 from __future__ import annotations
 
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -27,6 +28,7 @@ import numpy as np
 
 from agents.board_step import BoardCommand, board_step, initial_modes
 from agents.guidance import MODE_DECENTRALIZED, Links, Plan, mission_links
+from agents.hosting import threaded_control_period, usable_cores
 from agents.kernels import check_kernel
 from agents.setup import (  # noqa: F401 (load_heading_system re-exported)
     controller_config,
@@ -142,29 +144,57 @@ def board_modes(command: BoardCommand) -> int | np.ndarray:
     return command.mode if command.modes is None else command.modes
 
 
-def sim_period(sim: SimState, ctx: SimContext):
+def sim_period(sim: SimState, ctx: SimContext, pool: ThreadPoolExecutor | None = None,
+               parts: int = 1):
     """One guidance period from the instant ``sim.k`` (fewer steps at the end of the run).
 
-    Returns (state after the period, the period's trace, the board's command).
+    With a thread ``pool``, the period's control steps run over ``parts`` blocks of vehicles
+    in it (``agents.hosting.threaded_control_period``: the same bits; the compiled kernels
+    release the GIL).  Returns (state after the period, the period's trace, the board's
+    command).
     """
     sim, command = guidance_instant(sim, ctx)
     n_steps = min(ctx.plan.steps_per_guidance, ctx.plan.n_steps - sim.k)
-    rows, trace = control_period(sim.rows, sim.k, n_steps, ctx.links.all_roots, ctx.plan,
-                                 ctx.vehicle)
+    if pool is None or parts <= 1:
+        rows, trace = control_period(sim.rows, sim.k, n_steps, ctx.links.all_roots, ctx.plan,
+                                     ctx.vehicle)
+    else:
+        rows, trace = threaded_control_period(sim.rows, sim.k, n_steps, ctx.links.all_roots,
+                                              ctx.plan, ctx.vehicle, pool, parts)
     return SimState(sim.k + n_steps, rows, sim.board_mode), trace, command
 
 
+def default_threads(mission: Mission) -> int:
+    """Threads ``uucv sim`` steps with when not told: every usable core for the compiled
+    kernel from :data:`THREADS_FROM_VEHICLES` vehicles on, else one (numpy's per-call
+    cost makes threads slower; docs/benchmarks.md, scale)."""
+    if mission.kernel != "numba" or mission.n_vehicles < THREADS_FROM_VEHICLES:
+        return 1
+    return usable_cores()
+
+
+#: Vehicles from which :func:`default_threads` uses every core (numba kernel).
+THREADS_FROM_VEHICLES = 2000
+
+
 def run(mission: Mission, *, progress: Progress | None = None,
-        fields: Fields | None = None) -> SimResult:
+        fields: Fields | None = None, threads: int | None = None) -> SimResult:
     """Run a mission in one process and return its record (summary filled by uucv.metrics).
 
     Rows are recorded every ``output_period_s`` (state at t, commands in force from t) and
     once more at the end (t = duration); the leader's command and yaw at every control step.
     Ctrl-C stops the loop and returns what was recorded, with ``summary["interrupted"]`` true.
+    ``threads``: worker threads for the control steps (None: :func:`default_threads`); the
+    result is the same whatever the number.
     """
     ctx = prepare(mission, fields=fields)
     record = RunRecord(ctx.plan)
-    interrupted = _loop(ctx, record, progress)
+    threads = default_threads(mission) if threads is None else int(threads)
+    if threads > 1:
+        with ThreadPoolExecutor(threads, thread_name_prefix="uucv-step") as pool:
+            interrupted = _loop(ctx, record, progress, pool, threads)
+    else:
+        interrupted = _loop(ctx, record, progress)
     return record.result(ctx.fields, field_size_ft=mission.field.size_ft,
                          run_info=run_info(mission), interrupted=interrupted)
 
@@ -188,7 +218,8 @@ def record_period(record: RunRecord, before_mode, command: BoardCommand, k0: int
     record.edge_events(trace.edges)
 
 
-def _loop(ctx: SimContext, record: RunRecord, progress: Progress | None) -> bool:
+def _loop(ctx: SimContext, record: RunRecord, progress: Progress | None,
+          pool: ThreadPoolExecutor | None = None, parts: int = 1) -> bool:
     """Step the whole run, recording into ``record``; returns True if interrupted."""
     total = ctx.plan.n_steps
     sim = initial_state(ctx)
@@ -196,7 +227,7 @@ def _loop(ctx: SimContext, record: RunRecord, progress: Progress | None) -> bool
         while sim.k < total:
             if progress is not None:
                 progress(sim.k, total)
-            new, trace, command = sim_period(sim, ctx)
+            new, trace, command = sim_period(sim, ctx, pool, parts)
             record_period(record, sim.board_mode, command, sim.k, trace, sim.rows.ids)
             sim = new
             record.steps_done = sim.k

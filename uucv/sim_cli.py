@@ -52,6 +52,9 @@ def add_parser(subparsers) -> None:
                    help="replace the mission's seed (terrain and friction)")
     p.add_argument("--duration", type=float, metavar="S", help="replace the duration, s")
     add_kernel_flag(p)
+    p.add_argument("--threads", type=int, metavar="N",
+                   help="step the vehicles in N threads (the same results; default: every "
+                        "core for the numba kernel from 2,000 vehicles on, else 1)")
     p.add_argument("--rrd", action="store_true", help="also write the rerun recording.rrd")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -237,6 +240,9 @@ def cmd_sim(args: argparse.Namespace, *, out_stream: TextIO | None = None,
                 from agents.kernels import check_kernel
 
                 check_kernel(args.kernel)
+            threads = getattr(args, "threads", None)
+            if threads is not None and threads < 1:
+                raise UucvError(f"--threads: expected an integer >= 1, got {threads}")
             out, created = _output_dir(args.out)
             try:
                 return _run_and_write(args, mission, out, out_stream, err_stream, caught,
@@ -258,7 +264,7 @@ def _run_and_write(args, mission, out: Path, out_stream: TextIO, err_stream: Tex
 
     progress = None if args.quiet else ProgressBar(err_stream, mission.dt_s)
     try:
-        result = sim.run(mission, progress=progress)
+        result = sim.run(mission, progress=progress, threads=getattr(args, "threads", None))
     except UucvError as exc:
         text = str(exc)
         raise UucvError(text if text.startswith(str(mission.path)) else

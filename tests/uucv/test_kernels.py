@@ -1,0 +1,167 @@
+"""Kernel selection (issue 11): the mission's ``kernel``, ``--kernel`` on sim and sweep, the
+kernel in summary.json and in the run's description, the one-line error without numba, and
+in-process threads that change nothing."""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib.util
+import io
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from agents import hosting, kernels
+from uucv import cli, sim, sweep, sweep_batch
+from uucv.sweep_cli import with_kernel
+from uucv_common.errors import UucvError
+from uucv_common.mission import load_mission
+from uucv_common.section import MissionError
+
+ROOT = Path(__file__).resolve().parents[2]
+PAPER = ROOT / "missions" / "paper.yaml"
+needs_numba = pytest.mark.skipif(importlib.util.find_spec("numba") is None,
+                                 reason="numba (the fast extra) is not installed")
+
+
+def paper_with(tmp_path: Path, line: str) -> Path:
+    """paper.yaml with one more top-level line, in tmp_path (its files found from there)."""
+    text = PAPER.read_text()
+    for rel in ("gains/paper.yaml", "rules/annfl_paper.fz", "rules/formation_heading.fz"):
+        text = text.replace(f": {rel}", f": {ROOT / 'missions' / rel}")
+    path = tmp_path / "mission.yaml"
+    path.write_text(text + f"\n{line}\n")
+    return path
+
+
+def test_the_mission_names_its_kernel(tmp_path):
+    assert load_mission(PAPER).kernel == "numpy"
+    assert load_mission(paper_with(tmp_path, "kernel: numba")).kernel == "numba"
+    assert load_mission(PAPER).with_overrides(kernel="numba").kernel == "numba"
+    bad = paper_with(tmp_path, "kernel: cuda")
+    with pytest.raises(MissionError) as exc:
+        load_mission(bad)
+    assert str(exc.value) == f"{bad}: kernel: expected numpy or numba, got 'cuda'"
+    with pytest.raises(MissionError, match="--kernel: expected numpy or numba"):
+        load_mission(PAPER).with_overrides(kernel="fortran")
+
+
+def test_kernels_give_the_step_functions():
+    from agents.controller import control_step
+    from world.dynamics import step
+
+    assert kernels.step_functions("numpy") == (control_step, step)
+    with pytest.raises(kernels.KernelError, match="expected one of numpy, numba"):
+        kernels.step_functions("cuda")
+
+
+def _without_numba(monkeypatch):
+    from world import dynamics_numba
+
+    monkeypatch.setattr(dynamics_numba, "numba", None)
+    monkeypatch.setattr(dynamics_numba, "IMPORT_ERROR", "No module named 'numba'")
+
+
+def test_numba_missing_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys):
+    _without_numba(monkeypatch)
+    with pytest.raises(kernels.KernelError) as exc:
+        kernels.check_kernel("numba")
+    assert "\n" not in str(exc.value)
+    assert str(exc.value).startswith("--kernel: numba: numba is not importable (No module")
+    out = tmp_path / "out"
+    assert cli.main(["sim", str(PAPER), "--out", str(out), "--kernel", "numba"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "numba is not importable" in err
+    assert not out.exists()  # nothing started, nothing written
+    # the mission's own setting is named as such
+    mission = paper_with(tmp_path, "kernel: numba")
+    assert cli.main(["sim", str(mission), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"uucv: {mission}: kernel: numba: numba is not importable")
+    assert err.count("\n") == 1
+    assert cli.main(["sweep", str(PAPER), "--seeds", "1", "--out", str(out),
+                     "--kernel", "numba"]) == 2
+    assert "numba is not importable" in capsys.readouterr().err
+
+
+def test_runs_of_different_kernels_are_not_mixed_on_the_wire():
+    from uucv_common.runtime import RunSpec, check_description, describe_run
+
+    mission = load_mission(PAPER).with_overrides(duration_s=2.0)
+    fields = sim.build_fields(mission)
+    world = describe_run(RunSpec(mission, "r"), fields)
+    agent = RunSpec(mission.with_overrides(kernel="numba"), "r")
+    with pytest.raises(UucvError, match="the world runs kernel = 'numpy', this process 'numba'"):
+        check_description(world, agent, "agent 3")
+    assert check_description(world, RunSpec(mission, "r"), "agent 3") == fields.to_dict()
+
+
+@needs_numba
+def test_numba_runs_record_their_kernel_and_match_numpy():
+    mission = load_mission(PAPER).with_overrides(duration_s=4.0)
+    fields = sim.build_fields(mission)
+    ref = sim.run(mission, fields=fields)
+    ours = sim.run(mission.with_overrides(kernel="numba"), fields=fields)
+    assert (ref.summary["kernel"], ours.summary["kernel"]) == ("numpy", "numba")
+    # the same run to rounding (both step kernels match numpy to a few ulps a step)
+    np.testing.assert_allclose(ours.states, ref.states, rtol=1e-9, atol=1e-9)
+    assert ours.summary["switch_time_s"] == ref.summary["switch_time_s"]
+
+
+@needs_numba
+def test_sweep_kernel_flag_is_an_override_and_batches_give_the_rows_alone(tmp_path):
+    overrides = with_kernel((), "numba")
+    assert overrides == (("kernel", "numba"),)
+    with pytest.raises(UucvError, match="--kernel and --set kernel"):
+        with_kernel((("kernel", "numpy"),), "numba")
+    specs = [sweep.RunSpec(s, overrides) for s in (1, 2, 3)]
+    alone = [sweep.run_one(str(PAPER), s, 2.0) for s in specs]
+    together = sweep_batch.run_batch(str(PAPER), specs, 2.0)
+    assert together == alone and all(r["status"] == "ok" for r in alone)
+    assert {r["kernel"] for r in alone} == {"numba"}
+    assert alone[0]["overrides"] == '{"kernel":"numba"}'
+
+
+@needs_numba
+@pytest.mark.parametrize("threads", [2, 3])
+def test_threads_give_the_same_run(monkeypatch, threads):
+    """Blocks of one or two rows (the group leader in a middle block) stepped in threads."""
+    monkeypatch.setattr(hosting, "MIN_ROWS_PER_THREAD", 1)
+    mission = load_mission(PAPER).with_overrides(duration_s=3.0, kernel="numba")
+    fields = sim.build_fields(mission)
+    one = sim.run(mission, fields=fields, threads=1)
+    many = sim.run(mission, fields=fields, threads=threads)
+    assert one.states.tobytes() == many.states.tobytes()
+    assert one.fine_leader_yaw.tobytes() == many.fine_leader_yaw.tobytes()
+    assert one.events == many.events
+    assert json.dumps(one.summary) == json.dumps(many.summary)
+
+
+@needs_numba
+def test_uucv_sim_threads_write_the_same_files(tmp_path):
+    """1,000 vehicles (two blocks of 500): byte-identical files with 1 and 2 threads."""
+    outs = []
+    for threads in ("1", "2"):
+        out = tmp_path / threads
+        stream = io.StringIO()
+        args = cli.build_parser().parse_args(
+            ["sim", str(ROOT / "missions" / "swarm-1000.yaml"), "--out", str(out), "--quiet",
+             "--no-figures", "--duration", "1.5", "--kernel", "numba", "--threads", threads])
+        assert args.func(args, out_stream=stream) == 0
+        outs.append(out)
+    for name in ("trajectories.csv", "summary.json"):
+        assert (outs[0] / name).read_bytes() == (outs[1] / name).read_bytes()
+
+
+def test_default_threads(tmp_path, capsys):
+    mission = load_mission(ROOT / "missions" / "swarm-10000.yaml")
+    assert sim.default_threads(mission) == 1  # numpy: threads only cost
+    numba = mission.with_overrides(kernel="numba")
+    assert sim.default_threads(numba) == hosting.usable_cores()
+    small = dataclasses.replace(load_mission(PAPER), kernel="numba")
+    assert sim.default_threads(small) == 1
+    assert cli.main(["sim", str(PAPER), "--out", str(tmp_path / "x"), "--threads", "0"]) == 2
+    assert capsys.readouterr().err == "uucv: --threads: expected an integer >= 1, got 0\n"
+    assert not (tmp_path / "x").exists()

@@ -1,7 +1,8 @@
 """How the run scales with the number of vehicles (issue 11's scale table).
 
 Usage: ``.venv/bin/python benchmarks/bench_scale.py [--layout swarm|abreast]
-[--sizes 5,100,1000,10000] [--sim-s 10] [--profile] [--hosts 2] [--threads 2]``
+[--sizes 5,100,1000,10000] [--sim-s 10] [--profile] [--hosts 2] [--threads 2]
+[--kernel numba]``
 
 For each size N, a mission runs ``--sim-s`` simulated seconds through ``uucv.sim.run`` with the
 fields built beforehand.  ``--layout swarm`` (the default) runs the shipped multi-group
@@ -21,7 +22,14 @@ grown to hold them).  It reports, measured in the same run:
 - ``us / vehicle-step``: loop time over N x steps;
 - ``vs N=first``: how the per-vehicle-step cost compares with the smallest N (the log-log
   growth: 1.0 means linear total cost);
-- with ``--profile``: for the largest N, the share of the loop spent in the dynamics
+- with ``--threads T``: ``T threads x``, the real-time factor with the control steps over T
+  blocks of vehicles in a thread pool (``uucv sim --threads T``; the same bits);
+- with ``--kernel numba``: every size is measured with the numpy kernel (the reference) and
+  then the compiled one (``agents.kernels``), same fields, same process; ``numba / numpy`` is
+  the ratio of their real-time factors (of the threaded ones too), and ``compile`` the
+  numba start-up in a fresh interpreter: first run with an empty cache (compiling) and a
+  second one that loads the cache;
+- with ``--profile``: for the largest N (each kernel), the share of the loop spent in the dynamics
   (``world/``), the controller (``agents/controller.py`` and its helpers), fuzzy inference
   (``fuzzylang/``) and the formation guidance (``agents/formation.py``, ``uucv/sim.py``), and
   the functions with the most own time;
@@ -53,7 +61,6 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from agents.hosting import threaded_control_period  # noqa: E402
 from uucv import sim  # noqa: E402
 from uucv.run_record import RunRecord  # noqa: E402
 from uucv_common.mission import load_mission  # noqa: E402
@@ -90,25 +97,16 @@ GROUPS = (("dynamics", ("world/",)), ("controller", ("agents/controller", "agent
 def stepping_loop(ctx, threads: int = 1) -> None:
     """The run's loop over the step functions and the record, as ``uucv.sim.run`` does it;
     ``threads`` > 1: each period's control steps over that many blocks of vehicles in a
-    thread pool (``agents.hosting.threaded_control_period``, the same bits)."""
+    thread pool (``uucv.sim.sim_period`` with a pool, as ``uucv sim --threads``)."""
     record = RunRecord(ctx.plan)
     state = sim.initial_state(ctx)
-    if threads <= 1:
+    with ThreadPoolExecutor(max(1, threads)) as pool:
         while state.k < ctx.plan.n_steps:
-            new, trace, command = sim.sim_period(state, ctx)
+            new, trace, command = sim.sim_period(state, ctx, pool if threads > 1 else None,
+                                                 threads)
             sim.record_period(record, state.board_mode, command, state.k, trace,
                               state.rows.ids)
             state = new
-        return
-    with ThreadPoolExecutor(threads) as pool:
-        while state.k < ctx.plan.n_steps:
-            now, command = sim.guidance_instant(state, ctx)
-            n = min(ctx.plan.steps_per_guidance, ctx.plan.n_steps - now.k)
-            rows, trace = threaded_control_period(now.rows, now.k, n, ctx.links.root,
-                                                  ctx.plan, ctx.vehicle, pool, threads)
-            sim.record_period(record, state.board_mode, command, state.k, trace,
-                              state.rows.ids)
-            state = sim.SimState(now.k + n, rows, now.board_mode)
 
 
 def profile_shares(ctx) -> tuple[dict[str, float], list[str]]:
@@ -146,27 +144,64 @@ def swarm_mission(n: int, sim_s: float, folder: Path):
     return load_mission(path).with_overrides(duration_s=float(sim_s))
 
 
-def measure(n: int, sim_s: float, folder: Path, threads: int = 1,
-            layout: str = "swarm") -> dict:
+def measure(n: int, sim_s: float, folder: Path, threads: int = 1, layout: str = "swarm",
+            kernels: tuple[str, ...] = ("numpy",)) -> list[dict]:
+    """One row per kernel for ``n`` vehicles: the same fields, each kernel's own context."""
     make = swarm_mission if layout == "swarm" and n != 2 else abreast_mission
     mission = make(n, sim_s, folder)
     t0 = time.perf_counter()
     fields = sim.build_fields(mission)
     t_fields = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    ctx = sim.prepare(mission, fields=fields)
-    t_prepare = time.perf_counter() - t0
-    t0, c0 = time.perf_counter(), time.process_time()
-    stepping_loop(ctx)
-    t_run, t_cpu = time.perf_counter() - t0, time.process_time() - c0
-    threaded = {}
-    if threads > 1:
+    rows = []
+    for kernel in kernels:
         t0 = time.perf_counter()
-        stepping_loop(ctx, threads)
-        threaded = {"threads": threads, "rtf_threads": sim_s / (time.perf_counter() - t0)}
-    return {**threaded, "n": n, "fields_s": t_fields, "prepare_s": t_prepare, "run_s": t_run,
-            "rtf": sim_s / t_run, "rtf_cpu": sim_s / t_cpu,
-            "us_per_vehicle_step": 1e6 * t_run / (n * mission.n_steps), "ctx": ctx}
+        ctx = sim.prepare(mission.with_overrides(kernel=kernel), fields=fields)
+        t_prepare = time.perf_counter() - t0
+        t0, c0 = time.perf_counter(), time.process_time()
+        stepping_loop(ctx)
+        t_run, t_cpu = time.perf_counter() - t0, time.process_time() - c0
+        threaded = {}
+        if threads > 1:
+            t0 = time.perf_counter()
+            stepping_loop(ctx, threads)
+            threaded = {"threads": threads, "rtf_threads": sim_s / (time.perf_counter() - t0)}
+        rows.append({**threaded, "n": n, "kernel": kernel, "fields_s": t_fields,
+                     "prepare_s": t_prepare, "run_s": t_run, "rtf": sim_s / t_run,
+                     "rtf_cpu": sim_s / t_cpu,
+                     "us_per_vehicle_step": 1e6 * t_run / (n * mission.n_steps), "ctx": ctx})
+    return rows
+
+
+_COMPILE_SCRIPT = """
+import sys, time
+t0 = time.perf_counter()
+sys.path.insert(0, {root!r})
+import numpy as np
+from agents.kernels import step_functions
+from uucv import sim
+from uucv_common.mission import load_mission
+mission = load_mission({paper!r}).with_overrides(duration_s=0.02, kernel="numba")
+ctx = sim.prepare(mission)
+t1 = time.perf_counter()
+state = sim.initial_state(ctx)
+sim.sim_period(state, ctx)
+print(t1 - t0, time.perf_counter() - t1)
+"""
+
+
+def measure_compile() -> dict:
+    """The numba kernels' start-up in fresh interpreters sharing an empty cache folder: the
+    first compiles and writes the cache, the second loads it (s, to the first step done)."""
+    script = _COMPILE_SCRIPT.format(root=str(ROOT), paper=str(ROOT / "missions/paper.yaml"))
+    out = {}
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        for name in ("compile_s", "cached_s"):
+            done = subprocess.run([sys.executable, "-c", script], env=env, cwd=ROOT,
+                                  capture_output=True, text=True, timeout=900, check=True)
+            _, first_steps = (float(v) for v in done.stdout.split()[-2:])
+            out[name] = first_steps
+    return out
 
 
 _PROGRESS = re.compile(r"step (\d+) / (\d+)\s+\(\s*([\d.]+) s elapsed\)")
@@ -233,15 +268,18 @@ def measure_hosts(n: int, sim_s: float, processes: int, folder: Path,
 
 
 def main(sizes: list[int], sim_s: float, profile: bool, hosts: list[int],
-         per_vehicle: list[int] = (), threads: int = 1, layout: str = "swarm") -> list[dict]:
+         per_vehicle: list[int] = (), threads: int = 1, layout: str = "swarm",
+         kernels: tuple[str, ...] = ("numpy",)) -> list[dict]:
     rows, host_rows, pv_rows = [], [], []
+    compile_times = measure_compile() if "numba" in kernels else {}
     with tempfile.TemporaryDirectory() as tmp:
-        measure(2, 1.0, Path(tmp))  # warm-up: imports, lazily built tables
+        measure(2, 1.0, Path(tmp), kernels=kernels)  # warm-up: imports, lazily built tables
         for n in sizes:
-            row = measure(n, sim_s, Path(tmp), threads, layout)
-            rows.append(row)
-            print(f"N={n}: {row['rtf']:.2f}x real time", file=sys.stderr)
-        shares, top = profile_shares(rows[-1]["ctx"]) if profile else (None, [])
+            for row in measure(n, sim_s, Path(tmp), threads, layout, kernels):
+                rows.append(row)
+                print(f"N={n} {row['kernel']}: {row['rtf']:.2f}x real time", file=sys.stderr)
+        largest = [r for r in rows if r["n"] == sizes[-1]]
+        profiles = [(r["kernel"], *profile_shares(r["ctx"])) for r in largest] if profile else []
         for n in sizes:
             for p in hosts:
                 r = measure_hosts(n, sim_s, min(p, n), Path(tmp))
@@ -253,20 +291,12 @@ def main(sizes: list[int], sim_s: float, profile: bool, hosts: list[int],
             pv_rows.append(r)
             print(f"N={n}, one process each: {r['rtf']:.2f}x real time, "
                   f"{r['pss_mb']:.0f} MB", file=sys.stderr)
-    base = rows[0]["us_per_vehicle_step"]
-    where = ("missions/paper.yaml and swarm-N.yaml, groups of 5" if layout == "swarm" else
-             "missions/paper.yaml abreast, one chain")
-    print(f"In-process, {sim_s:g} simulated s per size, dt 0.01 s ({where})")
-    print()
-    extra = f" {threads} threads x |" if threads > 1 else ""
-    print(f"| N | fields s | prepare s | real-time x | x per CPU s | us / vehicle-step | "
-          f"vs N={rows[0]['n']} |" + extra)
-    print("|---:|---:|---:|---:|---:|---:|---:|" + ("---:|" if extra else ""))
-    for r in rows:
-        print(f"| {r['n']:,} | {r['fields_s']:.2f} | {r['prepare_s']:.2f} | {r['rtf']:.2f} | "
-              f"{r['rtf_cpu']:.2f} | "
-              f"{r['us_per_vehicle_step']:.2f} | {r['us_per_vehicle_step'] / base:.3f} |"
-              + (f" {r['rtf_threads']:.2f} |" if extra else ""))
+    _print_table(rows, sim_s, layout, threads, kernels)
+    if compile_times:
+        print()
+        print(f"numba start-up to the first period done (fresh interpreter, paper.yaml): "
+              f"{compile_times['compile_s']:.1f} s compiling into an empty cache, "
+              f"{compile_times['cached_s']:.2f} s from the cache")
     if host_rows:
         print()
         print("Through agent hosts over Zenoh (uucv run --processes P, loopback):")
@@ -278,9 +308,9 @@ def main(sizes: list[int], sim_s: float, profile: bool, hosts: list[int],
               "run, launcher included, at the first lock-step instant):")
         print()
         _print_runs(pv_rows)
-    if shares:
+    for kernel, shares, top in profiles:
         print()
-        print(f"Profile of N={rows[-1]['n']:,} (share of the loop's own time):")
+        print(f"Profile of N={sizes[-1]:,}, kernel {kernel} (share of the loop's own time):")
         for name, share in shares.items():
             print(f"- {name}: {100 * share:.0f} %")
         print()
@@ -288,8 +318,40 @@ def main(sizes: list[int], sim_s: float, profile: bool, hosts: list[int],
         for line in top:
             print(f"    {line}")
     print(json.dumps([{k: v for k, v in r.items() if k != "ctx"} for r in rows] + host_rows
-                     + pv_rows))
+                     + pv_rows + ([compile_times] if compile_times else [])))
     return rows
+
+
+def _print_table(rows: list[dict], sim_s: float, layout: str, threads: int,
+                 kernels: tuple[str, ...]) -> None:
+    where = ("missions/paper.yaml and swarm-N.yaml, groups of 5" if layout == "swarm" else
+             "missions/paper.yaml abreast, one chain")
+    print(f"In-process, {sim_s:g} simulated s per size, dt 0.01 s ({where})")
+    print()
+    head = ("| N | kernel | fields s | prepare s | real-time x | x per CPU s | "
+            "us / vehicle-step | vs N={} |")
+    cols = "|---:|---|---:|---:|---:|---:|---:|---:|"
+    if threads > 1:
+        head, cols = head + f" {threads} threads x |", cols + "---:|"
+    if len(kernels) > 1:
+        head += f" {kernels[-1]} / {kernels[0]} |" + (
+            f" {kernels[-1]} / {kernels[0]}, {threads} threads |" if threads > 1 else "")
+        cols += "---:|" * (2 if threads > 1 else 1)
+    print(head.format(f"{rows[0]['n']}"))
+    print(cols)
+    base = {k: next(r["us_per_vehicle_step"] for r in rows if r["kernel"] == k) for k in kernels}
+    ref = {r["n"]: r for r in rows if r["kernel"] == kernels[0]}
+    for r in rows:
+        line = (f"| {r['n']:,} | {r['kernel']} | {r['fields_s']:.2f} | {r['prepare_s']:.2f} | "
+                f"{r['rtf']:.2f} | {r['rtf_cpu']:.2f} | {r['us_per_vehicle_step']:.2f} | "
+                f"{r['us_per_vehicle_step'] / base[r['kernel']]:.3f} |")
+        if threads > 1:
+            line += f" {r['rtf_threads']:.2f} |"
+        if len(kernels) > 1:
+            line += f" {r['rtf'] / ref[r['n']]['rtf']:.2f} |"
+            if threads > 1:
+                line += f" {r['rtf_threads'] / ref[r['n']]['rtf_threads']:.2f} |"
+        print(line)
 
 
 def _print_runs(runs: list[dict]) -> None:
@@ -314,6 +376,8 @@ if __name__ == "__main__":
                         help="also step in-process over T blocks of vehicles in threads")
     parser.add_argument("--per-vehicle", default="", metavar="N[,N...]",
                         help="also run N vehicles as N processes (lock-step, PSS)")
+    parser.add_argument("--kernel", choices=("numpy", "numba"), default="numpy",
+                        help="numba: measure the numpy kernel and then the compiled one")
     parser.add_argument("--layout", choices=("swarm", "abreast"), default="swarm",
                         help="the shipped multi-group missions (uucv sim), or N abreast in one "
                              "chain; --hosts always runs N abreast (uucv run is single-group)")
@@ -329,4 +393,5 @@ if __name__ == "__main__":
         per_vehicle = [int(s) for s in args.per_vehicle.split(",") if s.strip()]
     except ValueError:
         parser.error("--hosts, --per-vehicle: expected comma-separated integers")
-    main(sizes, args.sim_s, args.profile, hosts, per_vehicle, args.threads, args.layout)
+    main(sizes, args.sim_s, args.profile, hosts, per_vehicle, args.threads, args.layout,
+         ("numpy", "numba") if args.kernel == "numba" else ("numpy",))

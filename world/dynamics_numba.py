@@ -116,12 +116,32 @@ def prepare_step(state, track_forces, fields, params, dt: float):
     state = np.ascontiguousarray(state, dtype=np.float64)
     track_forces = np.ascontiguousarray(track_forces, dtype=np.float64)
     _check(state, track_forces, dt)
-    n = state.shape[0]
     out = np.empty_like(state)
+    return out, (state, track_forces, out, *_step_arguments(fields, params, float(dt),
+                                                            state.shape[0]))
+
+
+#: Recent (fields, params, dt, rows) -> the kernel's field and constant arguments; the entry
+#: keeps its objects alive, so their ids are not reused while it is here.
+_ARGUMENTS: dict[tuple, tuple] = {}
+_ARGUMENTS_KEPT = 16
+
+
+def _step_arguments(fields, params, dt: float, n: int) -> tuple:
+    """The spline views of both fields and the constants (built once per fields, params,
+    dt and, for field batches, number of rows: a step of a few vehicles costs microseconds)."""
+    key = (id(fields.terrain), id(fields.friction), id(params), dt, n)
+    hit = _ARGUMENTS.get(key)
+    if hit is not None and hit[0] is fields.terrain and hit[1] is fields.friction and (
+            hit[2] is params):
+        return hit[3]
     terrain = _spline_view(fields.terrain, n, clipped=False)
     friction = _spline_view(fields.friction, n, clipped=True)
-    return out, (state, track_forces, out, *terrain[:4], *friction,
-                 constants(params, fields, float(dt)))
+    args = (*terrain[:4], *friction, constants(params, fields, dt))
+    if len(_ARGUMENTS) >= _ARGUMENTS_KEPT:
+        _ARGUMENTS.pop(next(iter(_ARGUMENTS)), None)
+    _ARGUMENTS[key] = (fields.terrain, fields.friction, params, args)
+    return args
 
 
 def step_rows(state, forces, out, t_coef, t_off, t_grid, t_cells, f_coef, f_off, f_grid,

@@ -52,7 +52,7 @@ def step_functions(name: str = DEFAULT) -> tuple[ControlStep, DynamicsStep]:
     """``(control_step, dynamics_step)`` of kernel ``name`` (checked: :func:`check_kernel`)."""
     check_kernel(name)
     if name == "numba":
-        from agents.controller import control_step  # -> agents.controller_numba (kctl)
+        from agents.controller_numba import control_step
         from world.dynamics_numba import step as dynamics_step
 
         return control_step, dynamics_step

@@ -324,3 +324,10 @@ def test_closed_loop_stays_with_the_numpy_run(paper, adaptive):
     if adaptive:
         assert np.abs(want_c[:, MU_HAT] - 0.7).max() < 0.05  # converged from the prior 1.0
 
+
+
+def test_the_numba_kernel_uses_the_compiled_controller():
+    from agents import kernels
+    from world import dynamics_numba
+
+    assert kernels.step_functions("numba") == (cn.control_step, dynamics_numba.step)

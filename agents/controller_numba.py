@@ -22,6 +22,8 @@ The configuration is turned once into a float vector (cached per config object);
 read from the 1001-knot table of :func:`agents.annfl.delta_gain_function` (its ``table``,
 ``lo``, ``hi``, ``scale`` attributes).  An ANNFL without a table (a callable that is not the
 tabulated one) is evaluated with numpy on the step's estimate and its deltas passed in.  The
+adaptive controller's confidence-gated estimate and split turning-friction compensation
+(issue 12) are followed when the config has them (``compensation_softness_yaw_rate``).  The
 compiled row functions are in :mod:`agents.controller_rows`; this module is the wrapper.
 """
 
@@ -40,6 +42,7 @@ from agents.controller_rows import (  # noqa: F401 (available, IMPORT_ERROR: re-
     MU_HAT,
     N_GAINS,
     N_PARAMS,
+    P_CONFIDENCE,
     P_GAINS,
     P_LIMIT_U,
     P_TABLE_LO,
@@ -47,8 +50,19 @@ from agents.controller_rows import (  # noqa: F401 (available, IMPORT_ERROR: re-
     STATE_WIDTH,
     WIDTH,
     _control_rows,
+    _gated_rows,
     available,
 )
+
+
+def _split_compensation(cfg: ControllerConfig) -> tuple[float, float, float, float]:
+    """``(confidence, yaw-rate softness, fixed heading compensation, split)`` of the confidence
+    gate and the split turning-friction compensation of the adaptive controller (issue 12);
+    a reference without them (no ``compensation_softness_yaw_rate``): no gate, no split."""
+    if not hasattr(cfg, "compensation_softness_yaw_rate"):
+        return 0.0, 1.0, 0.0, 0.0
+    fixed_ff = np.asarray(cfg.fixed_gains, float)[..., 6] * cfg.estimator.initial
+    return (cfg.estimator.confidence, cfg.compensation_softness_yaw_rate, float(fixed_ff), 1.0)
 
 
 class Packed:
@@ -63,7 +77,8 @@ class Packed:
             ec.min_yaw_rate, ec.surge_noise, ec.yaw_noise, ec.gauge_uncertainty, ec.filter_tau,
             *ec.bounds, *ec.drag_bounds, *ec.mass_bounds, cfg.integral_limit_heading,
             cfg.integral_limit_speed, cfg.accel_filter_tau, cfg.compensation_softness_moment,
-            cfg.compensation_softness_speed, p.mu_phi0 * p.turn_arm, 0.0, 1.0, 1.0)
+            cfg.compensation_softness_speed, p.mu_phi0 * p.turn_arm, 0.0, 1.0, 1.0,
+            *_split_compensation(cfg))
         v[P_GAINS:] = np.asarray(cfg.fixed_gains, dtype=np.float64).reshape(N_GAINS)
         self.table = np.zeros((2, N_GAINS))
         self.no_delta = np.zeros((1, N_GAINS))
@@ -132,5 +147,6 @@ def control_step(
     if pk.delta_mode == DELTA_GIVEN:
         # The estimate does not depend on the gains: one pass without deltas gives mu_hat.
         first, _ = _control_rows(*args, DELTA_NONE, pk.table, delta, dt)
-        delta = np.ascontiguousarray(pk.annfl(first[:, MU_HAT]), dtype=np.float64)
+        mu_hat = _gated_rows(first, pk.params[P_CONFIDENCE])
+        delta = np.ascontiguousarray(pk.annfl(mu_hat), dtype=np.float64)
     return _control_rows(*args, pk.delta_mode, pk.table, delta, dt)

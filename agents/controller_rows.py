@@ -69,7 +69,7 @@ def _jit(fn=None, *, inline: str = "always"):
  P_YAW_DRAG, P_INITIAL, P_FORGET, P_MIN_SPEED, P_MIN_YAW_RATE, P_SURGE_NOISE, P_YAW_NOISE,
  P_GAUGE_UNC, P_FILTER_TAU, P_S_LO, P_S_HI, P_K_LO, P_K_HI, P_Q_LO, P_Q_HI, P_LIMIT_H, P_LIMIT_U,
  P_ACCEL_TAU, P_SOFT_M, P_SOFT_U, P_YAW_COEF, P_TABLE_LO, P_TABLE_HI, P_TABLE_SCALE,
- P_GAINS) = range(34)
+ P_CONFIDENCE, P_SOFT_R, P_FIXED_FF, P_SPLIT, P_GAINS) = range(38)
 N_PARAMS = P_GAINS + N_GAINS
 #: How the ANNFL deltas are found: none (fixed mode or no ANNFL), from the table, passed in.
 DELTA_NONE, DELTA_TABLE, DELTA_GIVEN = 0, 1, 2
@@ -203,6 +203,19 @@ def _estimate_row(cst, new, i, u, r, n_f, p, dt):
     return (cst[i, INFORMED] > 0.5) or slide_u or slide_r
 
 
+@_jit
+def _gated(mu, m, i, confidence):
+    """``estimator.gated_estimate`` on row ``i`` of ``m`` (its new information matrix)."""
+    a, b, c = m[i, _INFO], m[i, _INFO + 1], m[i, _INFO + 2]
+    d, e, f = m[i, _INFO + 3], m[i, _INFO + 4], m[i, _INFO + 5]
+    a11, a12, a13 = d * f - e * e, c * e - b * f, b * e - c * d
+    w = confidence * math.sqrt(_maximum(a11 / (a * a11 + b * a12 + c * a13), 0.0))
+    if not w > 0.0:
+        return mu
+    err = mu - 1.0
+    return 1.0 + err - w * math.tanh(err / w)
+
+
 # --- gains, feedforward, control law (agents.controller), one row -----------------------------
 
 @_jit
@@ -256,6 +269,8 @@ def _control_rows(cst, state, heading_cmd, speed_cmd, p, adaptive, compensation,
 
         informed = _estimate_row(cst, new, i, u, r, n_f, p, dt)
         mu_hat = new[i, MU_HAT]
+        if adaptive:
+            mu_hat = _gated(mu_hat, new, i, p[P_CONFIDENCE])
         primed = cst[i, PRIMED] > 0.5
         raw_accel = (u - cst[i, U_PREV]) / dt if primed else 0.0
         accel = cst[i, ACCEL] + dt / (p[P_ACCEL_TAU] + dt) * (raw_accel - cst[i, ACCEL])
@@ -267,12 +282,20 @@ def _control_rows(cst, state, heading_cmd, speed_cmd, p, adaptive, compensation,
         surge = g[3] * speed_error + cst[i, I_SPEED] - g[5] * accel
         if compensation:
             mu = (mu_hat if informed else p[P_INITIAL]) if adaptive else p[P_INITIAL]
-            friction_moment = mu * g[6] * p[P_MU_PHI0] * p[P_TURN_ARM] * n_f
+            split = adaptive and p[P_SPLIT] > 0.5
+            heading_mu = p[P_FIXED_FF] if split else mu * g[6]
+            friction_moment = heading_mu * p[P_MU_PHI0] * p[P_TURN_ARM] * n_f
             rolling = mu * g[7] * p[P_MU_X0] * n_f
             cmd = speed_cmd[i]
             drag = p[P_SURGE_DRAG] * cmd * abs(cmd)
             bias = rolling * math.tanh(cmd / p[P_SOFT_U]) - g_x + drag
-            moment = moment + friction_moment * math.tanh(moment / p[P_SOFT_M])
+            pid_direction = math.tanh(moment / p[P_SOFT_M])
+            moment = moment + friction_moment * pid_direction
+            if split:  # the adaptive part along controller.friction_direction
+                extra = (mu * g[6] - heading_mu) * p[P_MU_PHI0] * p[P_TURN_ARM] * n_f
+                x = r / p[P_SOFT_R]
+                w = math.tanh(x * x)
+                moment = moment + extra * (w * math.tanh(x) + (1.0 - w) * pid_direction)
             surge = surge + bias
         moment_sat = _clip(moment, -gauge * f_max, gauge * f_max)
         room = 2.0 * (f_max - abs(moment_sat) / gauge)
@@ -291,3 +314,10 @@ def _control_rows(cst, state, heading_cmd, speed_cmd, p, adaptive, compensation,
     return new, forces
 
 
+@_jit(inline="never")
+def _gated_rows(new, confidence):
+    """The estimate the gains are scheduled on, float[N], from a step's new state rows."""
+    out = np.empty(new.shape[0])
+    for i in range(new.shape[0]):
+        out[i] = _gated(new[i, MU_HAT], new, i, confidence)
+    return out

@@ -25,6 +25,7 @@ pytest.importorskip("numba")
 
 import agents.controller as ref  # noqa: E402
 from agents import controller_numba as cn  # noqa: E402
+from agents import estimator  # noqa: E402
 from agents.controller import (  # noqa: E402
     ACCEL,
     DRIVE_R,
@@ -73,8 +74,9 @@ class _LibmNumpy:
 
 @pytest.fixture
 def libm_reference(monkeypatch):
-    """The numpy reference with libm's transcendental functions (agents.controller's only)."""
+    """The numpy reference with libm's transcendental functions."""
     monkeypatch.setattr(ref, "np", _LibmNumpy())
+    monkeypatch.setattr(estimator, "np", _LibmNumpy())
 
 
 @pytest.fixture(scope="module")

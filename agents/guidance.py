@@ -155,66 +155,123 @@ def _depths(leaders: np.ndarray) -> np.ndarray:
     return depth
 
 
-def _ancestors(k: int, leaders: np.ndarray) -> list[int]:
-    """k's leader, its leader's leader, ..., up to the group leader."""
-    chain = []
-    k = int(leaders[k])
-    while k >= 0:
-        chain.append(k)
-        k = int(leaders[k])
-    return chain
-
-
-def _hops(a: int, b: int, leaders: np.ndarray) -> int:
-    """Number of links between vehicles a and b in the mission's tree."""
-    up_a = {v: i for i, v in enumerate([a, *_ancestors(a, leaders)])}
-    for j, v in enumerate([b, *_ancestors(b, leaders)]):
-        if v in up_a:
-            return up_a[v] + j
-    raise ValueError(f"vehicles {a} and {b} are not in one tree")
-
-
 def promoted_root(topo: F.Topology, alive: np.ndarray) -> int:
-    """The vehicle that follows the plan: the group leader, or once it is lost the alive
-    vehicle nearest to it in the tree (fewest links, then smallest |offset|, then index)."""
-    if alive[topo.leader]:
-        return topo.leader
-    candidates = np.flatnonzero(alive)
-    if candidates.size == 0:
+    """The vehicle that follows the (first) group's plan: its leader, or once it is lost the
+    alive vehicle of the group nearest to it in the tree (fewest links, then smallest
+    |offset|, then index).  ``ValueError`` when none of the group is alive."""
+    root = int(promoted_roots(topo, np.asarray(alive, dtype=bool), _depths(topo.leaders))[0])
+    if not alive[root]:
         raise ValueError("no vehicle is alive")
-    depth = _depths(topo.leaders)
-    keys = [(int(depth[k]), abs(float(topo.target_offset_ft[k])), int(k)) for k in candidates]
-    return min(keys)[2]
+    return root
+
+
+def promoted_roots(topo: F.Topology, alive: np.ndarray, depth: np.ndarray) -> np.ndarray:
+    """int[G], the vehicle following each group's plan: the group leader while it is alive,
+    else the alive vehicle of the group nearest to it (fewest links, then smallest |offset|,
+    then index); the (lost) group leader when none of the group is alive.  ``depth``:
+    :func:`_depths` of the topology.  Linear in the number of vehicles."""
+    roots = topo.group_roots.astype(np.int64, copy=True)
+    lost = np.flatnonzero(~alive[roots])
+    if lost.size == 0:
+        return roots
+    group = topo.group_of
+    candidates = np.flatnonzero(alive & np.isin(group, lost))
+    if candidates.size == 0:
+        return roots
+    # Sort the candidates by (group, depth, |offset|, index); each group's first one wins.
+    order = np.lexsort((candidates, np.abs(topo.target_offset_ft[candidates]),
+                        depth[candidates], group[candidates]))
+    ranked = candidates[order]
+    first = np.ones(ranked.size, dtype=bool)
+    first[1:] = group[ranked[1:]] != group[ranked[:-1]]
+    winners = ranked[first]
+    roots[group[winners]] = winners
+    return roots
 
 
 def relink(topo: F.Topology, alive: np.ndarray, desired_spacing_ft: float) -> Links:
     """The links in force when only the ``alive`` vehicles (bool[N]) remain.
 
-    Each alive follower follows its nearest alive ancestor (or the promoted root when none is
-    left); its side is where it stands relative to that leader in the mission's formation and
-    its desired spacing is ``desired_spacing_ft`` times the links between them.  With every
-    vehicle alive the result is the mission's topology exactly (same side values, spacing
-    ``1 * desired``).
+    Each alive follower follows its nearest alive ancestor, or its group's promoted root when
+    none is left (:func:`promoted_roots`: every group re-links on its own); its side is where
+    it stands relative to that leader in the mission's formation and its desired spacing is
+    ``desired_spacing_ft`` times the links between them.  With every vehicle alive the result
+    is the mission's topology exactly (same side values, spacing ``1 * desired``).
+
+    Linear in the number of vehicles: one pass in depth order finds every vehicle's nearest
+    alive ancestor, and the links to a promoted root are counted by one walk of its group's
+    tree from it.
     """
     alive = np.asarray(alive, dtype=bool)
-    root = promoted_root(topo, alive)
+    parent = topo.leaders.astype(np.int64)
+    depth = _depths(parent)
+    roots = promoted_roots(topo, alive, depth)
     n = alive.size
+    nearest = _nearest_alive_ancestors(parent, alive)
+    is_root = np.zeros(n, dtype=bool)
+    is_root[roots] = True
+    followers = np.flatnonzero(alive & ~is_root)
+    lead = nearest[followers]
+    orphans = lead < 0  # every ancestor lost: follow the group's promoted root
+    lead[orphans] = roots[topo.group_of[followers[orphans]]]
+    hops = depth[followers] - depth[lead]
+    if orphans.any():
+        hops[orphans] = _tree_distances(parent, roots, followers[orphans], topo.group_of)
+    own = lead == parent[followers]
+    offset = topo.target_offset_ft
     leaders = np.full(n, -1, dtype=np.int64)
     side = np.zeros(n)
     spacing = np.zeros(n)
-    offset = topo.target_offset_ft
-    for k in np.flatnonzero(alive):
-        if k == root:
-            continue
-        lead = next((a for a in _ancestors(int(k), topo.leaders) if alive[a]), root)
-        leaders[k] = lead
-        if lead == topo.leaders[k]:
-            side[k] = topo.side[k]
-            spacing[k] = desired_spacing_ft
-        else:
-            side[k] = np.sign(offset[k] - offset[lead])
-            spacing[k] = desired_spacing_ft * _hops(int(k), int(lead), topo.leaders)
-    return Links(int(root), leaders, side, spacing, alive)
+    leaders[followers] = lead
+    side[followers] = np.where(own, topo.side[followers],
+                               np.sign(offset[followers] - offset[lead]))
+    spacing[followers] = desired_spacing_ft * np.where(own, 1, hops)
+    return Links(int(roots[0]), leaders, side, spacing, alive,
+                 None if topo.roots is None else roots)
+
+
+def _nearest_alive_ancestors(parent: np.ndarray, alive: np.ndarray) -> np.ndarray:
+    """int[N], each vehicle's nearest alive vehicle strictly up its chain (-1: none), in one
+    pass over a depth order (each vehicle after its leader)."""
+    n = parent.size
+    up = [-1] * n  # nearest alive at or above each vehicle
+    near = [-1] * n
+    lead = parent.tolist()
+    flags = alive.tolist()
+    for k in F._depth_order(parent, forest=True):
+        p = lead[k]
+        above = -1 if p < 0 else up[p]
+        near[k] = above
+        up[k] = k if flags[k] else above
+    return np.array(near, dtype=np.int64)
+
+
+def _tree_distances(parent: np.ndarray, roots: np.ndarray, targets: np.ndarray,
+                    group: np.ndarray) -> np.ndarray:
+    """int[len(targets)], the links between each target and its group's root (``roots``)
+    in the mission's tree: one breadth-first walk from each root needed (linear)."""
+    children: dict[int, list[int]] = {}
+    lead = parent.tolist()
+    for k, p in enumerate(lead):
+        if p >= 0:
+            children.setdefault(p, []).append(k)
+    out = np.empty(targets.size, dtype=np.int64)
+    wanted = group[targets]
+    for g in np.unique(wanted):
+        start = int(roots[g])
+        dist = {start: 0}
+        frontier = [start]
+        while frontier:
+            nxt = []
+            for v in frontier:
+                for w in [*children.get(v, ()), lead[v]]:
+                    if w >= 0 and w not in dist:
+                        dist[w] = dist[v] + 1
+                        nxt.append(w)
+            frontier = nxt
+        rows = np.flatnonzero(wanted == g)
+        out[rows] = [dist[int(t)] for t in targets[rows]]
+    return out
 
 
 def mission_links(topo: F.Topology, desired_spacing_ft: float) -> Links:

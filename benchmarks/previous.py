@@ -54,3 +54,52 @@ def previous_depth_order(leaders: np.ndarray) -> list[int]:
         order.extend(ready)
         placed.update(ready)
     return order
+
+
+def previous_relink(topo, alive: np.ndarray, desired_spacing_ft: float):
+    """``agents.guidance.relink`` before the linear one (single group): each follower walks its
+    whole chain for its nearest alive ancestor, and the links to a re-linked leader are
+    counted by intersecting two chains, vehicles x depth (bench_relink.py's baseline,
+    tests/runtime/test_relink.py's oracle).  Returns (root, leaders, side, spacing)."""
+    from agents.guidance import _depths
+
+    def ancestors(k, leaders):
+        chain = []
+        k = int(leaders[k])
+        while k >= 0:
+            chain.append(k)
+            k = int(leaders[k])
+        return chain
+
+    def hops(a, b, leaders):
+        up_a = {v: i for i, v in enumerate([a, *ancestors(a, leaders)])}
+        for j, v in enumerate([b, *ancestors(b, leaders)]):
+            if v in up_a:
+                return up_a[v] + j
+        raise ValueError(f"vehicles {a} and {b} are not in one tree")
+
+    alive = np.asarray(alive, dtype=bool)
+    if alive[topo.leader]:
+        root = topo.leader
+    else:
+        depth = _depths(topo.leaders)
+        keys = [(int(depth[k]), abs(float(topo.target_offset_ft[k])), int(k))
+                for k in np.flatnonzero(alive)]
+        root = min(keys)[2]
+    n = alive.size
+    leaders = np.full(n, -1, dtype=np.int64)
+    side = np.zeros(n)
+    spacing = np.zeros(n)
+    offset = topo.target_offset_ft
+    for k in np.flatnonzero(alive):
+        if k == root:
+            continue
+        lead = next((a for a in ancestors(int(k), topo.leaders) if alive[a]), root)
+        leaders[k] = lead
+        if lead == topo.leaders[k]:
+            side[k] = topo.side[k]
+            spacing[k] = desired_spacing_ft
+        else:
+            side[k] = np.sign(offset[k] - offset[lead])
+            spacing[k] = desired_spacing_ft * hops(int(k), int(lead), topo.leaders)
+    return int(root), leaders, side, spacing

@@ -5,6 +5,11 @@ alive), reads their states of k, runs :func:`agents.board_step.board_step` (eq. 
 the switch rule; the same function ``uucv sim`` runs) and publishes its command of k.  After
 the switch the command only says "decentralized" (the vehicles still wait for it: it is how
 they know the board is there).
+
+A multi-group mission: every group has its own mode (``board_step`` on all groups at once,
+as ``uucv sim``), the command carries every group's mode, and the board reads the states of
+the vehicles of the groups still centralized only (the others' are not decoded: once every
+group is decentralized the board reads no state at all and its command has no rows).
 """
 
 from __future__ import annotations
@@ -15,8 +20,8 @@ from typing import Any
 
 import numpy as np
 
-from agents.board_step import board_step
-from agents.guidance import MODE_CENTRALIZED, Plan
+from agents.board_step import board_step, initial_modes
+from agents.guidance import MODE_CENTRALIZED, MODE_DECENTRALIZED, Plan
 from agents.hosting import links_for
 from uucv_common import bus
 from uucv_common import wire as W
@@ -46,6 +51,8 @@ class Board:
         self.expect = spec.expect()
         self.mailbox = bus.Mailbox(W.RejectCounter(log))
         self.k = 0
+        #: bool[N], the vehicles whose states the board still reads (centralized groups).
+        self.reading = np.ones(self.plan.n_vehicles, dtype=bool)
         self.peers = bus.Peers(session, self.keys, self.mailbox.notify)
         self._declared = [session.declare_subscriber(self.keys.clock, self._on_clock),
                           session.declare_subscriber(self.keys.state("*"), self._on_state)]
@@ -70,6 +77,9 @@ class Board:
 
     def _on_state(self, sample: Any) -> None:
         key = str(sample.key_expr)
+        text = self.keys.id_of(key)
+        if text.isdigit() and int(text) < self.reading.size and not self.reading[int(text)]:
+            return  # a vehicle of a decentralized group: the board no longer reads it
         payload = sample.payload.to_bytes()
         self.mailbox.receive(key, lambda: bus.state_entry(self.keys, key, payload, self.expect,
                                                           self._window()))
@@ -82,7 +92,8 @@ class Board:
         if self.mailbox.wait([("start", W.WORLD, 0)], timeouts.start, self._world_lost) is None:
             self.log("board: no start from the world")
             return EXIT_WORLD_LOST
-        mode = MODE_CENTRALIZED
+        mode = initial_modes(plan)
+        group = plan.topology.group_of
         nav = np.zeros((plan.n_vehicles, 3))
         while True:
             got = self.mailbox.wait([("clock", W.WORLD, self.k)], timeouts.upstream,
@@ -93,7 +104,7 @@ class Board:
             clock = got[("clock", W.WORLD, self.k)]
             if clock.end:
                 return 0
-            alive = np.flatnonzero(clock.alive)
+            alive = np.flatnonzero(clock.alive & self.reading)
             keys = [("state", int(v), self.k) for v in alive]
             got = self.mailbox.wait(keys, timeouts.step, self._world_lost)
             if got is None:
@@ -103,9 +114,12 @@ class Board:
                 nav[v] = msg.state[[S.X, S.Y, S.YAW]]
             links = links_for(plan, clock.alive, self.links_cache)
             command = board_step(mode, nav, links, self.k, plan)
-            mode = command.mode
+            mode = command.mode if command.modes is None else command.modes
+            self.reading = np.asarray(mode)[group] == MODE_CENTRALIZED if np.ndim(mode) else (
+                np.full(plan.n_vehicles, mode == MODE_CENTRALIZED))
             self.publisher.put(W.encode_command(self.spec.key, W.CommandMsg(
-                self.k, command.mode, command.heading, command.speed, command.dy)))
+                self.k, command.mode, command.heading, command.speed, command.dy,
+                command.modes), table=command.mode != MODE_DECENTRALIZED))
             self.k += min(plan.steps_per_guidance, plan.n_steps - self.k)
             self.mailbox.drop_before(self.k)
 

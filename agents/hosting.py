@@ -93,12 +93,13 @@ def split_ids(n_vehicles: int, processes: int) -> list[np.ndarray]:
     return [b.astype(np.int64) for b in np.array_split(np.arange(n_vehicles), processes)]
 
 
-def vehicles_to_watch(leaders: np.ndarray, group_leader: int, ids) -> np.ndarray:
+def vehicles_to_watch(leaders: np.ndarray, group_leader, ids) -> np.ndarray:
     """Sorted ids of the vehicles whose states ``ids`` may have to follow, hosted elsewhere.
 
-    Each vehicle may follow any vehicle up its chain (after losses) or, once the group leader
-    is lost, the group leader's promoted direct follower.  Linear in the mission's size: a
-    chain is walked up only until it meets a vehicle already seen.
+    Each vehicle may follow any vehicle up its chain (after losses) or, once its group
+    leader is lost, the group leader's promoted direct follower.  ``group_leader``: the
+    group leader (one id) or the leaders of the groups of ``ids`` (int[G]).  Linear in the
+    mission's size: a chain is walked up only until it meets a vehicle already seen.
     """
     leaders = np.asarray(leaders)
     mine = set(int(i) for i in ids)
@@ -108,8 +109,9 @@ def vehicles_to_watch(leaders: np.ndarray, group_leader: int, ids) -> np.ndarray
         while k >= 0 and k not in seen:
             seen.add(k)
             k = int(leaders[k])
-    seen.add(int(group_leader))
-    seen.update(int(v) for v in np.flatnonzero(leaders == group_leader))
+    roots = np.atleast_1d(np.asarray(group_leader, dtype=np.int64))
+    seen.update(int(v) for v in roots)
+    seen.update(int(v) for v in np.flatnonzero(np.isin(leaders, roots)))
     return np.array(sorted(seen - mine), dtype=np.int64)
 
 

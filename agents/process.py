@@ -19,6 +19,10 @@ If the world or the board dies or stays silent longer than the step timeout, the
 brake to a stop (their own controllers, speed command 0) instead of driving blind.  A host
 that dies takes all its vehicles with it: their tokens go together and the world loses each
 of them (its followers re-link, as for a single lost vehicle).
+
+A multi-group mission runs the same way: the board's command carries every group's mode, a
+vehicle of a decentralized group waits for its leader's state (its group's only), every
+group's root follows its own group's plan, and a loss re-links its own group only.
 """
 
 from __future__ import annotations
@@ -26,6 +30,7 @@ from __future__ import annotations
 import sys
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -91,7 +96,7 @@ def main(conf: Any, spec: RunSpec, vehicles: int | Sequence[int], *,
 
 def check_vehicle_ids(spec: RunSpec, vehicles: int | Sequence[int]) -> np.ndarray:
     """Sorted unique ids of ``vehicles``, checked against the mission (before joining)."""
-    count = spec.mission.formation.count
+    count = spec.mission.n_vehicles
     ids = np.unique(np.atleast_1d(np.asarray(vehicles, dtype=np.int64)))
     bad = ids[(ids < 0) | (ids >= count)]
     if ids.size == 0 or bad.size:
@@ -120,7 +125,7 @@ class Agent:
         self.mailbox = bus.Mailbox(W.RejectCounter(log))
         self.watch_rules = watch_rules
         self.k = 0
-        self._root = self.plan.topology.leader  # the vehicle following the plan
+        self._roots = self.plan.topology.group_roots  # every group's vehicle following its plan
         self._lost_since: float | None = None
         self._declared: list[Any] = []
         self.tokens: dict[int, Any] = {}
@@ -134,7 +139,8 @@ class Agent:
         self._declared.append(s.declare_subscriber(k.clock, self._on_clock))
         self._declared.append(s.declare_subscriber(k.command, self._on_command))
         topo = self.plan.topology
-        watched = vehicles_to_watch(topo.leaders, topo.leader, self.ids)
+        my_groups = np.unique(topo.group_of[self.ids])
+        watched = vehicles_to_watch(topo.leaders, topo.group_roots[my_groups], self.ids)
         self.watched = frozenset(int(v) for v in watched)
         if watched.size <= KEYED_SUBSCRIPTIONS:
             for v in watched:
@@ -225,9 +231,9 @@ class Agent:
         if start is None:
             return self._brake(rows, config, "no start from the world")
         plan, total = self.plan, self.plan.n_steps
-        trace, period_start, period_root = None, 0, self._root
+        trace, period_start, period_root = None, 0, int(self._roots[0])
         while True:
-            heading, speed = commands_at(rows, self.k, self._root, plan)
+            heading, speed = commands_at(rows, self.k, self._roots, plan)
             self._publish_states(rows, heading, speed, trace, period_start, period_root)
             got = self.mailbox.wait([("clock", W.WORLD, self.k)], timeouts.upstream,
                                     self._boss_lost)
@@ -246,27 +252,38 @@ class Agent:
                                     self._boss_lost)
             if got is None:
                 return self._brake(rows, config, "the board is lost or silent")
-            command = got[("command", W.BOARD, self.k)]
-            leader_nav = self._leader_nav(rows, links, command.mode)
+            command = _as_board(got[("command", W.BOARD, self.k)])
+            leader_nav = self._leader_nav(rows, links, command)
             if leader_nav is None:
                 return self._brake(rows, config, "no state of a leader")
             self._reload_rules()
-            memory = guidance_update(rows, leader_nav, links, _as_board(command), self.k, plan,
+            memory = guidance_update(rows, leader_nav, links, command, self.k, plan,
                                      config.heading_system)
             rows = VehicleRows(rows.ids, rows.dynamics, rows.controller, memory)
             n = min(plan.steps_per_guidance, total - self.k)
-            rows, trace = control_period(rows, self.k, n, links.root, plan, config)
+            rows, trace = self._period(rows, n, links, config)
             period_start, period_root, self.k = self.k, links.root, self.k + n
-            self._root = links.root
+            self._roots = links.all_roots
             self.mailbox.drop_before(self.k)
 
-    def _leader_nav(self, rows: VehicleRows, links: Links, mode: int) -> np.ndarray | None:
-        """float[N, 3], each row's leader's navigation data at k (zeros where not read):
-        from this host's own rows when the leader is here, else from its state message."""
+    def _period(self, rows: VehicleRows, n: int, links: Links, config: VehicleConfig):
+        """The rows through ``n`` control steps, every group's root on its plan; the trace's
+        yaw is that of ``links.root`` (the first group's), as ``uucv sim`` records it."""
+        sample = np.flatnonzero(rows.ids == links.root)
+        rows, trace = control_period(rows, self.k, n, links.all_roots, self.plan, config,
+                                     sample_yaw=sample)
+        return rows, replace(trace, root_yaw=trace.root_yaw.reshape(-1))
+
+    def _leader_nav(self, rows: VehicleRows, links: Links, command) -> np.ndarray | None:
+        """float[N, 3], each row's leader's navigation data at k, for the rows of
+        decentralized groups (zeros where not read): from this host's own rows when the
+        leader is here, else from its state message."""
         nav = np.zeros((rows.ids.size, 3))
-        if mode != MODE_DECENTRALIZED:
+        decentralized = command.vehicle_modes(self.plan.topology.group_of[rows.ids]) == (
+            MODE_DECENTRALIZED)
+        if not decentralized.any():
             return nav
-        leads = links.leaders[rows.ids]
+        leads = np.where(decentralized, links.leaders[rows.ids], -1)
         here = np.searchsorted(rows.ids, leads).clip(0, rows.ids.size - 1)
         local = (leads >= 0) & (rows.ids[here] == leads)
         nav[local] = rows.dynamics[here[local]][:, [S.X, S.Y, S.YAW]]
@@ -371,4 +388,5 @@ def _rules_field(mission, path: Path, paths: dict[int, Path]) -> str:
 def _as_board(command: W.CommandMsg):
     from agents.board_step import BoardCommand
 
-    return BoardCommand(command.mode, command.heading, command.speed, command.dy)
+    return BoardCommand(command.mode, command.heading, command.speed, command.dy,
+                        command.modes)

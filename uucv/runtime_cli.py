@@ -126,9 +126,6 @@ def _spec(args: argparse.Namespace):
         if value is not None and not value > 0:
             raise UucvError(f"--{name.replace('_', '-')}: expected seconds > 0, got {value:g}")
     mission = load_mission(args.mission).with_overrides(seed=args.seed, duration_s=args.duration)
-    if mission.n_groups > 1:
-        raise UucvError(f"{mission.path}: formation.groups: the distributed runtime runs one "
-                        f"group, this mission has {mission.n_groups}; run it with `uucv sim`")
     timeouts = Timeouts(start=getattr(args, "start_timeout", 60.0), step=args.step_timeout)
     return RunSpec(mission, wire.check_run_name(args.run), timeouts)
 

@@ -50,11 +50,11 @@ class RunSpec:
 
     @property
     def n_vehicles(self) -> int:
-        return self.mission.formation.count
+        return self.mission.n_vehicles
 
     def expect(self) -> W.Expect:
         m = self.mission
-        return W.Expect(self.key, m.formation.count, tuple(m.field.size_ft), m.n_steps)
+        return W.Expect(self.key, m.n_vehicles, tuple(m.field.size_ft), m.n_steps, m.n_groups)
 
 
 def process_age_s() -> float | None:
@@ -75,7 +75,7 @@ def describe_run(spec: RunSpec, fields: Any) -> dict[str, Any]:
     """The world's description of the run: mission identity and the fields' specs (JSON)."""
     m = spec.mission
     return {"format": DESCRIPTION_FORMAT, "mission": m.name, "seed": m.seed,
-            "n_vehicles": m.formation.count, "n_steps": m.n_steps, "dt_s": m.dt_s,
+            "n_vehicles": m.n_vehicles, "n_steps": m.n_steps, "dt_s": m.dt_s,
             "fields": fields.to_dict()}
 
 
@@ -85,7 +85,7 @@ def check_description(doc: dict[str, Any], spec: RunSpec, source: str) -> dict[s
     if doc.get("format") != DESCRIPTION_FORMAT:
         raise UucvError(f"{source}: description format {doc.get('format')!r}, expected "
                         f"{DESCRIPTION_FORMAT!r}")
-    mine = {"mission": m.name, "seed": m.seed, "n_vehicles": m.formation.count,
+    mine = {"mission": m.name, "seed": m.seed, "n_vehicles": m.n_vehicles,
             "n_steps": m.n_steps, "dt_s": m.dt_s}
     for key, value in mine.items():
         if doc.get(key) != value:

@@ -1,114 +1,70 @@
 """The runtime's wire messages: compact little-endian binary, strictly validated (no zenoh here).
 
-Every message starts with the same 20-byte header::
-
-    magic b"UV" | version u8 | kind u8 | run u64 | sender u32 | step u32
-
-``run`` is the 64-bit digest of the run's name (:func:`run_key`), ``sender`` the vehicle id
-(or :data:`WORLD` / :data:`BOARD`), ``step`` the control step index the message is about.
-The bodies (docs/protocol.md):
+Every message starts with the 20-byte header of :mod:`uucv_common.wire_base` (magic, version,
+kind, run digest, sender, step; its public names are re-exported here).  The bodies
+(docs/protocol.md):
 
 * :class:`StateMsg` (vehicle -> everyone): its state row at ``step``, the commands in force,
   and the trace of the period that ended there (rows at output instants, the group leader's
   yaw at each step, boundary arrivals);
 * :class:`ClockMsg` (world -> everyone): "every vehicle alive reported step ``step``", the
   alive flags, and whether the run ends there;
-* :class:`CommandMsg` (board -> vehicles): the board's mode and per-vehicle commands;
+* :class:`CommandMsg` (board -> vehicles): the board's mode, every group's mode and the
+  per-vehicle commands (none once every group is decentralized);
 * :class:`EventMsg` (vehicle -> world): a notable event (rules reloaded or rejected) as text.
 
 Decoding checks everything (:class:`Expect`): size, magic, version, kind, run, sender, step
-window, finiteness and ranges.  A bad message raises :class:`WireError`, whose ``kind`` names
-the problem (one of :data:`REJECT_KINDS`) so receivers can count them.
+window, finiteness and ranges.  A bad message raises :class:`WireError`.
 """
 
 from __future__ import annotations
 
-import hashlib
-import math
-import re
 import struct
 from dataclasses import dataclass
 
 import numpy as np
 
-from uucv_common.errors import UucvError
+from uucv_common.errors import UucvError  # noqa: F401 (re-exported)
+from uucv_common.wire_base import (  # noqa: F401 (re-exported: the wire's one namespace)
+    BOARD,
+    CLOCK,
+    CLOCK_END,
+    CLOCK_START,
+    COMMAND,
+    COUNT,
+    EVENT,
+    MAGIC,
+    REJECT_KINDS,
+    STATE,
+    STATE_WIDTH,
+    VERSION,
+    WORLD,
+    Expect,
+    Header,
+    Reader,
+    RejectCounter,
+    WireError,
+    check_command,
+    check_commands,
+    check_run_name,
+    check_state_row,
+    check_step,
+    expect_kind,
+    finite,
+    read_header,
+    run_key,
+)
+from uucv_common.wire_base import HEADER as _HEADER
 
-MAGIC = b"UV"
-VERSION = 1
-#: Message kinds.
-STATE, CLOCK, COMMAND, EVENT = 1, 2, 3, 4
-#: Sender ids of the two singleton processes (vehicles are 0 .. N-1).
-WORLD = 0xFFFF_FFFF
-BOARD = 0xFFFF_FFFE
-#: Width of a vehicle state row (``world.state.WIDTH``; checked in the tests).
-STATE_WIDTH = 11
-#: Why a message was rejected (the counters' keys).
-REJECT_KINDS: tuple[str, ...] = ("truncated", "magic", "version", "kind", "run", "sender",
-                                 "past", "future", "nan", "range", "malformed")
-#: Flags of a clock message: the run ends at this step; the run starts (handshake done).
-CLOCK_END = 1
-CLOCK_START = 2
-
-_HEADER = struct.Struct("<2sBBQII")
 _ROW = struct.Struct("<I11dddB")
 _STATE_HEAD = struct.Struct("<I11dddB")  # period start, state, heading, speed, mode
-_COUNT = struct.Struct("<H")
+_BYTE = struct.Struct("<B")
 _EMPTY_F = np.zeros(0)
 _EMPTY_I = np.zeros(0, dtype=np.int64)
 _EMPTY_ROWS = np.zeros((0, 11))
 _EMPTY_MODE = np.zeros(0, dtype=np.int8)
 for _a in (_EMPTY_F, _EMPTY_I, _EMPTY_ROWS, _EMPTY_MODE):
     _a.flags.writeable = False
-_RUN_NAME = re.compile(r"[A-Za-z0-9_-]{1,40}")
-#: Limits of the values a healthy vehicle can report.
-_SPEED_LIMIT = 100.0  # ft/s and rad/s
-_ANGLE_LIMIT = 1e4  # rad (yaw is continuous)
-_FORCE_LIMIT = 1e6  # lb
-
-
-class WireError(UucvError):
-    """A rejected message; ``kind`` is one of :data:`REJECT_KINDS`."""
-
-    def __init__(self, kind: str, message: str) -> None:
-        super().__init__(f"wire: {kind}: {message}")
-        self.kind = kind
-
-
-def run_key(run: str) -> int:
-    """The 64-bit digest of a run name (letters, digits, ``_`` and ``-``; up to 40)."""
-    check_run_name(run)
-    return int.from_bytes(hashlib.blake2b(run.encode(), digest_size=8).digest(), "little")
-
-
-def check_run_name(run: str) -> str:
-    if not isinstance(run, str) or not _RUN_NAME.fullmatch(run):
-        raise UucvError(f"--run: expected 1-40 letters, digits, '_' or '-', got {run!r}")
-    return run
-
-
-@dataclass(frozen=True)
-class Expect:
-    """What a receiver accepts.
-
-    Attributes:
-        run: :func:`run_key` of its run.
-        n_vehicles: vehicles of the mission.
-        field_size_ft: (X, Y) size of the field, ft (positions must lie on it).
-        n_steps: control steps of the run (no step beyond it).
-    """
-
-    run: int
-    n_vehicles: int
-    field_size_ft: tuple[float, float]
-    n_steps: int
-
-
-@dataclass(frozen=True)
-class Header:
-    kind: int
-    run: int
-    sender: int
-    step: int
 
 
 @dataclass(frozen=True)
@@ -141,11 +97,23 @@ class ClockMsg:
 
 @dataclass(frozen=True)
 class CommandMsg:
+    """The board's command at ``step``: ``mode`` (1 once every group is decentralized),
+    per-vehicle heading (rad), speed (ft/s) and dY (ft), and ``modes`` (int8[G], each group's
+    mode; None: ``mode`` for the one group)."""
+
     step: int
     mode: int
     heading: np.ndarray  # float[N]
     speed: np.ndarray
     dy: np.ndarray
+    modes: np.ndarray | None = None
+
+    @property
+    def group_modes(self) -> np.ndarray:
+        """int8[G], each group's mode."""
+        if self.modes is None:
+            return np.array([self.mode], dtype=np.int8)
+        return np.asarray(self.modes, dtype=np.int8)
 
 
 @dataclass(frozen=True)
@@ -167,14 +135,14 @@ def encode_state(run: int, msg: StateMsg) -> bytes:
     parts = [_header(STATE, run, msg.sender, msg.step),
              _STATE_HEAD.pack(msg.period_start, *map(float, msg.state), float(msg.heading),
                               float(msg.speed), int(msg.mode)),
-             _COUNT.pack(len(msg.row_steps))]
+             COUNT.pack(len(msg.row_steps))]
     for i, step in enumerate(msg.row_steps):
         parts.append(_ROW.pack(int(step), *map(float, msg.row_states[i]),
                                float(msg.row_heading[i]), float(msg.row_speed[i]),
                                int(msg.row_mode[i])))
-    parts.append(_COUNT.pack(len(msg.root_yaw)))
+    parts.append(COUNT.pack(len(msg.root_yaw)))
     parts.append(np.asarray(msg.root_yaw, dtype="<f8").tobytes())
-    parts.append(_COUNT.pack(len(msg.edges)))
+    parts.append(COUNT.pack(len(msg.edges)))
     parts.append(np.asarray(msg.edges, dtype="<u4").tobytes())
     return b"".join(parts)
 
@@ -183,139 +151,49 @@ def encode_clock(run: int, msg: ClockMsg) -> bytes:
     alive = np.asarray(msg.alive, dtype=bool).astype(np.uint8)
     flags = (CLOCK_END if msg.end else 0) | (CLOCK_START if msg.start else 0)
     return (_header(CLOCK, run, WORLD, msg.step) + bytes([flags])
-            + _COUNT.pack(alive.size) + alive.tobytes())
+            + COUNT.pack(alive.size) + alive.tobytes())
 
 
-def encode_command(run: int, msg: CommandMsg) -> bytes:
-    table = np.column_stack([msg.heading, msg.speed, msg.dy]).astype("<f8")
+def encode_command(run: int, msg: CommandMsg, *, table: bool = True) -> bytes:
+    """The command's bytes; ``table=False`` leaves out the per-vehicle rows (allowed only
+    once every group is decentralized: they are zeros then)."""
+    modes = msg.group_modes.astype(np.uint8)
+    rows = (np.column_stack([msg.heading, msg.speed, msg.dy]).astype("<f8") if table
+            else np.zeros((0, 3), dtype="<f8"))
     return (_header(COMMAND, run, BOARD, msg.step) + bytes([int(msg.mode)])
-            + _COUNT.pack(table.shape[0]) + table.tobytes())
+            + COUNT.pack(modes.size) + modes.tobytes()
+            + COUNT.pack(rows.shape[0]) + rows.tobytes())
 
 
 def encode_event(run: int, msg: EventMsg) -> bytes:
     body = (msg.event + "\n" + msg.text).encode("utf-8")[:4000]
-    return _header(EVENT, run, msg.sender, msg.step) + _COUNT.pack(len(body)) + body
+    return _header(EVENT, run, msg.sender, msg.step) + COUNT.pack(len(body)) + body
 
 
 # --- decoding -----------------------------------------------------------------------------------
-
-
-class _Reader:
-    def __init__(self, data: bytes) -> None:
-        self.data = data
-        self.pos = 0
-
-    def _need(self, n: int) -> None:
-        if n < 0 or self.pos + n > len(self.data):
-            raise WireError("truncated", f"needs {self.pos + n} bytes, got {len(self.data)}")
-
-    def take(self, n: int) -> bytes:
-        self._need(n)
-        out = self.data[self.pos:self.pos + n]
-        self.pos += n
-        return out
-
-    def unpack(self, fmt: struct.Struct) -> tuple:
-        self._need(fmt.size)
-        out = fmt.unpack_from(self.data, self.pos)
-        self.pos += fmt.size
-        return out
-
-    def count(self, limit: int, what: str) -> int:
-        (n,) = self.unpack(_COUNT)
-        if n > limit:
-            raise WireError("malformed", f"{n} {what}, at most {limit}")
-        return n
-
-    def end(self) -> None:
-        if self.pos != len(self.data):
-            raise WireError("malformed", f"{len(self.data) - self.pos} bytes after the message")
-
-
-def read_header(payload: bytes, expect: Expect) -> tuple[Header, _Reader]:
-    """The checked header (magic, version, run) and a reader positioned after it."""
-    if not isinstance(payload, bytes | bytearray | memoryview):
-        raise WireError("malformed", f"payload of type {type(payload).__name__}")
-    r = _Reader(payload if type(payload) is bytes else bytes(payload))
-    magic, version, kind, run, sender, step = r.unpack(_HEADER)
-    if magic != MAGIC:
-        raise WireError("magic", f"starts with {bytes(magic)!r}, not {MAGIC!r}")
-    if version != VERSION:
-        raise WireError("version", f"version {version}, this build speaks {VERSION}")
-    if kind not in (STATE, CLOCK, COMMAND, EVENT):
-        raise WireError("kind", f"unknown message kind {kind}")
-    if run != expect.run:
-        raise WireError("run", f"run {run:016x} is not this run's {expect.run:016x}")
-    if step > expect.n_steps:
-        raise WireError("future", f"step {step} is beyond the run's {expect.n_steps}")
-    return Header(kind, run, sender, step), r
-
-
-def _check_step(step: int, lo: int | None, hi: int | None) -> None:
-    if lo is not None and step < lo:
-        raise WireError("past", f"step {step}, expected {lo} or later")
-    if hi is not None and step > hi:
-        raise WireError("future", f"step {step}, expected {hi} at the latest")
-
-
-def _expect_kind(h: Header, kind: int, sender: int | None) -> None:
-    if h.kind != kind:
-        raise WireError("kind", f"message kind {h.kind} on a kind-{kind} key")
-    if sender is not None and h.sender != sender:
-        raise WireError("sender", f"sender {h.sender}, expected {sender}")
-
-
-def _finite(values: np.ndarray, what: str) -> None:
-    if not np.isfinite(values).all():
-        raise WireError("nan", f"{what} is not finite")
-
-
-def _check_state_row(row: tuple[float, ...], expect: Expect, what: str) -> None:
-    """A state row (11 floats, pure Python: cheaper than numpy at this size)."""
-    if not all(map(math.isfinite, row)):
-        raise WireError("nan", f"{what} is not finite")
-    sx, sy = expect.field_size_ft
-    x, y = row[0], row[1]
-    if not (-1.0 <= x <= sx + 1.0 and -1.0 <= y <= sy + 1.0):
-        raise WireError("range", f"{what}: position ({x:g}, {y:g}) ft is off the field")
-    if max(abs(row[3]), abs(row[4])) > math.pi or abs(row[5]) > _ANGLE_LIMIT:
-        raise WireError("range", f"{what}: attitude out of range")
-    if max(abs(row[6]), abs(row[7]), abs(row[8])) > _SPEED_LIMIT:
-        raise WireError("range", f"{what}: speed out of range")
-    if abs(row[9]) > _FORCE_LIMIT or row[10] not in (0.0, 1.0):
-        raise WireError("range", f"{what}: normal force or edge flag out of range")
-
-
-def _check_command(heading: float, speed: float, mode: int, what: str) -> None:
-    if not (math.isfinite(heading) and math.isfinite(speed)):
-        raise WireError("nan", f"{what} is not finite")
-    if abs(heading) > _ANGLE_LIMIT or abs(speed) > _SPEED_LIMIT:
-        raise WireError("range", f"{what}: heading or speed out of range")
-    if mode not in (0, 1):
-        raise WireError("range", f"{what}: mode {mode}")
 
 
 def decode_state(payload: bytes, expect: Expect, *, sender: int | None = None,
                  steps: tuple[int | None, int | None] = (None, None)) -> StateMsg:
     """A vehicle's :class:`StateMsg` (``sender`` and the step window ``steps`` checked)."""
     h, r = read_header(payload, expect)
-    _expect_kind(h, STATE, sender)
+    expect_kind(h, STATE, sender)
     if h.sender >= expect.n_vehicles:
         raise WireError("sender", f"vehicle {h.sender} is not in the mission")
-    _check_step(h.step, *steps)
+    check_step(h.step, *steps)
     head = r.unpack(_STATE_HEAD)
     start, state = head[0], head[1:12]
     heading, speed, mode = head[12], head[13], head[14]
     if start > h.step:
         raise WireError("malformed", f"period starts at {start}, after step {h.step}")
-    _check_state_row(state, expect, "state")
-    _check_command(heading, speed, mode, "command")
+    check_state_row(state, expect, "state")
+    check_command(heading, speed, mode, "command")
     period = h.step - start
     n_rows = r.count(period, "rows")
     rows = [r.unpack(_ROW) for _ in range(n_rows)]
     for i, row in enumerate(rows):
-        _check_state_row(row[1:12], expect, f"row {i}")
-        _check_command(row[12], row[13], row[14], f"row {i}")
+        check_state_row(row[1:12], expect, f"row {i}")
+        check_command(row[12], row[13], row[14], f"row {i}")
     if rows and not (all(a[0] < b[0] for a, b in zip(rows, rows[1:], strict=False))
                      and start <= rows[0][0] and rows[-1][0] < h.step):
         raise WireError("malformed", "row steps outside the period or out of order")
@@ -324,7 +202,7 @@ def decode_state(payload: bytes, expect: Expect, *, sender: int | None = None,
         raise WireError("malformed", f"{n_yaw} yaw samples for a {period}-step period")
     yaw = np.frombuffer(r.take(8 * n_yaw), dtype="<f8").astype(float) if n_yaw else _EMPTY_F
     if n_yaw:
-        _finite(yaw, "yaw")
+        finite(yaw, "yaw")
     n_edges = r.count(period, "boundary arrivals")
     edges = (np.frombuffer(r.take(4 * n_edges), dtype="<u4").astype(np.int64) if n_edges
              else _EMPTY_I)
@@ -345,9 +223,9 @@ def decode_state(payload: bytes, expect: Expect, *, sender: int | None = None,
 def decode_clock(payload: bytes, expect: Expect, *,
                  steps: tuple[int | None, int | None] = (None, None)) -> ClockMsg:
     h, r = read_header(payload, expect)
-    _expect_kind(h, CLOCK, WORLD)
-    _check_step(h.step, *steps)
-    (flags,) = r.unpack(struct.Struct("<B"))
+    expect_kind(h, CLOCK, WORLD)
+    check_step(h.step, *steps)
+    (flags,) = r.unpack(_BYTE)
     if flags & ~(CLOCK_END | CLOCK_START):
         raise WireError("malformed", f"unknown clock flags {flags:#x}")
     n = r.count(expect.n_vehicles, "alive flags")
@@ -363,27 +241,40 @@ def decode_clock(payload: bytes, expect: Expect, *,
 
 def decode_command(payload: bytes, expect: Expect, *,
                    steps: tuple[int | None, int | None] = (None, None)) -> CommandMsg:
+    """The board's :class:`CommandMsg`: ``expect.n_groups`` group modes consistent with the
+    overall mode, and a row for every vehicle (or none once every group is decentralized;
+    the rows are then zeros).  ``modes`` is None for a one-group mission."""
     h, r = read_header(payload, expect)
-    _expect_kind(h, COMMAND, BOARD)
-    _check_step(h.step, *steps)
-    (mode,) = r.unpack(struct.Struct("<B"))
+    expect_kind(h, COMMAND, BOARD)
+    check_step(h.step, *steps)
+    (mode,) = r.unpack(_BYTE)
+    if mode not in (0, 1):
+        raise WireError("range", f"mode {mode}")
+    n_groups = r.count(expect.n_groups, "group modes")
+    if n_groups != expect.n_groups:
+        raise WireError("malformed", f"modes of {n_groups} groups, the mission has "
+                        f"{expect.n_groups}")
+    modes = np.frombuffer(r.take(n_groups), dtype=np.uint8).astype(np.int8)
+    if (modes > 1).any():
+        raise WireError("range", "group modes must be 0 or 1")
+    if bool(mode) != bool(modes.all()):
+        raise WireError("malformed", f"mode {mode} with group modes {modes[:8].tolist()}")
     n = r.count(expect.n_vehicles, "vehicles")
-    if n != expect.n_vehicles:
+    if n not in (expect.n_vehicles, 0) or (n == 0 and mode == 0):
         raise WireError("malformed", f"commands for {n} vehicles, the mission has "
                         f"{expect.n_vehicles}")
     table = np.frombuffer(r.take(24 * n), dtype="<f8").reshape(n, 3).astype(float)
     r.end()
-    for i in range(n):
-        _check_command(table[i, 0], table[i, 1], mode, f"vehicle {i}")
-    _finite(table[:, 2], "dy")
-    if np.abs(table[:, 2]).max(initial=0.0) > 1e5:
-        raise WireError("range", "dy out of range")
-    return CommandMsg(h.step, mode, table[:, 0].copy(), table[:, 1].copy(), table[:, 2].copy())
+    check_commands(table, "vehicle")
+    if n == 0:
+        table = np.zeros((expect.n_vehicles, 3))
+    return CommandMsg(h.step, mode, table[:, 0].copy(), table[:, 1].copy(), table[:, 2].copy(),
+                      modes if expect.n_groups > 1 else None)
 
 
 def decode_event(payload: bytes, expect: Expect, *, sender: int | None = None) -> EventMsg:
     h, r = read_header(payload, expect)
-    _expect_kind(h, EVENT, sender)
+    expect_kind(h, EVENT, sender)
     if h.sender >= expect.n_vehicles:
         raise WireError("sender", f"vehicle {h.sender} is not in the mission")
     n = r.count(4000, "bytes of text")
@@ -396,22 +287,3 @@ def decode_event(payload: bytes, expect: Expect, *, sender: int | None = None) -
     if event not in ("rules_reloaded", "rules_rejected"):
         raise WireError("malformed", f"unknown event {event[:20]!r}")
     return EventMsg(h.sender, h.step, event, detail)
-
-
-class RejectCounter:
-    """Counts rejected messages by kind; reports the first of each kind once (``log``)."""
-
-    def __init__(self, log=None) -> None:
-        self.counts: dict[str, int] = {}
-        self.log = log
-
-    def reject(self, key: str, error: WireError) -> None:
-        first = error.kind not in self.counts
-        self.counts[error.kind] = self.counts.get(error.kind, 0) + 1
-        if first and self.log is not None:
-            self.log(f"rejected a message on {key}: {error} (further '{error.kind}' "
-                     "rejections are only counted)")
-
-    @property
-    def total(self) -> int:
-        return sum(self.counts.values())

@@ -87,7 +87,7 @@ class World:
         self.record = RunRecord(self.plan)
         self.k = 0
         self.alive = np.ones(self.plan.n_vehicles, dtype=bool)
-        self.board_modes: dict[int, int] = {}
+        self.board_modes: dict[int, np.ndarray] = {}  # step -> int8[G], each group's mode
         self.description = json.dumps(describe_run(spec, fields)).encode()
         self.peers = bus.Peers(session, self.keys, self.mailbox.notify)
         k = self.keys
@@ -125,7 +125,7 @@ class World:
                 self.mailbox.counter.reject(key, exc)
             return
         with self.mailbox.cond:
-            self.board_modes.setdefault(msg.step, msg.mode)
+            self.board_modes.setdefault(msg.step, msg.group_modes)
 
     def _on_event(self, sample: Any) -> None:
         key = str(sample.key_expr)
@@ -256,11 +256,16 @@ class World:
                 self.mailbox.cond.wait(0.02)
 
     def switch_event(self) -> None:
+        """The board's switches to decentralized mode: one event, or one per group with its
+        ``group`` (a multi-group mission), as ``uucv sim`` records them."""
+        switched = np.zeros(self.plan.n_groups, dtype=bool)
         for k in sorted(self.board_modes):
-            if self.board_modes[k] == MODE_DECENTRALIZED:
-                self.record.event(k * self.plan.dt, "mode_switch",
+            now = (self.board_modes[k] == MODE_DECENTRALIZED) & ~switched
+            for g in np.flatnonzero(now):
+                details = {"group": int(g)} if self.plan.n_groups > 1 else {}
+                self.record.event(k * self.plan.dt, "mode_switch", **details,
                                   **{"from": "centralized", "to": "decentralized"})
-                return
+            switched |= now
 
     def close(self) -> None:
         counts = self.mailbox.counter.counts

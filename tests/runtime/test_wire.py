@@ -157,3 +157,45 @@ def test_the_pure_core_and_the_codecs_import_no_zenoh_or_rerun():
                           cwd=Path(__file__).resolve().parents[2], timeout=60)
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout) == []
+
+
+GROUPS = W.Expect(run=RUN, n_vehicles=6, field_size_ft=(500.0, 300.0), n_steps=1000,
+                  n_groups=3)
+
+
+def test_a_command_carries_every_groups_mode():
+    modes = np.array([1, 0, 1], np.int8)
+    cmd = W.CommandMsg(200, 0, np.arange(6) * 0.1, np.full(6, 1.5), np.zeros(6), modes)
+    out = W.decode_command(W.encode_command(RUN, cmd), GROUPS, steps=(200, 200))
+    assert out.modes.tolist() == [1, 0, 1] and out.mode == 0
+    np.testing.assert_array_equal(out.heading, cmd.heading)
+    # Once every group is decentralized the rows may be left out: 20 + 1 + 2 + 3 + 2 bytes.
+    done = W.CommandMsg(300, 1, *np.zeros((3, 6)), np.ones(3, np.int8))
+    payload = W.encode_command(RUN, done, table=False)
+    assert len(payload) == 28
+    out = W.decode_command(payload, GROUPS)
+    assert out.modes.tolist() == [1, 1, 1] and out.speed.tolist() == [0.0] * 6
+    one = W.decode_command(W.encode_command(RUN, W.CommandMsg(1, 1, *np.zeros((3, 5)))), EXPECT)
+    assert one.modes is None and one.group_modes.tolist() == [1]
+
+
+@pytest.mark.parametrize(("mode", "modes", "table", "expect", "kind"), [
+    (0, [0, 0], True, GROUPS, "malformed"),          # 2 group modes, the mission has 3
+    (1, [1, 0, 1], True, GROUPS, "malformed"),       # decentralized, but group 1 is not
+    (0, [1, 1, 1], True, GROUPS, "malformed"),       # centralized, but every group is not
+    (0, [0, 1, 1], False, GROUPS, "malformed"),      # no rows while a group is centralized
+    (0, [0, 2, 1], True, GROUPS, "range"),           # a mode other than 0/1
+    (2, [1, 1, 1], True, GROUPS, "range"),
+    (0, [0, 0, 0], True, EXPECT, "malformed"),       # 3 groups sent to a 1-group receiver
+])
+def test_inconsistent_group_modes_are_rejected(mode, modes, table, expect, kind):
+    n = expect.n_vehicles
+    cmd = W.CommandMsg(200, mode, *np.zeros((3, n)), np.array(modes, np.int8))
+    with pytest.raises(W.WireError) as info:
+        W.decode_command(W.encode_command(RUN, cmd, table=table), expect)
+    assert info.value.kind == kind, info.value
+
+
+def test_wire_version_2():
+    payload = W.encode_command(RUN, W.CommandMsg(1, 1, *np.zeros((3, 5))))
+    assert payload[:3] == b"UV\x02"

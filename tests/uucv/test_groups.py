@@ -5,8 +5,6 @@ refusal."""
 from __future__ import annotations
 
 import copy
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -91,16 +89,6 @@ def test_bad_groups_name_the_field(edit, message):
     text = str(exc.value)
     assert text.startswith(f"{PAPER}: {message}"), text
     assert "\n" not in text
-
-
-def test_uucv_run_refuses_a_multi_group_mission_in_one_line(tmp_path):
-    done = subprocess.run([sys.executable, "-m", "uucv", "run",
-                           str(ROOT / "missions" / "swarm-100.yaml"), "--out", str(tmp_path)],
-                          capture_output=True, text=True, timeout=60, cwd=ROOT)
-    assert done.returncode == 2
-    assert done.stderr.count("\n") == 1
-    assert "formation.groups: the distributed runtime runs one group" in done.stderr
-    assert not any(tmp_path.iterdir())
 
 
 def test_a_group_polynomial_that_overflows_is_refused():

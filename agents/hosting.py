@@ -115,6 +115,22 @@ def vehicles_to_watch(leaders: np.ndarray, group_leader, ids) -> np.ndarray:
     return np.array(sorted(seen - mine), dtype=np.int64)
 
 
+#: Groups of up to this many vehicles are watched whole (any of them may be promoted).
+WHOLE_GROUP_WATCH = 16
+
+
+def small_group_members(group_of: np.ndarray, ids) -> np.ndarray:
+    """Sorted ids of every vehicle in the groups of ``ids`` that have at most
+    :data:`WHOLE_GROUP_WATCH` vehicles, ``ids`` excluded: after several losses near a group
+    leader its plan may pass to any of them (a swarm's 5-vehicle groups cost 4 keys each)."""
+    group_of = np.asarray(group_of)
+    sizes = np.bincount(group_of)
+    mine = np.unique(group_of[np.asarray(ids, dtype=np.int64)])
+    small = mine[sizes[mine] <= WHOLE_GROUP_WATCH]
+    members = np.flatnonzero(np.isin(group_of, small))
+    return np.setdiff1d(members, ids)
+
+
 def edges_by_vehicle(edges) -> dict[int, list[int]]:
     """{vehicle id: [steps]} of a trace's boundary arrivals."""
     out: dict[int, list[int]] = {}

@@ -42,6 +42,7 @@ from agents.hosting import (
     format_ids,
     links_for,
     row_report,
+    small_group_members,
     vehicles_to_watch,
 )
 from agents.rules_watch import RulesWatch
@@ -140,7 +141,9 @@ class Agent:
         self._declared.append(s.declare_subscriber(k.command, self._on_command))
         topo = self.plan.topology
         my_groups = np.unique(topo.group_of[self.ids])
-        watched = vehicles_to_watch(topo.leaders, topo.group_roots[my_groups], self.ids)
+        watched = np.union1d(
+            vehicles_to_watch(topo.leaders, topo.group_roots[my_groups], self.ids),
+            small_group_members(topo.group_of, self.ids))
         self.watched = frozenset(int(v) for v in watched)
         if watched.size <= KEYED_SUBSCRIPTIONS:
             for v in watched:

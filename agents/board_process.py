@@ -53,7 +53,8 @@ class Board:
         self.k = 0
         #: bool[N], the vehicles whose states the board still reads (centralized groups).
         self.reading = np.ones(self.plan.n_vehicles, dtype=bool)
-        self.peers = bus.Peers(session, self.keys, self.mailbox.notify)
+        self.peers = bus.Peers(session, self.keys, self.mailbox.notify,
+                               watch=("world",))
         self._declared = [session.declare_subscriber(self.keys.clock, self._on_clock),
                           session.declare_subscriber(self.keys.state("*"), self._on_state)]
         self.publisher = bus.publisher(session, self.keys.command)

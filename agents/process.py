@@ -130,7 +130,8 @@ class Agent:
         self._lost_since: float | None = None
         self._declared: list[Any] = []
         self.tokens: dict[int, Any] = {}
-        self.peers = bus.Peers(session, self.keys, self.mailbox.notify)
+        self.peers = bus.Peers(session, self.keys, self.mailbox.notify,
+                               watch=("world", "board"))
         self._subscribe()
 
     # --- subscriptions --------------------------------------------------------------------

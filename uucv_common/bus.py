@@ -257,14 +257,21 @@ class Mailbox:
 class Peers:
     """Which processes of the run are alive (liveliness tokens), with change callbacks."""
 
-    def __init__(self, session: Any, keys: Keys, on_change: Callable[[], None]) -> None:
+    def __init__(self, session: Any, keys: Keys, on_change: Callable[[], None],
+                 watch: tuple[str, ...] | None = None) -> None:
+        """``watch``: the processes to follow (``("world", "board")``); None: everyone.
+
+        Only the world needs every vehicle's token: a liveliness subscriber on ``alive/**``
+        in every process costs each of them a callback per vehicle token, and made the
+        declaration of 10,000 tokens 4x slower (2.4 ms instead of 0.6 ms each)."""
         self.keys = keys
         self.present: set[str] = set()
         self.gone: set[str] = set()
         self.lock = threading.Lock()
         self.on_change = on_change
-        self.subscriber = session.liveliness().declare_subscriber(
-            keys.alive("**"), self._sample, history=True)
+        names = ("**",) if watch is None else watch
+        self.subscribers = [session.liveliness().declare_subscriber(
+            keys.alive(name), self._sample, history=True) for name in names]
 
     def _sample(self, sample: Any) -> None:
         import zenoh
@@ -287,7 +294,8 @@ class Peers:
             return who in self.gone and who not in self.present
 
     def undeclare(self) -> None:
-        self.subscriber.undeclare()
+        for subscriber in self.subscribers:
+            subscriber.undeclare()
 
 
 def query_fields(session: Any, keys: Keys, timeout: float) -> dict[str, Any]:

@@ -146,17 +146,19 @@ class World:
     # --- the run ----------------------------------------------------------------------------
 
     def _wait_for_everyone(self) -> bool:
-        """Wait for the board's and every vehicle's token (checking only those still
-        missing, every 20 ms: 10,000 tokens arrive in a burst from an agent host)."""
+        """Wait for the board's and every vehicle's token (every 20 ms, removing those seen
+        from the set still missing: 10,000 tokens arrive in a burst from agent hosts)."""
         deadline = time.monotonic() + self.spec.timeouts.start
-        missing = ["board"] + [f"vehicle/{v}" for v in range(self.plan.n_vehicles)]
+        missing = {"board", *(f"vehicle/{v}" for v in range(self.plan.n_vehicles))}
         while True:
-            missing = [n for n in missing if not self.peers.alive(n)]
+            with self.peers.lock:
+                missing.difference_update(self.peers.present)
             if not missing:
                 return True
             if time.monotonic() > deadline:
-                shown = ", ".join(missing[:20]) + (f" and {len(missing) - 20} more"
-                                                   if len(missing) > 20 else "")
+                names = sorted(missing, key=lambda n: (len(n), n))
+                shown = ", ".join(names[:20]) + (f" and {len(names) - 20} more"
+                                                 if len(names) > 20 else "")
                 self.log(f"world: not joined after {self.spec.timeouts.start:g} s: {shown}")
                 return False
             time.sleep(0.02)
@@ -194,24 +196,29 @@ class World:
         self.publisher.put(W.encode_clock(self.spec.key, msg))
 
     def _collect_states(self) -> bool:
-        """Wait for the state of instant k from every vehicle alive (losing the dead)."""
+        """Wait for the state of instant k from every vehicle alive (losing the dead).
+
+        Every 50 ms the vehicles still missing (only those) are checked for a lost token or
+        the step timeout."""
         step_timeout = self.spec.timeouts.step
         deadline = time.monotonic() + step_timeout
+        pending = [("state", int(v), self.k) for v in np.flatnonzero(self.alive)]
         while True:
             if self.peers.lost("board"):
                 self.log(f"world: the board was lost at t = {self.k * self.plan.dt:g} s")
                 self.record.event(self.k * self.plan.dt, "process_lost", process="board")
                 return False
-            wanted = [("state", int(v), self.k) for v in np.flatnonzero(self.alive)]
-            got = self.mailbox.wait(wanted, 0.05)
-            if got is not None:
-                self._record_states(got)
+            if self.mailbox.wait(pending, 0.05) is not None:
+                wanted = [("state", int(v), self.k) for v in np.flatnonzero(self.alive)]
+                self._record_states(self.mailbox.wait(wanted, 0.0))
                 return True
-            for _, v, _ in self.mailbox.missing(wanted):
+            pending = self.mailbox.missing(pending)
+            for _, v, _ in pending:
                 if self.peers.lost(f"vehicle/{v}"):
                     self._lose(v, "its process exited")
                 elif time.monotonic() > deadline:
                     self._lose(v, f"silent for {step_timeout:g} s")
+            pending = [key for key in pending if self.alive[key[1]]]
             if not self.alive.any():
                 return False
 
@@ -223,15 +230,27 @@ class World:
 
     def _record_states(self, got: dict[tuple, Any]) -> None:
         plan, rec = self.plan, self.record
+        rows: dict[int, list[tuple[int, int, Any]]] = {}  # step -> (vehicle, row, message)
         for (_, v, _), msg in sorted(got.items()):
-            for i, step in enumerate(msg.row_steps):
-                rec.add_row(int(step), [v], msg.row_states[i], msg.row_heading[i],
-                            msg.row_speed[i], msg.row_mode[i])
+            for i, step in enumerate(msg.row_steps.tolist()):
+                rows.setdefault(step, []).append((v, i, msg))
             for i, yaw in enumerate(msg.root_yaw):
                 rec.leader_yaw[msg.period_start + i] = float(yaw)
-            rec.edge_events([(int(step), v) for step in msg.edges])
-            if self.k == plan.n_steps:
-                rec.add_row(self.k, [v], msg.state, msg.heading, msg.speed, msg.mode)
+            if msg.edges.size:
+                rec.edge_events([(int(step), v) for step in msg.edges])
+        for step, entries in sorted(rows.items()):  # one batch per output instant
+            rec.add_row(step, np.array([v for v, _, _ in entries]),
+                        np.array([m.row_states[i] for _, i, m in entries]),
+                        np.array([m.row_heading[i] for _, i, m in entries]),
+                        np.array([m.row_speed[i] for _, i, m in entries]),
+                        np.array([m.row_mode[i] for _, i, m in entries]))
+        if self.k == plan.n_steps:
+            final = [(v, m) for (_, v, _), m in sorted(got.items())]
+            rec.add_row(self.k, np.array([v for v, _ in final]),
+                        np.array([m.state for _, m in final]),
+                        np.array([m.heading for _, m in final]),
+                        np.array([m.speed for _, m in final]),
+                        np.array([m.mode for _, m in final]))
         rec.steps_done = self.k
         if self.live is not None:
             ids = np.array(sorted(v for _, v, _ in got))

@@ -1,7 +1,7 @@
 """``uucv run`` of the swarm missions through agent hosts, against ``uucv sim`` in the same run.
 
 Usage: ``.venv/bin/python benchmarks/bench_run_scale.py MISSION [--duration S]
-[--processes N] [--no-sim]``
+[--processes N] [--kernel numpy|numba] [--no-sim]``
 
 Runs ``uucv run MISSION --processes N`` (and, unless ``--no-sim``, ``uucv sim`` of the same
 mission and duration just before, as the baseline) and prints one Markdown row: vehicles,
@@ -54,9 +54,10 @@ def _session_pids(sid: int) -> list[int]:
     return pids
 
 
-def run_once(mission: str, duration: float | None, processes: int, out: Path) -> dict:
+def run_once(mission: str, duration: float | None, processes: int, out: Path,
+             extra: list[str]) -> dict:
     args = [sys.executable, "-m", "uucv", "run", mission, "--out", str(out), "--no-figures",
-            "--processes", str(processes)]
+            "--processes", str(processes), *extra]
     if duration is not None:
         args += ["--duration", f"{duration:g}"]
     t0 = time.perf_counter()
@@ -94,6 +95,7 @@ def main(argv=None) -> int:
     parser.add_argument("mission")
     parser.add_argument("--duration", type=float)
     parser.add_argument("--processes", type=int, default=2)
+    parser.add_argument("--kernel", choices=("numpy", "numba"))
     parser.add_argument("--no-sim", action="store_true")
     args = parser.parse_args(argv)
     sys.path.insert(0, str(ROOT))
@@ -104,19 +106,22 @@ def main(argv=None) -> int:
         load = fh.read().split()[0]
     with tempfile.TemporaryDirectory() as tmp:
         sim_s = None
+        extra = ["--kernel", args.kernel] if args.kernel else []
         if not args.no_sim:
             cmd = [sys.executable, "-m", "uucv", "sim", args.mission, "--out", f"{tmp}/sim",
                    "--quiet", "--no-figures"]
             cmd += ["--duration", f"{args.duration:g}"] if args.duration else []
+            cmd += extra
             t0 = time.perf_counter()
             subprocess.run(cmd, cwd=ROOT, env=ENV, check=True, capture_output=True)
             sim_s = time.perf_counter() - t0
-        r = run_once(args.mission, args.duration, args.processes, Path(tmp) / "run")
+        r = run_once(args.mission, args.duration, args.processes, Path(tmp) / "run", extra)
         same = "-" if sim_s is None else str(all(
             filecmp.cmp(f"{tmp}/sim/{name}", f"{tmp}/run/{name}", shallow=False)
             for name in ("trajectories.csv", "summary.json")))
     t = mission.duration_s
     sim = "-" if sim_s is None else f"{sim_s:.1f} s ({t / sim_s:.2f}x)"
+    print(f"kernel: {mission.kernel if args.kernel is None else args.kernel}")
     print("| mission | vehicles | simulated s | processes | start-up s | run RTF (stepping) "
           "| run wall s | peak PSS MB | sim wall (RTF) | same bytes | load |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---|---|---:|")

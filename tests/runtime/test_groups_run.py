@@ -139,3 +139,21 @@ def test_a_killed_follower_relinks_in_its_own_group_only(tmp_path, swarm):
     assert abs((y[9] - y[7]) - 54.0) < 2.0, y  # 9 now follows 7, two spacings out
     runtime = json.loads((out / "runtime.json").read_text())
     assert runtime["lost_vehicles"] == [8] and runtime["status"] == "degraded"
+
+
+def test_a_host_watches_its_small_groups_whole_and_every_groups_leader():
+    """Hosts of a 4 x 5 swarm: vehicles 3-6 watch groups 0 and 1 (all but themselves); in a
+    long line only the chain, the leader and its neighbours."""
+    import numpy as np
+
+    from agents import formation as F
+    from agents.hosting import small_group_members, vehicles_to_watch
+
+    group = np.repeat(np.arange(4), 5)
+    assert small_group_members(group, [3, 4, 5, 6]).tolist() == [0, 1, 2, 7, 8, 9]
+    leaders = np.concatenate([F.chain_leaders(5, 2) + np.where(F.chain_leaders(5, 2) < 0, 0,
+                                                              5 * g) for g in range(4)])
+    roots = np.array([2, 7, 12, 17])
+    assert vehicles_to_watch(leaders, roots[[0, 1]], [3, 4, 5, 6]).tolist() == [1, 2, 7, 8]
+    line = np.zeros(51, dtype=np.int64)
+    assert small_group_members(line, [40]).size == 0  # a 51-vehicle line: too long to watch

@@ -180,18 +180,22 @@ def _child(argv: list[str], group: int, read_fd: int, write_fd: int) -> None:
             os._exit(code)
 
 
-def preload(mission: Path) -> None:
-    """Import what every process needs (and build the rule parser) once, before forking."""
+def preload(mission: Path, kernel: str | None = None) -> None:
+    """Import what every process needs (and build the rule parser, compile a numba kernel)
+    once, before forking."""
     import numpy  # noqa: F401
     import zenoh  # noqa: F401
 
     import agents.board_process  # noqa: F401
     import agents.process  # noqa: F401
     import world.process  # noqa: F401
+    from agents.kernels import warm_up
     from fuzzylang.parser import parse
     from uucv_common.mission import load_mission
 
-    parse(Path(load_mission(mission).formation.rules).read_text(encoding="utf-8"))
+    m = load_mission(mission).with_overrides(kernel=kernel)
+    parse(Path(m.formation.rules).read_text(encoding="utf-8"))
+    warm_up(m)
 
 
 def _die_with_parent() -> None:
@@ -266,7 +270,7 @@ def launch(opts: LaunchOptions, *, stream: TextIO | None = None) -> int:
     interrupted = False
     try:
         if opts.fork:
-            preload(opts.mission)
+            preload(opts.mission, opts.kernel)
             os.environ["PYTHONUNBUFFERED"] = "1"
         for name, cmd in cmds.items():  # every child first, then the threads (fork-safe)
             if opts.fork:

@@ -186,6 +186,9 @@ def cmd_agent(args: argparse.Namespace) -> int:
     spec = _spec(args)
     vehicles = (parse_ids(args.ids, spec.n_vehicles) if args.ids is not None
                 else [args.id])
+    from agents.kernels import warm_up
+
+    warm_up(spec.mission)  # a numba kernel compiled before joining the lock-step, not in it
     return process.main(_conf(args), spec, vehicles, watch_rules=args.watch_rules)
 
 

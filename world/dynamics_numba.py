@@ -5,10 +5,11 @@ reference): the same equations, the same order of every floating-point operation
 spline evaluation (``world.spline``, terrain to order 2 then 1, the friction value clipped to
 its bounds, ``world.field_batch.FieldBatch`` members included), Coulomb projections, edge
 clipping, :func:`world.dynamics.slide_along_edge`, the corner rule, the EDGE flag and the
-carried-over columns.  It is one loop over the rows, compiled with ``nogil=True`` and
-``cache=True`` and without ``fastmath``: no contraction into fused multiply-adds, no
-reassociation, no reductions over rows, so a row's result does not depend on the batch, the
-order of the rows, the thread that steps it or the process.
+carried-over columns.  It is a loop over the rows (in blocks of 64, three passes each, no
+value crossing rows), compiled with ``nogil=True`` and ``cache=True`` and without
+``fastmath``: no contraction into fused multiply-adds, no reassociation, no reductions over
+rows, so a row's result does not depend on the batch, the order of the rows, the thread that
+steps it or the process.
 
 The results match numpy's to rounding, not to the bit: elementwise arithmetic and ``sqrt``
 are correctly rounded in both, but numpy's ``sin``, ``cos``, ``arctan2`` and ``arcsin`` are

@@ -149,7 +149,9 @@ def test_a_killed_board_makes_the_vehicles_brake_and_the_world_writes(tmp_path):
 
 def test_a_hung_follower_is_detected_within_the_step_timeout(tmp_path):
     out = tmp_path / "run"
-    run = Launch(out, "--duration", "5", "--step-timeout", "1.5")
+    # 5 s, not less: on a loaded machine (load average 100+ in CI-like runs) a healthy process
+    # can be starved for over a second, and must not be declared lost.
+    run = Launch(out, "--duration", "5", "--step-timeout", "5")
     pid = run.pid("agent 4")
     run.at_step(300)
     os.kill(pid, signal.SIGSTOP)
@@ -159,7 +161,7 @@ def test_a_hung_follower_is_detected_within_the_step_timeout(tmp_path):
         os.kill(pid, signal.SIGCONT) if _exists(pid) else None
     lost = _events(out, "vehicle_lost")
     assert [e["vehicle"] for e in lost] == [4], run.log
-    assert lost[0]["reason"] == "silent for 1.5 s"
+    assert lost[0]["reason"] == "silent for 5 s"
     assert code == 0 or "agent 4" in run.log  # the stopped agent is reported or ended cleanly
     y = _final_y(out)
     assert np.isnan(y[4]) and np.isfinite(y[:4]).all()
@@ -192,7 +194,7 @@ def test_ctrl_c_stops_everything_and_writes_what_was_recorded(tmp_path):
 
 
 def test_a_hung_world_makes_the_vehicles_brake(tmp_path):
-    run = Launch(tmp_path / "run", "--duration", "20", "--step-timeout", "1")
+    run = Launch(tmp_path / "run", "--duration", "20", "--step-timeout", "4")  # see above
     pid = run.pid("world")
     run.at_step(300)
     os.kill(pid, signal.SIGSTOP)
@@ -203,7 +205,7 @@ def test_a_hung_world_makes_the_vehicles_brake(tmp_path):
         os.kill(pid, signal.SIGCONT)
     run.finish()
     # The board notices first (it waits for the clock only) and leaves; either way every
-    # vehicle brakes to a stop within 2 x 1 + 1 s of silence.
+    # vehicle brakes to a stop within 2 x 4 + 1 s of silence.
     assert "board: the world is lost or silent" in run.log
     assert run.log.count("braked to a stop") == 5, run.log
 

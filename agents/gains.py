@@ -5,6 +5,9 @@ a :class:`GainsError` naming the file and the field (``paper.yaml: fixed_gains.k
 missing``).  The gain vector's names are defined here (they are the file's fields) and
 re-exported by :mod:`agents.controller`; this module imports nothing of the controller, so
 the dependencies run one way: controller -> gains -> plant, estimator.
+
+The file is read as strictly as a mission file (:func:`read_gains_document`); physical fields
+have bounds (a positive mass, a forgetting factor in (0, 1], ...).
 """
 
 from __future__ import annotations
@@ -41,14 +44,42 @@ class GainsError(UucvError):
 GAINS_FORMAT = "uucv-gains/1"
 
 
+#: Lower bounds of the physical fields, (bound, open): a zero mass or a negative drag is a
+#: broken file, not a design.  Fields not listed only need to be finite.
+_POSITIVE, _NON_NEGATIVE = (0.0, True), (0.0, False)
+_LOWER_BOUNDS: dict[str, dict[str, tuple[float, bool]]] = {
+    "plant": {"weight": _POSITIVE, "mass": _POSITIVE, "inertia": _POSITIVE,
+              "track_gauge": _POSITIVE, "track_force_limit": _POSITIVE,
+              "mu_x0": _NON_NEGATIVE, "mu_phi0": _NON_NEGATIVE, "turn_arm": _NON_NEGATIVE,
+              "surge_drag": _NON_NEGATIVE, "yaw_drag": _NON_NEGATIVE},
+    "estimator": {"initial": _POSITIVE, "forgetting": _POSITIVE, "p0": _POSITIVE,
+                  "min_speed": _NON_NEGATIVE, "min_yaw_rate": _NON_NEGATIVE,
+                  "surge_noise": _POSITIVE, "yaw_noise": _POSITIVE,
+                  "gauge_uncertainty": _NON_NEGATIVE, "mass_p0": _POSITIVE,
+                  "filter_tau": _NON_NEGATIVE, "drag_p0": _POSITIVE},
+    "limits": {"integral_limit_heading": _NON_NEGATIVE, "integral_limit_speed": _NON_NEGATIVE,
+               "accel_filter_tau": _NON_NEGATIVE},
+}
+#: Upper bounds (inclusive).
+_UPPER_BOUNDS = {("estimator", "forgetting"): 1.0}
+
+
 def _field(path, data: dict, key: str, where: str):
-    """``float(data[key])``, or a GainsError naming ``path: where.key``."""
+    """``float(data[key])`` checked against its bounds, or a GainsError naming
+    ``path: where.key``."""
     name = f"{where}.{key}" if where else key
     if not isinstance(data, dict) or key not in data:
         raise GainsError(f"{path}: {name}: missing")
     value = data[key]
     if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
         raise GainsError(f"{path}: {name}: expected a finite number, got {value!r}")
+    lo, lo_open = _LOWER_BOUNDS.get(where, {}).get(key, (-np.inf, False))
+    if value < lo or (lo_open and value == lo):
+        raise GainsError(f"{path}: {name}: must be {'>' if lo_open else '>='} {lo:g}, "
+                         f"got {value:g}")
+    hi = _UPPER_BOUNDS.get((where, key), np.inf)
+    if value > hi:
+        raise GainsError(f"{path}: {name}: must be <= {hi:g}, got {value:g}")
     return float(value)
 
 
@@ -57,24 +88,39 @@ def _section(path, data: dict, key: str, names, optional=True) -> dict:
     sec = data.get(key, {} if optional else None)
     if not isinstance(sec, dict):
         raise GainsError(f"{path}: {key}: expected a mapping")
-    unknown = sorted(set(sec) - set(names))
+    unknown = sorted(str(k) for k in sec if not isinstance(k, str) or k not in names)
     if unknown:
         raise GainsError(f"{path}: {key}.{unknown[0]}: unknown field")
     return {k: _field(path, sec, k, key) for k in names if k in sec}
 
 
+def read_gains_document(path: Path):
+    """The gains file's YAML document, read as strictly as a mission file
+    (:func:`uucv_common.strict_yaml.load_yaml`: YAML 1.2 numbers, duplicate keys are errors,
+    depth and alias budgets; libyaml's scanner when present).  Unreadable, not UTF-8 or not
+    YAML -> a one-line :class:`GainsError` naming the file."""
+    from uucv_common.strict_yaml import YamlError, load_yaml
+
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise GainsError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise GainsError(f"{path}: not UTF-8 text: byte {exc.start} "
+                         f"(0x{data[exc.start]:02x}); save it as UTF-8") from None
+    try:
+        return load_yaml(text, str(path))
+    except YamlError as exc:
+        raise GainsError(str(exc)) from None
+
+
 def load_config(cls, gains_yaml, annfl_fz, *, adaptive, plant):
     """Read and validate a gains YAML, then its ANNFL rule base: a ``cls`` (ControllerConfig;
     arguments as :meth:`agents.controller.ControllerConfig.from_files`)."""
-    import yaml
-
     path = Path(gains_yaml)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise GainsError(f"{path}: cannot read: {exc.strerror}") from None
-    except yaml.YAMLError as exc:
-        raise GainsError(f"{path}: not valid YAML: {str(exc).splitlines()[0]}") from None
+    data = read_gains_document(path)
     if not isinstance(data, dict) or data.get("format") != GAINS_FORMAT:
         raise GainsError(f"{path}: format: expected {GAINS_FORMAT!r}")
     fixed = _section(path, data, "fixed_gains", GAIN_NAMES, optional=False)
@@ -86,14 +132,15 @@ def load_config(cls, gains_yaml, annfl_fz, *, adaptive, plant):
                  if not f.name.endswith("bounds")]
     limits = _section(path, data, "limits", ("integral_limit_heading", "integral_limit_speed",
                                                "accel_filter_tau"))
+    own_plant = _section(path, data, "plant", plant_names)  # checked even when overridden
     if plant is None:
-        plant = PlantModel(**_section(path, data, "plant", plant_names))
+        plant = PlantModel(**own_plant)
     estimator = EstimatorConfig(**_section(path, data, "estimator", est_names))
     mode = data.get("adaptive", True) if adaptive is None else adaptive
     if not isinstance(mode, bool):
         raise GainsError(f"{path}: adaptive: expected true or false")
     if annfl_fz is None:
-        if not isinstance(data.get("annfl"), str):
+        if not isinstance(data.get("annfl"), str) or not data["annfl"].strip():
             raise GainsError(f"{path}: annfl: missing (path of the ANNFL rule file)")
         annfl_fz = path.parent / data["annfl"]
     return cls(fixed_gains=np.array([fixed[n] for n in GAIN_NAMES]), plant=plant,

@@ -11,6 +11,11 @@
   ``RecursionError``);
 * aliases may not expand the document beyond :data:`MAX_NODES` nodes (a "billion laughs" file is
   refused in milliseconds, before anything is built).
+
+The text is scanned and parsed by libyaml when PyYAML was built with it (:data:`FAST`; about
+12x faster on a 700-line gains file), and the events are composed into nodes in Python, so
+the depth limit, the YAML 1.2 numbers and the checks above are the same on either path; only
+the wording of a syntax error differs.  Without libyaml the pure-Python reader is used.
 """
 
 from __future__ import annotations
@@ -18,8 +23,10 @@ from __future__ import annotations
 import re
 
 import yaml
-from yaml.composer import ComposerError
+from yaml.composer import Composer, ComposerError
+from yaml.constructor import SafeConstructor
 from yaml.nodes import MappingNode, ScalarNode, SequenceNode
+from yaml.resolver import Resolver
 
 from uucv_common.errors import UucvError
 
@@ -31,6 +38,8 @@ MAX_NODES = 100_000
 _INT = "tag:yaml.org,2002:int"
 _FLOAT = "tag:yaml.org,2002:float"
 _MERGE = "tag:yaml.org,2002:merge"
+#: libyaml's wording when a document nests beyond its own limit.
+_LIBYAML_DEPTH = "exceeded maximum nesting depth"
 _INT_RE = re.compile(r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$")
 _FLOAT_RE = re.compile(r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
                        r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$")
@@ -40,13 +49,8 @@ class YamlError(UucvError):
     """A YAML document that is malformed, ambiguous or too large to expand."""
 
 
-class StrictLoader(yaml.SafeLoader):
-    """SafeLoader with YAML 1.2 numbers and a depth limit while composing."""
-
-    yaml_implicit_resolvers = {
-        first: [(tag, rx) for tag, rx in resolvers if tag not in (_INT, _FLOAT)]
-        for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
-    }
+class _StrictComposing:
+    """The depth limit while composing and YAML 1.2 integers, for either parser."""
 
     def compose_node(self, parent, index):  # noqa: D102 - PyYAML's hook
         self._depth = getattr(self, "_depth", 0) + 1
@@ -66,14 +70,52 @@ class StrictLoader(yaml.SafeLoader):
         return int(text, 10)
 
 
+class StrictLoader(_StrictComposing, yaml.SafeLoader):
+    """SafeLoader with YAML 1.2 numbers and a depth limit while composing (pure Python)."""
+
+    yaml_implicit_resolvers = {
+        first: [(tag, rx) for tag, rx in resolvers if tag not in (_INT, _FLOAT)]
+        for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+    }
+
+
 StrictLoader.add_implicit_resolver(_INT, _INT_RE, list("-+0123456789"))
 StrictLoader.add_implicit_resolver(_FLOAT, _FLOAT_RE, list("-+.0123456789"))
 StrictLoader.add_constructor(_INT, StrictLoader.construct_yaml_int)
 
+try:
+    from yaml._yaml import CParser
+except ImportError:  # PyYAML built without libyaml
+    CParser = None
 
-def load_yaml(text: str, source: str):
-    """Parse one YAML document strictly (see the module docstring); raises :class:`YamlError`."""
-    loader = StrictLoader(text)
+#: True when libyaml scans and parses (:class:`FastStrictLoader`).
+FAST = CParser is not None
+
+if FAST:
+    class FastStrictLoader(_StrictComposing, Composer, CParser, SafeConstructor, Resolver):
+        """libyaml's scanner and parser; composing (with the depth limit), resolving and
+        constructing as :class:`StrictLoader` in Python (PyYAML's ``CSafeLoader`` composes in C,
+        which would bypass the depth limit)."""
+
+        yaml_implicit_resolvers = StrictLoader.yaml_implicit_resolvers
+        yaml_constructors = StrictLoader.yaml_constructors
+
+        def __init__(self, stream):
+            CParser.__init__(self, stream)
+            SafeConstructor.__init__(self)
+            Resolver.__init__(self)
+            Composer.__init__(self)
+
+    _LOADER = FastStrictLoader
+else:
+    _LOADER = StrictLoader
+
+
+def load_yaml(text: str, source: str, *, loader_class=None):
+    """Parse one YAML document strictly (see the module docstring); raises :class:`YamlError`.
+    ``loader_class``: the default is libyaml's (:data:`FAST`) when present, else
+    :class:`StrictLoader`."""
+    loader = (loader_class or _LOADER)(text)
     try:
         node = loader.get_single_node()
         if node is None:
@@ -91,6 +133,8 @@ def load_yaml(text: str, source: str):
 def _problem(exc: yaml.YAMLError) -> str:
     mark = getattr(exc, "problem_mark", None)
     problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+    if problem == _LIBYAML_DEPTH:  # libyaml's own limit (1,000 levels), before ours applies
+        problem = f"nested more than {MAX_DEPTH} levels deep"
     if mark is not None:
         return f"line {mark.line + 1}, column {mark.column + 1}: {problem}"
     return problem

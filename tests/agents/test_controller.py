@@ -128,7 +128,7 @@ def test_committed_gains_load(adaptive):
     (lambda t: t.replace("  kp_heading:", "  kp_headingX:"), "fixed_gains.kp_headingX"),
     (lambda t: t.replace("  ki_speed:", "  ki_speed: oops\n  unused:"), "fixed_gains"),
     (lambda t: t.replace("annfl: ../rules/annfl_paper.fz", "annfl: nowhere.fz"), "nowhere.fz"),
-    (lambda t: t + "\n  : [unbalanced", "not valid YAML"),
+    (lambda t: t + "\n  : [unbalanced", "invalid YAML"),
 ])
 def test_bad_gains_files_name_the_file_and_field(tmp_path, edit, field):
     (tmp_path / "rules").mkdir()

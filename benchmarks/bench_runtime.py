@@ -9,7 +9,14 @@ Usage: ``.venv/bin/python benchmarks/bench_runtime.py [--duration 60] [--periods
    declared) and to its first step, as it logs them, started alone while the world, the
    board and the other agents wait for it; its PSS (``/proc/PID/smaps_rollup``) mid-run.
    The same figures for the agents of ``uucv run``, which all start at once.
-3. Messaging: the cost of one lock-step period for N = 5, 100 and 1,000 vehicles, each sending
+3. One agent's start, repeated and alternated with baselines in the same run
+   (``--start-repeats N``): the interpreter alone, ``import numpy, zenoh`` (the floor this code
+   cannot go under), the agent of this tree, the same agent without bytecode caches (what an
+   environment with ``PYTHONDONTWRITEBYTECODE=1`` pays: every module of the repository
+   compiled at each start), and with ``--baseline-rev REV`` the agent of another commit
+   (``git archive``, run from a temporary folder); ``--phases`` adds where this tree's agent
+   spends its start (imports, mission, gains and rules, bus).
+4. Messaging: the cost of one lock-step period for N = 5, 100 and 1,000 vehicles, each sending
    one state message (encode, put, callback, strict decode, mailbox) beside raw zenoh
    put/subscribe of the same number of same-size payloads (callback only), on a loopback
    router in this process.
@@ -27,6 +34,7 @@ import tempfile
 import threading
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -73,16 +81,21 @@ def bench_mission(duration: float) -> dict:
             "agent_pss_mb": pss, "byte_identical": same}
 
 
-def bench_one_agent(settle_s: float = 8.0) -> dict:
+def bench_one_agent(settle_s: float = 8.0, *, root: Path = ROOT, env: dict | None = None,
+                    duration_s: float = 20.0, python_args: tuple[str, ...] = ("-m", "uucv")
+                    ) -> dict:
     """One agent started alone, once the world, the board and the other agents wait for it:
-    its start to ready and to first step (as it logs them) and its PSS mid-run."""
+    its start to ready and to first step (as it logs them) and its PSS mid-run.  ``root``:
+    the tree to run (this one, or a baseline's); ``python_args``: how the measured agent is
+    started (``-c PHASES`` for the phase breakdown)."""
     from uucv.launch import free_port
 
+    env = ENV if env is None else env
     endpoint = f"tcp/127.0.0.1:{free_port()}"
-    common = ["missions/paper.yaml", "--duration", "20", "--run", "bench-one"]
+    common = ["missions/paper.yaml", "--duration", f"{duration_s:g}", "--run", "bench-one"]
     with tempfile.TemporaryDirectory() as tmp:
-        def start(*args):
-            return subprocess.Popen([sys.executable, "-m", "uucv", *args], cwd=ROOT, env=ENV,
+        def start(*args, how=("-m", "uucv")):
+            return subprocess.Popen([sys.executable, *how, *args], cwd=root, env=env,
                                     stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                     text=True)
 
@@ -91,15 +104,104 @@ def bench_one_agent(settle_s: float = 8.0) -> dict:
         others += [start("agent", *common, "--id", str(k), "--connect", endpoint)
                    for k in range(4)]
         time.sleep(settle_s)
-        last = start("agent", *common, "--id", "4", "--connect", endpoint)
+        last = start("agent", *common, "--id", "4", "--connect", endpoint, how=python_args)
         pss: list[float] = []
-        threading.Timer(2.0, _sample_pss, ([last.pid], pss)).start()
+        threading.Timer(min(2.0, duration_s / 20.0), _sample_pss, ([last.pid], pss)).start()
         err = last.communicate(timeout=300)[1]
         for p in others:
             p.communicate(timeout=60)
     match = re.search(r"ready ([0-9.]+) s after start, first step ([0-9.]+) s", err)
+    if match is None:
+        raise SystemExit(f"the measured agent did not report its start:\n{err}")
+    phases = re.search(r"^PHASES (.*)$", err, re.M)
     return {"ready_s": float(match.group(1)), "first_step_s": float(match.group(2)),
-            "pss_mb": pss[0] if pss else None}
+            "pss_mb": pss[0] if pss else None,
+            "phases": dict(kv.split("=") for kv in phases.group(1).split()) if phases else None}
+
+
+#: Run as ``python -c PHASES agent ...``: the agent, with the time (s since this code began)
+#: at which each import finished and the duration of each start step, printed on one line.
+PHASES = """
+import sys, time
+_t0 = time.perf_counter()
+T = []
+def _mark(name):
+    T.append((name, time.perf_counter() - _t0))
+import numpy
+_mark("import_numpy")
+import zenoh
+_mark("import_zenoh")
+import uucv.cli as cli
+_mark("import_uucv.cli")
+from agents import process as P
+_mark("import_agents.process")
+from uucv import runtime_cli as R
+from uucv_common import bus
+def _timed(owner, name, label):
+    f = getattr(owner, name)
+    def g(*a, **k):
+        s = time.perf_counter(); r = f(*a, **k)
+        T.append((label, time.perf_counter() - s)); return r
+    setattr(owner, name, g)
+for owner, name, label in ((R, "_spec", "mission"), (bus, "open_session", "zenoh_open"),
+                           (bus, "query_fields", "query_fields"),
+                           (P, "controller_config", "gains_and_annfl"),
+                           (P.Agent, "_load_rules", "heading_rules")):
+    _timed(owner, name, label)
+_log_start = P.Agent._log_start
+def _first(self):
+    _mark("first_step")
+    _log_start(self)
+    print("PHASES " + " ".join(f"{n}={v:.4f}" for n, v in T), file=sys.stderr, flush=True)
+P.Agent._log_start = _first
+sys.argv = ["uucv", *sys.argv[1:]]
+sys.exit(cli.main())
+"""
+
+
+def _wall(argv: list[str], env: dict) -> float:
+    t0 = time.perf_counter()
+    subprocess.run(argv, cwd=ROOT, env=env, check=True, capture_output=True)
+    return time.perf_counter() - t0
+
+
+def bench_agent_start(repeats: int, baseline_rev: str | None, *, phases: bool) -> dict:
+    """Medians of one agent's start (to its first step) and of the floors, alternated."""
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        cached = {k: v for k, v in ENV.items() if k != "PYTHONDONTWRITEBYTECODE"}
+        cached["PYTHONPYCACHEPREFIX"] = str(tmp / "pyc")
+        compiled = {k: v for k, v in ENV.items() if k != "PYTHONPYCACHEPREFIX"}
+        compiled["PYTHONDONTWRITEBYTECODE"] = "1"
+        variants: dict[str, Any] = {
+            "python -c pass": lambda: _wall([sys.executable, "-c", "pass"], cached),
+            "import numpy, zenoh": lambda: _wall(
+                [sys.executable, "-c", "import numpy, zenoh"], cached),
+            "agent (this tree)": lambda: bench_one_agent(
+                5.0, env=cached, duration_s=2.0)["first_step_s"],
+            "agent, no bytecode cache": lambda: bench_one_agent(
+                5.0, env=compiled, duration_s=2.0)["first_step_s"],
+        }
+        if baseline_rev:
+            base = tmp / "baseline"
+            base.mkdir()
+            archive = subprocess.run(["git", "archive", baseline_rev], cwd=ROOT, check=True,
+                                     capture_output=True).stdout
+            subprocess.run(["tar", "-x", "-C", str(base)], input=archive, check=True)
+            variants[f"agent ({baseline_rev})"] = lambda: bench_one_agent(
+                5.0, root=base, env=cached, duration_s=2.0)["first_step_s"]
+        for measure in variants.values():  # warm: bytecode, parser and rule caches
+            measure()
+        times: dict[str, list[float]] = {name: [] for name in variants}
+        for _ in range(repeats):
+            for name, measure in variants.items():
+                times[name].append(measure())
+        breakdown = None
+        if phases:
+            breakdown = bench_one_agent(5.0, env=cached, duration_s=2.0,
+                                        python_args=("-c", PHASES))["phases"]
+    return {"repeats": repeats, "median_s": {k: float(np.median(v)) for k, v in times.items()},
+            "all_s": times, "phases": breakdown}
 
 
 def _sample_pss(pids: list[int], into: list[float]) -> None:
@@ -199,8 +301,22 @@ def main() -> None:
     ap.add_argument("--periods", type=int, default=50, help="lock-step periods per size")
     ap.add_argument("--json", action="store_true", help="print JSON only")
     ap.add_argument("--messaging-only", action="store_true", help="only the messaging table")
+    ap.add_argument("--start-only", action="store_true", help="only the agent-start table")
+    ap.add_argument("--start-repeats", type=int, default=5, metavar="N",
+                    help="repeats of each agent-start variant (alternated)")
+    ap.add_argument("--baseline-rev", metavar="REV",
+                    help="also time the agent of this git revision (e.g. main)")
+    ap.add_argument("--phases", action="store_true", help="where the agent's start goes")
     args = ap.parse_args()
     load = _load()
+    if args.start_only:
+        start = bench_agent_start(args.start_repeats, args.baseline_rev, phases=args.phases)
+        if args.json:
+            print(json.dumps({"load_before": load, "agent_start": start}, indent=2))
+        else:
+            print(f"load average before: {load}, after: {_load()}")
+            _print_start(start)
+        return
     messaging = bench_messaging([5, 100, 1000], args.periods)
     if args.messaging_only:
         print(f"load average before: {load}")
@@ -226,6 +342,21 @@ def main() -> None:
           f"{one['first_step_s']:.3f} s after its start (goal <= 0.3 s); PSS "
           f"{one['pss_mb']:.1f} MB (goal <= 40 MB)")
     _print_messaging(messaging)
+
+
+def _print_start(start: dict) -> None:
+    med = start["median_s"]
+    floor = med["import numpy, zenoh"]
+    print(f"\none agent, start to its first step: median of {start['repeats']} alternated "
+          "runs; ratios against `import numpy, zenoh` and against this tree's agent")
+    print("\n| start | median s | / numpy+zenoh | / this tree's agent |")
+    print("|---|---:|---:|---:|")
+    ours = med["agent (this tree)"]
+    for name, value in med.items():
+        print(f"| {name} | {value:.3f} | {value / floor:.2f} | {value / ours:.2f} |")
+    if start["phases"]:
+        print("\nphases (s):", ", ".join(f"{k} {float(v):.3f}"
+                                       for k, v in start["phases"].items()))
 
 
 def _print_messaging(messaging: list[dict]) -> None:

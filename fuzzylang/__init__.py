@@ -32,7 +32,6 @@ from fuzzylang.model import (
     System,
     Term,
 )
-from fuzzylang.printer import dumps
 
 __all__ = [
     "load", "loads", "dumps", "FuzzyError",
@@ -44,6 +43,9 @@ __all__ = [
 
 #: Names re-exported from fuzzylang.engine, imported on first use.
 _ENGINE_NAMES = ("compile", "infer", "infer_one", "CompiledSystem")
+#: ``dumps`` comes from fuzzylang.printer, imported on first use (a process that only loads
+#: and runs rule files never prints them).
+_PRINTER_NAMES = ("dumps",)
 
 
 def loads(text: str, source: str = "<string>", *, strict: bool = True) -> System:
@@ -64,14 +66,24 @@ def loads(text: str, source: str = "<string>", *, strict: bool = True) -> System
 
 
 def load(path: str | Path, *, strict: bool = True) -> System:
-    """Read and resolve a .fz file; raises FuzzyError (also when it cannot be read)."""
+    """Read and resolve a .fz file; raises FuzzyError (also when it cannot be read).
+
+    A file read before comes from :mod:`fuzzylang.system_cache` (the same system, without
+    importing lark or parsing)."""
+    from fuzzylang import system_cache
+
     try:
         text = Path(path).read_text(encoding="utf-8")
     except UnicodeDecodeError as exc:
         raise FuzzyError(f"not UTF-8 text (byte {exc.start})", path=str(path)) from None
     except OSError as exc:
         raise FuzzyError(f"cannot read: {exc.strerror or exc}", path=str(path)) from None
-    return loads(text, source=str(path), strict=strict)
+    cached = system_cache.get(text, str(path), strict)
+    if cached is not None:
+        return cached
+    system = loads(text, source=str(path), strict=strict)
+    system_cache.put(text, strict, system)
+    return system
 
 
 def __getattr__(name: str):
@@ -79,4 +91,8 @@ def __getattr__(name: str):
         from fuzzylang import engine
 
         return getattr(engine, name)
+    if name in _PRINTER_NAMES:
+        from fuzzylang import printer
+
+        return getattr(printer, name)
     raise AttributeError(f"module 'fuzzylang' has no attribute '{name}'")

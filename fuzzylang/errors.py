@@ -9,7 +9,6 @@ file that cannot be read, a model the printer cannot write) are just ``path: mes
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Iterable
 
 from uucv_common.errors import UucvError
@@ -90,6 +89,8 @@ def caret_line(source_line: str, column: int) -> str:
 
 def did_you_mean(word: str, candidates: Iterable[str]) -> str:
     """``"; did you mean 'X'?"`` for the closest candidate, or ``""`` when none is close."""
+    import difflib  # only on an error path: not at every process start
+
     pool = list(dict.fromkeys(candidates))
     for c in pool:
         if c.lower() == word.lower():

@@ -131,16 +131,17 @@ class Agent:
 
     def _subscribe(self) -> None:
         s, k = self.session, self.keys
-        self._declared.append(s.declare_subscriber(k.clock, self._on_clock))
-        self._declared.append(s.declare_subscriber(k.command, self._on_command))
+        self._declared.append(s.declare_subscriber(k.clock, bus.direct(self._on_clock)))
+        self._declared.append(s.declare_subscriber(k.command, bus.direct(self._on_command)))
         topo = self.plan.topology
         watched = vehicles_to_watch(topo.leaders, topo.leader, self.ids)
         self.watched = frozenset(int(v) for v in watched)
         if watched.size <= KEYED_SUBSCRIPTIONS:
             for v in watched:
-                self._declared.append(s.declare_subscriber(k.state(int(v)), self._on_state))
+                self._declared.append(s.declare_subscriber(k.state(int(v)),
+                                                           bus.direct(self._on_state)))
         else:
-            self._declared.append(s.declare_subscriber(k.state("*"), self._on_state))
+            self._declared.append(s.declare_subscriber(k.state("*"), bus.direct(self._on_state)))
         # A declared publisher per vehicle costs about 1 ms to declare (10 s for a host of
         # 10,000), and saves about 1.5 us per message: big hosts put through the session.
         if self.ids.size <= KEYED_SUBSCRIPTIONS:

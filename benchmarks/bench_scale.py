@@ -185,13 +185,19 @@ def total_pss_mb(pids: list[int]) -> float:
 
 
 def measure_hosts(n: int, sim_s: float, processes: int, folder: Path,
-                  timeout_s: float = 1800.0) -> dict:
+                  timeout_s: float = 1800.0, run_flags: tuple[str, ...] = ()) -> dict:
     """``uucv run --processes`` on the abreast mission: RTF of its lock-step loop, and the
-    total PSS of the launcher's processes at the first lock-step instant."""
+    total PSS of the launcher's processes at the first lock-step instant; also how many
+    agents reported ready, how many vehicles the world lost, the threads of the run's
+    processes at the first instant and the load average before and after."""
     mission = abreast_mission(n, sim_s, folder)
     out = folder / f"run_{n}_{processes}"
     cmd = [sys.executable, "-m", "uucv", "run", str(mission.path), "--out", str(out),
-           "--no-figures", "--processes", str(processes)]
+           "--no-figures", "--processes", str(processes), *run_flags]
+    load_before = os.getloadavg()[0]
+    ready = lost = 0
+    threads = 0
+    not_joined = ""
     proc = subprocess.Popen(cmd, cwd=ROOT, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL,
                             text=True, env=dict(os.environ, RERUN_ANALYTICS="0"))
     first = last = None
@@ -202,6 +208,10 @@ def measure_hosts(n: int, sim_s: float, processes: int, folder: Path,
         for line in proc.stderr:
             if line.startswith("[launch] run "):
                 pids = [int(p) for p in re.findall(r"\(pid (\d+)\)", line)]
+            ready += " ready " in line and " after start" in line
+            lost += "lost at t =" in line
+            if "not joined after" in line:
+                not_joined = line.strip()
             match = _PROGRESS.search(line)
             if match:
                 # Our own clock at the line's arrival (the launcher's is to 0.1 s only).
@@ -209,6 +219,7 @@ def measure_hosts(n: int, sim_s: float, processes: int, folder: Path,
                 if first is None:
                     first = (k, elapsed)
                     pss = total_pss_mb(pids + [proc.pid])
+                    threads = total_threads(pids + [proc.pid])
                 last = (k, elapsed)
                 if k >= total:
                     break
@@ -222,18 +233,34 @@ def measure_hosts(n: int, sim_s: float, processes: int, folder: Path,
         except subprocess.TimeoutExpired:
             proc.kill()
             proc.wait()
+    counts = {"ready": ready, "lost": lost, "threads": threads, "not_joined": not_joined,
+              "load_before": load_before, "load_after": os.getloadavg()[0],
+              "exit": proc.returncode,
+              "reached_end": last is not None and last[0] >= mission.n_steps}
     if first is None or last is None or last[0] == first[0]:
         return {"n": n, "processes": processes, "rtf": float("nan"),
-                "start_s": float("nan"), "pss_mb": pss}
+                "start_s": float("nan"), "pss_mb": pss, **counts}
     steps = last[0] - first[0]
     loop_s = last[1] - first[1]
     return {"n": n, "processes": processes, "rtf": steps * mission.dt_s / loop_s,
             "start_s": first[1], "us_per_vehicle_step": 1e6 * loop_s / (n * steps),
-            "pss_mb": pss}
+            "pss_mb": pss, **counts}
+
+
+def total_threads(pids: list[int]) -> int:
+    """Threads of the processes (``/proc/PID/task``)."""
+    total = 0
+    for pid in pids:
+        try:
+            total += len(os.listdir(f"/proc/{pid}/task"))
+        except OSError:
+            pass
+    return total
 
 
 def main(sizes: list[int], sim_s: float, profile: bool, hosts: list[int],
-         per_vehicle: list[int] = (), threads: int = 1, layout: str = "swarm") -> list[dict]:
+         per_vehicle: list[int] = (), threads: int = 1, layout: str = "swarm",
+         run_flags: tuple[str, ...] = ()) -> list[dict]:
     rows, host_rows, pv_rows = [], [], []
     with tempfile.TemporaryDirectory() as tmp:
         measure(2, 1.0, Path(tmp))  # warm-up: imports, lazily built tables
@@ -249,10 +276,10 @@ def main(sizes: list[int], sim_s: float, profile: bool, hosts: list[int],
                 print(f"N={n}, {r['processes']} hosts: {r['rtf']:.2f}x real time",
                       file=sys.stderr)
         for n in per_vehicle:
-            r = measure_hosts(n, sim_s, n, Path(tmp))
+            r = measure_hosts(n, sim_s, n, Path(tmp), run_flags=run_flags)
             pv_rows.append(r)
-            print(f"N={n}, one process each: {r['rtf']:.2f}x real time, "
-                  f"{r['pss_mb']:.0f} MB", file=sys.stderr)
+            print(f"N={n}, one process each: {r['ready']} ready, {r['lost']} lost, "
+                  f"{r['rtf']:.2f}x real time, {r['pss_mb']:.0f} MB", file=sys.stderr)
     base = rows[0]["us_per_vehicle_step"]
     where = ("missions/paper.yaml and swarm-N.yaml, groups of 5" if layout == "swarm" else
              "missions/paper.yaml abreast, one chain")
@@ -274,10 +301,11 @@ def main(sizes: list[int], sim_s: float, profile: bool, hosts: list[int],
         _print_runs(host_rows)
     if pv_rows:
         print()
-        print("One process per vehicle (uucv run --processes N; PSS of every process of the "
-              "run, launcher included, at the first lock-step instant):")
+        print("One process per vehicle (uucv run --processes N"
+              + (f" {' '.join(run_flags)}" if run_flags else "") + "; PSS and threads of every "
+              "process of the run, launcher included, at the first lock-step instant):")
         print()
-        _print_runs(pv_rows)
+        _print_per_vehicle(pv_rows)
     if shares:
         print()
         print(f"Profile of N={rows[-1]['n']:,} (share of the loop's own time):")
@@ -301,6 +329,20 @@ def _print_runs(runs: list[dict]) -> None:
               f"{r['pss_mb']:.0f} |")
 
 
+def _print_per_vehicle(runs: list[dict]) -> None:
+    print("| N processes | agents ready | vehicles lost | reached the end | real-time x | "
+          "to first instant s | total PSS MB | PSS MB / process | threads | load before / "
+          "after |")
+    print("|---:|---:|---:|:---:|---:|---:|---:|---:|---:|---:|")
+    for r in runs:
+        per = r["pss_mb"] / (r["n"] + 3)  # the agents, the world, the board, the launcher
+        print(f"| {r['n']} | {r['ready']} | {r['lost']} | {'yes' if r['reached_end'] else 'no'}"
+              f" | {r['rtf']:.2f} | {r['start_s']:.1f} | {r['pss_mb']:.0f} | {per:.1f} | "
+              f"{r['threads']} | {r['load_before']:.1f} / {r['load_after']:.1f} |")
+        if r["not_joined"]:
+            print(f"|  | {r['not_joined']} |")
+
+
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", default="5,100,1000,10000",
@@ -314,6 +356,10 @@ if __name__ == "__main__":
                         help="also step in-process over T blocks of vehicles in threads")
     parser.add_argument("--per-vehicle", default="", metavar="N[,N...]",
                         help="also run N vehicles as N processes (lock-step, PSS)")
+    parser.add_argument("--run-flag", action="append", default=[], metavar="FLAG",
+                        help="an extra flag for `uucv run` in the --per-vehicle runs, passed on "
+                             "to its processes if it takes it (repeatable; e.g. "
+                             "--run-flag=--kernel --run-flag=numba)")
     parser.add_argument("--layout", choices=("swarm", "abreast"), default="swarm",
                         help="the shipped multi-group missions (uucv sim), or N abreast in one "
                              "chain; --hosts always runs N abreast (uucv run is single-group)")
@@ -329,4 +375,5 @@ if __name__ == "__main__":
         per_vehicle = [int(s) for s in args.per_vehicle.split(",") if s.strip()]
     except ValueError:
         parser.error("--hosts, --per-vehicle: expected comma-separated integers")
-    main(sizes, args.sim_s, args.profile, hosts, per_vehicle, args.threads, args.layout)
+    main(sizes, args.sim_s, args.profile, hosts, per_vehicle, args.threads, args.layout,
+         tuple(args.run_flag))

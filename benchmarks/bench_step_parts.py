@@ -9,6 +9,11 @@ Usage: ``.venv/bin/python benchmarks/bench_step_parts.py [--n 10000] [--repeat 2
 
 Each pair is checked to give the same bits, then timed (best of 5 blocks of ``--repeat``
 calls) on ``--n`` points of the 10,000-abreast field.
+
+``--one-row``: instead, where one vehicle's control step goes (what a one-vehicle agent process
+pays 100 times per simulated second): ``agents.vehicle_step.control_period`` on one row of
+``missions/paper.yaml``, best of 5 periods, with each part timed by a wrapper (its cost, about
+0.3 us per call, is measured and taken off), and the Python and C calls per step.
 """
 
 from __future__ import annotations
@@ -90,9 +95,107 @@ def main(n: int, repeat: int) -> None:
           f"{t_fancy / t_take:.2f}x |")
 
 
+#: (label, module, attribute) of the parts timed in a one-row step; nested parts are listed
+#: after the part that contains them and are taken off its own time.
+ONE_ROW_PARTS = (
+    ("commands", "agents.vehicle_step", "commands_at"),
+    ("controller", "agents.vehicle_step", "control_step"),
+    ("  estimator (RLS)", "agents.controller", "_estimate"),
+    ("  gain schedule (ANNFL)", "agents.controller", "scheduled_gains"),
+    ("  control law (PID)", "agents.controller", "control_law"),
+    ("  feedforward", "agents.controller", "feedforward"),
+    ("  gravity, weight", "agents.controller", "gravity_in_body"),
+    ("dynamics", "agents.vehicle_step", "dynamics_step"),
+    ("  spline evaluations (terrain 2, friction 1)", "world.fields", "Field.evaluate"),
+    ("  friction field (with its spline)", "world.fields", "Field.value"),
+    ("edge arrivals", "world.state", "edge_arrivals"),
+)
+
+
+def one_row_parts(repeat: int) -> None:
+    """Time the parts of a one-row control step (see the module docstring)."""
+    import cProfile
+    import importlib
+    import pstats
+
+    from agents import vehicle_step as vs
+    from agents.guidance import Plan
+    from agents.setup import controller_config, heading_rules, initial_rows
+    from uucv.sim import build_fields
+    from uucv_common.mission import load_mission
+
+    mission = load_mission(ROOT / "missions/paper.yaml")
+    fields = build_fields(mission)
+    controller = controller_config(mission)
+    config = vs.VehicleConfig(controller, heading_rules(mission), mission.vehicle, fields)
+    plan = Plan.from_mission(mission)
+    root = plan.topology.leader
+    rows = initial_rows(mission, np.array([root]), fields, controller)
+    steps = plan.steps_per_guidance
+
+    def period():
+        return vs.control_period(rows, 0, steps, root, plan, config)
+
+    whole = best_of(period, repeat) / steps
+    spent: dict[str, float] = {label: 0.0 for label, *_ in ONE_ROW_PARTS}
+    calls: dict[str, int] = {label: 0 for label, *_ in ONE_ROW_PARTS}
+    undo = []
+    for label, module, attr in ONE_ROW_PARTS:
+        owner = importlib.import_module(module)
+        if "." in attr:
+            cls_name, attr = attr.split(".")
+            owner = getattr(owner, cls_name)
+        original = getattr(owner, attr)
+
+        def timed(*a, _f=original, _label=label, **k):
+            t0 = time.perf_counter()
+            try:
+                return _f(*a, **k)
+            finally:
+                spent[_label] += time.perf_counter() - t0
+                calls[_label] += 1
+
+        setattr(owner, attr, timed)
+        undo.append((owner, attr, original))
+    try:
+        for v in spent:
+            spent[v] = 0.0
+        n_periods = max(5, repeat // 4)
+        t0 = time.perf_counter()
+        for _ in range(n_periods):
+            period()
+        wrapped = (time.perf_counter() - t0) / (n_periods * steps)
+    finally:
+        for owner, attr, original in reversed(undo):
+            setattr(owner, attr, original)
+    wrapper = best_of(lambda: (lambda: None)(), 10_000)  # a call, for scale
+    per_step = {k: v / (n_periods * steps) for k, v in spent.items()}
+    profile = cProfile.Profile()
+    profile.runcall(period)
+    n_calls = sum(v[1] for v in pstats.Stats(profile).stats.values()) / steps
+    print(f"one row of missions/paper.yaml, {steps} control steps per period; best of 5 x "
+          f"{repeat} periods: {1e6 * whole:.1f} us per step ({1e6 * wrapped:.1f} us with the "
+          f"parts timed, {n_periods} periods); {n_calls:.0f} Python and C calls per step "
+          f"(cProfile); a bare Python call {1e9 * wrapper:.0f} ns")
+    print()
+    print("| part | calls / step | us / step | share |")
+    print("|---|---:|---:|---:|")
+    for label, *_ in ONE_ROW_PARTS:
+        print(f"| {label} | {calls[label] / (n_periods * steps):g} | "
+              f"{1e6 * per_step[label]:.1f} | {100 * per_step[label] / wrapped:.0f} % |")
+    top = sum(per_step[label] for label, *_ in ONE_ROW_PARTS if not label.startswith(" "))
+    print(f"| the loop itself (records, lists) | | {1e6 * max(0.0, wrapped - top):.1f} | "
+          f"{100 * max(0.0, wrapped - top) / wrapped:.0f} % |")
+
+
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=10_000, help="points (default 10,000)")
     ap.add_argument("--repeat", type=int, default=200, help="calls per block (default 200)")
+    ap.add_argument("--one-row", action="store_true",
+                    help="where one vehicle's control step goes (one-vehicle agents)")
     a = ap.parse_args()
-    main(a.n, a.repeat)
+    if a.one_row:
+        one_row_parts(a.repeat)
+    else:
+        main(a.n, a.repeat)

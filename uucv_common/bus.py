@@ -159,6 +159,19 @@ def state_entry(keys: Keys, key: str, payload: bytes, expect: Any,
     return ("state", msg.sender, msg.step, msg)
 
 
+def direct(callback: Callable[[Any], None]) -> Any:
+    """``callback`` as a zenoh handler run on zenoh's own receiving thread.
+
+    zenoh-python runs a plain Python callable in a new Python thread per subscriber
+    (``Callback(..., indirect=True)``, its default): an agent that watches the 100 vehicles up
+    its chain held 100 threads, and the 200 one-vehicle agents of a 200-abreast chain about
+    8,800 (besides ~1,600 of zenoh's own).  The callbacks given here must be short and never
+    block (decode, file into a mailbox)."""
+    import zenoh
+
+    return zenoh.handlers.Callback(callback, indirect=False)
+
+
 def publisher(session: Any, key: str) -> Any:
     """A publisher for lock-step traffic: reliable, and blocking rather than dropping."""
     import zenoh

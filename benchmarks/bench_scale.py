@@ -1,7 +1,8 @@
 """How the run scales with the number of vehicles (issue 11's scale table).
 
 Usage: ``.venv/bin/python benchmarks/bench_scale.py [--layout swarm|abreast]
-[--sizes 5,100,1000,10000] [--sim-s 10] [--profile] [--hosts 2] [--threads 2]``
+[--sizes 5,100,1000,10000] [--sim-s 10] [--profile] [--hosts 2] [--threads 2]
+[--per-vehicle 50,100,200 [--run-flag=--step-timeout --run-flag=600]]``
 
 For each size N, a mission runs ``--sim-s`` simulated seconds through ``uucv.sim.run`` with the
 fields built beforehand.  ``--layout swarm`` (the default) runs the shipped multi-group
@@ -29,7 +30,13 @@ grown to hold them).  It reports, measured in the same run:
   --processes P`` over Zenoh (world, board and P agent hosts on loopback): ``real-time x``
   between the launcher's progress lines of the first lock-step instant and of the last, timed
   here on arrival (start-up and the final metrics not counted; the run is stopped, by its
-  launcher's PID, once the last instant is reached).
+  launcher's PID, once the last instant is reached);
+- with ``--per-vehicle N`` (a comma-separated list allowed): N vehicles abreast as N
+  one-vehicle processes, the same measures, and how many agents reported ready, how many
+  vehicles the world lost, whether the run reached its last instant, the threads and PSS of
+  every process at the first instant and the load average before and after; ``--run-flag``
+  (repeatable) adds a flag to those ``uucv run`` commands (``--step-timeout 600`` for slow
+  periods; ``--kernel numba`` once the runtime takes it).
 """
 
 from __future__ import annotations

@@ -99,20 +99,20 @@ def main(n: int, repeat: int) -> None:
 #: after the part that contains them and are taken off its own time.
 ONE_ROW_PARTS = (
     ("commands", "agents.vehicle_step", "commands_at"),
-    ("controller", "agents.vehicle_step", "control_step"),
+    ("controller", "agents.vehicle_step", "step_functions[0]"),
     ("  estimator (RLS)", "agents.controller", "_estimate"),
     ("  gain schedule (ANNFL)", "agents.controller", "scheduled_gains"),
     ("  control law (PID)", "agents.controller", "control_law"),
     ("  feedforward", "agents.controller", "feedforward"),
     ("  gravity, weight", "agents.controller", "gravity_in_body"),
-    ("dynamics", "agents.vehicle_step", "dynamics_step"),
+    ("dynamics", "agents.vehicle_step", "step_functions[1]"),
     ("  spline evaluations (terrain 2, friction 1)", "world.fields", "Field.evaluate"),
     ("  friction field (with its spline)", "world.fields", "Field.value"),
     ("edge arrivals", "world.state", "edge_arrivals"),
 )
 
 
-def one_row_parts(repeat: int) -> None:
+def one_row_parts(repeat: int, kernel: str = "numpy") -> None:
     """Time the parts of a one-row control step (see the module docstring)."""
     import cProfile
     import importlib
@@ -127,7 +127,8 @@ def one_row_parts(repeat: int) -> None:
     mission = load_mission(ROOT / "missions/paper.yaml")
     fields = build_fields(mission)
     controller = controller_config(mission)
-    config = vs.VehicleConfig(controller, heading_rules(mission), mission.vehicle, fields)
+    config = vs.VehicleConfig(controller, heading_rules(mission), mission.vehicle, fields,
+                              kernel=kernel)
     plan = Plan.from_mission(mission)
     root = plan.topology.leader
     rows = initial_rows(mission, np.array([root]), fields, controller)
@@ -140,23 +141,33 @@ def one_row_parts(repeat: int) -> None:
     spent: dict[str, float] = {label: 0.0 for label, *_ in ONE_ROW_PARTS}
     calls: dict[str, int] = {label: 0 for label, *_ in ONE_ROW_PARTS}
     undo = []
+
+    def timer(f, label):
+        def timed(*a, **k):
+            t0 = time.perf_counter()
+            try:
+                return f(*a, **k)
+            finally:
+                spent[label] += time.perf_counter() - t0
+                calls[label] += 1
+        return timed
+
+    kernel_parts = {}
     for label, module, attr in ONE_ROW_PARTS:
         owner = importlib.import_module(module)
+        if attr.startswith("step_functions["):  # the kernel's pair, picked per period
+            kernel_parts[int(attr[-2])] = label
+            continue
         if "." in attr:
             cls_name, attr = attr.split(".")
             owner = getattr(owner, cls_name)
         original = getattr(owner, attr)
-
-        def timed(*a, _f=original, _label=label, **k):
-            t0 = time.perf_counter()
-            try:
-                return _f(*a, **k)
-            finally:
-                spent[_label] += time.perf_counter() - t0
-                calls[_label] += 1
-
-        setattr(owner, attr, timed)
+        setattr(owner, attr, timer(original, label))
         undo.append((owner, attr, original))
+    pair = vs.step_functions(kernel)
+    timed_pair = tuple(timer(f, kernel_parts[i]) for i, f in enumerate(pair))
+    undo.append((vs, "step_functions", vs.step_functions))
+    vs.step_functions = lambda name=kernel: timed_pair
     try:
         for v in spent:
             spent[v] = 0.0
@@ -173,7 +184,8 @@ def one_row_parts(repeat: int) -> None:
     profile = cProfile.Profile()
     profile.runcall(period)
     n_calls = sum(v[1] for v in pstats.Stats(profile).stats.values()) / steps
-    print(f"one row of missions/paper.yaml, {steps} control steps per period; best of 5 x "
+    print(f"kernel {kernel}: one row of missions/paper.yaml, {steps} control steps per period; "
+          f"best of 5 x "
           f"{repeat} periods: {1e6 * whole:.1f} us per step ({1e6 * wrapped:.1f} us with the "
           f"parts timed, {n_periods} periods); {n_calls:.0f} Python and C calls per step "
           f"(cProfile); a bare Python call {1e9 * wrapper:.0f} ns")
@@ -194,8 +206,9 @@ if __name__ == "__main__":
     ap.add_argument("--repeat", type=int, default=200, help="calls per block (default 200)")
     ap.add_argument("--one-row", action="store_true",
                     help="where one vehicle's control step goes (one-vehicle agents)")
+    ap.add_argument("--kernel", default="numpy", help="with --one-row: numpy or numba")
     a = ap.parse_args()
     if a.one_row:
-        one_row_parts(a.repeat)
+        one_row_parts(a.repeat, a.kernel)
     else:
         main(a.n, a.repeat)

@@ -132,9 +132,6 @@ def _spec(args: argparse.Namespace):
     mission = load_mission(args.mission).with_overrides(seed=args.seed, duration_s=args.duration,
                                                         kernel=getattr(args, "kernel", None))
     check_kernel(mission.kernel, f"{mission.path}: kernel")
-    if mission.n_groups > 1:
-        raise UucvError(f"{mission.path}: formation.groups: the distributed runtime runs one "
-                        f"group, this mission has {mission.n_groups}; run it with `uucv sim`")
     timeouts = Timeouts(start=getattr(args, "start_timeout", 60.0), step=args.step_timeout)
     return RunSpec(mission, wire.check_run_name(args.run), timeouts)
 
@@ -186,6 +183,9 @@ def cmd_agent(args: argparse.Namespace) -> int:
     spec = _spec(args)
     vehicles = (parse_ids(args.ids, spec.n_vehicles) if args.ids is not None
                 else [args.id])
+    from agents.kernels import warm_up
+
+    warm_up(spec.mission)  # a numba kernel compiled before joining the lock-step, not in it
     return process.main(_conf(args), spec, vehicles, watch_rules=args.watch_rules)
 
 

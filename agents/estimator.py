@@ -64,9 +64,9 @@ class EstimatorConfig:
     bounds: tuple[float, float] = (0.5, 1.5)
     initial: float = 1.0
     forgetting: float = 0.995
-    p0: float = 1.0
-    min_speed: float = 0.05
-    min_yaw_rate: float = 0.02
+    p0: float = 1.0 / 12.0
+    min_speed: float = 0.1
+    min_yaw_rate: float = 0.05
     surge_noise: float = 1.0
     yaw_noise: float = 1.0
     gauge_uncertainty: float = 0.05

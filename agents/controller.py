@@ -100,6 +100,9 @@ class ControllerConfig:
             76 % (tanh(1)) of the estimate, lb ft.
         compensation_softness_speed: commanded speed at which the rolling-resistance
             compensation reaches 76 % of the estimate, ft/s.
+        compensation_softness_yaw_rate: yaw rate at which the adaptive part of the turning
+            friction compensation follows the rotation rather than the PID, rad/s
+            (:func:`friction_direction`).
     """
 
     fixed_gains: np.ndarray
@@ -113,6 +116,7 @@ class ControllerConfig:
     friction_compensation: bool = True
     compensation_softness_moment: float = 5.0
     compensation_softness_speed: float = 0.05
+    compensation_softness_yaw_rate: float = 0.05
 
     @classmethod
     def from_files(cls, gains_yaml, annfl_fz=None, *, adaptive: bool | None = None,
@@ -192,10 +196,13 @@ class Feedforward:
             applied in the direction the heading PID pushes.
         surge_bias: force that holds the commanded speed against rolling resistance, gravity
             and hull drag: ``s_hat mu_x0 N_f tanh(u_cmd / u_s) - G_x + c_u u_cmd |u_cmd|``, lb.
+        extra_moment: the adaptive controller's turning-friction compensation beyond the fixed
+            controller's (lb ft; None: none), applied along :func:`friction_direction`.
     """
 
     friction_moment: np.ndarray
     surge_bias: np.ndarray
+    extra_moment: np.ndarray | None = None
 
 
 def _compensate(pid: np.ndarray, friction: np.ndarray, softness: float) -> np.ndarray:
@@ -205,6 +212,22 @@ def _compensate(pid: np.ndarray, friction: np.ndarray, softness: float) -> np.nd
     clearly away from zero, fading out smoothly at the set point (no chattering across it).
     """
     return pid + friction * np.tanh(pid / softness)
+
+
+def friction_direction(yaw_rate, pid_moment, cfg: ControllerConfig) -> np.ndarray:
+    """Direction float[N] in [-1, 1] in which a turning-friction change is compensated.
+
+    While the vehicle turns, friction acts against the rotation, so a change of it is
+    cancelled along the yaw rate (``tanh(r / r_s)``); while it sticks, static friction opposes
+    whatever the PID pushes, so it is compensated in the PID's direction (``tanh(M_pid /
+    M_s)``).  The weight of the first, ``tanh((r / r_s)^2)``, blends the two smoothly.
+    Compensating along the PID also while turning would add the friction change to the
+    braking whenever the PID brakes (measured: up to 1.5 times the fixed IAE on -45 deg steps
+    at s = 1.45).
+    """
+    x = yaw_rate / cfg.compensation_softness_yaw_rate
+    w = np.tanh(x * x)
+    return w * np.tanh(x) + (1.0 - w) * np.tanh(pid_moment / cfg.compensation_softness_moment)
 
 
 def control_law(
@@ -231,7 +254,10 @@ def control_law(
     moment = kp_h * heading_error + integrals[:, 0] - kd_h * yaw_rate
     surge = kp_u * speed_error + integrals[:, 1] - kd_u * accel_surge
     if ff is not None:
-        moment = _compensate(moment, ff.friction_moment, cfg.compensation_softness_moment)
+        pid = moment
+        moment = _compensate(pid, ff.friction_moment, cfg.compensation_softness_moment)
+        if ff.extra_moment is not None:
+            moment = moment + ff.extra_moment * friction_direction(yaw_rate, pid, cfg)
         surge = surge + ff.surge_bias
     moment_sat, surge_sat = _saturate_with_heading_priority(moment, surge, cfg.plant)
     new = np.empty_like(integrals)
@@ -302,13 +328,26 @@ def feedforward(mu_hat, normal_force, gravity_surge, speed_cmd, gains,
 
     Adaptive mode compensates the fractions ``ff_heading``, ``ff_speed`` (gains[:, 6:8]) of the
     *estimated* friction, fixed mode of the nominal one (the estimator's initial value, the
-    mid-bound).  Gravity and hull drag are compensated in full (both are known).
+    mid-bound).  In adaptive mode the turning-friction compensation is split: the fixed
+    controller's own part acts as in fixed mode, the rest (``extra_moment``) along
+    :func:`friction_direction`.  Gravity and hull drag are compensated in full (both are
+    known).
     """
     if not cfg.friction_compensation:
         return None
-    mu = mu_hat if cfg.adaptive else np.full_like(mu_hat, cfg.estimator.initial)
-    return friction_feedforward(mu * gains[:, 6], mu * gains[:, 7], normal_force,
-                                gravity_surge, speed_cmd, cfg)
+    if not cfg.adaptive:
+        mu = np.full_like(mu_hat, cfg.estimator.initial)
+        return friction_feedforward(mu * gains[:, 6], mu * gains[:, 7], normal_force,
+                                    gravity_surge, speed_cmd, cfg)
+    # the fixed controller's heading compensation in the PID's direction, the adaptive part
+    # beyond it along friction_direction
+    fixed_ff = np.asarray(cfg.fixed_gains, float)[..., 6] * cfg.estimator.initial
+    base = np.broadcast_to(fixed_ff, mu_hat.shape)
+    ff = friction_feedforward(base, mu_hat * gains[:, 7], normal_force, gravity_surge,
+                              speed_cmd, cfg)
+    p = cfg.plant
+    extra = (mu_hat * gains[:, 6] - base) * p.mu_phi0 * p.turn_arm * normal_force
+    return replace(ff, extra_moment=extra)
 
 
 def friction_feedforward(mu_heading, mu_speed, normal_force, gravity_surge, speed_cmd,

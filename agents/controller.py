@@ -34,6 +34,7 @@ from agents.estimator import (
     EstimatorConfig,
     axis_values,
     filter_axis,
+    gated_estimate,
     prior_information,
     sliding,
     surge_regression,
@@ -392,6 +393,8 @@ def control_step(
     g_x, _, _ = gravity_in_body(roll, pitch, yaw, measured_weight(n_f, roll, pitch, p.weight))
     theta, info, surge_f, yaw_f, informed = _estimate(cst, u, r, n_f, cfg, dt)
     mu_hat = theta[:, 0]
+    if cfg.adaptive:  # what the data identifies of s (agents.estimator.gated_estimate)
+        mu_hat = gated_estimate(mu_hat, info, cfg.estimator)
     primed = cst[:, PRIMED] > 0.5
     raw_accel = np.where(primed, (u - cst[:, U_PREV]) / dt, 0.0)
     accel = cst[:, ACCEL] + dt / (cfg.accel_filter_tau + dt) * (raw_accel - cst[:, ACCEL])

@@ -59,6 +59,8 @@ class EstimatorConfig:
         drag_bounds: plausible range of the drag scale k.
         mass_p0: prior variance of the mass scale q (mass and yaw inertia, dimensionless^2).
         mass_bounds: plausible range of the mass scale q.
+        confidence: width of the confidence dead zone of :func:`gated_estimate`, in posterior
+            standard deviations of ``s`` (0: the estimate is used as it is).
     """
 
     bounds: tuple[float, float] = (0.5, 1.5)
@@ -75,6 +77,7 @@ class EstimatorConfig:
     filter_tau: float = 0.2
     drag_p0: float = 0.1
     drag_bounds: tuple[float, float] = (0.3, 3.0)
+    confidence: float = 3.0
 
 
 def lowpass(filtered: np.ndarray, value: np.ndarray, alpha: float) -> np.ndarray:
@@ -220,3 +223,28 @@ def update_estimate(theta, info, measurements, cfg: EstimatorConfig):
         theta = np.stack([np.clip(theta[:, 0], lo, hi), np.clip(theta[:, 1], *cfg.drag_bounds),
                           np.clip(theta[:, 2], *cfg.mass_bounds)], axis=-1)
     return theta, info
+
+
+def friction_variance(info: np.ndarray) -> np.ndarray:
+    """Posterior variance float[N] of ``s``: the (0, 0) entry of the inverse of the information
+    matrix float[N, 6] (the prior's, shrunk only along the directions the data excited)."""
+    a, b, c, d, e, f = _sym3(info)
+    a11, a12, a13 = d * f - e * e, c * e - b * f, b * e - c * d
+    return a11 / (a * a11 + b * a12 + c * a13)
+
+
+def gated_estimate(mu_hat: np.ndarray, info: np.ndarray, cfg: EstimatorConfig) -> np.ndarray:
+    """The estimate as the controller uses it, float[N]: shrunk towards the nominal 1 by a
+    smooth dead zone as wide as ``confidence`` posterior standard deviations of ``s``.
+
+    ``1 + e - w tanh(e / w)`` with ``e = s_hat - 1``, ``w = confidence sqrt(P_ss)``: an
+    estimate within a few standard deviations of nominal changes (almost) nothing, one far
+    outside is used less ``w``.  Where the data cannot tell friction from hull drag (a cruise at
+    one speed: the more drag at that speed, the less) or has not yet said much (the prior),
+    ``P_ss`` is large and the controller stays the fixed design; once speed changes or turns
+    have identified ``s``, ``w`` shrinks and the estimate is used in full.
+    """
+    e = mu_hat - 1.0
+    w = cfg.confidence * np.sqrt(np.maximum(friction_variance(info), 0.0))
+    safe = np.where(w > 0.0, w, 1.0)
+    return np.where(w > 0.0, 1.0 + e - safe * np.tanh(e / safe), mu_hat)

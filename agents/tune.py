@@ -55,7 +55,8 @@ from agents.refine import (
     verify_deltas,
     verify_point,
 )
-from agents.tune_spec import Progress, TuneSpec, fixed_config
+from agents.schedule import ScheduleReport, schedule_table, select_widths
+from agents.tune_spec import Progress, TuneSpec, fixed_config, objective_kind
 
 __all__ = [
     "LOOSE_TOL", "REFINED", "STRICT_TOL", "PointReport", "Progress", "TuneResult",
@@ -65,6 +66,12 @@ __all__ = [
     "verify_point",
 ]
 
+
+
+#: Goal-attainment weight of the overshoot objectives in the fixed design, as a fraction of
+#: the overshoot limit (their goal): a small weight makes the limit nearly hard (every
+#: 0.25 % of overshoot above it costs as much as doubling an IAE over its goal).
+OVERSHOOT_WEIGHT = 0.25
 
 
 def no_worse_indices(spec: TuneSpec) -> np.ndarray:
@@ -184,16 +191,22 @@ def design_fixed(spec: TuneSpec, progress: Progress | None = None):
     j_start = problem.values_and_jacobian(np.zeros(N_GAINS))[0].copy()
     goals = j_start * spec.goal_factors()
     y = np.zeros(N_GAINS)
+    over = np.array([objective_kind(n) == "overshoot" for n in spec.objective_names])
+    goals[over] = spec.overshoot_limit
+    weights = _weights(spec, goals)
+    weights[over] = OVERSHOOT_WEIGHT * spec.overshoot_limit
     for npass in (1, 2):
         if progress:
             progress("fixed", npass - 1, 2, f"goal attainment pass {npass} at friction 1.0")
-        res = goal_attainment(problem, y, goals, _weights(spec, goals),
+        res = goal_attainment(problem, y, goals, weights,
                               y_bounds=_y_bounds(spec, stage=1), maxiter=spec.maxiter)
         y = res.x[:N_GAINS]
         if progress:
             progress("fixed", npass, 2, f"status {res.status} ({res.message}), "
                      f"{res.nit} iterations, gamma {res.x[N_GAINS]:+.3f}")
         goals = problem.values_and_jacobian(y)[0].copy()
+        weights = _weights(spec, goals)
+        weights[over] = OVERSHOOT_WEIGHT * spec.overshoot_limit
     gains = k0 * np.exp(y)
     j = dm.evaluate(gains, 1.0, spec.scenarios, spec.test, fixed_config(spec, gains),
                     smooth=False)[0]
@@ -292,7 +305,12 @@ def design_deltas(spec: TuneSpec, fixed: np.ndarray, progress: Progress | None =
 
 @dataclass(frozen=True)
 class TuneResult:
-    """What the tuner found: fixed gains, the delta-gain table and every report."""
+    """What the tuner found: fixed gains, the delta-gain table and every report.
+
+    ``table`` is given on ``annfl_grid`` (the ANNFL's term centres): the spec's grid for the
+    SQP design, a finer one for the compensation schedule (``schedule`` holds its report;
+    ``reports``, ``verify`` and ``sqp_table`` are then empty).
+    """
 
     spec: TuneSpec
     fixed: np.ndarray
@@ -302,17 +320,28 @@ class TuneResult:
     verify: list[VerifyReport]
     sqp_table: np.ndarray
     reset: list[int]
+    annfl_grid: tuple[float, ...] = ()
+    schedule: ScheduleReport | None = None
 
 
 def tune(spec: TuneSpec, progress: Progress | None = None) -> TuneResult:
-    """Both SQP stages (the fixed one refined on the real dynamics), the real-dynamics check
-    and refinement of the deltas, and the final ANNFL check (deterministic for ``spec.seed``)."""
+    """The fixed design (SQP, refined on the real dynamics), then the delta-gains: the
+    compensation schedule with its widths chosen on the real dynamics (``deltas:
+    compensation``), or the SQP over the grid, its real-dynamics check and refinement and
+    the final ANNFL check (``deltas: sqp``).  Deterministic for ``spec.seed``."""
     fixed, fixed_report = design_fixed(spec, progress)
     fixed = refine_fixed(spec, fixed, progress)
+    if spec.deltas == "compensation":
+        sched = select_widths(spec, fixed, progress)
+        grid = tuple(np.round(np.linspace(*spec.bounds, spec.annfl_terms), 9))
+        table = schedule_table(grid, fixed, sched.width_heading, sched.width_speed)
+        return TuneResult(spec, fixed, fixed_report, table, [], [], np.zeros((0, N_GAINS)),
+                          [], grid, sched)
     sqp_table, reports = design_deltas(spec, fixed, progress)
     table, verify = verify_deltas(spec, fixed, sqp_table, progress)
     table, reset = check_annfl(spec, fixed, table, progress)
-    return TuneResult(spec, fixed, fixed_report, table, reports, verify, sqp_table, reset)
+    return TuneResult(spec, fixed, fixed_report, table, reports, verify, sqp_table, reset,
+                      tuple(spec.grid))
 
 
 def gains_dict(fixed) -> dict[str, float]:

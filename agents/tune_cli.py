@@ -20,6 +20,8 @@ import os
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from uucv_common.errors import UucvError
 
 #: Where ``uucv tune`` writes by default (a results folder, never the shipped files).
@@ -87,8 +89,10 @@ def _report_lines(result) -> list[str]:
     """The per-point optimizer report (stdout)."""
     f = result.fixed_report
     lines = [f"fixed PID at friction 1.0: status {f.status} ({f.message}), "
-             f"{f.iterations} iterations, gamma {f.gamma:+.4f}",
-             "friction  status  iters  gamma    used            real-dynamics scale (h, u)"]
+             f"{f.iterations} iterations, gamma {f.gamma:+.4f}"]
+    if result.schedule is not None:
+        return lines + _schedule_lines(result.schedule)
+    lines.append("friction  status  iters  gamma    used            real-dynamics scale (h, u)")
     for p, v in zip(result.reports, result.verify, strict=True):
         lines.append(f"{p.friction:8.3f}  {p.status:6d}  {p.iterations:5d}  {p.gamma:+.4f}  "
                      f"{p.used:14s}  ({v.scale[0]:g}, {v.scale[1]:g})")
@@ -99,6 +103,23 @@ def _report_lines(result) -> list[str]:
     lines.append(f"{len(failed)} of {len(result.reports)} grid points failed to converge"
                  + ("" if not failed else ": " + ", ".join(f"{p.friction:g} ({p.message})"
                                                            for p in failed)))
+    return lines
+
+
+def _width(w: float):
+    """A schedule width for reports and YAML: a number, or "off"."""
+    return "off" if not np.isfinite(w) else _r(w)
+
+
+def _schedule_lines(sched) -> list[str]:
+    lines = ["compensation schedule: dead-zone widths (heading, speed), no worse than fixed on "
+             "every case of the family, mean / worst IAE ratio:"]
+    for (h, u), ok, sc, wo in zip(sched.candidates, sched.ok, sched.score, sched.worst,
+                                  strict=True):
+        lines.append(f"  ({_width(h)}, {_width(u)})  {'yes' if ok else 'no '}  {sc:.3f} / "
+                     f"{wo:.3f}")
+    lines.append(f"chosen: heading {_width(sched.width_heading)}, speed "
+                 f"{_width(sched.width_speed)}")
     return lines
 
 
@@ -201,15 +222,30 @@ def gains_document(result, *, command: str, annfl_path: str) -> dict:
         "limits": {"integral_limit_heading": cfg.integral_limit_heading,
                    "integral_limit_speed": cfg.integral_limit_speed,
                    "accel_filter_tau": cfg.accel_filter_tau},
-        "design": {
-            "fixed": _point_dict(result.fixed_report, names),
+        "design": _design_section(result, names),
+    }
+
+
+def _design_section(result, names) -> dict:
+    """The gains YAML's ``design`` section: the optimizer's report of every stage."""
+    spec = result.spec
+    fixed = _point_dict(result.fixed_report, names)
+    if result.schedule is not None:
+        sch = result.schedule
+        return {"fixed": fixed, "deltas": "compensation", "schedule": {
+            "width_heading": _width(sch.width_heading), "width_speed": _width(sch.width_speed),
+            "candidates": [{"heading": _width(h), "speed": _width(u), "no_worse": bool(ok),
+                            "mean_iae_ratio": _r(sc), "worst_iae_ratio": _r(wo)}
+                           for (h, u), ok, sc, wo in zip(sch.candidates, sch.ok, sch.score,
+                                                         sch.worst, strict=True)]},
+            "annfl_grid": [_r(s) for s in result.annfl_grid],
+            "delta_table": [[_r(v) for v in row] for row in result.table]}
+    return {"fixed": fixed, "deltas": "sqp",
             "points": [_point_dict(p, names, v) for p, v in zip(result.reports, result.verify,
                                                                  strict=True)],
             "reset_by_final_check": [_r(spec.grid[i]) for i in result.reset],
             "sqp_delta_table": [[_r(v) for v in row] for row in result.sqp_table],
-            "delta_table": [[_r(v) for v in row] for row in result.table],
-        },
-    }
+            "delta_table": [[_r(v) for v in row] for row in result.table]}
 
 
 def annfl_system(result, *, command: str):
@@ -219,7 +255,7 @@ def annfl_system(result, *, command: str):
 
     spec = result.spec
     return build_system(
-        spec.grid, result.table, DELTA_NAMES, bounds=spec.bounds,
+        result.annfl_grid or spec.grid, result.table, DELTA_NAMES, bounds=spec.bounds,
         description=(f"ANNFL delta-gains over the estimated friction multiplier; written by "
                      f"`{command}` (agents.tune, seed {spec.seed})"),
     )

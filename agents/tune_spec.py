@@ -58,6 +58,23 @@ class TuneSpec:
         n_starts: starting points per grid point (the first is the inner neighbour's).
         seed: seed of the random starting points.
         regularization: ridge on y in stage 2 (prefers the smallest gain change), 1/unit y^2.
+        deltas: how the delta-gains are designed: ``compensation`` (the compensation
+            schedule of :mod:`agents.schedule`: zero PID deltas, the estimated friction fed
+            forward through a smooth dead zone) or ``sqp`` (per-grid-point SQP, then the
+            real-dynamics check and refinement of :mod:`agents.refine`).
+        deadzone_heading, deadzone_speed: candidate dead-zone widths of the schedule
+            (dimensionless, >= 0; "off", the fixed controller's compensation, is always a
+            candidate).
+        robust_plants: plant variations the schedule's widths must also be no worse than
+            fixed on, each ``(weight factor, hull-drag factor, track-gauge factor)`` of the
+            vehicle (the controller keeps its nominal model of it), driven with
+            ``robust_noise``.
+        robust_noise: ``(sigma_u ft/s, sigma_r rad/s, seed)`` white noise on the measured surge
+            speed and yaw rate of the robust plants (empty: none).
+        annfl_terms: input terms of the ANNFL written for the schedule (evenly spread over the
+            bounds; the schedule is smooth, so a finer partition than the design grid).
+        overshoot_limit: hard bound on every step's overshoot in the fixed design (stage 1),
+            fraction of the step (the design model's smooth maximum, which bounds the plain one).
         source: the spec file this came from (provenance), or "" for the built-in defaults.
     """
 
@@ -81,6 +98,13 @@ class TuneSpec:
     n_starts: int = 2
     seed: int = 0
     regularization: float = 1e-3
+    overshoot_limit: float = 0.01
+    deltas: str = "compensation"
+    deadzone_heading: tuple[float, ...] = (0.1, 0.2, 0.3)
+    deadzone_speed: tuple[float, ...] = (0.0, 0.05, 0.1, 0.15, 0.2)
+    annfl_terms: int = 41
+    robust_plants: tuple[tuple[float, float, float], ...] = ()
+    robust_noise: tuple[float, ...] = ()
     source: str = ""
 
     @property
@@ -113,7 +137,10 @@ class TuneSpec:
 
 
 _NUMBERS = ("refine_rounds", "maxiter", "n_starts", "refine_step", "log_range",
-            "regularization")
+            "regularization", "overshoot_limit", "annfl_terms")
+_LISTS = ("grid", "verify_slopes_deg", "verify_scales", "deadzone_heading", "deadzone_speed")
+#: Ways of designing the delta-gains (``deltas:``).
+DELTA_DESIGNS = ("compensation", "sqp")
 
 
 def _numbers(path, d: dict, key: str) -> tuple[float, ...]:
@@ -126,21 +153,40 @@ def _numbers(path, d: dict, key: str) -> tuple[float, ...]:
 
 def _apply(path, base: dict, d: dict, where: str, known_scenarios=None) -> dict:
     """Spec fields of one mapping (top level or ``quick``) onto ``base``."""
-    known = {"grid", "verify_slopes_deg", "verify_scales", "scenarios", *_NUMBERS}
+    known = {"scenarios", "deltas", "robust_plants", "robust_noise", *_LISTS, *_NUMBERS}
     extra = {"format", "quick"} if where == "" else set()
     unknown = sorted(set(d) - known - extra)
     if unknown:
         raise UucvError(f"{path}: {where}{unknown[0]}: unknown field")
     out = dict(base)
-    for key in ("grid", "verify_slopes_deg", "verify_scales"):
+    for key in _LISTS:
         if key in d:
             out[key] = _numbers(path, d, key)
+            if key.startswith("deadzone") and min(out[key]) < 0.0:
+                raise UucvError(f"{path}: {where}{key}: widths must be >= 0")
+    if "robust_plants" in d:
+        out["robust_plants"] = _robust_plants(path, d["robust_plants"], where)
+    if "robust_noise" in d:
+        v = d["robust_noise"]
+        if not (isinstance(v, list) and len(v) == 3 and all(
+                isinstance(x, int | float) and not isinstance(x, bool) and x >= 0 for x in v)):
+            raise UucvError(f"{path}: {where}robust_noise: expected [sigma_u, sigma_r, seed], "
+                            "numbers >= 0")
+        out["robust_noise"] = (float(v[0]), float(v[1]), int(v[2]))
+    if "deltas" in d:
+        if d["deltas"] not in DELTA_DESIGNS:
+            raise UucvError(f"{path}: {where}deltas: expected one of "
+                            f"{', '.join(DELTA_DESIGNS)}, got {d['deltas']!r}")
+        out["deltas"] = d["deltas"]
     for key in _NUMBERS:
         if key in d:
             v = d[key]
             if isinstance(v, bool) or not isinstance(v, int | float) or v < 0:
                 raise UucvError(f"{path}: {where}{key}: expected a number >= 0, got {v!r}")
-            out[key] = int(v) if key in ("refine_rounds", "maxiter", "n_starts") else float(v)
+            out[key] = (int(v) if key in ("refine_rounds", "maxiter", "n_starts", "annfl_terms")
+                        else float(v))
+    if "annfl_terms" in out and out["annfl_terms"] < 2:
+        raise UucvError(f"{path}: {where}annfl_terms: expected an integer >= 2")
     if "scenarios" in d:
         items = d["scenarios"]
         if not isinstance(items, list) or not items:
@@ -155,6 +201,33 @@ def _apply(path, base: dict, d: dict, where: str, known_scenarios=None) -> dict:
                                     f"{name!r} in scenarios")
             out["scenarios"] = tuple(known_scenarios[n] for n in items)
     return out
+
+
+def _robust_plants(path, items, where: str) -> tuple[tuple[float, float, float], ...]:
+    if not isinstance(items, list):
+        raise UucvError(f"{path}: {where}robust_plants: expected a list")
+    out = []
+    for i, item in enumerate(items):
+        keys = ("weight", "drag", "gauge")
+        if not isinstance(item, dict) or sorted(item) != sorted(keys) or not all(
+                isinstance(item[k], int | float) and not isinstance(item[k], bool)
+                and 0.5 <= item[k] <= 2.0 for k in keys):
+            raise UucvError(f"{path}: {where}robust_plants[{i}]: expected {{weight, drag, "
+                            "gauge}, factors in [0.5, 2]")
+        out.append(tuple(float(item[k]) for k in keys))
+    return tuple(out)
+
+
+def robust_vehicles(spec) -> list[tuple[VehicleParams, tuple | None]]:
+    """``(vehicle, noise)`` of the nominal plant (exact sensors) and of every robust plant."""
+    v = spec.vehicle
+    runs = [(v, None)]
+    noise = tuple(spec.robust_noise) or None
+    for w, c, b in spec.robust_plants:
+        runs.append((dataclasses.replace(v, weight_lb=v.weight_lb * w,
+                                         drag_coefficient=v.drag_coefficient * c,
+                                         track_gauge_ft=v.track_gauge_ft * b), noise))
+    return runs
 
 
 def load_spec(cls, path: Path, *, quick: bool, seed: int) -> TuneSpec:

@@ -1,7 +1,8 @@
 """Fixed PID against PID + ANNFL on a validation suite the tuner never sees, and the cost per step.
 
     .venv/bin/python benchmarks/bench_controller.py [--gains missions/gains/paper.yaml]
-        [--detail docs/bench/controller_validation.md] [--skip-timing]
+        [--detail docs/bench/controller_validation.md] [--skip-timing] [--quick]
+        [--plants nominal,heavy,light]
 
 Prints Markdown tables (recorded in docs/controller.md; the per-case table goes to --detail):
 
@@ -11,7 +12,10 @@ Prints Markdown tables (recorded in docs/controller.md; the per-case table goes 
    that differ from the controller's model (weight and mass +-10 %, hull drag +-30 %, track
    gauge +-5 %) with white sensor noise on speed (0.02 ft/s) and yaw rate (0.01 rad/s).  Per case
    the IAE ratio adaptive / fixed of each loop whose command changes, and the overshoot.
-2. The friction estimate's bias and spread over the same runs.
+2. The friction estimate over the same runs: its bias where the data identifies it (speed
+   changes separate friction from hull drag; turns identify it through the yaw balance), on
+   a straight cruise (where only their sum is identifiable), the bias of that sum, and the
+   estimate's jitter under the sensor noise.
 3. Time per vehicle-step of ``control_step`` for batches of 1, 100 and 10,000 vehicles, as a
    ratio to ``world.dynamics.step`` measured in the same run (the baseline).
 """
@@ -26,7 +30,13 @@ from pathlib import Path
 import numpy as np
 
 from agents import design_model as dm
-from agents.controller import MU_HAT, ControllerConfig, control_step, init_controller
+from agents.controller import (
+    DRAG_HAT,
+    MU_HAT,
+    ControllerConfig,
+    control_step,
+    init_controller,
+)
 from agents.scenarios import Scenario
 from world import state as S
 from world.dynamics import step
@@ -63,21 +73,23 @@ PLANTS = {
 TEST = dm.DesignTest()
 
 
-def validation_runs(cfg: ControllerConfig):
-    """Every case: dict (plant, friction, slope) -> (metrics float[2, F, 4], mu_hat float[T])."""
+def validation_runs(cfg: ControllerConfig, plants=None, frictions=FRICTIONS, slopes=SLOPES_DEG):
+    """Every case: dict (plant, friction, slope) -> (metrics float[2, F, 4], estimate dict)."""
     fixed = cfg.with_mode(False)
     out = {}
     for k, (plant, (vehicle, noise)) in enumerate(PLANTS.items()):
-        for s in FRICTIONS:
-            for a in SLOPES_DEG:
+        if plants is not None and plant not in plants:
+            continue
+        for s in frictions:
+            for a in slopes:
                 nz = None if noise is None else (*noise, 1000 + k)
-                m, mu = _run(fixed, cfg, vehicle, s, np.deg2rad(a), nz)
-                out[plant, s, a] = (m, mu)
+                out[plant, s, a] = _run(fixed, cfg, vehicle, s, np.deg2rad(a), nz)
     return out
 
 
 def _run(fixed, adaptive, vehicle, friction, slope, noise):
-    """Metrics float[2, F, 4] (fixed, adaptive) and the adaptive rows' final-4-s mu_hat."""
+    """Metrics float[2, F, 4] (fixed, adaptive) and the adaptive rows' estimate over the last
+    4 s: ``{"mu": s_hat, "drag": k_hat, "u": surge speed}``, float[T, F] each."""
     from agents.scenarios import command_histories
 
     fields = dm.plane_fields(friction, slope)
@@ -94,7 +106,9 @@ def _run(fixed, adaptive, vehicle, friction, slope, noise):
     heading = st[after, :, S.YAW].T.reshape(2, nf, -1)
     speed = st[after, :, S.U].T.reshape(2, nf, -1)
     m = dm.scenario_metrics(heading, speed, psi_c[:, after], u_c[:, after], VALIDATION, TEST.dt)
-    return m, ctrl[-400:, nf:, MU_HAT]
+    est = {"mu": ctrl[-400:, nf:, MU_HAT], "drag": ctrl[-400:, nf:, DRAG_HAT],
+           "u": st[-400:, nf:, S.U]}
+    return m, est
 
 
 def case_ratio(m: np.ndarray, relevant: np.ndarray) -> np.ndarray:
@@ -103,37 +117,66 @@ def case_ratio(m: np.ndarray, relevant: np.ndarray) -> np.ndarray:
     return np.where(relevant[:, [0, 2]], ratio, 0.0).max(axis=1)
 
 
+def _axes(runs):
+    """(plants, frictions, slopes) present in ``runs``, in order."""
+    keys = list(runs)
+    return tuple(dict.fromkeys(k[i] for k in keys) for i in range(3))
+
+
 def summary_tables(runs) -> list[str]:
     relevant = dm.relevant_metrics(VALIDATION)
+    plants, frictions, slopes = _axes(runs)
     lines = []
-    for plant in PLANTS:
+    for plant in plants:
+        noisy = PLANTS[plant][1] is not None
         lines += [f"**{plant}** plant: worst IAE ratio adaptive / fixed over the slopes "
-                  f"{', '.join(f'{a:g}' for a in SLOPES_DEG)} deg (and over both loops of a "
-                  "profile); `OS` the largest overshoot %, fixed / adaptive.", "",
-                  "| scenario | " + " | ".join(f"s = {s:g}" for s in FRICTIONS) + " | OS % |",
-                  "|---|" + "---|" * (len(FRICTIONS) + 1)]
+                  f"{', '.join(f'{a:g}' for a in slopes)} deg (and over both loops of a "
+                  "profile); `OS` the largest overshoot %, fixed at s = 1 / fixed anywhere / "
+                  "adaptive anywhere" + (" (with sensor noise: mostly the noise's jitter)"
+                                         if noisy else "") + ".", "",
+                  "| scenario | " + " | ".join(f"s = {s:g}" for s in frictions) + " | OS % |",
+                  "|---|" + "---|" * (len(frictions) + 1)]
         for f, sc in enumerate(VALIDATION):
             cells = []
-            os_f = os_a = 0.0
-            for s in FRICTIONS:
-                worst = max(case_ratio(runs[plant, s, a][0], relevant)[f] for a in SLOPES_DEG)
+            os_n = os_f = os_a = 0.0
+            for s in frictions:
+                worst = max(case_ratio(runs[plant, s, a][0], relevant)[f] for a in slopes)
                 cells.append(f"{worst:.3f}")
-                for a in SLOPES_DEG:
+                for a in slopes:
                     m = runs[plant, s, a][0]
                     os_f = max(os_f, m[0, f, 1] + m[0, f, 3])
                     os_a = max(os_a, m[1, f, 1] + m[1, f, 3])
-            osc = f"{100 * os_f:.2f} / {100 * os_a:.2f}" if sc.has_overshoot else "-"
+                    if s == 1.0:
+                        os_n = max(os_n, m[0, f, 1] + m[0, f, 3])
+            osc = (f"{100 * os_n:.2f} / {100 * os_f:.2f} / {100 * os_a:.2f}"
+                   if sc.has_overshoot else "-")
             lines.append(f"| {sc.name} | " + " | ".join(cells) + f" | {osc} |")
         lines.append("")
+    lines += verdict_lines(runs)
+    return lines
+
+
+def verdict_lines(runs) -> list[str]:
+    """Counts: cases worse than fixed, the extremes, the overshoot on the nominal plant."""
+    relevant = dm.relevant_metrics(VALIDATION)
+    _, frictions, _ = _axes(runs)
     ratios = np.array([case_ratio(m, relevant) for (m, _) in runs.values()])
     worse = int((ratios > 1.0).sum())
-    lines.append(f"{ratios.size} cases; adaptive worse than fixed (ratio > 1) in {worse}; "
-                 f"largest ratio {ratios.max():.3f}.")
-    for s in (FRICTIONS[0], FRICTIONS[-1]):
+    lines = [f"{ratios.size} cases; adaptive worse than fixed (ratio > 1) in {worse} "
+             f"({int((ratios > 1.001).sum())} by more than 0.1 %, "
+             f"{int((ratios > 1.01).sum())} by more than 1 %); largest ratio "
+             f"{ratios.max():.3f}."]
+    for s in (frictions[0], frictions[-1]):
         r = np.array([case_ratio(m, relevant) for (p, fr, _), (m, _) in runs.items()
                       if fr == s])
         lines.append(f"At s = {s:g}: ratio {r.min():.3f} .. {r.max():.3f}, "
                      f"{int((r <= 0.8).sum())} of {r.size} cases <= 0.8.")
+    os_a = [m[1][:, [1, 3]].max() for (p, _, _), (m, _) in runs.items() if p == "nominal"]
+    os_n = [m[0][:, [1, 3]].max() for (p, fr, _), (m, _) in runs.items()
+            if p == "nominal" and fr == 1.0]
+    if os_a:
+        lines.append(f"Nominal plant: largest overshoot adaptive {100 * max(os_a):.2f} % "
+                     f"(any friction), fixed at s = 1 {100 * max(os_n, default=0.0):.2f} %.")
     return lines
 
 
@@ -151,22 +194,54 @@ def detail_table(runs) -> list[str]:
     return lines
 
 
+#: Scenario groups of the estimator table: what the data of each can identify.
+SPEED_CHANGES = tuple(f for f, sc in enumerate(VALIDATION) if sc.accelerates)
+TURNS = tuple(f for f, sc in enumerate(VALIDATION) if sc.kind == "step" and sc.turns)
+CRUISE = tuple(f for f, sc in enumerate(VALIDATION) if sc.kind == "leader")
+
+
+def _bias(mu, friction, group):
+    """(mean bias, worst scenario's bias) of s_hat over ``group``'s scenarios, fraction."""
+    per = mu[..., list(group)].mean(axis=(0, 1)) / friction - 1.0
+    return per.mean(), per[int(np.argmax(np.abs(per)))]
+
+
+def _resistance_bias(runs, plant, s, slopes):
+    """Worst relative error of the estimated rolling resistance plus hull drag at the
+    speed driven over the last 4 s, over every scenario and slope: the combination a cruise
+    identifies, ``s_hat mu_x0 N_f + k_hat c_u u |u|`` against the plant's true one."""
+    vehicle = PLANTS[plant][0]
+    c_model, c_true = _NOMINAL.surge_drag_lb_s2_ft2, vehicle.surge_drag_lb_s2_ft2
+    worst = 0.0
+    for a in slopes:
+        est = runs[plant, s, a][1]
+        n_f = vehicle.weight_lb * np.cos(np.deg2rad(a))
+        u = est["u"]
+        quad = u * np.abs(u)
+        hat = est["mu"] * _NOMINAL.mu_x0 * n_f + est["drag"] * c_model * quad
+        true = s * vehicle.mu_x0 * n_f + c_true * quad
+        per = (hat.mean(axis=0) / true.mean(axis=0)) - 1.0
+        k = int(np.argmax(np.abs(per)))
+        worst = per[k] if abs(per[k]) > abs(worst) else worst
+    return worst
+
+
 def estimator_table(runs) -> list[str]:
-    """Bias of the mean estimate (and its spread) per plant and friction over every scenario
-    and slope, then the worst single scenario's mean bias."""
-    lines = ["| plant | " + " | ".join(f"s = {s:g}" for s in FRICTIONS) + " | worst scenario |",
-             "|---|" + "---|" * (len(FRICTIONS) + 1)]
-    for plant in PLANTS:
-        cells, worst = [], (0.0, "")
-        for s in FRICTIONS:
-            mu = np.stack([runs[plant, s, a][1] for a in SLOPES_DEG])  # [slopes, T, F]
-            cells.append(f"{100 * (mu.mean() / s - 1):+.1f} % (sd {100 * mu.std() / s:.1f})")
-            per = mu.mean(axis=(0, 1)) / s - 1.0
-            f = int(np.argmax(np.abs(per)))
-            if abs(per[f]) > abs(worst[0]):
-                worst = (per[f], f"{VALIDATION[f].name} at s = {s:g}")
-        lines.append(f"| {plant} | " + " | ".join(cells)
-                     + f" | {100 * worst[0]:+.1f} % ({worst[1]}) |")
+    """Bias of the friction estimate by what the scenario's data identifies, the bias of the
+    identifiable combination (resistance at the driven speed), and the estimate's jitter."""
+    plants, frictions, slopes = _axes(runs)
+    lines = ["| plant | s | s bias: speed changes (worst) | s bias: turns at one speed (worst) "
+             "| s bias: straight cruise | resistance bias, worst | jitter sd of s_hat |",
+             "|---|---|---|---|---|---|---|"]
+    for plant in plants:
+        for s in frictions:
+            mu = np.stack([runs[plant, s, a][1]["mu"] for a in slopes])  # [slopes, T, F]
+            sp, tu, cr = (_bias(mu, s, g) for g in (SPEED_CHANGES, TURNS, CRUISE))
+            jitter = mu.std(axis=1).mean() / s
+            res = _resistance_bias(runs, plant, s, slopes)
+            lines.append(f"| {plant} | {s:g} | {100 * sp[0]:+.1f} % ({100 * sp[1]:+.1f}) | "
+                         f"{100 * tu[0]:+.1f} % ({100 * tu[1]:+.1f}) | {100 * cr[0]:+.1f} % | "
+                         f"{100 * res:+.1f} % | {100 * jitter:.2f} % |")
     return lines
 
 
@@ -204,11 +279,19 @@ def main() -> None:
     p.add_argument("--detail", type=Path, default=None,
                    help="write the per-case table (Markdown) to this file")
     p.add_argument("--skip-timing", action="store_true")
+    p.add_argument("--quick", action="store_true",
+                   help="a subset while iterating: s = 0.55, 1.0, 1.45 on flat ground")
+    p.add_argument("--plants", default=",".join(PLANTS), help="comma-separated subset")
     args = p.parse_args()
     cfg = ControllerConfig.from_files(args.gains)
-    runs = validation_runs(cfg)
+    plants = [x for x in args.plants.split(",") if x]
+    unknown = [x for x in plants if x not in PLANTS]
+    if unknown:
+        p.error(f"--plants: unknown plant {unknown[0]!r} (known: {', '.join(PLANTS)})")
+    frictions, slopes = ((0.55, 1.0, 1.45), (0.0,)) if args.quick else (FRICTIONS, SLOPES_DEG)
+    runs = validation_runs(cfg, plants, frictions, slopes)
     print("\n".join(summary_tables(runs)))
-    print("\nFriction estimate over the last 4 s of every run (bias of the mean, spread):\n")
+    print("\nFriction estimate over the last 4 s of every run:\n")
     print("\n".join(estimator_table(runs)))
     if args.detail is not None:
         args.detail.write_text("# Controller validation, every case\n\nWritten by "

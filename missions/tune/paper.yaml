@@ -4,6 +4,24 @@
 # (benchmarks/bench_controller.py) uses other steps, speeds, ramps, frictions and plants that
 # are NOT in this file.  Headings in degrees, speeds in ft/s, times in s.
 format: uucv-tune-spec/1
+# The fixed PID: goal attainment at s = 1 over the family with every step's overshoot held to
+# overshoot_limit (a fraction of the step); no compass refinement on the real dynamics
+# (refine_rounds: 0; it raised the speed gain to 220 lb s/ft, which amplifies sensor noise).
+overshoot_limit: 0.01
+refine_rounds: 0
+# The delta-gains: the compensation schedule (agents/schedule.py), its dead-zone widths
+# chosen on the real dynamics among these candidates ("off" is always one).
+deltas: compensation
+deadzone_heading: [0.1, 0.2, 0.3]
+deadzone_speed: [0.0, 0.05, 0.1, 0.15, 0.2]
+annfl_terms: 41
+# ... no worse than fixed also on these plants (the vehicle's weight, hull drag and track gauge
+# scaled; the controller keeps its nominal model), with white noise on the measured u and r.
+# Not the validation's plants (benchmarks/bench_controller.py: +-10 %, +-30 %, +-5 %).
+robust_plants:
+  - {weight: 1.07, drag: 1.2, gauge: 1.03}
+  - {weight: 0.93, drag: 0.8, gauge: 0.97}
+robust_noise: [0.02, 0.01, 77]
 grid: [0.5, 0.625, 0.75, 0.875, 1.0, 1.125, 1.25, 1.375, 1.5]
 verify_slopes_deg: [0.0, 18.0, 36.0]
 scenarios:

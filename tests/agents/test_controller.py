@@ -148,6 +148,34 @@ def test_missing_gains_file(tmp_path):
         ControllerConfig.from_files(tmp_path / "missing.yaml")
 
 
+def test_friction_change_is_compensated_along_the_rotation_while_turning():
+    from agents.controller import friction_direction
+
+    cfg = ControllerConfig(fixed_gains=np.ones(8))
+    r = np.array([0.0, 0.0, 0.5, 0.5, -0.5])
+    pid = np.array([20.0, -20.0, -20.0, 20.0, 20.0])
+    d = friction_direction(r, pid, cfg)
+    # stuck: the PID's direction; turning: the rotation's, whatever the PID does (braking)
+    np.testing.assert_allclose(d, [1.0, -1.0, 1.0, 1.0, -1.0], atol=1e-3)
+    assert np.all(np.abs(friction_direction(np.linspace(-1, 1, 101), np.full(101, 3.0),
+                                            cfg)) <= 1.0)
+
+
+def test_fixed_mode_has_no_adaptive_compensation(adaptive):
+    from agents.controller import feedforward
+
+    mu = np.array([0.6, 1.0, 1.4])
+    n_f = np.full(3, 100.0)
+    gains = np.tile(adaptive.fixed_gains, (3, 1))
+    fixed = feedforward(mu, n_f, np.zeros(3), np.ones(3), gains, adaptive.with_mode(False))
+    assert fixed.extra_moment is None
+    ad = feedforward(mu, n_f, np.zeros(3), np.ones(3), gains, adaptive)
+    np.testing.assert_allclose(ad.friction_moment, fixed.friction_moment)
+    p = adaptive.plant
+    np.testing.assert_allclose(ad.extra_moment,
+                               (mu - 1.0) * gains[:, 6] * p.mu_phi0 * p.turn_arm * n_f)
+
+
 # --- behaviour on the real dynamics ----------------------------------------------------------
 
 STEP_SCENARIOS = (

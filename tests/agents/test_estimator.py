@@ -13,6 +13,8 @@ from agents.estimator import (
     EstimatorConfig,
     axis_values,
     filter_axis,
+    friction_variance,
+    gated_estimate,
     prior_information,
     rls3_update,
     sliding,
@@ -63,7 +65,7 @@ def test_directional_forgetting_keeps_what_the_data_does_not_excite():
     the others, however long it lasts (exponential forgetting would let it)."""
     theta, info = _prior()
     rng = np.random.default_rng(1)
-    for _ in range(50):  # rich data first: s = 0.6, k = 1.2, q = 1.0
+    for _ in range(300):  # rich data first: s = 0.6, k = 1.2, q = 1.0
         phi = rng.uniform(-3, 3, (1, 3))
         theta, info = rls3_update(theta, info, phi @ np.array([0.6, 1.2, 1.0]), phi,
                                   np.array([True]), forgetting=0.99)
@@ -207,3 +209,28 @@ def test_estimate_bias_under_a_mismatched_plant_is_within_5_percent(name, fricti
     mu = _estimates(MISMATCHED[name], friction, slope, noise=(0.02, 0.01, 3))
     assert abs(mu.mean() / friction - 1.0) <= 0.05
     assert mu.std() / friction <= 0.03
+
+
+def test_gated_estimate_keeps_the_fixed_design_until_the_data_identifies_s():
+    cfg = EstimatorConfig()
+    prior = prior_information(cfg, 2)
+    np.testing.assert_allclose(friction_variance(prior), cfg.p0)
+    mu = np.array([1.3, 0.7])
+    # at the prior (sd 0.29) a 0.3 departure is inside the 3-sd dead zone: almost nothing
+    assert np.all(np.abs(gated_estimate(mu, prior, cfg) - 1.0) < 0.03)
+    # a cruise at 2 ft/s excites friction and drag together: s stays uncertain
+    theta = np.tile([1.0, 1.0, 1.0], (2, 1))
+    cruise = np.array([[10.0, 8.0, 0.0]] * 2)
+    info = prior
+    for _ in range(200):
+        _, info = rls3_update(theta, info, np.zeros(2), cruise, np.ones(2, bool),
+                              forgetting=1.0)
+    assert friction_variance(info)[0] > 0.1 * cfg.p0
+    # speed changes separate them: then the estimate is used (less a small width)
+    for u in np.tile(np.linspace(0.2, 2.0, 100), 20):
+        phi = np.array([[10.0, 2.0 * u * u, 0.0]] * 2)
+        _, info = rls3_update(theta, info, np.zeros(2), phi, np.ones(2, bool), forgetting=1.0)
+    assert friction_variance(info)[0] < 1e-3 * cfg.p0
+    np.testing.assert_allclose(gated_estimate(mu, info, cfg), mu, atol=0.02)
+    off = dataclasses.replace(cfg, confidence=0.0)
+    np.testing.assert_array_equal(gated_estimate(mu, prior, off), mu)

@@ -122,8 +122,9 @@ def test_uucv_tune_quick_writes_loadable_files(tmp_path, capsys):
     implied by the absence of dates: the text depends only on the computation)."""
     assert main(["tune", "--quick", "--out-dir", str(tmp_path), "--accept-unconverged"]) == 0
     out, err = capsys.readouterr()
-    assert "[delta 3/3]" in err and "[verify 3/3]" in err  # progress on stderr
-    assert "grid points failed to converge" in out  # per-point report on stdout
+    assert "[fixed 2/2]" in err and "[schedule 3/3]" in err  # progress on stderr
+    assert "fixed PID at friction 1.0: status" in out  # the optimizer's report on stdout
+    assert "compensation schedule" in out and "chosen: heading" in out
     gains = tmp_path / "gains/paper.yaml"
     text = gains.read_text()
     assert "command: uucv tune --quick --seed 0" in text
@@ -134,8 +135,9 @@ def test_uucv_tune_quick_writes_loadable_files(tmp_path, capsys):
     assert deltas.shape == (3, N_GAINS) and np.all(np.isfinite(deltas))
     assert np.all(deltas[1] == 0.0)  # at nominal friction the adaptive controller is the fixed
     assert "scenarios:" in text and "follower" in text  # the family is recorded
-    for name in ("status", "message", "used", "real_dynamics_scale"):
-        assert text.count(f"{name}:") >= 3  # one record per grid point
+    for name in ("status", "message", "width_heading", "width_speed", "no_worse"):
+        assert f"{name}:" in text  # the optimizer's and the width selection's records
+    assert text.count("no_worse:") == 4 * 6  # every candidate pair is recorded
 
 
 def test_uucv_tune_rejects_a_negative_seed(capsys):
@@ -193,3 +195,36 @@ def test_scenario_commands():
     leader = Scenario("l", kind="leader", speed_from=1.5, t0=20.0)
     psi, u = commands(leader, t, 3.0)
     assert psi[0] == 0.0 and np.all(u == 1.5) and psi[-1] != 0.0
+
+
+# --- the compensation schedule ---------------------------------------------------------------
+
+def test_schedule_vanishes_at_nominal_and_compensates_the_estimate_less_the_width():
+    from agents.schedule import compensated_multiplier, schedule_deltas
+
+    mu = np.array([0.5, 0.9, 1.0, 1.1, 1.5])
+    g = compensated_multiplier(mu, 0.1)
+    assert g[2] == 1.0
+    # smooth dead zone: flat at nominal (cubic), then the estimate less about the width
+    assert abs(g[1] - 1.0) < abs(mu[1] - 1.0) and abs(g[3] - 1.0) < abs(mu[3] - 1.0)
+    np.testing.assert_allclose(g[[0, 4]], [0.6, 1.4], atol=1e-4)  # 0.1 (1 - tanh 5)
+    np.testing.assert_array_equal(compensated_multiplier(mu, 0.0), mu)
+    np.testing.assert_array_equal(compensated_multiplier(mu, np.inf), np.ones(5))
+    one = compensated_multiplier(mu, 0.1, one_sided=True)
+    assert np.all(one[:3] == 1.0) and np.array_equal(one[3:], g[3:])
+    fixed = np.array([100.0, 10.0, 5.0, 30.0, 3.0, 0.1, 1.0, 1.0])
+    d = schedule_deltas(mu, fixed, 0.1, 0.1)
+    assert np.all(d[:, :6] == 0.0) and np.all(d[2] == 0.0)  # no PID deltas; zero at nominal
+    # the compensated multiplier (ff + d_ff) * mu is the schedule's g
+    np.testing.assert_allclose((fixed[7] + d[:, 7]) * mu, g, rtol=1e-12)
+    np.testing.assert_allclose((fixed[6] + d[:, 6]) * mu, one, rtol=1e-12)
+
+
+def test_spec_rejects_an_unknown_delta_design_and_negative_widths(tmp_path):
+    for edit, field in (("deltas: compensation", "deltas: magic"),
+                        ("deadzone_speed: [0.0,", "deadzone_speed: [-0.1,")):
+        bad = tmp_path / "spec.yaml"
+        bad.write_text(DEFAULT_SPEC.read_text().replace(edit, field, 1))
+        with pytest.raises(UucvError) as err:
+            T.TuneSpec.from_file(bad)
+        assert "spec.yaml" in str(err.value) and field.split(":")[0] in str(err.value)

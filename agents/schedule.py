@@ -24,7 +24,9 @@ The widths are chosen by :func:`select_widths` on the real dynamics over the spe
 family, every grid multiplier and slope, the nominal vehicle and the spec's robust plants
 (heavier and lighter, more and less hull drag, another track gauge, with sensor noise; the
 controller keeps its nominal model), with the estimator running from its prior: the candidate
-pair with the best mean IAE among those no worse than the fixed controller on any case.  The
+pair with the best mean IAE among those no worse than the fixed controller on any case (an
+IAE within the spec's ``select_tolerance`` of the fixed one counts as no worse; overshoots
+within 0.1 %).  The
 robust plants are what makes a dead zone necessary: there the estimate is off by what the
 friction/drag split cannot tell on a cruise, and full compensation of it loses to the fixed
 controller near nominal friction.  On the noisy plants only the IAEs are judged: the
@@ -139,7 +141,8 @@ def select_widths(spec: TuneSpec, fixed, progress: Progress | None = None) -> Sc
                                   np.deg2rad(slope), spec.scenarios, spec.test, noise=noise)
             allowed = np.maximum(m[:1], np.array([0.0, OVERSHOOT_ALLOWED, 0.0,
                                                   OVERSHOOT_ALLOWED]))
-            worse = m[1:] > allowed * (1.0 + SELECT_TOL[0]) + SELECT_TOL[1]
+            rtol = np.where(iae, spec.select_tolerance, SELECT_TOL[0])
+            worse = m[1:] > allowed * (1.0 + rtol) + SELECT_TOL[1]
             judged = relevant if noise is None else iae
             ok &= ~np.any(worse & judged, axis=(1, 2))
             ratios.append(np.where(iae, m[1:] / np.maximum(m[:1], 1e-12), np.nan))

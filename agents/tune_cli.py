@@ -112,8 +112,9 @@ def _width(w: float):
 
 
 def _schedule_lines(sched) -> list[str]:
-    lines = ["compensation schedule: dead-zone widths (heading, speed), no worse than fixed on "
-             "every case of the family, mean / worst IAE ratio:"]
+    lines = ["compensation schedule: dead-zone widths (heading, speed), admissible (no case of "
+             "the family worse than fixed beyond the spec's select_tolerance), mean / worst IAE "
+             "ratio:"]
     for (h, u), ok, sc, wo in zip(sched.candidates, sched.ok, sched.score, sched.worst,
                                   strict=True):
         lines.append(f"  ({_width(h)}, {_width(u)})  {'yes' if ok else 'no '}  {sc:.3f} / "

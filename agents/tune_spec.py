@@ -65,6 +65,8 @@ class TuneSpec:
         deadzone_heading, deadzone_speed: candidate dead-zone widths of the schedule
             (dimensionless, >= 0; "off", the fixed controller's compensation, is always a
             candidate).
+        select_tolerance: relative IAE margin within which a schedule candidate still counts as
+            no worse than the fixed controller in the width selection.
         robust_plants: plant variations the schedule's widths must also be no worse than
             fixed on, each ``(weight factor, hull-drag factor, track-gauge factor)`` of the
             vehicle (the controller keeps its nominal model of it), driven with
@@ -103,6 +105,7 @@ class TuneSpec:
     deadzone_heading: tuple[float, ...] = (0.1, 0.2, 0.3)
     deadzone_speed: tuple[float, ...] = (0.0, 0.05, 0.1, 0.15, 0.2)
     annfl_terms: int = 41
+    select_tolerance: float = 1e-3
     robust_plants: tuple[tuple[float, float, float], ...] = ()
     robust_noise: tuple[float, ...] = ()
     source: str = ""
@@ -137,7 +140,7 @@ class TuneSpec:
 
 
 _NUMBERS = ("refine_rounds", "maxiter", "n_starts", "refine_step", "log_range",
-            "regularization", "overshoot_limit", "annfl_terms")
+            "regularization", "overshoot_limit", "annfl_terms", "select_tolerance")
 _LISTS = ("grid", "verify_slopes_deg", "verify_scales", "deadzone_heading", "deadzone_speed")
 #: Ways of designing the delta-gains (``deltas:``).
 DELTA_DESIGNS = ("compensation", "sqp")

@@ -1,4 +1,4 @@
-# Controller gains written by `uucv tune --seed 0` (agents/tune.py). Do not edit. NOT CONVERGED (written with --accept-unconverged).
+# Controller gains written by `uucv tune --seed 0` (agents/tune.py). Do not edit.
 format: uucv-gains/1
 provenance:
   command: uucv tune --seed 0
@@ -30,10 +30,7 @@ provenance:
   - 0.0
   - 18.0
   - 36.0
-  converged: false
-  failed_points:
-  - 1.125
-  - 1.5
+  converged: true
 adaptive: true
 annfl: ../rules/annfl_paper.fz
 plant:
@@ -48,26 +45,27 @@ plant:
   surge_drag: 1.99
   yaw_drag: 2.73526
 fixed_gains:
-  kp_heading: 219.332
-  ki_heading: 120.808
-  kd_heading: 22.8695
-  kp_speed: 37.545
-  ki_speed: 21.9014
-  kd_speed: 0.15427
+  kp_heading: 853.414
+  ki_heading: 20.8411
+  kd_heading: 38.7551
+  kp_speed: 122.636
+  ki_speed: 4.59391
+  kd_speed: 0.14575
   ff_heading: 1.0
   ff_speed: 1.0
 estimator:
   initial: 1.0
   forgetting: 0.995
-  p0: 1.0
-  min_speed: 0.05
-  min_yaw_rate: 0.02
+  p0: 0.08333333333333333
+  min_speed: 0.1
+  min_yaw_rate: 0.05
   surge_noise: 1.0
   yaw_noise: 1.0
   gauge_uncertainty: 0.05
   mass_p0: 0.01
   filter_tau: 0.2
   drag_p0: 0.1
+  confidence: 3.0
 limits:
   integral_limit_heading: 60.0
   integral_limit_speed: 100.0
@@ -82,27 +80,27 @@ design:
     gamma: 0.0
     used: optimum
     design_objectives:
-      heading+30@1.0:iae_heading: 0.20464
-      heading+30@1.0:overshoot_heading: 0.0715577
-      heading-30@1.0:iae_heading: 0.20464
-      heading-30@1.0:overshoot_heading: 0.0715577
-      heading+10@0.5:iae_heading: 0.0843477
-      heading+10@0.5:overshoot_heading: 0.0873623
-      heading-60@1.5:iae_heading: 0.396981
-      heading-60@1.5:overshoot_heading: 0.0618509
-      speed0-1.5:iae_speed: 0.271101
-      speed0-1.5:overshoot_speed: 0.0556792
-      speed0-0.5:iae_speed: 0.0972059
-      speed0-0.5:overshoot_speed: 0.0662486
-      speed1.0-2.0:iae_speed: 0.160941
-      speed1.0-2.0:overshoot_speed: 0.0476972
-      speed1.5-0.5:iae_speed: 0.178184
-      speed1.5-0.5:overshoot_speed: 0.0612914
-      leader:iae_heading: 0.0256155
-      follower:iae_heading: 0.280713
-      follower:iae_speed: 0.173082
-      effort_heading: 1683.82
-      effort_speed: 823.945
+      heading+30@1.0:iae_heading: 0.0656781
+      heading+30@1.0:overshoot_heading: 0.000551289
+      heading-30@1.0:iae_heading: 0.0656781
+      heading-30@1.0:overshoot_heading: 0.000551289
+      heading+10@0.5:iae_heading: 0.0170025
+      heading+10@0.5:overshoot_heading: 0.0014709
+      heading-60@1.5:iae_heading: 0.189093
+      heading-60@1.5:overshoot_heading: 0.0055359
+      speed0-1.5:iae_speed: 0.0401734
+      speed0-1.5:overshoot_speed: 0.000537334
+      speed0-0.5:iae_speed: 0.0137985
+      speed0-0.5:overshoot_speed: 0.00115047
+      speed1.0-2.0:iae_speed: 0.0199868
+      speed1.0-2.0:overshoot_speed: 0.000881958
+      speed1.5-0.5:iae_speed: 0.0209375
+      speed1.5-0.5:overshoot_speed: 0.000946831
+      leader:iae_heading: 0.0118001
+      follower:iae_heading: 0.090223
+      follower:iae_speed: 0.0949649
+      effort_heading: 3703.81
+      effort_speed: 1810.18
     design_objectives_fixed:
       heading+30@1.0:iae_heading: 0.319712
       heading+30@1.0:overshoot_heading: 0.175917
@@ -125,610 +123,334 @@ design:
       follower:iae_speed: 0.241773
       effort_heading: 1475.86
       effort_speed: 723.333
-  points:
-  - friction: 0.5
-    success: true
-    status: 0
-    message: Optimization terminated successfully
-    iterations: 11
-    gamma: 0.112751
-    used: optimum
-    design_objectives:
-      heading+30@1.0:iae_heading: 0.132349
-      heading+30@1.0:overshoot_heading: 0.0462422
-      heading-30@1.0:iae_heading: 0.132349
-      heading-30@1.0:overshoot_heading: 0.0462422
-      heading+10@0.5:iae_heading: 0.0470685
-      heading+10@0.5:overshoot_heading: 0.055088
-      heading-60@1.5:iae_heading: 0.270145
-      heading-60@1.5:overshoot_heading: 0.0318741
-      speed0-1.5:iae_speed: 0.203751
-      speed0-1.5:overshoot_speed: 0.0335711
-      speed0-0.5:iae_speed: 0.0718227
-      speed0-0.5:overshoot_speed: 0.0382537
-      speed1.0-2.0:iae_speed: 0.122327
-      speed1.0-2.0:overshoot_speed: 0.0294094
-      speed1.5-0.5:iae_speed: 0.133732
-      speed1.5-0.5:overshoot_speed: 0.0358656
-      leader:iae_heading: 0.0146798
-      follower:iae_heading: 0.167926
-      follower:iae_speed: 0.122997
-      effort_heading: 2145.3
-      effort_speed: 896.715
-    design_objectives_fixed:
-      heading+30@1.0:iae_heading: 0.138129
-      heading+30@1.0:overshoot_heading: 0.0510214
-      heading-30@1.0:iae_heading: 0.138129
-      heading-30@1.0:overshoot_heading: 0.0510214
-      heading+10@0.5:iae_heading: 0.0470685
-      heading+10@0.5:overshoot_heading: 0.0550748
-      heading-60@1.5:iae_heading: 0.277511
-      heading-60@1.5:overshoot_heading: 0.0353121
-      speed0-1.5:iae_speed: 0.389992
-      speed0-1.5:overshoot_speed: 0.0982091
-      speed0-0.5:iae_speed: 0.267721
-      speed0-0.5:overshoot_speed: 0.251927
-      speed1.0-2.0:iae_speed: 0.122422
-      speed1.0-2.0:overshoot_speed: 0.0298597
-      speed1.5-0.5:iae_speed: 0.133732
-      speed1.5-0.5:overshoot_speed: 0.0363888
-      leader:iae_heading: 0.0146798
-      follower:iae_heading: 0.169504
-      follower:iae_speed: 0.123494
-      effort_heading: 2115.62
-      effort_speed: 898.764
-    real_dynamics_scale:
-      heading: 0.0
+  deltas: compensation
+  schedule:
+    width_heading: 0.3
+    width_speed: 0.2
+    candidates:
+    - heading: 'off'
+      speed: 'off'
+      no_worse: true
+      mean_iae_ratio: 1.0
+      worst_iae_ratio: 1.0
+    - heading: 'off'
       speed: 0.0
-    real_dynamics_iae_ratio: 0.834601
-  - friction: 0.625
-    success: true
-    status: 0
-    message: Optimization terminated successfully
-    iterations: 13
-    gamma: 0.0796763
-    used: optimum
-    design_objectives:
-      heading+30@1.0:iae_heading: 0.137453
-      heading+30@1.0:overshoot_heading: 0.0461044
-      heading-30@1.0:iae_heading: 0.137453
-      heading-30@1.0:overshoot_heading: 0.0461044
-      heading+10@0.5:iae_heading: 0.0499698
-      heading+10@0.5:overshoot_heading: 0.0557212
-      heading-60@1.5:iae_heading: 0.284651
-      heading-60@1.5:overshoot_heading: 0.0352098
-      speed0-1.5:iae_speed: 0.204399
-      speed0-1.5:overshoot_speed: 0.0342835
-      speed0-0.5:iae_speed: 0.0719821
-      speed0-0.5:overshoot_speed: 0.0390164
-      speed1.0-2.0:iae_speed: 0.121965
-      speed1.0-2.0:overshoot_speed: 0.0298687
-      speed1.5-0.5:iae_speed: 0.133181
-      speed1.5-0.5:overshoot_speed: 0.0363765
-      leader:iae_heading: 0.0166137
-      follower:iae_heading: 0.178548
-      follower:iae_speed: 0.123115
-      effort_heading: 2081.53
-      effort_speed: 902.113
-    design_objectives_fixed:
-      heading+30@1.0:iae_heading: 0.142139
-      heading+30@1.0:overshoot_heading: 0.0502188
-      heading-30@1.0:iae_heading: 0.142139
-      heading-30@1.0:overshoot_heading: 0.0502188
-      heading+10@0.5:iae_heading: 0.0499698
-      heading+10@0.5:overshoot_heading: 0.055718
-      heading-60@1.5:iae_heading: 0.285207
-      heading-60@1.5:overshoot_heading: 0.0353569
-      speed0-1.5:iae_speed: 0.343415
-      speed0-1.5:overshoot_speed: 0.0822167
-      speed0-0.5:iae_speed: 0.217032
-      speed0-0.5:overshoot_speed: 0.197964
-      speed1.0-2.0:iae_speed: 0.122422
-      speed1.0-2.0:overshoot_speed: 0.0298597
-      speed1.5-0.5:iae_speed: 0.133732
-      speed1.5-0.5:overshoot_speed: 0.0363888
-      leader:iae_heading: 0.0166137
-      follower:iae_heading: 0.178926
-      follower:iae_speed: 0.123494
-      effort_heading: 2078.95
-      effort_speed: 908.246
-    real_dynamics_scale:
-      heading: 0.25
+      no_worse: false
+      mean_iae_ratio: 0.858699
+      worst_iae_ratio: 1.43158
+    - heading: 'off'
+      speed: 0.05
+      no_worse: false
+      mean_iae_ratio: 0.881698
+      worst_iae_ratio: 1.23665
+    - heading: 'off'
+      speed: 0.1
+      no_worse: false
+      mean_iae_ratio: 0.902096
+      worst_iae_ratio: 1.1108
+    - heading: 'off'
+      speed: 0.15
+      no_worse: false
+      mean_iae_ratio: 0.919616
+      worst_iae_ratio: 1.05132
+    - heading: 'off'
+      speed: 0.2
+      no_worse: true
+      mean_iae_ratio: 0.93446
+      worst_iae_ratio: 1.02625
+    - heading: 0.1
+      speed: 'off'
+      no_worse: false
+      mean_iae_ratio: 0.97833
+      worst_iae_ratio: 1.11003
+    - heading: 0.1
       speed: 0.0
-    real_dynamics_iae_ratio: 0.81955
-  - friction: 0.75
-    success: true
-    status: 0
-    message: Optimization terminated successfully
-    iterations: 14
-    gamma: 0.0567553
-    used: optimum
-    design_objectives:
-      heading+30@1.0:iae_heading: 0.14226
-      heading+30@1.0:overshoot_heading: 0.0450593
-      heading-30@1.0:iae_heading: 0.14226
-      heading-30@1.0:overshoot_heading: 0.0450593
-      heading+10@0.5:iae_heading: 0.0536361
-      heading+10@0.5:overshoot_heading: 0.0565475
-      heading-60@1.5:iae_heading: 0.293289
-      heading-60@1.5:overshoot_heading: 0.0348207
-      speed0-1.5:iae_speed: 0.206249
-      speed0-1.5:overshoot_speed: 0.0344393
-      speed0-0.5:iae_speed: 0.072727
-      speed0-0.5:overshoot_speed: 0.0392574
-      speed1.0-2.0:iae_speed: 0.12242
-      speed1.0-2.0:overshoot_speed: 0.029852
-      speed1.5-0.5:iae_speed: 0.133732
-      speed1.5-0.5:overshoot_speed: 0.0363795
-      leader:iae_heading: 0.0186352
-      follower:iae_heading: 0.189111
-      follower:iae_speed: 0.123486
-      effort_heading: 2037.34
-      effort_speed: 910.726
-    design_objectives_fixed:
-      heading+30@1.0:iae_heading: 0.146474
-      heading+30@1.0:overshoot_heading: 0.049394
-      heading-30@1.0:iae_heading: 0.146474
-      heading-30@1.0:overshoot_heading: 0.049394
-      heading+10@0.5:iae_heading: 0.0536361
-      heading+10@0.5:overshoot_heading: 0.0571764
-      heading-60@1.5:iae_heading: 0.293289
-      heading-60@1.5:overshoot_heading: 0.0353301
-      speed0-1.5:iae_speed: 0.2974
-      speed0-1.5:overshoot_speed: 0.0662737
-      speed0-0.5:iae_speed: 0.167327
-      speed0-0.5:overshoot_speed: 0.144361
-      speed1.0-2.0:iae_speed: 0.122422
-      speed1.0-2.0:overshoot_speed: 0.0298597
-      speed1.5-0.5:iae_speed: 0.133732
-      speed1.5-0.5:overshoot_speed: 0.0363888
-      leader:iae_heading: 0.0186352
-      follower:iae_heading: 0.189931
-      follower:iae_speed: 0.123494
-      effort_heading: 2035.38
-      effort_speed: 914.702
-    real_dynamics_scale:
-      heading: 0.0
+      no_worse: false
+      mean_iae_ratio: 0.837164
+      worst_iae_ratio: 1.43158
+    - heading: 0.1
+      speed: 0.05
+      no_worse: false
+      mean_iae_ratio: 0.860119
+      worst_iae_ratio: 1.23665
+    - heading: 0.1
+      speed: 0.1
+      no_worse: false
+      mean_iae_ratio: 0.880506
+      worst_iae_ratio: 1.1108
+    - heading: 0.1
+      speed: 0.15
+      no_worse: false
+      mean_iae_ratio: 0.898006
+      worst_iae_ratio: 1.11017
+    - heading: 0.1
+      speed: 0.2
+      no_worse: false
+      mean_iae_ratio: 0.912836
+      worst_iae_ratio: 1.11012
+    - heading: 0.2
+      speed: 'off'
+      no_worse: false
+      mean_iae_ratio: 0.987001
+      worst_iae_ratio: 1.05249
+    - heading: 0.2
       speed: 0.0
-    real_dynamics_iae_ratio: 0.783339
-  - friction: 0.875
-    success: true
-    status: 0
-    message: Optimization terminated successfully
-    iterations: 12
-    gamma: 0.0282354
-    used: optimum
-    design_objectives:
-      heading+30@1.0:iae_heading: 0.146982
-      heading+30@1.0:overshoot_heading: 0.0450591
-      heading-30@1.0:iae_heading: 0.146982
-      heading-30@1.0:overshoot_heading: 0.0450591
-      heading+10@0.5:iae_heading: 0.0583398
-      heading+10@0.5:overshoot_heading: 0.0596512
-      heading-60@1.5:iae_heading: 0.295189
-      heading-60@1.5:overshoot_heading: 0.0322058
-      speed0-1.5:iae_speed: 0.207156
-      speed0-1.5:overshoot_speed: 0.0345706
-      speed0-0.5:iae_speed: 0.0731375
-      speed0-0.5:overshoot_speed: 0.0394518
-      speed1.0-2.0:iae_speed: 0.122422
-      speed1.0-2.0:overshoot_speed: 0.029844
-      speed1.5-0.5:iae_speed: 0.133732
-      speed1.5-0.5:overshoot_speed: 0.0363675
-      leader:iae_heading: 0.0208419
-      follower:iae_heading: 0.20284
-      follower:iae_speed: 0.12348
-      effort_heading: 1982.36
-      effort_speed: 919.199
-    design_objectives_fixed:
-      heading+30@1.0:iae_heading: 0.146982
-      heading+30@1.0:overshoot_heading: 0.0450591
-      heading-30@1.0:iae_heading: 0.146982
-      heading-30@1.0:overshoot_heading: 0.0450591
-      heading+10@0.5:iae_heading: 0.0583398
-      heading+10@0.5:overshoot_heading: 0.0596512
-      heading-60@1.5:iae_heading: 0.295189
-      heading-60@1.5:overshoot_heading: 0.0322058
-      speed0-1.5:iae_speed: 0.252096
-      speed0-1.5:overshoot_speed: 0.0504168
-      speed0-0.5:iae_speed: 0.119093
-      speed0-0.5:overshoot_speed: 0.0913964
-      speed1.0-2.0:iae_speed: 0.122422
-      speed1.0-2.0:overshoot_speed: 0.0298597
-      speed1.5-0.5:iae_speed: 0.133732
-      speed1.5-0.5:overshoot_speed: 0.0363888
-      leader:iae_heading: 0.0208419
-      follower:iae_heading: 0.20284
-      follower:iae_speed: 0.123494
-      effort_heading: 1982.36
-      effort_speed: 921.41
-    real_dynamics_scale:
-      heading: 0.0
+      no_worse: false
+      mean_iae_ratio: 0.845816
+      worst_iae_ratio: 1.43158
+    - heading: 0.2
+      speed: 0.05
+      no_worse: false
+      mean_iae_ratio: 0.86879
+      worst_iae_ratio: 1.23665
+    - heading: 0.2
+      speed: 0.1
+      no_worse: false
+      mean_iae_ratio: 0.889171
+      worst_iae_ratio: 1.1108
+    - heading: 0.2
+      speed: 0.15
+      no_worse: false
+      mean_iae_ratio: 0.906672
+      worst_iae_ratio: 1.05261
+    - heading: 0.2
+      speed: 0.2
+      no_worse: false
+      mean_iae_ratio: 0.921503
+      worst_iae_ratio: 1.05256
+    - heading: 0.3
+      speed: 'off'
+      no_worse: true
+      mean_iae_ratio: 0.991827
+      worst_iae_ratio: 1.02103
+    - heading: 0.3
       speed: 0.0
-    real_dynamics_iae_ratio: 0.736613
-  - friction: 1.0
-    success: true
-    status: 0
-    message: 'nominal point: zero deltas by construction'
-    iterations: 0
-    gamma: 0.0
-    used: nominal
-    design_objectives:
-      heading+30@1.0:iae_heading: 0.151923
-      heading+30@1.0:overshoot_heading: 0.0445175
-      heading-30@1.0:iae_heading: 0.151923
-      heading-30@1.0:overshoot_heading: 0.0445175
-      heading+10@0.5:iae_heading: 0.064432
-      heading+10@0.5:overshoot_heading: 0.0634474
-      heading-60@1.5:iae_heading: 0.304276
-      heading-60@1.5:overshoot_heading: 0.0321424
-      speed0-1.5:iae_speed: 0.207935
-      speed0-1.5:overshoot_speed: 0.0347101
-      speed0-0.5:iae_speed: 0.073529
-      speed0-0.5:overshoot_speed: 0.0396724
-      speed1.0-2.0:iae_speed: 0.122422
-      speed1.0-2.0:overshoot_speed: 0.0298597
-      speed1.5-0.5:iae_speed: 0.133732
-      speed1.5-0.5:overshoot_speed: 0.0363888
-      leader:iae_heading: 0.0231924
-      follower:iae_heading: 0.217708
-      follower:iae_speed: 0.123494
-      effort_heading: 1927.92
-      effort_speed: 930.696
-    design_objectives_fixed:
-      heading+30@1.0:iae_heading: 0.151923
-      heading+30@1.0:overshoot_heading: 0.0445175
-      heading-30@1.0:iae_heading: 0.151923
-      heading-30@1.0:overshoot_heading: 0.0445175
-      heading+10@0.5:iae_heading: 0.064432
-      heading+10@0.5:overshoot_heading: 0.0634474
-      heading-60@1.5:iae_heading: 0.304276
-      heading-60@1.5:overshoot_heading: 0.0321424
-      speed0-1.5:iae_speed: 0.207935
-      speed0-1.5:overshoot_speed: 0.0347101
-      speed0-0.5:iae_speed: 0.073529
-      speed0-0.5:overshoot_speed: 0.0396724
-      speed1.0-2.0:iae_speed: 0.122422
-      speed1.0-2.0:overshoot_speed: 0.0298597
-      speed1.5-0.5:iae_speed: 0.133732
-      speed1.5-0.5:overshoot_speed: 0.0363888
-      leader:iae_heading: 0.0231924
-      follower:iae_heading: 0.217708
-      follower:iae_speed: 0.123494
-      effort_heading: 1927.92
-      effort_speed: 930.696
-    real_dynamics_scale:
-      heading: 0.0
-      speed: 0.0
-    real_dynamics_iae_ratio: 0.999782
-  - friction: 1.125
-    success: false
-    status: 9
-    message: Iteration limit reached
-    iterations: 60
-    gamma: 0.0195604
-    used: fallback_zero
-    design_objectives:
-      heading+30@1.0:iae_heading: 0.153993
-      heading+30@1.0:overshoot_heading: 0.0448697
-      heading-30@1.0:iae_heading: 0.153993
-      heading-30@1.0:overshoot_heading: 0.0448697
-      heading+10@0.5:iae_heading: 0.0659443
-      heading+10@0.5:overshoot_heading: 0.0646223
-      heading-60@1.5:iae_heading: 0.304035
-      heading-60@1.5:overshoot_heading: 0.0301725
-      speed0-1.5:iae_speed: 0.20861
-      speed0-1.5:overshoot_speed: 0.034815
-      speed0-0.5:iae_speed: 0.0738992
-      speed0-0.5:overshoot_speed: 0.0398593
-      speed1.0-2.0:iae_speed: 0.122422
-      speed1.0-2.0:overshoot_speed: 0.0298597
-      speed1.5-0.5:iae_speed: 0.133732
-      speed1.5-0.5:overshoot_speed: 0.0363888
-      leader:iae_heading: 0.0235474
-      follower:iae_heading: 0.220669
-      follower:iae_speed: 0.123494
-      effort_heading: 1963.5
-      effort_speed: 942.584
-    design_objectives_fixed:
-      heading+30@1.0:iae_heading: 0.157296
-      heading+30@1.0:overshoot_heading: 0.0441577
-      heading-30@1.0:iae_heading: 0.157296
-      heading-30@1.0:overshoot_heading: 0.0441577
-      heading+10@0.5:iae_heading: 0.0724877
-      heading+10@0.5:overshoot_heading: 0.0691099
-      heading-60@1.5:iae_heading: 0.31383
-      heading-60@1.5:overshoot_heading: 0.0320191
-      speed0-1.5:iae_speed: 0.165582
-      speed0-1.5:overshoot_speed: 0.0192558
-      speed0-0.5:iae_speed: 0.0517566
-      speed0-0.5:overshoot_speed: 0.0
-      speed1.0-2.0:iae_speed: 0.122422
-      speed1.0-2.0:overshoot_speed: 0.0298597
-      speed1.5-0.5:iae_speed: 0.133732
-      speed1.5-0.5:overshoot_speed: 0.0363888
-      leader:iae_heading: 0.0257442
-      follower:iae_heading: 0.235471
-      follower:iae_speed: 0.123494
-      effort_heading: 1872.98
-      effort_speed: 938.573
-    real_dynamics_scale:
-      heading: 0.0
-      speed: 0.0
-    real_dynamics_iae_ratio: 0.815088
-  - friction: 1.25
-    success: true
-    status: 0
-    message: Optimization terminated successfully
-    iterations: 28
-    gamma: 0.0405766
-    used: optimum
-    design_objectives:
-      heading+30@1.0:iae_heading: 0.154138
-      heading+30@1.0:overshoot_heading: 0.0401221
-      heading-30@1.0:iae_heading: 0.154138
-      heading-30@1.0:overshoot_heading: 0.0401221
-      heading+10@0.5:iae_heading: 0.0670465
-      heading+10@0.5:overshoot_heading: 0.0617436
-      heading-60@1.5:iae_heading: 0.314255
-      heading-60@1.5:overshoot_heading: 0.0294243
-      speed0-1.5:iae_speed: 0.123453
-      speed0-1.5:overshoot_speed: 0.00298054
-      speed0-0.5:iae_speed: 0.0765125
-      speed0-0.5:overshoot_speed: 0.0
-      speed1.0-2.0:iae_speed: 0.103149
-      speed1.0-2.0:overshoot_speed: 0.0117508
-      speed1.5-0.5:iae_speed: 0.115738
-      speed1.5-0.5:overshoot_speed: 0.0144203
-      leader:iae_heading: 0.0241334
-      follower:iae_heading: 0.220437
-      follower:iae_speed: 0.102236
-      effort_heading: 2006.15
-      effort_speed: 968.46
-    design_objectives_fixed:
-      heading+30@1.0:iae_heading: 0.16311
-      heading+30@1.0:overshoot_heading: 0.0441611
-      heading-30@1.0:iae_heading: 0.16311
-      heading-30@1.0:overshoot_heading: 0.0441611
-      heading+10@0.5:iae_heading: 0.0834531
-      heading+10@0.5:overshoot_heading: 0.0775697
-      heading-60@1.5:iae_heading: 0.317073
-      heading-60@1.5:overshoot_heading: 0.0293187
-      speed0-1.5:iae_speed: 0.126889
-      speed0-1.5:overshoot_speed: 0.00433489
-      speed0-0.5:iae_speed: 0.107037
-      speed0-0.5:overshoot_speed: 0.0
-      speed1.0-2.0:iae_speed: 0.122422
-      speed1.0-2.0:overshoot_speed: 0.0298597
-      speed1.5-0.5:iae_speed: 0.133732
-      speed1.5-0.5:overshoot_speed: 0.0363888
-      leader:iae_heading: 0.0285756
-      follower:iae_heading: 0.259545
-      follower:iae_speed: 0.123494
-      effort_heading: 1817.19
-      effort_speed: 942.99
-    real_dynamics_scale:
-      heading: 0.0
-      speed: 0.0
-    real_dynamics_iae_ratio: 0.840587
-  - friction: 1.375
-    success: true
-    status: 0
-    message: Optimization terminated successfully
-    iterations: 58
-    gamma: 0.0793428
-    used: optimum
-    design_objectives:
-      heading+30@1.0:iae_heading: 0.161805
-      heading+30@1.0:overshoot_heading: 0.0422034
-      heading-30@1.0:iae_heading: 0.161805
-      heading-30@1.0:overshoot_heading: 0.0422034
-      heading+10@0.5:iae_heading: 0.0663984
-      heading+10@0.5:overshoot_heading: 0.0587053
-      heading-60@1.5:iae_heading: 0.323638
-      heading-60@1.5:overshoot_heading: 0.0295145
-      speed0-1.5:iae_speed: 0.116119
-      speed0-1.5:overshoot_speed: 0.0
-      speed0-0.5:iae_speed: 0.079363
-      speed0-0.5:overshoot_speed: 0.0
-      speed1.0-2.0:iae_speed: 0.0701955
-      speed1.0-2.0:overshoot_speed: 0.00354893
-      speed1.5-0.5:iae_speed: 0.0780417
-      speed1.5-0.5:overshoot_speed: 0.00429656
-      leader:iae_heading: 0.0250325
-      follower:iae_heading: 0.218895
-      follower:iae_speed: 0.0807712
-      effort_heading: 2080.89
-      effort_speed: 1004.54
-    design_objectives_fixed:
-      heading+30@1.0:iae_heading: 0.170054
-      heading+30@1.0:overshoot_heading: 0.0448163
-      heading-30@1.0:iae_heading: 0.170054
-      heading-30@1.0:overshoot_heading: 0.0448163
-      heading+10@0.5:iae_heading: 0.0988513
-      heading+10@0.5:overshoot_heading: 0.0904058
-      heading-60@1.5:iae_heading: 0.327559
-      heading-60@1.5:overshoot_heading: 0.0294053
-      speed0-1.5:iae_speed: 0.154502
-      speed0-1.5:overshoot_speed: 0.0
-      speed0-0.5:iae_speed: 0.162322
-      speed0-0.5:overshoot_speed: 0.0
-      speed1.0-2.0:iae_speed: 0.122422
-      speed1.0-2.0:overshoot_speed: 0.0298597
-      speed1.5-0.5:iae_speed: 0.133732
-      speed1.5-0.5:overshoot_speed: 0.0363888
-      leader:iae_heading: 0.0316493
-      follower:iae_heading: 0.287519
-      follower:iae_speed: 0.123494
-      effort_heading: 1768.83
-      effort_speed: 953.429
-    real_dynamics_scale:
-      heading: 0.0
-      speed: 1.0
-    real_dynamics_iae_ratio: 0.719842
-  - friction: 1.5
-    success: false
-    status: 9
-    message: Iteration limit reached
-    iterations: 60
-    gamma: 0.15294
-    used: last_iterate
-    design_objectives:
-      heading+30@1.0:iae_heading: 0.155115
-      heading+30@1.0:overshoot_heading: 0.0428922
-      heading-30@1.0:iae_heading: 0.155115
-      heading-30@1.0:overshoot_heading: 0.0428922
-      heading+10@0.5:iae_heading: 0.065236
-      heading+10@0.5:overshoot_heading: 0.0609886
-      heading-60@1.5:iae_heading: 0.30978
-      heading-60@1.5:overshoot_heading: 0.0279563
-      speed0-1.5:iae_speed: 0.116238
-      speed0-1.5:overshoot_speed: 0.0
-      speed0-0.5:iae_speed: 0.0847745
-      speed0-0.5:overshoot_speed: 0.0
-      speed1.0-2.0:iae_speed: 0.0548722
-      speed1.0-2.0:overshoot_speed: 0.00248215
-      speed1.5-0.5:iae_speed: 0.0599235
-      speed1.5-0.5:overshoot_speed: 0.00290771
-      leader:iae_heading: 0.0267394
-      follower:iae_heading: 0.216419
-      follower:iae_speed: 0.0680121
-      effort_heading: 2169.16
-      effort_speed: 1073.04
-    design_objectives_fixed:
-      heading+30@1.0:iae_heading: 0.179138
-      heading+30@1.0:overshoot_heading: 0.0464511
-      heading-30@1.0:iae_heading: 0.179138
-      heading-30@1.0:overshoot_heading: 0.0464511
-      heading+10@0.5:iae_heading: 0.121946
-      heading+10@0.5:overshoot_heading: 0.11123
-      heading-60@1.5:iae_heading: 0.331003
-      heading-60@1.5:overshoot_heading: 0.0277469
-      speed0-1.5:iae_speed: 0.209068
-      speed0-1.5:overshoot_speed: 0.0
-      speed0-0.5:iae_speed: 0.217612
-      speed0-0.5:overshoot_speed: 0.0
-      speed1.0-2.0:iae_speed: 0.122422
-      speed1.0-2.0:overshoot_speed: 0.0298597
-      speed1.5-0.5:iae_speed: 0.133732
-      speed1.5-0.5:overshoot_speed: 0.0363888
-      leader:iae_heading: 0.035041
-      follower:iae_heading: 0.314883
-      follower:iae_speed: 0.123494
-      effort_heading: 1706.67
-      effort_speed: 961.771
-    real_dynamics_scale:
-      heading: 0.0
-      speed: 1.0
-    real_dynamics_iae_ratio: 0.687198
-  reset_by_final_check:
+      no_worse: false
+      mean_iae_ratio: 0.850604
+      worst_iae_ratio: 1.43158
+    - heading: 0.3
+      speed: 0.05
+      no_worse: false
+      mean_iae_ratio: 0.873589
+      worst_iae_ratio: 1.23665
+    - heading: 0.3
+      speed: 0.1
+      no_worse: false
+      mean_iae_ratio: 0.893974
+      worst_iae_ratio: 1.1108
+    - heading: 0.3
+      speed: 0.15
+      no_worse: false
+      mean_iae_ratio: 0.911482
+      worst_iae_ratio: 1.05132
+    - heading: 0.3
+      speed: 0.2
+      no_worse: true
+      mean_iae_ratio: 0.926317
+      worst_iae_ratio: 1.02625
+  annfl_grid:
+  - 0.5
+  - 0.525
+  - 0.55
+  - 0.575
+  - 0.6
+  - 0.625
+  - 0.65
+  - 0.675
+  - 0.7
+  - 0.725
+  - 0.75
+  - 0.775
+  - 0.8
+  - 0.825
+  - 0.85
+  - 0.875
+  - 0.9
+  - 0.925
+  - 0.95
+  - 0.975
+  - 1.0
+  - 1.025
+  - 1.05
+  - 1.075
+  - 1.1
+  - 1.125
+  - 1.15
+  - 1.175
+  - 1.2
+  - 1.225
+  - 1.25
+  - 1.275
+  - 1.3
+  - 1.325
+  - 1.35
   - 1.375
-  sqp_delta_table:
-  - - 65.5469
-    - 35.5931
-    - 7.04506
-    - -0.112152
-    - -0.439414
-    - -0.0106735
-    - 0.5
-    - -8.65411e-11
-  - - 13.4213
-    - 7.26545
-    - 1.35831
-    - 0.136472
-    - 0.154034
-    - -0.00284261
-    - 0.5
-    - -8.26337e-05
-  - - 2.27098
-    - -0.874347
-    - 0.27759
-    - -9.00964e-05
-    - -0.00654164
-    - -1.26898e-05
-    - 0.3293
-    - -6.37146e-12
-  - - 6.2338e-12
-    - 4.80163e-12
-    - 6.75382e-13
-    - 0.0139413
-    - -0.00521806
-    - 0.00129114
-    - 0.142857
-    - -5.01821e-14
-  - - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-  - - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-  - - -6.71028
-    - -15.4165
-    - 0.297056
-    - 1.28107
-    - -13.5734
-    - -0.0180288
-    - 0.0736299
-    - -0.0645826
-  - - -49.2661
-    - -40.9912
-    - -3.89676
-    - 6.10074
-    - -18.9374
-    - -0.0924264
-    - 0.330809
-    - -0.0390203
-  - - -86.6526
-    - -47.4747
-    - -11.2289
-    - 16.2229
-    - -18.9374
-    - -0.104848
-    - 0.421365
-    - -0.0482638
+  - 1.4
+  - 1.425
+  - 1.45
+  - 1.475
+  - 1.5
   delta_table:
   - - 0.0
     - 0.0
-    - -4.57391
-    - 7.509
+    - 0.0
+    - 0.0
     - 0.0
     - 0.0
     - 1.0
+    - 0.394646
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.904762
+    - 0.374417
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.818182
+    - 0.355646
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.73913
+    - 0.338043
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.666667
+    - 0.321343
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
     - 0.6
-  - - 3.35532
-    - 1.81636
-    - -4.23433
-    - 15.018
+    - 0.305294
+  - - 0.0
     - 0.0
     - 0.0
-    - 0.575
-    - 0.4
-  - - 43.8664
     - 0.0
     - 0.0
-    - 15.018
+    - 0.0
+    - 0.538462
+    - 0.289654
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.481481
+    - 0.274177
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.428571
+    - 0.258614
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.37931
+    - 0.242711
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
     - 0.0
     - 0.0
     - 0.333333
-    - 0.133333
-  - - 43.8664
+    - 0.226209
+  - - 0.0
     - 0.0
     - 0.0
-    - 15.018
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.290323
+    - 0.208852
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.25
+    - 0.190399
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.212121
+    - 0.170644
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.176471
+    - 0.149447
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
     - 0.0
     - 0.0
     - 0.142857
-    - -0.0571429
+    - 0.126766
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.111111
+    - 0.102693
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0810811
+    - 0.0774827
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0526316
+    - 0.0515618
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.025641
+    - 0.0255083
   - - 0.0
     - 0.0
     - 0.0
@@ -739,33 +461,161 @@ design:
     - 0.0
   - - 0.0
     - 0.0
-    - -4.57391
-    - 22.527
     - 0.0
     - 0.0
-    - -0.111111
-    - -0.111111
-  - - 0.0
-    - 0.0
-    - -4.57391
-    - 22.527
     - 0.0
     - 0.0
-    - -0.2
-    - -0.2
+    - -0.0243339
+    - -0.024264
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.272727
-    - -0.272727
+    - -0.047183
+    - -0.0466512
   - - 0.0
     - 0.0
     - 0.0
-    - 46.2589
-    - -18.9374
-    - -0.104848
-    - -0.333333
-    - -0.0482638
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.0683494
+    - -0.0666711
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.0876853
+    - -0.0840213
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.105098
+    - -0.0985955
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.120552
+    - -0.110461
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.134064
+    - -0.119814
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.145696
+    - -0.126932
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.155547
+    - -0.132131
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.163743
+    - -0.135725
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.170427
+    - -0.138012
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.175752
+    - -0.139254
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.179871
+    - -0.139675
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.182933
+    - -0.139463
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.18508
+    - -0.13877
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.186442
+    - -0.137718
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.187137
+    - -0.136403
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.187272
+    - -0.1349
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.18694
+    - -0.133267
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - -0.186222
+    - -0.131549

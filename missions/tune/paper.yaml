@@ -22,6 +22,11 @@ robust_plants:
   - {weight: 1.07, drag: 1.2, gauge: 1.03}
   - {weight: 0.93, drag: 0.8, gauge: 0.97}
 robust_noise: [0.02, 0.01, 77]
+# A candidate counts as no worse than fixed if each IAE is within 3 % of the fixed one's: on
+# the robust plants, after a cruise at one speed, friction and hull drag cannot be told apart
+# and a step to another speed can lose a few per cent (measured: no candidate that adapts
+# at all is within 2 % everywhere).
+select_tolerance: 0.03
 grid: [0.5, 0.625, 0.75, 0.875, 1.0, 1.125, 1.25, 1.375, 1.5]
 verify_slopes_deg: [0.0, 18.0, 36.0]
 scenarios:

@@ -120,7 +120,7 @@ def case_ratio(m: np.ndarray, relevant: np.ndarray) -> np.ndarray:
 def _axes(runs):
     """(plants, frictions, slopes) present in ``runs``, in order."""
     keys = list(runs)
-    return tuple(dict.fromkeys(k[i] for k in keys) for i in range(3))
+    return tuple(list(dict.fromkeys(k[i] for k in keys)) for i in range(3))
 
 
 def summary_tables(runs) -> list[str]:

@@ -52,7 +52,7 @@ def edited(old: str, new: str) -> str:
 
 @pytest.mark.parametrize("data, expected", [
     (GAINS.read_text().encode("utf-16"), "paper.yaml: not UTF-8 text: byte 0 (0xff)"),
-    (edited("  kp_heading: 219.332", "  kp_heading: caf\xe9").encode("latin-1"),
+    (edited("  kp_heading: 853.414", "  kp_heading: caf\xe9").encode("latin-1"),
      "paper.yaml: not UTF-8 text: byte"),
     (b"format: uucv-gains/1\nfixed_gains: {kp_heading: [1\n", "paper.yaml: invalid YAML: line"),
     (b"- format\n- uucv-gains/1\n", "paper.yaml: format: expected 'uucv-gains/1'"),
@@ -65,16 +65,16 @@ def test_unreadable_or_malformed_files(folder, data, expected):
 
 
 @pytest.mark.parametrize("old, new, expected", [
-    ("  kp_heading: 219.332\n", "  kp_heading: 219.332\n  kp_heading: 1.0\n",
+    ("  kp_heading: 853.414\n", "  kp_heading: 853.414\n  kp_heading: 1.0\n",
      "fixed_gains.kp_heading: duplicate key"),
-    ("  ki_speed: 21.9014\n", "  ki_speed: 21.9014\n  1: 2.0\n", "fixed_gains.1: unknown field"),
+    ("  ki_speed: 4.59391\n", "  ki_speed: 4.59391\n  1: 2.0\n", "fixed_gains.1: unknown field"),
     ("  mass: 3.1081", "  mass: 0", "plant.mass: must be > 0, got 0"),
     ("  surge_drag: 1.99", "  surge_drag: -1.99", "plant.surge_drag: must be >= 0, got -1.99"),
     ("  forgetting: 0.995", "  forgetting: 1.5", "estimator.forgetting: must be <= 1, got 1.5"),
     ("  yaw_noise: 1.0", "  yaw_noise: .nan", "estimator.yaw_noise: expected a finite number"),
     ("  accel_filter_tau: 0.05", "  accel_filter_tau: -1",
      "limits.accel_filter_tau: must be >= 0"),
-    ("  kd_speed: 0.15427", "  kd_speed: true", "fixed_gains.kd_speed: expected a finite number"),
+    ("  kd_speed: 0.14575", "  kd_speed: true", "fixed_gains.kd_speed: expected a finite number"),
     ("plant:\n", "plant: 3\nunused:\n", "plant: expected a mapping"),
     ("adaptive: true", "adaptive: yes please", "adaptive: expected true or false"),
     ("annfl: ../rules/annfl_paper.fz", "annfl: 7", "annfl: missing"),
@@ -98,15 +98,15 @@ def test_a_directory_is_not_a_gains_file(folder):
 
 
 def test_yaml_1_2_numbers_as_in_mission_files(folder):
-    path = write(folder, edited("  min_speed: 0.05", "  min_speed: 5e-2"))
-    assert ControllerConfig.from_files(path).estimator.min_speed == 0.05
+    path = write(folder, edited("  min_speed: 0.1", "  min_speed: 1e-1"))
+    assert ControllerConfig.from_files(path).estimator.min_speed == 0.1
 
 
 def test_both_parsers_read_the_committed_file_alike():
     text = GAINS.read_text()
     pure = strict_yaml.load_yaml(text, "g", loader_class=strict_yaml.StrictLoader)
     assert strict_yaml.load_yaml(text, "g") == pure
-    assert pure["fixed_gains"]["kp_heading"] == 219.332
+    assert pure["fixed_gains"]["kp_heading"] == 853.414
 
 
 @pytest.mark.skipif(not strict_yaml.FAST, reason="PyYAML without libyaml")

@@ -6,6 +6,8 @@ seed: 1                     # terrain and friction seeds are spawned from it (`-
 duration_s: 240.0
 dt_s: 0.01                  # control and dynamics step
 output_period_s: 1.0        # one trajectories.csv row per vehicle per guidance step
+kernel: numba               # compiled steps: 2.3x real time here against numpy's 0.83x
+                            # (docs/benchmarks.md); `--kernel numpy` runs the reference
 
 field:
   size_ft: [2060.0, 7718.0]  # X, Y: sized for the grid of groups and 240 s of travel

@@ -157,7 +157,8 @@ def test_uucv_sim_threads_write_the_same_files(tmp_path):
 
 def test_default_threads(tmp_path, capsys):
     mission = load_mission(ROOT / "missions" / "swarm-10000.yaml")
-    assert sim.default_threads(mission) == 1  # numpy: threads only cost
+    assert mission.kernel == "numba"  # the shipped 10,000-vehicle mission runs compiled
+    assert sim.default_threads(mission.with_overrides(kernel="numpy")) == 1  # threads only cost
     numba = mission.with_overrides(kernel="numba")
     assert sim.default_threads(numba) == hosting.usable_cores()
     small = dataclasses.replace(load_mission(PAPER), kernel="numba")

@@ -22,8 +22,6 @@ The configuration is turned once into a float vector (cached per config object);
 read from the 1001-knot table of :func:`agents.annfl.delta_gain_function` (its ``table``,
 ``lo``, ``hi``, ``scale`` attributes).  An ANNFL without a table (a callable that is not the
 tabulated one) is evaluated with numpy on the step's estimate and its deltas passed in.  The
-adaptive controller's confidence-gated estimate and split turning-friction compensation
-(issue 12) are followed when the config has them (``compensation_softness_yaw_rate``).  The
 compiled row functions are in :mod:`agents.controller_rows`; this module is the wrapper.
 """
 
@@ -57,10 +55,7 @@ from agents.controller_rows import (  # noqa: F401 (available, IMPORT_ERROR: re-
 
 def _split_compensation(cfg: ControllerConfig) -> tuple[float, float, float, float]:
     """``(confidence, yaw-rate softness, fixed heading compensation, split)`` of the confidence
-    gate and the split turning-friction compensation of the adaptive controller (issue 12);
-    a reference without them (no ``compensation_softness_yaw_rate``): no gate, no split."""
-    if not hasattr(cfg, "compensation_softness_yaw_rate"):
-        return 0.0, 1.0, 0.0, 0.0
+    gate and the split turning-friction compensation of the adaptive controller (issue 12)."""
     fixed_ff = np.asarray(cfg.fixed_gains, float)[..., 6] * cfg.estimator.initial
     return (cfg.estimator.confidence, cfg.compensation_softness_yaw_rate, float(fixed_ff), 1.0)
 

@@ -19,17 +19,17 @@ disables the cache when set to ``off``.
 
 from __future__ import annotations
 
-import contextlib
 import hashlib
 import io
 import os
 import sys
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import lark
 from lark import Lark
+
+from fuzzylang.cache_file import read_payload, write_entry
 
 MAGIC = b"uucv-lark-cache 1\n"
 ENV = "UUCV_PARSER_CACHE"
@@ -71,17 +71,8 @@ def load_or_build(grammar: str, options: dict[str, Any], cache_dir: Path | None)
 
 def _load(path: Path, key: str) -> Lark | None:
     """The cached parser, or None for anything but a whole, matching entry."""
-    try:
-        data = path.read_bytes()
-    except OSError:
-        return None
-    header = len(MAGIC) + 2 * 65
-    if len(data) <= header or not data.startswith(MAGIC):
-        return None
-    stored_key = data[len(MAGIC):len(MAGIC) + 64].decode("ascii", "replace")
-    digest = data[len(MAGIC) + 65:len(MAGIC) + 129].decode("ascii", "replace")
-    payload = data[header:]
-    if stored_key != key or hashlib.sha256(payload).hexdigest() != digest:
+    payload = read_payload(path, MAGIC, key)
+    if payload is None:
         return None
     try:
         return Lark.load(io.BytesIO(payload))
@@ -96,20 +87,4 @@ def _store(parser: Lark, path: Path, key: str) -> None:
         parser.save(buffer)
     except Exception:  # noqa: BLE001 - a parser lark cannot save is simply not cached
         return
-    payload = buffer.getvalue()
-    blob = (MAGIC + key.encode("ascii") + b"\n" + hashlib.sha256(payload).hexdigest().encode()
-            + b"\n" + payload)
-    tmp = None
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(blob)
-        os.replace(tmp, path)
-        tmp = None
-    except OSError:
-        pass
-    finally:
-        if tmp is not None:
-            with contextlib.suppress(OSError):
-                os.unlink(tmp)
+    write_entry(path, MAGIC, key, buffer.getvalue())

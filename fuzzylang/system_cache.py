@@ -31,6 +31,7 @@ import pickle
 import sys
 from pathlib import Path
 
+from fuzzylang.cache_file import read_payload, write_entry
 from fuzzylang.model import System
 
 MAGIC = b"uucv-system-cache 1\n"
@@ -97,17 +98,8 @@ def get(text: str, source: str, strict: bool) -> System | None:
     if folder is None:
         return None
     key = cache_key(text, strict)
-    try:
-        data = _entry(folder, key).read_bytes()
-    except OSError:
-        return None
-    header = len(MAGIC) + 2 * 65
-    if len(data) <= header or not data.startswith(MAGIC):
-        return None
-    stored_key = data[len(MAGIC):len(MAGIC) + 64].decode("ascii", "replace")
-    digest = data[len(MAGIC) + 65:len(MAGIC) + 129].decode("ascii", "replace")
-    payload = data[header:]
-    if stored_key != key or hashlib.sha256(payload).hexdigest() != digest:
+    payload = read_payload(_entry(folder, key), MAGIC, key)
+    if payload is None:
         return None
     try:
         system = _Unpickler(io.BytesIO(payload)).load()
@@ -130,26 +122,8 @@ def put(text: str, strict: bool, system: System) -> None:
             dataclasses.replace(system, source=None))
     except Exception:  # noqa: BLE001 - a system that cannot be pickled is simply not cached
         return
-    payload = buffer.getvalue()
-    blob = (MAGIC + key.encode("ascii") + b"\n" + hashlib.sha256(payload).hexdigest().encode()
-            + b"\n" + payload)
-    import tempfile
-
-    path, tmp = _entry(folder, key), None
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=folder)
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(blob)
-        os.replace(tmp, path)
-        tmp = None
+    if write_entry(_entry(folder, key), MAGIC, key, buffer.getvalue()):
         _trim(folder)
-    except OSError:
-        pass
-    finally:
-        if tmp is not None:
-            with contextlib.suppress(OSError):
-                os.unlink(tmp)
 
 
 def _trim(folder: Path) -> None:

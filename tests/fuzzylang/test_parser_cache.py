@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from fuzzylang import parser, parser_cache
+from fuzzylang import cache_file, parser, parser_cache
 from fuzzylang.syntax import ToSyntax
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -82,7 +82,7 @@ def test_a_read_only_folder_is_not_written(tmp_path, monkeypatch):
     def refuse(*args, **kwargs):
         raise PermissionError(13, "Permission denied")
 
-    monkeypatch.setattr(parser_cache.tempfile, "mkstemp", refuse)
+    monkeypatch.setattr(cache_file.tempfile, "mkstemp", refuse)
     assert parser.build_lark(cache_dir=tmp_path).parse("system s\n")
     assert list(tmp_path.iterdir()) == []
 

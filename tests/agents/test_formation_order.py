@@ -2,30 +2,17 @@
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 from agents import formation as F
-
-
-def _load_previous():
-    """benchmarks/previous.py, by path (the earlier implementations, our oracle)."""
-    path = Path(__file__).resolve().parents[2] / "benchmarks" / "previous.py"
-    spec = importlib.util.spec_from_file_location("uucv_benchmarks_previous", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-quadratic_depth_order = _load_previous().previous_depth_order
+from benchmarks.previous import previous_depth_order as quadratic_depth_order
 
 
 def random_tree(n: int, rng: np.random.Generator, shape: str) -> np.ndarray:
     """int[n] leaders of a random tree: vehicles join in a random order, each led by one that
-    joined before (``chain``: the last one, ``star``: the first, ``random``: any)."""
+    joined before (``chain``: the last one, ``star``: the first, ``random``: any, ``bushy``:
+    one of the last three)."""
     joined = rng.permutation(n)
     leaders = np.full(n, -1, dtype=np.int64)
     for i in range(1, n):

@@ -3,37 +3,13 @@ version (benchmarks/previous.py) on random trees and random losses, every group 
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 from agents import formation as F
 from agents.guidance import mission_links, relink
-
-
-def _load_previous():
-    path = Path(__file__).resolve().parents[2] / "benchmarks" / "previous.py"
-    spec = importlib.util.spec_from_file_location("uucv_benchmarks_previous", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-previous_relink = _load_previous().previous_relink
-
-
-def random_tree(n: int, rng: np.random.Generator, shape: str) -> np.ndarray:
-    """int[n] leaders of a random tree (``chain``: each joins the last, ``star``: the first,
-    ``random``: any that joined before, ``bushy``: one of the last three)."""
-    joined = rng.permutation(n)
-    leaders = np.full(n, -1, dtype=np.int64)
-    for i in range(1, n):
-        j = {"chain": i - 1, "star": 0, "random": int(rng.integers(0, i)),
-             "bushy": int(rng.integers(max(0, i - 3), i))}[shape]
-        leaders[joined[i]] = joined[j]
-    return leaders
+from benchmarks.previous import previous_relink
+from tests.agents.test_formation_order import random_tree
 
 
 def random_topology(n: int, rng: np.random.Generator, shape: str) -> F.Topology:

@@ -9,27 +9,15 @@ points (as float.hex).  The specs rebuilt now must reproduce every bit.
 from __future__ import annotations
 
 import hashlib
-import importlib.util
 import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from benchmarks.previous import legacy_spline_extremes
 from world import fields as W
 from world import spline
-
-
-def _load_previous():
-    """benchmarks/previous.py, by path (the earlier implementations, our oracle)."""
-    path = Path(__file__).resolve().parents[2] / "benchmarks" / "previous.py"
-    spec = importlib.util.spec_from_file_location("uucv_benchmarks_previous", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-legacy_spline_extremes = _load_previous().legacy_spline_extremes
 
 REFERENCE = json.loads((Path(__file__).parent / "data" / "field_reference.json").read_text())
 NAMES = ("f", "fx", "fy", "fxx", "fxy", "fyy")

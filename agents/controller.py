@@ -42,6 +42,7 @@ from agents.estimator import (
     yaw_regression,
 )
 from agents.gains import (  # noqa: F401 (re-exported: the controller's public names)
+    COMPENSATION_GAINS,
     DELTA_NAMES,
     GAIN_NAMES,
     GAINS_FORMAT,
@@ -104,6 +105,13 @@ class ControllerConfig:
         compensation_softness_yaw_rate: yaw rate at which the adaptive part of the turning
             friction compensation follows the rotation rather than the PID, rad/s
             (:func:`friction_direction`).
+        compensation_gains: what the two compensation gains ``ff`` mean in adaptive mode:
+            ``"relative"``, the fraction of the (gated) friction *estimate* fed forward (the
+            ``sqp`` delta design's tables); ``"absolute"``, the friction multiplier fed forward
+            itself, the estimate acting only through the ANNFL's deltas (the compensation
+            schedule: where its deltas are zero the adaptive controller computes exactly what
+            the fixed one does).  Fixed mode feeds forward ``ff`` times the nominal friction
+            either way.
     """
 
     fixed_gains: np.ndarray
@@ -118,6 +126,12 @@ class ControllerConfig:
     compensation_softness_moment: float = 5.0
     compensation_softness_speed: float = 0.05
     compensation_softness_yaw_rate: float = 0.05
+    compensation_gains: str = "relative"
+
+    def __post_init__(self):
+        if self.compensation_gains not in COMPENSATION_GAINS:
+            raise ValueError(f"compensation_gains: expected one of {COMPENSATION_GAINS}, "
+                             f"got {self.compensation_gains!r}")
 
     @classmethod
     def from_files(cls, gains_yaml, annfl_fz=None, *, adaptive: bool | None = None,
@@ -328,9 +342,11 @@ def feedforward(mu_hat, normal_force, gravity_surge, speed_cmd, gains,
     """The model-based terms of one step (None when compensation is off).
 
     Adaptive mode compensates the fractions ``ff_heading``, ``ff_speed`` (gains[:, 6:8]) of the
-    *estimated* friction, fixed mode of the nominal one (the estimator's initial value, the
-    mid-bound).  In adaptive mode the turning-friction compensation is split: the fixed
-    controller's own part acts as in fixed mode, the rest (``extra_moment``) along
+    *estimated* friction (``compensation_gains: relative``) or of the nominal one
+    (``absolute``: the ANNFL's deltas carry the estimate), fixed mode of the nominal one (the
+    estimator's initial value, the mid-bound).  In adaptive mode the turning-friction
+    compensation is split: the fixed controller's own part acts as in fixed mode, the rest
+    (``extra_moment``) along
     :func:`friction_direction`.  Gravity and hull drag are compensated in full (both are
     known).
     """
@@ -340,6 +356,8 @@ def feedforward(mu_hat, normal_force, gravity_surge, speed_cmd, gains,
         mu = np.full_like(mu_hat, cfg.estimator.initial)
         return friction_feedforward(mu * gains[:, 6], mu * gains[:, 7], normal_force,
                                     gravity_surge, speed_cmd, cfg)
+    if cfg.compensation_gains == "absolute":  # the gains are the multipliers themselves
+        mu_hat = np.full_like(mu_hat, cfg.estimator.initial)
     # the fixed controller's heading compensation in the PID's direction, the adaptive part
     # beyond it along friction_direction
     fixed_ff = np.asarray(cfg.fixed_gains, float)[..., 6] * cfg.estimator.initial

@@ -53,11 +53,14 @@ from agents.controller_rows import (  # noqa: F401 (available, IMPORT_ERROR: re-
 )
 
 
-def _split_compensation(cfg: ControllerConfig) -> tuple[float, float, float, float]:
-    """``(confidence, yaw-rate softness, fixed heading compensation, split)`` of the confidence
-    gate and the split turning-friction compensation of the adaptive controller (issue 12)."""
+def _split_compensation(cfg: ControllerConfig) -> tuple[float, float, float, float, float]:
+    """``(confidence, yaw-rate softness, fixed heading compensation, split, absolute)`` of the
+    confidence gate, the split turning-friction compensation of the adaptive controller and
+    the meaning of its compensation gains (issue 12)."""
     fixed_ff = np.asarray(cfg.fixed_gains, float)[..., 6] * cfg.estimator.initial
-    return (cfg.estimator.confidence, cfg.compensation_softness_yaw_rate, float(fixed_ff), 1.0)
+    absolute = 1.0 if cfg.compensation_gains == "absolute" else 0.0
+    return (cfg.estimator.confidence, cfg.compensation_softness_yaw_rate, float(fixed_ff), 1.0,
+            absolute)
 
 
 class Packed:

@@ -69,7 +69,7 @@ def _jit(fn=None, *, inline: str = "always"):
  P_YAW_DRAG, P_INITIAL, P_FORGET, P_MIN_SPEED, P_MIN_YAW_RATE, P_SURGE_NOISE, P_YAW_NOISE,
  P_GAUGE_UNC, P_FILTER_TAU, P_S_LO, P_S_HI, P_K_LO, P_K_HI, P_Q_LO, P_Q_HI, P_LIMIT_H, P_LIMIT_U,
  P_ACCEL_TAU, P_SOFT_M, P_SOFT_U, P_YAW_COEF, P_TABLE_LO, P_TABLE_HI, P_TABLE_SCALE,
- P_CONFIDENCE, P_SOFT_R, P_FIXED_FF, P_SPLIT, P_GAINS) = range(38)
+ P_CONFIDENCE, P_SOFT_R, P_FIXED_FF, P_SPLIT, P_ABSOLUTE, P_GAINS) = range(39)
 N_PARAMS = P_GAINS + N_GAINS
 #: How the ANNFL deltas are found: none (fixed mode or no ANNFL), from the table, passed in.
 DELTA_NONE, DELTA_TABLE, DELTA_GIVEN = 0, 1, 2
@@ -281,7 +281,8 @@ def _control_rows(cst, state, heading_cmd, speed_cmd, p, adaptive, compensation,
         moment = g[0] * heading_error + cst[i, I_HEADING] - g[2] * r
         surge = g[3] * speed_error + cst[i, I_SPEED] - g[5] * accel
         if compensation:
-            mu = (mu_hat if informed else p[P_INITIAL]) if adaptive else p[P_INITIAL]
+            estimated = adaptive and p[P_ABSOLUTE] < 0.5
+            mu = (mu_hat if informed else p[P_INITIAL]) if estimated else p[P_INITIAL]
             split = adaptive and p[P_SPLIT] > 0.5
             heading_mu = p[P_FIXED_FF] if split else mu * g[6]
             friction_moment = heading_mu * p[P_MU_PHI0] * p[P_TURN_ARM] * n_f

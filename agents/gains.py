@@ -21,6 +21,9 @@ from agents.estimator import EstimatorConfig
 from agents.plant import PlantModel
 from uucv_common.errors import UucvError
 
+#: Meanings of the compensation gains in adaptive mode (``ControllerConfig.compensation_gains``).
+COMPENSATION_GAINS = ("relative", "absolute")
+
 #: Gain vector order (also the ANNFL outputs, prefixed ``d_``).  Units: heading gains in lb ft
 #: per rad, per rad s, and lb ft s per rad; speed gains in lb s/ft, lb/ft and lb s^2/ft; the
 #: two friction-compensation gains are the (dimensionless) fractions of the friction estimate
@@ -139,12 +142,17 @@ def load_config(cls, gains_yaml, annfl_fz, *, adaptive, plant):
     mode = data.get("adaptive", True) if adaptive is None else adaptive
     if not isinstance(mode, bool):
         raise GainsError(f"{path}: adaptive: expected true or false")
+    meaning = data.get("compensation_gains", "relative")
+    if meaning not in COMPENSATION_GAINS:
+        raise GainsError(f"{path}: compensation_gains: expected one of "
+                         f"{', '.join(COMPENSATION_GAINS)}, got {meaning!r}")
     if annfl_fz is None:
         if not isinstance(data.get("annfl"), str) or not data["annfl"].strip():
             raise GainsError(f"{path}: annfl: missing (path of the ANNFL rule file)")
         annfl_fz = path.parent / data["annfl"]
     return cls(fixed_gains=np.array([fixed[n] for n in GAIN_NAMES]), plant=plant,
-               adaptive=mode, annfl=_load_annfl(annfl_fz), estimator=estimator, **limits)
+               adaptive=mode, annfl=_load_annfl(annfl_fz), estimator=estimator,
+               compensation_gains=meaning, **limits)
 
 
 def _load_annfl(annfl_fz):

@@ -5,22 +5,30 @@ compensation``).
 What a friction multiplier ``s`` changes in the vehicle is the Coulomb force (``s mu_x0 N_f``)
 and moment (``s mu_phi0 l_phi N_f``); the fixed controller compensates their nominal values
 (``s = 1``).  The schedule feeds forward a *compensated multiplier* ``g(s_hat)`` instead, through
-the two compensation gains of the gain vector (the fraction fed forward is ``ff + d_ff`` of the
-estimate, so ``d_ff = ff (g(s_hat) / s_hat - 1)``), and leaves the PID gains alone::
+the two compensation gains of the gain vector (read as absolute multipliers,
+``compensation_gains: absolute``: ``ff + d_ff`` of the *nominal* friction is fed forward, so
+``d_ff = ff (g(s_hat) - 1)``), and leaves the PID gains alone::
 
-    g(s) = 1 + e - w tanh(e / w),   e = s - 1        (a smooth dead zone of width w)
+    g(s) = 1 + sign(e) |e| S((|e| - a) / b),   e = s - 1,
+    S(t) = 6 t^5 - 15 t^4 + 10 t^3 on [0, 1] (0 below, 1 above)
 
-``g`` is smooth, equals 1 with zero slope at the nominal friction (the deltas vanish there and
-an estimate that wanders a little around nominal, from noise or an unidentifiable
-friction/drag split, changes nothing) and approaches ``s - w sign(e)`` away from it (the
-estimated friction compensated, less the width).  ``w = 0`` compensates the estimate in full;
-``w = inf`` (written ``off``) is the fixed controller's compensation.  The heading loop's
-schedule is one-sided (``e = max(s - 1, 0)``): the heading compensation pushes in the PID's
-direction, so over-compensating a low friction acts as extra gain on small errors (measured:
-reducing it to the estimate makes a 10 deg step up to 1.7 times worse at s = 0.55), while a
-high friction left under-compensated is a dead band the integrator must wind through.
+a flat dead zone of half-width ``a`` with a C2 ramp-in of width ``b``: ``g`` is exactly 1 for
+``|e| <= a`` (an estimate that wanders around nominal, from noise, the estimator's start-up or
+an unidentifiable friction/drag split, changes nothing at all: the deltas are exactly zero,
+also between the ANNFL's grid points, and the adaptive controller computes the fixed one's
+forces to the bit), rises with zero slope and curvature from the zone's edge and is the
+estimate itself (the estimated friction compensated in full) beyond ``a + b``.  ``a = 0`` and
+``b = 0`` compensate the estimate everywhere; ``a = inf`` (written ``off``) is the fixed
+controller's compensation.  (The previous, ``1 + e - w tanh(e / w)``, was flat only to third
+order: near nominal it moved the compensation a little on every estimate, which lost 0.01-0.2 %
+against the fixed controller on 82 of the 756 validation cases, and it never compensated more
+than the estimate less ``w``.)  The heading loop's schedule is one-sided (``e = max(s - 1,
+0)``): the heading compensation pushes in the PID's direction, so over-compensating a low
+friction acts as extra gain on small errors (measured: reducing it to the estimate makes a 10
+deg step up to 1.7 times worse at s = 0.55), while a high friction left under-compensated is a
+dead band the integrator must wind through.
 
-The widths are chosen by :func:`select_widths` on the real dynamics over the spec's design
+The half-widths are chosen by :func:`select_widths` on the real dynamics over the spec's design
 family, every grid multiplier and slope, the nominal vehicle and the spec's robust plants
 (heavier and lighter, more and less hull drag, another track gauge, with sensor noise; the
 controller keeps its nominal model), with the estimator running from its prior: the candidate
@@ -55,12 +63,21 @@ SELECT_TOL = (1e-3, 3e-5)
 OVERSHOOT_ALLOWED = 0.01
 
 
-def compensated_multiplier(mu, width, *, one_sided: bool = False) -> np.ndarray:
+def ramp_in(t) -> np.ndarray:
+    """``S(t)``: 0 for ``t <= 0``, 1 for ``t >= 1``, ``6 t^5 - 15 t^4 + 10 t^3`` between (C2)."""
+    t = np.clip(np.asarray(t, float), 0.0, 1.0)
+    return t * t * t * (t * (6.0 * t - 15.0) + 10.0)
+
+
+def compensated_multiplier(mu, width, ramp=0.0, *, one_sided: bool = False) -> np.ndarray:
     """``g(mu)``, float[N]: the friction multiplier the compensation assumes (module doc).
 
     Args:
         mu: float[N] friction estimate (dimensionless).
-        width: float or float[N] dead-zone width (0: the estimate itself, inf: 1).
+        width: float or float[N] dead-zone half-width ``a`` (0: the estimate itself beyond the
+            ramp, inf: 1 everywhere).
+        ramp: float or float[N] width ``b`` of the ramp-in beyond the dead zone (0: a step
+            to full compensation at ``|e| = a``).
         one_sided: adapt only estimates above nominal.
     """
     mu = np.asarray(mu, float)
@@ -68,23 +85,25 @@ def compensated_multiplier(mu, width, *, one_sided: bool = False) -> np.ndarray:
     e = mu - 1.0
     if one_sided:
         e = np.maximum(e, 0.0)
-    usable = np.isfinite(width) & (width > 0.0)
-    w = np.where(usable, width, 1.0)
-    g = 1.0 + e - w * np.tanh(e / w)
-    g = np.where(width == 0.0, 1.0 + e, g)
-    return np.where(np.isfinite(width), g, 1.0)
+    x = np.abs(e)
+    finite = np.isfinite(width)
+    a = np.where(finite, width, 0.0)
+    b = np.broadcast_to(np.asarray(ramp, float), mu.shape)
+    weight = np.where(b > 0.0, ramp_in((x - a) / np.where(b > 0.0, b, 1.0)), x > a)
+    return np.where(finite, 1.0 + e * weight, 1.0)
 
 
-def schedule_deltas(mu, fixed, width_heading, width_speed) -> np.ndarray:
+def schedule_deltas(mu, fixed, width_heading, width_speed, ramp=0.0) -> np.ndarray:
     """Delta-gains float[N, 8] of the schedule: zero PID deltas, compensation deltas
-    ``ff (g(mu) / mu - 1)`` (heading one-sided, speed two-sided)."""
+    ``ff (g(mu) - 1)`` for absolute compensation gains (heading one-sided, speed two-sided;
+    ``ramp`` the ramp-in width of both)."""
     mu = np.asarray(mu, float).reshape(-1)
     fixed = np.asarray(fixed, float)
     out = np.zeros((mu.size, N_GAINS))
-    g_h = compensated_multiplier(mu, width_heading, one_sided=True)
-    g_u = compensated_multiplier(mu, width_speed)
-    out[:, 6] = fixed[6] * (g_h / mu - 1.0)
-    out[:, 7] = fixed[7] * (g_u / mu - 1.0)
+    g_h = compensated_multiplier(mu, width_heading, ramp, one_sided=True)
+    g_u = compensated_multiplier(mu, width_speed, ramp)
+    out[:, 6] = fixed[6] * (g_h - 1.0)
+    out[:, 7] = fixed[7] * (g_u - 1.0)
     return out
 
 
@@ -93,8 +112,9 @@ class ScheduleReport:
     """The width selection: the chosen pair, every candidate's outcome.
 
     Attributes:
-        width_heading, width_speed: the chosen widths (inf: off).
-        candidates: float[P, 2] candidate pairs.
+        width_heading, width_speed: the chosen dead-zone half-widths (inf: off).
+        ramp: the chosen ramp-in width (both loops).
+        candidates: float[P, 3] candidates (heading, speed, ramp-in).
         ok: bool[P] no worse than fixed on every case of the family.
         score: float[P] mean relevant IAE ratio adaptive / fixed over grid, slopes, scenarios.
         worst: float[P] the largest relevant IAE ratio of each candidate.
@@ -102,6 +122,7 @@ class ScheduleReport:
 
     width_heading: float
     width_speed: float
+    ramp: float
     candidates: np.ndarray
     ok: np.ndarray
     score: np.ndarray
@@ -109,9 +130,14 @@ class ScheduleReport:
 
 
 def _candidates(spec: TuneSpec) -> np.ndarray:
+    """float[P, 3] candidate (heading half-width, speed half-width, ramp-in): the fixed
+    controller (off, off) once, then every combination."""
     heading = (OFF,) + tuple(spec.deadzone_heading)
     speed = (OFF,) + tuple(spec.deadzone_speed)
-    return np.array([(h, u) for h in heading for u in speed])
+    ramps = tuple(spec.deadzone_ramp)
+    out = [(OFF, OFF, ramps[0])]
+    out += [(h, u, b) for b in ramps for h in heading for u in speed if (h, u) != (OFF, OFF)]
+    return np.array(out)
 
 
 def select_widths(spec: TuneSpec, fixed, progress: Progress | None = None) -> ScheduleReport:
@@ -133,7 +159,8 @@ def select_widths(spec: TuneSpec, fixed, progress: Progress | None = None) -> Sc
     ratios = []
     base = fixed_config(spec, fixed)
     cfg = adaptive_config(spec, fixed, lambda mu: schedule_deltas(
-        mu, fixed, per_vehicle[:, 0], per_vehicle[:, 1]))
+        mu, fixed, per_vehicle[:, 0], per_vehicle[:, 1], per_vehicle[:, 2]),
+        compensation_gains="absolute")
     plants = robust_vehicles(spec)
     for i, s in enumerate(spec.grid):
         for (vehicle, noise), slope in itertools.product(plants, spec.verify_slopes_deg):
@@ -148,14 +175,16 @@ def select_widths(spec: TuneSpec, fixed, progress: Progress | None = None) -> Sc
             ratios.append(np.where(iae, m[1:] / np.maximum(m[:1], 1e-12), np.nan))
         if progress:
             progress("schedule", i + 1, len(spec.grid), f"friction {s:.3f}: "
-                     f"{int(ok.sum())} of {len(pairs)} width pairs still no worse than fixed")
+                     f"{int(ok.sum())} of {len(pairs)} candidates still no worse than fixed")
     r = np.stack(ratios)  # [grid * slopes, P, F, 4]
     score = np.nanmean(r, axis=(0, 2, 3))
     worst = np.nanmax(r, axis=(0, 2, 3))
     k = int(np.argmin(np.where(ok, score, np.inf))) if ok.any() else 0
-    return ScheduleReport(float(pairs[k, 0]), float(pairs[k, 1]), pairs, ok, score, worst)
+    return ScheduleReport(float(pairs[k, 0]), float(pairs[k, 1]), float(pairs[k, 2]),
+                          pairs, ok, score, worst)
 
 
-def schedule_table(grid, fixed, width_heading: float, width_speed: float) -> np.ndarray:
+def schedule_table(grid, fixed, width_heading: float, width_speed: float,
+                   ramp: float = 0.0) -> np.ndarray:
     """The delta-gain table float[G, 8] of the schedule on the ANNFL's grid."""
-    return schedule_deltas(np.asarray(grid, float), fixed, width_heading, width_speed)
+    return schedule_deltas(np.asarray(grid, float), fixed, width_heading, width_speed, ramp)

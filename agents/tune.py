@@ -334,7 +334,8 @@ def tune(spec: TuneSpec, progress: Progress | None = None) -> TuneResult:
     if spec.deltas == "compensation":
         sched = select_widths(spec, fixed, progress)
         grid = tuple(np.round(np.linspace(*spec.bounds, spec.annfl_terms), 9))
-        table = schedule_table(grid, fixed, sched.width_heading, sched.width_speed)
+        table = schedule_table(grid, fixed, sched.width_heading, sched.width_speed,
+                               sched.ramp)
         return TuneResult(spec, fixed, fixed_report, table, [], [], np.zeros((0, N_GAINS)),
                           [], grid, sched)
     sqp_table, reports = design_deltas(spec, fixed, progress)

@@ -112,15 +112,15 @@ def _width(w: float):
 
 
 def _schedule_lines(sched) -> list[str]:
-    lines = ["compensation schedule: dead-zone widths (heading, speed), admissible (no case of "
-             "the family worse than fixed beyond the spec's select_tolerance), mean / worst IAE "
-             "ratio:"]
-    for (h, u), ok, sc, wo in zip(sched.candidates, sched.ok, sched.score, sched.worst,
-                                  strict=True):
-        lines.append(f"  ({_width(h)}, {_width(u)})  {'yes' if ok else 'no '}  {sc:.3f} / "
-                     f"{wo:.3f}")
+    lines = ["compensation schedule: dead-zone half-widths (heading, speed) and ramp-in, "
+             "admissible (no case of the family worse than fixed beyond the spec's "
+             "select_tolerance), mean / worst IAE ratio:"]
+    for (h, u, b), ok, sc, wo in zip(sched.candidates, sched.ok, sched.score, sched.worst,
+                                     strict=True):
+        lines.append(f"  ({_width(h)}, {_width(u)}, {_r(b)})  {'yes' if ok else 'no '}  "
+                     f"{sc:.3f} / {wo:.3f}")
     lines.append(f"chosen: heading {_width(sched.width_heading)}, speed "
-                 f"{_width(sched.width_speed)}")
+                 f"{_width(sched.width_speed)}, ramp-in {_r(sched.ramp)}")
     return lines
 
 
@@ -216,6 +216,7 @@ def gains_document(result, *, command: str, annfl_path: str) -> dict:
                        "grid": [_r(s) for s in spec.grid],
                        "verify_slopes_deg": list(spec.verify_slopes_deg)},
         "adaptive": True,
+        "compensation_gains": "absolute" if result.schedule is not None else "relative",
         "annfl": annfl_path,
         "plant": {k: _r(v) for k, v in dataclasses.asdict(spec.plant).items()},
         "fixed_gains": gains_dict(result.fixed),
@@ -235,10 +236,12 @@ def _design_section(result, names) -> dict:
         sch = result.schedule
         return {"fixed": fixed, "deltas": "compensation", "schedule": {
             "width_heading": _width(sch.width_heading), "width_speed": _width(sch.width_speed),
-            "candidates": [{"heading": _width(h), "speed": _width(u), "no_worse": bool(ok),
-                            "mean_iae_ratio": _r(sc), "worst_iae_ratio": _r(wo)}
-                           for (h, u), ok, sc, wo in zip(sch.candidates, sch.ok, sch.score,
-                                                         sch.worst, strict=True)]},
+            "ramp": _r(sch.ramp),
+            "candidates": [{"heading": _width(h), "speed": _width(u), "ramp": _r(b),
+                            "no_worse": bool(ok), "mean_iae_ratio": _r(sc),
+                            "worst_iae_ratio": _r(wo)}
+                           for (h, u, b), ok, sc, wo in zip(sch.candidates, sch.ok, sch.score,
+                                                            sch.worst, strict=True)]},
             "annfl_grid": [_r(s) for s in result.annfl_grid],
             "delta_table": [[_r(v) for v in row] for row in result.table]}
     return {"fixed": fixed, "deltas": "sqp",

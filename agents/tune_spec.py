@@ -62,9 +62,11 @@ class TuneSpec:
             schedule of :mod:`agents.schedule`: zero PID deltas, the estimated friction fed
             forward through a smooth dead zone) or ``sqp`` (per-grid-point SQP, then the
             real-dynamics check and refinement of :mod:`agents.refine`).
-        deadzone_heading, deadzone_speed: candidate dead-zone widths of the schedule
+        deadzone_heading, deadzone_speed: candidate dead-zone half-widths of the schedule
             (dimensionless, >= 0; "off", the fixed controller's compensation, is always a
             candidate).
+        deadzone_ramp: candidate widths of the schedule's ramp-in from the dead zone's edge to
+            full compensation of the estimate (dimensionless, >= 0).
         select_tolerance: relative IAE margin within which a schedule candidate still counts as
             no worse than the fixed controller in the width selection.
         robust_plants: plant variations the schedule's widths must also be no worse than
@@ -104,6 +106,7 @@ class TuneSpec:
     deltas: str = "compensation"
     deadzone_heading: tuple[float, ...] = (0.1, 0.2, 0.3)
     deadzone_speed: tuple[float, ...] = (0.0, 0.05, 0.1, 0.15, 0.2)
+    deadzone_ramp: tuple[float, ...] = (0.5,)
     annfl_terms: int = 41
     select_tolerance: float = 1e-3
     robust_plants: tuple[tuple[float, float, float], ...] = ()
@@ -141,7 +144,8 @@ class TuneSpec:
 
 _NUMBERS = ("refine_rounds", "maxiter", "n_starts", "refine_step", "log_range",
             "regularization", "overshoot_limit", "annfl_terms", "select_tolerance")
-_LISTS = ("grid", "verify_slopes_deg", "verify_scales", "deadzone_heading", "deadzone_speed")
+_LISTS = ("grid", "verify_slopes_deg", "verify_scales", "deadzone_heading", "deadzone_speed",
+          "deadzone_ramp")
 #: Ways of designing the delta-gains (``deltas:``).
 DELTA_DESIGNS = ("compensation", "sqp")
 
@@ -274,7 +278,9 @@ def fixed_config(spec: TuneSpec, gains) -> ControllerConfig:
                             adaptive=False)
 
 
-def adaptive_config(spec: TuneSpec, fixed, annfl) -> ControllerConfig:
-    """The adaptive controller: ``fixed`` float[8] plus ``annfl(mu_hat)`` delta-gains."""
+def adaptive_config(spec: TuneSpec, fixed, annfl,
+                    compensation_gains: str = "relative") -> ControllerConfig:
+    """The adaptive controller: ``fixed`` float[8] plus ``annfl(mu_hat)`` delta-gains
+    (``compensation_gains`` as :class:`agents.controller.ControllerConfig`'s)."""
     return ControllerConfig(fixed_gains=np.asarray(fixed, float), plant=spec.plant,
-                            adaptive=True, annfl=annfl)
+                            adaptive=True, annfl=annfl, compensation_gains=compensation_gains)

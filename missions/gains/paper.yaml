@@ -32,6 +32,7 @@ provenance:
   - 36.0
   converged: true
 adaptive: true
+compensation_gains: absolute
 annfl: ../rules/annfl_paper.fz
 plant:
   weight: 100.0
@@ -125,129 +126,646 @@ design:
       effort_speed: 723.333
   deltas: compensation
   schedule:
-    width_heading: 0.3
-    width_speed: 0.2
+    width_heading: 0.25
+    width_speed: 0.15
+    ramp: 0.4
     candidates:
     - heading: 'off'
       speed: 'off'
+      ramp: 0.3
       no_worse: true
       mean_iae_ratio: 1.0
       worst_iae_ratio: 1.0
     - heading: 'off'
-      speed: 0.0
-      no_worse: false
-      mean_iae_ratio: 0.858699
-      worst_iae_ratio: 1.43158
-    - heading: 'off'
       speed: 0.05
+      ramp: 0.3
       no_worse: false
-      mean_iae_ratio: 0.881698
-      worst_iae_ratio: 1.23665
+      mean_iae_ratio: 0.892816
+      worst_iae_ratio: 1.29498
     - heading: 'off'
       speed: 0.1
+      ramp: 0.3
       no_worse: false
-      mean_iae_ratio: 0.902096
-      worst_iae_ratio: 1.1108
+      mean_iae_ratio: 0.905184
+      worst_iae_ratio: 1.18134
     - heading: 'off'
       speed: 0.15
+      ramp: 0.3
       no_worse: false
-      mean_iae_ratio: 0.919616
-      worst_iae_ratio: 1.05132
+      mean_iae_ratio: 0.919569
+      worst_iae_ratio: 1.07148
     - heading: 'off'
       speed: 0.2
+      ramp: 0.3
+      no_worse: false
+      mean_iae_ratio: 0.935271
+      worst_iae_ratio: 1.01882
+    - heading: 'off'
+      speed: 0.25
+      ramp: 0.3
       no_worse: true
-      mean_iae_ratio: 0.93446
-      worst_iae_ratio: 1.02625
+      mean_iae_ratio: 0.952325
+      worst_iae_ratio: 1.0
     - heading: 0.1
       speed: 'off'
+      ramp: 0.3
       no_worse: false
-      mean_iae_ratio: 0.97833
-      worst_iae_ratio: 1.11003
-    - heading: 0.1
-      speed: 0.0
-      no_worse: false
-      mean_iae_ratio: 0.837164
-      worst_iae_ratio: 1.43158
+      mean_iae_ratio: 0.978298
+      worst_iae_ratio: 1.11633
     - heading: 0.1
       speed: 0.05
+      ramp: 0.3
       no_worse: false
-      mean_iae_ratio: 0.860119
-      worst_iae_ratio: 1.23665
+      mean_iae_ratio: 0.871265
+      worst_iae_ratio: 1.29498
     - heading: 0.1
       speed: 0.1
+      ramp: 0.3
       no_worse: false
-      mean_iae_ratio: 0.880506
-      worst_iae_ratio: 1.1108
+      mean_iae_ratio: 0.8836
+      worst_iae_ratio: 1.18134
     - heading: 0.1
       speed: 0.15
+      ramp: 0.3
       no_worse: false
-      mean_iae_ratio: 0.898006
-      worst_iae_ratio: 1.11017
+      mean_iae_ratio: 0.897942
+      worst_iae_ratio: 1.11633
     - heading: 0.1
       speed: 0.2
+      ramp: 0.3
       no_worse: false
-      mean_iae_ratio: 0.912836
-      worst_iae_ratio: 1.11012
+      mean_iae_ratio: 0.913609
+      worst_iae_ratio: 1.11633
+    - heading: 0.1
+      speed: 0.25
+      ramp: 0.3
+      no_worse: false
+      mean_iae_ratio: 0.930638
+      worst_iae_ratio: 1.11633
+    - heading: 0.15
+      speed: 'off'
+      ramp: 0.3
+      no_worse: false
+      mean_iae_ratio: 0.983039
+      worst_iae_ratio: 1.06542
+    - heading: 0.15
+      speed: 0.05
+      ramp: 0.3
+      no_worse: false
+      mean_iae_ratio: 0.876009
+      worst_iae_ratio: 1.29498
+    - heading: 0.15
+      speed: 0.1
+      ramp: 0.3
+      no_worse: false
+      mean_iae_ratio: 0.888355
+      worst_iae_ratio: 1.18134
+    - heading: 0.15
+      speed: 0.15
+      ramp: 0.3
+      no_worse: false
+      mean_iae_ratio: 0.902693
+      worst_iae_ratio: 1.0715
+    - heading: 0.15
+      speed: 0.2
+      ramp: 0.3
+      no_worse: false
+      mean_iae_ratio: 0.918344
+      worst_iae_ratio: 1.06542
+    - heading: 0.15
+      speed: 0.25
+      ramp: 0.3
+      no_worse: false
+      mean_iae_ratio: 0.935372
+      worst_iae_ratio: 1.06542
     - heading: 0.2
       speed: 'off'
+      ramp: 0.3
       no_worse: false
-      mean_iae_ratio: 0.987001
-      worst_iae_ratio: 1.05249
-    - heading: 0.2
-      speed: 0.0
-      no_worse: false
-      mean_iae_ratio: 0.845816
-      worst_iae_ratio: 1.43158
+      mean_iae_ratio: 0.987781
+      worst_iae_ratio: 1.03455
     - heading: 0.2
       speed: 0.05
+      ramp: 0.3
       no_worse: false
-      mean_iae_ratio: 0.86879
-      worst_iae_ratio: 1.23665
+      mean_iae_ratio: 0.880771
+      worst_iae_ratio: 1.29498
     - heading: 0.2
       speed: 0.1
+      ramp: 0.3
       no_worse: false
-      mean_iae_ratio: 0.889171
-      worst_iae_ratio: 1.1108
+      mean_iae_ratio: 0.89312
+      worst_iae_ratio: 1.18134
     - heading: 0.2
       speed: 0.15
+      ramp: 0.3
       no_worse: false
-      mean_iae_ratio: 0.906672
-      worst_iae_ratio: 1.05261
+      mean_iae_ratio: 0.907464
+      worst_iae_ratio: 1.07148
     - heading: 0.2
       speed: 0.2
+      ramp: 0.3
       no_worse: false
-      mean_iae_ratio: 0.921503
-      worst_iae_ratio: 1.05256
+      mean_iae_ratio: 0.923117
+      worst_iae_ratio: 1.02068
+    - heading: 0.2
+      speed: 0.25
+      ramp: 0.3
+      no_worse: false
+      mean_iae_ratio: 0.940138
+      worst_iae_ratio: 1.02068
+    - heading: 0.25
+      speed: 'off'
+      ramp: 0.3
+      no_worse: false
+      mean_iae_ratio: 0.992581
+      worst_iae_ratio: 1.02142
+    - heading: 0.25
+      speed: 0.05
+      ramp: 0.3
+      no_worse: false
+      mean_iae_ratio: 0.88556
+      worst_iae_ratio: 1.29498
+    - heading: 0.25
+      speed: 0.1
+      ramp: 0.3
+      no_worse: false
+      mean_iae_ratio: 0.897919
+      worst_iae_ratio: 1.18134
+    - heading: 0.25
+      speed: 0.15
+      ramp: 0.3
+      no_worse: false
+      mean_iae_ratio: 0.912284
+      worst_iae_ratio: 1.07148
+    - heading: 0.25
+      speed: 0.2
+      ramp: 0.3
+      no_worse: false
+      mean_iae_ratio: 0.927956
+      worst_iae_ratio: 1.01882
+    - heading: 0.25
+      speed: 0.25
+      ramp: 0.3
+      no_worse: true
+      mean_iae_ratio: 0.944977
+      worst_iae_ratio: 1.00033
     - heading: 0.3
       speed: 'off'
-      no_worse: true
-      mean_iae_ratio: 0.991827
-      worst_iae_ratio: 1.02103
-    - heading: 0.3
-      speed: 0.0
+      ramp: 0.3
       no_worse: false
-      mean_iae_ratio: 0.850604
-      worst_iae_ratio: 1.43158
+      mean_iae_ratio: 0.996434
+      worst_iae_ratio: 1.00894
     - heading: 0.3
       speed: 0.05
+      ramp: 0.3
       no_worse: false
-      mean_iae_ratio: 0.873589
-      worst_iae_ratio: 1.23665
+      mean_iae_ratio: 0.889384
+      worst_iae_ratio: 1.29498
     - heading: 0.3
       speed: 0.1
+      ramp: 0.3
       no_worse: false
-      mean_iae_ratio: 0.893974
-      worst_iae_ratio: 1.1108
+      mean_iae_ratio: 0.901746
+      worst_iae_ratio: 1.18134
     - heading: 0.3
       speed: 0.15
+      ramp: 0.3
       no_worse: false
-      mean_iae_ratio: 0.911482
-      worst_iae_ratio: 1.05132
+      mean_iae_ratio: 0.91612
+      worst_iae_ratio: 1.07148
     - heading: 0.3
       speed: 0.2
+      ramp: 0.3
+      no_worse: false
+      mean_iae_ratio: 0.931808
+      worst_iae_ratio: 1.01882
+    - heading: 0.3
+      speed: 0.25
+      ramp: 0.3
       no_worse: true
-      mean_iae_ratio: 0.926317
-      worst_iae_ratio: 1.02625
+      mean_iae_ratio: 0.948834
+      worst_iae_ratio: 1.0
+    - heading: 'off'
+      speed: 0.05
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.904446
+      worst_iae_ratio: 1.11548
+    - heading: 'off'
+      speed: 0.1
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.918506
+      worst_iae_ratio: 1.04126
+    - heading: 'off'
+      speed: 0.15
+      ramp: 0.4
+      no_worse: true
+      mean_iae_ratio: 0.933806
+      worst_iae_ratio: 1.00042
+    - heading: 'off'
+      speed: 0.2
+      ramp: 0.4
+      no_worse: true
+      mean_iae_ratio: 0.950547
+      worst_iae_ratio: 1.0
+    - heading: 'off'
+      speed: 0.25
+      ramp: 0.4
+      no_worse: true
+      mean_iae_ratio: 0.967877
+      worst_iae_ratio: 1.0
+    - heading: 0.1
+      speed: 'off'
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.983054
+      worst_iae_ratio: 1.0672
+    - heading: 0.1
+      speed: 0.05
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.887646
+      worst_iae_ratio: 1.11548
+    - heading: 0.1
+      speed: 0.1
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.901671
+      worst_iae_ratio: 1.0672
+    - heading: 0.1
+      speed: 0.15
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.916932
+      worst_iae_ratio: 1.0672
+    - heading: 0.1
+      speed: 0.2
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.93364
+      worst_iae_ratio: 1.0672
+    - heading: 0.1
+      speed: 0.25
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.950949
+      worst_iae_ratio: 1.0672
+    - heading: 0.15
+      speed: 'off'
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.987654
+      worst_iae_ratio: 1.03251
+    - heading: 0.15
+      speed: 0.05
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.892244
+      worst_iae_ratio: 1.11548
+    - heading: 0.15
+      speed: 0.1
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.906277
+      worst_iae_ratio: 1.04127
+    - heading: 0.15
+      speed: 0.15
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.921548
+      worst_iae_ratio: 1.02816
+    - heading: 0.15
+      speed: 0.2
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.938257
+      worst_iae_ratio: 1.02816
+    - heading: 0.15
+      speed: 0.25
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.955559
+      worst_iae_ratio: 1.02816
+    - heading: 0.2
+      speed: 'off'
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.992086
+      worst_iae_ratio: 1.02141
+    - heading: 0.2
+      speed: 0.05
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.896675
+      worst_iae_ratio: 1.11548
+    - heading: 0.2
+      speed: 0.1
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.910718
+      worst_iae_ratio: 1.04126
+    - heading: 0.2
+      speed: 0.15
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.925989
+      worst_iae_ratio: 1.00198
+    - heading: 0.2
+      speed: 0.2
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.942699
+      worst_iae_ratio: 1.00198
+    - heading: 0.2
+      speed: 0.25
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.959999
+      worst_iae_ratio: 1.00198
+    - heading: 0.25
+      speed: 'off'
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.995687
+      worst_iae_ratio: 1.01063
+    - heading: 0.25
+      speed: 0.05
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.900247
+      worst_iae_ratio: 1.11548
+    - heading: 0.25
+      speed: 0.1
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.914294
+      worst_iae_ratio: 1.04126
+    - heading: 0.25
+      speed: 0.15
+      ramp: 0.4
+      no_worse: true
+      mean_iae_ratio: 0.929574
+      worst_iae_ratio: 1.00042
+    - heading: 0.25
+      speed: 0.2
+      ramp: 0.4
+      no_worse: true
+      mean_iae_ratio: 0.946291
+      worst_iae_ratio: 1.00015
+    - heading: 0.25
+      speed: 0.25
+      ramp: 0.4
+      no_worse: true
+      mean_iae_ratio: 0.9636
+      worst_iae_ratio: 1.00015
+    - heading: 0.3
+      speed: 'off'
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.998064
+      worst_iae_ratio: 1.00258
+    - heading: 0.3
+      speed: 0.05
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.902586
+      worst_iae_ratio: 1.11548
+    - heading: 0.3
+      speed: 0.1
+      ramp: 0.4
+      no_worse: false
+      mean_iae_ratio: 0.91664
+      worst_iae_ratio: 1.04126
+    - heading: 0.3
+      speed: 0.15
+      ramp: 0.4
+      no_worse: true
+      mean_iae_ratio: 0.931931
+      worst_iae_ratio: 1.00042
+    - heading: 0.3
+      speed: 0.2
+      ramp: 0.4
+      no_worse: true
+      mean_iae_ratio: 0.948656
+      worst_iae_ratio: 1.0
+    - heading: 0.3
+      speed: 0.25
+      ramp: 0.4
+      no_worse: true
+      mean_iae_ratio: 0.965969
+      worst_iae_ratio: 1.0
+    - heading: 'off'
+      speed: 0.05
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.917544
+      worst_iae_ratio: 1.01297
+    - heading: 'off'
+      speed: 0.1
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.932559
+      worst_iae_ratio: 1.00244
+    - heading: 'off'
+      speed: 0.15
+      ramp: 0.5
+      no_worse: true
+      mean_iae_ratio: 0.948851
+      worst_iae_ratio: 1.00022
+    - heading: 'off'
+      speed: 0.2
+      ramp: 0.5
+      no_worse: true
+      mean_iae_ratio: 0.964875
+      worst_iae_ratio: 1.0
+    - heading: 'off'
+      speed: 0.25
+      ramp: 0.5
+      no_worse: true
+      mean_iae_ratio: 0.979108
+      worst_iae_ratio: 1.0
+    - heading: 0.1
+      speed: 'off'
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.987392
+      worst_iae_ratio: 1.03525
+    - heading: 0.1
+      speed: 0.05
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.905044
+      worst_iae_ratio: 1.03527
+    - heading: 0.1
+      speed: 0.1
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.92003
+      worst_iae_ratio: 1.03525
+    - heading: 0.1
+      speed: 0.15
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.936297
+      worst_iae_ratio: 1.03525
+    - heading: 0.1
+      speed: 0.2
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.9523
+      worst_iae_ratio: 1.03525
+    - heading: 0.1
+      speed: 0.25
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.966515
+      worst_iae_ratio: 1.03525
+    - heading: 0.15
+      speed: 'off'
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.991511
+      worst_iae_ratio: 1.02136
+    - heading: 0.15
+      speed: 0.05
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.909162
+      worst_iae_ratio: 1.01297
+    - heading: 0.15
+      speed: 0.1
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.92415
+      worst_iae_ratio: 1.00756
+    - heading: 0.15
+      speed: 0.15
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.940416
+      worst_iae_ratio: 1.00756
+    - heading: 0.15
+      speed: 0.2
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.956419
+      worst_iae_ratio: 1.00756
+    - heading: 0.15
+      speed: 0.25
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.970637
+      worst_iae_ratio: 1.00756
+    - heading: 0.2
+      speed: 'off'
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.99489
+      worst_iae_ratio: 1.01149
+    - heading: 0.2
+      speed: 0.05
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.912527
+      worst_iae_ratio: 1.01297
+    - heading: 0.2
+      speed: 0.1
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.92752
+      worst_iae_ratio: 1.00244
+    - heading: 0.2
+      speed: 0.15
+      ramp: 0.5
+      no_worse: true
+      mean_iae_ratio: 0.943789
+      worst_iae_ratio: 1.00108
+    - heading: 0.2
+      speed: 0.2
+      ramp: 0.5
+      no_worse: true
+      mean_iae_ratio: 0.959797
+      worst_iae_ratio: 1.00108
+    - heading: 0.2
+      speed: 0.25
+      ramp: 0.5
+      no_worse: true
+      mean_iae_ratio: 0.974015
+      worst_iae_ratio: 1.00108
+    - heading: 0.25
+      speed: 'off'
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.99733
+      worst_iae_ratio: 1.00477
+    - heading: 0.25
+      speed: 0.05
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.914942
+      worst_iae_ratio: 1.01297
+    - heading: 0.25
+      speed: 0.1
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.929944
+      worst_iae_ratio: 1.00244
+    - heading: 0.25
+      speed: 0.15
+      ramp: 0.5
+      no_worse: true
+      mean_iae_ratio: 0.94622
+      worst_iae_ratio: 1.00022
+    - heading: 0.25
+      speed: 0.2
+      ramp: 0.5
+      no_worse: true
+      mean_iae_ratio: 0.962231
+      worst_iae_ratio: 1.00008
+    - heading: 0.25
+      speed: 0.25
+      ramp: 0.5
+      no_worse: true
+      mean_iae_ratio: 0.976452
+      worst_iae_ratio: 1.00008
+    - heading: 0.3
+      speed: 'off'
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.998837
+      worst_iae_ratio: 1.00134
+    - heading: 0.3
+      speed: 0.05
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.916427
+      worst_iae_ratio: 1.01297
+    - heading: 0.3
+      speed: 0.1
+      ramp: 0.5
+      no_worse: false
+      mean_iae_ratio: 0.931433
+      worst_iae_ratio: 1.00244
+    - heading: 0.3
+      speed: 0.15
+      ramp: 0.5
+      no_worse: true
+      mean_iae_ratio: 0.947716
+      worst_iae_ratio: 1.00022
+    - heading: 0.3
+      speed: 0.2
+      ramp: 0.5
+      no_worse: true
+      mean_iae_ratio: 0.963732
+      worst_iae_ratio: 1.0
+    - heading: 0.3
+      speed: 0.25
+      ramp: 0.5
+      no_worse: true
+      mean_iae_ratio: 0.977956
+      worst_iae_ratio: 1.0
   annfl_grid:
   - 0.5
   - 0.525
@@ -297,160 +815,112 @@ design:
     - 0.0
     - 0.0
     - 0.0
-    - 1.0
-    - 0.394646
+    - 0.0
+    - -0.491974
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - 0.904762
-    - 0.374417
+    - 0.0
+    - -0.451835
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - 0.818182
-    - 0.355646
+    - 0.0
+    - -0.403418
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - 0.73913
-    - 0.338043
+    - 0.0
+    - -0.348497
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - 0.666667
-    - 0.321343
+    - 0.0
+    - -0.289917
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - 0.6
-    - 0.305294
+    - 0.0
+    - -0.23099
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - 0.538462
-    - 0.289654
+    - 0.0
+    - -0.175
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - 0.481481
-    - 0.274177
+    - 0.0
+    - -0.124809
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - 0.428571
-    - 0.258614
+    - 0.0
+    - -0.0825623
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - 0.37931
-    - 0.242711
+    - 0.0
+    - -0.0495017
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - 0.333333
-    - 0.226209
+    - 0.0
+    - -0.0258789
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - 0.290323
-    - 0.208852
+    - 0.0
+    - -0.010973
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - 0.25
-    - 0.190399
+    - 0.0
+    - -0.00321045
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - 0.212121
-    - 0.170644
-  - - 0.0
     - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.176471
-    - 0.149447
-  - - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.142857
-    - 0.126766
-  - - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.111111
-    - 0.102693
-  - - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0810811
-    - 0.0774827
-  - - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0526316
-    - 0.0515618
-  - - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.0
-    - 0.025641
-    - 0.0255083
+    - -0.000388193
   - - 0.0
     - 0.0
     - 0.0
@@ -465,157 +935,205 @@ design:
     - 0.0
     - 0.0
     - 0.0
-    - -0.0243339
-    - -0.024264
+    - 0.0
+    - 0.0
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.047183
-    - -0.0466512
+    - 0.0
+    - 0.0
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.0683494
-    - -0.0666711
+    - 0.0
+    - 0.0
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.0876853
-    - -0.0840213
+    - 0.0
+    - 0.0
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.105098
-    - -0.0985955
+    - 0.0
+    - 0.0
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.120552
-    - -0.110461
+    - 0.0
+    - 0.0
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.134064
-    - -0.119814
+    - 0.0
+    - 0.0
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.145696
-    - -0.126932
+    - 0.0
+    - 0.0
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.155547
-    - -0.132131
+    - 0.0
+    - 0.0
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.163743
-    - -0.135725
+    - 0.0
+    - 0.0
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.170427
-    - -0.138012
+    - 0.0
+    - 0.0
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.175752
-    - -0.139254
+    - 0.0
+    - 0.0
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.179871
-    - -0.139675
+    - 0.0
+    - 0.000388193
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.182933
-    - -0.139463
+    - 0.0
+    - 0.00321045
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.18508
-    - -0.13877
+    - 0.0
+    - 0.010973
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.186442
-    - -0.137718
+    - 0.0
+    - 0.0258789
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.187137
-    - -0.136403
+    - 0.000610018
+    - 0.0495017
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.187272
-    - -0.1349
+    - 0.00481567
+    - 0.0825623
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.18694
-    - -0.133267
+    - 0.0158499
+    - 0.124809
   - - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
     - 0.0
-    - -0.186222
-    - -0.131549
+    - 0.0362305
+    - 0.175
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0675023
+    - 0.23099
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.110083
+    - 0.289917
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.163212
+    - 0.348497
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.225
+    - 0.403418
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.292587
+    - 0.451835
+  - - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.0
+    - 0.362396
+    - 0.491974

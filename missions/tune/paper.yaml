@@ -9,11 +9,14 @@ format: uucv-tune-spec/1
 # (refine_rounds: 0; it raised the speed gain to 220 lb s/ft, which amplifies sensor noise).
 overshoot_limit: 0.01
 refine_rounds: 0
-# The delta-gains: the compensation schedule (agents/schedule.py), its dead-zone widths
-# chosen on the real dynamics among these candidates ("off" is always one).
+# The delta-gains: the compensation schedule (agents/schedule.py): a flat dead zone around
+# nominal (exactly the fixed controller there), a C2 ramp-in, then the estimate compensated in
+# full; its half-widths and ramp chosen on the real dynamics among these candidates ("off" is
+# always one).
 deltas: compensation
-deadzone_heading: [0.1, 0.2, 0.3]
-deadzone_speed: [0.0, 0.05, 0.1, 0.15, 0.2]
+deadzone_heading: [0.1, 0.15, 0.2, 0.25, 0.3]
+deadzone_speed: [0.05, 0.1, 0.15, 0.2, 0.25]
+deadzone_ramp: [0.3, 0.4, 0.5]
 annfl_terms: 41
 # ... no worse than fixed also on these plants (the vehicle's weight, hull drag and track gauge
 # scaled; the controller keeps its nominal model), with white noise on the measured u and r.
@@ -22,11 +25,9 @@ robust_plants:
   - {weight: 1.07, drag: 1.2, gauge: 1.03}
   - {weight: 0.93, drag: 0.8, gauge: 0.97}
 robust_noise: [0.02, 0.01, 77]
-# A candidate counts as no worse than fixed if each IAE is within 3 % of the fixed one's: on
-# the robust plants, after a cruise at one speed, friction and hull drag cannot be told apart
-# and a step to another speed can lose a few per cent (measured: no candidate that adapts
-# at all is within 2 % everywhere).
-select_tolerance: 0.03
+# A candidate counts as no worse than fixed if each IAE is within 0.1 % (+ 3e-5) of the fixed
+# one's on every case (the estimator's start-up inside the dead zone; agents/schedule.py).
+select_tolerance: 0.001
 grid: [0.5, 0.625, 0.75, 0.875, 1.0, 1.125, 1.25, 1.375, 1.5]
 verify_slopes_deg: [0.0, 18.0, 36.0]
 scenarios:
@@ -52,3 +53,4 @@ quick:
   n_starts: 1
   verify_scales: [1.0, 0.5]
   refine_rounds: 1
+  deadzone_ramp: [0.5]

@@ -3,6 +3,7 @@ real dynamics of world.dynamics (step responses, windup, the formation's command
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -169,11 +170,25 @@ def test_fixed_mode_has_no_adaptive_compensation(adaptive):
     gains = np.tile(adaptive.fixed_gains, (3, 1))
     fixed = feedforward(mu, n_f, np.zeros(3), np.ones(3), gains, adaptive.with_mode(False))
     assert fixed.extra_moment is None
-    ad = feedforward(mu, n_f, np.zeros(3), np.ones(3), gains, adaptive)
-    np.testing.assert_allclose(ad.friction_moment, fixed.friction_moment)
     p = adaptive.plant
-    np.testing.assert_allclose(ad.extra_moment,
-                               (mu - 1.0) * gains[:, 6] * p.mu_phi0 * p.turn_arm * n_f)
+    turning = p.mu_phi0 * p.turn_arm * n_f
+    # relative compensation gains: the fraction ff of the estimate, beyond the fixed part
+    relative = dataclasses.replace(adaptive, compensation_gains="relative")
+    ad = feedforward(mu, n_f, np.zeros(3), np.ones(3), gains, relative)
+    np.testing.assert_allclose(ad.friction_moment, fixed.friction_moment)
+    np.testing.assert_allclose(ad.extra_moment, (mu - 1.0) * gains[:, 6] * turning)
+    # absolute (the shipped schedule): the estimate acts only through the gains, so the
+    # fixed gains give exactly the fixed controller's terms; ff * mu gives the relative ones
+    absolute = dataclasses.replace(adaptive, compensation_gains="absolute")
+    assert adaptive.compensation_gains == "absolute"
+    ab = feedforward(mu, n_f, np.zeros(3), np.ones(3), gains, absolute)
+    assert np.all(ab.extra_moment == 0.0)
+    np.testing.assert_array_equal(ab.surge_bias, fixed.surge_bias)
+    scaled = gains.copy()
+    scaled[:, 6:] *= mu[:, None]
+    ab = feedforward(mu, n_f, np.zeros(3), np.ones(3), scaled, absolute)
+    np.testing.assert_allclose(ab.extra_moment, ad.extra_moment)
+    np.testing.assert_allclose(ab.surge_bias, ad.surge_bias)
 
 
 # --- behaviour on the real dynamics ----------------------------------------------------------
@@ -200,26 +215,46 @@ def _loop_iae(table):
 
 def test_adaptive_is_no_worse_than_fixed_anywhere(step_table):
     fixed, adaptive = _loop_iae(step_table[:, :, 0]), _loop_iae(step_table[:, :, 1])
-    # no worse: within 0.1 % + 3e-5 (the estimator's start-up transient, agents.tune.LOOSE_TOL)
-    assert np.all(adaptive <= fixed * (1 + 1e-3) + 3e-5)
+    assert np.all(adaptive <= fixed)
 
 
-def test_adaptive_equals_fixed_at_nominal_friction(step_table):
-    """Zero deltas at s = 1: the two differ only while the estimate converges (measured:
-    at most 0.6 % of one metric)."""
+def test_adaptive_is_the_fixed_controller_inside_the_dead_zone(step_table):
+    """At nominal friction the (gated) estimate stays inside the schedule's flat dead zone,
+    where the deltas are exactly zero and the compensation gains absolute: the adaptive
+    controller computes the fixed one's forces to the bit, on every slope and metric."""
     i = FRICTIONS.index(1.0)
-    np.testing.assert_allclose(step_table[i, :, 1], step_table[i, :, 0], rtol=1e-2, atol=3e-5)
+    np.testing.assert_array_equal(step_table[i, :, 1], step_table[i, :, 0])
 
 
-def test_adaptive_is_clearly_better_at_the_extremes(step_table):
+def test_adaptive_is_better_at_high_friction(step_table):
     fixed, adaptive = _loop_iae(step_table[:, :, 0]), _loop_iae(step_table[:, :, 1])
-    for i in (0, len(FRICTIONS) - 1):  # multipliers 0.5 and 1.5
-        # summed heading + speed IAE improves on every slope.  Only by about 1 % at s = 0.5
-        # (measured 0.991-0.998): the 30 deg step's heading schedule is one-sided (nothing
-        # changes below nominal) and from rest the gated estimate adapts only once the speed
-        # change has separated friction from drag; the validation suite's table
-        # (docs/controller.md) has the per-case ratios, 0.5-0.86 on most speed steps.
-        assert np.all(adaptive[i].sum(-1) <= 0.999 * fixed[i].sum(-1)), FRICTIONS[i]
+    # s = 1.5: the 30 deg step's heading IAE improves on every slope (measured 0.93-0.985);
+    # the speed step from rest is over before the data has separated friction from drag,
+    # and at s = 0.5 the heading schedule is one-sided (nothing changes below nominal), so
+    # there both equal the fixed controller.  The validation suite's table
+    # (docs/controller.md) has the per-case ratios, down to 0.3 on speed steps while moving.
+    assert np.all(adaptive[-1, :, 0] <= 0.99 * fixed[-1, :, 0])
+    np.testing.assert_array_equal(adaptive[0], fixed[0])
+
+
+def test_adaptive_is_no_worse_on_unseen_cases_of_a_mismatched_plant():
+    """A slice of the validation suite (benchmarks/bench_controller.py, none of it in the
+    tuning spec): the light plant (weight -10 %, drag -30 %, gauge -5 %, sensor noise) at
+    the friction extremes and at nominal, flat ground: adaptive no worse than fixed on every
+    scenario, clearly better on the speed steps made while moving at the extremes."""
+    from benchmarks import bench_controller as bc
+
+    cfg = ControllerConfig.from_files(GAINS_FILE)
+    relevant = dm.relevant_metrics(bc.VALIDATION)
+    vehicle, noise = bc.PLANTS["light"]
+    moving = [j for j, sc in enumerate(bc.VALIDATION) if sc.name in ("speed0.5-1.2",
+                                                                    "speed2.0-1.0")]
+    for s in (0.55, 1.0, 1.45):
+        m, _ = bc._run(cfg.with_mode(False), cfg, vehicle, s, 0.0, (*noise, 1002))
+        ratio = bc.case_ratio(m, relevant)
+        assert np.all(ratio <= 1.0), (s, ratio)
+        if s != 1.0:
+            assert np.all(ratio[moving] <= 0.8), (s, ratio[moving])
 
 
 def test_step_responses_are_sane(step_table):

@@ -77,6 +77,8 @@ def test_unreadable_or_malformed_files(folder, data, expected):
     ("  kd_speed: 0.14575", "  kd_speed: true", "fixed_gains.kd_speed: expected a finite number"),
     ("plant:\n", "plant: 3\nunused:\n", "plant: expected a mapping"),
     ("adaptive: true", "adaptive: yes please", "adaptive: expected true or false"),
+    ("compensation_gains: absolute", "compensation_gains: sideways",
+     "compensation_gains: expected one of relative, absolute, got 'sideways'"),
     ("annfl: ../rules/annfl_paper.fz", "annfl: 7", "annfl: missing"),
     ("annfl: ../rules/annfl_paper.fz", "annfl: ''", "annfl: missing"),
 ])

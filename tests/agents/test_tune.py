@@ -135,9 +135,9 @@ def test_uucv_tune_quick_writes_loadable_files(tmp_path, capsys):
     assert deltas.shape == (3, N_GAINS) and np.all(np.isfinite(deltas))
     assert np.all(deltas[1] == 0.0)  # at nominal friction the adaptive controller is the fixed
     assert "scenarios:" in text and "follower" in text  # the family is recorded
-    for name in ("status", "message", "width_heading", "width_speed", "no_worse"):
+    for name in ("status", "message", "width_heading", "width_speed", "ramp", "no_worse"):
         assert f"{name}:" in text  # the optimizer's and the width selection's records
-    assert text.count("no_worse:") == 4 * 6  # every candidate pair is recorded
+    assert text.count("no_worse:") == 6 * 6  # every candidate (one ramp-in in quick mode)
 
 
 def test_uucv_tune_rejects_a_negative_seed(capsys):
@@ -199,30 +199,39 @@ def test_scenario_commands():
 
 # --- the compensation schedule ---------------------------------------------------------------
 
-def test_schedule_vanishes_at_nominal_and_compensates_the_estimate_less_the_width():
-    from agents.schedule import compensated_multiplier, schedule_deltas
+def test_schedule_is_exactly_fixed_in_its_dead_zone_and_the_estimate_beyond_the_ramp():
+    from agents.schedule import compensated_multiplier, ramp_in, schedule_deltas
 
-    mu = np.array([0.5, 0.9, 1.0, 1.1, 1.5])
-    g = compensated_multiplier(mu, 0.1)
-    assert g[2] == 1.0
-    # smooth dead zone: flat at nominal (cubic), then the estimate less about the width
-    assert abs(g[1] - 1.0) < abs(mu[1] - 1.0) and abs(g[3] - 1.0) < abs(mu[3] - 1.0)
-    np.testing.assert_allclose(g[[0, 4]], [0.6, 1.4], atol=1e-4)  # 0.1 (1 - tanh 5)
+    mu = np.array([0.5, 0.8, 0.85, 0.9, 1.0, 1.1, 1.149, 1.2, 1.5])
+    g = compensated_multiplier(mu, 0.15, 0.1)
+    # exactly nominal inside the half-width 0.15, the estimate itself beyond 0.15 + 0.1
+    np.testing.assert_array_equal(g[[2, 3, 4, 5, 6]], 1.0)
+    np.testing.assert_array_equal(g[[0, 8]], mu[[0, 8]])
+    assert 0.8 < g[1] < 1.0 and 1.0 < g[7] < 1.2  # on the ramp: part of the change
+    np.testing.assert_allclose(g[7], 1.0 + 0.2 * ramp_in(0.5))
+    # C2 at both ends of the ramp: zero slope and curvature at 0, full slope at 1
+    t = np.array([0.0, 1e-3, 0.999, 1.0])
+    np.testing.assert_allclose(ramp_in(t), [0.0, 1e-8, 1.0 - 1e-8, 1.0], atol=2e-11)
+    # no ramp: a step to the estimate; width 0: the estimate; inf: the fixed compensation
+    np.testing.assert_array_equal(compensated_multiplier(mu, 0.15),
+                                  np.where(np.abs(mu - 1.0) > 0.15, mu, 1.0))
     np.testing.assert_array_equal(compensated_multiplier(mu, 0.0), mu)
-    np.testing.assert_array_equal(compensated_multiplier(mu, np.inf), np.ones(5))
-    one = compensated_multiplier(mu, 0.1, one_sided=True)
-    assert np.all(one[:3] == 1.0) and np.array_equal(one[3:], g[3:])
+    np.testing.assert_array_equal(compensated_multiplier(mu, np.inf, 0.1), np.ones(mu.size))
+    one = compensated_multiplier(mu, 0.15, 0.1, one_sided=True)
+    assert np.all(one[:5] == 1.0) and np.array_equal(one[5:], g[5:])
     fixed = np.array([100.0, 10.0, 5.0, 30.0, 3.0, 0.1, 1.0, 1.0])
-    d = schedule_deltas(mu, fixed, 0.1, 0.1)
-    assert np.all(d[:, :6] == 0.0) and np.all(d[2] == 0.0)  # no PID deltas; zero at nominal
-    # the compensated multiplier (ff + d_ff) * mu is the schedule's g
-    np.testing.assert_allclose((fixed[7] + d[:, 7]) * mu, g, rtol=1e-12)
-    np.testing.assert_allclose((fixed[6] + d[:, 6]) * mu, one, rtol=1e-12)
+    d = schedule_deltas(mu, fixed, 0.15, 0.15, 0.1)
+    assert np.all(d[:, :6] == 0.0) and np.all(d[4] == 0.0)  # no PID deltas; zero at nominal
+    # absolute compensation gains: ff + d_ff is the schedule's g, exactly ff in the dead zone
+    np.testing.assert_allclose(fixed[7] + d[:, 7], g, rtol=1e-12)
+    np.testing.assert_allclose(fixed[6] + d[:, 6], one, rtol=1e-12)
+    assert np.all(d[2:7, 7] == 0.0) and np.all(d[:7, 6] == 0.0)
 
 
 def test_spec_rejects_an_unknown_delta_design_and_negative_widths(tmp_path):
     for edit, field in (("deltas: compensation", "deltas: magic"),
-                        ("deadzone_speed: [0.0,", "deadzone_speed: [-0.1,")):
+                        ("deadzone_speed: [0.05,", "deadzone_speed: [-0.1,"),
+                        ("deadzone_ramp: [0.3,", "deadzone_ramp: [-0.3,")):
         bad = tmp_path / "spec.yaml"
         bad.write_text(DEFAULT_SPEC.read_text().replace(edit, field, 1))
         with pytest.raises(UucvError) as err:

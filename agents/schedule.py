@@ -56,7 +56,7 @@ from agents.tune_spec import Progress, TuneSpec, adaptive_config, fixed_config, 
 
 #: A width meaning "no adaptation in this loop" (the fixed controller's compensation).
 OFF = float("inf")
-#: "No worse than fixed" in the width selection: ``adaptive <= fixed (1 + rtol) + atol``
+#: "No worse than fixed" in the schedule selection: ``adaptive <= fixed (1 + rtol) + atol``
 #: (the estimator's start-up transient; agents.refine.LOOSE_TOL).
 SELECT_TOL = (1e-3, 3e-5)
 #: Overshoot (fraction of the step) a candidate may reach whatever the fixed controller's.
@@ -109,7 +109,7 @@ def schedule_deltas(mu, fixed, width_heading, width_speed, ramp=0.0) -> np.ndarr
 
 @dataclass(frozen=True)
 class ScheduleReport:
-    """The width selection: the chosen pair, every candidate's outcome.
+    """The schedule selection: the chosen candidate, every candidate's outcome.
 
     Attributes:
         width_heading, width_speed: the chosen dead-zone half-widths (inf: off).
@@ -143,7 +143,7 @@ def _candidates(spec: TuneSpec) -> np.ndarray:
 def select_widths(spec: TuneSpec, fixed, progress: Progress | None = None) -> ScheduleReport:
     """Choose the schedule's widths on the real dynamics (module doc).
 
-    Every candidate pair runs the whole family side by side with the fixed controller at each
+    Every candidate runs the whole family side by side with the fixed controller at each
     grid multiplier and slope, the estimator starting from its prior.  A candidate is
     admissible if no relevant metric is worse than the fixed controller's (within
     :data:`SELECT_TOL`; overshoots up to :data:`OVERSHOOT_ALLOWED` always allowed); the

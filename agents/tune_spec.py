@@ -68,7 +68,7 @@ class TuneSpec:
         deadzone_ramp: candidate widths of the schedule's ramp-in from the dead zone's edge to
             full compensation of the estimate (dimensionless, >= 0).
         select_tolerance: relative IAE margin within which a schedule candidate still counts as
-            no worse than the fixed controller in the width selection.
+            no worse than the fixed controller in the schedule selection.
         robust_plants: plant variations the schedule's widths must also be no worse than
             fixed on, each ``(weight factor, hull-drag factor, track-gauge factor)`` of the
             vehicle (the controller keeps its nominal model of it), driven with

@@ -156,6 +156,11 @@ def summary_tables(runs) -> list[str]:
     return lines
 
 
+#: Relative IAE difference below which two runs count as equal: the floating-point rounding
+#: of the 600-term IAE sums when the trajectories differ only in their last bits.
+ROUNDING = 1e-12
+
+
 def verdict_lines(runs) -> list[str]:
     """Counts: cases worse than fixed, the extremes, the overshoot on the nominal plant."""
     relevant = dm.relevant_metrics(VALIDATION)
@@ -163,9 +168,10 @@ def verdict_lines(runs) -> list[str]:
     ratios = np.array([case_ratio(m, relevant) for (m, _) in runs.values()])
     worse = int((ratios > 1.0).sum())
     lines = [f"{ratios.size} cases; adaptive worse than fixed (ratio > 1) in {worse} "
-             f"({int((ratios > 1.001).sum())} by more than 0.1 %, "
+             f"({int((ratios > 1.0 + ROUNDING).sum())} by more than the rounding of the IAE "
+             f"sums, {ROUNDING:.0e}; {int((ratios > 1.001).sum())} by more than 0.1 %, "
              f"{int((ratios > 1.01).sum())} by more than 1 %); largest ratio "
-             f"{ratios.max():.3f}."]
+             f"{ratios.max():.3f} (1 {ratios.max() - 1.0:+.1e})."]
     for s in (frictions[0], frictions[-1]):
         r = np.array([case_ratio(m, relevant) for (p, fr, _), (m, _) in runs.items()
                       if fr == s])
@@ -194,8 +200,13 @@ def detail_table(runs) -> list[str]:
     return lines
 
 
-#: Scenario groups of the estimator table: what the data of each can identify.
-SPEED_CHANGES = tuple(f for f, sc in enumerate(VALIDATION) if sc.accelerates)
+#: Scenario groups of the estimator table: what the data of each can identify.  A speed change
+#: made while moving separates rolling resistance from hull drag; one from rest has only its
+#: 0.1-0.3 s transient (or a ramp) to do it with, then a cruise at one speed.
+MOVING_CHANGES = tuple(f for f, sc in enumerate(VALIDATION)
+                       if sc.accelerates and sc.speed_from > 0.0)
+FROM_REST = tuple(f for f, sc in enumerate(VALIDATION)
+                  if sc.accelerates and sc.speed_from == 0.0)
 TURNS = tuple(f for f, sc in enumerate(VALIDATION) if sc.kind == "step" and sc.turns)
 CRUISE = tuple(f for f, sc in enumerate(VALIDATION) if sc.kind == "leader")
 
@@ -230,16 +241,19 @@ def estimator_table(runs) -> list[str]:
     """Bias of the friction estimate by what the scenario's data identifies, the bias of the
     identifiable combination (resistance at the driven speed), and the estimate's jitter."""
     plants, frictions, slopes = _axes(runs)
-    lines = ["| plant | s | s bias: speed changes (worst) | s bias: turns at one speed (worst) "
-             "| s bias: straight cruise | resistance bias, worst | jitter sd of s_hat |",
-             "|---|---|---|---|---|---|---|"]
+    lines = ["| plant | s | s bias: speed changes while moving (worst) | s bias: speed steps "
+             "from rest (worst) | s bias: turns at one speed (worst) | s bias: straight cruise "
+             "| resistance bias, worst | jitter sd of s_hat |",
+             "|---|---|---|---|---|---|---|---|"]
     for plant in plants:
         for s in frictions:
             mu = np.stack([runs[plant, s, a][1]["mu"] for a in slopes])  # [slopes, T, F]
-            sp, tu, cr = (_bias(mu, s, g) for g in (SPEED_CHANGES, TURNS, CRUISE))
+            mv, fr, tu, cr = (_bias(mu, s, g) for g in (MOVING_CHANGES, FROM_REST, TURNS,
+                                                        CRUISE))
             jitter = mu.std(axis=1).mean() / s
             res = _resistance_bias(runs, plant, s, slopes)
-            lines.append(f"| {plant} | {s:g} | {100 * sp[0]:+.1f} % ({100 * sp[1]:+.1f}) | "
+            lines.append(f"| {plant} | {s:g} | {100 * mv[0]:+.1f} % ({100 * mv[1]:+.1f}) | "
+                         f"{100 * fr[0]:+.1f} % ({100 * fr[1]:+.1f}) | "
                          f"{100 * tu[0]:+.1f} % ({100 * tu[1]:+.1f}) | {100 * cr[0]:+.1f} % | "
                          f"{100 * res:+.1f} % | {100 * jitter:.2f} % |")
     return lines

@@ -9,12 +9,16 @@ Each system is written as FLL by ``fuzzylang.fll.dumps``, read back by ``fuzzyla
 compiled and evaluated on random inputs (some outside the range, some NaN).  All systems go
 to the reference engine in one subprocess call, so the generation runs first (collecting
 cases) and the comparison after; a failure prints the FLL text of the first system that
-differs, ready for ``uucv fuzzy eval``.
+differs, ready for ``uucv fuzzy eval``.  Outputs match to 1e-6, except a smallest, mean or
+largest of maximum on a plateau of tied maxima, where the two engines' roundings pick
+different tied points: there the reference's answer must be one of our tied maxima (a
+weaker check, needed once in 100 systems of an earlier draw).
 """
 
 from __future__ import annotations
 
 import math
+from contextlib import contextmanager
 from dataclasses import replace
 
 import numpy as np
@@ -220,6 +224,35 @@ def _cycle_defuzzifier(v: m.OutputVariable, i: int) -> m.OutputVariable:
     return replace(v, defuzzifier=name)
 
 
+@contextmanager
+def _without_local_constants():
+    """Hypothesis (6.13x on) also draws literals it finds in the project's loaded modules, so
+    even derandomized its examples change with whatever the session has imported and with any
+    edit of any literal anywhere in the repository (a new constant in agents/ changed which
+    100 systems this test drew).  Generate from Hypothesis' own constants only, so the systems
+    depend on this file and the locked Hypothesis version alone.  Private API, pinned by the
+    lock: without it the test still runs, only less reproducibly."""
+    try:
+        from hypothesis.internal.conjecture import providers
+        from hypothesis.internal.constants_ast import Constants
+    except ImportError:  # pragma: no cover - another Hypothesis
+        yield
+        return
+    cache = getattr(providers, "CONSTANTS_CACHE", None)
+    if not hasattr(providers, "_get_local_constants") or cache is None:  # pragma: no cover
+        yield
+        return
+    empty = Constants()
+    original = providers._get_local_constants
+    cache.cache.clear()
+    providers._get_local_constants = lambda: empty
+    try:
+        yield
+    finally:
+        providers._get_local_constants = original
+        cache.cache.clear()
+
+
 def _collect() -> list[tuple[m.System, np.ndarray]]:
     collected: list = []
 
@@ -234,7 +267,8 @@ def _collect() -> list[tuple[m.System, np.ndarray]]:
         outputs = tuple(_cycle_defuzzifier(v, i) for v in system.outputs)
         collected.append((replace(system, outputs=outputs, blocks=(block,)), x))
 
-    collect()
+    with _without_local_constants():
+        collect()
     return collected
 
 
@@ -263,13 +297,64 @@ def test_reference_engine_accepted_every_system(compared):
     assert not errors, errors[0]
 
 
+#: Relative margin within which two sampled memberships tie for the maximum.
+TIE_RTOL = 1e-9
+
+
+def _near_maximum_hulls(text: str, x: np.ndarray) -> dict[int, np.ndarray]:
+    """``{output index: float[N, 2]}``: for each of-maximum output, the smallest and largest
+    grid point where *our* aggregated membership is within :data:`TIE_RTOL` of its row's
+    maximum.  Where the maximum is a plateau (a clipped term, a saturated s-norm) the engines'
+    roundings decide which of its points compare equal to the maximum, so a smallest, mean or
+    largest of maximum may differ by grid steps without either engine being wrong; any
+    answer inside this hull is one of the tied maxima."""
+    import fuzzylang
+    from fuzzylang import defuzz
+
+    system = fll.loads(text)
+    outputs = [o for o, v in enumerate(system.outputs) if v.defuzzifier in OF_MAXIMUM]
+    captured: list = []
+    saved = {name: defuzz.INTEGRAL[name] for name in OF_MAXIMUM}
+
+    def recording(fn):
+        def wrapper(grid, mu):
+            captured.append((grid, mu.copy()))
+            return fn(grid, mu)
+        return wrapper
+
+    try:
+        for name in OF_MAXIMUM:
+            defuzz.INTEGRAL[name] = recording(saved[name])
+        fuzzylang.infer(fuzzylang.compile(system), x)
+    finally:
+        defuzz.INTEGRAL.update(saved)
+    hulls = {}
+    for o, (grid, mu) in zip(outputs, captured, strict=True):  # the engine's output order
+        top = mu.max(axis=1, keepdims=True)
+        tied = (mu > 0.0) & (mu >= top * (1.0 - TIE_RTOL))
+        lo = np.where(tied, grid, np.inf).min(axis=1)
+        hi = np.where(tied, grid, -np.inf).max(axis=1)
+        hulls[o] = np.stack([lo, hi], axis=-1)
+    return hulls
+
+
+def _ties_explain(text: str, x: np.ndarray, ref: np.ndarray, same: np.ndarray) -> bool:
+    """Every mismatch is an of-maximum output whose reference value is one of our tied
+    maxima (:func:`_near_maximum_hulls`)."""
+    hulls = _near_maximum_hulls(text, x)
+    for i, o in np.argwhere(~same):
+        if o not in hulls or not hulls[o][i, 0] - ATOL <= ref[i, o] <= hulls[o][i, 1] + ATOL:
+            return False
+    return True
+
+
 def test_outputs_match_pyfuzzylite(compared):
     bad = []
     for text, x, ours, ref in compared:
         if isinstance(ref, str):
             continue
         same = np.isclose(ours, ref, rtol=0.0, atol=ATOL) | (np.isnan(ours) & np.isnan(ref))
-        if not same.all():
+        if not same.all() and not _ties_explain(text, x, ref, same):
             i = int(np.argwhere(~same)[0][0])
             bad.append(f"{text}\ninput {x[i].tolist()}: ours {ours[i].tolist()}, "
                        f"fuzzylite {ref[i].tolist()}")

@@ -18,7 +18,6 @@ weaker check, needed once in 100 systems of an earlier draw).
 from __future__ import annotations
 
 import math
-from contextlib import contextmanager
 from dataclasses import replace
 
 import numpy as np
@@ -28,6 +27,7 @@ from hypothesis import strategies as st
 
 from fuzzylang import fll
 from fuzzylang import model as m
+from tests.hypothesis_constants import without_project_constants
 
 pytestmark = pytest.mark.reference
 
@@ -224,35 +224,6 @@ def _cycle_defuzzifier(v: m.OutputVariable, i: int) -> m.OutputVariable:
     return replace(v, defuzzifier=name)
 
 
-@contextmanager
-def _without_local_constants():
-    """Hypothesis (6.13x on) also draws literals it finds in the project's loaded modules, so
-    even derandomized its examples change with whatever the session has imported and with any
-    edit of any literal anywhere in the repository (a new constant in agents/ changed which
-    100 systems this test drew).  Generate from Hypothesis' own constants only, so the systems
-    depend on this file and the locked Hypothesis version alone.  Private API, pinned by the
-    lock: without it the test still runs, only less reproducibly."""
-    try:
-        from hypothesis.internal.conjecture import providers
-        from hypothesis.internal.constants_ast import Constants
-    except ImportError:  # pragma: no cover - another Hypothesis
-        yield
-        return
-    cache = getattr(providers, "CONSTANTS_CACHE", None)
-    if not hasattr(providers, "_get_local_constants") or cache is None:  # pragma: no cover
-        yield
-        return
-    empty = Constants()
-    original = providers._get_local_constants
-    cache.cache.clear()
-    providers._get_local_constants = lambda: empty
-    try:
-        yield
-    finally:
-        providers._get_local_constants = original
-        cache.cache.clear()
-
-
 def _collect() -> list[tuple[m.System, np.ndarray]]:
     collected: list = []
 
@@ -267,7 +238,7 @@ def _collect() -> list[tuple[m.System, np.ndarray]]:
         outputs = tuple(_cycle_defuzzifier(v, i) for v in system.outputs)
         collected.append((replace(system, outputs=outputs, blocks=(block,)), x))
 
-    with _without_local_constants():
+    with without_project_constants():  # the draw depends on this file alone
         collect()
     return collected
 

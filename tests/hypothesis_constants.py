@@ -66,6 +66,6 @@ def without_project_constants():
     return _constants_getter(None)
 
 
-def with_project_constants():
-    """Hypothesis' own behaviour for the ``with`` block, even where it was disabled."""
-    return _constants_getter(_ORIGINAL)
+def project_floats() -> frozenset[float]:
+    """The float literals Hypothesis itself would now collect from the loaded local modules."""
+    return frozenset() if _ORIGINAL is None else frozenset(_ORIGINAL().floats)

@@ -8,7 +8,7 @@ import sys
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tests.hypothesis_constants import with_project_constants, without_project_constants
+from tests.hypothesis_constants import project_floats, without_project_constants
 
 #: A literal no other module of the repository has.
 ODD = 987654.3212345
@@ -36,8 +36,8 @@ def test_the_draw_ignores_a_newly_imported_literal(tmp_path, monkeypatch):
     try:
         with without_project_constants():
             assert _draw() == before
-        # the same draw with Hypothesis' project constants does use it: what the helper removes
-        with with_project_constants():
-            assert ODD in _draw()
+        # what the helper removes: Hypothesis itself now has the literal in its pool (whether a
+        # given draw picks it depends on how many other literals the session has loaded)
+        assert ODD in project_floats()
     finally:
         sys.modules.pop("uucv_odd_literal", None)

@@ -45,7 +45,8 @@ def disable_project_constants() -> bool:
 
 
 @contextmanager
-def _constants_getter(getter):
+def without_project_constants():
+    """:func:`disable_project_constants` for the ``with`` block only."""
     found = _providers()
     if found is None:  # pragma: no cover
         yield
@@ -53,17 +54,12 @@ def _constants_getter(getter):
     providers, empty = found
     current = providers._get_local_constants
     providers.CONSTANTS_CACHE.cache.clear()
-    providers._get_local_constants = getter or (lambda: empty)
+    providers._get_local_constants = lambda: empty
     try:
         yield
     finally:
         providers._get_local_constants = current
         providers.CONSTANTS_CACHE.cache.clear()
-
-
-def without_project_constants():
-    """:func:`disable_project_constants` for the ``with`` block only."""
-    return _constants_getter(None)
 
 
 def project_floats() -> frozenset[float]:

@@ -26,8 +26,9 @@ COMPENSATION_GAINS = ("relative", "absolute")
 
 #: Gain vector order (also the ANNFL outputs, prefixed ``d_``).  Units: heading gains in lb ft
 #: per rad, per rad s, and lb ft s per rad; speed gains in lb s/ft, lb/ft and lb s^2/ft; the
-#: two friction-compensation gains are the (dimensionless) fractions of the friction estimate
-#: fed forward in the heading and the speed loop.
+#: two friction-compensation gains are dimensionless: the fractions of the friction estimate
+#: fed forward in the heading and the speed loop, or with ``compensation_gains: absolute`` the
+#: friction multipliers fed forward (times the nominal friction).
 GAIN_NAMES: tuple[str, ...] = (
     "kp_heading", "ki_heading", "kd_heading", "kp_speed", "ki_speed", "kd_speed",
     "ff_heading", "ff_speed",

@@ -11,11 +11,14 @@ Prints Markdown tables (recorded in docs/controller.md; the per-case table goes 
    multipliers off the design grid, on the nominal vehicle (exact sensors) and on two vehicles
    that differ from the controller's model (weight and mass +-10 %, hull drag +-30 %, track
    gauge +-5 %) with white sensor noise on speed (0.02 ft/s) and yaw rate (0.01 rad/s).  Per case
-   the IAE ratio adaptive / fixed of each loop whose command changes, and the overshoot.
+   the IAE ratio adaptive / fixed of each loop whose command changes, and the overshoot; the
+   verdict counts ratios above 1 and, separately, above 1 + 1e-12 (beyond the rounding of the
+   IAE sums).
 2. The friction estimate over the same runs: its bias where the data identifies it (speed
-   changes separate friction from hull drag; turns identify it through the yaw balance), on
-   a straight cruise (where only their sum is identifiable), the bias of that sum, and the
-   estimate's jitter under the sensor noise.
+   changes made while moving separate friction from hull drag; turns identify it through the
+   yaw balance), on speed steps from rest (only their short transient can), on a straight
+   cruise (where only their sum is identifiable), the bias of that sum, and the estimate's
+   jitter under the sensor noise.
 3. Time per vehicle-step of ``control_step`` for batches of 1, 100 and 10,000 vehicles, as a
    ratio to ``world.dynamics.step`` measured in the same run (the baseline).
 """

@@ -288,8 +288,8 @@ def test_large_saturated_heading_step_does_not_overshoot_wildly(adaptive, fricti
 def test_formation_command_pattern_is_tracked(adaptive, friction):
     """Heading changes of up to 30 deg and speeds 0.5-2 ft/s at a 1 s guidance period: at the
     end of each period the heading is within 2.5 deg RMS (5 deg max) and the speed within
-    0.05 ft/s RMS of the command.  Measured (docs/controller.md): 0.15-0.58 deg RMS, 0.7 deg
-    max, 0.001-0.013 ft/s RMS."""
+    0.05 ft/s RMS of the command.  Measured (docs/controller.md): 0.15-0.54 deg RMS, 0.65 deg
+    max, 0.001-0.005 ft/s RMS."""
     rng = np.random.default_rng(11)
     heading = np.cumsum(rng.uniform(-np.pi / 6, np.pi / 6, 20))
     speed = rng.uniform(0.5, 2.0, 20)

@@ -12,19 +12,12 @@ vehicles x depth); both give the same links (checked).  Then the swarm missions'
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
-from previous import previous_relink  # benchmarks/previous.py
+from previous import previous_relink, timed  # benchmarks/previous.py
 
 from agents import formation as F
 from agents.guidance import relink
-
-
-def timed(fn, *args):
-    t0 = time.perf_counter()
-    value = fn(*args)
-    return time.perf_counter() - t0, value
 
 
 def main(argv=None) -> int:

@@ -10,17 +10,10 @@ scan of every vehicle per chain level, vehicles x depth); both give the same ord
 from __future__ import annotations
 
 import argparse
-import time
 
-from previous import previous_depth_order  # benchmarks/previous.py
+from previous import previous_depth_order, timed  # benchmarks/previous.py
 
 from agents import formation as F
-
-
-def timed(fn, *args):
-    t0 = time.perf_counter()
-    value = fn(*args)
-    return time.perf_counter() - t0, value
 
 
 def main(argv=None) -> int:

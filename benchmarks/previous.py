@@ -1,12 +1,21 @@
 """Earlier implementations kept as benchmark baselines and test oracles.
 
-The benchmarks time the current code against these in the same run; the tests check that the
-current code gives the same results.  Tests load this file by path (tests are not a package).
+The benchmarks time the current code against these in the same run (:func:`timed`); the tests
+check that the current code gives the same results (they import ``benchmarks.previous``).
 """
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
+
+
+def timed(fn, *args):
+    """``(seconds, value)`` of one call ``fn(*args)`` (wall clock, ``time.perf_counter``)."""
+    t0 = time.perf_counter()
+    value = fn(*args)
+    return time.perf_counter() - t0, value
 
 
 def legacy_spline_extremes(field, samples_per_cell=24, candidates=8, levels=48):

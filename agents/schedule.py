@@ -118,6 +118,8 @@ class ScheduleReport:
         ok: bool[P] no worse than fixed on every case of the family.
         score: float[P] mean relevant IAE ratio adaptive / fixed over grid, slopes, scenarios.
         worst: float[P] the largest relevant IAE ratio of each candidate.
+        worst_case: str[P] where each candidate's largest ratio occurs (scenario, friction,
+            plant, slope), or "no case worse than fixed".
     """
 
     width_heading: float
@@ -127,6 +129,7 @@ class ScheduleReport:
     ok: np.ndarray
     score: np.ndarray
     worst: np.ndarray
+    worst_case: tuple[str, ...] = ()
 
 
 def _candidates(spec: TuneSpec) -> np.ndarray:
@@ -162,8 +165,11 @@ def select_widths(spec: TuneSpec, fixed, progress: Progress | None = None) -> Sc
         mu, fixed, per_vehicle[:, 0], per_vehicle[:, 1], per_vehicle[:, 2]),
         compensation_gains="absolute")
     plants = robust_vehicles(spec)
+    where = []  # (friction, plant, slope) of each entry of ratios
     for i, s in enumerate(spec.grid):
-        for (vehicle, noise), slope in itertools.product(plants, spec.verify_slopes_deg):
+        for (j, (vehicle, noise)), slope in itertools.product(enumerate(plants),
+                                                              spec.verify_slopes_deg):
+            where.append((s, _plant_name(spec, j), slope))
             m = dm.family_metrics([(base, 1), (cfg, len(pairs))], vehicle, s,
                                   np.deg2rad(slope), spec.scenarios, spec.test, noise=noise)
             allowed = np.maximum(m[:1], np.array([0.0, OVERSHOOT_ALLOWED, 0.0,
@@ -181,7 +187,29 @@ def select_widths(spec: TuneSpec, fixed, progress: Progress | None = None) -> Sc
     worst = np.nanmax(r, axis=(0, 2, 3))
     k = int(np.argmin(np.where(ok, score, np.inf))) if ok.any() else 0
     return ScheduleReport(float(pairs[k, 0]), float(pairs[k, 1]), float(pairs[k, 2]),
-                          pairs, ok, score, worst)
+                          pairs, ok, score, worst, _worst_cases(r, where, spec))
+
+
+def _plant_name(spec: TuneSpec, j: int) -> str:
+    """``nominal`` or the robust plant's factors (as :func:`robust_vehicles` orders them)."""
+    if j == 0:
+        return "nominal"
+    w, c, b = spec.robust_plants[j - 1]
+    return f"plant weight x{w:g} drag x{c:g} gauge x{b:g}"
+
+
+def _worst_cases(r: np.ndarray, where, spec: TuneSpec) -> tuple[str, ...]:
+    """For each candidate of ``r`` float[E, P, F, 4], where its largest ratio occurs (if it is
+    above 1: worse than the fixed controller somewhere)."""
+    out = []
+    for c in range(r.shape[1]):
+        if not np.nanmax(r[:, c]) > 1.0:
+            out.append("no case worse than fixed")
+            continue
+        e, f, _ = np.unravel_index(np.nanargmax(r[:, c]), r[:, c].shape)
+        s, plant, slope = where[e]
+        out.append(f"{spec.scenarios[f].name} at friction {s:g}, {plant}, slope {slope:g} deg")
+    return tuple(out)
 
 
 def schedule_table(grid, fixed, width_heading: float, width_speed: float,

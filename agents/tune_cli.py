@@ -239,9 +239,10 @@ def _design_section(result, names) -> dict:
             "ramp": _r(sch.ramp),
             "candidates": [{"heading": _width(h), "speed": _width(u), "ramp": _r(b),
                             "no_worse": bool(ok), "mean_iae_ratio": _r(sc),
-                            "worst_iae_ratio": _r(wo)}
-                           for (h, u, b), ok, sc, wo in zip(sch.candidates, sch.ok, sch.score,
-                                                            sch.worst, strict=True)]},
+                            "worst_iae_ratio": _r(wo), "worst_case": case}
+                           for (h, u, b), ok, sc, wo, case in zip(
+                               sch.candidates, sch.ok, sch.score, sch.worst, sch.worst_case,
+                               strict=True)]},
             "annfl_grid": [_r(s) for s in result.annfl_grid],
             "delta_table": [[_r(v) for v in row] for row in result.table]}
     return {"fixed": fixed, "deltas": "sqp",

@@ -136,636 +136,780 @@ design:
       no_worse: true
       mean_iae_ratio: 1.0
       worst_iae_ratio: 1.0
+      worst_case: no case worse than fixed
     - heading: 'off'
       speed: 0.05
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.892816
       worst_iae_ratio: 1.29498
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 'off'
       speed: 0.1
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.905184
       worst_iae_ratio: 1.18134
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 'off'
       speed: 0.15
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.919569
       worst_iae_ratio: 1.07148
+      worst_case: speed1.0-2.0 at friction 1.5, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 'off'
       speed: 0.2
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.935271
       worst_iae_ratio: 1.01882
+      worst_case: speed1.0-2.0 at friction 1.5, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 'off'
       speed: 0.25
       ramp: 0.3
       no_worse: true
       mean_iae_ratio: 0.952325
       worst_iae_ratio: 1.0
+      worst_case: leader at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 18 deg
     - heading: 0.1
       speed: 'off'
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.978298
       worst_iae_ratio: 1.11633
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.1
       speed: 0.05
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.871265
       worst_iae_ratio: 1.29498
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.1
       speed: 0.1
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.8836
       worst_iae_ratio: 1.18134
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.1
       speed: 0.15
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.897942
       worst_iae_ratio: 1.11633
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.1
       speed: 0.2
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.913609
       worst_iae_ratio: 1.11633
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.1
       speed: 0.25
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.930638
       worst_iae_ratio: 1.11633
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.15
       speed: 'off'
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.983039
       worst_iae_ratio: 1.06542
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.15
       speed: 0.05
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.876009
       worst_iae_ratio: 1.29498
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.15
       speed: 0.1
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.888355
       worst_iae_ratio: 1.18134
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.15
       speed: 0.15
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.902693
       worst_iae_ratio: 1.0715
+      worst_case: speed1.0-2.0 at friction 1.5, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.15
       speed: 0.2
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.918344
       worst_iae_ratio: 1.06542
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.15
       speed: 0.25
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.935372
       worst_iae_ratio: 1.06542
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.2
       speed: 'off'
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.987781
       worst_iae_ratio: 1.03455
+      worst_case: follower at friction 1.5, plant weight x1.07 drag x1.2 gauge x1.03, slope 36 deg
     - heading: 0.2
       speed: 0.05
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.880771
       worst_iae_ratio: 1.29498
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.2
       speed: 0.1
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.89312
       worst_iae_ratio: 1.18134
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.2
       speed: 0.15
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.907464
       worst_iae_ratio: 1.07148
+      worst_case: speed1.0-2.0 at friction 1.5, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.2
       speed: 0.2
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.923117
       worst_iae_ratio: 1.02068
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.2
       speed: 0.25
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.940138
       worst_iae_ratio: 1.02068
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.25
       speed: 'off'
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.992581
       worst_iae_ratio: 1.02142
+      worst_case: follower at friction 1.5, plant weight x1.07 drag x1.2 gauge x1.03, slope 36 deg
     - heading: 0.25
       speed: 0.05
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.88556
       worst_iae_ratio: 1.29498
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.25
       speed: 0.1
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.897919
       worst_iae_ratio: 1.18134
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.25
       speed: 0.15
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.912284
       worst_iae_ratio: 1.07148
+      worst_case: speed1.0-2.0 at friction 1.5, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.25
       speed: 0.2
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.927956
       worst_iae_ratio: 1.01882
+      worst_case: speed1.0-2.0 at friction 1.5, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.25
       speed: 0.25
       ramp: 0.3
       no_worse: true
       mean_iae_ratio: 0.944977
       worst_iae_ratio: 1.00033
+      worst_case: heading-60@1.5 at friction 1.25, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.3
       speed: 'off'
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.996434
       worst_iae_ratio: 1.00894
+      worst_case: follower at friction 1.5, nominal, slope 18 deg
     - heading: 0.3
       speed: 0.05
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.889384
       worst_iae_ratio: 1.29498
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.3
       speed: 0.1
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.901746
       worst_iae_ratio: 1.18134
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.3
       speed: 0.15
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.91612
       worst_iae_ratio: 1.07148
+      worst_case: speed1.0-2.0 at friction 1.5, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.3
       speed: 0.2
       ramp: 0.3
       no_worse: false
       mean_iae_ratio: 0.931808
       worst_iae_ratio: 1.01882
+      worst_case: speed1.0-2.0 at friction 1.5, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.3
       speed: 0.25
       ramp: 0.3
       no_worse: true
       mean_iae_ratio: 0.948834
       worst_iae_ratio: 1.0
+      worst_case: leader at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 18 deg
     - heading: 'off'
       speed: 0.05
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.904446
       worst_iae_ratio: 1.11548
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 'off'
       speed: 0.1
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.918506
       worst_iae_ratio: 1.04126
+      worst_case: speed1.0-2.0 at friction 1.5, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 'off'
       speed: 0.15
       ramp: 0.4
       no_worse: true
       mean_iae_ratio: 0.933806
       worst_iae_ratio: 1.00042
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 'off'
       speed: 0.2
       ramp: 0.4
       no_worse: true
       mean_iae_ratio: 0.950547
       worst_iae_ratio: 1.0
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 18 deg
     - heading: 'off'
       speed: 0.25
       ramp: 0.4
       no_worse: true
       mean_iae_ratio: 0.967877
       worst_iae_ratio: 1.0
+      worst_case: leader at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 18 deg
     - heading: 0.1
       speed: 'off'
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.983054
       worst_iae_ratio: 1.0672
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.1
       speed: 0.05
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.887646
       worst_iae_ratio: 1.11548
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.1
       speed: 0.1
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.901671
       worst_iae_ratio: 1.0672
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.1
       speed: 0.15
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.916932
       worst_iae_ratio: 1.0672
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.1
       speed: 0.2
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.93364
       worst_iae_ratio: 1.0672
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.1
       speed: 0.25
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.950949
       worst_iae_ratio: 1.0672
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.15
       speed: 'off'
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.987654
       worst_iae_ratio: 1.03251
+      worst_case: follower at friction 1.5, plant weight x1.07 drag x1.2 gauge x1.03, slope 36 deg
     - heading: 0.15
       speed: 0.05
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.892244
       worst_iae_ratio: 1.11548
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.15
       speed: 0.1
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.906277
       worst_iae_ratio: 1.04127
+      worst_case: speed1.0-2.0 at friction 1.5, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.15
       speed: 0.15
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.921548
       worst_iae_ratio: 1.02816
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.15
       speed: 0.2
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.938257
       worst_iae_ratio: 1.02816
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.15
       speed: 0.25
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.955559
       worst_iae_ratio: 1.02816
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.2
       speed: 'off'
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.992086
       worst_iae_ratio: 1.02141
+      worst_case: follower at friction 1.5, plant weight x1.07 drag x1.2 gauge x1.03, slope 36 deg
     - heading: 0.2
       speed: 0.05
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.896675
       worst_iae_ratio: 1.11548
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.2
       speed: 0.1
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.910718
       worst_iae_ratio: 1.04126
+      worst_case: speed1.0-2.0 at friction 1.5, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.2
       speed: 0.15
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.925989
       worst_iae_ratio: 1.00198
+      worst_case: heading-60@1.5 at friction 1.25, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.2
       speed: 0.2
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.942699
       worst_iae_ratio: 1.00198
+      worst_case: heading-60@1.5 at friction 1.25, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.2
       speed: 0.25
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.959999
       worst_iae_ratio: 1.00198
+      worst_case: heading-60@1.5 at friction 1.25, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.25
       speed: 'off'
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.995687
       worst_iae_ratio: 1.01063
+      worst_case: follower at friction 1.5, nominal, slope 18 deg
     - heading: 0.25
       speed: 0.05
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.900247
       worst_iae_ratio: 1.11548
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.25
       speed: 0.1
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.914294
       worst_iae_ratio: 1.04126
+      worst_case: speed1.0-2.0 at friction 1.5, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.25
       speed: 0.15
       ramp: 0.4
       no_worse: true
       mean_iae_ratio: 0.929574
       worst_iae_ratio: 1.00042
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.25
       speed: 0.2
       ramp: 0.4
       no_worse: true
       mean_iae_ratio: 0.946291
       worst_iae_ratio: 1.00015
+      worst_case: heading-60@1.5 at friction 1.25, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.25
       speed: 0.25
       ramp: 0.4
       no_worse: true
       mean_iae_ratio: 0.9636
       worst_iae_ratio: 1.00015
+      worst_case: heading-60@1.5 at friction 1.25, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.3
       speed: 'off'
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.998064
       worst_iae_ratio: 1.00258
+      worst_case: follower at friction 1.5, nominal, slope 18 deg
     - heading: 0.3
       speed: 0.05
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.902586
       worst_iae_ratio: 1.11548
+      worst_case: speed1.0-2.0 at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.3
       speed: 0.1
       ramp: 0.4
       no_worse: false
       mean_iae_ratio: 0.91664
       worst_iae_ratio: 1.04126
+      worst_case: speed1.0-2.0 at friction 1.5, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.3
       speed: 0.15
       ramp: 0.4
       no_worse: true
       mean_iae_ratio: 0.931931
       worst_iae_ratio: 1.00042
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.3
       speed: 0.2
       ramp: 0.4
       no_worse: true
       mean_iae_ratio: 0.948656
       worst_iae_ratio: 1.0
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 18 deg
     - heading: 0.3
       speed: 0.25
       ramp: 0.4
       no_worse: true
       mean_iae_ratio: 0.965969
       worst_iae_ratio: 1.0
+      worst_case: leader at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 18 deg
     - heading: 'off'
       speed: 0.05
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.917544
       worst_iae_ratio: 1.01297
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 'off'
       speed: 0.1
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.932559
       worst_iae_ratio: 1.00244
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 'off'
       speed: 0.15
       ramp: 0.5
       no_worse: true
       mean_iae_ratio: 0.948851
       worst_iae_ratio: 1.00022
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 'off'
       speed: 0.2
       ramp: 0.5
       no_worse: true
       mean_iae_ratio: 0.964875
       worst_iae_ratio: 1.0
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 18 deg
     - heading: 'off'
       speed: 0.25
       ramp: 0.5
       no_worse: true
       mean_iae_ratio: 0.979108
       worst_iae_ratio: 1.0
+      worst_case: leader at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 18 deg
     - heading: 0.1
       speed: 'off'
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.987392
       worst_iae_ratio: 1.03525
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.1
       speed: 0.05
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.905044
       worst_iae_ratio: 1.03527
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.1
       speed: 0.1
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.92003
       worst_iae_ratio: 1.03525
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.1
       speed: 0.15
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.936297
       worst_iae_ratio: 1.03525
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.1
       speed: 0.2
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.9523
       worst_iae_ratio: 1.03525
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.1
       speed: 0.25
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.966515
       worst_iae_ratio: 1.03525
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.15
       speed: 'off'
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.991511
       worst_iae_ratio: 1.02136
+      worst_case: follower at friction 1.5, plant weight x1.07 drag x1.2 gauge x1.03, slope 36 deg
     - heading: 0.15
       speed: 0.05
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.909162
       worst_iae_ratio: 1.01297
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.15
       speed: 0.1
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.92415
       worst_iae_ratio: 1.00756
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.15
       speed: 0.15
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.940416
       worst_iae_ratio: 1.00756
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.15
       speed: 0.2
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.956419
       worst_iae_ratio: 1.00756
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.15
       speed: 0.25
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.970637
       worst_iae_ratio: 1.00756
+      worst_case: heading-60@1.5 at friction 1.375, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.2
       speed: 'off'
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.99489
       worst_iae_ratio: 1.01149
+      worst_case: follower at friction 1.5, nominal, slope 18 deg
     - heading: 0.2
       speed: 0.05
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.912527
       worst_iae_ratio: 1.01297
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.2
       speed: 0.1
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.92752
       worst_iae_ratio: 1.00244
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.2
       speed: 0.15
       ramp: 0.5
       no_worse: true
       mean_iae_ratio: 0.943789
       worst_iae_ratio: 1.00108
+      worst_case: heading-60@1.5 at friction 1.25, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.2
       speed: 0.2
       ramp: 0.5
       no_worse: true
       mean_iae_ratio: 0.959797
       worst_iae_ratio: 1.00108
+      worst_case: heading-60@1.5 at friction 1.25, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.2
       speed: 0.25
       ramp: 0.5
       no_worse: true
       mean_iae_ratio: 0.974015
       worst_iae_ratio: 1.00108
+      worst_case: heading-60@1.5 at friction 1.25, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.25
       speed: 'off'
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.99733
       worst_iae_ratio: 1.00477
+      worst_case: follower at friction 1.5, plant weight x1.07 drag x1.2 gauge x1.03, slope 36 deg
     - heading: 0.25
       speed: 0.05
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.914942
       worst_iae_ratio: 1.01297
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.25
       speed: 0.1
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.929944
       worst_iae_ratio: 1.00244
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.25
       speed: 0.15
       ramp: 0.5
       no_worse: true
       mean_iae_ratio: 0.94622
       worst_iae_ratio: 1.00022
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.25
       speed: 0.2
       ramp: 0.5
       no_worse: true
       mean_iae_ratio: 0.962231
       worst_iae_ratio: 1.00008
+      worst_case: heading-60@1.5 at friction 1.25, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.25
       speed: 0.25
       ramp: 0.5
       no_worse: true
       mean_iae_ratio: 0.976452
       worst_iae_ratio: 1.00008
+      worst_case: heading-60@1.5 at friction 1.25, plant weight x1.07 drag x1.2 gauge x1.03, slope 36
+        deg
     - heading: 0.3
       speed: 'off'
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.998837
       worst_iae_ratio: 1.00134
+      worst_case: follower at friction 1.5, plant weight x1.07 drag x1.2 gauge x1.03, slope 0 deg
     - heading: 0.3
       speed: 0.05
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.916427
       worst_iae_ratio: 1.01297
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.3
       speed: 0.1
       ramp: 0.5
       no_worse: false
       mean_iae_ratio: 0.931433
       worst_iae_ratio: 1.00244
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.3
       speed: 0.15
       ramp: 0.5
       no_worse: true
       mean_iae_ratio: 0.947716
       worst_iae_ratio: 1.00022
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 36 deg
     - heading: 0.3
       speed: 0.2
       ramp: 0.5
       no_worse: true
       mean_iae_ratio: 0.963732
       worst_iae_ratio: 1.0
+      worst_case: speed1.0-2.0 at friction 1.25, plant weight x0.93 drag x0.8 gauge x0.97, slope 18 deg
     - heading: 0.3
       speed: 0.25
       ramp: 0.5
       no_worse: true
       mean_iae_ratio: 0.977956
       worst_iae_ratio: 1.0
+      worst_case: leader at friction 1.375, plant weight x0.93 drag x0.8 gauge x0.97, slope 18 deg
   annfl_grid:
   - 0.5
   - 0.525

@@ -135,7 +135,8 @@ def test_uucv_tune_quick_writes_loadable_files(tmp_path, capsys):
     assert deltas.shape == (3, N_GAINS) and np.all(np.isfinite(deltas))
     assert np.all(deltas[1] == 0.0)  # at nominal friction the adaptive controller is the fixed
     assert "scenarios:" in text and "follower" in text  # the family is recorded
-    for name in ("status", "message", "width_heading", "width_speed", "ramp", "no_worse"):
+    for name in ("status", "message", "width_heading", "width_speed", "ramp", "no_worse",
+                 "worst_case"):
         assert f"{name}:" in text  # the optimizer's and the width selection's records
     assert text.count("no_worse:") == 6 * 6  # every candidate (one ramp-in in quick mode)
 

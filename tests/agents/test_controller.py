@@ -289,18 +289,12 @@ def test_formation_command_pattern_is_tracked(adaptive, friction):
     """Heading changes of up to 30 deg and speeds 0.5-2 ft/s at a 1 s guidance period: at the
     end of each period the heading is within 2.5 deg RMS (5 deg max) and the speed within
     0.05 ft/s RMS of the command.  Measured (docs/controller.md): 0.15-0.54 deg RMS, 0.65 deg
-    max, 0.001-0.005 ft/s RMS."""
-    rng = np.random.default_rng(11)
-    heading = np.cumsum(rng.uniform(-np.pi / 6, np.pi / 6, 20))
-    speed = rng.uniform(0.5, 2.0, 20)
-    t, st, _ = dm.run_closed_loop([(adaptive, 1)], dm.plane_fields(friction, 0.0), VEHICLE,
-                                  lambda t: heading[int(t)], lambda t: speed[int(t)],
-                                  duration=20.0, dt=0.01)
-    ends = np.arange(99, 2000, 100)  # last control step of each period
-    e_h = np.rad2deg(st[ends, 0, S.YAW] - heading[np.arange(20)])
-    e_u = st[ends, 0, S.U] - speed
-    assert np.sqrt(np.mean(e_h ** 2)) < 2.5 and np.abs(e_h).max() < 5.0
-    assert np.sqrt(np.mean(e_u ** 2)) < 0.05
+    max, 0.001-0.005 ft/s RMS (benchmarks/bench_controller_tracking.py, the same runs)."""
+    from benchmarks.bench_controller_tracking import pattern_errors
+
+    heading_rms, heading_max, speed_rms = pattern_errors(adaptive, friction)
+    assert heading_rms < 2.5 and heading_max < 5.0
+    assert speed_rms < 0.05
 
 
 # --- structure (issue 10) --------------------------------------------------------------------

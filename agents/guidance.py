@@ -22,7 +22,7 @@ import numpy as np
 
 from agents import formation as F
 
-#: Values of the guidance mode (``uucv.result`` uses the same numbers).
+#: Values of the guidance mode (``uucv.record`` uses the same numbers).
 MODE_CENTRALIZED = 0
 MODE_DECENTRALIZED = 1
 
@@ -57,7 +57,7 @@ class Plan:
 
     @classmethod
     def from_mission(cls, mission) -> Plan:
-        """The plan of a ``uucv_common.mission.Mission``."""
+        """The plan of a ``uucv.mission.Mission``."""
         return cls(mission.formation.params, tuple(mission.heading_coefficients), mission.dt_s,
                    mission.steps_per_guidance, mission.steps_per_output, mission.n_steps,
                    mission.topology(), tuple(mission.group_plans()),
@@ -287,3 +287,55 @@ def mission_links(topo: F.Topology, desired_spacing_ft: float) -> Links:
     alive = np.ones(leaders.size, dtype=bool)
     roots = None if topo.roots is None else topo.roots.copy()
     return Links(int(topo.leader), leaders, side, spacing, alive, roots)
+
+
+def vehicles_to_watch(leaders: np.ndarray, group_leader, ids) -> np.ndarray:
+    """Sorted ids of the vehicles whose states ``ids`` may have to follow, hosted elsewhere.
+
+    Each vehicle may follow any vehicle up its chain (after losses) or, once its group
+    leader is lost, the group leader's promoted direct follower.  ``group_leader``: the
+    group leader (one id) or the leaders of the groups of ``ids`` (int[G]).  Linear in the
+    mission's size: a chain is walked up only until it meets a vehicle already seen.
+    """
+    leaders = np.asarray(leaders)
+    mine = set(int(i) for i in ids)
+    seen: set[int] = set()
+    for v in mine:
+        k = int(leaders[v])
+        while k >= 0 and k not in seen:
+            seen.add(k)
+            k = int(leaders[k])
+    roots = np.atleast_1d(np.asarray(group_leader, dtype=np.int64))
+    seen.update(int(v) for v in roots)
+    seen.update(int(v) for v in np.flatnonzero(np.isin(leaders, roots)))
+    return np.array(sorted(seen - mine), dtype=np.int64)
+
+
+#: Groups of up to this many vehicles are watched whole (any of them may be promoted).
+WHOLE_GROUP_WATCH = 16
+
+
+def small_group_members(group_of: np.ndarray, ids) -> np.ndarray:
+    """Sorted ids of every vehicle in the groups of ``ids`` that have at most
+    :data:`WHOLE_GROUP_WATCH` vehicles, ``ids`` excluded: after several losses near a group
+    leader its plan may pass to any of them (a swarm's 5-vehicle groups cost 4 keys each)."""
+    group_of = np.asarray(group_of)
+    sizes = np.bincount(group_of)
+    mine = np.unique(group_of[np.asarray(ids, dtype=np.int64)])
+    small = mine[sizes[mine] <= WHOLE_GROUP_WATCH]
+    members = np.flatnonzero(np.isin(group_of, small))
+    return np.setdiff1d(members, ids)
+
+
+def links_for(plan, alive: np.ndarray, cache: dict):
+    """The links in force for the alive flags ``alive`` (bool[N]), computed once per pattern:
+    :func:`agents.guidance.mission_links` while every vehicle is alive, else
+    :func:`agents.guidance.relink` (the same links; the former is the cheap one)."""
+    from agents.guidance import mission_links, relink
+
+    key = np.asarray(alive, dtype=bool).tobytes()
+    if key not in cache:
+        spacing = plan.params.desired_spacing_ft
+        cache[key] = (mission_links(plan.topology, spacing) if np.all(alive)
+                      else relink(plan.topology, alive, spacing))
+    return cache[key]

@@ -56,7 +56,7 @@ def warm_up(mission) -> None:
     import numpy as np
 
     from agents.controller import init_controller
-    from agents.setup import controller_config
+    from uucv.engine import controller_config
     from world import state as S
     from world.fields import Fields, build_field, flat_spec
 

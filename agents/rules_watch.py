@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.setup import load_heading_system
+from uucv.engine import load_heading_system
 from uucv_common.errors import UucvError
 
 RULES_RELOADED = "rules_reloaded"

@@ -99,7 +99,7 @@ def main(argv=None) -> int:
     parser.add_argument("--no-sim", action="store_true")
     args = parser.parse_args(argv)
     sys.path.insert(0, str(ROOT))
-    from uucv_common.mission import load_mission
+    from uucv.mission import load_mission
 
     mission = load_mission(args.mission).with_overrides(duration_s=args.duration)
     with open("/proc/loadavg", encoding="ascii") as fh:

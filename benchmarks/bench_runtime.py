@@ -88,7 +88,7 @@ def bench_one_agent(settle_s: float = 8.0, *, root: Path = ROOT, env: dict | Non
     its start to ready and to first step (as it logs them) and its PSS mid-run.  ``root``:
     the tree to run (this one, or a baseline's); ``python_args``: how the measured agent is
     started (``-c PHASES`` for the phase breakdown)."""
-    from uucv.launch import free_port
+    from uucv.runtime.launch import free_port
 
     env = ENV if env is None else env
     endpoint = f"tcp/127.0.0.1:{free_port()}"
@@ -133,10 +133,10 @@ import zenoh
 _mark("import_zenoh")
 import uucv.cli as cli
 _mark("import_uucv.cli")
-from agents import process as P
+from agents import node as P
 _mark("import_agents.process")
 from uucv import runtime_cli as R
-from uucv_common import bus
+from uucv.runtime import bus
 def _timed(owner, name, label):
     f = getattr(owner, name)
     def g(*a, **k):
@@ -218,10 +218,10 @@ def bench_messaging(sizes: list[int], periods: int) -> list[dict]:
     """Per-period cost of N state messages: ours (codec + mailbox) vs raw zenoh."""
     import zenoh
 
-    from uucv.launch import free_port
-    from uucv_common import bus
-    from uucv_common import wire as W
-    from uucv_common.runtime import state_message
+    from uucv.runtime import bus
+    from uucv.runtime import wire as W
+    from uucv.runtime.launch import free_port
+    from uucv.runtime.spec import state_message
 
     endpoint = f"tcp/127.0.0.1:{free_port()}"
     router = bus.open_session(bus.Connection(listen=(endpoint,)).zenoh_config())
@@ -247,8 +247,8 @@ def bench_messaging(sizes: list[int], periods: int) -> list[dict]:
 
 def _period_cost(pub_s, sub_s, n, periods, payloads, expect, *, decode: bool) -> float:
     """Median wall time of one period: N puts (one key each) until all N were received."""
-    from uucv_common import bus
-    from uucv_common import wire as W
+    from uucv.runtime import bus
+    from uucv.runtime import wire as W
 
     got = [0]
     done = threading.Event()

@@ -4,7 +4,7 @@ Usage: ``.venv/bin/python benchmarks/bench_scale.py [--layout swarm|abreast]
 [--sizes 5,100,1000,10000] [--sim-s 10] [--profile] [--hosts 2] [--threads 2]
 [--kernel numba] [--per-vehicle 50,100,200 [--run-flag=--step-timeout --run-flag=600]]``
 
-For each size N, a mission runs ``--sim-s`` simulated seconds through ``uucv.sim.run`` with the
+For each size N, a mission runs ``--sim-s`` simulated seconds through ``uucv.engine.run`` with the
 fields built beforehand.  ``--layout swarm`` (the default) runs the shipped multi-group
 missions: ``missions/paper.yaml`` for N = 5 and ``missions/swarm-N.yaml`` (N / 5 groups of the
 paper's line) otherwise.  ``--layout abreast`` makes a mission from ``missions/paper.yaml`` with
@@ -13,8 +13,8 @@ grown to hold them).  It reports, measured in the same run:
 
 - ``fields s``: building the terrain and friction fields (wall clock);
 - ``real-time x``: simulated seconds per wall-clock second of the stepping loop alone
-  (``uucv.sim.initial_state``, then ``sim_period`` and ``record_period`` to the end, as
-  ``uucv.sim.run`` does; not ``prepare``, which loads the controller, rule files and links
+  (``uucv.engine.initial_state``, then ``sim_period`` and ``record_period`` to the end, as
+  ``uucv.engine.run`` does; not ``prepare``, which loads the controller, rule files and links
   once, nor the summary metrics at the end; a small warm-up mission runs first so that imports
   and caches are not counted);
 - ``x per CPU s``: simulated seconds per CPU second of this process in the loop (what the
@@ -67,9 +67,9 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from uucv import sim  # noqa: E402
-from uucv.run_record import RunRecord  # noqa: E402
-from uucv_common.mission import load_mission  # noqa: E402
+from uucv import engine  # noqa: E402
+from uucv.mission import load_mission  # noqa: E402
+from uucv.record import RunRecord  # noqa: E402
 
 SPACING_FT = 24.0
 MARGIN_FT = 150.0
@@ -101,16 +101,16 @@ GROUPS = (("dynamics", ("world/",)), ("controller", ("agents/controller", "agent
 
 
 def stepping_loop(ctx, threads: int = 1) -> None:
-    """The run's loop over the step functions and the record, as ``uucv.sim.run`` does it;
+    """The run's loop over the step functions and the record, as ``uucv.engine.run`` does it;
     ``threads`` > 1: each period's control steps over that many blocks of vehicles in a
-    thread pool (``uucv.sim.sim_period`` with a pool, as ``uucv sim --threads``)."""
+    thread pool (``uucv.engine.sim_period`` with a pool, as ``uucv sim --threads``)."""
     record = RunRecord(ctx.plan)
-    state = sim.initial_state(ctx)
+    state = engine.initial_state(ctx)
     with ThreadPoolExecutor(max(1, threads)) as pool:
         while state.k < ctx.plan.n_steps:
-            new, trace, command = sim.sim_period(state, ctx, pool if threads > 1 else None,
+            new, trace, command = engine.sim_period(state, ctx, pool if threads > 1 else None,
                                                  threads)
-            sim.record_period(record, state.board_mode, command, state.k, trace,
+            engine.record_period(record, state.board_mode, command, state.k, trace,
                               state.rows.ids)
             state = new
 
@@ -156,12 +156,12 @@ def measure(n: int, sim_s: float, folder: Path, threads: int = 1, layout: str = 
     make = swarm_mission if layout == "swarm" and n != 2 else abreast_mission
     mission = make(n, sim_s, folder)
     t0 = time.perf_counter()
-    fields = sim.build_fields(mission)
+    fields = engine.build_fields(mission)
     t_fields = time.perf_counter() - t0
     rows = []
     for kernel in kernels:
         t0 = time.perf_counter()
-        ctx = sim.prepare(mission.with_overrides(kernel=kernel), fields=fields)
+        ctx = engine.prepare(mission.with_overrides(kernel=kernel), fields=fields)
         t_prepare = time.perf_counter() - t0
         t0, c0 = time.perf_counter(), time.process_time()
         stepping_loop(ctx)
@@ -184,13 +184,13 @@ t0 = time.perf_counter()
 sys.path.insert(0, {root!r})
 import numpy as np
 from agents.kernels import step_functions
-from uucv import sim
-from uucv_common.mission import load_mission
+from uucv import engine
+from uucv.mission import load_mission
 mission = load_mission({paper!r}).with_overrides(duration_s=0.02, kernel="numba")
-ctx = sim.prepare(mission)
+ctx = engine.prepare(mission)
 t1 = time.perf_counter()
-state = sim.initial_state(ctx)
-sim.sim_period(state, ctx)
+state = engine.initial_state(ctx)
+engine.sim_period(state, ctx)
 print(t1 - t0, time.perf_counter() - t1)
 """
 

@@ -120,9 +120,8 @@ def one_row_parts(repeat: int, kernel: str = "numpy") -> None:
 
     from agents import vehicle_step as vs
     from agents.guidance import Plan
-    from agents.setup import controller_config, heading_rules, initial_rows
-    from uucv.sim import build_fields
-    from uucv_common.mission import load_mission
+    from uucv.engine import build_fields, controller_config, heading_rules, initial_rows
+    from uucv.mission import load_mission
 
     mission = load_mission(ROOT / "missions/paper.yaml")
     fields = build_fields(mission)

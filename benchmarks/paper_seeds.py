@@ -19,8 +19,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from uucv import metrics, sim  # noqa: E402
-from uucv_common.mission import load_mission  # noqa: E402
+from uucv import engine, metrics  # noqa: E402
+from uucv.mission import load_mission  # noqa: E402
 
 COLUMNS = (
     ("seed", "seed", "{}"),
@@ -53,7 +53,7 @@ def one_seed(mission_path: str, seed: int, duration: float | None, trim: bool,
         params = dataclasses.replace(params, dy_scale_ft=dy_scale)
     mission = dataclasses.replace(mission, formation=dataclasses.replace(f, params=params))
     start = time.perf_counter()
-    result = sim.run(mission)
+    result = engine.run(mission)
     wall = time.perf_counter() - start
     row = dict(result.summary)
     row["wall_s"] = wall

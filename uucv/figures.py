@@ -1,4 +1,4 @@
-"""The paper's figures 4.1-4.3 drawn from a :class:`uucv.result.SimResult`.
+"""The paper's figures 4.1-4.3 drawn from a :class:`uucv.record.SimResult`.
 
 ``write_figures(result, out_dir)`` writes three PNGs (see docs/figures.md):
 
@@ -12,7 +12,7 @@
 Neighbours are the vehicles sorted by their initial Y; each pair is adjacent in that order and
 its offsets are "upper-Y vehicle minus lower-Y vehicle", so the Y offset is the lateral spacing.
 
-The pure numpy helpers are in :mod:`uucv.figures_data` (shared with ``uucv.recording``), the
+The pure numpy helpers are in :mod:`uucv.figures_data` (shared with ``uucv.record_rerun``), the
 canvas and colours in :mod:`uucv.figures_canvas` (matplotlib imported inside the functions only,
 drawing through ``matplotlib.figure.Figure`` with the Agg canvas: no pyplot, no global backend or
 state), and the chain-error figure in :mod:`uucv.figures_chain`; their public names are
@@ -52,7 +52,7 @@ from uucv.figures_data import (
     terrain_height,
     vehicle_label,
 )
-from uucv.result import SimResult
+from uucv.record import SimResult
 
 __all__ = [
     "CHAIN_FIGURE", "CHAIN_MIN_DEPTH", "DPI", "FIGURE_NAMES", "LEGEND_MAX_VEHICLES",

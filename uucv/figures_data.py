@@ -1,6 +1,6 @@
 """The numbers behind the figures, pure numpy (no matplotlib): positions, neighbour pairs and
 their offsets, the leader's heading error, the field's extent and terrain grid, the error down a
-chain.  Shared by :mod:`uucv.figures` and :mod:`uucv.recording` (which imports them from
+chain.  Shared by :mod:`uucv.figures` and :mod:`uucv.record_rerun` (which imports them from
 ``uucv.figures``).
 """
 
@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from uucv import metrics
-from uucv.result import SimResult
+from uucv.record import SimResult
 from world import state as S
 
 #: Half-width of the spacing tolerance band drawn on the Y panel, ft.

@@ -1,4 +1,4 @@
-"""The numbers of ``summary.json``, computed from a :class:`uucv.result.SimResult` alone.
+"""The numbers of ``summary.json``, computed from a :class:`uucv.record.SimResult` alone.
 
 Spacing is the oriented Y distance between each follower and its leader (eq. 3.1a, positive on
 the follower's own side), compared with the desired spacing.  The side of each follower is
@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from uucv.result import MODE_DECENTRALIZED, SimResult
+from uucv.record import MODE_DECENTRALIZED, SimResult
 from world import state as S
 
 #: Half-width of the settling band around the desired spacing, ft (issue 5).

@@ -1,7 +1,7 @@
 """``uucv world``, ``uucv board``, ``uucv agent`` and ``uucv run``: the distributed runtime's
 command lines.  argparse lives here only; each command builds its typed arguments and calls
-the process's ``main(conf, ...)`` (``world.process``, ``agents.board_process``,
-``agents.process``) or the launcher (``uucv.launch``).
+the process's ``main(conf, ...)`` (``world.node``, ``agents.board_node``,
+``agents.node``) or the launcher (``uucv.runtime.launch``).
 """
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from uucv.runtime.bus import STEP_TIMEOUT_S
 from uucv.sim_cli import add_kernel_flag
-from uucv_common.bus import STEP_TIMEOUT_S
 from uucv_common.errors import UucvError
 
 #: The run name when none is given (``--run``): processes started by hand find each other.
@@ -119,9 +119,9 @@ def add_parser(subparsers) -> None:
 
 
 def _spec(args: argparse.Namespace):
+    from uucv.mission import load_mission
+    from uucv.runtime.spec import RunSpec, Timeouts
     from uucv_common import wire
-    from uucv_common.mission import load_mission
-    from uucv_common.runtime import RunSpec, Timeouts
 
     for name in ("step_timeout", "start_timeout"):
         value = getattr(args, name, None)
@@ -138,7 +138,7 @@ def _spec(args: argparse.Namespace):
 
 def _conf(args: argparse.Namespace, *, world: bool = False):
     """The ``zenoh.Config`` of the connection flags."""
-    from uucv_common.bus import Connection
+    from uucv.runtime.bus import Connection
 
     return Connection(tuple(args.connect), tuple(args.listen), args.zenoh_config).zenoh_config(
         default_listen=world, connect_timeout_s=args.start_timeout)
@@ -146,8 +146,8 @@ def _conf(args: argparse.Namespace, *, world: bool = False):
 
 def cmd_world(args: argparse.Namespace) -> int:
     from uucv.sim_cli import ProgressBar, _output_dir
-    from world import process
-    from world.process import WorldOutput
+    from world import node as process
+    from world.node import WorldOutput
 
     spec = _spec(args)
     out, _ = _output_dir(args.out)
@@ -177,8 +177,8 @@ def cmd_board(args: argparse.Namespace) -> int:
 
 
 def cmd_agent(args: argparse.Namespace) -> int:
-    from agents import process
-    from agents.hosting import parse_ids
+    from agents import node as process
+    from uucv.runtime.spec import parse_ids
 
     spec = _spec(args)
     vehicles = (parse_ids(args.ids, spec.n_vehicles) if args.ids is not None
@@ -190,7 +190,7 @@ def cmd_agent(args: argparse.Namespace) -> int:
 
 
 def cmd_router(args: argparse.Namespace) -> int:
-    from uucv_common import bus
+    from uucv.runtime import bus
 
     listen = tuple(args.listen) or (DEFAULT_LISTEN,)
     conf = bus.Connection((), listen, args.zenoh_config).zenoh_config()
@@ -203,7 +203,8 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     run = args.run
     args.run = run or DEFAULT_RUN
-    from agents.hosting import default_processes, split_ids
+    from uucv.runtime.launch import default_processes
+    from uucv.runtime.spec import split_ids
 
     spec = _spec(args)  # checks the mission and flags before anything starts
     processes = args.processes or default_processes(spec.n_vehicles)

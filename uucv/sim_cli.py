@@ -2,10 +2,10 @@
 
 Writes ``trajectories.csv`` and ``summary.json`` first (so nothing computed is lost), then the
 paper's figures (``uucv.figures``) and, with ``--rrd``, the rerun recording
-(``uucv.recording``).  A progress bar goes to stderr; the summary to stdout.
+(``uucv.record_rerun``).  A progress bar goes to stderr; the summary to stdout.
 
 Every file is written under a temporary name and renamed when complete
-(:mod:`uucv.output`), so a full disk, a write error or a signal never leaves a truncated file
+(:mod:`uucv.record_files`), so a full disk, a write error or a signal never leaves a truncated file
 under a final name.  Outputs of an earlier run into the same folder that this run does not
 write again (figures after ``--no-figures``, ``recording.rrd`` without ``--rrd``) are
 removed, and each removal is reported.  SIGTERM is handled like Ctrl-C: what was computed is
@@ -157,7 +157,7 @@ def write_extras(result, out: Path, *, figures: bool, rrd: bool, err: TextIO) ->
     Both are written into a hidden staging folder inside ``out`` and renamed into place one
     by one when complete.
     """
-    from uucv.output import staging_dir
+    from uucv.record_files import staging_dir
 
     written: list[Path] = []
     with staging_dir(out) as stage:
@@ -174,7 +174,7 @@ def write_extras(result, out: Path, *, figures: bool, rrd: bool, err: TextIO) ->
                 if chain is not None:
                     written.append(_commit(chain, out))
         if rrd:
-            write_recording, why = _optional("uucv.recording", "write_recording")
+            write_recording, why = _optional("uucv.record_rerun", "write_recording")
             if write_recording is None:
                 err.write(f"uucv: recording skipped: {why}\n")
             else:
@@ -227,7 +227,7 @@ def _exit_status(caught: list[int]) -> int:
 
 def cmd_sim(args: argparse.Namespace, *, out_stream: TextIO | None = None,
             err_stream: TextIO | None = None) -> int:
-    from uucv_common.mission import load_mission
+    from uucv.mission import load_mission
 
     out_stream = out_stream or sys.stdout
     err_stream = err_stream or sys.stderr
@@ -260,11 +260,11 @@ def cmd_sim(args: argparse.Namespace, *, out_stream: TextIO | None = None,
 
 def _run_and_write(args, mission, out: Path, out_stream: TextIO, err_stream: TextIO,
                    caught: list[int], phase: list[str]) -> int:
-    from uucv import sim
+    from uucv import engine
 
     progress = None if args.quiet else ProgressBar(err_stream, mission.dt_s)
     try:
-        result = sim.run(mission, progress=progress, threads=getattr(args, "threads", None))
+        result = engine.run(mission, progress=progress, threads=getattr(args, "threads", None))
     except UucvError as exc:
         text = str(exc)
         raise UucvError(text if text.startswith(str(mission.path)) else
@@ -290,11 +290,11 @@ def _run_and_write(args, mission, out: Path, out_stream: TextIO, err_stream: Tex
 
 def _write_all(result, out: Path, args, err_stream: TextIO) -> list[Path]:
     """Every output file, each complete under its final name or absent; then stale removal."""
-    from uucv import output
+    from uucv import record_files
 
     try:
-        files = [output.write_trajectories(result, out / DATA_FILES[0]),
-                 output.write_summary(result, out / DATA_FILES[1])]
+        files = [record_files.write_trajectories(result, out / DATA_FILES[0]),
+                 record_files.write_summary(result, out / DATA_FILES[1])]
         files += write_extras(result, out, figures=not args.no_figures, rrd=args.rrd,
                               err=err_stream)
     except OSError as exc:

@@ -1,7 +1,7 @@
 """Many runs of one mission (seeds x parameter overrides) and their results table.
 
 A sweep is a list of :class:`RunSpec` (a seed and the ``--set`` overrides), each run with
-``uucv.sim.run`` and summarized in one row of ``results.csv`` (the run's spec, its status and
+``uucv.engine.run`` and summarized in one row of ``results.csv`` (the run's spec, its status and
 every metric of its ``summary.json``).  A run that fails is a row with its error, not a
 crashed sweep; a sweep started again into the same folder skips the runs it already has.
 
@@ -115,7 +115,7 @@ def apply_overrides(document: Any, overrides: Iterable[tuple[str, Any]], source:
 
 def mission_of(mission_path: str | Path, spec: RunSpec, duration_s: float | None = None):
     """The validated mission of one run: the file, its overrides, then the seed."""
-    from uucv_common.mission import load_document, parse_mission
+    from uucv.mission import load_document, parse_mission
 
     path = Path(mission_path)
     document = apply_overrides(load_document(path), spec.overrides, str(path))
@@ -126,12 +126,12 @@ def mission_of(mission_path: str | Path, spec: RunSpec, duration_s: float | None
 def run_one(mission_path: str, spec: RunSpec, duration_s: float | None = None) -> dict:
     """Run one spec in this process: its row, ``status`` ``ok`` or ``failed`` (never raises
     for a run's own failure; KeyboardInterrupt still stops the sweep)."""
-    from uucv import sim
+    from uucv import engine
 
     row: dict[str, Any] = {"mission_file": str(mission_path), "seed": spec.seed,
                            "overrides": spec.overrides_text, "status": "ok", "error": ""}
     try:
-        result = sim.run(mission_of(mission_path, spec, duration_s))
+        result = engine.run(mission_of(mission_path, spec, duration_s))
     except UucvError as exc:
         return row | {"status": "failed", "error": str(exc).splitlines()[0]}
     except Exception as exc:  # noqa: BLE001 - a run's crash is its row, not the sweep's end
@@ -187,7 +187,7 @@ def read_results(path: Path) -> list[dict]:
 
 def write_results(path: Path, rows: Sequence[dict]) -> None:
     """Write every row (spec columns, then the others in first-seen order), atomically."""
-    from uucv.output import atomic_file
+    from uucv.record_files import atomic_file
 
     rows = sorted(rows, key=_row_order)
     columns = list(SPEC_COLUMNS)

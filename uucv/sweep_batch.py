@@ -4,7 +4,7 @@ A small mission is dominated by numpy's per-call cost, so the runs of a sweep th
 in their seeds are stacked: run r's vehicles are rows ``r * n .. r * n + n - 1`` of one batch,
 each run's groups are groups of the batch (its own board state, its own switch), and each row
 reads its own run's terrain and friction (``world.field_batch.FieldBatch``, bit-identical to
-the run's own fields).  Every run keeps its own :class:`uucv.run_record.RunRecord`, so its
+the run's own fields).  Every run keeps its own :class:`uucv.record.RunRecord`, so its
 ``summary.json`` metrics, and its results.csv row, are those of the run alone.
 
 Runs batch together when their validated missions are equal but for the seeds (same field
@@ -128,13 +128,13 @@ def stack_topology(topo: Topology, runs: int) -> Topology:
 
 
 def _prepare(missions: list) -> _Batch:
-    from agents.setup import controller_config, heading_rules
-    from uucv import sim
+    from uucv import engine
+    from uucv.engine import controller_config, heading_rules
     from world.field_batch import FieldBatch
     from world.fields import Fields
 
     runs, first = len(missions), missions[0]
-    fields = [sim.build_fields(m) for m in missions]
+    fields = [engine.build_fields(m) for m in missions]
     plans = [Plan.from_mission(m) for m in missions]
     n, g = first.n_vehicles, first.n_groups
     member = np.repeat(np.arange(runs), n)
@@ -153,7 +153,7 @@ def _prepare(missions: list) -> _Batch:
 
 
 def _initial_rows(batch: _Batch) -> VehicleRows:
-    from agents.setup import initial_rows
+    from uucv.engine import initial_rows
 
     parts = [initial_rows(m, np.arange(batch.n), f, batch.config.controller)
              for m, f in zip(batch.missions, batch.fields, strict=True)]
@@ -189,8 +189,8 @@ def _run_trace(trace: Trace, batch: _Batch, r: int) -> Trace:
 
 def run_together(missions: list) -> list:
     """Step compatible missions as one batch; each run's :class:`SimResult`, in order."""
-    from uucv import sim
-    from uucv.run_record import RunRecord
+    from uucv import engine
+    from uucv.record import RunRecord
 
     batch = _prepare(missions)
     plan, config = batch.plan, batch.config
@@ -211,7 +211,7 @@ def run_together(missions: list) -> list:
         rows, trace = control_period(rows, k, n_steps, links.all_roots, plan, config,
                                      sample_yaw=sample)
         for r, record in enumerate(records):
-            sim.record_period(record, _run_modes(modes, batch, r),
+            engine.record_period(record, _run_modes(modes, batch, r),
                               _run_command(command, batch, r), k,
                               _run_trace(trace, batch, r), local_ids)
             record.steps_done = k + n_steps
@@ -223,5 +223,5 @@ def run_together(missions: list) -> list:
         sl = batch.rows_of(r)
         record.add_row(total, local_ids, *(a[sl] for a in final))
         results.append(record.result(batch.fields[r], field_size_ft=m.field.size_ft,
-                                     run_info=sim.run_info(m), interrupted=False))
+                                     run_info=engine.run_info(m), interrupted=False))
     return results

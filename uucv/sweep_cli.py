@@ -120,7 +120,7 @@ def _out_dir(text: str) -> Path:
 
 def cmd_sweep(args, *, err: TextIO | None = None) -> int:
     from uucv import sweep
-    from uucv_common.mission import load_mission
+    from uucv.mission import load_mission
 
     err = sys.stderr if err is None else err
     seeds = sweep.parse_seeds(args.seeds)

@@ -1,7 +1,7 @@
 """What one run may ask of the machine, checked before anything is allocated.
 
 A mission that would need more steps, knots, vehicles or memory than these bounds is refused
-by :func:`uucv_common.mission.load_mission` with the field to change and by how much, instead
+by :func:`uucv.mission.load_mission` with the field to change and by how much, instead
 of overflowing, running forever or being killed for memory.  The bounds are generous: the
 paper's mission uses 24,000 steps, 24 and 77 knots, 5 vehicles and a 2 MB record.
 """

@@ -5,13 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from agents.hosting import (
-    default_processes,
-    format_ids,
-    parse_ids,
-    split_ids,
-    vehicles_to_watch,
-)
+from agents.guidance import vehicles_to_watch
+from uucv.runtime.launch import default_processes
+from uucv.runtime.spec import format_ids, parse_ids, split_ids
 from uucv_common.errors import UucvError
 
 
@@ -77,24 +73,23 @@ def test_vehicles_to_watch_matches_walking_every_chain():
 def test_threaded_control_period_has_the_bits_of_one_call():
     from concurrent.futures import ThreadPoolExecutor
 
-    from agents import hosting
     from agents.vehicle_step import control_period
-    from uucv import sim
-    from uucv_common.mission import load_mission
+    from uucv import engine
+    from uucv.mission import load_mission
 
     mission = load_mission("missions/nine_abreast.yaml").with_overrides(duration_s=2.0)
-    ctx = sim.prepare(mission)
-    state, _ = sim.guidance_instant(sim.initial_state(ctx), ctx)
+    ctx = engine.prepare(mission)
+    state, _ = engine.guidance_instant(engine.initial_state(ctx), ctx)
     plan = ctx.plan
     root = ctx.links.root
-    saved = hosting.MIN_ROWS_PER_THREAD
-    hosting.MIN_ROWS_PER_THREAD = 1  # nine rows: let every block have its own thread
+    saved = engine.MIN_ROWS_PER_THREAD
+    engine.MIN_ROWS_PER_THREAD = 1  # nine rows: let every block have its own thread
     try:
         with ThreadPoolExecutor(3) as pool:
-            got_rows, got = hosting.threaded_control_period(state.rows, 0, 100, root, plan,
+            got_rows, got = engine.threaded_control_period(state.rows, 0, 100, root, plan,
                                                             ctx.vehicle, pool, 3)
     finally:
-        hosting.MIN_ROWS_PER_THREAD = saved
+        engine.MIN_ROWS_PER_THREAD = saved
     want_rows, want = control_period(state.rows, 0, 100, root, plan, ctx.vehicle)
     for name in ("ids", "dynamics", "controller", "memory"):
         assert np.array_equal(getattr(got_rows, name), getattr(want_rows, name))

@@ -19,8 +19,8 @@ from agents.vehicle_step import (
     control_period,
     guidance_update,
 )
-from uucv import sim
-from uucv_common.mission import load_mission
+from uucv import engine
+from uucv.mission import load_mission
 from world import state as S
 
 PAPER = Path(__file__).resolve().parents[2] / "missions" / "paper.yaml"
@@ -28,15 +28,15 @@ PAPER = Path(__file__).resolve().parents[2] / "missions" / "paper.yaml"
 
 @pytest.fixture(scope="module")
 def ctx():
-    return sim.prepare(load_mission(PAPER).with_overrides(duration_s=20.0))
+    return engine.prepare(load_mission(PAPER).with_overrides(duration_s=20.0))
 
 
 @pytest.fixture(scope="module")
 def many_rows(ctx):
     """120 vehicles in varied states: the paper's five after 6 s, jittered, mixed modes."""
-    state = sim.initial_state(ctx)
+    state = engine.initial_state(ctx)
     for _ in range(6):
-        state, _, _ = sim.sim_period(state, ctx)
+        state, _, _ = engine.sim_period(state, ctx)
     rng = np.random.default_rng(11)
     base = np.arange(120) % 5
     dyn = state.rows.dynamics[base].copy()
@@ -89,7 +89,7 @@ def test_guidance_update_rows_alone_equal_the_batch(ctx, many_rows, mode):
 
 
 def test_board_first_command_by_hand(ctx):
-    nav = sim.initial_state(ctx).rows.nav()
+    nav = engine.initial_state(ctx).rows.nav()
     cmd = board_step(MODE_CENTRALIZED, nav, ctx.links, 0, ctx.plan)
     # dL = (-6, -3, 0, 3, 6) ft, Lh_0 = 2 ft: the outmost head off at atan(3), at V_max.
     np.testing.assert_allclose(cmd.heading, [-math.atan(3), -math.atan(1.5), 0.0,
@@ -100,7 +100,7 @@ def test_board_first_command_by_hand(ctx):
 
 
 def test_board_switches_once_every_correction_is_small(ctx):
-    nav = sim.initial_state(ctx).rows.nav()
+    nav = engine.initial_state(ctx).rows.nav()
     nav[:, 1] = 150.0 + 27.0 * (np.arange(5) - 2) + np.array([4.4, -4.4, 0.0, 1.0, -1.0])
     assert board_step(MODE_CENTRALIZED, nav, ctx.links, 0, ctx.plan).mode == MODE_DECENTRALIZED
     nav[0, 1] += 0.2  # |dL| = 4.6 ft > 3 V_nom dt_g = 4.5 ft
@@ -110,7 +110,7 @@ def test_board_switches_once_every_correction_is_small(ctx):
 
 
 def test_board_ignores_lost_vehicles(ctx):
-    nav = sim.initial_state(ctx).rows.nav()
+    nav = engine.initial_state(ctx).rows.nav()
     alive = np.array([True, True, True, True, False])
     nav[4] = np.nan  # a lost vehicle's data are never read
     cmd = board_step(MODE_CENTRALIZED, nav, relink(ctx.topology, alive, 27.0), 0, ctx.plan)
@@ -191,10 +191,10 @@ SWARM = Path(__file__).resolve().parents[2] / "missions" / "swarm-100.yaml"
 @pytest.fixture(scope="module")
 def swarm():
     """swarm-100 (20 groups) after 3 s, and a board command with the groups' modes mixed."""
-    c = sim.prepare(load_mission(SWARM).with_overrides(duration_s=10.0))
-    state = sim.initial_state(c)
+    c = engine.prepare(load_mission(SWARM).with_overrides(duration_s=10.0))
+    state = engine.initial_state(c)
     for _ in range(3):
-        state, _, _ = sim.sim_period(state, c)
+        state, _, _ = engine.sim_period(state, c)
     return c, state
 
 

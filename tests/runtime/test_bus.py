@@ -7,8 +7,8 @@ import threading
 
 import pytest
 
-from uucv_common import bus
-from uucv_common import wire as W
+from uucv.runtime import bus
+from uucv.runtime import wire as W
 
 
 def _get(conf, key):

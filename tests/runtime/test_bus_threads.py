@@ -8,8 +8,8 @@ import os
 import threading
 import time
 
-from uucv.launch import free_port
-from uucv_common import bus
+from uucv.runtime import bus
+from uucv.runtime.launch import free_port
 
 KEYS = 24
 

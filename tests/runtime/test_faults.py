@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from uucv import output
+from uucv import record_files
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = "missions/paper.yaml"
@@ -81,7 +81,7 @@ def _events(out: Path, kind: str) -> list[dict]:
 
 
 def _final_y(out: Path) -> np.ndarray:
-    _, numbers, _ = output.read_trajectories(out / "trajectories.csv")
+    _, numbers, _ = record_files.read_trajectories(out / "trajectories.csv")
     last = numbers[numbers[:, 0] == numbers[-1, 0]]
     return last[:, 3]
 
@@ -187,7 +187,7 @@ def test_ctrl_c_stops_everything_and_writes_what_was_recorded(tmp_path):
     doc = json.loads((out / "summary.json").read_text())
     assert doc["interrupted"] is True and 3.0 <= doc["duration_s"] < 60.0
     assert _events(out, "interrupted")
-    _, numbers, _ = output.read_trajectories(out / "trajectories.csv")
+    _, numbers, _ = record_files.read_trajectories(out / "trajectories.csv")
     assert numbers.shape[0] >= 4 * 5 and np.isfinite(numbers).all()
     time.sleep(0.5)
     assert [p for p in pids if _exists(p)] == []  # no orphans

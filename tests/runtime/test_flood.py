@@ -12,8 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from uucv.launch import free_port
-from uucv_common import wire as W
+from uucv.runtime import wire as W
+from uucv.runtime.launch import free_port
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = "missions/paper.yaml"

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from uucv.launch import free_port
+from uucv.runtime.launch import free_port
 
 ROOT = Path(__file__).resolve().parents[2]
 SWARM = ROOT / "missions" / "swarm-100.yaml"
@@ -147,7 +147,7 @@ def test_a_host_watches_its_small_groups_whole_and_every_groups_leader():
     import numpy as np
 
     from agents import formation as F
-    from agents.hosting import small_group_members, vehicles_to_watch
+    from agents.guidance import small_group_members, vehicles_to_watch
 
     group = np.repeat(np.arange(4), 5)
     assert small_group_members(group, [3, 4, 5, 6]).tolist() == [0, 1, 2, 7, 8, 9]

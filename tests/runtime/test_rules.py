@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from uucv_common.mission import MissionError, load_mission
+from uucv.mission import MissionError, load_mission
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "missions" / "paper.yaml"

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from uucv_common import wire as W
+from uucv.runtime import wire as W
 from world import state as S
 
 RUN = W.run_key("test-run")
@@ -151,7 +151,7 @@ def test_the_pure_core_and_the_codecs_import_no_zenoh_or_rerun():
     from pathlib import Path
 
     code = ("import sys, json; import agents.vehicle_step, agents.board_step, agents.guidance, "
-            "uucv_common.wire, uucv_common.runtime, uucv.sim, uucv.cli; "
+            "uucv.runtime.wire, uucv.runtime.spec, uucv.engine, uucv.cli; "
             "print(json.dumps([m for m in ('zenoh', 'rerun') if m in sys.modules]))")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           cwd=Path(__file__).resolve().parents[2], timeout=60)

@@ -12,7 +12,7 @@ import functools
 import numpy as np
 import pytest
 
-from uucv.result import MODE_CENTRALIZED, MODE_DECENTRALIZED, SimResult
+from uucv.record import MODE_CENTRALIZED, MODE_DECENTRALIZED, SimResult
 from world import state as S
 from world.fields import Fields, build_field, random_friction_spec, random_terrain_spec
 

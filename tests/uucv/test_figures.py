@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from uucv import figures
-from uucv.result import SimResult
+from uucv.record import SimResult
 from world import state as S
 
 

@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from uucv import sim
-from uucv_common.mission import MissionError, load_document, parse_mission
+from uucv import engine
+from uucv.mission import MissionError, load_document, parse_mission
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "missions" / "paper.yaml"
@@ -45,11 +45,11 @@ def group_alone(g):
 def test_each_group_has_the_bits_of_its_mission_alone():
     many = mission(three_groups)
     assert (many.n_vehicles, many.n_groups) == (15, 3)
-    together = sim.run(many)
+    together = engine.run(many)
     assert together.summary["n_groups"] == 3
     assert len(together.summary["group_switch_times_s"]) == 3
     for g in range(3):
-        alone = sim.run(mission(group_alone(g)))
+        alone = engine.run(mission(group_alone(g)))
         rows = slice(5 * g, 5 * g + 5)
         np.testing.assert_array_equal(together.states[:, rows], alone.states)
         np.testing.assert_array_equal(together.heading_cmd[:, rows], alone.heading_cmd)

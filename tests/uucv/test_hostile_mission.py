@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from uucv import cli
+from uucv.mission import MissionError, load_mission
 from uucv_common import limits
-from uucv_common.mission import MissionError, load_mission
 from uucv_common.strict_yaml import MAX_DEPTH, MAX_NODES
 
 MISSIONS = Path(__file__).resolve().parents[2] / "missions"

@@ -15,8 +15,8 @@ from pathlib import Path
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from uucv.mission import MissionError, load_mission
 from uucv_common import limits
-from uucv_common.mission import MissionError, load_mission
 
 MISSIONS = Path(__file__).resolve().parents[2] / "missions"
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from uucv import cli, output, sim_cli
+from uucv import cli, record_files, sim_cli
 from uucv_common.errors import UucvError
 
 PAPER = Path(__file__).resolve().parents[2] / "missions" / "paper.yaml"
@@ -31,8 +31,8 @@ def leftovers(out: Path) -> list[str]:
 
 
 def fail_after(n: int, exc: BaseException):
-    """A stand-in for output._num that raises ``exc`` at its n-th call (mid-row)."""
-    real, calls = output._num, [0]
+    """A stand-in for record_files._num that raises ``exc`` at its n-th call (mid-row)."""
+    real, calls = record_files._num, [0]
 
     def num(value):
         calls[0] += 1
@@ -51,7 +51,7 @@ def one_line(capsys) -> str:
 
 def test_disk_full_mid_csv_leaves_no_truncated_file(tmp_path, monkeypatch, capsys):
     out = tmp_path / "out"
-    monkeypatch.setattr(output, "_num", fail_after(100, OSError(errno.ENOSPC,
+    monkeypatch.setattr(record_files, "_num", fail_after(100, OSError(errno.ENOSPC,
                                                                 "No space left on device")))
     assert run_cli(out) == 2
     line = one_line(capsys)
@@ -64,7 +64,7 @@ def test_disk_full_keeps_the_previous_complete_files(tmp_path, monkeypatch, caps
     out = tmp_path / "out"
     assert run_cli(out) == 0
     before = (out / "trajectories.csv").read_bytes()
-    monkeypatch.setattr(output, "_num", fail_after(50, OSError(errno.ENOSPC, "disk full")))
+    monkeypatch.setattr(record_files, "_num", fail_after(50, OSError(errno.ENOSPC, "disk full")))
     assert run_cli(out, "--seed", "9") == 2
     assert (out / "trajectories.csv").read_bytes() == before
     assert leftovers(out) == []
@@ -72,7 +72,7 @@ def test_disk_full_keeps_the_previous_complete_files(tmp_path, monkeypatch, caps
 
 def test_ctrl_c_during_the_csv_write_leaves_no_truncated_file(tmp_path, monkeypatch, capsys):
     out = tmp_path / "out"
-    monkeypatch.setattr(output, "_num", fail_after(100, KeyboardInterrupt()))
+    monkeypatch.setattr(record_files, "_num", fail_after(100, KeyboardInterrupt()))
     assert run_cli(out) == 130
     assert one_line(capsys) == ("uucv: interrupted while writing the results: the files "
                                 "already written are complete, the one being written was "
@@ -86,7 +86,7 @@ def test_read_only_out_fails_before_the_run(tmp_path, monkeypatch, capsys):
         raise OSError(errno.EROFS, "Read-only file system")
 
     monkeypatch.setattr(sim_cli.tempfile, "TemporaryFile", read_only)
-    monkeypatch.setattr("uucv.sim.run", lambda *a, **k: pytest.fail("the run started"))
+    monkeypatch.setattr("uucv.engine.run", lambda *a, **k: pytest.fail("the run started"))
     out = tmp_path / "ro"
     assert run_cli(out) == 2
     assert one_line(capsys) == f"uucv: --out: cannot write into {out}: Read-only file system"
@@ -104,7 +104,7 @@ def test_a_failed_run_names_the_mission_and_leaves_no_empty_folder(tmp_path, mon
     def broken(*args, **kwargs):
         raise UucvError("step: track_forces: vehicle 0: non-finite force")
 
-    monkeypatch.setattr("uucv.sim.run", broken)
+    monkeypatch.setattr("uucv.engine.run", broken)
     out = tmp_path / "out"
     assert run_cli(out) == 2
     assert one_line(capsys) == (f"uucv: {PAPER}: the run failed: step: track_forces: vehicle 0: "
@@ -133,7 +133,7 @@ def test_figure_names_match_the_figures_module():
 
 def test_written_files_get_the_usual_permissions(tmp_path):
     path = tmp_path / "x.txt"
-    with output.atomic_file(path) as fh:
+    with record_files.atomic_file(path) as fh:
         fh.write("hello\n")
     mask = os.umask(0)
     os.umask(mask)
@@ -158,7 +158,7 @@ def test_sigterm_mid_run_writes_the_partial_result_and_exits_143(tmp_path):
     assert "uucv: terminated at t = " in err and "Traceback" not in err
     summary = json.loads((out / "summary.json").read_text())
     assert summary["interrupted"] is True and summary["interrupted_by"] == "SIGTERM"
-    header, numbers, _ = output.read_trajectories(out / "trajectories.csv")
+    header, numbers, _ = record_files.read_trajectories(out / "trajectories.csv")
     assert numbers.shape[0] % 5 == 0 and numbers.shape[0] >= 5  # whole rows of 5 vehicles
     assert leftovers(out) == []
 

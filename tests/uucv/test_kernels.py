@@ -13,11 +13,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from agents import hosting, kernels
-from uucv import cli, sim, sweep, sweep_batch
+from agents import kernels
+from uucv import cli, engine, sweep, sweep_batch
+from uucv.mission import load_mission
 from uucv.sweep_cli import with_kernel
 from uucv_common.errors import UucvError
-from uucv_common.mission import load_mission
 from uucv_common.section import MissionError
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -87,10 +87,10 @@ def test_numba_missing_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys):
 
 
 def test_runs_of_different_kernels_are_not_mixed_on_the_wire():
-    from uucv_common.runtime import RunSpec, check_description, describe_run
+    from uucv.runtime.spec import RunSpec, check_description, describe_run
 
     mission = load_mission(PAPER).with_overrides(duration_s=2.0)
-    fields = sim.build_fields(mission)
+    fields = engine.build_fields(mission)
     world = describe_run(RunSpec(mission, "r"), fields)
     agent = RunSpec(mission.with_overrides(kernel="numba"), "r")
     with pytest.raises(UucvError, match="the world runs kernel = 'numpy', this process 'numba'"):
@@ -101,9 +101,9 @@ def test_runs_of_different_kernels_are_not_mixed_on_the_wire():
 @needs_numba
 def test_numba_runs_record_their_kernel_and_match_numpy():
     mission = load_mission(PAPER).with_overrides(duration_s=4.0)
-    fields = sim.build_fields(mission)
-    ref = sim.run(mission, fields=fields)
-    ours = sim.run(mission.with_overrides(kernel="numba"), fields=fields)
+    fields = engine.build_fields(mission)
+    ref = engine.run(mission, fields=fields)
+    ours = engine.run(mission.with_overrides(kernel="numba"), fields=fields)
     assert (ref.summary["kernel"], ours.summary["kernel"]) == ("numpy", "numba")
     # the same run to rounding (both step kernels match numpy to a few ulps a step)
     np.testing.assert_allclose(ours.states, ref.states, rtol=1e-9, atol=1e-9)
@@ -128,11 +128,11 @@ def test_sweep_kernel_flag_is_an_override_and_batches_give_the_rows_alone(tmp_pa
 @pytest.mark.parametrize("threads", [2, 3])
 def test_threads_give_the_same_run(monkeypatch, threads):
     """Blocks of one or two rows (the group leader in a middle block) stepped in threads."""
-    monkeypatch.setattr(hosting, "MIN_ROWS_PER_THREAD", 1)
+    monkeypatch.setattr(engine, "MIN_ROWS_PER_THREAD", 1)
     mission = load_mission(PAPER).with_overrides(duration_s=3.0, kernel="numba")
-    fields = sim.build_fields(mission)
-    one = sim.run(mission, fields=fields, threads=1)
-    many = sim.run(mission, fields=fields, threads=threads)
+    fields = engine.build_fields(mission)
+    one = engine.run(mission, fields=fields, threads=1)
+    many = engine.run(mission, fields=fields, threads=threads)
     assert one.states.tobytes() == many.states.tobytes()
     assert one.fine_leader_yaw.tobytes() == many.fine_leader_yaw.tobytes()
     assert one.events == many.events
@@ -158,11 +158,11 @@ def test_uucv_sim_threads_write_the_same_files(tmp_path):
 def test_default_threads(tmp_path, capsys):
     mission = load_mission(ROOT / "missions" / "swarm-10000.yaml")
     assert mission.kernel == "numba"  # the shipped 10,000-vehicle mission runs compiled
-    assert sim.default_threads(mission.with_overrides(kernel="numpy")) == 1  # threads only cost
+    assert engine.default_threads(mission.with_overrides(kernel="numpy")) == 1  # threads only cost
     numba = mission.with_overrides(kernel="numba")
-    assert sim.default_threads(numba) == hosting.usable_cores()
+    assert engine.default_threads(numba) == engine.usable_cores()
     small = dataclasses.replace(load_mission(PAPER), kernel="numba")
-    assert sim.default_threads(small) == 1
+    assert engine.default_threads(small) == 1
     assert cli.main(["sim", str(PAPER), "--out", str(tmp_path / "x"), "--threads", "0"]) == 2
     assert capsys.readouterr().err == "uucv: --threads: expected an integer >= 1, got 0\n"
     assert not (tmp_path / "x").exists()

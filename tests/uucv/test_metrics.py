@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from uucv import metrics as M
-from uucv.result import MODE_CENTRALIZED, MODE_DECENTRALIZED, SimResult
+from uucv.record import MODE_CENTRALIZED, MODE_DECENTRALIZED, SimResult
 from world import state as S
 
 

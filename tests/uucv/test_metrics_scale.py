@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from uucv import metrics as M
-from uucv.result import MODE_DECENTRALIZED, SimResult
+from uucv.record import MODE_DECENTRALIZED, SimResult
 from world import state as S
 
 

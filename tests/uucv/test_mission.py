@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 import yaml
 
+from uucv.mission import MissionError, derived_seeds, load_mission
 from uucv_common.errors import UucvError
-from uucv_common.mission import MissionError, derived_seeds, load_mission
 
 MISSIONS = Path(__file__).resolve().parents[2] / "missions"
 PAPER = MISSIONS / "paper.yaml"

@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from uucv import sim
-from uucv_common.mission import load_mission
+from uucv import engine
+from uucv.mission import load_mission
 from world import state as S
 
 MISSIONS = sorted((Path(__file__).resolve().parents[2] / "missions").glob("*.yaml"))
@@ -23,7 +23,7 @@ def test_mission_runs_a_few_steps(path):
     mission = load_mission(path)
     periods = 3 if mission.n_vehicles <= 1000 else 1  # swarm-10000: one period (a few s)
     short = mission.with_overrides(duration_s=periods * mission.formation.params.guidance_period_s)
-    res = sim.run(short)
+    res = engine.run(short)
     assert np.isfinite(res.states).all()
     assert res.states.shape[1] == mission.n_vehicles
     moved = np.hypot(*(res.states[-1, :, [S.X, S.Y]] - res.states[0, :, [S.X, S.Y]]))

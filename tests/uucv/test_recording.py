@@ -1,4 +1,4 @@
-"""Tests of uucv.recording: the pure geometry by hand and against scipy, and a recording of a
+"""Tests of uucv.record_rerun: the pure geometry by hand and against scipy, and a recording of a
 synthetic run saved to a temporary .rrd and read back with rerun's chunk reader."""
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from uucv import figures, recording
+from uucv import figures, record_rerun
 from world.fields import Fields, build_field, plane_spec
 
 N_STEPS = 40
@@ -21,29 +21,29 @@ N_STEPS = 40
 
 
 def test_quaternion_of_pure_yaw_by_hand():
-    q = recording.body_quaternions(np.array(0.0), np.array(0.0), np.array(np.pi / 2))
+    q = record_rerun.body_quaternions(np.array(0.0), np.array(0.0), np.array(np.pi / 2))
     np.testing.assert_allclose(q, [0.0, 0.0, np.sqrt(0.5), np.sqrt(0.5)], atol=1e-15)
     # +X body axis points along +Y after a 90 degree yaw (yaw from +X towards +Y).
-    np.testing.assert_allclose(recording.rotate(q, np.array([1.0, 0.0, 0.0])), [0, 1, 0],
+    np.testing.assert_allclose(record_rerun.rotate(q, np.array([1.0, 0.0, 0.0])), [0, 1, 0],
                                atol=1e-15)
 
 
 def test_quaternions_match_rx_ry_rz_from_scipy():
     rng = np.random.default_rng(7)
     angles = rng.uniform(-1.2, 1.2, size=(50, 3))
-    q = recording.body_quaternions(angles[:, 0], angles[:, 1], angles[:, 2])
+    q = record_rerun.body_quaternions(angles[:, 0], angles[:, 1], angles[:, 2])
     ref = Rotation.from_euler("XYZ", angles)  # intrinsic X, Y, Z: R = Rx Ry Rz
     np.testing.assert_allclose(Rotation.from_quat(q).as_matrix(), ref.as_matrix(), atol=1e-12)
     v = rng.normal(size=(50, 3))
-    np.testing.assert_allclose(recording.rotate(q, v), ref.apply(v), atol=1e-12)
+    np.testing.assert_allclose(record_rerun.rotate(q, v), ref.apply(v), atol=1e-12)
 
 
 def test_body_up_axis_is_the_surface_normal_of_notes():
     # docs/paper.md#errata-in-section-2: R e3 = (S2, -S1 C2, C1 C2), independent of yaw.
     roll, pitch = np.array([0.3, -0.2]), np.array([0.1, 0.4])
     for yaw in (0.0, 2.0):
-        q = recording.body_quaternions(roll, pitch, np.full(2, yaw))
-        up = recording.rotate(q, np.array([[0.0, 0.0, 1.0]] * 2))
+        q = record_rerun.body_quaternions(roll, pitch, np.full(2, yaw))
+        up = record_rerun.rotate(q, np.array([[0.0, 0.0, 1.0]] * 2))
         expected = np.stack([np.sin(pitch), -np.sin(roll) * np.cos(pitch),
                              np.cos(roll) * np.cos(pitch)], -1)
         np.testing.assert_allclose(up, expected, atol=1e-12)
@@ -57,7 +57,7 @@ def _plane_fields() -> Fields:
 
 
 def test_terrain_mesh_of_a_plane():
-    v, tri, n = recording.terrain_mesh(_plane_fields(), (0.0, 40.0), (0.0, 20.0), step_ft=10.0)
+    v, tri, n = record_rerun.terrain_mesh(_plane_fields(), (0.0, 40.0), (0.0, 20.0), step_ft=10.0)
     assert v.shape == (5 * 3, 3) and tri.shape == (2 * 4 * 2, 3) and tri.dtype == np.uint32
     np.testing.assert_allclose(v[:, 2], 0.1 * v[:, 0] + 0.2 * v[:, 1] + 3.0, atol=1e-12)
     np.testing.assert_allclose(v[1], [10.0, 0.0, 4.0], atol=1e-12)  # row-major: X varies fastest
@@ -72,15 +72,15 @@ def test_terrain_mesh_of_a_plane():
 
 
 def test_height_colors_follow_the_ramp():
-    rgb = recording.height_colors(np.array([0.0, 30.0, 15.0]))
+    rgb = record_rerun.height_colors(np.array([0.0, 30.0, 15.0]))
     assert rgb[0].tolist() == [40, 50, 120] and rgb[1].tolist() == [245, 235, 225]
-    assert recording.height_colors(np.array([5.0, 5.0])).tolist() == [[40, 50, 120]] * 2
+    assert record_rerun.height_colors(np.array([5.0, 5.0])).tolist() == [[40, 50, 120]] * 2
 
 
 def test_friction_image_is_a_diverging_map_with_y_up():
     low = build_field(plane_spec(slope_y=1.0 / 20.0, z0_ft=0.5, size_x_ft=40.0, size_y_ft=20.0))
     fields = Fields(terrain=low, friction=low)  # friction 0.5 at Y = 0 rising to 1.5 at Y = 20
-    img = recording.friction_image(fields, (0.0, 40.0), (0.0, 20.0), step_ft=10.0)
+    img = record_rerun.friction_image(fields, (0.0, 40.0), (0.0, 20.0), step_ft=10.0)
     assert img.shape == (3, 5, 3) and img.dtype == np.uint8
     assert img[-1, 0].tolist() == [50, 90, 200]  # bottom row: Y = 0, slippery blue
     assert img[1, 2].tolist() == [250, 250, 250]  # Y = 10: nominal 1.0, white
@@ -88,8 +88,8 @@ def test_friction_image_is_a_diverging_map_with_y_up():
 
 
 def test_track_indices_keep_first_and_current_step():
-    np.testing.assert_array_equal(recording.track_indices(4, 10), np.arange(5))
-    idx = recording.track_indices(5000, 1000)
+    np.testing.assert_array_equal(record_rerun.track_indices(4, 10), np.arange(5))
+    idx = record_rerun.track_indices(5000, 1000)
     assert len(idx) <= 1000 and idx[0] == 0 and idx[-1] == 5000
     assert np.all(np.diff(idx) > 0)
 
@@ -114,7 +114,7 @@ def _temporal(chunks: list, column: str) -> tuple[np.ndarray, list]:
         if chunk.is_static:
             continue
         batch = chunk.to_record_batch()
-        times += [v.value / 1e9 for v in batch.column(recording.TIMELINE)]
+        times += [v.value / 1e9 for v in batch.column(record_rerun.TIMELINE)]
         values += batch.column(column).to_pylist()
     order = np.argsort(times, kind="stable")
     return np.asarray(times)[order], [values[i] for i in order]
@@ -124,7 +124,7 @@ def _temporal(chunks: list, column: str) -> tuple[np.ndarray, list]:
 def recorded(tmp_path_factory, synthetic_result):
     result = synthetic_result(N_STEPS)
     path = tmp_path_factory.mktemp("rrd") / "sub" / "recording.rrd"
-    assert recording.write_recording(result, path) == path
+    assert record_rerun.write_recording(result, path) == path
     return result, _read(path)
 
 
@@ -162,7 +162,7 @@ def test_one_vehicle_pose_per_step_resting_on_the_seabed(recorded):
     result, chunks = recorded
     pos = figures.positions(result)
     normal = result.fields.terrain.normal(pos[..., 0], pos[..., 1])
-    lift = 0.5 * recording.VEHICLE_SIZE_FT[2]
+    lift = 0.5 * record_rerun.VEHICLE_SIZE_FT[2]
     for k in range(result.n_vehicles):
         t, centers = _temporal(chunks[f"/world/vehicles/{k}"], "Boxes3D:centers")
         np.testing.assert_allclose(t, result.t)  # N_STEPS distinct steps on the timeline
@@ -203,7 +203,7 @@ def test_caller_stream_is_used_and_file_finalized(tmp_path, synthetic_result):
     from rerun.chunk import RrdReader
 
     rec = rr.RecordingStream("uucv_test", recording_id="run-42")
-    path = recording.write_recording(synthetic_result(5), tmp_path / "r.rrd",
+    path = record_rerun.write_recording(synthetic_result(5), tmp_path / "r.rrd",
                                      recording=rec)
     reader = RrdReader(path)
     (entry,) = reader.recordings()
@@ -215,14 +215,14 @@ def test_caller_stream_is_used_and_file_finalized(tmp_path, synthetic_result):
 def test_bad_input_raises_recording_error(tmp_path, synthetic_result):
     result = synthetic_result(5)
     empty = replace(result, t=result.t[:0], states=result.states[:0], mode=result.mode[:0])
-    with pytest.raises(recording.RecordingError, match="empty run"):
-        recording.write_recording(empty, tmp_path / "e.rrd")
-    with pytest.raises(recording.RecordingError, match="give an .rrd path"):
-        recording.write_recording(result, None)
+    with pytest.raises(record_rerun.RecordingError, match="empty run"):
+        record_rerun.write_recording(empty, tmp_path / "e.rrd")
+    with pytest.raises(record_rerun.RecordingError, match="give an .rrd path"):
+        record_rerun.write_recording(result, None)
     blocker = tmp_path / "file"
     blocker.write_text("")
-    with pytest.raises(recording.RecordingError, match="cannot write the recording"):
-        recording.write_recording(result, blocker / "r.rrd")
+    with pytest.raises(record_rerun.RecordingError, match="cannot write the recording"):
+        record_rerun.write_recording(result, blocker / "r.rrd")
 
 
 def test_caller_stream_without_path_keeps_its_sinks(tmp_path, synthetic_result):
@@ -230,7 +230,7 @@ def test_caller_stream_without_path_keeps_its_sinks(tmp_path, synthetic_result):
 
     rec = rr.RecordingStream("uucv_test")
     memory = rec.memory_recording()
-    assert recording.write_recording(synthetic_result(6), None, recording=rec) is None
+    assert record_rerun.write_recording(synthetic_result(6), None, recording=rec) is None
     path = tmp_path / "memory.rrd"
     path.write_bytes(memory.drain_as_bytes())
     chunks = _read(path)

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from agents import formation as F
-from uucv import sim
-from uucv.result import MODE_CENTRALIZED, MODE_DECENTRALIZED
-from uucv_common.mission import load_mission
+from uucv import engine
+from uucv.mission import load_mission
+from uucv.record import MODE_CENTRALIZED, MODE_DECENTRALIZED
 from world import state as S
 
 PAPER = Path(__file__).resolve().parents[2] / "missions" / "paper.yaml"
@@ -36,7 +36,7 @@ def run_seed(paper):
                 f = m.formation
                 p = dataclasses.replace(f.params, trim_enabled=True)
                 m = dataclasses.replace(m, formation=dataclasses.replace(f, params=p))
-            cache[key] = sim.run(m)
+            cache[key] = engine.run(m)
         return cache[key]
 
     return get
@@ -74,25 +74,25 @@ def test_first_guidance_step_is_the_central_board_by_hand(run_seed):
 def test_run_is_deterministic_and_equals_the_pure_step_loop(run_seed, paper):
     """A fresh context stepped by hand reproduces the recorded run bit for bit."""
     res = run_seed(1, TEST_S)
-    ctx = sim.prepare(paper.with_overrides(seed=1, duration_s=10.0))
-    state = sim.initial_state(ctx)
+    ctx = engine.prepare(paper.with_overrides(seed=1, duration_s=10.0))
+    state = engine.initial_state(ctx)
     for _ in range(10):
-        state, _, _ = sim.sim_period(state, ctx)
+        state, _, _ = engine.sim_period(state, ctx)
     assert state.k == 1000
     np.testing.assert_array_equal(state.vehicles, res.states[10])
 
 
 def test_the_last_row_is_at_the_duration(paper):
     """Issue 9: --duration 2.5 with a 1 s output period ends the record at t = 2.5 s."""
-    res = sim.run(paper.with_overrides(duration_s=2.5))
+    res = engine.run(paper.with_overrides(duration_s=2.5))
     np.testing.assert_array_equal(res.t, [0.0, 1.0, 2.0, 2.5])
     assert res.summary["duration_s"] == 2.5 and res.fine_t.shape == (250,)
     assert np.isfinite(res.states).all() and np.isfinite(res.heading_cmd).all()
 
 
 def test_seed_changes_the_field(run_seed, paper):
-    a = sim.build_fields(paper.with_overrides(seed=1))
-    b = sim.build_fields(paper.with_overrides(seed=2))
+    a = engine.build_fields(paper.with_overrides(seed=1))
+    b = engine.build_fields(paper.with_overrides(seed=2))
     x, y = np.meshgrid(np.linspace(0, 500, 11), np.linspace(0, 300, 7))
     assert not np.array_equal(a.terrain.height(x, y), b.terrain.height(x, y))
     assert not np.array_equal(a.friction.value(x, y), b.friction.value(x, y))
@@ -131,7 +131,7 @@ def test_interrupt_keeps_what_was_recorded(paper):
         if k >= 500:
             raise KeyboardInterrupt
 
-    res = sim.run(paper.with_overrides(duration_s=10.0), progress=stop_at_5_s)
+    res = engine.run(paper.with_overrides(duration_s=10.0), progress=stop_at_5_s)
     assert res.summary["interrupted"] is True
     assert res.t[-1] == pytest.approx(5.0) and res.fine_t.shape == (500,)
     assert res.events[-1] == {"t": 5.0, "kind": "interrupted"}
@@ -154,7 +154,7 @@ def test_cli_writes_trajectories_and_summary(tmp_path, capsys, monkeypatch):
     import json
     import sys
 
-    from uucv import output
+    from uucv import record_files
     from uucv.cli import main
 
     monkeypatch.setitem(sys.modules, "uucv.figures", None)  # figures unavailable: a message
@@ -165,8 +165,8 @@ def test_cli_writes_trajectories_and_summary(tmp_path, capsys, monkeypatch):
     assert "figures skipped: uucv.figures unavailable" in captured.err
     assert "sim [" in captured.err and "100%" in captured.err  # the progress bar
     assert "switch to decentralized" in captured.out
-    header, numbers, modes = output.read_trajectories(out / "trajectories.csv")
-    assert header == list(output.HEADER)
+    header, numbers, modes = record_files.read_trajectories(out / "trajectories.csv")
+    assert header == list(record_files.HEADER)
     assert numbers.shape == (4 * 5, 13)  # t = 0, 1, 2, 3 s; 5 vehicles
     np.testing.assert_array_equal(numbers[:5, 0], 0.0)
     np.testing.assert_array_equal(numbers[:5, 1], np.arange(5))
@@ -214,24 +214,24 @@ def test_heading_system_matches_inputs_by_name(paper, tmp_path):
     path.write_text(fuzzylang.dumps(swapped))
     other = dataclasses.replace(paper, formation=dataclasses.replace(paper.formation, rules=path))
     x = np.random.default_rng(3).uniform([-1.2, -1.35], [1.2, 3.0], size=(50, 2))
-    ours, theirs = sim.load_heading_system(paper)(x), sim.load_heading_system(other)(x)
+    ours, theirs = engine.load_heading_system(paper)(x), engine.load_heading_system(other)(x)
     np.testing.assert_array_equal(ours, theirs)
     naive = fuzzylang.infer(fuzzylang.compile(fuzzylang.load(path)), x)[:, 0]
     assert not np.allclose(naive, ours)  # the file's order really is different
     # Table 3.1's sign: too far out (dY < 0) with a steady error turns a -Y follower to +Y.
-    assert sim.load_heading_system(paper)(np.array([[-0.6, 1.0]]))[0] > 0.3
+    assert engine.load_heading_system(paper)(np.array([[-0.6, 1.0]]))[0] > 0.3
 
 
 def test_guidance_of_each_follower_alone_equals_the_batch(paper):
     """What the distributed runtime relies on: a follower's commands do not depend on the batch."""
     from agents.vehicle_step import VehicleRows, guidance_update
 
-    ctx = sim.prepare(paper.with_overrides(duration_s=10.0))
-    state = sim.initial_state(ctx)
+    ctx = engine.prepare(paper.with_overrides(duration_s=10.0))
+    state = engine.initial_state(ctx)
     for _ in range(7):  # decentralized by now
-        state, _, command = sim.sim_period(state, ctx)
+        state, _, command = engine.sim_period(state, ctx)
     assert command.mode == MODE_DECENTRALIZED
-    batch, command = sim.guidance_instant(state, ctx)
+    batch, command = engine.guidance_instant(state, ctx)
     links, rows = ctx.links, state.rows
     nav = rows.nav()
     for k in range(5):
@@ -244,7 +244,7 @@ def test_guidance_of_each_follower_alone_equals_the_batch(paper):
 
 def test_reaching_the_field_edge_is_an_event_not_a_crash(paper):
     start = dataclasses.replace(paper.formation, start_x_ft=496.0)
-    res = sim.run(dataclasses.replace(paper, formation=start, duration_s=8.0))
+    res = engine.run(dataclasses.replace(paper, formation=start, duration_s=8.0))
     assert np.isfinite(res.states).all()
     assert res.states[:, :, S.X].max() <= 500.0
     kinds = [e["kind"] for e in res.events]

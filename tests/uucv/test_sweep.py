@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from uucv import cli, sim, sweep
-from uucv_common.mission import load_mission
+from uucv import cli, engine, sweep
+from uucv.mission import load_mission
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = str(ROOT / "missions" / "paper.yaml")
@@ -22,9 +22,9 @@ def _rows(out: Path) -> list[dict]:
 
 
 def _alone(seed: int, overrides=()) -> dict:
-    """The row of one run made directly with uucv.sim.run, as results.csv spells it."""
+    """The row of one run made directly with uucv.engine.run, as results.csv spells it."""
     spec = sweep.RunSpec(seed, tuple(overrides))
-    result = sim.run(sweep.mission_of(PAPER, spec, DURATION_S))
+    result = engine.run(sweep.mission_of(PAPER, spec, DURATION_S))
     row = {"mission_file": PAPER, "seed": seed, "overrides": spec.overrides_text,
            "status": "ok", "error": ""} | sweep.flatten_summary(result.summary)
     return {k: str(v) for k, v in row.items()}
@@ -89,14 +89,14 @@ def test_each_row_is_the_run_alone_and_a_rerun_skips_it(tmp_path, monkeypatch):
 
 
 def test_a_failed_run_is_a_row_and_the_sweep_goes_on(tmp_path, monkeypatch):
-    real_run = sim.run
+    real_run = engine.run
 
     def flaky(mission, **kw):
         if mission.seed == 2:
             raise FloatingPointError("non-finite force")
         return real_run(mission, **kw)
 
-    monkeypatch.setattr(sim, "run", flaky)
+    monkeypatch.setattr(engine, "run", flaky)
     specs = [sweep.RunSpec(s) for s in (1, 2, 3)]
     sweep.run_sweep(PAPER, specs, tmp_path, executor=sweep.SerialExecutor(),
                     duration_s=DURATION_S)
@@ -104,7 +104,7 @@ def test_a_failed_run_is_a_row_and_the_sweep_goes_on(tmp_path, monkeypatch):
     assert [r["status"] for r in rows] == ["ok", "failed", "ok"]
     assert rows[1]["error"] == "FloatingPointError: non-finite force"
     # Rerun: failed runs are kept unless asked to retry; with --retry-failed seed 2 runs again.
-    monkeypatch.setattr(sim, "run", real_run)
+    monkeypatch.setattr(engine, "run", real_run)
     sweep.run_sweep(PAPER, specs, tmp_path, executor=sweep.SerialExecutor(),
                     duration_s=DURATION_S)
     assert _rows(tmp_path)[1]["status"] == "failed"

@@ -1,20 +1,67 @@
 """The record of a run as it is made: rows, the leader's yaw, events -> :class:`SimResult`.
 
-Shared by the in-process run (``uucv.sim``) and the world process (``world.process``), which
+Shared by the in-process run (``uucv.engine``) and the world process (``world.node``), which
 receive the same :class:`agents.vehicle_step.Trace` pieces (the world gets them over the wire,
 one vehicle at a time) and so write the same files byte for byte.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from agents import formation as F
 from agents.guidance import Plan
-from uucv.result import SimResult
 from world import state as S
+
+#: Values of :attr:`SimResult.mode`.
+MODE_CENTRALIZED = 0
+MODE_DECENTRALIZED = 1
+MODE_NAMES = {MODE_CENTRALIZED: "centralized", MODE_DECENTRALIZED: "decentralized"}
+
+
+@dataclass(frozen=True)
+class SimResult:
+    """The record of one run.
+
+    Attributes:
+        t: float[T], time of each guidance step, s.
+        states: float[T, N, W], vehicle states at those times (columns of ``world.state``).
+        heading_cmd: float[T, N], commanded heading of each vehicle, rad (from +X towards +Y).
+        speed_cmd: float[T, N], commanded speed, ft/s.
+        mode: int8[T, N], :data:`MODE_CENTRALIZED` or :data:`MODE_DECENTRALIZED`.
+        leader: index of the group leader along the vehicle axis.
+        leaders: int[N], index of each vehicle's leader (-1 for the group leader).
+        desired_spacing_ft: the desired neighbour Y spacing, ft.
+        fine_t: float[F], time of each control step at which the leader was sampled, s.
+        fine_leader_heading_cmd: float[F], the leader's polynomial heading command, rad.
+        fine_leader_yaw: float[F], the leader's actual yaw, rad.
+        fields: the ``world.fields.Fields`` the run used (terrain and friction).
+        summary: the ``summary.json`` dictionary (filled by ``uucv.metrics``).
+        events: free-form list of notable events (mode switch, boundary stops), each a dict
+            with at least ``t`` (s) and ``kind``.
+    """
+
+    t: np.ndarray
+    states: np.ndarray
+    heading_cmd: np.ndarray
+    speed_cmd: np.ndarray
+    mode: np.ndarray
+    leader: int
+    leaders: np.ndarray
+    desired_spacing_ft: float
+    fine_t: np.ndarray
+    fine_leader_heading_cmd: np.ndarray
+    fine_leader_yaw: np.ndarray
+    fields: Any
+    summary: dict[str, Any] = field(default_factory=dict)
+    events: list[dict[str, Any]] = field(default_factory=list)
+
+    @property
+    def n_vehicles(self) -> int:
+        return int(self.states.shape[1])
 
 
 class RunRecord:

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from uucv import figures
-from uucv.result import MODE_NAMES, SimResult
+from uucv.record import MODE_NAMES, SimResult
 from uucv_common.errors import UucvError
 from world import state as S
 

@@ -14,7 +14,7 @@ the whole vehicle axis at once (a row's result does not depend on the batch):
 
 Time is the integer step index ``k`` (t = k dt), so the guidance instants are exact and the
 distributed runtime (``uucv run``) reproduces this run bit for bit.  :func:`run` is the thin
-shell that records a :class:`uucv.result.SimResult`.
+shell that records a :class:`uucv.record.SimResult`.
 """
 
 from __future__ import annotations
@@ -22,31 +22,75 @@ from __future__ import annotations
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from agents.board_step import BoardCommand, board_step, initial_modes
+from agents.controller import ControllerConfig, PlantModel, init_controller
 from agents.guidance import MODE_DECENTRALIZED, Links, Plan, mission_links
-from agents.hosting import threaded_control_period, usable_cores
+from agents.heading_rules import HeadingRulesError
+from agents.heading_rules import load_heading_system as _load_rules
 from agents.kernels import check_kernel
-from agents.setup import (  # noqa: F401 (load_heading_system re-exported)
-    controller_config,
-    heading_rules,
-    initial_rows,
-    load_heading_system,
-)
 from agents.vehicle_step import (
+    RulesByVehicle,
     VehicleConfig,
     VehicleRows,
     control_period,
     final_row,
     guidance_update,
+    initial_memory,
 )
-from uucv.result import SimResult
-from uucv.run_record import RunRecord
-from uucv_common.mission import Mission
+from uucv.mission import Mission, MissionError
+from uucv.record import RunRecord, SimResult
+from world import state as S
 from world.fields import Fields, build_field, random_friction_spec, random_terrain_spec
+
+
+def controller_config(mission: Mission) -> ControllerConfig:
+    """The vehicle's controller: it knows its own build, never the friction field."""
+    return ControllerConfig.from_files(mission.gains, mission.annfl,
+                                       plant=PlantModel.from_vehicle(mission.vehicle))
+
+
+def rules_path(mission: Mission, vehicle: int | None = None) -> Path:
+    """The heading rule file of ``vehicle`` (its own if the mission gives one)."""
+    own = mission.vehicle_rules
+    return Path(own.get(vehicle, mission.formation.rules))
+
+
+def load_heading_system(mission: Mission, path=None, *, field: str = "formation.rules"
+                        ) -> Callable[[np.ndarray], np.ndarray]:
+    """The Table 3.1 system of ``formation.rules`` (or ``path``, the mission's ``field``) as
+    ``float[F, 2] -> float[F]`` (see :mod:`agents.heading_rules`)."""
+    path = mission.formation.rules if path is None else path
+    try:
+        return _load_rules(path, field=f"{mission.path}: {field}")
+    except HeadingRulesError as exc:
+        raise MissionError(str(exc)) from None
+
+
+def heading_rules(mission: Mission) -> Callable[[np.ndarray], np.ndarray] | RulesByVehicle:
+    """The heading system of every vehicle: one for all, or per vehicle (``vehicles:``)."""
+    default = load_heading_system(mission)
+    own = mission.vehicle_rules
+    if not own:
+        return default
+    return RulesByVehicle(default, {k: load_heading_system(mission, p, field=f"vehicles.{k}.rules")
+                                    for k, p in own.items()})
+
+
+def initial_rows(mission: Mission, ids: np.ndarray, fields, controller: ControllerConfig
+                 ) -> VehicleRows:
+    """Vehicles ``ids`` at rest at their start positions; guidance not yet evaluated."""
+    x, y = mission.start_positions()
+    ids = np.asarray(ids, dtype=np.int64)
+    dynamics = S.make_state(x=x[ids], y=y[ids], yaw=mission.formation.start_heading_rad,
+                            fields=fields, weight_lb=mission.vehicle.weight_lb)
+    return VehicleRows(ids, dynamics, init_controller(ids.size, controller),
+                       initial_memory(ids.size))
+
 
 #: ``progress(step, total)``: called at every guidance step and once at the end.
 Progress = Callable[[int, int], None]
@@ -250,3 +294,49 @@ def run_info(mission: Mission) -> dict[str, Any]:
             "terrain_seed": f.terrain_seed, "friction_seed": f.friction_seed,
             "dt_s": mission.dt_s, "guidance_period_s": mission.formation.params.guidance_period_s,
             "along_track_trim": mission.formation.params.trim_enabled, "kernel": mission.kernel}
+
+
+def usable_cores() -> int:
+    """CPU cores this process may run on."""
+    import os
+
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
+#: Fewest rows per thread worth a thread of their own in :func:`threaded_control_period`.
+MIN_ROWS_PER_THREAD = 256
+
+
+def threaded_control_period(rows, k0: int, n_steps: int, root: int, plan, config, pool,
+                            parts: int):
+    """:func:`agents.vehicle_step.control_period` over ``parts`` contiguous blocks of the rows
+    in the thread pool ``pool``, merged: the same bits as one call (rows are independent).
+
+    numpy releases the GIL inside its array loops, so on a machine with free cores the blocks
+    overlap; with ``parts`` <= 1, or too few rows, this is one plain call.
+    """
+    from agents.vehicle_step import Trace, VehicleRows, control_period
+
+    n = rows.ids.size
+    parts = min(int(parts), n // MIN_ROWS_PER_THREAD)
+    if pool is None or parts <= 1:
+        return control_period(rows, k0, n_steps, root, plan, config)
+    blocks = [slice(int(b[0]), int(b[-1]) + 1)
+              for b in np.array_split(np.arange(n), parts)]
+    futures = [pool.submit(control_period,
+                           VehicleRows(rows.ids[b], rows.dynamics[b], rows.controller[b],
+                                       rows.memory[b]), k0, n_steps, root, plan, config)
+               for b in blocks]
+    done = [f.result() for f in futures]
+    out = VehicleRows(rows.ids, *(np.concatenate([getattr(r, name) for r, _ in done])
+                                  for name in ("dynamics", "controller", "memory")))
+    traces = [t for _, t in done]
+    root_yaw = next((t.root_yaw for t in traces if t.root_yaw.size), traces[0].root_yaw)
+    edges = tuple(sorted((e for t in traces for e in t.edges), key=lambda e: e[0]))
+    trace = Trace(traces[0].steps, *(np.concatenate([getattr(t, name) for t in traces], axis=1)
+                                     for name in ("states", "heading", "speed", "mode")),
+                  root_yaw, edges)
+    return out, trace

@@ -21,11 +21,10 @@ from typing import Any
 import numpy as np
 
 from agents.board_step import board_step, initial_modes
-from agents.guidance import MODE_CENTRALIZED, MODE_DECENTRALIZED, Plan
-from agents.hosting import links_for
-from uucv_common import bus
-from uucv_common import wire as W
-from uucv_common.runtime import RunSpec
+from agents.guidance import MODE_CENTRALIZED, MODE_DECENTRALIZED, Plan, links_for
+from uucv.runtime import bus
+from uucv.runtime import wire as W
+from uucv.runtime.spec import RunSpec
 from world import state as S
 
 #: Exit status when the world was lost (the run could not finish).

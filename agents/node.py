@@ -36,17 +36,15 @@ from typing import Any
 
 import numpy as np
 
-from agents.guidance import MODE_DECENTRALIZED, Links, Plan
-from agents.hosting import (
-    edges_by_vehicle,
-    format_ids,
+from agents.guidance import (
+    MODE_DECENTRALIZED,
+    Links,
+    Plan,
     links_for,
-    row_report,
     small_group_members,
     vehicles_to_watch,
 )
 from agents.rules_watch import RulesWatch
-from agents.setup import controller_config, initial_rows, rules_path
 from agents.vehicle_step import (
     HEADING_CMD,
     MODE,
@@ -58,9 +56,11 @@ from agents.vehicle_step import (
     control_period,
     guidance_update,
 )
-from uucv_common import bus
-from uucv_common import wire as W
-from uucv_common.runtime import RunSpec, check_description, process_age_s
+from uucv.engine import controller_config, initial_rows, rules_path
+from uucv.runtime import bus
+from uucv.runtime import wire as W
+from uucv.runtime.spec import RunSpec, check_description, format_ids, process_age_s
+from uucv.runtime.wire import edges_by_vehicle, row_report
 from world import state as S
 from world.fields import Fields
 

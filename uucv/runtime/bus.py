@@ -6,7 +6,7 @@ Only this module and the process modules import zenoh.  What it gives:
   ``--zenoh-config``) turned into a ``zenoh.Config`` with multicast scouting off and explicit
   loopback endpoints by default (nothing listens beyond 127.0.0.1 unless asked);
 * :class:`Keys`: every key expression of a run, under the prefix ``uucv/<run>/``;
-* :class:`Mailbox`: what subscriber callbacks received, validated by ``uucv_common.wire``,
+* :class:`Mailbox`: what subscriber callbacks received, validated by ``uucv.runtime.wire``,
   waited on with a timeout (callbacks only: never an undrained FIFO channel);
 * :class:`Peers`: the liveliness of the other processes.
 """
@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from uucv_common import wire as W
+from uucv.runtime import wire as W
 from uucv_common.errors import UucvError
 
 #: Where the world listens and the others connect by default (loopback only).

@@ -23,7 +23,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TextIO
 
-from uucv_common.bus import STEP_TIMEOUT_S
+from uucv.engine import usable_cores
+from uucv.runtime.bus import STEP_TIMEOUT_S
+from uucv.runtime.spec import format_ids, split_ids
 
 #: How long the others may take to finish once the world is done, s (the world itself waits
 #: for them to leave before it exits, so this is only for the stragglers).
@@ -96,7 +98,6 @@ def commands(opts: LaunchOptions, run: str, port: int) -> dict[str, list[str]]:
     if opts.realtime is not None:
         world += ["--realtime", repr(float(opts.realtime))]
     cmds = {"world": world, "board": [*base, "board", *common, "--connect", endpoint]}
-    from agents.hosting import format_ids, split_ids
 
     for block in split_ids(opts.n_vehicles, opts.processes or opts.n_vehicles):
         if block.size == 1:
@@ -186,12 +187,12 @@ def preload(mission: Path, kernel: str | None = None) -> None:
     import numpy  # noqa: F401
     import zenoh  # noqa: F401
 
-    import agents.board_process  # noqa: F401
-    import agents.process  # noqa: F401
-    import world.process  # noqa: F401
+    import agents.board_node  # noqa: F401
+    import agents.node  # noqa: F401
+    import world.node  # noqa: F401
     from agents.kernels import warm_up
     from fuzzylang.parser import parse
-    from uucv_common.mission import load_mission
+    from uucv.mission import load_mission
 
     m = load_mission(mission).with_overrides(kernel=kernel)
     parse(Path(m.formation.rules).read_text(encoding="utf-8"))
@@ -364,3 +365,26 @@ def _stop_all(procs: dict[str, subprocess.Popen]) -> None:
         except subprocess.TimeoutExpired:
             p.kill()
             p.wait()
+
+
+#: ``uucv run`` starts one process per vehicle up to this many vehicles per core ...
+ONE_PER_VEHICLE_PER_CORE = 8
+
+
+#: ... and beyond that one agent host per core.
+HOSTS_PER_CORE = 1
+
+
+def default_processes(n_vehicles: int, cores: int | None = None) -> int:
+    """The launcher's default number of agent processes for ``n_vehicles`` vehicles.
+
+    One process per vehicle while there are at most :data:`ONE_PER_VEHICLE_PER_CORE` vehicles
+    per core (16 on a 2-core machine); beyond that :data:`HOSTS_PER_CORE` agent host per core
+    (a host steps its vehicles as one batch, so its cost per vehicle is far lower).
+    """
+    cores = usable_cores() if cores is None else max(1, int(cores))
+    if n_vehicles <= ONE_PER_VEHICLE_PER_CORE * cores:
+        return n_vehicles
+    return min(n_vehicles, HOSTS_PER_CORE * cores)
+
+

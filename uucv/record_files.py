@@ -1,6 +1,6 @@
 """Writers for a run's data files: ``trajectories.csv`` and ``summary.json``.
 
-Both read a :class:`uucv.result.SimResult` only.  Numbers are written with 10 significant
+Both read a :class:`uucv.record.SimResult` only.  Numbers are written with 10 significant
 digits (well below the simulation's own resolution); a missing metric is JSON ``null``.
 Each file is written to a temporary name beside its final one and renamed when complete
 (:func:`uucv_common.files.atomic_file`): a failure or a signal mid-write leaves the final
@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from uucv.result import MODE_NAMES, SimResult
+from uucv.record import MODE_NAMES, SimResult
 from uucv_common.files import atomic_file, staging_dir
 
 __all__ = ["HEADER", "TRAJECTORY_COLUMNS", "atomic_file", "read_trajectories", "staging_dir",

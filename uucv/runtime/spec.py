@@ -4,12 +4,13 @@ timeouts, the field description the world serves, and the vehicle report built f
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from uucv_common import wire as W
+from uucv.runtime import wire as W
 from uucv_common.errors import UucvError
 
 #: Version of the field description served by the world.
@@ -40,7 +41,7 @@ class Timeouts:
 class RunSpec:
     """One run of a mission on the bus."""
 
-    mission: Any  # uucv_common.mission.Mission (overrides applied)
+    mission: Any  # uucv.mission.Mission (overrides applied)
     run: str
     timeouts: Timeouts = Timeouts()
 
@@ -59,7 +60,6 @@ class RunSpec:
 
 def process_age_s() -> float | None:
     """Seconds since this process started (Linux ``/proc``; None elsewhere)."""
-    import os
 
     try:
         with open("/proc/self/stat", encoding="ascii") as fh:
@@ -108,3 +108,47 @@ def state_message(vehicle: int, k: int, period_start: int, row: Any, heading: fl
                       trace.states[:, 0], trace.heading[:, 0], trace.speed[:, 0],
                       trace.mode[:, 0], trace.root_yaw,
                       np.array([step for step, _ in trace.edges], dtype=np.int64))
+
+
+def parse_ids(text: str, n_vehicles: int, *, flag: str = "--ids") -> np.ndarray:
+    """Sorted unique vehicle ids of ``text`` (``0-999``, ``3``, ``0-4,7``): int64[K].
+
+    Raises UucvError (one line naming ``flag``) on bad syntax or an id outside the mission.
+    """
+    ids: set[int] = set()
+    for part in str(text).split(","):
+        part = part.strip()
+        lo, sep, hi = part.partition("-")
+        try:
+            a = int(lo)
+            b = int(hi) if sep else a
+        except ValueError:
+            raise UucvError(f"{flag}: expected ids like 0-999 or 0,3,5-7, got {text!r}"
+                            ) from None
+        if a < 0 or b < a:
+            raise UucvError(f"{flag}: bad range {part!r} in {text!r}")
+        if b >= n_vehicles:
+            raise UucvError(f"{flag}: vehicle {b} is not in the mission (0..{n_vehicles - 1})")
+        ids.update(range(a, b + 1))
+    return np.array(sorted(ids), dtype=np.int64)
+
+
+def format_ids(ids) -> str:
+    """The ``--ids`` text of sorted ids (ranges joined by commas)."""
+    ids = [int(i) for i in ids]
+    parts, start = [], None
+    for i, v in enumerate(ids):
+        if start is None:
+            start = v
+        if i + 1 == len(ids) or ids[i + 1] != v + 1:
+            parts.append(str(v) if v == start else f"{start}-{v}")
+            start = None
+    return ",".join(parts)
+
+
+def split_ids(n_vehicles: int, processes: int) -> list[np.ndarray]:
+    """``processes`` contiguous blocks of the vehicle ids, sizes differing by at most one."""
+    if not 1 <= processes <= n_vehicles:
+        raise UucvError(f"--processes: expected 1..{n_vehicles} (the mission's vehicles), "
+                        f"got {processes}")
+    return [b.astype(np.int64) for b in np.array_split(np.arange(n_vehicles), processes)]

@@ -24,10 +24,10 @@ from typing import Any
 import numpy as np
 
 from agents.guidance import MODE_DECENTRALIZED, Plan
-from uucv.run_record import RunRecord
-from uucv_common import bus
-from uucv_common import wire as W
-from uucv_common.runtime import RunSpec, describe_run
+from uucv.record import RunRecord
+from uucv.runtime import bus
+from uucv.runtime import wire as W
+from uucv.runtime.spec import RunSpec, describe_run
 
 #: Exit status when the run could not finish (the board was lost, no vehicle left).
 EXIT_INCOMPLETE = 3
@@ -54,7 +54,7 @@ def main(conf: Any, spec: RunSpec, output: WorldOutput, *,
     ``realtime``: pace the clock to the wall clock, ``realtime`` simulated seconds per second
     (the same messages, only later); None runs as fast as the machine allows.
     """
-    from uucv.sim import build_fields
+    from uucv.engine import build_fields
 
     log = log or (lambda text: print(text, file=sys.stderr, flush=True))
     fields = build_fields(spec.mission)
@@ -302,8 +302,8 @@ def _event_key(event: dict[str, Any]) -> tuple:
 def write_outputs(world: World, output: WorldOutput, status: str,
                   log: Callable[[str], None]) -> int:
     """The record's files (the same as ``uucv sim``'s); returns the exit status."""
-    from uucv import output as files
-    from uucv.sim import run_info
+    from uucv import record_files as files
+    from uucv.engine import run_info
     from uucv.sim_cli import write_extras
 
     rec, plan = world.record, world.plan

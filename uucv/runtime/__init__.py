@@ -1,0 +1,1 @@
+"""The distributed runtime: the wire, the Zenoh bus, the node base class, the launcher."""

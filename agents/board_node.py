@@ -21,9 +21,12 @@ from typing import Any
 import numpy as np
 
 from agents.board_step import board_step, initial_modes
-from agents.guidance import MODE_CENTRALIZED, MODE_DECENTRALIZED, Plan, links_for
+from agents.formation import MODE_CENTRALIZED, MODE_DECENTRALIZED
+from agents.guidance import links_for
+from uucv.engine import period_steps
 from uucv.runtime import bus
 from uucv.runtime import wire as W
+from uucv.runtime.node import Node
 from uucv.runtime.spec import RunSpec
 from world import state as S
 
@@ -42,47 +45,26 @@ def main(conf: Any, spec: RunSpec, *, log: Callable[[str], None] | None = None) 
             board.close()
 
 
-class Board:
+class Board(Node):
+    """The board node: reads the centralized vehicles' states, publishes its command."""
+
     def __init__(self, session: Any, spec: RunSpec, log: Callable[[str], None]) -> None:
-        self.session, self.spec, self.log = session, spec, log
-        self.keys = bus.Keys(spec.run)
-        self.plan = Plan.from_mission(spec.mission)
-        self.expect = spec.expect()
-        self.mailbox = bus.Mailbox(W.RejectCounter(log))
-        self.k = 0
+        super().__init__(session, spec, log, name="board", watch=("world",))
         #: bool[N], the vehicles whose states the board still reads (centralized groups).
         self.reading = np.ones(self.plan.n_vehicles, dtype=bool)
-        self.peers = bus.Peers(session, self.keys, self.mailbox.notify,
-                               watch=("world",))
-        self._declared = [session.declare_subscriber(self.keys.clock, self._on_clock),
-                          session.declare_subscriber(self.keys.state("*"), self._on_state)]
-        self.publisher = bus.publisher(session, self.keys.command)
-        self._declared.append(self.publisher)
+        self.subscribe(self.keys.clock, self.on_clock)
+        self.subscribe(self.keys.state("*"), self._on_state)
+        self.command = self.publisher(self.keys.command)
         # The links with everyone alive, before joining (at 10,000 vehicles not free).
         self.links_cache: dict[bytes, object] = {}
         links_for(self.plan, np.ones(self.plan.n_vehicles, dtype=bool), self.links_cache)
-        self.token = session.liveliness().declare_token(self.keys.alive("board"))
-
-    def _window(self) -> tuple[int, int]:
-        return self.k, self.k + self.plan.steps_per_guidance
-
-    def _on_clock(self, sample: Any) -> None:
-        payload = sample.payload.to_bytes()
-
-        def decode():
-            msg = W.decode_clock(payload, self.expect, steps=self._window())
-            return ("start" if msg.start else "clock", W.WORLD, msg.step, msg)
-
-        self.mailbox.receive(str(sample.key_expr), decode)
+        self.declare_token("board")
 
     def _on_state(self, sample: Any) -> None:
-        key = str(sample.key_expr)
-        text = self.keys.id_of(key)
+        text = self.keys.id_of(str(sample.key_expr))
         if text.isdigit() and int(text) < self.reading.size and not self.reading[int(text)]:
             return  # a vehicle of a decentralized group: the board no longer reads it
-        payload = sample.payload.to_bytes()
-        self.mailbox.receive(key, lambda: bus.state_entry(self.keys, key, payload, self.expect,
-                                                          self._window()))
+        self.file_state(sample)
 
     def _world_lost(self) -> bool:
         return self.peers.lost("world")
@@ -117,15 +99,8 @@ class Board:
             mode = command.mode if command.modes is None else command.modes
             self.reading = np.asarray(mode)[group] == MODE_CENTRALIZED if np.ndim(mode) else (
                 np.full(plan.n_vehicles, mode == MODE_CENTRALIZED))
-            self.publisher.put(W.encode_command(self.spec.key, W.CommandMsg(
+            self.command.put(W.encode_command(self.spec.key, W.CommandMsg(
                 self.k, command.mode, command.heading, command.speed, command.dy,
                 command.modes), table=command.mode != MODE_DECENTRALIZED))
-            self.k += min(plan.steps_per_guidance, plan.n_steps - self.k)
+            self.k += period_steps(plan, self.k)
             self.mailbox.drop_before(self.k)
-
-    def close(self) -> None:
-        if self.mailbox.counter.total:
-            self.log(f"board: rejected messages: {self.mailbox.counter.counts}")
-        for entity in [self.token, *self._declared]:
-            entity.undeclare()
-        self.peers.undeclare()

@@ -23,7 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from agents import formation as F
-from agents.guidance import MODE_CENTRALIZED, MODE_DECENTRALIZED, Links, Plan
+from agents.formation import MODE_CENTRALIZED, MODE_DECENTRALIZED
+from agents.guidance import Links, Plan
 
 
 @dataclass(frozen=True)

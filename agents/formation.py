@@ -35,6 +35,12 @@ RT_DOMAIN = (-1.35, 3.0)
 RT_SAME = 1.0
 
 
+#: The formation's modes (the board's, each group's and each vehicle's; trajectories.csv
+#: writes their names).
+MODE_CENTRALIZED = 0
+MODE_DECENTRALIZED = 1
+MODE_NAMES = {MODE_CENTRALIZED: "centralized", MODE_DECENTRALIZED: "decentralized"}
+
 @dataclass(frozen=True)
 class FormationParams:
     """Formation settings (from the mission's ``formation:`` mapping).

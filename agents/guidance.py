@@ -22,10 +22,6 @@ import numpy as np
 
 from agents import formation as F
 
-#: Values of the guidance mode (``uucv.record`` uses the same numbers).
-MODE_CENTRALIZED = 0
-MODE_DECENTRALIZED = 1
-
 
 @dataclass(frozen=True)
 class Plan:

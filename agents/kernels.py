@@ -47,28 +47,6 @@ def check_kernel(name: str, where: str = "--kernel") -> str:
     return name
 
 
-def warm_up(mission) -> None:
-    """Compile the mission's kernel now (or load it from numba's cache): one vehicle, one step
-    on a flat field, with the argument types of a run.  ``uucv run`` does this once before it
-    forks its processes, so they inherit the compiled code instead of each compiling it."""
-    if mission.kernel == DEFAULT:
-        return
-    import numpy as np
-
-    from agents.controller import init_controller
-    from uucv.engine import controller_config
-    from world import state as S
-    from world.fields import Fields, build_field, flat_spec
-
-    control_step, dynamics_step = step_functions(mission.kernel)
-    fields = Fields(build_field(flat_spec()), build_field(flat_spec(value=1.0, clip=(0.5, 1.5))))
-    cfg = controller_config(mission)
-    state = S.make_state(x=[1.0], y=[1.0], yaw=[0.0], fields=fields)
-    cst, forces = control_step(init_controller(1, cfg), state, np.zeros(1), np.ones(1), cfg,
-                               mission.dt_s)
-    dynamics_step(state, forces, fields, mission.vehicle, mission.dt_s)
-
-
 @cache
 def step_functions(name: str = DEFAULT) -> tuple[ControlStep, DynamicsStep]:
     """``(control_step, dynamics_step)`` of kernel ``name`` (checked: :func:`check_kernel`)."""

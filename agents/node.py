@@ -36,14 +36,8 @@ from typing import Any
 
 import numpy as np
 
-from agents.guidance import (
-    MODE_DECENTRALIZED,
-    Links,
-    Plan,
-    links_for,
-    small_group_members,
-    vehicles_to_watch,
-)
+from agents.formation import MODE_DECENTRALIZED
+from agents.guidance import Links, links_for, small_group_members, vehicles_to_watch
 from agents.rules_watch import RulesWatch
 from agents.vehicle_step import (
     HEADING_CMD,
@@ -54,11 +48,11 @@ from agents.vehicle_step import (
     VehicleRows,
     commands_at,
     control_period,
-    guidance_update,
 )
-from uucv.engine import controller_config, initial_rows, rules_path
+from uucv.engine import controller_config, initial_rows, period_steps, rules_path, vehicle_period
 from uucv.runtime import bus
 from uucv.runtime import wire as W
+from uucv.runtime.node import Node
 from uucv.runtime.spec import RunSpec, check_description, format_ids, process_age_s
 from uucv.runtime.wire import edges_by_vehicle, row_report
 from world import state as S
@@ -110,36 +104,27 @@ def _stderr(text: str) -> None:
     print(text, file=sys.stderr, flush=True)
 
 
-class Agent:
+class Agent(Node):
     """The participants of the hosted vehicles: subscriptions, one token and one pair of
     publishers per vehicle, and the lock-step loop over all of them at once."""
 
     def __init__(self, session: Any, spec: RunSpec, vehicles: int | Sequence[int],
                  log: Callable[[str], None], *, watch_rules: bool = False) -> None:
         ids = check_vehicle_ids(spec, vehicles)
-        self.session, self.spec, self.ids, self.log = session, spec, ids, log
-        self.name = (f"vehicle {int(ids[0])}" if ids.size == 1
-                     else f"vehicles {format_ids(ids)}")
-        self.keys = bus.Keys(spec.run)
-        self.plan = Plan.from_mission(spec.mission)
-        self.expect = spec.expect()
-        self.mailbox = bus.Mailbox(W.RejectCounter(log))
+        name = f"vehicle {int(ids[0])}" if ids.size == 1 else f"vehicles {format_ids(ids)}"
+        super().__init__(session, spec, log, name=name, watch=("world", "board"))
+        self.ids = ids
         self.watch_rules = watch_rules
-        self.k = 0
         self._roots = self.plan.topology.group_roots  # every group's vehicle following its plan
         self._lost_since: float | None = None
-        self._declared: list[Any] = []
-        self.tokens: dict[int, Any] = {}
-        self.peers = bus.Peers(session, self.keys, self.mailbox.notify,
-                               watch=("world", "board"))
         self._subscribe()
 
     # --- subscriptions --------------------------------------------------------------------
 
     def _subscribe(self) -> None:
-        s, k = self.session, self.keys
-        self._declared.append(s.declare_subscriber(k.clock, bus.direct(self._on_clock)))
-        self._declared.append(s.declare_subscriber(k.command, bus.direct(self._on_command)))
+        k = self.keys
+        self.subscribe(k.clock, self.on_clock, direct=True)
+        self.subscribe(k.command, self._on_command, direct=True)
         topo = self.plan.topology
         my_groups = np.unique(topo.group_of[self.ids])
         watched = np.union1d(
@@ -148,49 +133,31 @@ class Agent:
         self.watched = frozenset(int(v) for v in watched)
         if watched.size <= KEYED_SUBSCRIPTIONS:
             for v in watched:
-                self._declared.append(s.declare_subscriber(k.state(int(v)),
-                                                           bus.direct(self._on_state)))
+                self.subscribe(k.state(int(v)), self._on_state, direct=True)
         else:
-            self._declared.append(s.declare_subscriber(k.state("*"), bus.direct(self._on_state)))
+            self.subscribe(k.state("*"), self._on_state, direct=True)
         # A declared publisher per vehicle costs about 1 ms to declare (10 s for a host of
         # 10,000), and saves about 1.5 us per message: big hosts put through the session.
         if self.ids.size <= KEYED_SUBSCRIPTIONS:
-            self.publishers = {int(v): bus.publisher(s, k.state(int(v))) for v in self.ids}
-            self._declared += list(self.publishers.values())
+            self.publishers = {int(v): self.publisher(k.state(int(v))) for v in self.ids}
         else:
-            self.publishers = {int(v): bus.SessionPut(s, k.state(int(v))) for v in self.ids}
-
-    def _window(self) -> tuple[int, int]:
-        return self.k, self.k + self.plan.steps_per_guidance
-
-    def _on_clock(self, sample: Any) -> None:
-        key = str(sample.key_expr)
-        payload = sample.payload.to_bytes()
-
-        def decode():
-            msg = W.decode_clock(payload, self.expect, steps=self._window())
-            return ("start" if msg.start else "clock", W.WORLD, msg.step, msg)
-
-        self.mailbox.receive(key, decode)
+            self.publishers = {int(v): bus.SessionPut(self.session, k.state(int(v)))
+                               for v in self.ids}
 
     def _on_command(self, sample: Any) -> None:
-        key = str(sample.key_expr)
         payload = sample.payload.to_bytes()
 
         def decode():
-            msg = W.decode_command(payload, self.expect, steps=self._window())
+            msg = W.decode_command(payload, self.expect, steps=self.window())
             return ("command", W.BOARD, msg.step, msg)
 
-        self.mailbox.receive(key, decode)
+        self.mailbox.receive(str(sample.key_expr), decode)
 
     def _on_state(self, sample: Any) -> None:
-        key = str(sample.key_expr)
-        text = self.keys.id_of(key)
+        text = self.keys.id_of(str(sample.key_expr))
         if text.isdigit() and int(text) not in self.watched:
             return  # a wildcard subscription: a vehicle this host never follows (or its own)
-        payload = sample.payload.to_bytes()
-        self.mailbox.receive(key, lambda: bus.state_entry(self.keys, key, payload, self.expect,
-                                                          self._window()))
+        self.file_state(sample)
 
     # --- the run ----------------------------------------------------------------------------
 
@@ -208,8 +175,7 @@ class Agent:
         # Declared last: the world starts the run once every token is there, and by then
         # every subscription above has reached the router.
         for v in self.ids:
-            self.tokens[int(v)] = self.session.liveliness().declare_token(
-                self.keys.alive(f"vehicle/{int(v)}"))
+            self.declare_token(f"vehicle/{int(v)}")
         self.ready_age = process_age_s()
         return config, rows
 
@@ -235,7 +201,7 @@ class Agent:
         start = self.mailbox.wait([("start", W.WORLD, 0)], timeouts.start, self._boss_lost)
         if start is None:
             return self._brake(rows, config, "no start from the world")
-        plan, total = self.plan, self.plan.n_steps
+        plan = self.plan
         trace, period_start, period_root = None, 0, int(self._roots[0])
         while True:
             heading, speed = commands_at(rows, self.k, self._roots, plan)
@@ -262,21 +228,20 @@ class Agent:
             if leader_nav is None:
                 return self._brake(rows, config, "no state of a leader")
             self._reload_rules()
-            memory = guidance_update(rows, leader_nav, links, command, self.k, plan,
-                                     config.heading_system)
-            rows = VehicleRows(rows.ids, rows.dynamics, rows.controller, memory)
-            n = min(plan.steps_per_guidance, total - self.k)
-            rows, trace = self._period(rows, n, links, config)
-            period_start, period_root, self.k = self.k, links.root, self.k + n
+            rows, trace = self._period(rows, command, leader_nav, links, config)
+            period_start, period_root = self.k, links.root
+            self.k += period_steps(plan, self.k)
             self._roots = links.all_roots
             self.mailbox.drop_before(self.k)
 
-    def _period(self, rows: VehicleRows, n: int, links: Links, config: VehicleConfig):
-        """The rows through ``n`` control steps, every group's root on its plan; the trace's
-        yaw is that of ``links.root`` (the first group's), as ``uucv sim`` records it."""
+    def _period(self, rows: VehicleRows, command, leader_nav: np.ndarray, links: Links,
+                config: VehicleConfig):
+        """The hosted vehicles' period from the instant k (:func:`uucv.engine.vehicle_period`,
+        as ``uucv sim`` steps it); the trace's yaw is that of ``links.root`` (the first
+        group's), as ``uucv sim`` records it."""
         sample = np.flatnonzero(rows.ids == links.root)
-        rows, trace = control_period(rows, self.k, n, links.all_roots, self.plan, config,
-                                     sample_yaw=sample)
+        rows, trace = vehicle_period(rows, self.k, command, leader_nav, links, self.plan,
+                                     config, sample_yaw=sample)
         return rows, replace(trace, root_yaw=trace.root_yaw.reshape(-1))
 
     def _leader_nav(self, rows: VehicleRows, links: Links, command) -> np.ndarray | None:
@@ -314,9 +279,7 @@ class Agent:
         for v in rows.ids[~keep]:
             self.log(f"vehicle {int(v)}: the world counts this vehicle as lost at "
                      f"t = {self.k * self.plan.dt:g} s; leaving")
-            token = self.tokens.pop(int(v), None)
-            if token is not None:
-                token.undeclare()
+            self.drop_token(f"vehicle/{int(v)}")
         return VehicleRows(rows.ids[keep], rows.dynamics[keep], rows.controller[keep],
                            rows.memory[keep])
 
@@ -342,7 +305,9 @@ class Agent:
             if event is None:
                 continue
             kind, text = event
-            for v in [v for v, p in self.rule_paths.items() if p == path and v in self.tokens]:
+            hosted = [v for v, p in self.rule_paths.items()
+                      if p == path and f"vehicle/{v}" in self.tokens]
+            for v in hosted:
                 self.log(f"vehicle {v}: {text}")
                 msg = W.EventMsg(v, self.k, kind, text)  # rare: no declared publisher
                 bus.SessionPut(self.session, self.keys.event(v)).put(
@@ -373,15 +338,6 @@ class Agent:
                  f"{(k - self.k) * self.plan.dt:g} s "
                  f"(|u| <= {np.abs(rows.dynamics[:, S.U]).max():.3f} ft/s)")
         return EXIT_BRAKED
-
-    def close(self) -> None:
-        """Undeclare everything before the session closes."""
-        if self.mailbox.counter.total:
-            self.log(f"{self.name}: rejected messages: {self.mailbox.counter.counts}")
-        for entity in [*self.tokens.values(), *self._declared]:
-            entity.undeclare()
-        self.tokens.clear()
-        self.peers.undeclare()
 
 
 def _rules_field(mission, path: Path, paths: dict[int, Path]) -> str:

@@ -25,7 +25,8 @@ import numpy as np
 from agents import formation as F
 from agents.board_step import BoardCommand
 from agents.controller import ControllerConfig
-from agents.guidance import MODE_CENTRALIZED, Links, Plan
+from agents.formation import MODE_CENTRALIZED
+from agents.guidance import Links, Plan
 from agents.kernels import DEFAULT as DEFAULT_KERNEL
 from agents.kernels import step_functions
 from world import state as S

@@ -13,7 +13,7 @@ grown to hold them).  It reports, measured in the same run:
 
 - ``fields s``: building the terrain and friction fields (wall clock);
 - ``real-time x``: simulated seconds per wall-clock second of the stepping loop alone
-  (``uucv.engine.initial_state``, then ``sim_period`` and ``record_period`` to the end, as
+  (``uucv.engine.drive`` from ``initial_state`` with the record's ``recorder``, as
   ``uucv.engine.run`` does; not ``prepare``, which loads the controller, rule files and links
   once, nor the summary metrics at the end; a small warm-up mission runs first so that imports
   and caches are not counted);
@@ -103,16 +103,11 @@ GROUPS = (("dynamics", ("world/",)), ("controller", ("agents/controller", "agent
 def stepping_loop(ctx, threads: int = 1) -> None:
     """The run's loop over the step functions and the record, as ``uucv.engine.run`` does it;
     ``threads`` > 1: each period's control steps over that many blocks of vehicles in a
-    thread pool (``uucv.engine.sim_period`` with a pool, as ``uucv sim --threads``)."""
+    thread pool (``uucv.engine.run_period`` with a pool, as ``uucv sim --threads``)."""
     record = RunRecord(ctx.plan)
-    state = engine.initial_state(ctx)
     with ThreadPoolExecutor(max(1, threads)) as pool:
-        while state.k < ctx.plan.n_steps:
-            new, trace, command = engine.sim_period(state, ctx, pool if threads > 1 else None,
-                                                 threads)
-            engine.record_period(record, state.board_mode, command, state.k, trace,
-                              state.rows.ids)
-            state = new
+        engine.drive(ctx, engine.initial_state(ctx), engine.recorder(record),
+                     pool=pool if threads > 1 else None, parts=threads)
 
 
 def profile_shares(ctx) -> tuple[dict[str, float], list[str]]:
@@ -190,7 +185,7 @@ mission = load_mission({paper!r}).with_overrides(duration_s=0.02, kernel="numba"
 ctx = engine.prepare(mission)
 t1 = time.perf_counter()
 state = engine.initial_state(ctx)
-engine.sim_period(state, ctx)
+engine.run_period(state, ctx)
 print(t1 - t0, time.perf_counter() - t1)
 """
 

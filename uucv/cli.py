@@ -3,10 +3,9 @@
 The modules are imported explicitly below (no lookup by name).  A sub-command module
 exposes ``add_parser(subparsers) -> None`` (which sets ``func`` on its parser via
 ``set_defaults``) and its function takes the parsed ``argparse.Namespace`` and
-returns an exit code.  User errors raise :class:`uucv_common.errors.UucvError`; this module prints
-them as ``uucv: <message>`` on stderr and exits 2, never with a traceback.  As a last resort,
-an OSError (a full disk, a folder that vanished) or a MemoryError that a command did not turn
-into a UucvError is printed in one line too, with exit status 1.
+returns an exit code.  User errors raise :class:`uucv_common.errors.UucvError`;
+:func:`uucv.guard.exit_status` prints them as ``uucv: <message>`` on stderr and exits 2,
+never with a traceback.
 """
 
 from __future__ import annotations
@@ -18,6 +17,7 @@ from collections.abc import Sequence
 from agents import tune_cli
 from fuzzylang import cli as fuzzy_cli
 from uucv import runtime_cli, sim_cli, sweep_cli
+from uucv.guard import exit_status
 from uucv_common.errors import UucvError
 
 #: Modules that contribute sub-commands, in the order of ``uucv --help``.
@@ -45,24 +45,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    try:
+    def command() -> int | None:
         args = build_parser().parse_args(argv)
-        return int(args.func(args) or 0)
-    except UucvError as exc:
-        print(f"uucv: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("uucv: interrupted", file=sys.stderr)
-        return 130
-    except BrokenPipeError:
-        return 0
-    except OSError as exc:
-        where = f"{exc.filename}: " if exc.filename else ""
-        print(f"uucv: {where}{exc.strerror or exc}", file=sys.stderr)
-        return 1
-    except MemoryError:
-        print("uucv: out of memory; try a smaller input", file=sys.stderr)
-        return 1
+        return args.func(args)
+
+    return exit_status(command)
 
 
 if __name__ == "__main__":

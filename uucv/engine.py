@@ -14,11 +14,12 @@ the whole vehicle axis at once (a row's result does not depend on the batch):
 
 Time is the integer step index ``k`` (t = k dt), so the guidance instants are exact and the
 distributed runtime (``uucv run``) reproduces this run bit for bit.  :func:`run` is the thin
-shell that records a :class:`uucv.record.SimResult`.
+shell that records a :class:`uucv.record.RunResult`.
 """
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -29,12 +30,14 @@ import numpy as np
 
 from agents.board_step import BoardCommand, board_step, initial_modes
 from agents.controller import ControllerConfig, PlantModel, init_controller
-from agents.guidance import MODE_DECENTRALIZED, Links, Plan, mission_links
+from agents.guidance import Links, Plan, mission_links
 from agents.heading_rules import HeadingRulesError
 from agents.heading_rules import load_heading_system as _load_rules
-from agents.kernels import check_kernel
+from agents.kernels import DEFAULT as DEFAULT_KERNEL
+from agents.kernels import check_kernel, step_functions
 from agents.vehicle_step import (
     RulesByVehicle,
+    Trace,
     VehicleConfig,
     VehicleRows,
     control_period,
@@ -43,9 +46,15 @@ from agents.vehicle_step import (
     initial_memory,
 )
 from uucv.mission import Mission, MissionError
-from uucv.record import RunRecord, SimResult
+from uucv.record import RunRecord, RunResult
 from world import state as S
-from world.fields import Fields, build_field, random_friction_spec, random_terrain_spec
+from world.fields import (
+    Fields,
+    build_field,
+    flat_spec,
+    random_friction_spec,
+    random_terrain_spec,
+)
 
 
 def controller_config(mission: Mission) -> ControllerConfig:
@@ -93,18 +102,23 @@ def initial_rows(mission: Mission, ids: np.ndarray, fields, controller: Controll
 
 
 #: ``progress(step, total)``: called at every guidance step and once at the end.
-Progress = Callable[[int, int], None]
+StepProgress = Callable[[int, int], None]
 
 
 @dataclass(frozen=True)
-class SimContext:
-    """Everything constant during a run (built once by :func:`prepare`)."""
+class RunContext:
+    """Everything constant during a run (built once by :func:`prepare`).
+
+    ``sample_yaw``: the rows whose yaw the trace samples at every control step (None: the
+    first group leader among the rows; a sweep batch samples every run's leader).
+    """
 
     mission: Mission
     fields: Fields
     vehicle: VehicleConfig
     plan: Plan
     links: Links
+    sample_yaw: np.ndarray | None = None
 
     @property
     def dt(self) -> float:
@@ -116,7 +130,7 @@ class SimContext:
 
 
 @dataclass(frozen=True)
-class SimState:
+class RunState:
     """The whole run's state after ``k`` control steps."""
 
     k: int
@@ -127,6 +141,11 @@ class SimState:
     def vehicles(self) -> np.ndarray:
         """float[N, world.state.WIDTH]."""
         return self.rows.dynamics
+
+
+#: ``on_period(before, command, trace, after)``: what a driver of :func:`drive` does with each
+#: period (the states at its two instants, the board's command of the first, its trace).
+PeriodSink = Callable[[RunState, BoardCommand, Trace, RunState], None]
 
 
 def build_fields(mission: Mission) -> Fields:
@@ -148,7 +167,7 @@ def field_specs(mission: Mission):
     return terrain, friction
 
 
-def prepare(mission: Mission, *, fields: Fields | None = None) -> SimContext:
+def prepare(mission: Mission, *, fields: Fields | None = None) -> RunContext:
     """Build fields, controller and fuzzy system of a mission (the slow, once-only part).
 
     The mission's ``kernel`` is checked first (a one-line error when numba is asked for and
@@ -159,28 +178,21 @@ def prepare(mission: Mission, *, fields: Fields | None = None) -> SimContext:
     vehicle = VehicleConfig(controller_config(mission), heading_rules(mission),
                             mission.vehicle, fields, mission.kernel)
     plan = Plan.from_mission(mission)
-    return SimContext(mission, fields, vehicle, plan,
+    return RunContext(mission, fields, vehicle, plan,
                       mission_links(plan.topology, plan.params.desired_spacing_ft))
 
 
-def initial_state(ctx: SimContext) -> SimState:
+def initial_state(ctx: RunContext) -> RunState:
     """Every vehicle at rest at its start position, the formation centralized."""
     ids = np.arange(ctx.plan.n_vehicles)
-    return SimState(0, initial_rows(ctx.mission, ids, ctx.fields, ctx.vehicle.controller),
+    return RunState(0, initial_rows(ctx.mission, ids, ctx.fields, ctx.vehicle.controller),
                     initial_modes(ctx.plan))
 
 
-def guidance_instant(sim: SimState, ctx: SimContext) -> tuple[SimState, BoardCommand]:
-    """The board's step and every vehicle's guidance update at the instant ``sim.k``."""
-    nav = sim.rows.nav()
-    links = ctx.links
-    command = board_step(sim.board_mode, nav, links, sim.k, ctx.plan)
-    leader_nav = nav[np.maximum(links.leaders[sim.rows.ids], 0)]
-    memory = guidance_update(sim.rows, leader_nav, links, command, sim.k, ctx.plan,
-                             ctx.vehicle.heading_system)
-    r = sim.rows
-    return SimState(sim.k, VehicleRows(r.ids, r.dynamics, r.controller, memory),
-                    board_modes(command)), command
+def leaders_nav(rows: VehicleRows, links: Links) -> np.ndarray:
+    """float[N, 3], each row's leader's navigation data when every vehicle is in ``rows``
+    (rows without a leader read their own: not used)."""
+    return rows.nav()[np.maximum(links.leaders[rows.ids], 0)]
 
 
 def board_modes(command: BoardCommand) -> int | np.ndarray:
@@ -188,24 +200,82 @@ def board_modes(command: BoardCommand) -> int | np.ndarray:
     return command.mode if command.modes is None else command.modes
 
 
-def sim_period(sim: SimState, ctx: SimContext, pool: ThreadPoolExecutor | None = None,
-               parts: int = 1):
-    """One guidance period from the instant ``sim.k`` (fewer steps at the end of the run).
+def period_steps(plan: Plan, k: int) -> int:
+    """Control steps of the period from the instant ``k`` (fewer at the end of the run)."""
+    return min(plan.steps_per_guidance, plan.n_steps - k)
 
-    With a thread ``pool``, the period's control steps run over ``parts`` blocks of vehicles
-    in it (``agents.hosting.threaded_control_period``: the same bits; the compiled kernels
-    release the GIL).  Returns (state after the period, the period's trace, the board's
-    command).
+
+def vehicle_period(rows: VehicleRows, k: int, command: BoardCommand, leader_nav: np.ndarray,
+                   links: Links, plan: Plan, vehicle: VehicleConfig, *,
+                   sample_yaw: np.ndarray | None = None,
+                   pool: ThreadPoolExecutor | None = None, parts: int = 1
+                   ) -> tuple[VehicleRows, Trace]:
+    """The vehicles' part of the period from the guidance instant ``k``: each row's guidance
+    update (the board's ``command``, or its own fuzzy commands from ``leader_nav``), then its
+    controller and dynamics to the next instant.
+
+    Every driver calls this: :func:`run_period` (``uucv sim``, the sweep batch) with all the
+    vehicles' rows, an agent node with its own rows and what the bus brought.  With a thread
+    ``pool`` the control steps run over ``parts`` blocks of rows (the same bits).
     """
-    sim, command = guidance_instant(sim, ctx)
-    n_steps = min(ctx.plan.steps_per_guidance, ctx.plan.n_steps - sim.k)
-    if pool is None or parts <= 1:
-        rows, trace = control_period(sim.rows, sim.k, n_steps, ctx.links.all_roots, ctx.plan,
-                                     ctx.vehicle)
-    else:
-        rows, trace = threaded_control_period(sim.rows, sim.k, n_steps, ctx.links.all_roots,
-                                              ctx.plan, ctx.vehicle, pool, parts)
-    return SimState(sim.k + n_steps, rows, sim.board_mode), trace, command
+    memory = guidance_update(rows, leader_nav, links, command, k, plan, vehicle.heading_system)
+    rows = VehicleRows(rows.ids, rows.dynamics, rows.controller, memory)
+    n_steps = period_steps(plan, k)
+    if pool is not None and parts > 1 and sample_yaw is None:
+        return threaded_control_period(rows, k, n_steps, links.all_roots, plan, vehicle, pool,
+                                       parts)
+    return control_period(rows, k, n_steps, links.all_roots, plan, vehicle,
+                          sample_yaw=sample_yaw)
+
+
+def guidance_instant(state: RunState, ctx: RunContext) -> tuple[RunState, BoardCommand]:
+    """The board's step and every vehicle's guidance update at the instant ``state.k``
+    (the first half of :func:`run_period`, for inspecting the commands)."""
+    command = board_step(state.board_mode, state.rows.nav(), ctx.links, state.k, ctx.plan)
+    memory = guidance_update(state.rows, leaders_nav(state.rows, ctx.links), ctx.links, command,
+                             state.k, ctx.plan, ctx.vehicle.heading_system)
+    r = state.rows
+    return RunState(state.k, VehicleRows(r.ids, r.dynamics, r.controller, memory),
+                    board_modes(command)), command
+
+
+def run_period(state: RunState, ctx: RunContext, pool: ThreadPoolExecutor | None = None,
+               parts: int = 1) -> tuple[RunState, Trace, BoardCommand]:
+    """One guidance period of the whole run from the instant ``state.k``: the board's step
+    (:func:`agents.board_step.board_step`) on every vehicle's navigation data, then
+    :func:`vehicle_period`.  Returns (state after the period, its trace, the board's command).
+    """
+    command = board_step(state.board_mode, state.rows.nav(), ctx.links, state.k, ctx.plan)
+    rows, trace = vehicle_period(state.rows, state.k, command,
+                                 leaders_nav(state.rows, ctx.links), ctx.links, ctx.plan,
+                                 ctx.vehicle, sample_yaw=ctx.sample_yaw, pool=pool, parts=parts)
+    k = state.k + period_steps(ctx.plan, state.k)
+    return RunState(k, rows, board_modes(command)), trace, command
+
+
+def drive(ctx: RunContext, state: RunState, on_period: PeriodSink, *,
+          progress: StepProgress | None = None, pool: ThreadPoolExecutor | None = None,
+          parts: int = 1) -> tuple[RunState, bool]:
+    """The run loop: :func:`run_period` from ``state`` to the end of the run, each period
+    handed to ``on_period``.  Returns (the state reached, True if Ctrl-C stopped it).
+
+    ``uucv sim`` (:func:`run`) and the sweep batch (``uucv.sweep_batch``) drive it; their
+    ``on_period`` feeds a :class:`uucv.record.RunRecord`, as the world node does with the
+    traces the agents send (docs/architecture.md).
+    """
+    total = ctx.plan.n_steps
+    try:
+        while state.k < total:
+            if progress is not None:
+                progress(state.k, total)
+            after, trace, command = run_period(state, ctx, pool, parts)
+            on_period(state, command, trace, after)
+            state = after
+    except KeyboardInterrupt:
+        return state, True
+    if progress is not None:
+        progress(total, total)
+    return state, False
 
 
 def default_threads(mission: Mission) -> int:
@@ -221,70 +291,37 @@ def default_threads(mission: Mission) -> int:
 THREADS_FROM_VEHICLES = 2000
 
 
-def run(mission: Mission, *, progress: Progress | None = None,
-        fields: Fields | None = None, threads: int | None = None) -> SimResult:
+def run(mission: Mission, *, progress: StepProgress | None = None,
+        fields: Fields | None = None, threads: int | None = None) -> RunResult:
     """Run a mission in one process and return its record (summary filled by uucv.metrics).
 
     Rows are recorded every ``output_period_s`` (state at t, commands in force from t) and
-    once more at the end (t = duration); the leader's command and yaw at every control step.
-    Ctrl-C stops the loop and returns what was recorded, with ``summary["interrupted"]`` true.
+    once more at the end (t = duration, or where Ctrl-C stopped the run, with
+    ``summary["interrupted"]`` true); the leader's command and yaw at every control step.
     ``threads``: worker threads for the control steps (None: :func:`default_threads`); the
     result is the same whatever the number.
     """
     ctx = prepare(mission, fields=fields)
     record = RunRecord(ctx.plan)
     threads = default_threads(mission) if threads is None else int(threads)
-    if threads > 1:
-        with ThreadPoolExecutor(threads, thread_name_prefix="uucv-step") as pool:
-            interrupted = _loop(ctx, record, progress, pool, threads)
-    else:
-        interrupted = _loop(ctx, record, progress)
+    with ThreadPoolExecutor(threads, thread_name_prefix="uucv-step") if threads > 1 else (
+            contextlib.nullcontext()) as pool:
+        state, interrupted = drive(ctx, initial_state(ctx), recorder(record),
+                                   progress=progress, pool=pool, parts=threads)
+    record.add_final(state.k, state.rows.ids,
+                     *final_row(state.rows, state.k, ctx.links.all_roots, ctx.plan))
     return record.result(ctx.fields, field_size_ft=mission.field.size_ft,
                          run_info=run_info(mission), interrupted=interrupted)
 
 
-def record_period(record: RunRecord, before_mode, command: BoardCommand, k0: int,
-                  trace, ids) -> None:
-    """Add one period to the record: the switch (if decided at k0), rows, yaw, arrivals.
+def recorder(record: RunRecord) -> PeriodSink:
+    """The :data:`PeriodSink` that adds each period of the whole run to ``record``."""
+    def on_period(before: RunState, command: BoardCommand, trace: Trace, after: RunState
+                  ) -> None:
+        record.add_period(before.k, before.board_mode, board_modes(command), before.rows.ids,
+                          trace, after.k)
 
-    Several groups: one ``mode_switch`` event per group that switched, with its ``group``.
-    """
-    if command.modes is not None:
-        switched = np.flatnonzero((command.modes != np.asarray(before_mode))
-                                  & (command.modes == MODE_DECENTRALIZED))
-        for g in switched:
-            record.event(k0 * record.plan.dt, "mode_switch", group=int(g),
-                         **{"from": "centralized", "to": "decentralized"})
-    elif command.mode != before_mode and command.mode == MODE_DECENTRALIZED:
-        record.event(k0 * record.plan.dt, "mode_switch",
-                     **{"from": "centralized", "to": "decentralized"})
-    record.add_trace(ids, trace, k0)
-    record.edge_events(trace.edges)
-
-
-def _loop(ctx: SimContext, record: RunRecord, progress: Progress | None,
-          pool: ThreadPoolExecutor | None = None, parts: int = 1) -> bool:
-    """Step the whole run, recording into ``record``; returns True if interrupted."""
-    total = ctx.plan.n_steps
-    sim = initial_state(ctx)
-    try:
-        while sim.k < total:
-            if progress is not None:
-                progress(sim.k, total)
-            new, trace, command = sim_period(sim, ctx, pool, parts)
-            record_period(record, sim.board_mode, command, sim.k, trace, sim.rows.ids)
-            sim = new
-            record.steps_done = sim.k
-    except KeyboardInterrupt:
-        # The state reached, with the commands in force (before the guidance of that instant).
-        record.add_row(sim.k, sim.rows.ids,
-                       *final_row(sim.rows, sim.k, ctx.links.all_roots, ctx.plan))
-        record.event(record.steps_done * ctx.dt, "interrupted")
-        return True
-    record.add_row(total, sim.rows.ids, *final_row(sim.rows, total, ctx.links.all_roots, ctx.plan))
-    if progress is not None:
-        progress(total, total)
-    return False
+    return on_period
 
 
 def run_info(mission: Mission) -> dict[str, Any]:
@@ -340,3 +377,18 @@ def threaded_control_period(rows, k0: int, n_steps: int, root: int, plan, config
                                      for name in ("states", "heading", "speed", "mode")),
                   root_yaw, edges)
     return out, trace
+
+
+def warm_up(mission) -> None:
+    """Compile the mission's kernel now (or load it from numba's cache): one vehicle, one step
+    on a flat field, with the argument types of a run.  ``uucv run`` does this once before it
+    forks its processes, so they inherit the compiled code instead of each compiling it."""
+    if mission.kernel == DEFAULT_KERNEL:
+        return
+    control_step, dynamics_step = step_functions(mission.kernel)
+    fields = Fields(build_field(flat_spec()), build_field(flat_spec(value=1.0, clip=(0.5, 1.5))))
+    cfg = controller_config(mission)
+    state = S.make_state(x=[1.0], y=[1.0], yaw=[0.0], fields=fields)
+    cst, forces = control_step(init_controller(1, cfg), state, np.zeros(1), np.ones(1), cfg,
+                               mission.dt_s)
+    dynamics_step(state, forces, fields, mission.vehicle, mission.dt_s)

@@ -1,4 +1,4 @@
-"""The paper's figures 4.1-4.3 drawn from a :class:`uucv.record.SimResult`.
+"""The paper's figures 4.1-4.3 drawn from a :class:`uucv.record.RunResult`.
 
 ``write_figures(result, out_dir)`` writes three PNGs (see docs/figures.md):
 
@@ -52,7 +52,7 @@ from uucv.figures_data import (
     terrain_height,
     vehicle_label,
 )
-from uucv.record import SimResult
+from uucv.record import RunResult
 
 __all__ = [
     "CHAIN_FIGURE", "CHAIN_MIN_DEPTH", "DPI", "FIGURE_NAMES", "LEGEND_MAX_VEHICLES",
@@ -68,7 +68,7 @@ FIGURE_NAMES = ("fig4_1_heading.png", "fig4_2_trajectories.png", "fig4_3_spacing
 LEGEND_MAX_VEHICLES = 10
 
 
-def _legend_label(result: SimResult, k: int) -> str | None:
+def _legend_label(result: RunResult, k: int) -> str | None:
     """Every vehicle in small formations; only the leader above LEGEND_MAX_VEHICLES."""
     if k == result.leader or result.n_vehicles <= LEGEND_MAX_VEHICLES:
         return vehicle_label(result, k)
@@ -78,7 +78,7 @@ def _legend_label(result: SimResult, k: int) -> str | None:
 # --- drawing -----------------------------------------------------------------------------------
 
 
-def write_figures(result: SimResult, out_dir: str | Path) -> list[Path]:
+def write_figures(result: RunResult, out_dir: str | Path) -> list[Path]:
     """Draw the paper's figures 4.1-4.3 from ``result`` into ``out_dir`` (created if needed).
 
     Returns the paths written, in the order of :data:`FIGURE_NAMES`.
@@ -100,7 +100,7 @@ def write_figures(result: SimResult, out_dir: str | Path) -> list[Path]:
     return paths
 
 
-def _draw_heading(result: SimResult) -> Any:
+def _draw_heading(result: RunResult) -> Any:
     """Fig 4.1: leader heading command vs actual (deg) and the tracking error over time (s)."""
     t, cmd, err = leader_heading(result)
     cmd, err = np.degrees(cmd), np.degrees(err)
@@ -130,7 +130,7 @@ def _draw_heading(result: SimResult) -> Any:
     return fig
 
 
-def _draw_trajectories(result: SimResult) -> Any:
+def _draw_trajectories(result: RunResult) -> Any:
     """Fig 4.2: plan view of terrain height contours with the tracks, and a 3-D view."""
     pos = positions(result)
     x_range, y_range = field_extent(result.fields, pos)
@@ -147,7 +147,7 @@ def _draw_trajectories(result: SimResult) -> Any:
     return fig
 
 
-def _draw_plan(fig: Any, ax: Any, result: SimResult, pos: np.ndarray, grid: Any,
+def _draw_plan(fig: Any, ax: Any, result: RunResult, pos: np.ndarray, grid: Any,
                x_range: tuple[float, float], y_range: tuple[float, float]) -> None:
     """Filled height contours (ft) with a colour bar, tracks, start/end and switch markers."""
     from matplotlib import patheffects
@@ -182,7 +182,7 @@ def _draw_plan(fig: Any, ax: Any, result: SimResult, pos: np.ndarray, grid: Any,
               frameon=False)
 
 
-def _draw_3d(ax: Any, result: SimResult, pos: np.ndarray, grid: Any,
+def _draw_3d(ax: Any, result: RunResult, pos: np.ndarray, grid: Any,
              x_range: tuple[float, float], y_range: tuple[float, float]) -> None:
     """A 3-D view of the terrain surface with the tracks lifted 0.5 ft above it."""
     if grid is not None:
@@ -213,7 +213,7 @@ def _max_n_locator(n: int) -> Any:
     return MaxNLocator(n)
 
 
-def _switch_index(result: SimResult) -> int | None:
+def _switch_index(result: RunResult) -> int | None:
     """The first guidance step at or after the switch (None if the run never switched)."""
     t_switch = switch_time(result)
     if t_switch is None:
@@ -221,7 +221,7 @@ def _switch_index(result: SimResult) -> int | None:
     return min(int(np.searchsorted(result.t, t_switch)), len(result.t) - 1)
 
 
-def _draw_spacing(result: SimResult) -> Any:
+def _draw_spacing(result: RunResult) -> Any:
     """Fig 4.3: neighbour offsets dX, dY, dZ and 3-D distance (ft) over time (s)."""
     t = np.asarray(result.t)
     offsets = neighbour_offsets(result)

@@ -9,14 +9,14 @@ import numpy as np
 
 from uucv.figures_canvas import new_figure, pair_colors, save
 from uucv.figures_data import chain_errors
-from uucv.record import SimResult
+from uucv.record import RunResult
 
 #: Written by :func:`write_chain_figure` for formations with chains this deep or deeper.
 CHAIN_FIGURE = "chain_error.png"
 CHAIN_MIN_DEPTH = 3
 
 
-def write_chain_figure(result: SimResult, out_dir: str | Path) -> Path | None:
+def write_chain_figure(result: RunResult, out_dir: str | Path) -> Path | None:
     """``chain_error.png``: how the spacing error grows down the chain, or None (and nothing
     written) when no chain is :data:`CHAIN_MIN_DEPTH` links deep or the run is empty."""
     if len(result.t) == 0 or not (result.leaders >= 0).any():

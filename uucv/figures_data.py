@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from uucv import metrics
-from uucv.record import SimResult
+from uucv.record import RunResult
 from world import state as S
 
 #: Half-width of the spacing tolerance band drawn on the Y panel, ft.
@@ -21,23 +21,23 @@ SPACING_BAND_FT = 1.0
 TERRAIN_STEP_FT = 2.5
 
 
-def positions(result: SimResult) -> np.ndarray:
+def positions(result: RunResult) -> np.ndarray:
     """float[T, N, 3]: X, Y, Z of every vehicle at every guidance step, ft."""
     return result.states[:, :, [S.X, S.Y, S.Z]]
 
 
-def neighbour_order(result: SimResult) -> np.ndarray:
+def neighbour_order(result: RunResult) -> np.ndarray:
     """int[N]: vehicle indices sorted by initial Y (ties keep index order)."""
     return np.argsort(positions(result)[0, :, 1], kind="stable")
 
 
-def neighbour_pairs(result: SimResult) -> np.ndarray:
+def neighbour_pairs(result: RunResult) -> np.ndarray:
     """int[P, 2], P = N - 1: (lower-Y vehicle, upper-Y vehicle), adjacent in initial-Y order."""
     order = neighbour_order(result)
     return np.stack([order[:-1], order[1:]], axis=1)
 
 
-def neighbour_offsets(result: SimResult) -> np.ndarray:
+def neighbour_offsets(result: RunResult) -> np.ndarray:
     """float[T, P, 4]: dX, dY, dZ (upper minus lower neighbour) and 3-D distance, ft."""
     pos = positions(result)
     pairs = neighbour_pairs(result)
@@ -45,14 +45,14 @@ def neighbour_offsets(result: SimResult) -> np.ndarray:
     return np.concatenate([d, np.linalg.norm(d, axis=-1, keepdims=True)], axis=-1)
 
 
-def switch_time(result: SimResult) -> float | None:
+def switch_time(result: RunResult) -> float | None:
     """Time of the centralized -> decentralized switch, s, as in ``summary.json``
     (``uucv.metrics.switch_time_s``: the mode-switch event, else the first step at which every
     vehicle is decentralized; None if the run never switched)."""
     return metrics.switch_time_s(result)
 
 
-def leader_heading(result: SimResult) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def leader_heading(result: RunResult) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(t s, command rad, error rad) of the leader's heading; the error is actual yaw minus
     command, wrapped into [-pi, pi).  Sampled at every control step (``fine_*``); a result
     without control-step samples falls back to the guidance steps."""
@@ -91,12 +91,12 @@ def terrain_grid(
     return gx, gy, terrain_height(fields, gx, gy)
 
 
-def vehicle_label(result: SimResult, k: int) -> str:
+def vehicle_label(result: RunResult, k: int) -> str:
     """Legend label of vehicle ``k``: 'vehicle k', with '(leader)' for the group leader."""
     return f"vehicle {k} (leader)" if k == result.leader else f"vehicle {k}"
 
 
-def chain_errors(result: SimResult) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def chain_errors(result: RunResult) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(depth int[F], side float[F], errors float[T, F], last-half mask bool[T]) of every link.
 
     A link's depth is the number of links from its follower up to the group leader.

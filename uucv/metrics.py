@@ -1,4 +1,4 @@
-"""The numbers of ``summary.json``, computed from a :class:`uucv.record.SimResult` alone.
+"""The numbers of ``summary.json``, computed from a :class:`uucv.record.RunResult` alone.
 
 Spacing is the oriented Y distance between each follower and its leader (eq. 3.1a, positive on
 the follower's own side), compared with the desired spacing.  The side of each follower is
@@ -12,7 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from uucv.record import MODE_DECENTRALIZED, SimResult
+from agents.formation import MODE_DECENTRALIZED
+from uucv.record import RunResult
 from world import state as S
 
 #: Half-width of the settling band around the desired spacing, ft (issue 5).
@@ -21,14 +22,14 @@ SETTLING_BAND_FT = 1.0
 HEADING_TRANSIENT_S = 10.0
 
 
-def follower_sides(result: SimResult) -> tuple[np.ndarray, np.ndarray]:
+def follower_sides(result: RunResult) -> tuple[np.ndarray, np.ndarray]:
     """(followers int[F], side float[F]): each follower's side of its leader at the start."""
     followers = np.flatnonzero(result.leaders >= 0)
     y0 = result.states[0, :, S.Y]
     return followers, np.sign(y0[followers] - y0[result.leaders[followers]])
 
 
-def spacing_errors(result: SimResult) -> np.ndarray:
+def spacing_errors(result: RunResult) -> np.ndarray:
     """float[T, F]: oriented Y spacing of each follower from its leader minus the desired, ft."""
     followers, side = follower_sides(result)
     y = result.states[:, :, S.Y]
@@ -36,7 +37,7 @@ def spacing_errors(result: SimResult) -> np.ndarray:
     return spacing - result.desired_spacing_ft
 
 
-def switch_time_s(result: SimResult) -> float | None:
+def switch_time_s(result: RunResult) -> float | None:
     """Time of the first guidance step in decentralized mode, s (None if it never switched)."""
     for event in result.events:
         if event.get("kind") == "mode_switch":
@@ -45,7 +46,7 @@ def switch_time_s(result: SimResult) -> float | None:
     return float(result.t[rows[0]]) if rows.size else None
 
 
-def mode_switches(result: SimResult) -> int:
+def mode_switches(result: RunResult) -> int:
     """Number of mode changes of the formation (the most of any vehicle)."""
     if len(result.t) < 2:
         return 0
@@ -70,7 +71,7 @@ def wrap_angle(a: np.ndarray) -> np.ndarray:
     return (np.asarray(a) + np.pi) % (2.0 * np.pi) - np.pi
 
 
-def leader_heading_rms_deg(result: SimResult, skip_s: float = HEADING_TRANSIENT_S
+def leader_heading_rms_deg(result: RunResult, skip_s: float = HEADING_TRANSIENT_S
                            ) -> float | None:
     """RMS of the leader's actual yaw minus its heading command after ``skip_s``, deg."""
     keep = result.fine_t >= skip_s
@@ -88,7 +89,7 @@ def nearest_pairs(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.arange(points.shape[0]), nearest[:, 1]
 
 
-def min_separation_ft(result: SimResult) -> float | None:
+def min_separation_ft(result: RunResult) -> float | None:
     """Smallest 3-D distance between any two vehicles over the recorded rows, ft.
 
     Each row's candidate pairs are every vehicle and its nearest neighbour (a KD-tree, so
@@ -111,7 +112,7 @@ def min_separation_ft(result: SimResult) -> float | None:
     return best if math.isfinite(best) else None
 
 
-def collisions(result: SimResult, footprint_ft: float) -> tuple[int, int]:
+def collisions(result: RunResult, footprint_ft: float) -> tuple[int, int]:
     """(pairs, vehicles): vehicle pairs whose centres came closer than ``footprint_ft`` (the
     vehicle width: their footprints then overlap whatever their headings) in any recorded
     row, and the vehicles involved.  A KD-tree per row: n log n in vehicles."""
@@ -127,7 +128,7 @@ def collisions(result: SimResult, footprint_ft: float) -> tuple[int, int]:
     return len(close), len({v for p in close for v in p})
 
 
-def vehicles_at_edge(result: SimResult) -> int:
+def vehicles_at_edge(result: RunResult) -> int:
     """Vehicles stopped at the field edge at the end of the run."""
     return int(np.count_nonzero(result.states[-1, :, S.EDGE] > 0))
 
@@ -148,7 +149,7 @@ def link_depths(leaders: np.ndarray) -> np.ndarray:
     return _depths(np.asarray(leaders, dtype=np.int64))
 
 
-def group_switch_times_s(result: SimResult) -> list[float | None]:
+def group_switch_times_s(result: RunResult) -> list[float | None]:
     """Each group's switch to decentralized, s (None: that group never switched)."""
     n_groups = int(np.count_nonzero(result.leaders < 0))
     times: list[float | None] = [None] * n_groups
@@ -163,7 +164,7 @@ def group_switch_times_s(result: SimResult) -> list[float | None]:
     return times
 
 
-def error_by_link(result: SimResult, last: np.ndarray) -> dict[str, Any]:
+def error_by_link(result: RunResult, last: np.ndarray) -> dict[str, Any]:
     """The spacing error of every link down the chains (last half of the run), ft.
 
     ``spacing_error_rms_by_depth_ft[d - 1]``: RMS over the links d links from their group
@@ -186,7 +187,7 @@ def error_by_link(result: SimResult, last: np.ndarray) -> dict[str, Any]:
     return out
 
 
-def inside_field(result: SimResult, size_ft: tuple[float, float]) -> bool:
+def inside_field(result: RunResult, size_ft: tuple[float, float]) -> bool:
     """True if no vehicle ever touched the boundary or left ``[0, size_x] x [0, size_y]``."""
     x, y = result.states[:, :, S.X], result.states[:, :, S.Y]
     strictly = (x > 0) & (x < size_ft[0]) & (y > 0) & (y < size_ft[1])
@@ -194,7 +195,7 @@ def inside_field(result: SimResult, size_ft: tuple[float, float]) -> bool:
     return bool(strictly.all() and no_edge_events and not result.states[:, :, S.EDGE].any())
 
 
-def along_track_lag_ft(result: SimResult) -> np.ndarray:
+def along_track_lag_ft(result: RunResult) -> np.ndarray:
     """float[T, F]: how far each follower is behind its leader along fixed X, ft.
 
     The formation stands abreast along fixed Y and travels along +X (the paper's geometry), so
@@ -205,7 +206,7 @@ def along_track_lag_ft(result: SimResult) -> np.ndarray:
     return x[:, result.leaders[followers]] - x[:, followers]
 
 
-def summarize(result: SimResult, *, field_size_ft: tuple[float, float],
+def summarize(result: RunResult, *, field_size_ft: tuple[float, float],
               footprint_ft: float = 0.0) -> dict[str, Any]:
     """The ``summary.json`` dictionary (issue 5's keys plus ``along_track_drift_max_ft``,
     issue 11's scale metrics and the error down the chains).

@@ -1,4 +1,4 @@
-"""The record of a run as it is made: rows, the leader's yaw, events -> :class:`SimResult`.
+"""The record of a run as it is made: rows, the leader's yaw, events -> :class:`RunResult`.
 
 Shared by the in-process run (``uucv.engine``) and the world process (``world.node``), which
 receive the same :class:`agents.vehicle_step.Trace` pieces (the world gets them over the wire,
@@ -16,14 +16,9 @@ from agents import formation as F
 from agents.guidance import Plan
 from world import state as S
 
-#: Values of :attr:`SimResult.mode`.
-MODE_CENTRALIZED = 0
-MODE_DECENTRALIZED = 1
-MODE_NAMES = {MODE_CENTRALIZED: "centralized", MODE_DECENTRALIZED: "decentralized"}
-
 
 @dataclass(frozen=True)
-class SimResult:
+class RunResult:
     """The record of one run.
 
     Attributes:
@@ -31,7 +26,7 @@ class SimResult:
         states: float[T, N, W], vehicle states at those times (columns of ``world.state``).
         heading_cmd: float[T, N], commanded heading of each vehicle, rad (from +X towards +Y).
         speed_cmd: float[T, N], commanded speed, ft/s.
-        mode: int8[T, N], :data:`MODE_CENTRALIZED` or :data:`MODE_DECENTRALIZED`.
+        mode: int8[T, N], ``agents.formation.MODE_CENTRALIZED`` or ``MODE_DECENTRALIZED``.
         leader: index of the group leader along the vehicle axis.
         leaders: int[N], index of each vehicle's leader (-1 for the group leader).
         desired_spacing_ft: the desired neighbour Y spacing, ft.
@@ -64,8 +59,20 @@ class SimResult:
         return int(self.states.shape[1])
 
 
+#: Order of events recorded at the same time: the board's switch, then boundary arrivals,
+#: then the rest (losses, rule reloads, the interruption), each kind by vehicle.
+EVENT_ORDER = {"mode_switch": 0, "boundary": 1}
+
+
 class RunRecord:
-    """Collects a run's rows (one per output instant) for ``N`` vehicles."""
+    """Collects a run's rows (one per output instant) for ``N`` vehicles, and its events.
+
+    Every run feeds it the same pieces, in any order and in any split over the vehicles:
+    :meth:`add_period` for each guidance period (the board's modes before and after its first
+    instant, the period's :class:`agents.vehicle_step.Trace` of some vehicles), then
+    :meth:`add_final` for the state reached.  The record owns the order of its events
+    (:data:`EVENT_ORDER`), so where a piece came from does not show in the result.
+    """
 
     def __init__(self, plan: Plan) -> None:
         self.plan = plan
@@ -89,25 +96,55 @@ class RunRecord:
         row["state"][ids], row["heading"][ids] = states, heading
         row["speed"][ids], row["mode"][ids] = speed, mode
 
+    def add_period(self, k0: int, modes_before, modes_after, ids, trace, k1: int) -> None:
+        """The guidance period ``[k0, k1)``: the board's switch at ``k0`` (its modes before
+        and after the instant: one int, or int8[G]) and the trace of vehicles ``ids``."""
+        self.mode_switches(k0, modes_before, modes_after)
+        self.add_trace(ids, trace, k0)
+        self.steps_done = max(self.steps_done, k1)
+
     def add_trace(self, ids, trace, k0: int) -> None:
-        """A vehicle (or batch) trace of the period starting at control step ``k0``."""
+        """A trace of vehicles ``ids`` over the period starting at control step ``k0``: its
+        rows, the group leader's yaw (if the trace has it) and its boundary arrivals."""
         for r, step in enumerate(trace.steps):
             self.add_row(int(step), ids, trace.states[r], trace.heading[r], trace.speed[r],
                          trace.mode[r])
         for i, yaw in enumerate(trace.root_yaw):
             self.leader_yaw[k0 + i] = float(yaw)
+        for step, vehicle in trace.edges:
+            self.event(step * self.plan.dt, "boundary", vehicle=int(vehicle))
+
+    def add_final(self, k: int, ids, states, heading, speed, mode) -> None:
+        """The state reached at step ``k`` (the end, or where the run stopped) and the commands
+        in force then."""
+        self.add_row(k, ids, states, heading, speed, mode)
+        self.steps_done = k
+
+    def mode_switches(self, k: int, before, after) -> None:
+        """A ``mode_switch`` event for each group the board switched to decentralized at the
+        instant ``k`` (with its ``group`` when the mission has several)."""
+        before, after = np.atleast_1d(before), np.atleast_1d(after)
+        several = self.plan.n_groups > 1
+        for g in np.flatnonzero((after != before) & (after == F.MODE_DECENTRALIZED)):
+            group = {"group": int(g)} if several else {}
+            self.event(k * self.plan.dt, "mode_switch", **group,
+                       **{"from": "centralized", "to": "decentralized"})
 
     def event(self, t: float, kind: str, **details: Any) -> None:
         self.events.append({"t": round(t, 9), "kind": kind, **details})
 
-    def edge_events(self, edges) -> None:
-        """Boundary arrivals ``(step, vehicle)`` in step then vehicle order."""
-        for step, vehicle in sorted(edges):
-            self.event(step * self.plan.dt, "boundary", vehicle=int(vehicle))
+    def ordered_events(self, *, interrupted: bool = False) -> list[dict[str, Any]]:
+        """The events by time, :data:`EVENT_ORDER` and vehicle (stable otherwise), with the
+        interruption at the last step recorded when ``interrupted``."""
+        events = list(self.events)
+        if interrupted:
+            events.append({"t": round(self.steps_done * self.plan.dt, 9), "kind": "interrupted"})
+        return sorted(events, key=lambda e: (e["t"], EVENT_ORDER.get(e["kind"], 2),
+                                             e.get("vehicle", -1)))
 
     def result(self, fields: Any, *, field_size_ft, run_info: dict[str, Any],
-               interrupted: bool) -> SimResult:
-        """The :class:`SimResult` of the rows so far, its summary filled by ``uucv.metrics``."""
+               interrupted: bool) -> RunResult:
+        """The :class:`RunResult` of the rows so far, its summary filled by ``uucv.metrics``."""
         from uucv.metrics import summarize
 
         plan, topo = self.plan, self.plan.topology
@@ -115,7 +152,7 @@ class RunRecord:
         done = self.steps_done
         fine_t = np.arange(done) * plan.dt
         yaw = np.array([self.leader_yaw.get(k, np.nan) for k in range(done)], dtype=float)
-        result = SimResult(
+        result = RunResult(
             t=np.array([k * plan.dt for k in steps]),
             states=np.array([self.rows[k]["state"] for k in steps]),
             heading_cmd=np.array([self.rows[k]["heading"] for k in steps]),
@@ -124,7 +161,8 @@ class RunRecord:
             leader=topo.leader, leaders=topo.leaders.copy(),
             desired_spacing_ft=plan.params.desired_spacing_ft, fine_t=fine_t,
             fine_leader_heading_cmd=F.leader_heading(fine_t, plan.heading_coefficients),
-            fine_leader_yaw=yaw, fields=fields, events=list(self.events),
+            fine_leader_yaw=yaw, fields=fields,
+            events=self.ordered_events(interrupted=interrupted),
         )
         result.summary.update(summarize(result, field_size_ft=field_size_ft,
                                          footprint_ft=plan.vehicle_width_ft))

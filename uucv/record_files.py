@@ -1,6 +1,6 @@
 """Writers for a run's data files: ``trajectories.csv`` and ``summary.json``.
 
-Both read a :class:`uucv.record.SimResult` only.  Numbers are written with 10 significant
+Both read a :class:`uucv.record.RunResult` only.  Numbers are written with 10 significant
 digits (well below the simulation's own resolution); a missing metric is JSON ``null``.
 Each file is written to a temporary name beside its final one and renamed when complete
 (:func:`uucv_common.files.atomic_file`): a failure or a signal mid-write leaves the final
@@ -10,14 +10,17 @@ name untouched.
 from __future__ import annotations
 
 import csv
+import importlib
 import json
 import math
+import os
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
 import numpy as np
 
-from uucv.record import MODE_NAMES, SimResult
+from agents.formation import MODE_NAMES
+from uucv.record import RunResult
 from uucv_common.files import atomic_file, staging_dir
 
 __all__ = ["HEADER", "TRAJECTORY_COLUMNS", "atomic_file", "read_trajectories", "staging_dir",
@@ -38,7 +41,7 @@ def _num(value: float) -> str:
     return f"{value:.10g}"
 
 
-def write_trajectories(result: SimResult, path: Path) -> Path:
+def write_trajectories(result: RunResult, path: Path) -> Path:
     """One row per vehicle per recorded step: t, id, pose, body velocities, commands, mode."""
     cols = [c for _, c in TRAJECTORY_COLUMNS]
     with atomic_file(path, newline="") as fh:
@@ -65,7 +68,7 @@ def _jsonable(value: Any) -> Any:
     return value
 
 
-def write_summary(result: SimResult, path: Path) -> Path:
+def write_summary(result: RunResult, path: Path) -> Path:
     """``summary.json``: the metrics of :mod:`uucv.metrics`, run information and the events."""
     doc = dict(result.summary)
     doc["events"] = list(result.events)
@@ -82,3 +85,52 @@ def read_trajectories(path: Path) -> tuple[list[str], np.ndarray, list[str]]:
     header, body = rows[0], rows[1:]
     numbers = np.array([[float(v) for v in row[:-1]] for row in body]).reshape(len(body), -1)
     return header, numbers, [row[-1] for row in body]
+
+
+RECORDING_FILE = "recording.rrd"
+
+
+def _optional(module: str, function: str):
+    """``module.function``, or None with the reason when the module (or a library) is missing."""
+    try:
+        return getattr(importlib.import_module(module), function), None
+    except ImportError as exc:
+        return None, f"{module} unavailable ({exc})"
+
+
+def write_extras(result, out: Path, *, figures: bool, rrd: bool, err: TextIO) -> list[Path]:
+    """Figures and recording; a missing module or plotting library is reported, not fatal.
+
+    Both are written into a hidden staging folder inside ``out`` and renamed into place one
+    by one when complete.
+    """
+    from uucv.record_files import staging_dir
+
+    written: list[Path] = []
+    with staging_dir(out) as stage:
+        if figures:
+            write_figures, why = _optional("uucv.figures", "write_figures")
+            if write_figures is None:
+                err.write(f"uucv: figures skipped: {why}; install the plot extra "
+                          "(pip install -e '.[plot]')\n")
+            else:
+                written += [_commit(p, out) for p in write_figures(result, stage)]
+                from uucv.figures import write_chain_figure
+
+                chain = write_chain_figure(result, stage)  # long chains only
+                if chain is not None:
+                    written.append(_commit(chain, out))
+        if rrd:
+            write_recording, why = _optional("uucv.record_rerun", "write_recording")
+            if write_recording is None:
+                err.write(f"uucv: recording skipped: {why}\n")
+            else:
+                write_recording(result, stage / RECORDING_FILE)
+                written.append(_commit(stage / RECORDING_FILE, out))
+    return written
+
+
+def _commit(staged: Path, out: Path) -> Path:
+    final = out / Path(staged).name
+    os.replace(staged, final)
+    return final

@@ -25,8 +25,9 @@ from typing import Any
 
 import numpy as np
 
+from agents.formation import MODE_NAMES
 from uucv import figures
-from uucv.record import MODE_NAMES, SimResult
+from uucv.record import RunResult
 from uucv_common.errors import UucvError
 from world import state as S
 
@@ -121,7 +122,7 @@ def rotate(quaternions: np.ndarray, vectors: np.ndarray) -> np.ndarray:
     return vectors + w * t + np.cross(q, t)
 
 
-def box_centers(result: SimResult, size_ft: tuple[float, float, float]) -> np.ndarray:
+def box_centers(result: RunResult, size_ft: tuple[float, float, float]) -> np.ndarray:
     """float[T, N, 3]: centre of each vehicle's box, lifted H/2 along its surface normal, ft."""
     s = result.states
     q = body_quaternions(s[:, :, S.ROLL], s[:, :, S.PITCH], s[:, :, S.YAW])
@@ -141,7 +142,7 @@ def track_indices(i: int, max_points: int) -> np.ndarray:
 
 
 def write_recording(
-    result: SimResult,
+    result: RunResult,
     path: str | Path | None,
     *,
     recording: Any = None,
@@ -209,13 +210,13 @@ def _attach_file(rec: Any, path: Path) -> Path:
     return path
 
 
-def _vehicle_rgb(result: SimResult) -> list[tuple[int, int, int]]:
+def _vehicle_rgb(result: RunResult) -> list[tuple[int, int, int]]:
     """The figures' vehicle colours (tab10), the leader in near-black."""
     return [_LEADER_RGB if k == result.leader else _TAB10[k % 10]
             for k in range(result.n_vehicles)]
 
 
-def _log_static(rr: Any, rec: Any, result: SimResult) -> None:
+def _log_static(rr: Any, rec: Any, result: RunResult) -> None:
     """World axes, the terrain mesh and the series styles, all static."""
     rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     if result.fields is not None:
@@ -244,7 +245,7 @@ def _log_static(rr: Any, rec: Any, result: SimResult) -> None:
                 static=True)
 
 
-def _log_heading(rr: Any, rec: Any, result: SimResult) -> None:
+def _log_heading(rr: Any, rec: Any, result: RunResult) -> None:
     """The leader's heading command, actual yaw and error, deg, at every control step."""
     t, cmd, err = figures.leader_heading(result)
     t, cmd, err = rr.TimeColumn(TIMELINE, duration=t), np.degrees(cmd), np.degrees(err)
@@ -253,7 +254,7 @@ def _log_heading(rr: Any, rec: Any, result: SimResult) -> None:
                          columns=rr.Scalars.columns(scalars=values))
 
 
-def _log_events(rr: Any, rec: Any, result: SimResult) -> None:
+def _log_events(rr: Any, rec: Any, result: RunResult) -> None:
     for event in result.events:
         rec.set_time(TIMELINE, duration=float(event["t"]))
         details = ", ".join(f"{k}={v}" for k, v in event.items() if k not in ("t", "kind"))
@@ -262,7 +263,7 @@ def _log_events(rr: Any, rec: Any, result: SimResult) -> None:
                                      level=level))
 
 
-def _log_steps(rr: Any, rec: Any, result: SimResult, size_ft: tuple[float, float, float]) -> None:
+def _log_steps(rr: Any, rec: Any, result: RunResult, size_ft: tuple[float, float, float]) -> None:
     """Vehicles, tracks and spacing series at every guidance step."""
     s = result.states
     quats = body_quaternions(s[:, :, S.ROLL], s[:, :, S.PITCH], s[:, :, S.YAW])
@@ -291,6 +292,6 @@ def _log_steps(rr: Any, rec: Any, result: SimResult, size_ft: tuple[float, float
             rec.log(f"plots/spacing/y/{name}", rr.Scalars(value))
 
 
-def _vehicle_text(result: SimResult, i: int, k: int) -> str:
+def _vehicle_text(result: RunResult, i: int, k: int) -> str:
     role = "leader" if k == result.leader else f"follows {int(result.leaders[k])}"
     return f"{k} {role}, {MODE_NAMES.get(int(result.mode[i, k]), '?')}"

@@ -120,8 +120,8 @@ def add_parser(subparsers) -> None:
 
 def _spec(args: argparse.Namespace):
     from uucv.mission import load_mission
+    from uucv.runtime import wire
     from uucv.runtime.spec import RunSpec, Timeouts
-    from uucv_common import wire
 
     for name in ("step_timeout", "start_timeout"):
         value = getattr(args, name, None)
@@ -183,7 +183,7 @@ def cmd_agent(args: argparse.Namespace) -> int:
     spec = _spec(args)
     vehicles = (parse_ids(args.ids, spec.n_vehicles) if args.ids is not None
                 else [args.id])
-    from agents.kernels import warm_up
+    from uucv.engine import warm_up
 
     warm_up(spec.mission)  # a numba kernel compiled before joining the lock-step, not in it
     return process.main(_conf(args), spec, vehicles, watch_rules=args.watch_rules)
@@ -198,22 +198,19 @@ def cmd_router(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from uucv import launch
+    from uucv.runtime import launch
+    from uucv.runtime.spec import split_ids
     from uucv.sim_cli import _output_dir
 
     run = args.run
     args.run = run or DEFAULT_RUN
-    from uucv.runtime.launch import default_processes
-    from uucv.runtime.spec import split_ids
-
-    spec = _spec(args)  # checks the mission and flags before anything starts
-    processes = args.processes or default_processes(spec.n_vehicles)
+    spec = _spec(args)  # the mission and flags, checked once before anything starts
+    processes = args.processes or launch.default_processes(spec.n_vehicles)
     if args.processes is not None:
         split_ids(spec.n_vehicles, args.processes)  # a one-line error when out of range
     out, _ = _output_dir(args.out)
     return launch.launch(launch.LaunchOptions(
-        mission=Path(args.mission), n_vehicles=spec.n_vehicles, out=out,
-        seed=args.seed, duration=args.duration, rrd=args.rrd, viewer=args.viewer,
-        figures=not args.no_figures, watch_rules=args.watch_rules, quiet=args.quiet,
-        port=args.port, step_timeout=args.step_timeout, run=run,
+        mission=spec.mission, out=out, seed=args.seed, duration=args.duration, rrd=args.rrd,
+        viewer=args.viewer, figures=not args.no_figures, watch_rules=args.watch_rules,
+        quiet=args.quiet, port=args.port, step_timeout=args.step_timeout, run=run,
         realtime=_realtime(args.realtime), processes=processes, kernel=args.kernel))

@@ -16,8 +16,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import importlib
-import os
 import signal
 import sys
 import tempfile
@@ -25,6 +23,7 @@ import time
 from pathlib import Path
 from typing import TextIO
 
+from uucv.record_files import RECORDING_FILE, write_extras
 from uucv_common.errors import UucvError
 
 #: Summary keys printed after a run: (key, label, unit).
@@ -95,7 +94,6 @@ class ProgressBar:
 
 #: Every file ``uucv sim`` may write into --out (figures added from uucv.figures).
 DATA_FILES = ("trajectories.csv", "summary.json")
-RECORDING_FILE = "recording.rrd"
 FIGURE_FILES = ("fig4_1_heading.png", "fig4_2_trajectories.png", "fig4_3_spacing.png")
 
 
@@ -141,52 +139,6 @@ def remove_stale(out: Path, written: list[Path], err: TextIO) -> None:
             else:
                 err.write(f"uucv: removed {stale}: from an earlier run, not written by this "
                           "one\n")
-
-
-def _optional(module: str, function: str):
-    """``module.function``, or None with the reason when the module (or a library) is missing."""
-    try:
-        return getattr(importlib.import_module(module), function), None
-    except ImportError as exc:
-        return None, f"{module} unavailable ({exc})"
-
-
-def write_extras(result, out: Path, *, figures: bool, rrd: bool, err: TextIO) -> list[Path]:
-    """Figures and recording; a missing module or plotting library is reported, not fatal.
-
-    Both are written into a hidden staging folder inside ``out`` and renamed into place one
-    by one when complete.
-    """
-    from uucv.record_files import staging_dir
-
-    written: list[Path] = []
-    with staging_dir(out) as stage:
-        if figures:
-            write_figures, why = _optional("uucv.figures", "write_figures")
-            if write_figures is None:
-                err.write(f"uucv: figures skipped: {why}; install the plot extra "
-                          "(pip install -e '.[plot]')\n")
-            else:
-                written += [_commit(p, out) for p in write_figures(result, stage)]
-                from uucv.figures import write_chain_figure
-
-                chain = write_chain_figure(result, stage)  # long chains only
-                if chain is not None:
-                    written.append(_commit(chain, out))
-        if rrd:
-            write_recording, why = _optional("uucv.record_rerun", "write_recording")
-            if write_recording is None:
-                err.write(f"uucv: recording skipped: {why}\n")
-            else:
-                write_recording(result, stage / RECORDING_FILE)
-                written.append(_commit(stage / RECORDING_FILE, out))
-    return written
-
-
-def _commit(staged: Path, out: Path) -> Path:
-    final = out / Path(staged).name
-    os.replace(staged, final)
-    return final
 
 
 def format_summary(summary: dict) -> list[str]:

@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from agents.board_step import BoardCommand, board_step, initial_modes
+from agents.board_step import BoardCommand, initial_modes
 from agents.formation import Topology
 from agents.guidance import Plan, mission_links
 from agents.vehicle_step import (
@@ -29,9 +29,7 @@ from agents.vehicle_step import (
     Trace,
     VehicleConfig,
     VehicleRows,
-    control_period,
     final_row,
-    guidance_update,
 )
 from uucv_common.errors import UucvError
 
@@ -104,6 +102,7 @@ class _Batch:
 
     missions: list
     fields: list  # world.fields.Fields of each run
+    batch_fields: object  # the batch's (world.field_batch.FieldBatch per field)
     plans: list  # each run's own Plan
     plan: Plan  # the batch's
     config: VehicleConfig
@@ -149,7 +148,7 @@ def _prepare(missions: list) -> _Batch:
                                                for k, s in rules.own.items()})
     config = VehicleConfig(controller_config(first), rules, first.vehicle, batch_fields,
                            first.kernel)
-    return _Batch(missions, fields, plans, plan, config, n, g)
+    return _Batch(missions, fields, batch_fields, plans, plan, config, n, g)
 
 
 def _initial_rows(batch: _Batch) -> VehicleRows:
@@ -188,40 +187,38 @@ def _run_trace(trace: Trace, batch: _Batch, r: int) -> Trace:
 
 
 def run_together(missions: list) -> list:
-    """Step compatible missions as one batch; each run's :class:`SimResult`, in order."""
+    """Step compatible missions as one batch; each run's :class:`RunResult`, in order.
+
+    The batch is one run of the engine (:func:`uucv.engine.drive`) whose periods are split
+    into each run's own :class:`uucv.record.RunRecord`.
+    """
     from uucv import engine
     from uucv.record import RunRecord
 
     batch = _prepare(missions)
-    plan, config = batch.plan, batch.config
+    plan = batch.plan
     links = mission_links(plan.topology, plan.params.desired_spacing_ft)
-    records = [RunRecord(p) for p in batch.plans]
     sample = np.array([r * batch.n + p.topology.leader for r, p in enumerate(batch.plans)])
-    rows, k, modes = _initial_rows(batch), 0, initial_modes(plan)
+    ctx = engine.RunContext(missions[0], batch.batch_fields, batch.config, plan, links, sample)
+    records = [RunRecord(p) for p in batch.plans]
     local_ids = np.arange(batch.n)
-    total = plan.n_steps
-    while k < total:
-        nav = rows.nav()
-        command = board_step(modes, nav, links, k, plan)
-        leader_nav = nav[np.maximum(links.leaders[rows.ids], 0)]
-        memory = guidance_update(rows, leader_nav, links, command, k, plan,
-                                 config.heading_system)
-        rows = VehicleRows(rows.ids, rows.dynamics, rows.controller, memory)
-        n_steps = min(plan.steps_per_guidance, total - k)
-        rows, trace = control_period(rows, k, n_steps, links.all_roots, plan, config,
-                                     sample_yaw=sample)
+
+    def on_period(before, command, trace, after) -> None:
         for r, record in enumerate(records):
-            engine.record_period(record, _run_modes(modes, batch, r),
-                              _run_command(command, batch, r), k,
-                              _run_trace(trace, batch, r), local_ids)
-            record.steps_done = k + n_steps
-        modes = command.modes
-        k += n_steps
-    final = final_row(rows, total, links.all_roots, plan)
+            own = _run_command(command, batch, r)
+            record.add_period(before.k, _run_modes(before.board_mode, batch, r),
+                              engine.board_modes(own), local_ids, _run_trace(trace, batch, r),
+                              after.k)
+
+    start = engine.RunState(0, _initial_rows(batch), initial_modes(plan))
+    state, interrupted = engine.drive(ctx, start, on_period)
+    if interrupted:
+        raise KeyboardInterrupt
+    final = final_row(state.rows, state.k, links.all_roots, plan)
     results = []
     for r, (record, m) in enumerate(zip(records, missions, strict=True)):
         sl = batch.rows_of(r)
-        record.add_row(total, local_ids, *(a[sl] for a in final))
+        record.add_final(state.k, local_ids, *(a[sl] for a in final))
         results.append(record.result(batch.fields[r], field_size_ft=m.field.size_ft,
                                      run_info=engine.run_info(m), interrupted=False))
     return results

@@ -23,16 +23,16 @@ from typing import Any
 
 import numpy as np
 
-from agents.guidance import MODE_DECENTRALIZED, Plan
+from agents.board_step import initial_modes
+from uucv.engine import period_steps
 from uucv.record import RunRecord
 from uucv.runtime import bus
 from uucv.runtime import wire as W
+from uucv.runtime.node import Node
 from uucv.runtime.spec import RunSpec, describe_run
 
 #: Exit status when the run could not finish (the board was lost, no vehicle left).
 EXIT_INCOMPLETE = 3
-#: Order of events recorded at the same time (as ``uucv sim`` appends them).
-_EVENT_RANK = {"mode_switch": 0, "boundary": 1}
 
 
 @dataclass(frozen=True)
@@ -73,59 +73,43 @@ def main(conf: Any, spec: RunSpec, output: WorldOutput, *,
     return write_outputs(world, output, status, log)
 
 
-class World:
+class World(Node):
+    """The world node: serves the fields, drives the clock, records every vehicle's trace."""
+
     def __init__(self, session: Any, spec: RunSpec, fields: Any, log: Callable[[str], None],
                  *, realtime: float | None = None, live: Any = None) -> None:
-        self.session, self.spec, self.fields, self.log = session, spec, fields, log
-        self.live = live
-        self.realtime = realtime
+        super().__init__(session, spec, log, name="world", watch=None)
+        self.fields, self.live, self.realtime = fields, live, realtime
         self.wall_start = 0.0
-        self.keys = bus.Keys(spec.run)
-        self.plan = Plan.from_mission(spec.mission)
-        self.expect = spec.expect()
-        self.mailbox = bus.Mailbox(W.RejectCounter(log))
+        self.period_start = 0  # the instant the period now being stepped started at
         self.record = RunRecord(self.plan)
-        self.k = 0
         self.alive = np.ones(self.plan.n_vehicles, dtype=bool)
         self.board_modes: dict[int, np.ndarray] = {}  # step -> int8[G], each group's mode
+        self.modes_before = np.atleast_1d(initial_modes(self.plan)).astype(np.int8)
         self.description = json.dumps(describe_run(spec, fields)).encode()
-        self.peers = bus.Peers(session, self.keys, self.mailbox.notify)
         k = self.keys
-        self._declared = [
-            session.declare_queryable(k.fields, self._on_query),
-            session.declare_subscriber(k.state("*"), self._on_state),
-            session.declare_subscriber(k.command, self._on_command),
-            session.declare_subscriber(k.event("*"), self._on_event),
-        ]
-        self.publisher = bus.publisher(session, k.clock)
-        self._declared.append(self.publisher)
-        self.token = session.liveliness().declare_token(k.alive("world"))
+        self.serve(k.fields, self._on_query)
+        self.subscribe(k.state("*"), self.file_state)
+        self.subscribe(k.command, self._on_command)
+        self.subscribe(k.event("*"), self._on_event)
+        self.clock = self.publisher(k.clock)
+        self.declare_token("world")
 
     # --- callbacks --------------------------------------------------------------------------
 
     def _on_query(self, query: Any) -> None:
         query.reply(self.keys.fields, self.description)
 
-    def _window(self) -> tuple[int, int]:
-        return self.k, self.k + self.plan.steps_per_guidance
-
-    def _on_state(self, sample: Any) -> None:
-        key = str(sample.key_expr)
-        payload = sample.payload.to_bytes()
-        self.mailbox.receive(key, lambda: bus.state_entry(self.keys, key, payload, self.expect,
-                                                          self._window()))
-
     def _on_command(self, sample: Any) -> None:
-        key = str(sample.key_expr)
         try:
             msg = W.decode_command(sample.payload.to_bytes(), self.expect,
                                    steps=(self.k - self.plan.steps_per_guidance, None))
         except W.WireError as exc:
-            with self.mailbox.cond:
-                self.mailbox.counter.reject(key, exc)
+            self.reject(str(sample.key_expr), exc)
             return
         with self.mailbox.cond:
             self.board_modes.setdefault(msg.step, msg.group_modes)
+            self.mailbox.cond.notify_all()
 
     def _on_event(self, sample: Any) -> None:
         key = str(sample.key_expr)
@@ -135,8 +119,7 @@ class World:
                 raise W.WireError("sender", f"event key names {text[:20]!r}, not a vehicle id")
             msg = W.decode_event(sample.payload.to_bytes(), self.expect, sender=int(text))
         except W.WireError as exc:
-            with self.mailbox.cond:
-                self.mailbox.counter.reject(key, exc)
+            self.reject(key, exc)
             return
         with self.mailbox.cond:
             self.record.event(msg.step * self.plan.dt, msg.event, vehicle=msg.sender,
@@ -170,30 +153,31 @@ class World:
             if not self._wait_for_everyone():
                 return "incomplete"
             self.wall_start = time.monotonic()
-            self._clock(0, start=True)
+            self._tick(0, start=True)
             while True:
                 if progress is not None:
                     progress(self.k, plan.n_steps)
                 if not self._collect_states():
                     return "incomplete"
                 end = self.k == plan.n_steps
-                self._clock(self.k, end=end)
+                self._tick(self.k, end=end)
                 if end:
-                    self._wait_for_commands()
                     self._wait_for_everyone_to_leave()
                     return "done"
-                self.k += min(plan.steps_per_guidance, plan.n_steps - self.k)
+                self.period_start = self.k
+                self.k += period_steps(plan, self.k)
                 self.mailbox.drop_before(self.k)
         except KeyboardInterrupt:
             return "interrupted"
 
-    def _clock(self, k: int, *, start: bool = False, end: bool = False) -> None:
+    def _tick(self, k: int, *, start: bool = False, end: bool = False) -> None:
+        """Publish the clock of instant ``k`` (paced to the wall clock with ``realtime``)."""
         if self.realtime is not None and not start:
             lag = self.wall_start + k * self.plan.dt / self.realtime - time.monotonic()
             if lag > 0:
                 time.sleep(lag)
         msg = W.ClockMsg(k, end, self.alive.copy(), start)
-        self.publisher.put(W.encode_clock(self.spec.key, msg))
+        self.clock.put(W.encode_clock(self.spec.key, msg))
 
     def _collect_states(self) -> bool:
         """Wait for the state of instant k from every vehicle alive (losing the dead).
@@ -210,7 +194,7 @@ class World:
                 return False
             if self.mailbox.wait(pending, 0.05) is not None:
                 wanted = [("state", int(v), self.k) for v in np.flatnonzero(self.alive)]
-                self._record_states(self.mailbox.wait(wanted, 0.0))
+                self._record_instant(self.mailbox.wait(wanted, 0.0))
                 return True
             pending = self.mailbox.missing(pending)
             for _, v, _ in pending:
@@ -228,43 +212,40 @@ class World:
         self.log(f"world: vehicle {v} lost at t = {t:g} s ({why})")
         self.record.event(t, "vehicle_lost", vehicle=int(v), reason=why)
 
-    def _record_states(self, got: dict[tuple, Any]) -> None:
-        plan, rec = self.plan, self.record
-        rows: dict[int, list[tuple[int, int, Any]]] = {}  # step -> (vehicle, row, message)
-        for (_, v, _), msg in sorted(got.items()):
-            for i, step in enumerate(msg.row_steps.tolist()):
-                rows.setdefault(step, []).append((v, i, msg))
-            for i, yaw in enumerate(msg.root_yaw):
-                rec.leader_yaw[msg.period_start + i] = float(yaw)
-            if msg.edges.size:
-                rec.edge_events([(int(step), v) for step in msg.edges])
-        for step, entries in sorted(rows.items()):  # one batch per output instant
-            rec.add_row(step, np.array([v for v, _, _ in entries]),
-                        np.array([m.row_states[i] for _, i, m in entries]),
-                        np.array([m.row_heading[i] for _, i, m in entries]),
-                        np.array([m.row_speed[i] for _, i, m in entries]),
-                        np.array([m.row_mode[i] for _, i, m in entries]))
-        if self.k == plan.n_steps:
-            final = [(v, m) for (_, v, _), m in sorted(got.items())]
-            rec.add_row(self.k, np.array([v for v, _ in final]),
-                        np.array([m.state for _, m in final]),
-                        np.array([m.heading for _, m in final]),
-                        np.array([m.speed for _, m in final]),
-                        np.array([m.mode for _, m in final]))
-        rec.steps_done = self.k
+    def _record_instant(self, got: dict[tuple, Any]) -> None:
+        """The vehicles' reports of instant k into the record: the period that ended at k
+        (with the board's switch at its start), and at the end the state reached."""
+        reports = list(got.values())
+        if self.k > 0:
+            after = self._board_modes_at(self.period_start)
+            self.record.mode_switches(self.period_start, self.modes_before, after)
+            self.modes_before = after
+            for ids, trace, k0 in W.traces_of(reports):
+                self.record.add_trace(ids, trace, k0)
+        self.record.steps_done = self.k
+        if self.k == self.plan.n_steps:
+            final = sorted(reports, key=lambda m: m.sender)
+            self.record.add_final(self.k, np.array([m.sender for m in final]),
+                                  np.array([m.state for m in final]),
+                                  np.array([m.heading for m in final]),
+                                  np.array([m.speed for m in final]),
+                                  np.array([m.mode for m in final]))
         if self.live is not None:
             ids = np.array(sorted(v for _, v, _ in got))
-            self.live.instant(self.k * plan.dt, ids,
+            self.live.instant(self.k * self.plan.dt, ids,
                               np.array([got[("state", int(v), self.k)].state for v in ids]))
 
-    def _wait_for_commands(self) -> None:
-        """The board's commands of every instant (for the mode switch event), briefly."""
-        instants = range(0, self.plan.n_steps, self.plan.steps_per_guidance)
-        deadline = time.monotonic() + 2.0
+    def _board_modes_at(self, k: int) -> np.ndarray:
+        """Every group's mode after the board's instant ``k`` (int8[G]).  The vehicles
+        stepped on that command, so it was sent; it is waited for briefly (it may still be on
+        its way), then taken as unchanged (the board was lost)."""
+        deadline = time.monotonic() + min(2.0, self.spec.timeouts.step)
         with self.mailbox.cond:
-            while any(k not in self.board_modes for k in instants) and \
-                    time.monotonic() < deadline:
+            while k not in self.board_modes and time.monotonic() < deadline:
+                if self.peers.lost("board"):
+                    break
                 self.mailbox.cond.wait(0.02)
+            return np.asarray(self.board_modes.get(k, self.modes_before), dtype=np.int8)
 
     def _wait_for_everyone_to_leave(self, timeout: float = 5.0) -> None:
         """Stay (and route) until the others got the last clock and left, briefly."""
@@ -274,46 +255,18 @@ class World:
             while any(self.peers.alive(n) for n in names) and time.monotonic() < deadline:
                 self.mailbox.cond.wait(0.02)
 
-    def switch_event(self) -> None:
-        """The board's switches to decentralized mode: one event, or one per group with its
-        ``group`` (a multi-group mission), as ``uucv sim`` records them."""
-        switched = np.zeros(self.plan.n_groups, dtype=bool)
-        for k in sorted(self.board_modes):
-            now = (self.board_modes[k] == MODE_DECENTRALIZED) & ~switched
-            for g in np.flatnonzero(now):
-                details = {"group": int(g)} if self.plan.n_groups > 1 else {}
-                self.record.event(k * self.plan.dt, "mode_switch", **details,
-                                  **{"from": "centralized", "to": "decentralized"})
-            switched |= now
-
-    def close(self) -> None:
-        counts = self.mailbox.counter.counts
-        if counts:
-            self.log(f"world: rejected messages: {counts}")
-        for entity in [self.token, *self._declared]:
-            entity.undeclare()
-        self.peers.undeclare()
-
-
-def _event_key(event: dict[str, Any]) -> tuple:
-    return (event["t"], _EVENT_RANK.get(event["kind"], 2), event.get("vehicle", -1))
-
 
 def write_outputs(world: World, output: WorldOutput, status: str,
                   log: Callable[[str], None]) -> int:
     """The record's files (the same as ``uucv sim``'s); returns the exit status."""
     from uucv import record_files as files
     from uucv.engine import run_info
-    from uucv.sim_cli import write_extras
+    from uucv.record_files import write_extras
 
-    rec, plan = world.record, world.plan
+    rec = world.record
     if not rec.rows:
         log("world: nothing was recorded")
         return 130 if status == "interrupted" else EXIT_INCOMPLETE
-    world.switch_event()
-    if status != "done":
-        rec.event(rec.steps_done * plan.dt, "interrupted")
-    rec.events.sort(key=_event_key)
     result = rec.result(world.fields, field_size_ft=world.spec.mission.field.size_ft,
                         run_info=run_info(world.spec.mission), interrupted=status != "done")
     out = output.out

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from agents.board_step import BoardCommand, board_step
-from agents.guidance import MODE_CENTRALIZED, MODE_DECENTRALIZED, Plan, mission_links, relink
+from agents.formation import MODE_CENTRALIZED, MODE_DECENTRALIZED
+from agents.guidance import Plan, mission_links, relink
 from agents.vehicle_step import (
     DY_PREV,
     HEADING_CMD,
@@ -36,7 +37,7 @@ def many_rows(ctx):
     """120 vehicles in varied states: the paper's five after 6 s, jittered, mixed modes."""
     state = engine.initial_state(ctx)
     for _ in range(6):
-        state, _, _ = engine.sim_period(state, ctx)
+        state, _, _ = engine.run_period(state, ctx)
     rng = np.random.default_rng(11)
     base = np.arange(120) % 5
     dyn = state.rows.dynamics[base].copy()
@@ -194,7 +195,7 @@ def swarm():
     c = engine.prepare(load_mission(SWARM).with_overrides(duration_s=10.0))
     state = engine.initial_state(c)
     for _ in range(3):
-        state, _, _ = engine.sim_period(state, c)
+        state, _, _ = engine.run_period(state, c)
     return c, state
 
 

@@ -12,7 +12,8 @@ import functools
 import numpy as np
 import pytest
 
-from uucv.record import MODE_CENTRALIZED, MODE_DECENTRALIZED, SimResult
+from agents.formation import MODE_CENTRALIZED, MODE_DECENTRALIZED
+from uucv.record import RunResult
 from world import state as S
 from world.fields import Fields, build_field, random_friction_spec, random_terrain_spec
 
@@ -29,7 +30,7 @@ def _paper_fields(seed: int = 3) -> Fields:
 
 
 def _synthetic_result(n_steps: int = 241, *, n_vehicles: int = 5, dt: float = 1.0,
-                     t_switch: float = 9.0, fine_per_step: int = 10) -> SimResult:
+                     t_switch: float = 9.0, fine_per_step: int = 10) -> RunResult:
     """A realistic run: leader in the middle, spacing 24 -> 27 ft (the outer pairs settle
     later), a small along-track drift, attitudes from the seabed normal."""
     t = np.arange(n_steps) * dt
@@ -61,7 +62,7 @@ def _synthetic_result(n_steps: int = 241, *, n_vehicles: int = 5, dt: float = 1.
     leader = n_vehicles // 2
     leaders = np.where(side < 0, np.arange(n_vehicles) + 1, np.arange(n_vehicles) - 1)
     leaders[leader] = -1
-    return SimResult(
+    return RunResult(
         t=t, states=states, heading_cmd=np.broadcast_to(heading[:, None], mode.shape).copy(),
         speed_cmd=np.full(mode.shape, 1.5), mode=mode, leader=leader, leaders=leaders,
         desired_spacing_ft=27.0, fine_t=fine_t, fine_leader_heading_cmd=fine_cmd,
@@ -80,5 +81,5 @@ def paper_fields():
 
 @pytest.fixture(scope="session")
 def synthetic_result():
-    """Factory of the synthetic run: ``synthetic_result(n_steps=241, ...) -> SimResult``."""
+    """Factory of the synthetic run: ``synthetic_result(n_steps=241, ...) -> RunResult``."""
     return _synthetic_result

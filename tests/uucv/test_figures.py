@@ -12,18 +12,18 @@ import numpy as np
 import pytest
 
 from uucv import figures
-from uucv.record import SimResult
+from uucv.record import RunResult
 from world import state as S
 
 
-def _hand_result(xyz: np.ndarray, mode: np.ndarray | None = None) -> SimResult:
+def _hand_result(xyz: np.ndarray, mode: np.ndarray | None = None) -> RunResult:
     """A result with given positions float[T, N, 3] and nothing else of interest."""
     n_steps, n = xyz.shape[:2]
     states = np.zeros((n_steps, n, S.WIDTH))
     states[:, :, [S.X, S.Y, S.Z]] = xyz
     if mode is None:
         mode = np.zeros((n_steps, n), np.int8)
-    return SimResult(
+    return RunResult(
         t=np.arange(float(n_steps)), states=states, heading_cmd=np.zeros((n_steps, n)),
         speed_cmd=np.zeros((n_steps, n)), mode=mode, leader=0, leaders=np.full(n, -1),
         desired_spacing_ft=27.0, fine_t=np.arange(float(n_steps)),

@@ -7,14 +7,15 @@ import math
 import numpy as np
 import pytest
 
+from agents.formation import MODE_CENTRALIZED, MODE_DECENTRALIZED
 from uucv import metrics as M
-from uucv.record import MODE_CENTRALIZED, MODE_DECENTRALIZED, SimResult
+from uucv.record import RunResult
 from world import state as S
 
 
 def record(y: np.ndarray, *, x=None, yaw=None, mode=None, events=(), fine_cmd=None,
-           fine_yaw=None, t=None) -> SimResult:
-    """A SimResult for a 5-vehicle chain led by vehicle 2 from Y positions float[T, 5]."""
+           fine_yaw=None, t=None) -> RunResult:
+    """A RunResult for a 5-vehicle chain led by vehicle 2 from Y positions float[T, 5]."""
     y = np.asarray(y, float)
     n_t, n = y.shape
     states = np.zeros((n_t, n, S.WIDTH))
@@ -23,7 +24,7 @@ def record(y: np.ndarray, *, x=None, yaw=None, mode=None, events=(), fine_cmd=No
     states[..., S.YAW] = 0.0 if yaw is None else yaw
     t = np.arange(n_t, dtype=float) if t is None else t
     fine_t = np.arange(0.0, t[-1], 0.5)
-    return SimResult(
+    return RunResult(
         t=t, states=states, heading_cmd=np.zeros((n_t, n)), speed_cmd=np.full((n_t, n), 1.5),
         mode=np.full((n_t, n), MODE_DECENTRALIZED, np.int8) if mode is None else mode,
         leader=2, leaders=np.array([1, 2, -1, 2, 3]), desired_spacing_ft=27.0,

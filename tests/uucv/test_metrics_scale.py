@@ -5,18 +5,19 @@ from __future__ import annotations
 
 import numpy as np
 
+from agents.formation import MODE_DECENTRALIZED
 from uucv import metrics as M
-from uucv.record import MODE_DECENTRALIZED, SimResult
+from uucv.record import RunResult
 from world import state as S
 
 
-def swarm_record(points: np.ndarray, leaders: np.ndarray, events=()) -> SimResult:
-    """A SimResult from float[T, N, 3] positions (X, Y, Z) and a leader per vehicle."""
+def swarm_record(points: np.ndarray, leaders: np.ndarray, events=()) -> RunResult:
+    """A RunResult from float[T, N, 3] positions (X, Y, Z) and a leader per vehicle."""
     n_t, n, _ = points.shape
     states = np.zeros((n_t, n, S.WIDTH))
     states[..., [S.X, S.Y, S.Z]] = points
     t = np.arange(n_t, dtype=float)
-    return SimResult(t=t, states=states, heading_cmd=np.zeros((n_t, n)),
+    return RunResult(t=t, states=states, heading_cmd=np.zeros((n_t, n)),
                      speed_cmd=np.ones((n_t, n)),
                      mode=np.full((n_t, n), MODE_DECENTRALIZED, np.int8),
                      leader=int(np.flatnonzero(leaders < 0)[0]), leaders=leaders,

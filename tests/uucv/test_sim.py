@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from agents import formation as F
+from agents.formation import MODE_CENTRALIZED, MODE_DECENTRALIZED
 from uucv import engine
 from uucv.mission import load_mission
-from uucv.record import MODE_CENTRALIZED, MODE_DECENTRALIZED
 from world import state as S
 
 PAPER = Path(__file__).resolve().parents[2] / "missions" / "paper.yaml"
@@ -25,7 +25,7 @@ def paper():
 
 @pytest.fixture(scope="module")
 def run_seed(paper):
-    """Cached runs: (seed, duration, trim) -> SimResult."""
+    """Cached runs: (seed, duration, trim) -> RunResult."""
     cache = {}
 
     def get(seed, duration, trim=False):
@@ -77,7 +77,7 @@ def test_run_is_deterministic_and_equals_the_pure_step_loop(run_seed, paper):
     ctx = engine.prepare(paper.with_overrides(seed=1, duration_s=10.0))
     state = engine.initial_state(ctx)
     for _ in range(10):
-        state, _, _ = engine.sim_period(state, ctx)
+        state, _, _ = engine.run_period(state, ctx)
     assert state.k == 1000
     np.testing.assert_array_equal(state.vehicles, res.states[10])
 
@@ -229,7 +229,7 @@ def test_guidance_of_each_follower_alone_equals_the_batch(paper):
     ctx = engine.prepare(paper.with_overrides(duration_s=10.0))
     state = engine.initial_state(ctx)
     for _ in range(7):  # decentralized by now
-        state, _, command = engine.sim_period(state, ctx)
+        state, _, command = engine.run_period(state, ctx)
     assert command.mode == MODE_DECENTRALIZED
     batch, command = engine.guidance_instant(state, ctx)
     links, rows = ctx.links, state.rows

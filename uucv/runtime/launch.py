@@ -19,13 +19,23 @@ import subprocess
 import sys
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TextIO
 
-from uucv.engine import usable_cores
-from uucv.runtime.bus import STEP_TIMEOUT_S
-from uucv.runtime.spec import format_ids, split_ids
+import numpy as np
+
+from agents import board_node
+from agents import node as agent_node
+from uucv.engine import usable_cores, warm_up
+from uucv.guard import exit_status
+from uucv.mission import Mission
+from uucv.record_files import RECORDING_FILE
+from uucv.runtime.bus import STEP_TIMEOUT_S, Connection
+from uucv.runtime.spec import RunSpec, Timeouts, format_ids, split_ids
+from world import node as world_node
+from world.node import WorldOutput
 
 #: How long the others may take to finish once the world is done, s (the world itself waits
 #: for them to leave before it exits, so this is only for the stragglers).
@@ -36,8 +46,11 @@ _PR_SET_PDEATHSIG = 1
 
 @dataclass(frozen=True)
 class LaunchOptions:
-    mission: Path
-    n_vehicles: int
+    """What ``uucv run`` was asked for.  ``mission`` is validated once, here, with the
+    overrides applied; ``seed``, ``duration`` and ``kernel`` are the flags that produced
+    them, passed on only to children started as fresh interpreters (``fork=False``)."""
+
+    mission: Mission
     out: Path
     seed: int | None = None
     duration: float | None = None
@@ -71,15 +84,68 @@ def start_timeout(opts: LaunchOptions) -> float:
     """How long the processes wait for each other at start-up, s: 60 s, plus 10 ms per
     vehicle (a host of 10,000 declares 10,000 liveliness tokens, about 1 ms each) and 0.5 s
     per agent process (each loads its controller and rules, ~0.5 s of CPU, all at once)."""
-    processes = opts.processes or opts.n_vehicles
-    return 60.0 + 0.01 * opts.n_vehicles + 0.5 * processes
+    n = opts.mission.n_vehicles
+    return 60.0 + 0.01 * n + 0.5 * (opts.processes or n)
+
+
+@dataclass(frozen=True)
+class Child:
+    """One process of the run: its name in the log, what a forked child runs (a node's
+    ``main`` with the validated run spec) and the same as a command line (for a fresh
+    interpreter)."""
+
+    name: str
+    target: Callable[[], int]
+    argv: list[str]
+
+
+def children(opts: LaunchOptions, spec: RunSpec, port: int) -> list[Child]:
+    """The world, the board and the agent processes of the run ``spec``."""
+    endpoint = f"tcp/127.0.0.1:{port}"
+    argv = commands(opts, spec.run, port)
+    listen = Connection(listen=(endpoint,))
+    connect = Connection(connect=(endpoint,))
+    start = spec.timeouts.start
+    output = WorldOutput(opts.out, figures=opts.figures,
+                         rrd=opts.out / RECORDING_FILE if opts.rrd else None,
+                         viewer=opts.viewer)
+
+    def world() -> int:
+        return world_node.main(listen.zenoh_config(default_listen=True,
+                                                   connect_timeout_s=start),
+                               spec, output, progress=progress_lines, realtime=opts.realtime)
+
+    def board() -> int:
+        return board_node.main(connect.zenoh_config(connect_timeout_s=start), spec)
+
+    def agent(ids: np.ndarray) -> Callable[[], int]:
+        return lambda: agent_node.main(connect.zenoh_config(connect_timeout_s=start), spec,
+                                       ids, watch_rules=opts.watch_rules)
+
+    out = [Child("world", world, argv["world"]), Child("board", board, argv["board"])]
+    for name, ids in agent_blocks(opts):
+        out.append(Child(name, agent(ids), argv[name]))
+    return out
+
+
+def agent_blocks(opts: LaunchOptions) -> list[tuple[str, np.ndarray]]:
+    """Each agent process's name and vehicles (contiguous blocks, ``--processes``)."""
+    n = opts.mission.n_vehicles
+    blocks = split_ids(n, opts.processes or n)
+    return [(f"agent {int(b[0])}" if b.size == 1 else f"agents {format_ids(b)}", b)
+            for b in blocks]
+
+
+def progress_lines(k: int, total: int) -> None:
+    """A world's progress as lines the launcher reads (:func:`_pump`)."""
+    print(f"@progress {k} {total}", file=sys.stderr, flush=True)
 
 
 def commands(opts: LaunchOptions, run: str, port: int) -> dict[str, list[str]]:
     """The command line of every process, by name."""
     endpoint = f"tcp/127.0.0.1:{port}"
     base = [sys.executable, "-m", "uucv"]
-    common = [str(opts.mission), "--run", run, "--step-timeout", f"{opts.step_timeout:g}",
+    common = [str(opts.mission.path), "--run", run, "--step-timeout", f"{opts.step_timeout:g}",
               "--start-timeout", f"{start_timeout(opts):g}"]
     if opts.seed is not None:
         common += ["--seed", str(opts.seed)]
@@ -99,11 +165,8 @@ def commands(opts: LaunchOptions, run: str, port: int) -> dict[str, list[str]]:
         world += ["--realtime", repr(float(opts.realtime))]
     cmds = {"world": world, "board": [*base, "board", *common, "--connect", endpoint]}
 
-    for block in split_ids(opts.n_vehicles, opts.processes or opts.n_vehicles):
-        if block.size == 1:
-            name, who = f"agent {int(block[0])}", ["--id", str(int(block[0]))]
-        else:
-            name, who = f"agents {format_ids(block)}", ["--ids", format_ids(block)]
+    for name, block in agent_blocks(opts):
+        who = ["--id", str(int(block[0]))] if block.size == 1 else ["--ids", format_ids(block)]
         agent = [*base, "agent", *common, *who, "--connect", endpoint]
         if opts.watch_rules:
             agent.append("--watch-rules")
@@ -112,14 +175,14 @@ def commands(opts: LaunchOptions, run: str, port: int) -> dict[str, list[str]]:
 
 
 class Forked:
-    """A child forked from this (pre-imported) process, running ``uucv ARGS``: the part of
+    """A child forked from this (pre-imported) process, running ``target()``: the part of
     the ``subprocess.Popen`` interface the launcher uses."""
 
-    def __init__(self, argv: list[str], group: int) -> None:
+    def __init__(self, target: Callable[[], int], group: int) -> None:
         read_fd, write_fd = os.pipe()
         pid = os.fork()
         if pid == 0:  # the child: never returns
-            _child(argv, group, read_fd, write_fd)
+            _child(target, group, read_fd, write_fd)
         os.close(write_fd)
         try:
             os.setpgid(pid, group or pid)  # also here: no race with the next child's join
@@ -152,7 +215,7 @@ class Forked:
         self.send_signal(signal.SIGKILL)
 
 
-def _child(argv: list[str], group: int, read_fd: int, write_fd: int) -> None:
+def _child(target: Callable[[], int], group: int, read_fd: int, write_fd: int) -> None:
     """In a forked child: join the group, send output to the pipe, run the command, exit."""
     code = 1
     try:
@@ -166,9 +229,7 @@ def _child(argv: list[str], group: int, read_fd: int, write_fd: int) -> None:
         os.close(write_fd)
         signal.signal(signal.SIGINT, signal.default_int_handler)
         signal.signal(signal.SIGTERM, signal.SIG_DFL)
-        from uucv.cli import main
-
-        code = main(argv)
+        code = exit_status(target)
     except BaseException:  # noqa: B036 (the child must exit here, whatever happened)
         import traceback
 
@@ -181,22 +242,14 @@ def _child(argv: list[str], group: int, read_fd: int, write_fd: int) -> None:
             os._exit(code)
 
 
-def preload(mission: Path, kernel: str | None = None) -> None:
-    """Import what every process needs (and build the rule parser, compile a numba kernel)
-    once, before forking."""
-    import numpy  # noqa: F401
-    import zenoh  # noqa: F401
-
-    import agents.board_node  # noqa: F401
-    import agents.node  # noqa: F401
-    import world.node  # noqa: F401
-    from agents.kernels import warm_up
+def preload(mission: Mission) -> None:
+    """Build what every process needs once, before forking: the rule parser (and the parsed
+    rule file in its cache) and a numba kernel's compiled code; the node modules are imported
+    at the top of this one."""
     from fuzzylang.parser import parse
-    from uucv.mission import load_mission
 
-    m = load_mission(mission).with_overrides(kernel=kernel)
-    parse(Path(m.formation.rules).read_text(encoding="utf-8"))
-    warm_up(m)
+    parse(Path(mission.formation.rules).read_text(encoding="utf-8"))
+    warm_up(mission)
 
 
 def _die_with_parent() -> None:
@@ -262,7 +315,8 @@ def launch(opts: LaunchOptions, *, stream: TextIO | None = None) -> int:
     stream = stream or sys.stderr
     opts.out.mkdir(parents=True, exist_ok=True)
     run = opts.run or f"r{secrets.token_hex(6)}"
-    cmds = commands(opts, run, opts.port or free_port())
+    spec = RunSpec(opts.mission, run, Timeouts(start=start_timeout(opts), step=opts.step_timeout))
+    plans = children(opts, spec, opts.port or free_port())
     progress = Progress(stream, opts.quiet)
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     procs: dict[str, subprocess.Popen] = {}
@@ -271,14 +325,15 @@ def launch(opts: LaunchOptions, *, stream: TextIO | None = None) -> int:
     interrupted = False
     try:
         if opts.fork:
-            preload(opts.mission, opts.kernel)
+            preload(opts.mission)
             os.environ["PYTHONUNBUFFERED"] = "1"
-        for name, cmd in cmds.items():  # every child first, then the threads (fork-safe)
+        for child in plans:  # every child first, then the threads (fork-safe)
+            name = child.name
             if opts.fork:
-                procs[name] = Forked(cmd[3:], group)
+                procs[name] = Forked(child.target, group)
             else:
                 procs[name] = subprocess.Popen(
-                    cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                    child.argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                     stdin=subprocess.DEVNULL, env=env, process_group=group,
                     preexec_fn=_die_with_parent)
             group = group or procs[name].pid

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from uucv.runtime import wire as W
+from agents.vehicle_step import Trace
 from uucv_common.errors import UucvError
 
 MAGIC = b"UV"
@@ -478,7 +478,7 @@ def edges_by_vehicle(edges) -> dict[int, list[int]]:
 
 def row_report(vehicle: int, row: int, k: int, period_start: int, dynamics: np.ndarray,
                heading: float, speed: float, mode: int, trace, period_root: int,
-               edges: dict[int, list[int]]) -> W.StateMsg:
+               edges: dict[int, list[int]]) -> StateMsg:
     """Vehicle ``vehicle`` (row ``row`` of the batch)'s state message at step ``k``.
 
     ``trace`` is the batch's trace of the period ``[period_start, k)`` (None before the first
@@ -486,11 +486,32 @@ def row_report(vehicle: int, row: int, k: int, period_start: int, dynamics: np.n
     """
     empty = np.zeros(0)
     if trace is None:
-        return W.StateMsg(vehicle, k, period_start, dynamics, heading, speed, mode,
-                          np.zeros(0, np.int64), np.zeros((0, W.STATE_WIDTH)), empty, empty,
+        return StateMsg(vehicle, k, period_start, dynamics, heading, speed, mode,
+                          np.zeros(0, np.int64), np.zeros((0, STATE_WIDTH)), empty, empty,
                           np.zeros(0, np.int8), empty, np.zeros(0, np.int64))
     root_yaw = trace.root_yaw if vehicle == period_root else empty
-    return W.StateMsg(vehicle, k, period_start, dynamics, heading, speed, mode, trace.steps,
+    return StateMsg(vehicle, k, period_start, dynamics, heading, speed, mode, trace.steps,
                       trace.states[:, row], trace.heading[:, row], trace.speed[:, row],
                       trace.mode[:, row], root_yaw,
                       np.array(edges.get(vehicle, []), dtype=np.int64))
+
+
+def traces_of(reports: list[StateMsg]) -> list[tuple[np.ndarray, Trace, int]]:
+    """The vehicles' traces in ``reports`` (the state messages of one lock-step instant) as
+    ``(ids, trace, period_start)`` batches, one per period the reports cover (one, in a run
+    that keeps its lock-step): the inverse of :func:`row_report`, so the world's
+    :class:`uucv.record.RunRecord` takes the pieces ``uucv sim`` gives it."""
+    periods: dict[tuple[int, bytes], list[StateMsg]] = {}
+    for msg in sorted(reports, key=lambda m: m.sender):
+        periods.setdefault((msg.period_start, msg.row_steps.tobytes()), []).append(msg)
+    out = []
+    for (start, _), msgs in periods.items():
+        root_yaw = next((m.root_yaw for m in msgs if m.root_yaw.size), np.zeros(0))
+        edges = tuple((int(step), m.sender) for m in msgs for step in m.edges.tolist())
+        trace = Trace(msgs[0].row_steps,
+                      np.stack([m.row_states for m in msgs], axis=1),
+                      np.stack([m.row_heading for m in msgs], axis=1),
+                      np.stack([m.row_speed for m in msgs], axis=1),
+                      np.stack([m.row_mode for m in msgs], axis=1), root_yaw, edges)
+        out.append((np.array([m.sender for m in msgs], dtype=np.int64), trace, start))
+    return out

@@ -1,0 +1,110 @@
+"""The base of the three kinds of process of a distributed run: the world, the board, an agent.
+
+A :class:`Node` owns what every process on the bus has, in the spirit of rclpy's ``Node``: the
+zenoh session it was given, the run's key expressions, a :class:`~uucv.runtime.bus.Mailbox`
+that the subscriber callbacks fill with validated messages, the liveliness of the processes it
+watches (:class:`~uucv.runtime.bus.Peers`), its own liveliness tokens, and everything it
+declared, undeclared in :meth:`Node.close`.  The nodes themselves (``world.node``,
+``agents.board_node``, ``agents.node``) only add their subscriptions and their lock-step loop.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from agents.guidance import Plan
+from uucv.runtime import bus
+from uucv.runtime import wire as W
+from uucv.runtime.spec import RunSpec
+
+
+class Node:
+    """A participant of run ``spec`` on ``session``.
+
+    Attributes:
+        name: how the node names itself in log lines (``world``, ``board``, ``vehicle 3``).
+        k: the control step of the lock-step instant the node is at.
+    """
+
+    def __init__(self, session: Any, spec: RunSpec, log: Callable[[str], None], *, name: str,
+                 watch: tuple[str, ...] | None) -> None:
+        """``watch``: the processes whose liveliness this node follows (None: every one)."""
+        self.session, self.spec, self.log, self.name = session, spec, log, name
+        self.keys = bus.Keys(spec.run)
+        self.plan = Plan.from_mission(spec.mission)
+        self.expect = spec.expect()
+        self.mailbox = bus.Mailbox(W.RejectCounter(log))
+        self.k = 0
+        self.peers = bus.Peers(session, self.keys, self.mailbox.notify, watch=watch)
+        self.tokens: dict[str, Any] = {}
+        self._declared: list[Any] = []
+
+    # --- declarations ---------------------------------------------------------------------
+
+    def subscribe(self, key: str, callback: Callable[[Any], None], *,
+                  direct: bool = False) -> None:
+        """Subscribe ``callback`` to ``key``; ``direct``: run it on zenoh's own thread
+        (:func:`uucv.runtime.bus.direct`: short callbacks that never block)."""
+        handler = bus.direct(callback) if direct else callback
+        self._declared.append(self.session.declare_subscriber(key, handler))
+
+    def serve(self, key: str, callback: Callable[[Any], None]) -> None:
+        """Answer queries on ``key`` with ``callback``."""
+        self._declared.append(self.session.declare_queryable(key, callback))
+
+    def publisher(self, key: str) -> Any:
+        """A lock-step publisher on ``key`` (:func:`uucv.runtime.bus.publisher`)."""
+        publisher = bus.publisher(self.session, key)
+        self._declared.append(publisher)
+        return publisher
+
+    def declare_token(self, who: str) -> None:
+        """This node's liveliness token for ``who`` (``world``, ``board``, ``vehicle/<k>``):
+        the others see it go when the process dies."""
+        self.tokens[who] = self.session.liveliness().declare_token(self.keys.alive(who))
+
+    def drop_token(self, who: str) -> None:
+        token = self.tokens.pop(who, None)
+        if token is not None:
+            token.undeclare()
+
+    # --- messages -------------------------------------------------------------------------
+
+    def window(self) -> tuple[int, int]:
+        """The steps a message may be about now: this instant's to the next one's."""
+        return self.k, self.k + self.plan.steps_per_guidance
+
+    def on_clock(self, sample: Any) -> None:
+        """File the world's clock (or its start) into the mailbox."""
+        payload = sample.payload.to_bytes()
+
+        def decode():
+            msg = W.decode_clock(payload, self.expect, steps=self.window())
+            return ("start" if msg.start else "clock", W.WORLD, msg.step, msg)
+
+        self.mailbox.receive(str(sample.key_expr), decode)
+
+    def file_state(self, sample: Any) -> None:
+        """File a vehicle's state message into the mailbox (its key names the sender)."""
+        key = str(sample.key_expr)
+        payload = sample.payload.to_bytes()
+        self.mailbox.receive(key, lambda: bus.state_entry(self.keys, key, payload, self.expect,
+                                                          self.window()))
+
+    def reject(self, key: str, error: W.WireError) -> None:
+        """Count a message that failed its checks (it is dropped)."""
+        with self.mailbox.cond:
+            self.mailbox.counter.reject(key, error)
+
+    # --- the end --------------------------------------------------------------------------
+
+    def close(self) -> None:
+        """Undeclare everything before the session closes; report rejected messages."""
+        if self.mailbox.counter.total:
+            self.log(f"{self.name}: rejected messages: {self.mailbox.counter.counts}")
+        for entity in [*self.tokens.values(), *self._declared]:
+            entity.undeclare()
+        self.tokens.clear()
+        self._declared.clear()
+        self.peers.undeclare()

@@ -38,11 +38,11 @@ def check_kernel(name: str, where: str = "--kernel") -> str:
     if name not in KERNELS:
         raise KernelError(f"{where}: expected one of {', '.join(KERNELS)}, got {name!r}")
     if name == "numba":
-        from world import dynamics_numba
+        from uucv_common import numba_support
 
-        if not dynamics_numba.available():
+        if not numba_support.available():
             raise KernelError(f"{where}: numba: numba is not importable "
-                              f"({dynamics_numba.IMPORT_ERROR}); install the fast extra "
+                              f"({numba_support.IMPORT_ERROR}); install the fast extra "
                               "(pip install -e '.[fast]') or use kernel numpy")
     return name
 

@@ -131,7 +131,10 @@ def slide_along_edge(u, v, hit, row_1, row_2) -> tuple[np.ndarray, np.ndarray]:
     return np.where(hit, u - across * row_1, u), np.where(hit, v - across * row_2, v)
 
 
-def _check(state: np.ndarray, track_forces: np.ndarray, dt: float) -> None:
+def check_step_inputs(state: np.ndarray, track_forces: np.ndarray, dt: float) -> None:
+    """Raise :class:`world.errors.WorldError` unless ``state`` is float[N, S.WIDTH],
+    ``track_forces`` finite float[N, 2] (lb) and ``dt`` > 0 s: the inputs of :func:`step`
+    and of its compiled twin (``world.dynamics_numba``)."""
     if state.ndim != 2 or state.shape[1] != S.WIDTH:
         raise WorldError(f"step: state: expected shape (N, {S.WIDTH}), got {state.shape}")
     if track_forces.shape != (state.shape[0], 2):
@@ -165,7 +168,7 @@ def step(state: np.ndarray, track_forces: np.ndarray, fields: Fields, params: Ve
     """
     state = np.asarray(state, dtype=np.float64)
     track_forces = np.asarray(track_forces, dtype=np.float64)
-    _check(state, track_forces, dt)
+    check_step_inputs(state, track_forces, dt)
     # Columns are strided views (exact for arithmetic); inputs of transcendental functions are
     # made contiguous so that a row's result never depends on the batch's memory layout.
     x, y, roll, pitch = state[:, S.X], state[:, S.Y], state[:, S.ROLL], state[:, S.PITCH]

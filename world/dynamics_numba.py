@@ -26,27 +26,26 @@ import math
 
 import numpy as np
 
+from uucv_common import numba_support
+from uucv_common.numba_support import check_layout, jit, jit_inline
 from world import state as S
-from world.dynamics import _check
+from world.dynamics import check_step_inputs
 from world.errors import WorldError
 
-try:
-    import numba
-except ImportError as exc:  # the optional ``fast`` extra is not installed
-    numba = None
-    IMPORT_ERROR: str | None = str(exc)
-else:
-    IMPORT_ERROR = None
+# The world.state columns the compiled code reads, written here and checked at import
+# (numba's cache would not see an edit of world/state.py: uucv_common.numba_support).
+X, Y, Z, ROLL, PITCH, YAW, U, V, R, NORMAL_FORCE, EDGE = range(11)
+check_layout(__file__, {
+    S: dict(X=X, Y=Y, Z=Z, ROLL=ROLL, PITCH=PITCH, YAW=YAW, U=U, V=V, R=R,
+            NORMAL_FORCE=NORMAL_FORCE, EDGE=EDGE),
+    numba_support: dict(JIT_OPTIONS=dict(nogil=True, cache=True, fastmath=False,
+                                         error_model="numpy")),
+})
 
 #: Indices of the constants in the float64 vector :func:`constants` builds.
 (_LIMIT, _WEIGHT, _MASS, _DT, _DT_M, _K_YAW, _MU_YAW, _YAW_DRAG, _NEG_W, _MU_X, _MU_Y,
  _SURGE_DRAG, _SWAY_DRAG, _X_MAX, _Y_MAX, _X_MIN, _Y_MIN) = range(17)
 N_CONSTANTS = 17
-
-
-def available() -> bool:
-    """True when numba imports (the compiled kernels can be used)."""
-    return numba is not None
 
 
 def constants(params, fields, dt: float) -> np.ndarray:
@@ -81,7 +80,7 @@ def _spline_view(field, n: int, clipped: bool):
     inf = np.inf
     if isinstance(field, FieldBatch):
         first = field._first
-        field._check(np.empty(n))
+        field.check_points(np.empty(n))
         offset, coef = field._offset.astype(np.int64), field._coef
         low, high = (field._lo, field._hi) if clipped else (np.full(1, -inf), np.full(1, inf))
     elif isinstance(field, Field):
@@ -112,11 +111,12 @@ def step(state: np.ndarray, track_forces: np.ndarray, fields, params, dt: float)
 def prepare_step(state, track_forces, fields, params, dt: float):
     """The checked inputs and the output array of one step: ``(out, args)``; then
     ``step_rows(*args, start, stop)`` fills rows ``start:stop`` of ``out`` (any split)."""
-    if numba is None:
-        raise WorldError(f"step: the numba kernel is unavailable ({IMPORT_ERROR})")
+    if not numba_support.available():
+        raise WorldError(f"step: the numba kernel is unavailable "
+                         f"({numba_support.IMPORT_ERROR})")
     state = np.ascontiguousarray(state, dtype=np.float64)
     track_forces = np.ascontiguousarray(track_forces, dtype=np.float64)
-    _check(state, track_forces, dt)
+    check_step_inputs(state, track_forces, dt)
     out = np.empty_like(state)
     return out, (state, track_forces, out, *_step_arguments(fields, params, float(dt),
                                                             state.shape[0]))
@@ -153,23 +153,10 @@ def step_rows(state, forces, out, t_coef, t_off, t_grid, t_cells, f_coef, f_off,
 
 
 # ---- the compiled kernel ------------------------------------------------------------------
+# The helpers are inlined into the row loop (``jit_inline``); they are defined in this file,
+# not shared, so that numba's cache of the loop sees every edit of them.
 
-def _jit(fn=None, **options):
-    """numba.njit with the kernel's options (no fastmath, numpy's error model); identity
-    without numba (the module then only reports that it is unavailable)."""
-    if fn is None:
-        return lambda f: _jit(f, **options)
-    if numba is None:
-        return fn
-    return numba.njit(nogil=True, cache=True, fastmath=False, error_model="numpy",
-                      **options)(fn)
-
-
-#: Helpers are inlined into the row loop at numba's level (no calls, no reference counts).
-_inline = _jit(inline="always")
-
-
-@_inline
+@jit_inline
 def _clip(v, lo, hi):
     """numpy's clip of one float (NaN stays NaN; ``max`` then ``min``)."""
     if v != v:
@@ -178,7 +165,7 @@ def _clip(v, lo, hi):
     return a if a < hi else hi
 
 
-@_inline
+@jit_inline
 def _coulomb(velocity, impulse):
     """:func:`world.dynamics.coulomb_projection` of one value."""
     if abs(velocity) > impulse:
@@ -186,7 +173,7 @@ def _coulomb(velocity, impulse):
     return 0.0
 
 
-@_inline
+@jit_inline
 def _cell(x, y, grid, cells):
     """:func:`world.spline.cell_coordinates` of one point: (cell, t, s)."""
     gx = x / grid[0]
@@ -200,7 +187,7 @@ def _cell(x, y, grid, cells):
     return ix * cells[1] + iy, gx - ix, gy - iy
 
 
-@_inline
+@jit_inline
 def _row_in_s(coef, cell, i, s):
     """Row i of :func:`world.spline.evaluate`: its polynomial in s (b), of the s-derivative
     (bs) and of the second s-derivative (bss)."""
@@ -212,7 +199,7 @@ def _row_in_s(coef, cell, i, s):
             2.0 * a2 + s * (6.0 * a3))
 
 
-@_inline
+@jit_inline
 def _value(coef, cell, t, s):
     """Order 0 of :func:`world.spline.evaluate`."""
     b0 = coef[0, cell] + s * (coef[1, cell] + s * (coef[2, cell] + s * coef[3, cell]))
@@ -222,7 +209,7 @@ def _value(coef, cell, t, s):
     return b0 + t * (b1 + t * (b2 + t * b3))
 
 
-@_inline
+@jit_inline
 def _gradient(coef, cell, t, s, grid):
     """Order 1 of :func:`world.spline.evaluate`: (f, f_x, f_y)."""
     b0, bs0, _ = _row_in_s(coef, cell, 0, s)
@@ -235,7 +222,7 @@ def _gradient(coef, cell, t, s, grid):
     return f, f_t / grid[0], f_s / grid[1]
 
 
-@_inline
+@jit_inline
 def _hessian(coef, cell, t, s, grid):
     """Order 2 of :func:`world.spline.evaluate` without f: (f_x, f_y, f_xx, f_xy, f_yy)."""
     b0, bs0, bss0 = _row_in_s(coef, cell, 0, s)
@@ -251,7 +238,7 @@ def _hessian(coef, cell, t, s, grid):
     return f_t / hx, f_s / hy, f_tt / (hx * hx), f_ts / (hx * hy), f_ss / (hy * hy)
 
 
-@_inline
+@jit_inline
 def _slide(u, v, row_1, row_2):
     """:func:`world.dynamics.slide_along_edge` of one hit row."""
     norm = row_1 * row_1 + row_2 * row_2
@@ -265,7 +252,7 @@ def _slide(u, v, row_1, row_2):
 _BLOCK = 64
 
 
-@_jit
+@jit
 def _rows(state, forces, out, t_coef, t_off, t_grid, t_cells, f_coef, f_off, f_grid, f_cells,
           f_low, f_high, c, start, stop):
     """Rows ``start:stop``, in blocks of :data:`_BLOCK` rows and three passes per block: the
@@ -281,7 +268,7 @@ def _rows(state, forces, out, t_coef, t_off, t_grid, t_cells, f_coef, f_off, f_g
         _attitude(state, out, t_coef, t_off, t_grid, t_cells, tmp, b0, b1)
 
 
-@_inline
+@jit_inline
 def _surface(state, t_coef, t_off, t_grid, t_cells, f_coef, f_off, f_grid, f_cells, f_low,
              f_high, tmp, b0, b1):
     """Pass 1: the terrain's curvature and tilt (``surface_tilt``) and the friction
@@ -289,7 +276,7 @@ def _surface(state, t_coef, t_off, t_grid, t_cells, f_coef, f_off, f_grid, f_cel
     n_off_t, n_off_f, n_clip = t_off.shape[0], f_off.shape[0], f_low.shape[0]
     for j in range(b1 - b0):
         i = b0 + j
-        x, y = state[i, S.X], state[i, S.Y]
+        x, y = state[i, X], state[i, Y]
         cell, t, s = _cell(x, y, t_grid, t_cells)
         hx, hy, hxx, hxy, hyy = _hessian(t_coef, cell + t_off[i if n_off_t > 1 else 0], t, s,
                                          t_grid)
@@ -308,16 +295,16 @@ def _surface(state, t_coef, t_off, t_grid, t_cells, f_coef, f_off, f_grid, f_cel
         tmp[8, j] = _clip(mu, f_low[k], f_high[k])
 
 
-@_inline
+@jit_inline
 def _motion(state, forces, out, c, tmp, b0, b1):
     """Pass 2: normal force, yaw rate, turn, surge and sway, positions and the edge (eq. 2.1,
     2.3, 2.12-2.13); the yaw before its terrain term."""
     limit, dt = c[_LIMIT], c[_DT]
     for j in range(b1 - b0):
         i = b0 + j
-        x, y = state[i, S.X], state[i, S.Y]
-        yaw = state[i, S.YAW]
-        u, v, r = state[i, S.U], state[i, S.V], state[i, S.R]
+        x, y = state[i, X], state[i, Y]
+        yaw = state[i, YAW]
+        u, v, r = state[i, U], state[i, V], state[i, R]
         f_l = _clip(forces[i, 0], -limit, limit)
         f_r = _clip(forces[i, 1], -limit, limit)
         c1, s1, c2, s2, n_z = tmp[0, j], tmp[1, j], tmp[2, j], tmp[3, j], tmp[4, j]
@@ -356,31 +343,31 @@ def _motion(state, forces, out, c, tmp, b0, b1):
             u, v = _slide(u, v, r21, r22)
         if hit_x and hit_y:
             u, v = 0.0, 0.0
-        out[i, S.X], out[i, S.Y] = x_new, y_new
-        out[i, S.YAW] = yaw_turned
-        out[i, S.U], out[i, S.V], out[i, S.R] = u, v, r_new
-        out[i, S.NORMAL_FORCE] = n_f
-        out[i, S.EDGE] = 1.0 if (hit_x or hit_y) else 0.0
+        out[i, X], out[i, Y] = x_new, y_new
+        out[i, YAW] = yaw_turned
+        out[i, U], out[i, V], out[i, R] = u, v, r_new
+        out[i, NORMAL_FORCE] = n_f
+        out[i, EDGE] = 1.0 if (hit_x or hit_y) else 0.0
 
 
-@_inline
+@jit_inline
 def _attitude(state, out, t_coef, t_off, t_grid, t_cells, tmp, b0, b1):
     """Pass 3: height and attitude at the new positions (eq. 2.14, 2.18-2.19), the yaw's
     terrain term (eq. 2.20 corrected) and the carried-over columns."""
     n_off_t = t_off.shape[0]
     for j in range(b1 - b0):
         i = b0 + j
-        cell, t, s = _cell(out[i, S.X], out[i, S.Y], t_grid, t_cells)
+        cell, t, s = _cell(out[i, X], out[i, Y], t_grid, t_cells)
         z_new, gx, gy = _gradient(t_coef, cell + t_off[i if n_off_t > 1 else 0], t, s, t_grid)
         inv = 1.0 / math.sqrt(1.0 + gx * gx + gy * gy)
-        out[i, S.Z] = z_new
+        out[i, Z] = z_new
         tmp[0, j], tmp[1, j], tmp[2, j] = -gx * inv, -gy * inv, inv
     for j in range(b1 - b0):
         i = b0 + j
-        roll, pitch = state[i, S.ROLL], state[i, S.PITCH]
+        roll, pitch = state[i, ROLL], state[i, PITCH]
         roll_new = math.atan2(-tmp[1, j], tmp[2, j])
         pitch_new = math.asin(_clip(tmp[0, j], -1.0, 1.0))
-        out[i, S.ROLL], out[i, S.PITCH] = roll_new, pitch_new
-        out[i, S.YAW] = out[i, S.YAW] - math.sin(0.5 * (pitch + pitch_new)) * (roll_new - roll)
-        for k in range(S.EDGE + 1, state.shape[1]):
+        out[i, ROLL], out[i, PITCH] = roll_new, pitch_new
+        out[i, YAW] = out[i, YAW] - math.sin(0.5 * (pitch + pitch_new)) * (roll_new - roll)
+        for k in range(EDGE + 1, state.shape[1]):
             out[i, k] = state[i, k]

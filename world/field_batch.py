@@ -52,13 +52,14 @@ class FieldBatch:
     def y_range(self) -> tuple[float, float]:
         return self._first.y_range
 
-    def _check(self, x: np.ndarray) -> None:
+    def check_points(self, x: np.ndarray) -> None:
+        """Raise FieldSpecError unless ``x`` holds one point per member row, float[N]."""
         if x.shape != (self._n,):
             raise FieldSpecError(f"FieldBatch: expected {self._n} points, got shape {x.shape}")
 
     def evaluate(self, x: np.ndarray, y: np.ndarray, order: int) -> tuple[np.ndarray, ...]:
         """As :meth:`Field.evaluate`, vehicle k on its own member field."""
-        self._check(x)
+        self.check_points(x)
         f = self._first
         cell, t, s = spline.cell_coordinates(x, y, f._hx, f._hy, f._ncx, f._ncy)
         return spline.evaluate(self._coef, cell + self._offset, t, s, f._hx, f._hy, order)

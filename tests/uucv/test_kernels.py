@@ -8,6 +8,9 @@ import dataclasses
 import importlib.util
 import io
 import json
+import subprocess
+import sys
+import types
 from pathlib import Path
 
 import numpy as np
@@ -16,6 +19,7 @@ import pytest
 from agents import hosting, kernels
 from uucv import cli, sim, sweep, sweep_batch
 from uucv.sweep_cli import with_kernel
+from uucv_common import numba_support
 from uucv_common.errors import UucvError
 from uucv_common.mission import load_mission
 from uucv_common.section import MissionError
@@ -58,10 +62,10 @@ def test_kernels_give_the_step_functions():
 
 
 def _without_numba(monkeypatch):
-    from world import dynamics_numba
+    from uucv_common import numba_support
 
-    monkeypatch.setattr(dynamics_numba, "numba", None)
-    monkeypatch.setattr(dynamics_numba, "IMPORT_ERROR", "No module named 'numba'")
+    monkeypatch.setattr(numba_support, "numba", None)
+    monkeypatch.setattr(numba_support, "IMPORT_ERROR", "No module named 'numba'")
 
 
 def test_numba_missing_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys):
@@ -84,6 +88,37 @@ def test_numba_missing_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys):
     assert cli.main(["sweep", str(PAPER), "--seeds", "1", "--out", str(out),
                      "--kernel", "numba"]) == 2
     assert "numba is not importable" in capsys.readouterr().err
+
+
+def test_the_layout_guard_names_the_kernel_file_the_constant_and_both_values():
+    layout = types.ModuleType("layout")
+    layout.WIDTH = 11
+    numba_support.check_layout("kernel.py", {layout: {"WIDTH": 11}})
+    with pytest.raises(ImportError) as exc:
+        numba_support.check_layout("kernel.py", {layout: {"WIDTH": 12}})
+    assert str(exc.value) == ("kernel.py: layout.WIDTH is 11, the kernel was written for 12: "
+                              "update the layout there")
+    with pytest.raises(ImportError, match=r"^kernel.py: layout.EDGE is not defined, "):
+        numba_support.check_layout("kernel.py", {layout: {"EDGE": 10}})
+
+
+@pytest.mark.parametrize(("kernel_module", "reference", "name"), [
+    ("world.dynamics_numba", "world.state", "YAW"),
+    ("agents.controller_numba", "world.state", "YAW"),
+    ("agents.controller_numba", "agents.controller", "MU_HAT"),
+    ("world.dynamics_numba", "uucv_common.numba_support", "JIT_OPTIONS"),
+])
+def test_both_kernels_refuse_to_import_with_a_layout_they_were_not_written_for(
+        kernel_module, reference, name):
+    """A kernel's cached code would keep the old constants: the import fails instead."""
+    code = (f"import {reference} as ref; ref.{name} = 99\n"
+            f"import {kernel_module}")
+    proc = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
+                          text=True, timeout=120)
+    assert proc.returncode != 0
+    file = kernel_module.replace(".", "/") + ".py"
+    assert f"ImportError: {ROOT / file}: {reference}.{name} is 99, the kernel was written for " \
+        in proc.stderr
 
 
 def test_runs_of_different_kernels_are_not_mixed_on_the_wire():

@@ -1,5 +1,9 @@
 """The PID + ANNFL controller: its algebra by hand, its file format, and its behaviour on the
-real dynamics of world.dynamics (step responses, windup, the formation's command pattern)."""
+real dynamics of world.dynamics (step responses, windup, the formation's command pattern).
+
+The tests that call ``control_step`` on states built here run on both kernels (the ``kernel``
+fixture, ``agents.kernels.step_functions``); the behaviour tests run the closed loop of
+``agents.design_model``, which steps the numpy reference."""
 
 from __future__ import annotations
 
@@ -12,6 +16,7 @@ import pytest
 from agents import design_model as dm
 from agents.controller import (
     I_HEADING,
+    I_SPEED,
     INFORMED,
     MU_HAT,
     N_GAINS,
@@ -21,10 +26,10 @@ from agents.controller import (
     PlantModel,
     allocate_tracks,
     control_law,
-    control_step,
     init_controller,
     wrap_angle,
 )
+from agents.kernels import step_functions
 from agents.scenarios import Scenario
 from uucv_common.errors import UucvError
 from world import state as S
@@ -93,7 +98,39 @@ def test_integrators_are_clamped():
     assert new[0].tolist() == [1.0, 2.0]
 
 
-def test_batch_equals_single_rows(adaptive):
+def _stepped_law(kernel, e_psi, e_u, integrals=(0.0, 0.0), cfg=None):
+    """:func:`_law` through the kernel's ``control_step``: one vehicle at rest on flat ground
+    heading 0 with its integrals set, fixed gains, no friction compensation (so the PID law
+    alone).  ``(integrals float[1, 2], surge float[1], moment float[1])``, the last two from
+    the track forces."""
+    cfg = dataclasses.replace(cfg or _plain(), friction_compensation=False)
+    state = S.make_state(x=250.0, y=150.0, yaw=0.0, fields=dm.plane_fields(1.0, 0.0))
+    cst = init_controller(1, cfg)
+    cst[0, I_HEADING], cst[0, I_SPEED] = integrals
+    control_step = step_functions(kernel)[0]
+    new, forces = control_step(cst, state, np.array([e_psi]), np.array([e_u]), cfg, 0.01)
+    f_l, f_r = forces[:, 0], forces[:, 1]
+    return new[:, [I_HEADING, I_SPEED]], f_l + f_r, (f_r - f_l) * (cfg.plant.track_gauge / 2)
+
+
+def test_the_law_by_hand_through_control_step(kernel):
+    """The three tests above, on the step of each kernel (the compiled one has no separate
+    control law to call)."""
+    _, surge, moment = _stepped_law(kernel, 3.0, 10.0)
+    assert moment[0] == pytest.approx(120.0) and surge[0] == pytest.approx(0.0)
+    _, surge, moment = _stepped_law(kernel, 0.6, 10.0)
+    assert moment[0] == pytest.approx(60.0) and surge[0] == pytest.approx(75.0)
+    new, _, _ = _stepped_law(kernel, 3.0, 10.0, integrals=(5.0, 5.0))
+    assert new[0].tolist() == [5.0, 5.0]
+    new, _, _ = _stepped_law(kernel, 0.1, 0.1, integrals=(5.0, 5.0))
+    assert new[0] == pytest.approx([5.0 + 50.0 * 0.1 * 0.01, 5.0 + 20.0 * 0.1 * 0.01])
+    cfg = _plain(integral_limit_heading=1.0, integral_limit_speed=2.0)
+    new, _, _ = _stepped_law(kernel, 0.1, 0.1, integrals=(0.9999, 1.9999), cfg=cfg)
+    assert new[0].tolist() == [1.0, 2.0]
+
+
+def test_batch_equals_single_rows(adaptive, kernel):
+    control_step = step_functions(kernel)[0]
     fields = dm.plane_fields(0.8, np.deg2rad(10.0))
     n = 1000
     rng = np.random.default_rng(0)

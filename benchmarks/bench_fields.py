@@ -7,9 +7,9 @@ For each N, the field a mission of N vehicles abreast 24 ft apart needs, 500 x (
 ``random_terrain_spec`` (100 ft knots, heights mapped to exactly 0-30 ft, which needs the
 spline's extremes), ``random_friction_spec`` (50 ft knots), both ``build_field`` and an agent's
 rebuild from the JSON description (``Fields.from_dict``).  Baseline in the same run: the
-previous extremes search (every dense sample through ``Field.height`` on a meshgrid, then a
-full stable sort), timed on the same raw field for N up to ``--legacy-max``; both give the
-same bits (checked here too).  Best of ``--repeats``.
+previous extremes search (tests/oracles.py: every dense sample through ``Field.height`` on a
+meshgrid, then a full stable sort), timed on the same raw field for N up to ``--legacy-max``;
+both give the same bits (checked here too).  Best of ``--repeats``.
 """
 
 from __future__ import annotations
@@ -17,12 +17,16 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
-from previous import legacy_spline_extremes  # noqa: E402  (benchmarks/previous.py)
 
-from world.fields import (
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from tests.oracles import legacy_spline_extremes  # noqa: E402
+from world.fields import (  # noqa: E402
     Fields,
     FieldSpec,
     _as_knots,

@@ -4,20 +4,26 @@ Usage: ``.venv/bin/python benchmarks/bench_relink.py [--sizes 100,1000,10000]``
 
 For N vehicles in the paper's chain led from the middle (depth N / 2), with one follower
 next to the leader lost and with the leader itself lost, times the re-link and, as the
-baseline in the same run, the previous version (each follower walked its whole chain,
-vehicles x depth); both give the same links (checked).  Then the swarm missions' forests
-(groups of 5) with one follower lost in one group (no baseline: it was single-group only).
+baseline in the same run, the previous version (tests/oracles.py: each follower walked its
+whole chain, vehicles x depth); both give the same links (checked).  Then the swarm missions'
+forests (groups of 5) with one follower lost in one group (no baseline: it was single-group
+only).
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
+from pathlib import Path
 
 import numpy as np
-from previous import previous_relink, timed  # benchmarks/previous.py
+from previous import timed  # benchmarks/previous.py
 
-from agents import formation as F
-from agents.guidance import relink
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from agents import formation as F  # noqa: E402
+from agents.guidance import relink  # noqa: E402
+from tests.oracles import previous_relink  # noqa: E402
 
 
 def main(argv=None) -> int:

@@ -3,17 +3,23 @@
 Usage: ``.venv/bin/python benchmarks/bench_topology.py [--sizes 100,1000,10000]``
 
 For N vehicles in the paper's chain led from the middle (depth N / 2) and from one end
-(depth N), times the ordering and, as the baseline in the same run, the previous version (one
-scan of every vehicle per chain level, vehicles x depth); both give the same order (checked).
+(depth N), times the ordering and, as the baseline in the same run, the previous version
+(tests/oracles.py: one scan of every vehicle per chain level, vehicles x depth); both give
+the same order (checked).
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
+from pathlib import Path
 
-from previous import previous_depth_order, timed  # benchmarks/previous.py
+from previous import timed  # benchmarks/previous.py
 
-from agents import formation as F
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from agents import formation as F  # noqa: E402
+from tests.oracles import previous_depth_order  # noqa: E402
 
 
 def main(argv=None) -> int:

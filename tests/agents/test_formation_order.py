@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from agents import formation as F
-from benchmarks.previous import previous_depth_order as quadratic_depth_order
+from tests.oracles import previous_depth_order as quadratic_depth_order
 
 
 def random_tree(n: int, rng: np.random.Generator, shape: str) -> np.ndarray:

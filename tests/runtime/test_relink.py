@@ -1,5 +1,5 @@
 """``agents.guidance.relink`` (linear, per group) gives the links of the earlier chain-walking
-version (benchmarks/previous.py) on random trees and random losses, every group on its own."""
+version (tests/oracles.py) on random trees and random losses, every group on its own."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import pytest
 
 from agents import formation as F
 from agents.guidance import mission_links, relink
-from benchmarks.previous import previous_relink
 from tests.agents.test_formation_order import random_tree
+from tests.oracles import previous_relink
 
 
 def random_topology(n: int, rng: np.random.Generator, shape: str) -> F.Topology:

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from benchmarks.previous import legacy_spline_extremes
+from tests.oracles import legacy_spline_extremes
 from world import fields as W
 from world import spline
 

@@ -1,5 +1,6 @@
-"""Test scenarios of the controller: command histories the tuner designs for and the benchmark
-validates on (steps of heading and speed, ramps, the formation's command profiles).
+"""Test scenarios of the controller: command histories the tuner designs for and the validation
+suite checks on (:data:`VALIDATION`; steps of heading and speed, ramps, the formation's command
+profiles).
 
 A scenario is a pair of command histories over ``warmup + duration`` seconds.  During the
 warm-up the vehicle is commanded its starting heading (0) and speed ``speed_from`` (it starts at
@@ -140,3 +141,24 @@ def command_histories(scenarios, t: np.ndarray, warmup: float):
     """``(heading float[F, T], speed float[F, T])`` of every scenario at times ``t``."""
     pairs = [commands(sc, t, warmup) for sc in scenarios]
     return np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs])
+
+
+_D = np.deg2rad
+#: The controller's validation suite (:mod:`agents.validation`): steps, speeds, ramps and command
+#: profiles none of which is in the tuner's design family (missions/tune/paper.yaml).
+VALIDATION = (
+    Scenario("heading+10@1.0", heading_step=_D(10.0), speed_from=1.0, speed_to=1.0),
+    Scenario("heading+20@0.8", heading_step=_D(20.0), speed_from=0.8, speed_to=0.8),
+    Scenario("heading-45@1.5", heading_step=_D(-45.0), speed_from=1.5, speed_to=1.5),
+    Scenario("heading-90@1.0", heading_step=_D(-90.0), speed_from=1.0, speed_to=1.0),
+    Scenario("speed0-0.8", speed_from=0.0, speed_to=0.8),
+    Scenario("speed0-1.0", speed_from=0.0, speed_to=1.0),
+    Scenario("speed0.5-1.2", speed_from=0.5, speed_to=1.2),
+    Scenario("speed2.0-1.0", speed_from=2.0, speed_to=1.0),
+    Scenario("ramp heading+30/3s", heading_step=_D(30.0), speed_from=1.0, speed_to=1.0,
+             ramp=3.0),
+    Scenario("ramp speed0-1.5/3s", speed_from=0.0, speed_to=1.5, ramp=3.0),
+    Scenario("leader t0=60", kind="leader", speed_from=1.5, t0=60.0),
+    Scenario("follower seed 21", kind="follower", heading_step=_D(25.0), speed_from=0.5,
+             speed_to=1.5, seed=21),
+)

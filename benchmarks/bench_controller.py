@@ -21,59 +21,32 @@ Prints Markdown tables (recorded in docs/controller.md; the per-case table goes 
    jitter under the sensor noise.
 3. Time per vehicle-step of ``control_step`` for batches of 1, 100 and 10,000 vehicles, as a
    ratio to ``world.dynamics.step`` measured in the same run (the baseline).
+
+The suite's scenarios, plants, runs and ratio are agents/validation.py's (tests/agents/
+test_controller.py asserts bounds on a slice of the same runs); this script runs them over the
+friction and slope grid below.
 """
 
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import time
 from pathlib import Path
 
 import numpy as np
 
 from agents import design_model as dm
-from agents.controller import (
-    DRAG_HAT,
-    MU_HAT,
-    ControllerConfig,
-    control_step,
-    init_controller,
-)
-from agents.scenarios import Scenario
+from agents.controller import ControllerConfig, control_step, init_controller
+from agents.scenarios import VALIDATION
+from agents.validation import NOMINAL, PLANTS, case_ratio, validation_run
 from world import state as S
 from world.dynamics import step
 from world.vehicle import VehicleParams
 
-D = np.deg2rad
-#: The validation scenarios: none of them is in missions/tune/paper.yaml.
-VALIDATION = (
-    Scenario("heading+10@1.0", heading_step=D(10.0), speed_from=1.0, speed_to=1.0),
-    Scenario("heading+20@0.8", heading_step=D(20.0), speed_from=0.8, speed_to=0.8),
-    Scenario("heading-45@1.5", heading_step=D(-45.0), speed_from=1.5, speed_to=1.5),
-    Scenario("heading-90@1.0", heading_step=D(-90.0), speed_from=1.0, speed_to=1.0),
-    Scenario("speed0-0.8", speed_from=0.0, speed_to=0.8),
-    Scenario("speed0-1.0", speed_from=0.0, speed_to=1.0),
-    Scenario("speed0.5-1.2", speed_from=0.5, speed_to=1.2),
-    Scenario("speed2.0-1.0", speed_from=2.0, speed_to=1.0),
-    Scenario("ramp heading+30/3s", heading_step=D(30.0), speed_from=1.0, speed_to=1.0, ramp=3.0),
-    Scenario("ramp speed0-1.5/3s", speed_from=0.0, speed_to=1.5, ramp=3.0),
-    Scenario("leader t0=60", kind="leader", speed_from=1.5, t0=60.0),
-    Scenario("follower seed 21", kind="follower", heading_step=D(25.0), speed_from=0.5,
-             speed_to=1.5, seed=21),
-)
+#: The grid of the validation runs: friction multipliers (off the design grid, and 1.0) and
+#: plane slopes, deg.
 FRICTIONS = (0.55, 0.7, 0.9, 1.0, 1.1, 1.3, 1.45)
 SLOPES_DEG = (0.0, 12.0, 25.0)
-NOISE = (0.02, 0.01)
-_NOMINAL = VehicleParams()
-PLANTS = {
-    "nominal": (_NOMINAL, None),
-    "heavy": (dataclasses.replace(_NOMINAL, weight_lb=110.0, drag_coefficient=1.3,
-                                  track_gauge_ft=1.6 * 1.05), NOISE),
-    "light": (dataclasses.replace(_NOMINAL, weight_lb=90.0, drag_coefficient=0.7,
-                                  track_gauge_ft=1.6 * 0.95), NOISE),
-}
-TEST = dm.DesignTest()
 
 
 def validation_runs(cfg: ControllerConfig, plants=None, frictions=FRICTIONS, slopes=SLOPES_DEG):
@@ -86,38 +59,8 @@ def validation_runs(cfg: ControllerConfig, plants=None, frictions=FRICTIONS, slo
         for s in frictions:
             for a in slopes:
                 nz = None if noise is None else (*noise, 1000 + k)
-                out[plant, s, a] = _run(fixed, cfg, vehicle, s, np.deg2rad(a), nz)
+                out[plant, s, a] = validation_run(fixed, cfg, vehicle, s, np.deg2rad(a), nz)
     return out
-
-
-def _run(fixed, adaptive, vehicle, friction, slope, noise):
-    """Metrics float[2, F, 4] (fixed, adaptive) and the adaptive rows' estimate over the last
-    4 s: ``{"mu": s_hat, "drag": k_hat, "u": surge speed}``, float[T, F] each."""
-    from agents.scenarios import command_histories
-
-    fields = dm.plane_fields(friction, slope)
-    nf = len(VALIDATION)
-    steps = int(round((TEST.warmup + TEST.duration) / TEST.dt))
-    t = np.arange(steps) * TEST.dt
-    psi_c, u_c = command_histories(VALIDATION, t, TEST.warmup)
-    _, st, ctrl = dm.run_closed_loop(
-        [(fixed, nf), (adaptive, nf)], fields, vehicle,
-        lambda tt: np.tile(psi_c[:, int(round(tt / TEST.dt))], 2),
-        lambda tt: np.tile(u_c[:, int(round(tt / TEST.dt))], 2),
-        duration=TEST.warmup + TEST.duration, dt=TEST.dt, noise=noise)
-    after = t >= TEST.warmup - 1e-9
-    heading = st[after, :, S.YAW].T.reshape(2, nf, -1)
-    speed = st[after, :, S.U].T.reshape(2, nf, -1)
-    m = dm.scenario_metrics(heading, speed, psi_c[:, after], u_c[:, after], VALIDATION, TEST.dt)
-    est = {"mu": ctrl[-400:, nf:, MU_HAT], "drag": ctrl[-400:, nf:, DRAG_HAT],
-           "u": st[-400:, nf:, S.U]}
-    return m, est
-
-
-def case_ratio(m: np.ndarray, relevant: np.ndarray) -> np.ndarray:
-    """float[F]: the worst adaptive / fixed IAE ratio over each scenario's relevant loops."""
-    ratio = m[1][:, [0, 2]] / np.maximum(m[0][:, [0, 2]], 1e-12)
-    return np.where(relevant[:, [0, 2]], ratio, 0.0).max(axis=1)
 
 
 def _axes(runs):
@@ -225,14 +168,14 @@ def _resistance_bias(runs, plant, s, slopes):
     speed driven over the last 4 s, over every scenario and slope: the combination a cruise
     identifies, ``s_hat mu_x0 N_f + k_hat c_u u |u|`` against the plant's true one."""
     vehicle = PLANTS[plant][0]
-    c_model, c_true = _NOMINAL.surge_drag_lb_s2_ft2, vehicle.surge_drag_lb_s2_ft2
+    c_model, c_true = NOMINAL.surge_drag_lb_s2_ft2, vehicle.surge_drag_lb_s2_ft2
     worst = 0.0
     for a in slopes:
         est = runs[plant, s, a][1]
         n_f = vehicle.weight_lb * np.cos(np.deg2rad(a))
         u = est["u"]
         quad = u * np.abs(u)
-        hat = est["mu"] * _NOMINAL.mu_x0 * n_f + est["drag"] * c_model * quad
+        hat = est["mu"] * NOMINAL.mu_x0 * n_f + est["drag"] * c_model * quad
         true = s * vehicle.mu_x0 * n_f + c_true * quad
         per = (hat.mean(axis=0) / true.mean(axis=0)) - 1.0
         k = int(np.argmax(np.abs(per)))

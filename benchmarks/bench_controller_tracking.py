@@ -12,7 +12,8 @@ vehicle, uniform friction s = 0.5, 1.0, 1.5):
    and the time after the step from which the heading stays inside +-2 deg of the command.
 
 The same runs as tests/agents/test_controller.py's ``test_formation_command_pattern_is_tracked``
-and ``test_large_saturated_heading_step_does_not_overshoot_wildly``, which assert bounds.
+(both call ``agents.validation.pattern_errors``) and
+``test_large_saturated_heading_step_does_not_overshoot_wildly``, which assert bounds.
 """
 
 from __future__ import annotations
@@ -24,25 +25,12 @@ import numpy as np
 
 from agents import design_model as dm
 from agents.controller import ControllerConfig
+from agents.validation import pattern_errors
 from world import state as S
 from world.vehicle import VehicleParams
 
 FRICTIONS = (0.5, 1.0, 1.5)
 VEHICLE = VehicleParams()
-
-
-def pattern_errors(cfg: ControllerConfig, friction: float):
-    """(heading RMS deg, heading max deg, speed RMS ft/s) at the end of each 1 s period."""
-    rng = np.random.default_rng(11)
-    heading = np.cumsum(rng.uniform(-np.pi / 6, np.pi / 6, 20))
-    speed = rng.uniform(0.5, 2.0, 20)
-    _, st, _ = dm.run_closed_loop([(cfg, 1)], dm.plane_fields(friction, 0.0), VEHICLE,
-                                  lambda t: heading[int(t)], lambda t: speed[int(t)],
-                                  duration=20.0, dt=0.01)
-    ends = np.arange(99, 2000, 100)  # last control step of each period
-    e_h = np.rad2deg(st[ends, 0, S.YAW] - heading)
-    e_u = st[ends, 0, S.U] - speed
-    return np.sqrt(np.mean(e_h ** 2)), np.abs(e_h).max(), np.sqrt(np.mean(e_u ** 2))
 
 
 def large_step(cfg: ControllerConfig, friction: float):

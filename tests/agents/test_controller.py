@@ -25,7 +25,8 @@ from agents.controller import (
     init_controller,
     wrap_angle,
 )
-from agents.scenarios import Scenario
+from agents.scenarios import VALIDATION, Scenario
+from agents.validation import PLANTS, case_ratio, pattern_errors, validation_run
 from uucv_common.errors import UucvError
 from world import state as S
 from world.vehicle import VehicleParams
@@ -238,20 +239,19 @@ def test_adaptive_is_better_at_high_friction(step_table):
 
 
 def test_adaptive_is_no_worse_on_unseen_cases_of_a_mismatched_plant():
-    """A slice of the validation suite (benchmarks/bench_controller.py, none of it in the
-    tuning spec): the light plant (weight -10 %, drag -30 %, gauge -5 %, sensor noise) at
-    the friction extremes and at nominal, flat ground: adaptive no worse than fixed on every
-    scenario, clearly better on the speed steps made while moving at the extremes."""
-    from benchmarks import bench_controller as bc
-
+    """A slice of the validation suite (agents/validation.py, benchmarks/bench_controller.py
+    prints all of it; none of it in the tuning spec): the light plant (weight -10 %, drag
+    -30 %, gauge -5 %, sensor noise) at the friction extremes and at nominal, flat ground:
+    adaptive no worse than fixed on every scenario, clearly better on the speed steps made
+    while moving at the extremes."""
     cfg = ControllerConfig.from_files(GAINS_FILE)
-    relevant = dm.relevant_metrics(bc.VALIDATION)
-    vehicle, noise = bc.PLANTS["light"]
-    moving = [j for j, sc in enumerate(bc.VALIDATION) if sc.name in ("speed0.5-1.2",
-                                                                    "speed2.0-1.0")]
+    relevant = dm.relevant_metrics(VALIDATION)
+    vehicle, noise = PLANTS["light"]
+    moving = [j for j, sc in enumerate(VALIDATION) if sc.name in ("speed0.5-1.2",
+                                                                 "speed2.0-1.0")]
     for s in (0.55, 1.0, 1.45):
-        m, _ = bc._run(cfg.with_mode(False), cfg, vehicle, s, 0.0, (*noise, 1002))
-        ratio = bc.case_ratio(m, relevant)
+        m, _ = validation_run(cfg.with_mode(False), cfg, vehicle, s, 0.0, (*noise, 1002))
+        ratio = case_ratio(m, relevant)
         assert np.all(ratio <= 1.0), (s, ratio)
         if s != 1.0:
             assert np.all(ratio[moving] <= 0.8), (s, ratio[moving])
@@ -289,9 +289,7 @@ def test_formation_command_pattern_is_tracked(adaptive, friction):
     """Heading changes of up to 30 deg and speeds 0.5-2 ft/s at a 1 s guidance period: at the
     end of each period the heading is within 2.5 deg RMS (5 deg max) and the speed within
     0.05 ft/s RMS of the command.  Measured (docs/controller.md): 0.15-0.54 deg RMS, 0.65 deg
-    max, 0.001-0.005 ft/s RMS (benchmarks/bench_controller_tracking.py, the same runs)."""
-    from benchmarks.bench_controller_tracking import pattern_errors
-
+    max, 0.001-0.005 ft/s RMS (benchmarks/bench_controller_tracking.py prints the same runs)."""
     heading_rms, heading_max, speed_rms = pattern_errors(adaptive, friction)
     assert heading_rms < 2.5 and heading_max < 5.0
     assert speed_rms < 0.05

@@ -69,7 +69,7 @@ sys.path.insert(0, str(ROOT))
 
 from uucv import engine  # noqa: E402
 from uucv.mission import load_mission  # noqa: E402
-from uucv.record import RunRecord  # noqa: E402
+from uucv.record.collect import RunRecord  # noqa: E402
 
 SPACING_FT = 24.0
 MARGIN_FT = 150.0

@@ -19,8 +19,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from uucv import engine, metrics  # noqa: E402
+from uucv import engine  # noqa: E402
 from uucv.mission import load_mission  # noqa: E402
+from uucv.record import metrics  # noqa: E402
 
 COLUMNS = (
     ("seed", "seed", "{}"),

@@ -46,7 +46,8 @@ from agents.vehicle_step import (
     initial_memory,
 )
 from uucv.mission import Mission, MissionError
-from uucv.record import RunRecord, RunResult
+from uucv.record.collect import RunRecord
+from uucv.record.result import RunResult
 from world import state as S
 from world.fields import (
     Fields,
@@ -259,7 +260,7 @@ def drive(ctx: RunContext, state: RunState, on_period: PeriodSink, *,
     """The run loop: :func:`run_period` from ``state`` to the end of the run, each period
     handed to ``on_period``.  Returns (the state reached, True if Ctrl-C stopped it).
 
-    ``uucv sim`` (:func:`run`) and the sweep batch (``uucv.sweep_batch``) drive it; their
+    ``uucv sim`` (:func:`run`) and the sweep batch (``uucv.sweep``) drive it; their
     ``on_period`` feeds a :class:`uucv.record.RunRecord`, as the world node does with the
     traces the agents send (docs/architecture.md).
     """
@@ -293,7 +294,7 @@ THREADS_FROM_VEHICLES = 2000
 
 def run(mission: Mission, *, progress: StepProgress | None = None,
         fields: Fields | None = None, threads: int | None = None) -> RunResult:
-    """Run a mission in one process and return its record (summary filled by uucv.metrics).
+    """Run a mission in one process and return its record (summary filled by uucv.record.metrics).
 
     Rows are recorded every ``output_period_s`` (state at t, commands in force from t) and
     once more at the end (t = duration, or where Ctrl-C stopped the run, with

@@ -1,11 +1,11 @@
 """``uucv sim MISSION --out DIR``: run a mission in one process and write its results.
 
 Writes ``trajectories.csv`` and ``summary.json`` first (so nothing computed is lost), then the
-paper's figures (``uucv.figures``) and, with ``--rrd``, the rerun recording
-(``uucv.record_rerun``).  A progress bar goes to stderr; the summary to stdout.
+paper's figures (``uucv.record.figures``) and, with ``--rrd``, the rerun recording
+(``uucv.record.rerun``).  A progress bar goes to stderr; the summary to stdout.
 
 Every file is written under a temporary name and renamed when complete
-(:mod:`uucv.record_files`), so a full disk, a write error or a signal never leaves a truncated file
+(:mod:`uucv.record.files`), so a full disk, a write error or a signal never leaves a truncated file
 under a final name.  Outputs of an earlier run into the same folder that this run does not
 write again (figures after ``--no-figures``, ``recording.rrd`` without ``--rrd``) are
 removed, and each removal is reported.  SIGTERM is handled like Ctrl-C: what was computed is
@@ -23,7 +23,7 @@ import time
 from pathlib import Path
 from typing import TextIO
 
-from uucv.record_files import RECORDING_FILE, write_extras
+from uucv.record.files import RECORDING_FILE, write_extras
 from uucv_common.errors import UucvError
 
 #: Summary keys printed after a run: (key, label, unit).
@@ -92,7 +92,7 @@ class ProgressBar:
         return "[" + "#" * done + "." * (self.width - done) + "]"
 
 
-#: Every file ``uucv sim`` may write into --out (figures added from uucv.figures).
+#: Every file ``uucv sim`` may write into --out (figures added from uucv.record.figures).
 DATA_FILES = ("trajectories.csv", "summary.json")
 FIGURE_FILES = ("fig4_1_heading.png", "fig4_2_trajectories.png", "fig4_3_spacing.png")
 
@@ -242,7 +242,7 @@ def _run_and_write(args, mission, out: Path, out_stream: TextIO, err_stream: Tex
 
 def _write_all(result, out: Path, args, err_stream: TextIO) -> list[Path]:
     """Every output file, each complete under its final name or absent; then stale removal."""
-    from uucv import record_files
+    from uucv.record import files as record_files
 
     try:
         files = [record_files.write_trajectories(result, out / DATA_FILES[0]),

@@ -88,7 +88,7 @@ def with_kernel(overrides: tuple, kernel: str | None) -> tuple:
 
 def _executor(args):
     from uucv import sweep
-    from uucv.sweep_batch import DEFAULT_BATCH
+    from uucv.sweep import DEFAULT_BATCH
 
     batch = DEFAULT_BATCH if getattr(args, "batch", None) is None else args.batch
     if batch < 1:

@@ -2,7 +2,7 @@
 
 At every lock-step instant the vehicles' positions go to ``world/live`` (one point per
 vehicle, labelled with its id, on the ``time`` timeline); at the end the whole record goes to
-the same stream with ``uucv.record_rerun.write_recording`` (terrain, boxes, tracks, the paper's
+the same stream with ``uucv.record.rerun.write_recording`` (terrain, boxes, tracks, the paper's
 plots, events), so the saved ``.rrd`` holds the same entities as ``uucv sim --rrd`` plus the
 live points.  Sinks: a file (``--rrd FILE``), a spawned viewer (``--viewer``, bound to
 127.0.0.1) or a running viewer (``--connect-viewer URL``), in any combination.
@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from uucv.record_rerun import TIMELINE, RecordingError, default_blueprint
+from uucv.record.rerun import TIMELINE, RecordingError, default_blueprint
 from world import state as S
 
 #: Port of a viewer spawned with ``--viewer``.
@@ -73,7 +73,7 @@ class LiveRecording:
 
     def finish(self, result) -> Path | None:
         """Log the whole record and close the sinks; returns the ``.rrd`` path if any."""
-        from uucv.record_rerun import write_recording
+        from uucv.record.rerun import write_recording
 
         write_recording(result, None, recording=self.rec)
         self.rec.flush()

@@ -25,7 +25,7 @@ import numpy as np
 
 from agents.board_step import initial_modes
 from uucv.engine import period_steps
-from uucv.record import RunRecord
+from uucv.record.collect import RunRecord
 from uucv.runtime import bus
 from uucv.runtime import wire as W
 from uucv.runtime.node import Node
@@ -259,9 +259,9 @@ class World(Node):
 def write_outputs(world: World, output: WorldOutput, status: str,
                   log: Callable[[str], None]) -> int:
     """The record's files (the same as ``uucv sim``'s); returns the exit status."""
-    from uucv import record_files as files
     from uucv.engine import run_info
-    from uucv.record_files import write_extras
+    from uucv.record import files
+    from uucv.record.files import write_extras
 
     rec = world.record
     if not rec.rows:

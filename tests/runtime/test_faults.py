@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from uucv import record_files
+from uucv.record import files as record_files
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = "missions/paper.yaml"

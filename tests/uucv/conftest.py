@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from agents.formation import MODE_CENTRALIZED, MODE_DECENTRALIZED
-from uucv.record import RunResult
+from uucv.record.result import RunResult
 from world import state as S
 from world.fields import Fields, build_field, random_friction_spec, random_terrain_spec
 

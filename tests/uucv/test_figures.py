@@ -1,4 +1,5 @@
-"""Tests of uucv.figures: the neighbour geometry by hand, and the three PNGs on a synthetic run.
+"""Tests of uucv.record.figures: the neighbour geometry by hand, and the three PNGs on a
+synthetic run.
 
 The synthetic run and the paper's field are fixtures of tests/uucv/conftest.py.
 """
@@ -11,8 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from uucv import figures
-from uucv.record import RunResult
+from uucv.record import figures
+from uucv.record.result import RunResult
 from world import state as S
 
 

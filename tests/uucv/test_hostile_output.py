@@ -14,7 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from uucv import cli, record_files, sim_cli
+from uucv import cli, sim_cli
+from uucv.record import files as record_files
 from uucv_common.errors import UucvError
 
 PAPER = Path(__file__).resolve().parents[2] / "missions" / "paper.yaml"
@@ -126,7 +127,7 @@ def test_rerun_removes_outputs_it_did_not_write_again(tmp_path, capsys):
 
 
 def test_figure_names_match_the_figures_module():
-    from uucv import figures
+    from uucv.record import figures
 
     assert sim_cli.FIGURE_FILES == figures.FIGURE_NAMES
 

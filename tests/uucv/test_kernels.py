@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from agents import kernels
-from uucv import cli, engine, sweep, sweep_batch
+from uucv import cli, engine, sweep
 from uucv.mission import load_mission
 from uucv.sweep_cli import with_kernel
 from uucv_common import numba_support
@@ -153,7 +153,7 @@ def test_sweep_kernel_flag_is_an_override_and_batches_give_the_rows_alone(tmp_pa
         with_kernel((("kernel", "numpy"),), "numba")
     specs = [sweep.RunSpec(s, overrides) for s in (1, 2, 3)]
     alone = [sweep.run_one(str(PAPER), s, 2.0) for s in specs]
-    together = sweep_batch.run_batch(str(PAPER), specs, 2.0)
+    together = sweep.run_batch(str(PAPER), specs, 2.0)
     assert together == alone and all(r["status"] == "ok" for r in alone)
     assert {r["kernel"] for r in alone} == {"numba"}
     assert alone[0]["overrides"] == '{"kernel":"numba"}'

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from agents.formation import MODE_CENTRALIZED, MODE_DECENTRALIZED
-from uucv import metrics as M
-from uucv.record import RunResult
+from uucv.record import metrics as M
+from uucv.record.result import RunResult
 from world import state as S
 
 

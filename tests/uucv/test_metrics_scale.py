@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 
 from agents.formation import MODE_DECENTRALIZED
-from uucv import metrics as M
-from uucv.record import RunResult
+from uucv.record import metrics as M
+from uucv.record.result import RunResult
 from world import state as S
 
 
@@ -83,7 +83,7 @@ def test_error_grows_down_a_line_by_depth():
 
 
 def test_chain_figure_only_for_long_chains(tmp_path):
-    from uucv import figures
+    from uucv.record import figures
 
     n, leader = 7, 3
     leaders = np.array([1, 2, 3, -1, 3, 4, 5])  # three links deep on each side

@@ -1,4 +1,4 @@
-"""Tests of uucv.record_rerun: the pure geometry by hand and against scipy, and a recording of a
+"""Tests of uucv.record.rerun: the pure geometry by hand and against scipy, and a recording of a
 synthetic run saved to a temporary .rrd and read back with rerun's chunk reader."""
 
 from __future__ import annotations
@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from uucv import figures, record_rerun
+from uucv.record import figures
+from uucv.record import rerun as record_rerun
 from world.fields import Fields, build_field, plane_spec
 
 N_STEPS = 40

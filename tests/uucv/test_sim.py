@@ -154,15 +154,15 @@ def test_cli_writes_trajectories_and_summary(tmp_path, capsys, monkeypatch):
     import json
     import sys
 
-    from uucv import record_files
     from uucv.cli import main
+    from uucv.record import files as record_files
 
-    monkeypatch.setitem(sys.modules, "uucv.figures", None)  # figures unavailable: a message
+    monkeypatch.setitem(sys.modules, "uucv.record.figures", None)  # figures unavailable: a message
     out = tmp_path / "run"
     code = main(["sim", str(PAPER), "--out", str(out), "--duration", "3", "--seed", "4"])
     captured = capsys.readouterr()
     assert code == 0, captured.err
-    assert "figures skipped: uucv.figures unavailable" in captured.err
+    assert "figures skipped: uucv.record.figures unavailable" in captured.err
     assert "sim [" in captured.err and "100%" in captured.err  # the progress bar
     assert "switch to decentralized" in captured.out
     header, numbers, modes = record_files.read_trajectories(out / "trajectories.csv")

@@ -7,7 +7,7 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
-from uucv import sweep, sweep_batch
+from uucv import sweep
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = str(ROOT / "missions" / "paper.yaml")
@@ -25,17 +25,17 @@ def test_batched_rows_equal_rows_alone(tmp_path):
     specs = [sweep.RunSpec(s) for s in (1, 2, 3)] + [sweep.RunSpec(s, TWO_GROUPS) for s in (4, 5)]
     alone = [sweep.run_one(PAPER, s, DURATION_S) for s in specs]
     calls = []
-    real = sweep_batch.run_together
+    real = sweep.run_together
 
     def spy(missions):
         calls.append(len(missions))
         return real(missions)
 
-    sweep_batch.run_together = spy
+    sweep.run_together = spy
     try:
         together = sweep.run_specs(PAPER, specs, DURATION_S)
     finally:
-        sweep_batch.run_together = real
+        sweep.run_together = real
     assert sorted(calls) == [2, 3]  # the paper runs in one batch, the two-group runs in another
     assert together == alone
     assert all(r["status"] == "ok" for r in together)
@@ -55,21 +55,21 @@ def test_runs_that_differ_beyond_their_seeds_are_not_batched():
     specs = [sweep.RunSpec(1), sweep.RunSpec(2), sweep.RunSpec(3, (("dt_s", 0.02),)),
              sweep.RunSpec(4, (("field.size_ft", [500.0, 320.0]),))]
     missions = [sweep.mission_of(PAPER, s, DURATION_S) for s in specs]
-    assert sweep_batch.compatible_groups(missions) == [[0, 1], [2], [3]]
+    assert sweep.compatible_groups(missions) == [[0, 1], [2], [3]]
 
 
 def test_a_failing_batch_falls_back_to_one_run_at_a_time():
     specs = [sweep.RunSpec(1), sweep.RunSpec(2), sweep.RunSpec(3, (("formation.count", 0),))]
-    real = sweep_batch.run_together
+    real = sweep.run_together
 
     def broken(missions):
         raise RuntimeError("boom")
 
-    sweep_batch.run_together = broken
+    sweep.run_together = broken
     try:
         rows = sweep.run_specs(PAPER, specs, 2.0)
     finally:
-        sweep_batch.run_together = real
+        sweep.run_together = real
     assert [r["status"] for r in rows] == ["ok", "ok", "failed"]
     assert "formation.count" in rows[2]["error"]
     assert rows[0] == sweep.run_one(PAPER, specs[0], 2.0)

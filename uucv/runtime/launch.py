@@ -31,7 +31,7 @@ from agents import node as agent_node
 from uucv.engine import usable_cores, warm_up
 from uucv.guard import exit_status
 from uucv.mission import Mission
-from uucv.record_files import RECORDING_FILE
+from uucv.record.files import RECORDING_FILE
 from uucv.runtime.bus import STEP_TIMEOUT_S, Connection
 from uucv.runtime.spec import RunSpec, Timeouts, format_ids, split_ids
 from world import node as world_node

@@ -12,10 +12,11 @@
 Neighbours are the vehicles sorted by their initial Y; each pair is adjacent in that order and
 its offsets are "upper-Y vehicle minus lower-Y vehicle", so the Y offset is the lateral spacing.
 
-The pure numpy helpers are in :mod:`uucv.figures_data` (shared with ``uucv.record_rerun``), the
-canvas and colours in :mod:`uucv.figures_canvas` (matplotlib imported inside the functions only,
+The pure numpy helpers are in :mod:`uucv.record.figures_data` (shared with
+``uucv.record.rerun``), the canvas and colours in :mod:`uucv.record.figures_canvas` (matplotlib
+imported inside the functions only,
 drawing through ``matplotlib.figure.Figure`` with the Agg canvas: no pyplot, no global backend or
-state), and the chain-error figure in :mod:`uucv.figures_chain`; their public names are
+state), and the chain-error figure in :mod:`uucv.record.figures_chain`; their public names are
 importable from here too.
 """
 
@@ -26,8 +27,8 @@ from typing import Any
 
 import numpy as np
 
-from uucv import metrics
-from uucv.figures_canvas import (
+from uucv.record import metrics
+from uucv.record.figures_canvas import (
     DPI,
     FigureError,
     mark_switch,
@@ -36,8 +37,8 @@ from uucv.figures_canvas import (
     save,
     vehicle_colors,
 )
-from uucv.figures_chain import CHAIN_FIGURE, CHAIN_MIN_DEPTH, write_chain_figure
-from uucv.figures_data import (
+from uucv.record.figures_chain import CHAIN_FIGURE, CHAIN_MIN_DEPTH, write_chain_figure
+from uucv.record.figures_data import (
     SPACING_BAND_FT,
     TERRAIN_STEP_FT,
     chain_errors,
@@ -52,7 +53,7 @@ from uucv.figures_data import (
     terrain_height,
     vehicle_label,
 )
-from uucv.record import RunResult
+from uucv.record.result import RunResult
 
 __all__ = [
     "CHAIN_FIGURE", "CHAIN_MIN_DEPTH", "DPI", "FIGURE_NAMES", "LEGEND_MAX_VEHICLES",

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from agents.formation import MODE_DECENTRALIZED
-from uucv.record import RunResult
+from uucv.record.result import RunResult
 from world import state as S
 
 #: Half-width of the settling band around the desired spacing, ft (issue 5).

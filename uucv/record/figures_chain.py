@@ -7,9 +7,9 @@ from typing import Any
 
 import numpy as np
 
-from uucv.figures_canvas import new_figure, pair_colors, save
-from uucv.figures_data import chain_errors
-from uucv.record import RunResult
+from uucv.record.figures_canvas import new_figure, pair_colors, save
+from uucv.record.figures_data import chain_errors
+from uucv.record.result import RunResult
 
 #: Written by :func:`write_chain_figure` for formations with chains this deep or deeper.
 CHAIN_FIGURE = "chain_error.png"

@@ -1,4 +1,4 @@
-"""The record of a run as it is made: rows, the leader's yaw, events -> :class:`RunResult`.
+"""The record of a run as it is made: rows, the leader's yaw, events -> a ``RunResult``.
 
 Shared by the in-process run (``uucv.engine``) and the world process (``world.node``), which
 receive the same :class:`agents.vehicle_step.Trace` pieces (the world gets them over the wire,
@@ -7,57 +7,15 @@ one vehicle at a time) and so write the same files byte for byte.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from agents import formation as F
 from agents.guidance import Plan
+from uucv.record.metrics import summarize
+from uucv.record.result import RunResult
 from world import state as S
-
-
-@dataclass(frozen=True)
-class RunResult:
-    """The record of one run.
-
-    Attributes:
-        t: float[T], time of each guidance step, s.
-        states: float[T, N, W], vehicle states at those times (columns of ``world.state``).
-        heading_cmd: float[T, N], commanded heading of each vehicle, rad (from +X towards +Y).
-        speed_cmd: float[T, N], commanded speed, ft/s.
-        mode: int8[T, N], ``agents.formation.MODE_CENTRALIZED`` or ``MODE_DECENTRALIZED``.
-        leader: index of the group leader along the vehicle axis.
-        leaders: int[N], index of each vehicle's leader (-1 for the group leader).
-        desired_spacing_ft: the desired neighbour Y spacing, ft.
-        fine_t: float[F], time of each control step at which the leader was sampled, s.
-        fine_leader_heading_cmd: float[F], the leader's polynomial heading command, rad.
-        fine_leader_yaw: float[F], the leader's actual yaw, rad.
-        fields: the ``world.fields.Fields`` the run used (terrain and friction).
-        summary: the ``summary.json`` dictionary (filled by ``uucv.metrics``).
-        events: free-form list of notable events (mode switch, boundary stops), each a dict
-            with at least ``t`` (s) and ``kind``.
-    """
-
-    t: np.ndarray
-    states: np.ndarray
-    heading_cmd: np.ndarray
-    speed_cmd: np.ndarray
-    mode: np.ndarray
-    leader: int
-    leaders: np.ndarray
-    desired_spacing_ft: float
-    fine_t: np.ndarray
-    fine_leader_heading_cmd: np.ndarray
-    fine_leader_yaw: np.ndarray
-    fields: Any
-    summary: dict[str, Any] = field(default_factory=dict)
-    events: list[dict[str, Any]] = field(default_factory=list)
-
-    @property
-    def n_vehicles(self) -> int:
-        return int(self.states.shape[1])
-
 
 #: Order of events recorded at the same time: the board's switch, then boundary arrivals,
 #: then the rest (losses, rule reloads, the interruption), each kind by vehicle.
@@ -144,9 +102,8 @@ class RunRecord:
 
     def result(self, fields: Any, *, field_size_ft, run_info: dict[str, Any],
                interrupted: bool) -> RunResult:
-        """The :class:`RunResult` of the rows so far, its summary filled by ``uucv.metrics``."""
-        from uucv.metrics import summarize
-
+        """The :class:`RunResult` of the rows so far, its summary filled by
+        :func:`uucv.record.metrics.summarize`."""
         plan, topo = self.plan, self.plan.topology
         steps = sorted(self.rows)
         done = self.steps_done

@@ -20,7 +20,7 @@ from typing import Any, TextIO
 import numpy as np
 
 from agents.formation import MODE_NAMES
-from uucv.record import RunResult
+from uucv.record.result import RunResult
 from uucv_common.files import atomic_file, staging_dir
 
 __all__ = ["HEADER", "TRAJECTORY_COLUMNS", "atomic_file", "read_trajectories", "staging_dir",
@@ -69,7 +69,8 @@ def _jsonable(value: Any) -> Any:
 
 
 def write_summary(result: RunResult, path: Path) -> Path:
-    """``summary.json``: the metrics of :mod:`uucv.metrics`, run information and the events."""
+    """``summary.json``: the metrics of :mod:`uucv.record.metrics`, run information and the
+    events."""
     doc = dict(result.summary)
     doc["events"] = list(result.events)
     text = json.dumps(_jsonable(doc), indent=2) + "\n"
@@ -104,24 +105,24 @@ def write_extras(result, out: Path, *, figures: bool, rrd: bool, err: TextIO) ->
     Both are written into a hidden staging folder inside ``out`` and renamed into place one
     by one when complete.
     """
-    from uucv.record_files import staging_dir
+    from uucv.record.files import staging_dir
 
     written: list[Path] = []
     with staging_dir(out) as stage:
         if figures:
-            write_figures, why = _optional("uucv.figures", "write_figures")
+            write_figures, why = _optional("uucv.record.figures", "write_figures")
             if write_figures is None:
                 err.write(f"uucv: figures skipped: {why}; install the plot extra "
                           "(pip install -e '.[plot]')\n")
             else:
                 written += [_commit(p, out) for p in write_figures(result, stage)]
-                from uucv.figures import write_chain_figure
+                from uucv.record.figures import write_chain_figure
 
                 chain = write_chain_figure(result, stage)  # long chains only
                 if chain is not None:
                     written.append(_commit(chain, out))
         if rrd:
-            write_recording, why = _optional("uucv.record_rerun", "write_recording")
+            write_recording, why = _optional("uucv.record.rerun", "write_recording")
             if write_recording is None:
                 err.write(f"uucv: recording skipped: {why}\n")
             else:

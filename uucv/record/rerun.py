@@ -26,8 +26,8 @@ from typing import Any
 import numpy as np
 
 from agents.formation import MODE_NAMES
-from uucv import figures
-from uucv.record import RunResult
+from uucv.record import figures
+from uucv.record.result import RunResult
 from uucv_common.errors import UucvError
 from world import state as S
 

@@ -1,7 +1,7 @@
 """The numbers behind the figures, pure numpy (no matplotlib): positions, neighbour pairs and
 their offsets, the leader's heading error, the field's extent and terrain grid, the error down a
-chain.  Shared by :mod:`uucv.figures` and :mod:`uucv.record_rerun` (which imports them from
-``uucv.figures``).
+chain.  Shared by :mod:`uucv.record.figures` and :mod:`uucv.record.rerun` (which imports them from
+``uucv.record.figures``).
 """
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ from typing import Any
 
 import numpy as np
 
-from uucv import metrics
-from uucv.record import RunResult
+from uucv.record import metrics
+from uucv.record.result import RunResult
 from world import state as S
 
 #: Half-width of the spacing tolerance band drawn on the Y panel, ft.
@@ -47,7 +47,8 @@ def neighbour_offsets(result: RunResult) -> np.ndarray:
 
 def switch_time(result: RunResult) -> float | None:
     """Time of the centralized -> decentralized switch, s, as in ``summary.json``
-    (``uucv.metrics.switch_time_s``: the mode-switch event, else the first step at which every
+    (``uucv.record.metrics.switch_time_s``: the mode-switch event, else the first step at which
+    every
     vehicle is decentralized; None if the run never switched)."""
     return metrics.switch_time_s(result)
 

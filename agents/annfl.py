@@ -197,7 +197,8 @@ def delta_gain_function(system: fm.System, output_names: tuple[str, ...], *,
 def load_delta_gains(path, output_names: tuple[str, ...], *, error=ValueError):
     """Load an ANNFL rule file and return its delta-gain function (see
     :func:`delta_gain_function`); ``error`` is raised, naming the file, for a missing input or
-    output.  fuzzylang's own errors (syntax, unknown names) pass through."""
+    output.  fuzzylang's own errors (``fuzzylang.FuzzyError``: syntax, unknown names) pass
+    through."""
     import fuzzylang
 
     system = fuzzylang.load(str(path))

@@ -136,7 +136,8 @@ class ControllerConfig:
     @classmethod
     def from_files(cls, gains_yaml, annfl_fz=None, *, adaptive: bool | None = None,
                    plant: PlantModel | None = None) -> ControllerConfig:
-        """Load the tuner's gains YAML and ANNFL rule file (errors: UucvError naming the field).
+        """Load the tuner's gains YAML and ANNFL rule file (errors: a UucvError naming the
+        field, or the rule file's ``fuzzylang.FuzzyError``).
 
         Args:
             gains_yaml: path of a gains file written by ``uucv tune`` (``missions/gains/``).

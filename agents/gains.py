@@ -157,7 +157,7 @@ def load_config(cls, gains_yaml, annfl_fz, *, adaptive, plant):
 
 
 def _load_annfl(annfl_fz):
-    """The ANNFL delta-gain function of a rule file (fuzzylang errors pass through)."""
+    """The ANNFL delta-gain function of a rule file (``fuzzylang.FuzzyError`` passes through)."""
     from agents.annfl import load_delta_gains
 
     return load_delta_gains(annfl_fz, DELTA_NAMES, error=GainsError)

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from agents.setup import load_heading_system
+from fuzzylang.errors import FuzzyError
 from uucv_common.errors import UucvError
 
 RULES_RELOADED = "rules_reloaded"
@@ -50,7 +51,7 @@ class RulesWatch:
         self._stamp = stamp
         try:
             system = load_heading_system(self.mission, self.path, field=self.field)
-        except UucvError as exc:
+        except (UucvError, FuzzyError) as exc:  # a broken edit: FuzzyError; a bad shape: ours
             first = str(exc).splitlines()[0]
             return RULES_REJECTED, f"{first} (keeping the last good rules)"
         self._system = system

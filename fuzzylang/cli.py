@@ -7,7 +7,7 @@
     uucv fuzzy surface FILE -o surface.png     control surface of two inputs (paper Fig. 3.5)
     uucv fuzzy plot FILE -o terms.png          membership functions (paper Fig. 3.4)
 
-Every user error raises a :class:`uucv_common.errors.UucvError` whose message starts with the file
+Every user error raises a :class:`fuzzylang.errors.FuzzyError` whose message starts with the file
 it is about; ``uucv.cli`` prints it as one ``uucv: ...`` line and exits 2.
 """
 
@@ -22,7 +22,7 @@ from pathlib import Path
 
 from fuzzylang import model as m
 from fuzzylang.cli_files import FuzzyCliError, same_file, save_figure, stdin_text, write_text
-from uucv_common.errors import UucvError
+from fuzzylang.errors import FuzzyError
 
 __all__ = ["FuzzyCliError", "add_parser", "load_system", "parse_sets", "read_csv",
            "render_system", "save_system", "summary", "write_csv"]
@@ -41,7 +41,7 @@ def _extension(path: str) -> str:
 
 
 def load_system(path: str, *, lenient: bool = False) -> m.System:
-    """Read a .fz (fuzzylang) or .fll (fuzzylite) file; raises UucvError on any problem.
+    """Read a .fz (fuzzylang) or .fll (fuzzylite) file; raises FuzzyError on any problem.
 
     ``lenient`` reads .fz files the way fuzzylite reads FLL (terms outside their range,
     outputs tested in rule conditions): what a .fz converted from FLL may need.
@@ -69,7 +69,7 @@ def render_system(system: m.System, path: str) -> str:
         import fuzzylang
 
         return fuzzylang.dumps(system)
-    except UucvError as exc:  # a system the format cannot express: name the file
+    except FuzzyError as exc:  # a system the format cannot express: name the file
         raise FuzzyCliError(f"{path}: {getattr(exc, 'message', exc)}") from None
 
 
@@ -80,7 +80,7 @@ def save_system(system: m.System, path: str) -> None:
 
 def reread(text: str, path: str) -> m.System:
     """Read back ``text`` written for ``path`` exactly as ``uucv fuzzy check path`` would, and
-    compile it; raises the reader's or the engine's UucvError."""
+    compile it; raises the reader's or the engine's FuzzyError."""
     import fuzzylang
 
     if _extension(path) == ".fll":
@@ -99,7 +99,7 @@ def _compile(system: m.System, path: str):
 
     try:
         return fuzzylang.compile(system)
-    except UucvError as exc:
+    except FuzzyError as exc:
         text = str(exc)
         raise FuzzyCliError(text if text.startswith(path) else f"{path}: {text}") from None
 
@@ -251,7 +251,7 @@ def cmd_convert(args: argparse.Namespace) -> int:
     text = render_system(system, args.output)
     try:
         reread(text, args.output)
-    except UucvError as exc:
+    except FuzzyError as exc:
         why = getattr(exc, "message", None) or str(exc).splitlines()[0]
         raise FuzzyCliError(f"{args.input}: not converted: `uucv fuzzy check` would reject "
                             f"the {Path(args.output).suffix} file: {why}") from None

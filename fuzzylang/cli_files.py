@@ -1,7 +1,7 @@
 """File input and output of ``uucv fuzzy``: whole files or none, one-line errors.
 
-Writes go through a temporary name beside the target and a rename
-(:mod:`uucv_common.files`), so a full disk or a signal never leaves half a rule file or image;
+Writes go to a temporary name beside the target, are flushed to disk and renamed over it
+(:func:`replacing`), so a full disk or a signal never leaves half a rule file or image;
 standard input must be UTF-8; a conversion never writes onto its own input.
 """
 
@@ -11,21 +11,57 @@ import contextlib
 import os
 import sys
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
-from uucv_common.errors import UucvError
+from fuzzylang.errors import FuzzyError
 
 
-class FuzzyCliError(UucvError):
-    """A bad command-line input of ``uucv fuzzy`` (file, flag, CSV)."""
+class FuzzyCliError(FuzzyError):
+    """A bad command-line input of ``uucv fuzzy`` (file, flag, CSV); the message starts with
+    the file it is about."""
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message, path=None)
+
+
+def new_file_mode() -> int:
+    """The permissions ``open(path, "w")`` gives a new file: 0o666 less the umask."""
+    mask = os.umask(0o022)  # the only way to read the umask is to set it, then put it back
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
+@contextlib.contextmanager
+def replacing(path: str, *, suffix: str = ".part") -> Iterator[str]:
+    """A temporary file name in ``path``'s folder for the block to write; when the block ends
+    normally the file is synced to disk, given the usual permissions and renamed onto ``path``.
+    On any exception (OSError, KeyboardInterrupt, ...) it is removed and ``path`` is untouched.
+    ``suffix`` ends the temporary name (matplotlib picks an image format from it)."""
+    target = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=suffix, dir=target.parent)
+    os.close(fd)
+    try:
+        yield tmp
+        fd = os.open(tmp, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+        os.chmod(tmp, new_file_mode())  # mkstemp makes 0o600
+        os.replace(tmp, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
 
 
 def write_text(path: str, text: str) -> None:
-    """``text`` to ``path`` through a temporary file; a failure is one line naming ``path``."""
-    from uucv_common.files import write_text_atomic
-
+    """``text`` (UTF-8) to ``path`` through :func:`replacing`; a failure is one line naming
+    ``path``."""
     try:
-        write_text_atomic(path, text)
+        with replacing(path) as tmp, open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(text)
     except OSError as exc:
         raise FuzzyCliError(f"{path}: cannot write: {exc.strerror or exc}") from None
 
@@ -51,26 +87,15 @@ def same_file(a: str, b: str) -> bool:
 
 
 def save_figure(fig, path: str) -> None:
-    """The image through a temporary file beside ``path``, renamed when complete."""
+    """The image through :func:`replacing`; a failure is one line naming ``path``."""
     from fuzzylang import plotting
-    from uucv_common.files import default_mode
 
-    target = Path(path)
+    tmp = None
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix,
-                                   dir=target.parent if str(target.parent) else ".")
-    except OSError as exc:
-        raise FuzzyCliError(f"{path}: cannot write: {exc.strerror or exc}") from None
-    os.close(fd)
-    try:
-        plotting.save(fig, tmp)
-        os.chmod(tmp, default_mode())
-        os.replace(tmp, target)
-    except BaseException as exc:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        if isinstance(exc, UucvError | OSError):  # name the file the user asked for
-            why = getattr(exc, "strerror", None) or str(exc).replace(tmp, path)
-            raise FuzzyCliError(why if why.startswith(path) else f"{path}: cannot write: {why}"
-                                ) from None
-        raise
+        with replacing(path, suffix=Path(path).suffix) as tmp:
+            plotting.save(fig, tmp)
+    except (FuzzyError, OSError) as exc:  # name the file the user asked for, not the temporary
+        why = getattr(exc, "strerror", None) or str(exc)
+        why = why.replace(tmp, path) if tmp else why
+        raise FuzzyCliError(why if why.startswith(path) else f"{path}: cannot write: {why}"
+                            ) from None

@@ -1,17 +1,23 @@
-"""The error every fuzzylang front-end failure raises: :class:`FuzzyError`.
+"""The error everything in fuzzylang raises for bad input: :class:`FuzzyError`.
+
+fuzzylang imports nothing of the project around it, so this is its own base class (an
+``Exception``, not a ``ValueError``, so that no ``except ValueError`` meant for a number
+parse swallows it); a caller that turns user errors into one-line messages catches it beside
+its own base class.  Its subclasses are the engine's, the formula parser's and the command
+line's errors.
 
 ``str(error)`` is ``path:line:column: message`` followed by the offending source line and a
 caret line under the column, the shape compilers use.  A source line longer than
 :data:`SHOWN_WIDTH` characters is shown as a window around the column (``...`` marks the cut),
 so a hostile 100,000-character line gives three short lines.  Errors without a position (a
-file that cannot be read, a model the printer cannot write) are just ``path: message``.
+file that cannot be read, a model the printer cannot write) are just ``path: message``, and
+those about no file (``path=None``: a formula on its own, a message that already starts with
+the file) are just ``message``.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable
-
-from uucv_common.errors import UucvError
 
 __all__ = ["FuzzyError", "did_you_mean"]
 
@@ -19,11 +25,12 @@ __all__ = ["FuzzyError", "did_you_mean"]
 SHOWN_WIDTH = 400
 
 
-class FuzzyError(UucvError):
-    """A malformed rule file or an invalid fuzzy system.
+class FuzzyError(Exception):
+    """A malformed rule file, an invalid fuzzy system or another bad input to fuzzylang.
 
     Attributes:
-        path: the file (or ``<string>``) the text came from.
+        path: the file (or ``<string>``) the text came from, or None when the message names
+            no file or names it itself.
         line, column: 1-based position of the problem, or None when there is none.
         message: the bare message, without position or source line.
         source_line: the text of the offending line, or None.
@@ -33,7 +40,7 @@ class FuzzyError(UucvError):
         self,
         message: str,
         *,
-        path: str = "<string>",
+        path: str | None = "<string>",
         line: int | None = None,
         column: int | None = None,
         source_line: str | None = None,
@@ -49,8 +56,8 @@ class FuzzyError(UucvError):
     def short(self) -> str:
         """The first line, ``path:line:column: message``, for one-line contexts."""
         if self.line is None:
-            return f"{self.path}: {self.message}"
-        return f"{self.path}:{self.line}:{self.column or 1}: {self.message}"
+            return self.message if self.path is None else f"{self.path}: {self.message}"
+        return f"{self.path or '<string>'}:{self.line}:{self.column or 1}: {self.message}"
 
     def _render(self) -> str:
         if self.line is None or self.source_line is None:
@@ -61,12 +68,16 @@ class FuzzyError(UucvError):
     def __str__(self) -> str:
         return self._render()
 
-    def __reduce__(self):  # keep the keyword-only fields through pickling
-        return (_rebuild, (self.message, self.path, self.line, self.column, self.source_line))
+    def __reduce__(self):  # keep the class and the keyword-only fields through pickling
+        return (_rebuild, (type(self), self.message, self.path, self.line, self.column,
+                           self.source_line))
 
 
-def _rebuild(message, path, line, column, source_line) -> FuzzyError:
-    return FuzzyError(message, path=path, line=line, column=column, source_line=source_line)
+def _rebuild(cls, message, path, line, column, source_line) -> FuzzyError:
+    error = cls.__new__(cls)  # subclasses may take other arguments: set the fields directly
+    FuzzyError.__init__(error, message, path=path, line=line, column=column,
+                        source_line=source_line)
+    return error
 
 
 def shown_window(source_line: str, column: int, width: int = SHOWN_WIDTH) -> tuple[str, int]:

@@ -24,11 +24,15 @@ from collections.abc import Callable, Iterable, Mapping
 
 import numpy as np
 
-from uucv_common.errors import UucvError
+from fuzzylang.errors import FuzzyError
 
 
-class FormulaError(UucvError):
-    """A malformed or unsafe formula."""
+class FormulaError(FuzzyError):
+    """A malformed or unsafe formula; the message names the formula, not a file (the resolver
+    adds the file and position of the term)."""
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message, path=None)
 
 
 def _eq(a, b):

@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from fuzzylang import model as m
-from uucv_common.errors import UucvError
+from fuzzylang.errors import FuzzyError
 
 #: Samples per universe when drawing membership functions.
 CURVE_POINTS = 1001
@@ -23,7 +23,7 @@ def _figure(width: float, height: float):
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
     except ModuleNotFoundError:  # pragma: no cover - depends on the installation
-        raise UucvError("plotting needs matplotlib: pip install 'uucv[plot]'") from None
+        raise FuzzyError("plotting needs matplotlib: pip install 'uucv[plot]'", path=None) from None
     fig = Figure(figsize=(width, height), dpi=110, layout="constrained")
     FigureCanvasAgg(fig)
     return fig
@@ -34,7 +34,7 @@ def save(fig, path: str) -> None:
     try:
         fig.savefig(path)
     except OSError as exc:
-        raise UucvError(f"{path}: cannot write: {exc.strerror or exc}") from None
+        raise FuzzyError(f"cannot write: {exc.strerror or exc}", path=path) from None
 
 
 def _axis_label(v: m.InputVariable | m.OutputVariable) -> str:
@@ -99,7 +99,7 @@ def _index(names: tuple[str, ...], name: str | None, default: int, what: str, pa
     if name is None:
         return default
     if name not in names:
-        raise UucvError(f"{path}: unknown {what} '{name}' (choose from {', '.join(names)})")
+        raise FuzzyError(f"unknown {what} '{name}' (choose from {', '.join(names)})", path=path)
     return names.index(name)
 
 
@@ -123,14 +123,15 @@ def surface_figure(system: m.System, engine, *, x_name: str | None = None,
                    path: str = "<system>"):
     """3-D control surface of one output over two inputs (others held at ``fixed`` or mid-range)."""
     if len(system.inputs) < 2:
-        raise UucvError(f"{path}: a control surface needs two inputs, the system has "
-                        f"{len(system.inputs)}")
+        raise FuzzyError("a control surface needs two inputs, the system has "
+                         f"{len(system.inputs)}", path=path)
     if not 2 <= points <= 1000:
-        raise UucvError(f"{path}: --points must be between 2 and 1000, got {points}")
+        raise FuzzyError(f"--points must be between 2 and 1000, got {points}", path=path)
     ix = _index(system.input_names, x_name, 0, "input variable", path)
     iy = _index(system.input_names, y_name, 1 if ix != 1 else 0, "input variable", path)
     if ix == iy:
-        raise UucvError(f"{path}: --x and --y name the same input '{system.input_names[ix]}'")
+        raise FuzzyError(f"--x and --y name the same input '{system.input_names[ix]}'",
+                         path=path)
     k = _index(system.output_names, output, 0, "output variable", path)
     gx, gy, z = surface_grid(system, engine, ix=ix, iy=iy, k=k, fixed=fixed or {},
                              points=points)

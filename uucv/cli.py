@@ -3,10 +3,12 @@
 The modules are imported explicitly below (no lookup by name).  A sub-command module
 exposes ``add_parser(subparsers) -> None`` (which sets ``func`` on its parser via
 ``set_defaults``) and its function takes the parsed ``argparse.Namespace`` and
-returns an exit code.  User errors raise :class:`uucv_common.errors.UucvError`; this module prints
-them as ``uucv: <message>`` on stderr and exits 2, never with a traceback.  As a last resort,
-an OSError (a full disk, a folder that vanished) or a MemoryError that a command did not turn
-into a UucvError is printed in one line too, with exit status 1.
+returns an exit code.  User errors raise :class:`uucv_common.errors.UucvError` or, from the rule
+language, :class:`fuzzylang.errors.FuzzyError` (its own base class: fuzzylang imports nothing
+of the project); this module prints them as ``uucv: <message>`` on stderr and exits 2, never
+with a traceback.  As a last resort, an OSError (a full disk, a folder that vanished) or a
+MemoryError that a command did not turn into a user error is printed in one line too, with
+exit status 1.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from collections.abc import Sequence
 
 from agents import tune_cli
 from fuzzylang import cli as fuzzy_cli
+from fuzzylang.errors import FuzzyError
 from uucv import runtime_cli, sim_cli, sweep_cli
 from uucv_common.errors import UucvError
 
@@ -48,7 +51,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         args = build_parser().parse_args(argv)
         return int(args.func(args) or 0)
-    except UucvError as exc:
+    except (UucvError, FuzzyError) as exc:
         print(f"uucv: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

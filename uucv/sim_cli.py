@@ -25,6 +25,7 @@ import time
 from pathlib import Path
 from typing import TextIO
 
+from fuzzylang.errors import FuzzyError
 from uucv_common.errors import UucvError
 
 #: Summary keys printed after a run: (key, label, unit).
@@ -265,7 +266,7 @@ def _run_and_write(args, mission, out: Path, out_stream: TextIO, err_stream: Tex
     progress = None if args.quiet else ProgressBar(err_stream, mission.dt_s)
     try:
         result = sim.run(mission, progress=progress, threads=getattr(args, "threads", None))
-    except UucvError as exc:
+    except (UucvError, FuzzyError) as exc:  # a rule file's error comes from fuzzylang
         text = str(exc)
         raise UucvError(text if text.startswith(str(mission.path)) else
                         f"{mission.path}: the run failed: {text}") from None

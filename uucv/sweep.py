@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from fuzzylang.errors import FuzzyError
 from uucv_common.errors import UucvError
 
 RESULTS_FILE = "results.csv"
@@ -132,7 +133,7 @@ def run_one(mission_path: str, spec: RunSpec, duration_s: float | None = None) -
                            "overrides": spec.overrides_text, "status": "ok", "error": ""}
     try:
         result = sim.run(mission_of(mission_path, spec, duration_s))
-    except UucvError as exc:
+    except (UucvError, FuzzyError) as exc:  # a rule file's error comes from fuzzylang
         return row | {"status": "failed", "error": str(exc).splitlines()[0]}
     except Exception as exc:  # noqa: BLE001 - a run's crash is its row, not the sweep's end
         return row | {"status": "failed", "error": f"{type(exc).__name__}: {exc}"}

@@ -7,5 +7,7 @@ class UucvError(Exception):
     ``str(error)`` is the message shown to the user.  Its first line names the file and the
     field (``missions/paper.yaml: vehicles.count: expected an integer >= 1, got 'five'``);
     rule-file errors add the offending source line and a caret under the column.
-    Subclasses: ``fuzzylang.errors.FuzzyError``, ``uucv_common.mission.MissionError``, ...
+    Subclasses: ``uucv_common.mission.MissionError``, ``agents.gains.GainsError``, ...
+    Rule files are the exception: fuzzylang imports nothing of the project, so its
+    ``fuzzylang.errors.FuzzyError`` is not one of them, and ``uucv.cli`` catches both.
     """

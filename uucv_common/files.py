@@ -1,8 +1,9 @@
 """Files written whole or not at all: a temporary name beside the final one, then a rename.
 
-:func:`atomic_file` is used by every writer of the shells (``uucv sim``'s outputs, ``uucv fuzzy
-convert``, ``uucv tune``), so a full disk, a write error or a signal mid-write never leaves a
-truncated file under a final name.
+:func:`atomic_file` is used by every writer of the shells (``uucv sim``'s outputs, ``uucv
+tune``), so a full disk, a write error or a signal mid-write never leaves a truncated file
+under a final name.  ``uucv fuzzy`` writes the same way with its own helper
+(``fuzzylang.cli_files.replacing``): fuzzylang imports nothing of the project.
 """
 
 from __future__ import annotations

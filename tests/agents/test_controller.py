@@ -26,6 +26,7 @@ from agents.controller import (
     wrap_angle,
 )
 from agents.scenarios import Scenario
+from fuzzylang import FuzzyError
 from uucv_common.errors import UucvError
 from world import state as S
 from world.vehicle import VehicleParams
@@ -138,7 +139,7 @@ def test_bad_gains_files_name_the_file_and_field(tmp_path, edit, field):
     (tmp_path / "gains").mkdir()
     bad = tmp_path / "gains/paper.yaml"
     bad.write_text(edit(GAINS_FILE.read_text()))
-    with pytest.raises(UucvError) as err:
+    with pytest.raises((UucvError, FuzzyError)) as err:  # the rule file's: a FuzzyError
         ControllerConfig.from_files(bad)
     message = str(err.value).splitlines()[0]
     assert field in message and ("paper.yaml" in message or "nowhere.fz" in message)

@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from agents.controller import ControllerConfig, GainsError
+from fuzzylang import FuzzyError
 from uucv_common import strict_yaml
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -92,7 +93,7 @@ def test_a_missing_or_unreadable_rule_file_is_named(folder):
     with pytest.raises(Exception) as err:
         ControllerConfig.from_files(write(folder, GAINS.read_text()))
     assert "annfl_paper.fz" in str(err.value) and "\n" not in str(err.value)
-    assert isinstance(err.value, strict_yaml.UucvError)
+    assert isinstance(err.value, FuzzyError)  # the rule file's: uucv.cli prints it in one line
 
 
 def test_a_directory_is_not_a_gains_file(folder):

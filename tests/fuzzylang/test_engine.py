@@ -13,7 +13,6 @@ import pytest
 import fuzzylang
 from fuzzylang import engine
 from fuzzylang import model as M
-from uucv_common.errors import UucvError
 
 ROOT = Path(__file__).resolve().parents[2]
 REF_PYTHON = Path(os.environ.get("UUCV_FUZZYLITE_PYTHON") or ROOT / ".venv-ref/bin/python")
@@ -368,7 +367,8 @@ def test_exact_mode_falls_back_to_a_fine_grid_without_a_closed_form():
 
 
 def test_wrong_input_shape_names_the_columns(paper):
-    with pytest.raises(UucvError, match=r"expected inputs of shape \(N, 2\) \(dY, RtY\)"):
+    with pytest.raises(fuzzylang.FuzzyError,
+                       match=r"expected inputs of shape \(N, 2\) \(dY, RtY\)"):
         engine.infer(paper, np.zeros((3, 3)))
 
 
@@ -384,7 +384,7 @@ def test_wrong_input_shape_names_the_columns(paper):
 )
 def test_bad_terms_raise_project_errors(term, message):
     s = mamdani_one([term])
-    with pytest.raises(UucvError, match=message):
+    with pytest.raises(fuzzylang.FuzzyError, match=message):
         engine.compile(s)
 
 
@@ -395,14 +395,14 @@ def test_bad_terms_raise_project_errors(term, message):
 )
 def test_bad_activation_is_an_error(activation, param, message):
     s = sugeno(CONSTS, [rule("up", "twenty")], activation=activation, param=param)
-    with pytest.raises(UucvError, match=message):
+    with pytest.raises(fuzzylang.FuzzyError, match=message):
         engine.compile(s)
 
 
 def test_and_without_conjunction_is_an_error():
     s = paper_system()
     block = M.RuleBlock(s.blocks[0].rules, conjunction=None)
-    with pytest.raises(UucvError, match="has no conjunction"):
+    with pytest.raises(fuzzylang.FuzzyError, match="has no conjunction"):
         engine.compile(M.System(s.name, s.kind, s.inputs, s.outputs, (block,)))
 
 

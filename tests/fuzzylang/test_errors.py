@@ -8,7 +8,9 @@ import pytest
 
 import fuzzylang
 from fuzzylang import FuzzyError
-from uucv_common.errors import UucvError
+from fuzzylang.cli_files import FuzzyCliError
+from fuzzylang.formula import FormulaError
+from fuzzylang.rules import EngineError
 
 HEAD = """\
 system s
@@ -31,7 +33,7 @@ def error_of(text: str, **kw) -> FuzzyError:
 
 def test_error_shape_path_line_column_source_and_caret():
     err = error_of(HEAD + "rules\n    if x is NVLX then y is L\n")
-    assert isinstance(err, UucvError)
+    assert type(err).__mro__[1:] == (Exception, BaseException, object)  # its own base
     assert (err.path, err.line, err.column) == ("bad.fz", 8, 13)
     assert err.message == "unknown term 'NVLX' of variable 'x'"
     assert str(err).splitlines() == [
@@ -59,6 +61,23 @@ def test_error_pickles_with_its_fields():
     back = pickle.loads(pickle.dumps(err))
     assert (back.path, back.line, back.column) == (err.path, err.line, err.column)
     assert str(back) == str(err)
+
+
+@pytest.mark.parametrize("err", [
+    EngineError("has no conjunction", path="a.fz", line=3, column=5, source_line="    x y"),
+    FormulaError("formula '1 +': expected a value, got ''"),
+    FuzzyCliError("a.fz: no such file"),
+])
+def test_every_kind_of_fuzzy_error_pickles_as_itself(err):
+    back = pickle.loads(pickle.dumps(err))
+    assert type(back) is type(err) and isinstance(back, FuzzyError)
+    assert str(back) == str(err) and back.short == err.short
+
+
+def test_an_error_about_no_file_is_just_its_message():
+    assert str(FormulaError("formula 'y': unknown name 'y'")) == "formula 'y': unknown name 'y'"
+    assert str(FuzzyCliError("a.fz: no such file")) == "a.fz: no such file"
+    assert str(FuzzyError("cannot read", path="a.fz")) == "a.fz: cannot read"
 
 
 SYNTAX_ERRORS = [

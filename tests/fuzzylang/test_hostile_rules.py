@@ -340,7 +340,7 @@ def test_a_failed_plot_leaves_no_partial_image(tmp_path, capsys, monkeypatch):
 
     def broken(fig, path):  # as plotting.save reports a full disk, half the file written
         Path(path).write_bytes(b"\x89PNG half")
-        raise plotting.UucvError(f"{path}: cannot write: No space left on device")
+        raise plotting.FuzzyError("cannot write: No space left on device", path=path)
 
     monkeypatch.setattr(plotting, "save", broken)
     out = tmp_path / "terms.png"

@@ -9,10 +9,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from fuzzylang import model
+from fuzzylang import FuzzyError, model
 from fuzzylang.formula import FormulaError, compile_formula, formula_names
 from fuzzylang.operators import HEDGES, SNORMS, TNORMS, apply_hedges
-from uucv_common.errors import UucvError
 
 unit = st.floats(0.0, 1.0)
 
@@ -143,10 +142,10 @@ def test_formula_variables_broadcast():
     "text",
     ["__import__('os')", "x.real", "1 +", "(1 + 2", "foo(1)", "sin(1, 2)", "1 2", "x;", "y"],
 )
-def test_bad_formulas_raise_the_project_error(text):
+def test_bad_formulas_raise_a_fuzzy_error(text):
     with pytest.raises(FormulaError) as info:
         compile_formula(text, ["inputX"])
-    assert isinstance(info.value, UucvError)
+    assert isinstance(info.value, FuzzyError)
     assert "formula" in str(info.value)
 
 

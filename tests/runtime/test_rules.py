@@ -72,6 +72,26 @@ def _save(path: Path, text: str) -> None:
     os.replace(part, path)
 
 
+def test_a_broken_edit_is_rejected_in_one_line_and_the_rules_kept(tmp_path):
+    from agents.rules_watch import RULES_REJECTED, RulesWatch
+
+    mission = load_mission(_mission_copy(tmp_path, rules="heading.fz"))
+    rules = tmp_path / "heading.fz"
+    watch = RulesWatch(mission, rules, watching=True)
+    x = np.array([[0.3, 1.0], [-2.0, 0.5]])
+    before = watch.system(x)
+    for broken in (rules.read_text().replace("NL  = triangle", "NL  = trianglex", 1),  # fuzzylang
+                   "system s\ninput dY in [0, 1]\n    a = triangle(0, 0.5, 1)\n"  # 1 input
+                   "output y in [0, 1]\n    b = triangle(0, 0.5, 1)\nrules r\n"
+                   "    if dY is a then y is b\n"):
+        _save(rules, broken)
+        os.utime(rules, ns=(0, os.stat(rules).st_mtime_ns + 1))  # a new stamp, however fast
+        kind, detail = watch.poll()
+        assert kind == RULES_REJECTED and "\n" not in detail
+        assert detail.endswith("(keeping the last good rules)") and str(rules) in detail
+        assert np.array_equal(watch.system(x), before)
+
+
 def test_watch_rules_reloads_and_keeps_the_last_good_rules(tmp_path):
     mission = _mission_copy(tmp_path, rules="heading.fz")
     rules = tmp_path / "heading.fz"

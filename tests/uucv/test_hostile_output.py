@@ -14,6 +14,7 @@ from pathlib import Path
 
 import pytest
 
+from fuzzylang import FuzzyError
 from uucv import cli, output, sim_cli
 from uucv_common.errors import UucvError
 
@@ -99,16 +100,21 @@ def test_empty_out_is_an_error(capsys):
                                 "folder)")
 
 
+@pytest.mark.parametrize(("error", "message"), [
+    (UucvError("step: track_forces: vehicle 0: non-finite force"),
+     "step: track_forces: vehicle 0: non-finite force"),
+    (FuzzyError("cannot read: No such file or directory", path="heading.fz"),  # fuzzylang's own
+     "heading.fz: cannot read: No such file or directory"),
+])
 def test_a_failed_run_names_the_mission_and_leaves_no_empty_folder(tmp_path, monkeypatch,
-                                                                   capsys):
+                                                                   capsys, error, message):
     def broken(*args, **kwargs):
-        raise UucvError("step: track_forces: vehicle 0: non-finite force")
+        raise error
 
     monkeypatch.setattr("uucv.sim.run", broken)
     out = tmp_path / "out"
     assert run_cli(out) == 2
-    assert one_line(capsys) == (f"uucv: {PAPER}: the run failed: step: track_forces: vehicle 0: "
-                                "non-finite force")
+    assert one_line(capsys) == f"uucv: {PAPER}: the run failed: {message}"
     assert not out.exists()
 
 

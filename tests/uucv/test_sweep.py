@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from fuzzylang import FuzzyError
 from uucv import cli, sim, sweep
 from uucv_common.mission import load_mission
 
@@ -86,6 +87,16 @@ def test_each_row_is_the_run_alone_and_a_rerun_skips_it(tmp_path, monkeypatch):
     sweep.run_sweep(PAPER, specs, tmp_path, executor=sweep.SerialExecutor(),
                     duration_s=DURATION_S)
     assert calls == [] and _rows(tmp_path) == [_alone(1), _alone(2)]
+
+
+def test_a_rule_file_error_is_a_failed_row_of_one_line(monkeypatch):
+    def broken(mission, **kw):  # as fuzzylang reports a bad rule file: position, line, caret
+        raise FuzzyError("unknown term 'NX'", path="h.fz", line=3, column=9,
+                         source_line="if dY is NX then dTheta is Z")
+
+    monkeypatch.setattr(sim, "run", broken)
+    row = sweep.run_one(PAPER, sweep.RunSpec(1), DURATION_S)
+    assert (row["status"], row["error"]) == ("failed", "h.fz:3:9: unknown term 'NX'")
 
 
 def test_a_failed_run_is_a_row_and_the_sweep_goes_on(tmp_path, monkeypatch):

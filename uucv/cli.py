@@ -3,9 +3,10 @@
 The modules are imported explicitly below (no lookup by name).  A sub-command module
 exposes ``add_parser(subparsers) -> None`` (which sets ``func`` on its parser via
 ``set_defaults``) and its function takes the parsed ``argparse.Namespace`` and
-returns an exit code.  User errors raise :class:`uucv_common.errors.UucvError`;
-:func:`uucv.guard.exit_status` prints them as ``uucv: <message>`` on stderr and exits 2,
-never with a traceback.
+returns an exit code.  User errors raise :class:`uucv_common.errors.UucvError` or, from the rule
+language, :class:`fuzzylang.errors.FuzzyError` (its own base class: fuzzylang imports nothing
+of the project); :func:`uucv.guard.exit_status` prints them as ``uucv: <message>`` on stderr
+and exits 2, never with a traceback.
 """
 
 from __future__ import annotations

@@ -1,9 +1,12 @@
-"""What every uucv process shares, below the process shells and the CLI.
+"""The base every other part of uucv stands on (above fuzzylang, which stands alone):
 
-- :mod:`uucv_common.errors`: :class:`UucvError`, the base of every bad-input error. It imports
-  nothing of uucv, so the pure packages (fuzzylang, world, agents) can raise it.
-- :mod:`uucv.mission`: the mission file schema, read by the in-process run and by every
-  process of the distributed run. It sits above the pure core (it builds their parameter types).
+- :mod:`uucv_common.errors`: :class:`UucvError`, the base of every bad-input error but the rule
+  language's (``fuzzylang.FuzzyError`` has its own);
+- :mod:`uucv_common.strict_yaml` and :mod:`uucv_common.section`: YAML read strictly, and the
+  field-by-field checks that name the file and the dotted field (the mission schema, gains and
+  tuning files use them); :mod:`uucv_common.limits`: the bounds they check against;
+- :mod:`uucv_common.files`: files written whole or not at all;
+- :mod:`uucv_common.numba_support`: what the two compiled kernels share.
 
 This ``__init__`` imports none of them, so importing one never pulls in the others.
 """

@@ -2,8 +2,8 @@
 
 Every import counts, at module level or inside a function (a function-level import is still
 a dependency, only a later one): ``import a.b``, ``from a import b`` (an edge to the module
-``a.b`` when it is one, else to ``a``), relative imports, and ``importlib.import_module``
-with a literal name.  The test modules use it for the layer order of the whole tree
+``a.b`` when it is one, else to ``a``), relative imports, and ``importlib.import_module`` or
+``__import__`` of a literal name.  The test modules use it for the layer order of the whole tree
 (tests/test_layering.py) and for the order inside fuzzylang (tests/fuzzylang/test_layering.py).
 """
 
@@ -39,9 +39,10 @@ def _imported(node: ast.AST, module: str, is_package: bool) -> list[tuple[str, l
         else:
             target = node.module or ""
         return [(target, [alias.name for alias in node.names])]
-    if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
-            and node.func.attr == "import_module" and node.args
-            and isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str)):
+    if (isinstance(node, ast.Call) and node.args and isinstance(node.args[0], ast.Constant)
+            and isinstance(node.args[0].value, str)
+            and getattr(node.func, "attr", getattr(node.func, "id", None))
+            in ("import_module", "__import__")):
         return [(node.args[0].value, [])]
     return []
 

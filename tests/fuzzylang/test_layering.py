@@ -3,7 +3,6 @@ engine -> single -> plans -> the pieces below."""
 
 from __future__ import annotations
 
-import ast
 import json
 import os
 import subprocess
@@ -12,6 +11,7 @@ from pathlib import Path
 
 import fuzzylang
 from fuzzylang import engine
+from tests.import_graph import cycles, import_graph, modules_under
 
 PACKAGE = Path(fuzzylang.__file__).parent
 ROOT = PACKAGE.parent
@@ -21,39 +21,19 @@ INFERENCE = ("engine", "single", "plans", "exact", "exact_gauss", "exact_pl", "e
              "operators", "terms", "rules", "formula", "model", "errors")
 
 
-def imports_of(module: str) -> set[str]:
-    """fuzzylang modules ``module`` imports anywhere (top level or inside functions)."""
-    tree = ast.parse((PACKAGE / f"{module}.py").read_text())
-    found = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.ImportFrom) and node.module:
-            if node.module == "fuzzylang":
-                found |= {a.name for a in node.names}
-            elif node.module.startswith("fuzzylang."):
-                found.add(node.module.split(".")[1])
-        elif isinstance(node, ast.Import):
-            found |= {a.name.split(".")[1] for a in node.names
-                      if a.name.startswith("fuzzylang.")}
-    return found & set(INFERENCE)
+def fuzzylang_graph() -> dict[str, dict[str, int]]:
+    """The import graph of fuzzylang and the project's other packages (tests/import_graph.py,
+    the checker of the whole tree's layer order)."""
+    return import_graph(modules_under(ROOT, ("fuzzylang", *PROJECT_PACKAGES)))
 
 
 def test_inference_modules_form_no_cycle():
-    graph = {m: imports_of(m) - {m} for m in INFERENCE}
-    assert "engine" not in set().union(*(graph[m] for m in INFERENCE if m != "engine"))
-    done, stack = set(), []
-
-    def visit(m):
-        assert m not in stack, f"import cycle: {' -> '.join([*stack, m])}"
-        if m in done:
-            return
-        stack.append(m)
-        for dep in sorted(graph[m]):
-            visit(dep)
-        stack.pop()
-        done.add(m)
-
-    for m in INFERENCE:
-        visit(m)
+    inference = {f"fuzzylang.{m}" for m in INFERENCE}
+    graph = {m: set(edges) & inference for m, edges in fuzzylang_graph().items()
+             if m in inference}
+    assert "fuzzylang.engine" not in set().union(*(graph[m] for m in graph
+                                                   if m != "fuzzylang.engine"))
+    assert cycles(graph) == []
 
 
 def test_compiled_system_is_built_once_and_frozen():
@@ -71,42 +51,37 @@ def test_compiled_system_is_built_once_and_frozen():
         raise AssertionError("CompiledSystem is not frozen")
 
 
-def project_imports(path: Path) -> list[str]:
-    """``file:line: name`` for every import of another project package in ``path``: module
-    level or inside functions, ``import x``, ``from x import y`` and ``importlib.import_module``
-    or ``__import__`` of a literal name."""
-    found = []
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"), str(path))):
-        if isinstance(node, ast.Import):
-            names = [a.name for a in node.names]
-        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-            names = [node.module]
-        elif (isinstance(node, ast.Call) and node.args and isinstance(node.args[0], ast.Constant)
-              and isinstance(node.args[0].value, str)
-              and getattr(node.func, "attr", getattr(node.func, "id", None))
-              in ("import_module", "__import__")):
-            names = [node.args[0].value]
-        else:
-            continue
-        found += [f"{path.name}:{node.lineno}: {name}" for name in names
-                  if name.split(".")[0] in PROJECT_PACKAGES]
-    return found
+def project_imports(graph: dict[str, dict[str, int]]) -> list[str]:
+    """``module:line: imported`` for every import of another project package by fuzzylang."""
+    return [f"{m}:{line}: {target}" for m, edges in sorted(graph.items())
+            if m.split(".")[0] == "fuzzylang" for target, line in sorted(edges.items())
+            if target.split(".")[0] != "fuzzylang"]
 
 
 def test_fuzzylang_imports_no_other_project_package():
-    modules = sorted(PACKAGE.rglob("*.py"))
-    assert len(modules) > 20
-    assert [hit for path in modules for hit in project_imports(path)] == []
+    graph = fuzzylang_graph()
+    assert len([m for m in graph if m.startswith("fuzzylang.")]) > 20
+    assert project_imports(graph) == []
 
 
 def test_the_import_check_sees_imports_inside_functions(tmp_path):
-    module = tmp_path / "mod.py"
-    module.write_text("import numpy\nfrom fuzzylang import model\nfrom . import terms\n\n"
-                      "def f():\n    from uucv_common.errors import UucvError\n"
-                      "    import world.state\n"
-                      "    return importlib.import_module('agents.gains')\n")
-    assert project_imports(module) == ["mod.py:6: uucv_common.errors", "mod.py:7: world.state",
-                                       "mod.py:8: agents.gains"]
+    for package in ("fuzzylang", "uucv_common", "world", "agents"):
+        (tmp_path / package).mkdir()
+        (tmp_path / package / "__init__.py").write_text("")
+    (tmp_path / "uucv_common" / "errors.py").write_text("")
+    (tmp_path / "world" / "state.py").write_text("")
+    (tmp_path / "agents" / "gains.py").write_text("")
+    (tmp_path / "fuzzylang" / "terms.py").write_text("")
+    (tmp_path / "fuzzylang" / "mod.py").write_text(
+        "import numpy\nfrom fuzzylang import terms\nfrom . import terms\n\n"
+        "def f():\n    from uucv_common.errors import UucvError\n    import world.state\n"
+        "    __import__('fuzzylang.terms')\n"
+        "    return importlib.import_module('agents.gains')\n")
+    graph = import_graph(modules_under(tmp_path, ("fuzzylang", "uucv_common", "world",
+                                                  "agents")))
+    assert project_imports(graph) == ["fuzzylang.mod:9: agents.gains",
+                                      "fuzzylang.mod:6: uucv_common.errors",
+                                      "fuzzylang.mod:7: world.state"]
 
 
 #: Every fuzzylang module imported, then the library and ``uucv fuzzy``'s commands run (so the

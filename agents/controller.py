@@ -41,18 +41,13 @@ from agents.estimator import (
     update_estimate,
     yaw_regression,
 )
-from agents.gains import (  # noqa: F401 (re-exported: the controller's public names)
+from agents.gains import (
     COMPENSATION_GAINS,
-    DELTA_NAMES,
-    GAIN_NAMES,
-    GAINS_FORMAT,
-    HEADING_GAINS,
     N_GAINS,
-    SPEED_GAINS,
-    GainsError,
     load_config,
 )
 from agents.plant import PlantModel
+from world.geometry import wrap_angle
 
 #: Columns of the controller state ``float[N, K]``.
 STATE_COLUMNS: tuple[str, ...] = (
@@ -151,11 +146,6 @@ class ControllerConfig:
     def with_mode(self, adaptive: bool) -> ControllerConfig:
         """The same configuration in fixed (False) or adaptive (True) mode."""
         return replace(self, adaptive=adaptive)
-
-
-def wrap_angle(angle: np.ndarray) -> np.ndarray:
-    """Wrap angles, rad, into (-pi, pi]."""
-    return np.pi - np.mod(np.pi - angle, 2.0 * np.pi)
 
 
 def init_controller(n: int, cfg: ControllerConfig) -> np.ndarray:

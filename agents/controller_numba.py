@@ -206,7 +206,7 @@ def _sign(x):
 
 @jit_inline
 def _wrap(angle):
-    """``agents.controller.wrap_angle``: ``pi - mod(pi - angle, 2 pi)`` (Python's mod, as numpy)."""
+    """``world.geometry.wrap_angle``: ``pi - mod(pi - angle, 2 pi)`` (Python's mod, as numpy)."""
     return math.pi - (math.pi - angle) % (2.0 * math.pi)
 
 

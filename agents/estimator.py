@@ -162,14 +162,6 @@ def prior_information(cfg: EstimatorConfig, n: int) -> np.ndarray:
     return info
 
 
-#: Columns of a surge-filter block: filtered drive (lb), filtered acceleration (ft/s^2),
-#: filtered nominal friction mu_x0 N_f sign(u) (lb), filtered nominal drag c_u u |u| (lb).
-SURGE_FILTERS = 4
-#: Columns of a yaw-filter block: moment (lb ft), yaw acceleration (rad/s^2), nominal turning
-#: friction mu_phi0 l_phi N_f sign(r) (lb ft), yaw drag c_r r |r| (lb ft).
-YAW_FILTERS = 4
-
-
 def axis_values(drive, speed, previous, normal_force, *, coefficient: float, drag: float,
                 dt: float) -> np.ndarray:
     """One axis's step values float[N, 4] for :func:`filter_axis`.

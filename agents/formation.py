@@ -356,6 +356,8 @@ def decentralized_commands(
     dy_prev: np.ndarray,
     fuzzy_heading,
     params: FormationParams,
+    *,
+    spacing_ft: float | np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """One guidance step of eq. 3.6-3.7 for F followers, each from its own and its leader's data.
 
@@ -365,10 +367,13 @@ def decentralized_commands(
         dy_prev: float[F], each follower's dY at the previous guidance step, ft.
         fuzzy_heading: callable float[F, 2] -> float[F], the Table 3.1 system (normalized out).
         params: the formation settings.
+        spacing_ft: the desired spacing, ft: one for all, or float[F] (a re-linked follower's
+            is a multiple of the formation's); None: ``params.desired_spacing_ft``.
 
     Returns (heading float[F] rad, speed float[F] ft/s, dY float[F] ft for the next step).
     """
-    dy = spacing_error(follower_pose[:, 1], leader_pose[:, 1], side, params.desired_spacing_ft)
+    spacing = params.desired_spacing_ft if spacing_ft is None else spacing_ft
+    dy = spacing_error(follower_pose[:, 1], leader_pose[:, 1], side, spacing)
     out = fuzzy_heading(fuzzy_inputs(dy, dy_prev, params))
     heading = follower_heading(out, leader_pose[:, 2], side)
     if params.trim_enabled:

@@ -151,16 +151,6 @@ def _depths(leaders: np.ndarray) -> np.ndarray:
     return depth
 
 
-def promoted_root(topo: F.Topology, alive: np.ndarray) -> int:
-    """The vehicle that follows the (first) group's plan: its leader, or once it is lost the
-    alive vehicle of the group nearest to it in the tree (fewest links, then smallest
-    |offset|, then index).  ``ValueError`` when none of the group is alive."""
-    root = int(promoted_roots(topo, np.asarray(alive, dtype=bool), _depths(topo.leaders))[0])
-    if not alive[root]:
-        raise ValueError("no vehicle is alive")
-    return root
-
-
 def promoted_roots(topo: F.Topology, alive: np.ndarray, depth: np.ndarray) -> np.ndarray:
     """int[G], the vehicle following each group's plan: the group leader while it is alive,
     else the alive vehicle of the group nearest to it (fewest links, then smallest |offset|,

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from agents import design_model as dm
-from agents.controller import DELTA_NAMES, HEADING_GAINS, N_GAINS, SPEED_GAINS
+from agents.gains import DELTA_NAMES, HEADING_GAINS, N_GAINS, SPEED_GAINS
 from agents.tune_spec import Progress, TuneSpec, adaptive_config, fixed_config
 
 #: "No worse than fixed" on the real dynamics: ``adaptive <= fixed (1 + rtol) + atol``.  The

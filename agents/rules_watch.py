@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from fuzzylang.errors import FuzzyError
-from uucv.engine import load_heading_system
+from uucv.engine import mission_heading_system
 from uucv_common.errors import UucvError
 
 RULES_RELOADED = "rules_reloaded"
@@ -27,7 +27,7 @@ class RulesWatch:
     def __init__(self, mission, path: Path, *, watching: bool,
                  field: str = "formation.rules") -> None:
         self.mission, self.path, self.watching, self.field = mission, Path(path), watching, field
-        self._system = load_heading_system(mission, self.path, field=field)
+        self._system = mission_heading_system(mission, self.path, field=field)
         self._stamp = self._file_stamp()
 
     def _file_stamp(self) -> tuple[int, int] | None:
@@ -50,7 +50,7 @@ class RulesWatch:
             return None
         self._stamp = stamp
         try:
-            system = load_heading_system(self.mission, self.path, field=self.field)
+            system = mission_heading_system(self.mission, self.path, field=self.field)
         except (UucvError, FuzzyError) as exc:  # a broken edit: FuzzyError; a bad shape: ours
             first = str(exc).splitlines()[0]
             return RULES_REJECTED, f"{first} (keeping the last good rules)"

@@ -51,7 +51,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from agents import design_model as dm
-from agents.controller import N_GAINS
+from agents.gains import N_GAINS
 from agents.tune_spec import Progress, TuneSpec, adaptive_config, fixed_config, robust_vehicles
 
 #: A width meaning "no adaptation in this loop" (the fixed controller's compensation).

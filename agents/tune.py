@@ -42,7 +42,8 @@ import numpy as np
 from scipy.optimize import minimize
 
 from agents import design_model as dm
-from agents.controller import GAIN_NAMES, N_GAINS, ControllerConfig, PlantModel
+from agents.controller import ControllerConfig, PlantModel
+from agents.gains import GAIN_NAMES, N_GAINS
 from agents.refine import (
     LOOSE_TOL,
     REFINED,

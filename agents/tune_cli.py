@@ -199,8 +199,9 @@ def gains_document(result, *, command: str, annfl_path: str) -> dict:
     """The gains YAML content (see ``ControllerConfig.from_files``); no dates: deterministic."""
     import dataclasses
 
-    from agents.controller import GAINS_FORMAT, ControllerConfig
+    from agents.controller import ControllerConfig
     from agents.estimator import EstimatorConfig
+    from agents.gains import GAINS_FORMAT
     from agents.tune import gains_dict
 
     spec = result.spec
@@ -256,7 +257,7 @@ def _design_section(result, names) -> dict:
 def annfl_system(result, *, command: str):
     """The ANNFL rule base fitted to the (verified) delta-gain table."""
     from agents.annfl import build_system
-    from agents.controller import DELTA_NAMES
+    from agents.gains import DELTA_NAMES
 
     spec = result.spec
     return build_system(

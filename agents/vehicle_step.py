@@ -158,31 +158,13 @@ def guidance_update(rows: VehicleRows, leader_nav: np.ndarray, links: Links,
     if follows.any():
         f = np.flatnonzero(follows)
         fid = ids[f]
-        heading, speed, dy = decentralized_commands(
-            rows.nav()[f], leader_nav[f], links.side[fid], links.spacing_ft[fid],
-            memory[f, DY_PREV], _system_for(heading_system, fid), plan.params)
+        heading, speed, dy = F.decentralized_commands(
+            rows.nav()[f], leader_nav[f], links.side[fid], memory[f, DY_PREV],
+            _system_for(heading_system, fid), plan.params, spacing_ft=links.spacing_ft[fid])
         memory[f, HEADING_CMD], memory[f, SPEED_CMD], memory[f, DY_PREV] = heading, speed, dy
     memory[is_root, HEADING_CMD] = plan.root_commands(ids[is_root], k)
     memory[is_root, SPEED_CMD] = plan.params.v_nom
     return memory
-
-
-def decentralized_commands(own_nav, leader_nav, side, spacing_ft, dy_prev,
-                           heading_system: HeadingSystem, params: F.FormationParams):
-    """Eq. 3.6-3.7 for F followers: (heading rad, speed ft/s, dY ft), each float[F].
-
-    As ``agents.formation.decentralized_commands`` with a desired spacing per follower
-    (``spacing_ft``, ft), which a re-linked follower needs.
-    """
-    dy = F.spacing_error(own_nav[:, 1], leader_nav[:, 1], side, spacing_ft)
-    out = heading_system(F.fuzzy_inputs(dy, dy_prev, params))
-    heading = F.follower_heading(out, leader_nav[:, 2], side)
-    if params.trim_enabled:
-        lag = F.along_track_lag(own_nav[:, 0], leader_nav[:, 0])
-        speed = F.trimmed_speed(lag, heading, leader_nav[:, 2], params)
-    else:
-        speed = np.full(dy.shape, params.v_nom)
-    return heading, speed, dy
 
 
 def root_mask(ids: np.ndarray, root) -> np.ndarray:

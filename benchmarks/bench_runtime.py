@@ -221,7 +221,6 @@ def bench_messaging(sizes: list[int], periods: int) -> list[dict]:
     from uucv.runtime import bus
     from uucv.runtime import wire as W
     from uucv.runtime.launch import free_port
-    from uucv.runtime.spec import state_message
 
     endpoint = f"tcp/127.0.0.1:{free_port()}"
     router = bus.open_session(bus.Connection(listen=(endpoint,)).zenoh_config())
@@ -232,8 +231,8 @@ def bench_messaging(sizes: list[int], periods: int) -> list[dict]:
         for n in sizes:
             expect = W.Expect(W.run_key("bench"), n, (500.0, 300.0), 10**6)
             row = np.array([100.0, 150.0, 3.0, 0.0, 0.0, 0.1, 1.5, 0.0, 0.0, 95.0, 0.0])
-            payloads = [W.encode_state(expect.run, state_message(
-                v, 0, 0, row, 0.1, 1.5, 1, None)) for v in range(n)]
+            payloads = [W.encode_state(expect.run, W.row_report(
+                v, 0, 0, 0, row, 0.1, 1.5, 1, None, -1, {})) for v in range(n)]
             ours = _period_cost(pub_s, sub_s, n, periods, payloads, expect, decode=True)
             raw = _period_cost(pub_s, sub_s, n, periods, payloads, expect, decode=False)
             rows.append({"n": n, "bytes": len(payloads[0]), "ours_ms": 1e3 * ours,

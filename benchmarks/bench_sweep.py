@@ -34,15 +34,15 @@ def runs_per_s(specs, batch: int, duration: float) -> tuple[float, list[dict]]:
 
 
 def main(duration: float, alone: int, batches: list[int]) -> None:
-    sweep.run_one(PAPER, sweep.RunSpec(99), 1.0)  # warm-up: imports, caches
-    base, base_rows = runs_per_s([sweep.RunSpec(s) for s in range(1, alone + 1)], 1, duration)
+    sweep.run_one(PAPER, sweep.SweepPoint(99), 1.0)  # warm-up: imports, caches
+    base, base_rows = runs_per_s([sweep.SweepPoint(s) for s in range(1, alone + 1)], 1, duration)
     print(f"paper.yaml, {duration:g} simulated s per run, this machine (2 cores, shared)")
     print()
     print("| runs stepped together | runs | runs / s | vs one at a time |")
     print("|---:|---:|---:|---:|")
     print(f"| 1 (one at a time) | {alone} | {base:.3f} | 1.0 |")
     for b in batches:
-        rate, rows = runs_per_s([sweep.RunSpec(s) for s in range(1, b + 1)], b, duration)
+        rate, rows = runs_per_s([sweep.SweepPoint(s) for s in range(1, b + 1)], b, duration)
         assert rows[:alone] == base_rows, "batched rows differ from the rows alone"
         print(f"| {b} | {b} | {rate:.3f} | {rate / base:.1f} |")
 

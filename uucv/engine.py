@@ -31,8 +31,7 @@ import numpy as np
 from agents.board_step import BoardCommand, board_step, initial_modes
 from agents.controller import ControllerConfig, PlantModel, init_controller
 from agents.guidance import Links, Plan, mission_links
-from agents.heading_rules import HeadingRulesError
-from agents.heading_rules import load_heading_system as _load_rules
+from agents.heading_rules import HeadingRulesError, load_heading_system
 from agents.kernels import DEFAULT as DEFAULT_KERNEL
 from agents.kernels import check_kernel, step_functions
 from agents.vehicle_step import (
@@ -70,25 +69,26 @@ def rules_path(mission: Mission, vehicle: int | None = None) -> Path:
     return Path(own.get(vehicle, mission.formation.rules))
 
 
-def load_heading_system(mission: Mission, path=None, *, field: str = "formation.rules"
+def mission_heading_system(mission: Mission, path=None, *, field: str = "formation.rules"
                         ) -> Callable[[np.ndarray], np.ndarray]:
     """The Table 3.1 system of ``formation.rules`` (or ``path``, the mission's ``field``) as
     ``float[F, 2] -> float[F]`` (see :mod:`agents.heading_rules`)."""
     path = mission.formation.rules if path is None else path
     try:
-        return _load_rules(path, field=f"{mission.path}: {field}")
+        return load_heading_system(path, field=f"{mission.path}: {field}")
     except HeadingRulesError as exc:
         raise MissionError(str(exc)) from None
 
 
 def heading_rules(mission: Mission) -> Callable[[np.ndarray], np.ndarray] | RulesByVehicle:
     """The heading system of every vehicle: one for all, or per vehicle (``vehicles:``)."""
-    default = load_heading_system(mission)
+    default = mission_heading_system(mission)
     own = mission.vehicle_rules
     if not own:
         return default
-    return RulesByVehicle(default, {k: load_heading_system(mission, p, field=f"vehicles.{k}.rules")
-                                    for k, p in own.items()})
+    return RulesByVehicle(default, {
+        k: mission_heading_system(mission, p, field=f"vehicles.{k}.rules")
+        for k, p in own.items()})
 
 
 def initial_rows(mission: Mission, ids: np.ndarray, fields, controller: ControllerConfig

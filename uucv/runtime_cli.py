@@ -10,14 +10,13 @@ import argparse
 import sys
 from pathlib import Path
 
-from uucv.runtime.bus import STEP_TIMEOUT_S
+from uucv.runtime.bus import DEFAULT_ENDPOINT
+from uucv.runtime.spec import STEP_TIMEOUT_S
 from uucv.sim_cli import add_kernel_flag
 from uucv_common.errors import UucvError
 
 #: The run name when none is given (``--run``): processes started by hand find each other.
 DEFAULT_RUN = "default"
-#: Where ``uucv router`` listens by default (loopback only).
-DEFAULT_LISTEN = "tcp/127.0.0.1:7447"
 
 
 def add_connection_flags(p: argparse.ArgumentParser) -> None:
@@ -90,7 +89,7 @@ def add_parser(subparsers) -> None:
                               description="Route messages between the processes of runs on "
                                           "several hosts (like zenohd), until Ctrl-C.")
     z.add_argument("--listen", action="append", default=[], metavar="ENDPOINT",
-                   help=f"endpoint to listen on (default {DEFAULT_LISTEN})")
+                   help=f"endpoint to listen on (default {DEFAULT_ENDPOINT})")
     z.add_argument("--zenoh-config", metavar="FILE", help="zenoh JSON5 configuration file")
     z.set_defaults(func=cmd_router)
 
@@ -192,7 +191,7 @@ def cmd_agent(args: argparse.Namespace) -> int:
 def cmd_router(args: argparse.Namespace) -> int:
     from uucv.runtime import bus
 
-    listen = tuple(args.listen) or (DEFAULT_LISTEN,)
+    listen = tuple(args.listen) or (DEFAULT_ENDPOINT,)
     conf = bus.Connection((), listen, args.zenoh_config).zenoh_config()
     return bus.router_main(conf, log=lambda text: print(text, file=sys.stderr, flush=True))
 

@@ -1,6 +1,6 @@
 """Many runs of one mission (seeds x parameter overrides) and their results table.
 
-A sweep is a list of :class:`RunSpec` (a seed and the ``--set`` overrides), each run with
+A sweep is a list of :class:`SweepPoint` (a seed and the ``--set`` overrides), each run with
 ``uucv.engine.run`` and summarized in one row of ``results.csv`` (the run's spec, its status and
 every metric of its ``summary.json``).  A run that fails is a row with its error, not a
 crashed sweep; a sweep started again into the same folder skips the runs it already has.
@@ -253,8 +253,8 @@ class SweepError(UucvError):
 
 
 @dataclass(frozen=True)
-class RunSpec:
-    """One run of a sweep: the mission's seed and the ``--set`` overrides (dotted keys)."""
+class SweepPoint:
+    """One point of a sweep: the mission's seed and the ``--set`` overrides (dotted keys)."""
 
     seed: int
     overrides: tuple[tuple[str, Any], ...] = ()
@@ -326,7 +326,7 @@ def apply_overrides(document: Any, overrides: Iterable[tuple[str, Any]], source:
     return doc
 
 
-def mission_of(mission_path: str | Path, spec: RunSpec, duration_s: float | None = None):
+def mission_of(mission_path: str | Path, spec: SweepPoint, duration_s: float | None = None):
     """The validated mission of one run: the file, its overrides, then the seed."""
     from uucv.mission import load_document, parse_mission
 
@@ -336,7 +336,7 @@ def mission_of(mission_path: str | Path, spec: RunSpec, duration_s: float | None
     return mission.with_overrides(seed=spec.seed, duration_s=duration_s)
 
 
-def run_one(mission_path: str, spec: RunSpec, duration_s: float | None = None) -> dict:
+def run_one(mission_path: str, spec: SweepPoint, duration_s: float | None = None) -> dict:
     """Run one spec in this process: its row, ``status`` ``ok`` or ``failed`` (never raises
     for a run's own failure; KeyboardInterrupt still stops the sweep)."""
     from uucv import engine
@@ -378,7 +378,7 @@ def row_key(row: dict) -> tuple[str, str, str]:
     return str(row["mission_file"]), str(row["seed"]), str(row["overrides"])
 
 
-def spec_key(mission_path: str | Path, spec: RunSpec) -> tuple[str, str, str]:
+def spec_key(mission_path: str | Path, spec: SweepPoint) -> tuple[str, str, str]:
     return str(mission_path), str(spec.seed), spec.overrides_text
 
 
@@ -423,8 +423,8 @@ def _row_order(row: dict) -> tuple:
             seed)
 
 
-def pending(mission_path: str, specs: Sequence[RunSpec], done: Sequence[dict], *,
-            retry_failed: bool) -> list[RunSpec]:
+def pending(mission_path: str, specs: Sequence[SweepPoint], done: Sequence[dict], *,
+            retry_failed: bool) -> list[SweepPoint]:
     """The specs that still need a run: not in ``done`` (or failed there, with retry)."""
     have = {row_key(r): r["status"] for r in done}
     return [s for s in specs if spec_key(mission_path, s) not in have
@@ -439,7 +439,7 @@ def merge_rows(done: Sequence[dict], new: Iterable[dict]) -> list[dict]:
     return list(rows.values())
 
 
-def run_sweep(mission_path: str, specs: Sequence[RunSpec], out: Path, *,
+def run_sweep(mission_path: str, specs: Sequence[SweepPoint], out: Path, *,
               executor: Executor, duration_s: float | None = None,
               retry_failed: bool = False, progress: Progress | None = None) -> list[dict]:
     """Run the specs not yet in ``out/results.csv``; the file is rewritten after every run,
@@ -459,12 +459,12 @@ def run_sweep(mission_path: str, specs: Sequence[RunSpec], out: Path, *,
     return rows
 
 
-def chunks(specs: Sequence[RunSpec], size: int) -> list[list[RunSpec]]:
+def chunks(specs: Sequence[SweepPoint], size: int) -> list[list[SweepPoint]]:
     """The specs in consecutive batches of at most ``size`` (``size`` >= 1)."""
     return [list(specs[i:i + size]) for i in range(0, len(specs), max(1, size))]
 
 
-def run_specs(mission_path: str, specs: Sequence[RunSpec], duration_s: float | None = None
+def run_specs(mission_path: str, specs: Sequence[SweepPoint], duration_s: float | None = None
               ) -> list[dict]:
     """Rows of several specs: stepped as one batch where possible (``uucv.sweep``)."""
     if len(specs) == 1:
@@ -481,7 +481,7 @@ class Executor:
 
     batch = 1
 
-    def map(self, mission_path: str, specs: Sequence[RunSpec],
+    def map(self, mission_path: str, specs: Sequence[SweepPoint],
             duration_s: float | None) -> Iterator[dict]:
         raise NotImplementedError
 

@@ -125,7 +125,7 @@ def cmd_sweep(args, *, err: TextIO | None = None) -> int:
     err = sys.stderr if err is None else err
     seeds = sweep.parse_seeds(args.seeds)
     overrides = with_kernel(sweep.parse_overrides(args.sets), getattr(args, "kernel", None))
-    specs = [sweep.RunSpec(seed, overrides) for seed in seeds]
+    specs = [sweep.SweepPoint(seed, overrides) for seed in seeds]
     # Check the mission and the overrides once, before any run starts.
     load_mission(args.mission)
     sweep.mission_of(args.mission, specs[0], args.duration)

@@ -54,3 +54,9 @@ def rotation_matrix(roll: np.ndarray, pitch: np.ndarray, yaw: np.ndarray) -> np.
         [s1 * s3 - c1 * s2 * c3, c1 * s2 * s3 + s1 * c3, c1 * c2],
     ]
     return np.stack([np.stack(np.broadcast_arrays(*r), axis=-1) for r in rows], axis=-2)
+
+
+def wrap_angle(angle: np.ndarray) -> np.ndarray:
+    """Angles, rad, wrapped into (-pi, pi]: pi stays pi, -pi becomes pi.  The one wrap of the
+    project (the controller's heading error, the leader's heading error in the record)."""
+    return np.pi - np.mod(np.pi - angle, 2.0 * np.pi)

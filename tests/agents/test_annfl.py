@@ -9,7 +9,7 @@ import pytest
 
 import fuzzylang
 from agents import annfl
-from agents.controller import DELTA_NAMES, N_GAINS
+from agents.gains import DELTA_NAMES, N_GAINS
 
 ROOT = Path(__file__).resolve().parents[2]
 GRID = np.linspace(0.5, 1.5, 5)

@@ -19,16 +19,14 @@ from agents.controller import (
     I_SPEED,
     INFORMED,
     MU_HAT,
-    N_GAINS,
     WIDTH,
     ControllerConfig,
-    GainsError,
     PlantModel,
     allocate_tracks,
     control_law,
     init_controller,
-    wrap_angle,
 )
+from agents.gains import N_GAINS, GainsError
 from agents.kernels import step_functions
 from agents.scenarios import VALIDATION, Scenario
 from agents.validation import PLANTS, case_ratio, pattern_errors, validation_run
@@ -57,11 +55,6 @@ def _plain(gains=None, **kw) -> ControllerConfig:
 
 
 # --- algebra ---------------------------------------------------------------------------------
-
-def test_wrap_angle_into_minus_pi_pi():
-    got = wrap_angle(np.array([np.pi, -np.pi, 1.5 * np.pi, 2 * np.pi + 0.1, -0.3]))
-    assert np.allclose(got, [np.pi, np.pi, -0.5 * np.pi, 0.1, -0.3])
-
 
 def test_track_allocation_by_hand():
     # F = 20 lb, M = 8 lb ft, b = 1.6 ft: F_L = 10 - 5, F_R = 10 + 5

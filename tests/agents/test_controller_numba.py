@@ -26,7 +26,7 @@ pytest.importorskip("numba")
 import agents.controller as ref  # noqa: E402
 from agents import controller_numba as cn  # noqa: E402
 from agents import estimator  # noqa: E402
-from agents.controller import (  # noqa: E402
+from agents.controller import (
     ACCEL,
     DRIVE_R,
     DRIVE_U,

@@ -10,7 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from agents.controller import ControllerConfig, GainsError
+from agents.controller import ControllerConfig
+from agents.gains import GainsError
 from fuzzylang import FuzzyError
 from uucv_common import strict_yaml
 

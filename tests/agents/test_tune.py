@@ -10,7 +10,8 @@ import pytest
 
 from agents import design_model as dm
 from agents import tune as T
-from agents.controller import N_GAINS, ControllerConfig, PlantModel
+from agents.controller import ControllerConfig, PlantModel
+from agents.gains import N_GAINS
 from agents.scenarios import Scenario, commands
 from agents.tune_spec import DEFAULT_SPEC
 from uucv.cli import main

@@ -151,7 +151,7 @@ def test_sweep_kernel_flag_is_an_override_and_batches_give_the_rows_alone(tmp_pa
     assert overrides == (("kernel", "numba"),)
     with pytest.raises(UucvError, match="--kernel and --set kernel"):
         with_kernel((("kernel", "numpy"),), "numba")
-    specs = [sweep.RunSpec(s, overrides) for s in (1, 2, 3)]
+    specs = [sweep.SweepPoint(s, overrides) for s in (1, 2, 3)]
     alone = [sweep.run_one(str(PAPER), s, 2.0) for s in specs]
     together = sweep.run_batch(str(PAPER), specs, 2.0)
     assert together == alone and all(r["status"] == "ok" for r in alone)

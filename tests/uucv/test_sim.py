@@ -214,12 +214,12 @@ def test_heading_system_matches_inputs_by_name(paper, tmp_path):
     path.write_text(fuzzylang.dumps(swapped))
     other = dataclasses.replace(paper, formation=dataclasses.replace(paper.formation, rules=path))
     x = np.random.default_rng(3).uniform([-1.2, -1.35], [1.2, 3.0], size=(50, 2))
-    ours, theirs = engine.load_heading_system(paper)(x), engine.load_heading_system(other)(x)
+    ours, theirs = engine.mission_heading_system(paper)(x), engine.mission_heading_system(other)(x)
     np.testing.assert_array_equal(ours, theirs)
     naive = fuzzylang.infer(fuzzylang.compile(fuzzylang.load(path)), x)[:, 0]
     assert not np.allclose(naive, ours)  # the file's order really is different
     # Table 3.1's sign: too far out (dY < 0) with a steady error turns a -Y follower to +Y.
-    assert engine.load_heading_system(paper)(np.array([[-0.6, 1.0]]))[0] > 0.3
+    assert engine.mission_heading_system(paper)(np.array([[-0.6, 1.0]]))[0] > 0.3
 
 
 def test_guidance_of_each_follower_alone_equals_the_batch(paper):

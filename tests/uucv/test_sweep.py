@@ -24,7 +24,7 @@ def _rows(out: Path) -> list[dict]:
 
 def _alone(seed: int, overrides=()) -> dict:
     """The row of one run made directly with uucv.engine.run, as results.csv spells it."""
-    spec = sweep.RunSpec(seed, tuple(overrides))
+    spec = sweep.SweepPoint(seed, tuple(overrides))
     result = engine.run(sweep.mission_of(PAPER, spec, DURATION_S))
     row = {"mission_file": PAPER, "seed": seed, "overrides": spec.overrides_text,
            "status": "ok", "error": ""} | sweep.flatten_summary(result.summary)
@@ -63,11 +63,11 @@ def test_overrides_are_yaml_values_and_each_key_once():
 
 
 def test_overrides_reach_the_mission_and_unknown_keys_name_the_field():
-    spec = sweep.RunSpec(4, sweep.parse_overrides(["formation.desired_spacing_ft=30"]))
+    spec = sweep.SweepPoint(4, sweep.parse_overrides(["formation.desired_spacing_ft=30"]))
     mission = sweep.mission_of(PAPER, spec, DURATION_S)
     assert mission.formation.params.desired_spacing_ft == 30.0 and mission.seed == 4
     assert mission.field == load_mission(PAPER).with_overrides(seed=4).field
-    bad = sweep.RunSpec(1, sweep.parse_overrides(["formation.v_nomm_ft_s=1.2"]))
+    bad = sweep.SweepPoint(1, sweep.parse_overrides(["formation.v_nomm_ft_s=1.2"]))
     with pytest.raises(Exception, match=r"paper.yaml: formation.v_nomm_ft_s"):
         sweep.mission_of(PAPER, bad)
 
@@ -76,7 +76,7 @@ def test_overrides_reach_the_mission_and_unknown_keys_name_the_field():
 
 
 def test_each_row_is_the_run_alone_and_a_rerun_skips_it(tmp_path, monkeypatch):
-    specs = [sweep.RunSpec(s) for s in (2, 1)]
+    specs = [sweep.SweepPoint(s) for s in (2, 1)]
     rows = sweep.run_sweep(PAPER, specs, tmp_path, executor=sweep.SerialExecutor(),
                            duration_s=DURATION_S)
     assert [r["seed"] for r in _rows(tmp_path)] == ["1", "2"]  # ordered by seed, not by finish
@@ -95,7 +95,7 @@ def test_a_rule_file_error_is_a_failed_row_of_one_line(monkeypatch):
                          source_line="if dY is NX then dTheta is Z")
 
     monkeypatch.setattr(engine, "run", broken)
-    row = sweep.run_one(PAPER, sweep.RunSpec(1), DURATION_S)
+    row = sweep.run_one(PAPER, sweep.SweepPoint(1), DURATION_S)
     assert (row["status"], row["error"]) == ("failed", "h.fz:3:9: unknown term 'NX'")
 
 
@@ -108,7 +108,7 @@ def test_a_failed_run_is_a_row_and_the_sweep_goes_on(tmp_path, monkeypatch):
         return real_run(mission, **kw)
 
     monkeypatch.setattr(engine, "run", flaky)
-    specs = [sweep.RunSpec(s) for s in (1, 2, 3)]
+    specs = [sweep.SweepPoint(s) for s in (1, 2, 3)]
     sweep.run_sweep(PAPER, specs, tmp_path, executor=sweep.SerialExecutor(),
                     duration_s=DURATION_S)
     rows = _rows(tmp_path)
@@ -134,7 +134,7 @@ def test_interrupted_sweep_keeps_finished_rows(tmp_path, monkeypatch):
 
     monkeypatch.setattr(sweep, "run_one", interrupt_on_seed_3)
     with pytest.raises(KeyboardInterrupt):
-        sweep.run_sweep(PAPER, [sweep.RunSpec(s) for s in (1, 2, 3, 4)], tmp_path,
+        sweep.run_sweep(PAPER, [sweep.SweepPoint(s) for s in (1, 2, 3, 4)], tmp_path,
                         executor=sweep.SerialExecutor(), duration_s=DURATION_S)
     assert [r["seed"] for r in _rows(tmp_path)] == ["1", "2"]
     assert not list(tmp_path.glob(".*.part"))  # no half-written results file left
@@ -147,7 +147,7 @@ def test_dask_local_cluster_gives_the_same_rows(tmp_path):
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
         executor = sweep.DaskExecutor("unused", client=client)
-        sweep.run_sweep(PAPER, [sweep.RunSpec(s) for s in (1, 2)], tmp_path,
+        sweep.run_sweep(PAPER, [sweep.SweepPoint(s) for s in (1, 2)], tmp_path,
                         executor=executor, duration_s=DURATION_S)
     assert _rows(tmp_path) == [_alone(1), _alone(2)]
 

@@ -22,7 +22,8 @@ def rows_of(out: Path) -> list[dict]:
 
 
 def test_batched_rows_equal_rows_alone(tmp_path):
-    specs = [sweep.RunSpec(s) for s in (1, 2, 3)] + [sweep.RunSpec(s, TWO_GROUPS) for s in (4, 5)]
+    specs = ([sweep.SweepPoint(s) for s in (1, 2, 3)]
+             + [sweep.SweepPoint(s, TWO_GROUPS) for s in (4, 5)])
     alone = [sweep.run_one(PAPER, s, DURATION_S) for s in specs]
     calls = []
     real = sweep.run_together
@@ -52,14 +53,14 @@ def test_batched_rows_equal_rows_alone(tmp_path):
 
 
 def test_runs_that_differ_beyond_their_seeds_are_not_batched():
-    specs = [sweep.RunSpec(1), sweep.RunSpec(2), sweep.RunSpec(3, (("dt_s", 0.02),)),
-             sweep.RunSpec(4, (("field.size_ft", [500.0, 320.0]),))]
+    specs = [sweep.SweepPoint(1), sweep.SweepPoint(2), sweep.SweepPoint(3, (("dt_s", 0.02),)),
+             sweep.SweepPoint(4, (("field.size_ft", [500.0, 320.0]),))]
     missions = [sweep.mission_of(PAPER, s, DURATION_S) for s in specs]
     assert sweep.compatible_groups(missions) == [[0, 1], [2], [3]]
 
 
 def test_a_failing_batch_falls_back_to_one_run_at_a_time():
-    specs = [sweep.RunSpec(1), sweep.RunSpec(2), sweep.RunSpec(3, (("formation.count", 0),))]
+    specs = [sweep.SweepPoint(1), sweep.SweepPoint(2), sweep.SweepPoint(3, (("formation.count", 0),))]
     real = sweep.run_together
 
     def broken(missions):

@@ -14,6 +14,7 @@ import numpy as np
 from uucv.record import metrics
 from uucv.record.result import RunResult
 from world import state as S
+from world.geometry import wrap_angle
 
 #: Half-width of the spacing tolerance band drawn on the Y panel, ft.
 SPACING_BAND_FT = 1.0
@@ -64,7 +65,7 @@ def leader_heading(result: RunResult) -> tuple[np.ndarray, np.ndarray, np.ndarra
         cmd = result.heading_cmd[:, result.leader]
         yaw = result.states[:, result.leader, S.YAW]
     t, cmd, yaw = (np.asarray(a, dtype=float) for a in (t, cmd, yaw))
-    return t, cmd, metrics.wrap_angle(yaw - cmd)
+    return t, cmd, wrap_angle(yaw - cmd)
 
 
 def field_extent(fields: Any, pos: np.ndarray) -> tuple[tuple[float, float], tuple[float, float]]:

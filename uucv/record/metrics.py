@@ -15,6 +15,7 @@ import numpy as np
 from agents.formation import MODE_DECENTRALIZED
 from uucv.record.result import RunResult
 from world import state as S
+from world.geometry import wrap_angle
 
 #: Half-width of the settling band around the desired spacing, ft (issue 5).
 SETTLING_BAND_FT = 1.0
@@ -64,11 +65,6 @@ def settling_time_s(errors: np.ndarray, t: np.ndarray, band: float = SETTLING_BA
         return None
     outside = np.flatnonzero(~inside)
     return float(t[0] if outside.size == 0 else t[outside[-1] + 1])
-
-
-def wrap_angle(a: np.ndarray) -> np.ndarray:
-    """Angles wrapped into [-pi, pi), rad."""
-    return (np.asarray(a) + np.pi) % (2.0 * np.pi) - np.pi
 
 
 def leader_heading_rms_deg(result: RunResult, skip_s: float = HEADING_TRANSIENT_S

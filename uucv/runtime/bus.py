@@ -26,10 +26,6 @@ from uucv_common.errors import UucvError
 
 #: Where the world listens and the others connect by default (loopback only).
 DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
-#: Default ``--step-timeout``, s: a process silent this long at a lock-step instant is lost.
-#: Generous, so that a loaded machine (a laptop, a shared CI host) is not mistaken for a hung
-#: process; a killed one is seen at once through its liveliness token whatever this is.
-STEP_TIMEOUT_S = 30.0
 
 
 class BusError(UucvError):

@@ -32,8 +32,8 @@ from uucv.engine import usable_cores, warm_up
 from uucv.guard import exit_status
 from uucv.mission import Mission
 from uucv.record.files import RECORDING_FILE
-from uucv.runtime.bus import STEP_TIMEOUT_S, Connection
-from uucv.runtime.spec import RunSpec, Timeouts, format_ids, split_ids
+from uucv.runtime.bus import Connection
+from uucv.runtime.spec import STEP_TIMEOUT_S, RunSpec, Timeouts, format_ids, split_ids
 from world import node as world_node
 from world.node import WorldOutput
 

@@ -1,5 +1,5 @@
 """What the world, board and agent processes share, without zenoh: the run's identity and
-timeouts, the field description the world serves, and the vehicle report built from a trace.
+timeouts, the field description the world serves and checks, and which vehicles a process hosts.
 """
 
 from __future__ import annotations
@@ -13,6 +13,10 @@ import numpy as np
 from uucv.runtime import wire as W
 from uucv_common.errors import UucvError
 
+#: Default ``--step-timeout``, s: a process silent this long at a lock-step instant is lost.
+#: Generous, so that a loaded machine (a laptop, a shared CI host) is not mistaken for a hung
+#: process; a killed one is seen at once through its liveliness token whatever this is.
+STEP_TIMEOUT_S = 30.0
 #: Version of the field description served by the world.
 DESCRIPTION_FORMAT = "uucv-run/1"
 
@@ -28,7 +32,7 @@ class Timeouts:
     """
 
     start: float = 60.0
-    step: float = 10.0
+    step: float = STEP_TIMEOUT_S
 
     @property
     def upstream(self) -> float:
@@ -93,21 +97,6 @@ def check_description(doc: dict[str, Any], spec: RunSpec, source: str) -> dict[s
                             f"{value!r} (same mission file, --seed, --duration and --kernel "
                             "everywhere)")
     return doc["fields"]
-
-
-def state_message(vehicle: int, k: int, period_start: int, row: Any, heading: float,
-                  speed: float, mode: int, trace: Any | None) -> W.StateMsg:
-    """Vehicle ``vehicle``'s report at step ``k``: its row (``world.state``), the commands in
-    force at k, and the trace of the period ``[period_start, k)`` (None: no period yet)."""
-    if trace is None:
-        empty = np.zeros(0)
-        return W.StateMsg(vehicle, k, period_start, row, heading, speed, mode,
-                          np.zeros(0, np.int64), np.zeros((0, W.STATE_WIDTH)), empty, empty,
-                          np.zeros(0, np.int8), empty, np.zeros(0, np.int64))
-    return W.StateMsg(vehicle, k, period_start, row, heading, speed, mode, trace.steps,
-                      trace.states[:, 0], trace.heading[:, 0], trace.speed[:, 0],
-                      trace.mode[:, 0], trace.root_yaw,
-                      np.array([step for step, _ in trace.edges], dtype=np.int64))
 
 
 def parse_ids(text: str, n_vehicles: int, *, flag: str = "--ids") -> np.ndarray:

@@ -60,7 +60,8 @@ def test_runs_that_differ_beyond_their_seeds_are_not_batched():
 
 
 def test_a_failing_batch_falls_back_to_one_run_at_a_time():
-    specs = [sweep.SweepPoint(1), sweep.SweepPoint(2), sweep.SweepPoint(3, (("formation.count", 0),))]
+    specs = [sweep.SweepPoint(1), sweep.SweepPoint(2),
+             sweep.SweepPoint(3, (("formation.count", 0),))]
     real = sweep.run_together
 
     def broken(missions):

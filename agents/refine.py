@@ -17,7 +17,7 @@ import numpy as np
 
 from agents import design_model as dm
 from agents.gains import DELTA_NAMES, HEADING_GAINS, N_GAINS, SPEED_GAINS
-from agents.tune_spec import Progress, TuneSpec, adaptive_config, fixed_config
+from agents.tune_spec import TuneProgress, TuneSpec, adaptive_config, fixed_config
 
 #: "No worse than fixed" on the real dynamics: ``adaptive <= fixed (1 + rtol) + atol``.  The
 #: fixed-equivalent deltas reproduce the fixed controller only up to the estimator's start-up
@@ -187,7 +187,7 @@ def verify_point(spec: TuneSpec, fixed, delta, friction: float, *,
                         metrics[:, 0], best_metrics, best, float(best_score))
 
 
-def verify_deltas(spec: TuneSpec, fixed, table, progress: Progress | None = None):
+def verify_deltas(spec: TuneSpec, fixed, table, progress: TuneProgress | None = None):
     """:func:`verify_point` over the grid: ``(table float[G, 8], [VerifyReport])``."""
     reports = []
     for i, (s, delta) in enumerate(zip(spec.grid, table, strict=True)):
@@ -200,7 +200,7 @@ def verify_deltas(spec: TuneSpec, fixed, table, progress: Progress | None = None
     return np.array([r.delta for r in reports]), reports
 
 
-def check_annfl(spec: TuneSpec, fixed, table, progress: Progress | None = None):
+def check_annfl(spec: TuneSpec, fixed, table, progress: TuneProgress | None = None):
     """Final check of the fitted ANNFL itself (with the estimator running) at every grid point;
     a point where any metric is worse than fixed is reset to its fixed-equivalent deltas and
     the check repeated (at most three passes).  Returns ``(table, reset grid indices)``."""
@@ -235,7 +235,7 @@ def check_annfl(spec: TuneSpec, fixed, table, progress: Progress | None = None):
     return table, sorted(set(reset))
 
 
-def refine_fixed(spec: TuneSpec, fixed, progress: Progress | None = None) -> np.ndarray:
+def refine_fixed(spec: TuneSpec, fixed, progress: TuneProgress | None = None) -> np.ndarray:
     """Stage 1b: the same real-dynamics compass search at s = 1 for the fixed gains.
 
     The design model cannot stick, so its optimum is not the real plant's; the fixed

@@ -52,7 +52,7 @@ import numpy as np
 
 from agents import design_model as dm
 from agents.gains import N_GAINS
-from agents.tune_spec import Progress, TuneSpec, adaptive_config, fixed_config, robust_vehicles
+from agents.tune_spec import TuneProgress, TuneSpec, adaptive_config, fixed_config, robust_vehicles
 
 #: A width meaning "no adaptation in this loop" (the fixed controller's compensation).
 OFF = float("inf")
@@ -143,7 +143,7 @@ def _candidates(spec: TuneSpec) -> np.ndarray:
     return np.array(out)
 
 
-def select_widths(spec: TuneSpec, fixed, progress: Progress | None = None) -> ScheduleReport:
+def select_widths(spec: TuneSpec, fixed, progress: TuneProgress | None = None) -> ScheduleReport:
     """Choose the schedule's widths on the real dynamics (module doc).
 
     Every candidate runs the whole family side by side with the fixed controller at each

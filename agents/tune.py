@@ -57,10 +57,10 @@ from agents.refine import (
     verify_point,
 )
 from agents.schedule import ScheduleReport, schedule_table, select_widths
-from agents.tune_spec import Progress, TuneSpec, fixed_config, objective_kind
+from agents.tune_spec import TuneProgress, TuneSpec, fixed_config, objective_kind
 
 __all__ = [
-    "LOOSE_TOL", "REFINED", "STRICT_TOL", "PointReport", "Progress", "TuneResult",
+    "LOOSE_TOL", "REFINED", "STRICT_TOL", "PointReport", "TuneProgress", "TuneResult",
     "TuneSpec", "VerifyReport", "check_annfl", "continuation_order", "design_deltas",
     "design_fixed", "design_point", "fixed_equivalent", "gains_dict", "goal_attainment",
     "no_worse", "no_worse_indices", "refine_fixed", "start_gains", "tune", "verify_deltas",
@@ -178,7 +178,7 @@ def _weights(spec: TuneSpec, goals: np.ndarray) -> np.ndarray:
     return np.maximum(np.abs(goals), spec.weight_floor())
 
 
-def design_fixed(spec: TuneSpec, progress: Progress | None = None):
+def design_fixed(spec: TuneSpec, progress: TuneProgress | None = None):
     """Stage 1: the fixed PID gains at nominal friction. Returns ``(gains[8], PointReport)``.
 
     Two goal-attainment passes: the first towards the specified goals (fractions of the
@@ -276,7 +276,7 @@ def continuation_order(grid) -> list[int]:
     return [centre] + up + down
 
 
-def design_deltas(spec: TuneSpec, fixed: np.ndarray, progress: Progress | None = None):
+def design_deltas(spec: TuneSpec, fixed: np.ndarray, progress: TuneProgress | None = None):
     """Stage 2 over the grid: ``(table float[G, 8], [PointReport])`` in grid order.
 
     The points are solved by continuation from the nominal multiplier outwards, each started
@@ -325,7 +325,7 @@ class TuneResult:
     schedule: ScheduleReport | None = None
 
 
-def tune(spec: TuneSpec, progress: Progress | None = None) -> TuneResult:
+def tune(spec: TuneSpec, progress: TuneProgress | None = None) -> TuneResult:
     """The fixed design (SQP, refined on the real dynamics), then the delta-gains: the
     compensation schedule with its widths chosen on the real dynamics (``deltas:
     compensation``), or the SQP over the grid, its real-dynamics check and refinement and

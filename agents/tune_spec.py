@@ -19,7 +19,7 @@ from uucv_common.errors import UucvError
 from world.vehicle import VehicleParams
 
 #: ``progress(stage, done, total, message)``: the tuner's only side effect.
-Progress = Callable[[str, int, int, str], None]
+TuneProgress = Callable[[str, int, int, str], None]
 SPEC_FORMAT = "uucv-tune-spec/1"
 DEFAULT_SPEC = Path(__file__).resolve().parents[1] / "missions" / "tune" / "paper.yaml"
 

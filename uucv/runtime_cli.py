@@ -144,7 +144,7 @@ def _conf(args: argparse.Namespace, *, world: bool = False):
 
 
 def cmd_world(args: argparse.Namespace) -> int:
-    from uucv.sim_cli import ProgressBar, _output_dir
+    from uucv.sim_cli import _output_dir, step_progress
     from world import node as process
     from world.node import WorldOutput
 
@@ -155,7 +155,7 @@ def cmd_world(args: argparse.Namespace) -> int:
         def progress(k: int, total: int) -> None:
             print(f"@progress {k} {total}", file=sys.stderr, flush=True)
     else:
-        progress = None if args.quiet else ProgressBar(sys.stderr, spec.mission.dt_s)
+        progress = None if args.quiet else step_progress(sys.stderr, spec.mission.dt_s, "world")
     output = WorldOutput(out, figures=not args.no_figures,
                          rrd=Path(args.rrd) if args.rrd else None, viewer=args.viewer,
                          connect_viewer=args.connect_viewer)

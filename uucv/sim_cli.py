@@ -19,13 +19,13 @@ import contextlib
 import signal
 import sys
 import tempfile
-import time
 from pathlib import Path
 from typing import TextIO
 
 from fuzzylang.errors import FuzzyError
 from uucv.record.files import RECORDING_FILE, write_extras
 from uucv_common.errors import UucvError
+from uucv_common.progress import ProgressLine, fraction
 
 #: Summary keys printed after a run: (key, label, unit).
 SHOWN: tuple[tuple[str, str, str], ...] = (
@@ -68,29 +68,17 @@ def add_kernel_flag(p: argparse.ArgumentParser) -> None:
                         "compiled loops, the fast extra)")
 
 
-class ProgressBar:
-    """A one-line progress bar on a terminal; a line per 10 % otherwise."""
+def step_progress(stream: TextIO, dt: float, label: str = "sim"):
+    """The run's progress as ``progress(k, total)`` (``uucv.engine.StepProgress``) on one
+    :class:`uucv_common.progress.ProgressLine`: simulated time of ``dt`` s steps."""
+    line = ProgressLine(stream, label)
 
-    def __init__(self, stream: TextIO, dt: float, width: int = 30) -> None:
-        self.stream, self.dt, self.width = stream, dt, width
-        self.tty = stream.isatty()
-        self.start = time.monotonic()
-        self.last_decile = -1
+    def show(k: int, total: int) -> None:
+        f = fraction(k, total)
+        line.show(f, f"{100 * f:3.0f}%  t = {k * dt:6.1f} / {total * dt:.0f} s  "
+                     f"({line.elapsed_s:4.1f} s elapsed)")
 
-    def __call__(self, k: int, total: int) -> None:
-        frac = k / total if total else 1.0
-        text = (f"sim {self._bar(frac)} {100 * frac:3.0f}%  t = {k * self.dt:6.1f} / "
-                f"{total * self.dt:.0f} s  ({time.monotonic() - self.start:4.1f} s elapsed)")
-        if self.tty:
-            self.stream.write("\r" + text + ("\n" if k >= total else ""))
-        elif int(10 * frac) > self.last_decile:
-            self.last_decile = int(10 * frac)
-            self.stream.write(text + "\n")
-        self.stream.flush()
-
-    def _bar(self, frac: float) -> str:
-        done = int(round(self.width * frac))
-        return "[" + "#" * done + "." * (self.width - done) + "]"
+    return show
 
 
 #: Every file ``uucv sim`` may write into --out (figures added from uucv.record.figures).
@@ -215,7 +203,7 @@ def _run_and_write(args, mission, out: Path, out_stream: TextIO, err_stream: Tex
                    caught: list[int], phase: list[str]) -> int:
     from uucv import engine
 
-    progress = None if args.quiet else ProgressBar(err_stream, mission.dt_s)
+    progress = None if args.quiet else step_progress(err_stream, mission.dt_s)
     try:
         result = engine.run(mission, progress=progress, threads=getattr(args, "threads", None))
     except (UucvError, FuzzyError) as exc:  # a rule file's error comes from fuzzylang

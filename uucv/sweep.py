@@ -245,7 +245,7 @@ MAX_RUNS = 1_000_000
 _RANGE = re.compile(r"^\s*(\d+)\s*(?:-\s*(\d+)\s*)?$")
 
 #: ``progress(done, total, failed)``: called after every finished run.
-Progress = Callable[[int, int, int], None]
+SweepProgress = Callable[[int, int, int], None]
 
 
 class SweepError(UucvError):
@@ -441,7 +441,7 @@ def merge_rows(done: Sequence[dict], new: Iterable[dict]) -> list[dict]:
 
 def run_sweep(mission_path: str, specs: Sequence[SweepPoint], out: Path, *,
               executor: Executor, duration_s: float | None = None,
-              retry_failed: bool = False, progress: Progress | None = None) -> list[dict]:
+              retry_failed: bool = False, progress: SweepProgress | None = None) -> list[dict]:
     """Run the specs not yet in ``out/results.csv``; the file is rewritten after every run,
     so an interrupted sweep keeps every finished row.  Returns all rows of the file."""
     path = out / RESULTS_FILE

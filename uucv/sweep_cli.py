@@ -12,12 +12,12 @@ from __future__ import annotations
 
 import os
 import sys
-import time
 from pathlib import Path
 from typing import TextIO
 
 from uucv.sim_cli import add_kernel_flag
 from uucv_common.errors import UucvError
+from uucv_common.progress import ProgressLine, fraction
 
 
 def add_parser(subparsers) -> None:
@@ -52,26 +52,18 @@ def add_parser(subparsers) -> None:
     p.set_defaults(func=cmd_sweep)
 
 
-class SweepProgress:
-    """``sweep [####......]  12/100 runs  1 failed  (34 s, about 250 s left)``."""
+def sweep_progress(stream: TextIO):
+    """``sweep [####......]  12/100 runs  1 failed  (34 s, about 250 s left)`` as
+    ``progress(done, total, failed)`` (``uucv.sweep.SweepProgress``), a line per run."""
+    line = ProgressLine(stream, "sweep", every_update=True)
 
-    def __init__(self, stream: TextIO, width: int = 30) -> None:
-        self.stream, self.width = stream, width
-        self.tty = stream.isatty()
-        self.start = time.monotonic()
-
-    def __call__(self, done: int, total: int, failed: int) -> None:
-        elapsed = time.monotonic() - self.start
-        frac = done / total if total else 1.0
-        bar = "#" * int(round(self.width * frac))
+    def show(done: int, total: int, failed: int) -> None:
+        elapsed = line.elapsed_s
         left = f", about {elapsed / done * (total - done):.0f} s left" if done else ""
-        text = (f"sweep [{bar:.<{self.width}}] {done:4d}/{total} runs  {failed} failed  "
-                f"({elapsed:.0f} s{left})")
-        if self.tty:
-            self.stream.write("\r" + text + ("\n" if done >= total else ""))
-        else:
-            self.stream.write(text + "\n")
-        self.stream.flush()
+        line.show(fraction(done, total),
+                  f"{done:4d}/{total} runs  {failed} failed  ({elapsed:.0f} s{left})")
+
+    return show
 
 
 def with_kernel(overrides: tuple, kernel: str | None) -> tuple:
@@ -131,7 +123,7 @@ def cmd_sweep(args, *, err: TextIO | None = None) -> int:
     sweep.mission_of(args.mission, specs[0], args.duration)
     out = _out_dir(args.out)
     executor = _executor(args)
-    progress = None if args.quiet else SweepProgress(err)
+    progress = None if args.quiet else sweep_progress(err)
     interrupted = False
     try:
         rows = sweep.run_sweep(args.mission, specs, out, executor=executor,

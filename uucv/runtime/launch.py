@@ -34,6 +34,7 @@ from uucv.mission import Mission
 from uucv.record.files import RECORDING_FILE
 from uucv.runtime.bus import Connection
 from uucv.runtime.spec import STEP_TIMEOUT_S, RunSpec, Timeouts, format_ids, split_ids
+from uucv_common.progress import ProgressLine, fraction
 from world import node as world_node
 from world.node import WorldOutput
 
@@ -260,38 +261,13 @@ def _die_with_parent() -> None:
         pass
 
 
-class Progress:
-    """One progress line on a terminal; a line per 10 % otherwise."""
-
-    def __init__(self, stream: TextIO, quiet: bool) -> None:
-        self.stream, self.quiet = stream, quiet
-        self.tty = stream.isatty()
-        self.start = time.monotonic()
-        self.last_decile = -1
-        self.lock = threading.Lock()
-
-    def update(self, k: int, total: int) -> None:
-        if self.quiet:
-            return
-        frac = k / total if total else 1.0
-        bar = "#" * int(round(30 * frac))
-        text = (f"run [{bar:.<30}] {100 * frac:3.0f}%  step {k} / {total}  "
-                f"({time.monotonic() - self.start:4.1f} s elapsed)")
-        with self.lock:
-            if self.tty:
-                self.stream.write("\r" + text + ("\n" if k >= total else ""))
-            elif int(10 * frac) > self.last_decile:
-                self.last_decile = int(10 * frac)
-                self.stream.write(text + "\n")
-            self.stream.flush()
-
-    def log(self, line: str) -> None:
-        with self.lock:
-            self.stream.write(("\r\033[K" if self.tty else "") + line + "\n")
-            self.stream.flush()
+def run_progress(line: ProgressLine, k: int, total: int) -> None:
+    """The run's line at step ``k`` of ``total`` (what the world reports)."""
+    f = fraction(k, total)
+    line.show(f, f"{100 * f:3.0f}%  step {k} / {total}  ({line.elapsed_s:4.1f} s elapsed)")
 
 
-def _pump(name: str, proc: subprocess.Popen, progress: Progress) -> None:
+def _pump(name: str, proc: subprocess.Popen, progress: ProgressLine) -> None:
     """Forward a child's output, prefixed with its name; progress lines feed the bar."""
     assert proc.stdout is not None
     for raw in proc.stdout:
@@ -301,7 +277,7 @@ def _pump(name: str, proc: subprocess.Popen, progress: Progress) -> None:
                 k, total = map(int, line.split()[1:3])
             except ValueError:
                 continue
-            progress.update(k, total)
+            run_progress(progress, k, total)
         elif line:
             progress.log(f"[{name}] {line}")
 
@@ -317,7 +293,7 @@ def launch(opts: LaunchOptions, *, stream: TextIO | None = None) -> int:
     run = opts.run or f"r{secrets.token_hex(6)}"
     spec = RunSpec(opts.mission, run, Timeouts(start=start_timeout(opts), step=opts.step_timeout))
     plans = children(opts, spec, opts.port or free_port())
-    progress = Progress(stream, opts.quiet)
+    progress = ProgressLine(stream, "run", quiet=opts.quiet)
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     procs: dict[str, subprocess.Popen] = {}
     pumps = []
@@ -364,7 +340,8 @@ def launch(opts: LaunchOptions, *, stream: TextIO | None = None) -> int:
     return 1 if failures else 0
 
 
-def _supervise(procs: dict[str, subprocess.Popen], progress: Progress) -> dict[str, int]:
+def _supervise(procs: dict[str, subprocess.Popen], progress: ProgressLine
+               ) -> dict[str, int]:
     """Wait for the world to finish; returns the processes that failed, with their status."""
     failures: dict[str, int] = {}
     world = procs["world"]

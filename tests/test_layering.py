@@ -93,3 +93,32 @@ def test_the_checker_finds_an_upward_import_and_a_cycle(tmp_path):
     assert cycles({m: set(e) for m, e in graph.items()}) == [
         ["high.b", "low.a"], ["low.c", "low.d"]]
     assert upward_imports({"stray": {}}, layers) == ["stray: in no layer (add it to LAYERS)"]
+
+
+def test_no_test_imports_benchmark_code():
+    """benchmarks/ may import the tests' oracles (tests/oracles.py); a test never imports
+    benchmark code, so what a test checks lives in the packages or under tests/."""
+    graph = import_graph(modules_under(ROOT, (*PACKAGES, "tests", "benchmarks")))
+    assert "tests.oracles" in graph
+    found = [f"{m}:{line} imports {target}" for m, edges in sorted(graph.items())
+             if m.startswith("tests.") for target, line in sorted(edges.items())
+             if target.split(".")[0] == "benchmarks"]
+    assert not found, "\n".join(found)
+
+
+def test_the_checker_sees_every_form_of_import(tmp_path):
+    _write(tmp_path, {
+        "benchmarks/__init__.py": "", "benchmarks/previous.py": "",
+        "benchmarks/bench_relink.py": "", "benchmarks/bench_controller.py": "",
+        "tests/__init__.py": "", "tests/oracles.py": "",
+        "tests/test_x.py": ("import benchmarks.previous\n"
+                            "from benchmarks import bench_controller as bc\n"
+                            "import importlib\n"
+                            "def f():\n"
+                            "    from benchmarks.bench_relink import g\n"
+                            "    return importlib.import_module('benchmarks.bench_relink')\n"
+                            "import tests.oracles\n"),
+    })
+    graph = import_graph(modules_under(tmp_path, ("tests", "benchmarks")))
+    assert graph["tests.test_x"] == {"benchmarks.previous": 1, "benchmarks.bench_controller": 2,
+                                     "benchmarks.bench_relink": 5, "tests.oracles": 7}

@@ -29,8 +29,8 @@ LOOSE_TOL = (1e-3, 3e-5)
 #: The final check of the fitted ANNFL runs the estimator from its prior: while the estimate
 #: converges the deltas move through the table, so the check allows 1 % on the IAEs.
 CHECK_TOL = (1e-2, 3e-5)
-#: Overshoot (fraction of the step) allowed whatever the fixed controller's: the issue's goal
-#: is an overshoot of at most 1 %, so a candidate may overshoot up to that even where the fixed
+#: Overshoot (fraction of the step) allowed whatever the fixed controller's: the controller's
+#: goal is an overshoot of at most 1 %, so a candidate may overshoot up to that even where the fixed
 #: controller creeps in without any (under-compensated high friction).
 OVERSHOOT_ALLOWED = 0.01
 

@@ -1,4 +1,4 @@
-"""How ``uucv fuzzy check``'s work grows with the number of rules (issue 9: checks linear).
+"""How ``uucv fuzzy check``'s work grows with the number of rules (it must stay linear).
 
     .venv/bin/python benchmarks/bench_checks.py [--max-rules 160000] [--against SRC]
 

@@ -1,4 +1,4 @@
-"""Field building time for 5 to 10,000 vehicles abreast (issue 11).
+"""Field building time for 5 to 10,000 vehicles abreast.
 
 Usage: ``.venv/bin/python benchmarks/bench_fields.py [--legacy-max 10000] [--repeats 3]``
 

@@ -1,4 +1,4 @@
-"""Re-linking after a loss (``agents.guidance.relink``) for long chains and swarms (issue 11).
+"""Re-linking after a loss (``agents.guidance.relink``) for long chains and swarms.
 
 Usage: ``.venv/bin/python benchmarks/bench_relink.py [--sizes 100,1000,10000]``
 

@@ -1,4 +1,4 @@
-"""How the run scales with the number of vehicles (issue 11's scale table).
+"""How the run scales with the number of vehicles (docs/benchmarks.md, scale).
 
 Usage: ``.venv/bin/python benchmarks/bench_scale.py [--layout swarm|abreast]
 [--sizes 5,100,1000,10000] [--sim-s 10] [--profile] [--hosts 2] [--threads 2]

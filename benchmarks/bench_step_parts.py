@@ -1,4 +1,4 @@
-"""The bit-identical speed changes of issue 11, each against its previous form in the same run.
+"""The bit-identical speed changes of the swarm-scale work, each against its previous form.
 
 Usage: ``.venv/bin/python benchmarks/bench_step_parts.py [--n 10000] [--repeat 200]``
 
@@ -33,7 +33,7 @@ from world.fields import build_field, random_terrain_spec  # noqa: E402
 
 
 def previous_evaluate(coef, cell, t, s, hx, hy, order):
-    """``world.spline.evaluate`` before issue 11 (order 2 path)."""
+    """``world.spline.evaluate`` before the swarm-scale work (order 2 path)."""
     a = np.take(coef, cell, axis=1)
     b = [a[4 * i] + s * (a[4 * i + 1] + s * (a[4 * i + 2] + s * a[4 * i + 3])) for i in range(4)]
     f = b[0] + t * (b[1] + t * (b[2] + t * b[3]))

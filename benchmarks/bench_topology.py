@@ -1,4 +1,4 @@
-"""Ordering the formation topology (``agents.formation._depth_order``) for long chains (issue 11).
+"""Ordering the formation topology (``agents.formation._depth_order``) for long chains.
 
 Usage: ``.venv/bin/python benchmarks/bench_topology.py [--sizes 100,1000,10000]``
 

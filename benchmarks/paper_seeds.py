@@ -1,4 +1,4 @@
-"""Run the paper's mission on seeds 1..20 and print issue 5's targets as a table.
+"""Run the paper's mission on seeds 1..20 and print the reproduction targets as a table.
 
     .venv/bin/python benchmarks/paper_seeds.py [--mission missions/paper.yaml] [--seeds 1-20]
         [--duration S] [--jobs N] [--trim] [--dy-scale FT]

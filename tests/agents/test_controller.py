@@ -326,7 +326,7 @@ def test_formation_command_pattern_is_tracked(adaptive, friction):
     assert speed_rms < 0.05
 
 
-# --- structure (issue 10) --------------------------------------------------------------------
+# --- structure --------------------------------------------------------------------------------
 
 def test_gains_module_does_not_import_the_controller():
     import subprocess

@@ -206,8 +206,9 @@ def _estimates(vehicle, friction, slope_deg, noise=None):
 @pytest.mark.parametrize("name", sorted(MISMATCHED))
 @pytest.mark.parametrize("friction, slope", [(0.55, 25.0), (1.45, 0.0)])
 def test_estimate_bias_under_a_mismatched_plant_is_within_5_percent(name, friction, slope):
-    """Issue 12: mass +-10 %, drag +-30 %, gauge +-5 % against the controller's model, with
-    sensor noise on speed (0.02 ft/s) and yaw rate (0.01 rad/s); measured bias is below 1 %."""
+    """The mismatched plants: mass +-10 %, drag +-30 %, gauge +-5 % against the controller's
+    model, with sensor noise on speed (0.02 ft/s) and yaw rate (0.01 rad/s); measured bias is
+    below 1 %."""
     mu = _estimates(MISMATCHED[name], friction, slope, noise=(0.02, 0.01, 3))
     assert abs(mu.mean() / friction - 1.0) <= 0.05
     assert mu.std() / friction <= 0.03

@@ -1,4 +1,4 @@
-"""`uucv tune` output safety (issue 9, item 16): the default goes to a results folder, the
+"""`uucv tune` output safety: the default goes to a results folder, the
 shipped files only with --install, and a design that did not converge is not written as if
 it had (exit 1, or --accept-unconverged writes it marked so).  The design itself is one tiny
 real run shared by the module; the tests vary only what the command does with it."""

@@ -1,4 +1,4 @@
-"""Mutation tests with the hostile classes of issue 9, on .fz and FLL files.
+"""Mutation tests with the hostile probe's classes of input, on .fz and FLL files.
 
 Beyond test_fuzz_parser's character and token edits: wrapping a condition in many
 parentheses, repeating a condition into a long ``and``/``or`` chain, numbers replaced by

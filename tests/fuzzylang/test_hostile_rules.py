@@ -1,4 +1,4 @@
-"""Hostile rule files for ``uucv fuzzy`` (issue 9, items 8-11 and the smaller ones).
+"""Hostile rule files for ``uucv fuzzy`` (the hostile probe's rule-file inputs).
 
 Each probe gives exit 2 and one ``uucv: file:line:column: message`` line (rule files add the
 source line and a caret), and writes nothing half-done: a refused ``convert`` leaves no output

@@ -1,4 +1,4 @@
-"""The on-disk parser cache (issue 10 b) and the fll_read/fll_rules import order (issue 10 a)."""
+"""The on-disk parser cache and the fll_read/fll_rules import order."""
 
 from __future__ import annotations
 

@@ -17,7 +17,7 @@ NINE = ROOT / "missions" / "nine_abreast.yaml"
     (PAPER, ("--duration", "3.5")),
     (PAPER, ("--duration", "2", "--seed", "7")),
     (NINE, ("--duration", "2")),
-    pytest.param(PAPER, ("--duration", "2.5", "--kernel", "numba"),  # issue 11
+    pytest.param(PAPER, ("--duration", "2.5", "--kernel", "numba"),  # the compiled kernels
                  marks=pytest.mark.skipif(importlib.util.find_spec("numba") is None,
                                           reason="numba (the fast extra) is not installed")),
 ])

@@ -1,6 +1,6 @@
 """What one vehicle needs at run time loads without scipy, matplotlib, zenoh or rerun.
 
-An agent process starts per vehicle (later issues benchmark that start); scipy alone adds
+An agent process starts per vehicle (docs/benchmarks.md times that start); scipy alone adds
 ~150 ms. The run-time path is: the world fields from their description, the controller from
 its gains and ANNFL files, the heading rule file, one single-point inference and one step.
 """

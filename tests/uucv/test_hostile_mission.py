@@ -1,4 +1,4 @@
-"""Hostile mission files (issue 9, items 1-7 and the smaller ones): each gives one line naming
+"""Hostile mission files (the hostile probe's mission inputs): each gives one line naming
 the file and the field, exit 2 from ``uucv sim``, fast, and leaves no output folder behind."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Mutation tests of mission files with the hostile classes of issue 9.
+"""Mutation tests of mission files with the hostile probe's classes of input.
 
 missions/paper.yaml mutated by: a line repeated (duplicate keys), a number replaced by an
 extreme or a YAML 1.1 oddity (1e308, 1e-320, 1e300, nan, .inf, 1e-2, 1:00, 010, 0x10, 10**30),

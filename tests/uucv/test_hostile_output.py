@@ -1,4 +1,4 @@
-"""Faults while ``uucv sim`` writes (issue 9, items 6, 13-15, 17): full disks, read-only
+"""Faults while ``uucv sim`` writes: full disks, read-only
 folders, signals, stale files of an earlier run, an empty --out.  Nothing is ever left
 truncated under a final name; every error is one line with exit 2."""
 

@@ -1,4 +1,4 @@
-"""Kernel selection (issue 11): the mission's ``kernel``, ``--kernel`` on sim and sweep, the
+"""Kernel selection: the mission's ``kernel``, ``--kernel`` on sim and sweep, the
 kernel in summary.json and in the run's description, the one-line error without numba, and
 in-process threads that change nothing."""
 

@@ -1,4 +1,4 @@
-"""Issue 11's metrics at scale: KD-tree separation and collisions (equal to all pairs),
+"""The swarm-scale metrics: KD-tree separation and collisions (equal to all pairs),
 vehicles stopped at the edge, per-group switch times, the error down the chain."""
 
 from __future__ import annotations

@@ -83,7 +83,7 @@ def test_run_is_deterministic_and_equals_the_pure_step_loop(run_seed, paper):
 
 
 def test_the_last_row_is_at_the_duration(paper):
-    """Issue 9: --duration 2.5 with a 1 s output period ends the record at t = 2.5 s."""
+    """--duration 2.5 with a 1 s output period ends the record at t = 2.5 s."""
     res = engine.run(paper.with_overrides(duration_s=2.5))
     np.testing.assert_array_equal(res.t, [0.0, 1.0, 2.0, 2.5])
     assert res.summary["duration_s"] == 2.5 and res.fine_t.shape == (250,)
@@ -102,7 +102,8 @@ def test_seed_changes_the_field(run_seed, paper):
 
 @pytest.mark.parametrize("seed", [1, 7, 13])
 def test_paper_targets_on_a_few_seeds(run_seed, seed):
-    """Issue 5's targets over 60 s (last half 30-60 s); benchmarks/paper_seeds.py runs 240 s."""
+    """The reproduction targets over 60 s (last half 30-60 s); benchmarks/paper_seeds.py runs
+    240 s."""
     res = run_seed(seed, TEST_S)
     s = res.summary
     assert s["mode_switches"] == 1 and s["switch_time_s"] <= 20.0, s

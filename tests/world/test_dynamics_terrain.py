@@ -172,7 +172,7 @@ def test_vehicle_stops_at_the_field_edge_and_can_drive_back():
 
 @pytest.mark.parametrize("slope_y", [0.0, 0.2])
 def test_vehicle_at_the_edge_keeps_its_motion_along_the_edge(slope_y):
-    # issue 12: along x = 500 at 30 lb per track, heading 3 deg into the wall; it used to stop
+    # along x = 500 at 30 lb per track, heading 3 deg into the wall; it used to stop
     # dead (0.89 ft in 5 s); only the motion across the wall may stop (flat: about 25 ft)
     from world.fields import plane_spec
 

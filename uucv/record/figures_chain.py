@@ -1,4 +1,4 @@
-"""``chain_error.png``: how the spacing error grows down a long chain (issue 11)."""
+"""``chain_error.png``: how the spacing error grows down a long chain ."""
 
 from __future__ import annotations
 

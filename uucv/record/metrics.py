@@ -17,9 +17,9 @@ from uucv.record.result import RunResult
 from world import state as S
 from world.geometry import wrap_angle
 
-#: Half-width of the settling band around the desired spacing, ft (issue 5).
+#: Half-width of the settling band around the desired spacing, ft (the reproduction target).
 SETTLING_BAND_FT = 1.0
-#: The first seconds left out of the leader's heading error (issue 5: "after the first 10 s").
+#: The first seconds left out of the leader's heading error (the target: "after the first 10 s").
 HEADING_TRANSIENT_S = 10.0
 
 
@@ -204,8 +204,8 @@ def along_track_lag_ft(result: RunResult) -> np.ndarray:
 
 def summarize(result: RunResult, *, field_size_ft: tuple[float, float],
               footprint_ft: float = 0.0) -> dict[str, Any]:
-    """The ``summary.json`` dictionary (issue 5's keys plus ``along_track_drift_max_ft``,
-    issue 11's scale metrics and the error down the chains).
+    """The ``summary.json`` dictionary (the reproduction targets' keys plus
+    ``along_track_drift_max_ft``, the swarm-scale metrics and the error down the chains).
 
     ``switch_time_s`` is when the whole formation is decentralized (the last group's switch);
     ``group_switch_times_s`` gives each group's.  ``footprint_ft``: two vehicle centres closer
@@ -245,7 +245,8 @@ def _rms(a: np.ndarray) -> float | None:
     return float(np.sqrt(np.mean(a**2))) if a.size else None
 
 
-#: Issue 5's targets: name -> (summary key, test on the value).
+#: The paper mission's reproduction targets (docs/reproduction.md): name -> (summary key,
+#: test on the value).
 TARGETS: dict[str, tuple[str, Any]] = {
     "one switch within 20 s": (
         "switch_time_s", lambda v, s: v is not None and v <= 20.0 and s["mode_switches"] == 1),
@@ -259,5 +260,5 @@ TARGETS: dict[str, tuple[str, Any]] = {
 
 
 def targets_met(summary: dict[str, Any]) -> dict[str, bool]:
-    """Which of issue 5's targets a summary meets."""
+    """Which of the reproduction targets a summary meets."""
     return {name: bool(test(summary[key], summary)) for name, (key, test) in TARGETS.items()}

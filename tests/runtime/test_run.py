@@ -81,3 +81,39 @@ def test_run_matches_sim_with_output_instants_between_guidance_instants(tmp_path
     assert times == [0.0, 0.3, 0.6, 0.9, 1.2, 1.5, 1.8, 2.1, 2.4, 2.5]
     summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert summary["duration_s"] == 2.5
+
+
+#: ``uucv run`` in a child interpreter whose mission parser notes the pid of every process
+#: that validates a mission file (the launcher and its forked nodes inherit the patch).
+COUNT_VALIDATIONS = """
+import os, sys
+from uucv import cli, mission
+
+real = mission.parse_mission
+
+def counted(*args, **kwargs):
+    with open(sys.argv[1], "a", encoding="ascii") as fh:
+        fh.write(f"{os.getpid()}\\n")
+    return real(*args, **kwargs)
+
+mission.parse_mission = counted
+print(os.getpid(), flush=True)
+sys.exit(cli.main(sys.argv[2:]))
+"""
+
+
+def test_the_mission_is_validated_once_for_a_whole_run(tmp_path):
+    """The launcher validates the mission once and forks every node with the result: the
+    world, the board and five agents never read the mission file again."""
+    import subprocess
+    import sys
+
+    calls = tmp_path / "validations"
+    done = subprocess.run(
+        [sys.executable, "-c", COUNT_VALIDATIONS, str(calls), "run", str(PAPER), "--duration",
+         "2", "--out", str(tmp_path / "run"), "--no-figures", "--quiet"],
+        cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    launcher = done.stdout.split()[0]
+    assert calls.read_text().split() == [launcher]
+    assert "[world] world: wrote" in done.stderr

@@ -38,7 +38,8 @@ class Plan:
             of ``G`` groups for a multi-group mission).
         group_coefficients: each group's heading polynomial (empty: every group follows
             ``heading_coefficients``); group g follows ``group_coefficients[g]``.
-        vehicle_width_ft: the vehicles' footprint width (two centres closer than this collide).
+        vehicle_size_ft: the vehicles' hull (length, width, height), ft: two centres closer
+            than the width collide, and the rerun recording draws its boxes.
     """
 
     params: F.FormationParams
@@ -49,7 +50,7 @@ class Plan:
     n_steps: int
     topology: F.Topology
     group_coefficients: tuple[tuple[float, ...], ...] = ()
-    vehicle_width_ft: float = 0.0
+    vehicle_size_ft: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     @classmethod
     def from_mission(cls, mission) -> Plan:
@@ -57,7 +58,12 @@ class Plan:
         return cls(mission.formation.params, tuple(mission.heading_coefficients), mission.dt_s,
                    mission.steps_per_guidance, mission.steps_per_output, mission.n_steps,
                    mission.topology(), tuple(mission.group_plans()),
-                   float(mission.vehicle.width_ft))
+                   (float(mission.vehicle.length_ft), float(mission.vehicle.width_ft),
+                    float(mission.vehicle.height_ft)))
+
+    @property
+    def vehicle_width_ft(self) -> float:
+        return self.vehicle_size_ft[1]
 
     @property
     def n_vehicles(self) -> int:

@@ -45,26 +45,17 @@ from agents import design_model as dm
 from agents.controller import ControllerConfig, PlantModel
 from agents.gains import GAIN_NAMES, N_GAINS
 from agents.refine import (
-    LOOSE_TOL,
-    REFINED,
-    STRICT_TOL,
     VerifyReport,
     check_annfl,
-    fixed_equivalent,
-    no_worse,
     refine_fixed,
     verify_deltas,
-    verify_point,
 )
 from agents.schedule import ScheduleReport, schedule_table, select_widths
 from agents.tune_spec import TuneProgress, TuneSpec, fixed_config, objective_kind
 
 __all__ = [
-    "LOOSE_TOL", "REFINED", "STRICT_TOL", "PointReport", "TuneProgress", "TuneResult",
-    "TuneSpec", "VerifyReport", "check_annfl", "continuation_order", "design_deltas",
-    "design_fixed", "design_point", "fixed_equivalent", "gains_dict", "goal_attainment",
-    "no_worse", "no_worse_indices", "refine_fixed", "start_gains", "tune", "verify_deltas",
-    "verify_point",
+    "PointReport", "TuneResult", "continuation_order", "design_deltas", "design_fixed",
+    "design_point", "gains_dict", "goal_attainment", "no_worse_indices", "start_gains", "tune"
 ]
 
 

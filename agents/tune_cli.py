@@ -129,8 +129,8 @@ def run(args: argparse.Namespace) -> int:
     import yaml
 
     import fuzzylang
-    from agents.tune import TuneSpec, tune
-    from agents.tune_spec import DEFAULT_SPEC
+    from agents.tune import tune
+    from agents.tune_spec import DEFAULT_SPEC, TuneSpec
 
     if args.seed < 0:
         raise UucvError(f"uucv tune: --seed: expected an integer >= 0, got {args.seed}")

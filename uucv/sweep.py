@@ -400,7 +400,7 @@ def read_results(path: Path) -> list[dict]:
 
 def write_results(path: Path, rows: Sequence[dict]) -> None:
     """Write every row (spec columns, then the others in first-seen order), atomically."""
-    from uucv.record.files import atomic_file
+    from uucv_common.files import atomic_file
 
     rows = sorted(rows, key=_row_order)
     columns = list(SPEC_COLUMNS)

@@ -12,13 +12,14 @@ import yaml
 
 from agents import tune as T
 from agents.controller import ControllerConfig
+from agents.tune_spec import TuneSpec
 from uucv.cli import main
 
 
 @pytest.fixture(scope="module")
 def tiny_result():
     # the SQP delta design: it has per-point optimizer reports that can fail
-    spec = T.TuneSpec(grid=(0.5, 1.5), maxiter=2, n_starts=1, verify_slopes_deg=(0.0,),
+    spec = TuneSpec(grid=(0.5, 1.5), maxiter=2, n_starts=1, verify_slopes_deg=(0.0,),
                       verify_scales=(1.0,), refine_rounds=0, deltas="sqp")
     return T.tune(spec)
 

@@ -12,8 +12,9 @@ from agents import design_model as dm
 from agents import tune as T
 from agents.controller import ControllerConfig, PlantModel
 from agents.gains import N_GAINS
+from agents.refine import fixed_equivalent
 from agents.scenarios import Scenario, commands
-from agents.tune_spec import DEFAULT_SPEC
+from agents.tune_spec import DEFAULT_SPEC, TuneSpec
 from uucv.cli import main
 from uucv_common.errors import UucvError
 
@@ -69,7 +70,7 @@ def test_continuation_order_marches_outwards_from_nominal():
 def test_fixed_equivalent_deltas_reproduce_the_fixed_compensation():
     fixed = np.array([1, 2, 3, 4, 5, 6, 0.8, 0.9])
     for s in (0.5, 1.25):
-        d = T.fixed_equivalent(fixed, s)
+        d = fixed_equivalent(fixed, s)
         assert np.all(d[:6] == 0)
         assert (fixed[6:] + d[6:]) * s == pytest.approx(fixed[6:] * 1.0)
 
@@ -82,7 +83,7 @@ def test_smooth_max_bounds_the_maximum():
 
 
 def test_design_model_objectives_respond_to_friction_as_expected():
-    spec = T.TuneSpec()
+    spec = TuneSpec()
     cfg = ControllerConfig(fixed_gains=T.start_gains(spec.plant, (4.0, 3.0)), plant=spec.plant,
                            adaptive=False, friction_compensation=False)
     j = dm.evaluate(np.tile(cfg.fixed_gains, (2, 1)), np.array([0.5, 1.5]), spec.scenarios,
@@ -98,7 +99,7 @@ def test_design_model_objectives_respond_to_friction_as_expected():
 
 
 def test_a_failed_point_is_reported_not_hidden():
-    spec = T.TuneSpec(maxiter=1, n_starts=1)
+    spec = TuneSpec(maxiter=1, n_starts=1)
     fixed = T.start_gains(spec.plant, spec.start_bandwidth)
     goals = dm.evaluate(fixed, 1.0, spec.scenarios, spec.test,
                         ControllerConfig(fixed_gains=fixed, plant=spec.plant))[0]
@@ -109,7 +110,7 @@ def test_a_failed_point_is_reported_not_hidden():
 
 
 def test_design_is_deterministic_for_a_seed():
-    spec = T.TuneSpec(maxiter=8, n_starts=2, seed=3)
+    spec = TuneSpec(maxiter=8, n_starts=2, seed=3)
     fixed = T.start_gains(spec.plant, spec.start_bandwidth)
     goals = dm.evaluate(fixed, 1.0, spec.scenarios, spec.test,
                         ControllerConfig(fixed_gains=fixed, plant=spec.plant))[0]
@@ -150,11 +151,11 @@ def test_uucv_tune_rejects_a_negative_seed(capsys):
 # --- the tuning spec file and its scenarios ---------------------------------------------------
 
 def test_the_committed_spec_states_the_design_family():
-    spec = T.TuneSpec.from_file()
+    spec = TuneSpec.from_file()
     names = [s.name for s in spec.scenarios]
     assert {"heading-30@1.0", "speed1.5-0.5", "leader", "follower"} <= set(names)
     assert 1.0 in spec.grid and spec.verify_slopes_deg == (0.0, 18.0, 36.0)
-    quick = T.TuneSpec.from_file(quick=True, seed=4)
+    quick = TuneSpec.from_file(quick=True, seed=4)
     assert quick.grid == (0.5, 1.0, 1.5) and quick.seed == 4 and len(quick.scenarios) == 4
 
 
@@ -173,7 +174,7 @@ def test_bad_spec_files_name_the_file_and_field(tmp_path, edit, field, capsys):
     bad = tmp_path / "spec.yaml"
     bad.write_text(edit(DEFAULT_SPEC.read_text()))
     with pytest.raises(UucvError) as err:
-        T.TuneSpec.from_file(bad, quick=True)
+        TuneSpec.from_file(bad, quick=True)
     message = str(err.value)
     assert "\n" not in message and "spec.yaml" in message and field in message
     assert main(["tune", "--quick", "--spec", str(bad), "--out-dir", str(tmp_path)]) == 2
@@ -237,5 +238,5 @@ def test_spec_rejects_an_unknown_delta_design_and_negative_widths(tmp_path):
         bad = tmp_path / "spec.yaml"
         bad.write_text(DEFAULT_SPEC.read_text().replace(edit, field, 1))
         with pytest.raises(UucvError) as err:
-            T.TuneSpec.from_file(bad)
+            TuneSpec.from_file(bad)
         assert "spec.yaml" in str(err.value) and field.split(":")[0] in str(err.value)

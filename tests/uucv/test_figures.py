@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from uucv.record import figures
+from uucv.record import figures, figures_canvas, figures_data
 from uucv.record.result import RunResult
 from world import state as S
 
@@ -38,9 +38,9 @@ def test_neighbours_sorted_by_initial_y_not_by_index():
     xyz = np.array([[[0.0, 50.0, 1.0], [3.0, 0.0, 0.0], [1.0, 20.0, 5.0]],
                     [[0.0, 5.0, 1.0], [3.0, 60.0, 0.0], [1.0, 20.0, 5.0]]])  # later order flips
     r = _hand_result(xyz)
-    assert figures.neighbour_order(r).tolist() == [1, 2, 0]
-    assert figures.neighbour_pairs(r).tolist() == [[1, 2], [2, 0]]
-    off = figures.neighbour_offsets(r)
+    assert figures_data.neighbour_order(r).tolist() == [1, 2, 0]
+    assert figures_data.neighbour_pairs(r).tolist() == [[1, 2], [2, 0]]
+    off = figures_data.neighbour_offsets(r)
     # pair (1, 2) at t = 0: vehicle 2 minus vehicle 1 = (-2, 20, 5), |.| = sqrt(429)
     np.testing.assert_allclose(off[0, 0], [-2.0, 20.0, 5.0, np.sqrt(429.0)])
     # pair (2, 0) at t = 1: (0, 5, 1) - (1, 20, 5) = (-1, -15, -4), |.| = sqrt(242)
@@ -50,8 +50,8 @@ def test_neighbours_sorted_by_initial_y_not_by_index():
 def test_switch_time_is_first_step_with_every_vehicle_decentralized():
     mode = np.array([[0, 0], [1, 0], [1, 1], [0, 1], [1, 1]], np.int8)
     r = _hand_result(np.zeros((5, 2, 3)), mode)
-    assert figures.switch_time(r) == 2.0
-    assert figures.switch_time(replace(r, mode=np.zeros_like(mode))) is None
+    assert figures_data.switch_time(r) == 2.0
+    assert figures_data.switch_time(replace(r, mode=np.zeros_like(mode))) is None
 
 
 def test_heading_error_wraps_across_pi(synthetic_result):
@@ -59,7 +59,7 @@ def test_heading_error_wraps_across_pi(synthetic_result):
     r = replace(r, fine_leader_heading_cmd=np.array([np.pi - 0.01, 0.0, -0.2]),
                 fine_leader_yaw=np.array([-np.pi + 0.02, 2 * np.pi + 0.1, 0.3]),
                 fine_t=np.arange(3.0))
-    t, cmd, err = figures.leader_heading(r)
+    t, cmd, err = figures_data.leader_heading(r)
     np.testing.assert_allclose(err, [0.03, 0.1, 0.5], atol=1e-12)
     assert t.tolist() == [0.0, 1.0, 2.0] and cmd[2] == -0.2
 
@@ -68,7 +68,7 @@ def test_leader_heading_falls_back_to_guidance_steps(synthetic_result):
     r = synthetic_result(4)
     r = replace(r, fine_t=r.fine_t[:0], fine_leader_heading_cmd=r.fine_t[:0],
                 fine_leader_yaw=r.fine_t[:0])
-    t, cmd, err = figures.leader_heading(r)
+    t, cmd, err = figures_data.leader_heading(r)
     np.testing.assert_array_equal(t, r.t)
     np.testing.assert_array_equal(cmd, r.heading_cmd[:, r.leader])
     np.testing.assert_allclose(err, r.states[:, r.leader, S.YAW] - cmd, atol=1e-15)
@@ -77,15 +77,15 @@ def test_leader_heading_falls_back_to_guidance_steps(synthetic_result):
 
 def test_field_extent_from_terrain_else_tracks(synthetic_result):
     r = synthetic_result(5)
-    pos = figures.positions(r)
-    assert figures.field_extent(r.fields, pos) == ((0.0, 500.0), (0.0, 300.0))
+    pos = figures_data.positions(r)
+    assert figures_data.field_extent(r.fields, pos) == ((0.0, 500.0), (0.0, 300.0))
     xyz = np.array([[[10.0, 40.0, 0.0], [30.0, -5.0, 0.0]]])
-    assert figures.field_extent(None, xyz) == ((10.0, 30.0), (-5.0, 40.0))
+    assert figures_data.field_extent(None, xyz) == ((10.0, 30.0), (-5.0, 40.0))
 
 
 def test_terrain_grid_samples_the_height_on_the_field(paper_fields):
     fields = paper_fields()
-    gx, gy, gz = figures.terrain_grid(fields, (0.0, 500.0), (0.0, 300.0), step_ft=50.0)
+    gx, gy, gz = figures_data.terrain_grid(fields, (0.0, 500.0), (0.0, 300.0), step_ft=50.0)
     assert gx.shape == gy.shape == gz.shape == (7, 11)
     assert gx[0, 0] == 0.0 and gx[0, -1] == 500.0 and gy[-1, 0] == 300.0
     np.testing.assert_allclose(gz, fields.terrain.height(gx, gy))
@@ -115,7 +115,7 @@ def test_trajectories_without_fields_draw_tracks_on_their_bounding_box(synthetic
     r = replace(synthetic_result(30), fields=None)
     fig = figures._draw_trajectories(r)
     plan = fig.axes[0]
-    pos = figures.positions(r)
+    pos = figures_data.positions(r)
     assert plan.get_xlim() == (pos[..., 0].min(), pos[..., 0].max())
     assert len(fig.axes) == 2  # plan and 3-D view; no colour bar without terrain
     assert len([ln for ln in plan.get_lines() if ln.get_label().startswith("vehicle")]) == 5
@@ -126,7 +126,7 @@ def test_spacing_figure_plots_the_neighbour_offsets(synthetic_result):
     fig = figures._draw_spacing(r)
     panels = [ax for ax in fig.axes if ax.get_ylabel()]
     assert [ax.get_ylabel() for ax in panels] == ["dX (ft)", "dY (ft)", "dZ (ft)", "distance (ft)"]
-    offsets = figures.neighbour_offsets(r)
+    offsets = figures_data.neighbour_offsets(r)
     for j, ax in enumerate(panels):
         curves = [ln for ln in ax.get_lines() if len(ln.get_xdata()) == len(r.t)]
         assert len(curves) == 4
@@ -158,18 +158,18 @@ def test_trajectory_figure_highlights_the_leader(synthetic_result):
     tracks = {ln.get_label(): ln for ln in plan.get_lines()}
     leader = tracks[f"vehicle {r.leader} (leader)"]
     assert leader.get_linewidth() > tracks["vehicle 0"].get_linewidth()
-    np.testing.assert_allclose(leader.get_xdata(), figures.positions(r)[:, r.leader, 0])
+    np.testing.assert_allclose(leader.get_xdata(), figures_data.positions(r)[:, r.leader, 0])
     assert plan.get_xlim() == (0.0, 500.0) and plan.get_ylim() == (0.0, 300.0)
 
 
 def test_empty_run_and_unwritable_directory_raise_figure_error(tmp_path, synthetic_result):
     r = synthetic_result(5)
     empty = replace(r, t=r.t[:0], states=r.states[:0], mode=r.mode[:0])
-    with pytest.raises(figures.FigureError, match="empty run"):
+    with pytest.raises(figures_canvas.FigureError, match="empty run"):
         figures.write_figures(empty, tmp_path)
     blocker = tmp_path / "file"
     blocker.write_text("not a directory")
-    with pytest.raises(figures.FigureError, match="cannot create the figure directory"):
+    with pytest.raises(figures_canvas.FigureError, match="cannot create the figure directory"):
         figures.write_figures(r, blocker / "sub")
 
 
@@ -189,7 +189,7 @@ def test_large_formation_names_only_the_leader(synthetic_result):
 def test_a_run_that_never_switches_has_no_switch_marks(synthetic_result):
     r = synthetic_result(20)
     r = replace(r, mode=np.zeros_like(r.mode), events=[])
-    assert figures.switch_time(r) is None
+    assert figures_data.switch_time(r) is None
     top = figures._draw_heading(r).axes[0]
     labels = [t.get_text() for t in top.get_legend().get_texts()]
     assert labels == ["command (6th-order polynomial)", "actual yaw"]

@@ -18,6 +18,7 @@ from fuzzylang import FuzzyError
 from uucv import cli, sim_cli
 from uucv.record import files as record_files
 from uucv_common.errors import UucvError
+from uucv_common.files import atomic_file
 
 PAPER = Path(__file__).resolve().parents[2] / "missions" / "paper.yaml"
 RUN = ["--duration", "2", "--no-figures", "--quiet"]
@@ -140,7 +141,7 @@ def test_figure_names_match_the_figures_module():
 
 def test_written_files_get_the_usual_permissions(tmp_path):
     path = tmp_path / "x.txt"
-    with record_files.atomic_file(path) as fh:
+    with atomic_file(path) as fh:
         fh.write("hello\n")
     mask = os.umask(0)
     os.umask(mask)

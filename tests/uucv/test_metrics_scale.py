@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from agents.formation import MODE_DECENTRALIZED
+from uucv.record import figures_chain
 from uucv.record import metrics as M
 from uucv.record.result import RunResult
 from world import state as S
@@ -83,15 +84,15 @@ def test_error_grows_down_a_line_by_depth():
 
 
 def test_chain_figure_only_for_long_chains(tmp_path):
-    from uucv.record import figures
 
     n, leader = 7, 3
     leaders = np.array([1, 2, 3, -1, 3, 4, 5])  # three links deep on each side
     points = np.zeros((5, n, 3))
     points[..., 1] = 27.0 * (np.arange(n) - leader) + np.linspace(0.5, 0.0, 5)[:, None]
-    path = figures.write_chain_figure(swarm_record(points, leaders), tmp_path)
-    assert path == tmp_path / figures.CHAIN_FIGURE
+    path = figures_chain.write_chain_figure(swarm_record(points, leaders), tmp_path)
+    assert path == tmp_path / figures_chain.CHAIN_FIGURE
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     short = np.array([1, 2, -1, 2, 3])  # the paper's: two links deep
-    assert figures.write_chain_figure(swarm_record(points[:, 1:6], short), tmp_path / "x") is None
+    short_chain = swarm_record(points[:, 1:6], short)
+    assert figures_chain.write_chain_figure(short_chain, tmp_path / "x") is None
     assert not (tmp_path / "x").exists()

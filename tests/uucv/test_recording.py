@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from uucv.record import figures
+from uucv.record import figures_data
 from uucv.record import rerun as record_rerun
 from world.fields import Fields, build_field, plane_spec
 
@@ -161,9 +161,9 @@ def test_terrain_is_one_static_mesh_of_the_field(recorded):
 
 def test_one_vehicle_pose_per_step_resting_on_the_seabed(recorded):
     result, chunks = recorded
-    pos = figures.positions(result)
+    pos = figures_data.positions(result)
     normal = result.fields.terrain.normal(pos[..., 0], pos[..., 1])
-    lift = 0.5 * record_rerun.VEHICLE_SIZE_FT[2]
+    lift = 0.5 * result.vehicle_size_ft[2]
     for k in range(result.n_vehicles):
         t, centers = _temporal(chunks[f"/world/vehicles/{k}"], "Boxes3D:centers")
         np.testing.assert_allclose(t, result.t)  # N_STEPS distinct steps on the timeline
@@ -176,7 +176,7 @@ def test_one_vehicle_pose_per_step_resting_on_the_seabed(recorded):
 
 def test_tracks_grow_by_one_point_per_step(recorded):
     result, chunks = recorded
-    pos = figures.positions(result)
+    pos = figures_data.positions(result)
     t, strips = _temporal(chunks["/world/vehicles/3/track"], "LineStrips3D:strips")
     assert [len(s[0]) for s in strips] == list(range(1, N_STEPS + 1))
     np.testing.assert_allclose(np.array(strips[-1][0]), pos[:, 3], atol=1e-3)
@@ -184,7 +184,7 @@ def test_tracks_grow_by_one_point_per_step(recorded):
 
 def test_spacing_and_heading_series(recorded):
     result, chunks = recorded
-    offsets = figures.neighbour_offsets(result)
+    offsets = figures_data.neighbour_offsets(result)
     t, y = _temporal(chunks["/plots/spacing/y/2-1"], "Scalars:scalars")
     np.testing.assert_allclose(t, result.t)
     np.testing.assert_allclose(np.ravel(y), offsets[:, 1, 1])
@@ -238,3 +238,13 @@ def test_caller_stream_without_path_keeps_its_sinks(tmp_path, synthetic_result):
     t, _ = _temporal(chunks["/world/vehicles/0"], "Boxes3D:centers")
     assert t.tolist() == [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]
     assert chunks["/world/terrain"][0].is_static
+
+
+def test_the_boxes_are_the_mission_vehicle(tmp_path, synthetic_result):
+    """The recording draws each vehicle with its mission's hull, not the paper's."""
+    import dataclasses
+
+    result = dataclasses.replace(synthetic_result(3), vehicle_size_ft=(4.0, 3.0, 1.5))
+    chunks = _read(record_rerun.write_recording(result, tmp_path / "big.rrd"))
+    _, halves = _temporal(chunks[f"/world/vehicles/{result.leader}"], "Boxes3D:half_sizes")
+    np.testing.assert_allclose(halves[0], [[2.0, 1.5, 0.75]])

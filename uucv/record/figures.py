@@ -16,8 +16,7 @@ The pure numpy helpers are in :mod:`uucv.record.figures_data` (shared with
 ``uucv.record.rerun``), the canvas and colours in :mod:`uucv.record.figures_canvas` (matplotlib
 imported inside the functions only,
 drawing through ``matplotlib.figure.Figure`` with the Agg canvas: no pyplot, no global backend or
-state), and the chain-error figure in :mod:`uucv.record.figures_chain`; their public names are
-importable from here too.
+state), and the chain-error figure in :mod:`uucv.record.figures_chain`.
 """
 
 from __future__ import annotations
@@ -29,7 +28,6 @@ import numpy as np
 
 from uucv.record import metrics
 from uucv.record.figures_canvas import (
-    DPI,
     FigureError,
     mark_switch,
     new_figure,
@@ -37,31 +35,21 @@ from uucv.record.figures_canvas import (
     save,
     vehicle_colors,
 )
-from uucv.record.figures_chain import CHAIN_FIGURE, CHAIN_MIN_DEPTH, write_chain_figure
 from uucv.record.figures_data import (
     SPACING_BAND_FT,
     TERRAIN_STEP_FT,
-    chain_errors,
     field_extent,
     leader_heading,
     neighbour_offsets,
-    neighbour_order,
     neighbour_pairs,
     positions,
     switch_time,
     terrain_grid,
-    terrain_height,
     vehicle_label,
 )
 from uucv.record.result import RunResult
 
-__all__ = [
-    "CHAIN_FIGURE", "CHAIN_MIN_DEPTH", "DPI", "FIGURE_NAMES", "LEGEND_MAX_VEHICLES",
-    "SPACING_BAND_FT", "TERRAIN_STEP_FT", "FigureError", "chain_errors", "field_extent",
-    "leader_heading", "neighbour_offsets", "neighbour_order", "neighbour_pairs", "positions",
-    "switch_time", "terrain_grid", "terrain_height", "vehicle_label", "write_chain_figure",
-    "write_figures",
-]
+__all__ = ["FIGURE_NAMES", "LEGEND_MAX_VEHICLES", "write_figures"]
 
 #: File names written by :func:`write_figures`, in order.
 FIGURE_NAMES = ("fig4_1_heading.png", "fig4_2_trajectories.png", "fig4_3_spacing.png")

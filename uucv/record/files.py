@@ -22,9 +22,6 @@ import numpy as np
 from agents.formation import MODE_NAMES
 from uucv.record.result import RunResult
 from uucv_common.files import atomic_file, staging_dir
-
-__all__ = ["HEADER", "TRAJECTORY_COLUMNS", "atomic_file", "read_trajectories", "staging_dir",
-           "write_summary", "write_trajectories"]
 from world import state as S
 
 #: trajectories.csv columns: (header, state column or None for the extra ones).
@@ -105,8 +102,6 @@ def write_extras(result, out: Path, *, figures: bool, rrd: bool, err: TextIO) ->
     Both are written into a hidden staging folder inside ``out`` and renamed into place one
     by one when complete.
     """
-    from uucv.record.files import staging_dir
-
     written: list[Path] = []
     with staging_dir(out) as stage:
         if figures:

@@ -26,13 +26,11 @@ from typing import Any
 import numpy as np
 
 from agents.formation import MODE_NAMES
-from uucv.record import figures
+from uucv.record import figures_data
 from uucv.record.result import RunResult
 from uucv_common.errors import UucvError
 from world import state as S
 
-#: The paper's vehicle: length, width, height, ft (section 4).
-VEHICLE_SIZE_FT = (2.3, 2.0, 1.0)
 #: Terrain mesh vertex spacing, ft (a 500 x 300 ft field gives 101 x 61 vertices).
 TERRAIN_MESH_STEP_FT = 5.0
 #: Most points kept in one logged track; longer tracks are decimated (the last point is kept).
@@ -68,7 +66,7 @@ def terrain_mesh(
     Returns vertices float[V, 3] (X, Y, Z ft, row-major over Y then X), triangles uint32[F, 3]
     (counter-clockwise seen from +Z, two per grid cell) and unit vertex normals float[V, 3].
     """
-    gx, gy, gz = figures.terrain_grid(fields, x_range, y_range, step_ft=step_ft)
+    gx, gy, gz = figures_data.terrain_grid(fields, x_range, y_range, step_ft=step_ft)
     ny, nx = gz.shape
     vertices = np.stack([gx, gy, gz], axis=-1).reshape(-1, 3)
     idx = np.arange(ny * nx).reshape(ny, nx)
@@ -97,7 +95,7 @@ def friction_image(fields: Any, x_range: tuple[float, float], y_range: tuple[flo
     Diverging ramp centred on the nominal multiplier 1: blue (0.5, slippery) - white (1) -
     red (1.5, grippy); one pixel per ``step_ft`` ft.
     """
-    gx, gy, _ = figures.terrain_grid(fields, x_range, y_range, step_ft=step_ft)
+    gx, gy, _ = figures_data.terrain_grid(fields, x_range, y_range, step_ft=step_ft)
     s = np.asarray(fields.friction.value(gx, gy), dtype=float)
     stops, blue, white, red = [0.5, 1.0, 1.5], (50, 90, 200), (250, 250, 250), (200, 50, 40)
     ramp = np.array([blue, white, red], dtype=float)
@@ -127,7 +125,7 @@ def box_centers(result: RunResult, size_ft: tuple[float, float, float]) -> np.nd
     s = result.states
     q = body_quaternions(s[:, :, S.ROLL], s[:, :, S.PITCH], s[:, :, S.YAW])
     up = rotate(q, np.broadcast_to([0.0, 0.0, 1.0], q.shape[:-1] + (3,)))
-    return figures.positions(result) + 0.5 * size_ft[2] * up
+    return figures_data.positions(result) + 0.5 * size_ft[2] * up
 
 
 def track_indices(i: int, max_points: int) -> np.ndarray:
@@ -146,7 +144,6 @@ def write_recording(
     path: str | Path | None,
     *,
     recording: Any = None,
-    vehicle_size_ft: tuple[float, float, float] = VEHICLE_SIZE_FT,
 ) -> Path | None:
     """Log ``result`` to a rerun recording and return the ``.rrd`` path written (or None).
 
@@ -155,6 +152,7 @@ def write_recording(
     file is complete when this returns.  rerun's global stream is never used.
     With a caller's stream, ``path=None`` logs to the sinks the caller attached (a viewer,
     a memory sink); a ``path`` replaces them with that file, finalized at the end.
+    The vehicles are boxes of the mission's hull (``result.vehicle_size_ft``).
     Raises :class:`RecordingError` for an empty result or an unwritable ``path``.
     """
     if len(result.t) == 0 or result.n_vehicles == 0:
@@ -175,7 +173,7 @@ def write_recording(
     _log_static(rr, rec, result)
     _log_heading(rr, rec, result)
     _log_events(rr, rec, result)
-    _log_steps(rr, rec, result, vehicle_size_ft)
+    _log_steps(rr, rec, result, result.vehicle_size_ft)
     rec.reset_time()
     rec.flush()
     if out is not None:
@@ -220,7 +218,7 @@ def _log_static(rr: Any, rec: Any, result: RunResult) -> None:
     """World axes, the terrain mesh and the series styles, all static."""
     rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     if result.fields is not None:
-        x_range, y_range = figures.field_extent(result.fields, figures.positions(result))
+        x_range, y_range = figures_data.field_extent(result.fields, figures_data.positions(result))
         vertices, triangles, normals = terrain_mesh(result.fields, x_range, y_range,
                                                     step_ft=TERRAIN_MESH_STEP_FT)
         rec.log("maps/friction", rr.Image(friction_image(result.fields, x_range, y_range,
@@ -231,7 +229,7 @@ def _log_static(rr: Any, rec: Any, result: RunResult) -> None:
                                            vertex_colors=height_colors(vertices[:, 2])),
                 static=True)
     for axis in ("x", "y", "z", "3d"):
-        for p, (lo, hi) in enumerate(figures.neighbour_pairs(result)):
+        for p, (lo, hi) in enumerate(figures_data.neighbour_pairs(result)):
             color = _TAB10[p % 10]
             rec.log(f"plots/spacing/{axis}/{hi}-{lo}",
                     rr.SeriesLines(colors=[color], names=[f"{hi} - {lo}"]), static=True)
@@ -247,7 +245,7 @@ def _log_static(rr: Any, rec: Any, result: RunResult) -> None:
 
 def _log_heading(rr: Any, rec: Any, result: RunResult) -> None:
     """The leader's heading command, actual yaw and error, deg, at every control step."""
-    t, cmd, err = figures.leader_heading(result)
+    t, cmd, err = figures_data.leader_heading(result)
     t, cmd, err = rr.TimeColumn(TIMELINE, duration=t), np.degrees(cmd), np.degrees(err)
     for name, values in (("command", cmd), ("actual", cmd + err), ("error", err)):
         rec.send_columns(f"plots/heading/{name}", indexes=[t],
@@ -268,9 +266,9 @@ def _log_steps(rr: Any, rec: Any, result: RunResult, size_ft: tuple[float, float
     s = result.states
     quats = body_quaternions(s[:, :, S.ROLL], s[:, :, S.PITCH], s[:, :, S.YAW])
     centers = box_centers(result, size_ft)
-    pos = figures.positions(result)
-    offsets = figures.neighbour_offsets(result)
-    pairs = figures.neighbour_pairs(result)
+    pos = figures_data.positions(result)
+    offsets = figures_data.neighbour_offsets(result)
+    pairs = figures_data.neighbour_pairs(result)
     colors = _vehicle_rgb(result)
     half = [0.5 * v for v in size_ft]
     d = result.desired_spacing_ft
@@ -287,8 +285,8 @@ def _log_steps(rr: Any, rec: Any, result: RunResult, size_ft: tuple[float, float
         for j, axis in enumerate(("x", "y", "z", "3d")):
             for p, (lo, hi) in enumerate(pairs):
                 rec.log(f"plots/spacing/{axis}/{hi}-{lo}", rr.Scalars(offsets[i, p, j]))
-        for name, value in (("desired", d), ("band_low", d - figures.SPACING_BAND_FT),
-                            ("band_high", d + figures.SPACING_BAND_FT)):
+        for name, value in (("desired", d), ("band_low", d - figures_data.SPACING_BAND_FT),
+                            ("band_high", d + figures_data.SPACING_BAND_FT)):
             rec.log(f"plots/spacing/y/{name}", rr.Scalars(value))
 
 

@@ -33,6 +33,8 @@ class RunResult:
         summary: the ``summary.json`` dictionary (filled by ``uucv.record.metrics``).
         events: free-form list of notable events (mode switch, boundary stops), each a dict
             with at least ``t`` (s) and ``kind``.
+        vehicle_size_ft: the mission's hull (length, width, height), ft (the default is the
+            paper's vehicle, for results made by hand).
     """
 
     t: np.ndarray
@@ -49,6 +51,8 @@ class RunResult:
     fields: Any
     summary: dict[str, Any] = field(default_factory=dict)
     events: list[dict[str, Any]] = field(default_factory=list)
+    #: The vehicles' hull (length, width, height), ft: the recording's boxes.
+    vehicle_size_ft: tuple[float, float, float] = (2.3, 2.0, 1.0)
 
     @property
     def n_vehicles(self) -> int:

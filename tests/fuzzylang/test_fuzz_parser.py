@@ -14,6 +14,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import fuzzylang
+from fuzzylang.errors import shown_window
 
 ROOT = Path(__file__).resolve().parents[2]
 RULE_FILES = sorted((ROOT / "missions" / "rules").glob("*.fz"))
@@ -42,7 +43,9 @@ def check(text: str) -> None:
         if err.line is not None:
             assert err.short.startswith(f"fuzz.fz:{err.line}:{err.column}: ")
             assert len(lines) == 3 and lines[2].endswith("^")
-            assert len(lines[2]) == err.column
+            # A line longer than SHOWN_WIDTH is shown as a window around the column.
+            shown, column = shown_window(err.source_line, err.column)
+            assert lines[1] == shown and len(lines[2]) == column
         return
     assert fuzzylang.loads(fuzzylang.dumps(system), strict=False) == system
 

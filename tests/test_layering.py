@@ -122,3 +122,24 @@ def test_the_checker_sees_every_form_of_import(tmp_path):
     graph = import_graph(modules_under(tmp_path, ("tests", "benchmarks")))
     assert graph["tests.test_x"] == {"benchmarks.previous": 1, "benchmarks.bench_controller": 2,
                                      "benchmarks.bench_relink": 5, "tests.oracles": 7}
+
+
+def test_every_imported_name_exists(graph):
+    """Every ``from <project module> import name`` (inside functions too) names something
+    that module has: a name moved to another module breaks the import where it is used, not
+    only when that function first runs."""
+    import ast
+    import importlib
+
+    missing = []
+    for module, path in modules_under(ROOT, PACKAGES).items():
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if not (isinstance(node, ast.ImportFrom) and node.level == 0 and node.module
+                    and node.module.split(".")[0] in PACKAGES):
+                continue
+            target = importlib.import_module(node.module)
+            for alias in node.names:
+                if hasattr(target, alias.name) or f"{node.module}.{alias.name}" in graph:
+                    continue
+                missing.append(f"{module}:{node.lineno}: {node.module} has no {alias.name}")
+    assert not missing, "\n".join(missing)

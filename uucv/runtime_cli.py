@@ -170,9 +170,9 @@ def _realtime(value: float | None) -> float | None:
 
 
 def cmd_board(args: argparse.Namespace) -> int:
-    from agents import board_process
+    from agents import board_node
 
-    return board_process.main(_conf(args), _spec(args))
+    return board_node.main(_conf(args), _spec(args))
 
 
 def cmd_agent(args: argparse.Namespace) -> int:

@@ -181,6 +181,23 @@ def test_cli_writes_trajectories_and_summary(tmp_path, capsys, monkeypatch):
         assert key in summary
 
 
+def test_cli_writes_the_figures(tmp_path, capsys):
+    """With the plot extra, ``uucv sim`` writes the paper's three figures (a five-vehicle line
+    is too short for the chain figure) and says nothing about them on stderr."""
+    pytest.importorskip("matplotlib")
+    from uucv.cli import main
+    from uucv.record.figures import FIGURE_NAMES
+
+    out = tmp_path / "run"
+    code = main(["sim", str(PAPER), "--out", str(out), "--duration", "3", "--quiet"])
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    for name in FIGURE_NAMES:
+        assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+    assert not (out / "chain_error.png").exists()
+    assert "Traceback" not in captured.err and "skipped" not in captured.err
+
+
 @pytest.mark.parametrize(
     ("argv", "message"),
     [(["--duration", "-2"], "--duration: expected seconds > 0"),

@@ -111,7 +111,7 @@ def write_extras(result, out: Path, *, figures: bool, rrd: bool, err: TextIO) ->
                           "(pip install -e '.[plot]')\n")
             else:
                 written += [_commit(p, out) for p in write_figures(result, stage)]
-                from uucv.record.figures import write_chain_figure
+                from uucv.record.figures_chain import write_chain_figure
 
                 chain = write_chain_figure(result, stage)  # long chains only
                 if chain is not None:

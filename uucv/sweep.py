@@ -4,6 +4,10 @@ A sweep is a list of :class:`SweepPoint` (a seed and the ``--set`` overrides), e
 ``uucv.engine.run`` and summarized in one row of ``results.csv`` (the run's spec, its status and
 every metric of its ``summary.json``).  A run that fails is a row with its error, not a
 crashed sweep; a sweep started again into the same folder skips the runs it already has.
+A run is the same run when its mission file (the resolved path), its validated mission
+(``mission_digest``: every value after the overrides and ``--duration``, and the bytes of the
+gains and rule files it names), its seed and its overrides are; anything else runs again.
+A run cut short by Ctrl-C (or SIGTERM) is no row: the sweep stops, and a rerun runs it again.
 
 Runs are dispatched by an executor: one at a time in this process, a pool of local
 processes (``jobs``), or a dask.distributed cluster (``scheduler``: an address, or ``local``
@@ -23,6 +27,7 @@ batch that fails (each run then gets its own row and error).
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import dataclasses
 import json
@@ -239,7 +244,10 @@ def run_together(missions: list) -> list:
 
 RESULTS_FILE = "results.csv"
 #: Columns every row starts with; overrides and metrics follow.
-SPEC_COLUMNS = ("mission_file", "seed", "overrides", "status", "error")
+SPEC_COLUMNS = ("mission_file", "mission_digest", "seed", "overrides", "status", "error")
+#: Columns a results file must have to be read (one from before ``mission_digest`` is; its
+#: rows then match no run, so they are kept and every run is made again).
+_REQUIRED_COLUMNS = ("mission_file", "seed", "overrides", "status", "error")
 #: Most runs one sweep may ask for (a typo like ``1-1000000000`` is refused, not started).
 MAX_RUNS = 1_000_000
 _RANGE = re.compile(r"^\s*(\d+)\s*(?:-\s*(\d+)\s*)?$")
@@ -349,6 +357,10 @@ def run_one(mission_path: str, spec: SweepPoint, duration_s: float | None = None
         return row | {"status": "failed", "error": str(exc).splitlines()[0]}
     except Exception as exc:  # noqa: BLE001 - a run's crash is its row, not the sweep's end
         return row | {"status": "failed", "error": f"{type(exc).__name__}: {exc}"}
+    if result.summary.get("interrupted"):
+        # engine.run turns Ctrl-C into a partial result; in a sweep a cut-short run is no
+        # row (a rerun would take it for finished): stop the sweep instead.
+        raise KeyboardInterrupt
     row.update(flatten_summary(result.summary))
     return row
 
@@ -373,13 +385,57 @@ def flatten_summary(summary: dict) -> dict[str, Any]:
     return cells
 
 
-def row_key(row: dict) -> tuple[str, str, str]:
-    """What identifies a run in results.csv: (mission file, seed, overrides)."""
-    return str(row["mission_file"]), str(row["seed"]), str(row["overrides"])
+def row_key(row: dict) -> tuple[str, str, str, str]:
+    """What identifies a run in results.csv: (mission file, mission digest, seed, overrides)."""
+    return (str(row["mission_file"]), str(row.get("mission_digest") or ""), str(row["seed"]),
+            str(row["overrides"]))
 
 
-def spec_key(mission_path: str | Path, spec: SweepPoint) -> tuple[str, str, str]:
-    return str(mission_path), str(spec.seed), spec.overrides_text
+def resolved_mission(mission_path: str | Path) -> str:
+    """The mission file as results.csv names it: absolute and resolved, so that
+    ``./missions/paper.yaml`` and ``missions/paper.yaml`` are one mission."""
+    return str(Path(mission_path).resolve())
+
+
+def mission_digest(mission) -> str:
+    """sha256 of a validated mission with its seeds blanked (every value, after the
+    overrides and ``--duration``) and of the files it names (gains, rule files)."""
+    import hashlib
+
+    digest = hashlib.sha256(repr(_seedless(mission)).encode("utf-8"))
+    named = (mission.gains, mission.annfl, mission.formation.rules,
+             *mission.vehicle_rules.values())
+    for path in named:
+        digest.update(f"\0{path}\0".encode())
+        try:
+            digest.update(Path(path).read_bytes())
+        except OSError as exc:  # the run fails on it; its row says why
+            digest.update(f"unreadable: {exc.strerror or exc}".encode())
+    return digest.hexdigest()
+
+
+def mission_digests(mission_path: str | Path, specs: Sequence[SweepPoint],
+                    duration_s: float | None = None) -> dict[str, str]:
+    """The ``mission_digest`` of each of the specs' overrides (by ``overrides_text``); ""
+    where the mission does not validate (those runs are failed rows)."""
+    digests: dict[str, str] = {}
+    for spec in specs:
+        if spec.overrides_text not in digests:
+            try:
+                mission = mission_of(mission_path, SweepPoint(0, spec.overrides), duration_s)
+            except UucvError:
+                digests[spec.overrides_text] = ""
+            else:
+                digests[spec.overrides_text] = mission_digest(mission)
+    return digests
+
+
+def spec_keys(mission_path: str | Path, specs: Sequence[SweepPoint],
+              duration_s: float | None = None) -> list[tuple[str, str, str, str]]:
+    """The :func:`row_key` each spec's row will have."""
+    mission = resolved_mission(mission_path)
+    digests = mission_digests(mission, specs, duration_s)
+    return [(mission, digests[s.overrides_text], str(s.seed), s.overrides_text) for s in specs]
 
 
 def read_results(path: Path) -> list[dict]:
@@ -389,7 +445,7 @@ def read_results(path: Path) -> list[dict]:
     try:
         with open(path, newline="", encoding="utf-8") as fh:
             reader = csv.DictReader(fh)
-            missing = [c for c in SPEC_COLUMNS if c not in (reader.fieldnames or [])]
+            missing = [c for c in _REQUIRED_COLUMNS if c not in (reader.fieldnames or [])]
             if missing:
                 raise SweepError(f"{path}: not a uucv sweep results file (no column "
                                  f"{missing[0]!r}); use another --out")
@@ -423,12 +479,13 @@ def _row_order(row: dict) -> tuple:
             seed)
 
 
-def pending(mission_path: str, specs: Sequence[SweepPoint], done: Sequence[dict], *,
+def pending(specs: Sequence[SweepPoint], keys: Sequence[tuple], done: Sequence[dict], *,
             retry_failed: bool) -> list[SweepPoint]:
-    """The specs that still need a run: not in ``done`` (or failed there, with retry)."""
+    """The specs that still need a run: their key (``keys``, in order) not in ``done``
+    (or failed there, with retry)."""
     have = {row_key(r): r["status"] for r in done}
-    return [s for s in specs if spec_key(mission_path, s) not in have
-            or (retry_failed and have[spec_key(mission_path, s)] != "ok")]
+    return [s for s, key in zip(specs, keys, strict=True)
+            if key not in have or (retry_failed and have[key] != "ok")]
 
 
 def merge_rows(done: Sequence[dict], new: Iterable[dict]) -> list[dict]:
@@ -442,20 +499,27 @@ def merge_rows(done: Sequence[dict], new: Iterable[dict]) -> list[dict]:
 def run_sweep(mission_path: str, specs: Sequence[SweepPoint], out: Path, *,
               executor: Executor, duration_s: float | None = None,
               retry_failed: bool = False, progress: SweepProgress | None = None) -> list[dict]:
-    """Run the specs not yet in ``out/results.csv``; the file is rewritten after every run,
-    so an interrupted sweep keeps every finished row.  Returns all rows of the file."""
+    """Run the specs not yet in ``out/results.csv`` (the same run: :func:`row_key`); the file
+    is rewritten after every run, so an interrupted sweep keeps every finished row (and the
+    run it cut short has none).  Returns all rows of the file."""
     path = out / RESULTS_FILE
     rows = read_results(path)
-    todo = pending(mission_path, specs, rows, retry_failed=retry_failed)
+    keys = spec_keys(mission_path, specs, duration_s)
+    mission = resolved_mission(mission_path)
+    digests = {overrides: digest for _, digest, _, overrides in keys}
+    todo = pending(specs, keys, rows, retry_failed=retry_failed)
     failed = 0
     if progress is not None:
         progress(0, len(todo), 0)
-    for done, row in enumerate(executor.map(mission_path, todo, duration_s), start=1):
-        failed += row["status"] != "ok"
-        rows = merge_rows(rows, [row])
-        write_results(path, rows)
-        if progress is not None:
-            progress(done, len(todo), failed)
+    # closing: a Ctrl-C here (between two rows) still stops the executor's workers now.
+    with contextlib.closing(executor.map(mission, todo, duration_s)) as finished:
+        for done, row in enumerate(finished, start=1):
+            row = row | {"mission_digest": digests[row["overrides"]]}
+            failed += row["status"] != "ok"
+            rows = merge_rows(rows, [row])
+            write_results(path, rows)
+            if progress is not None:
+                progress(done, len(todo), failed)
     return rows
 
 
@@ -501,7 +565,13 @@ class SerialExecutor(Executor):
 
 
 class ProcessExecutor(Executor):
-    """A pool of ``jobs`` local worker processes (each steps a batch at a time)."""
+    """A pool of ``jobs`` local worker processes (each steps a batch at a time).
+
+    The workers ignore Ctrl-C and SIGTERM is theirs by default: this process handles both,
+    and when the sweep stops early (Ctrl-C, SIGTERM, an error) it terminates its workers
+    and waits for them (:data:`STOP_WAIT_S` each, then kills them), so none is left
+    running, re-parented to init, after the sweep has exited.
+    """
 
     def __init__(self, jobs: int, batch: int = 1) -> None:
         self.jobs, self.batch = jobs, batch
@@ -509,15 +579,48 @@ class ProcessExecutor(Executor):
     def map(self, mission_path, specs, duration_s):
         from concurrent.futures import ProcessPoolExecutor, as_completed
 
-        with ProcessPoolExecutor(max_workers=self.jobs) as pool:
+        pool = ProcessPoolExecutor(max_workers=self.jobs, initializer=_worker_signals)
+        complete = False
+        try:
             futures = [pool.submit(run_specs, mission_path, part, duration_s)
                        for part in chunks(specs, self.batch)]
-            try:
-                for future in as_completed(futures):
-                    yield from future.result()
-            finally:
-                for future in futures:
-                    future.cancel()
+            for future in as_completed(futures):
+                yield from future.result()
+            complete = True
+        finally:
+            if complete:
+                pool.shutdown(wait=True)
+            else:
+                stop_pool(pool)
+
+
+#: Seconds :func:`stop_pool` waits for a terminated worker before it kills it.
+STOP_WAIT_S = 5.0
+
+
+def _worker_signals() -> None:
+    """A pool worker's signals: Ctrl-C (sent to the terminal's whole process group) is the
+    parent's to handle; SIGTERM ends the worker (not the handler a forked worker inherits,
+    which would turn it into a KeyboardInterrupt inside a run)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+def stop_pool(pool) -> None:
+    """Cancel a ProcessPoolExecutor's queued work, terminate its workers and wait for them."""
+    workers = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for worker in workers:
+        with contextlib.suppress(OSError, ValueError):
+            worker.terminate()
+    for worker in workers:
+        with contextlib.suppress(OSError, ValueError):
+            worker.join(STOP_WAIT_S)
+            if worker.is_alive():
+                worker.kill()
+                worker.join(STOP_WAIT_S)
 
 
 class DaskExecutor(Executor):

@@ -5,17 +5,19 @@ every metric of the run's summary.json), rewritten after each run, and ``DIR/sum
 (the distributions of the metrics) at the end.  Started again into the same DIR, it skips
 the runs already there (``--retry-failed`` runs the failed ones again).  A progress line goes
 to stderr.  Exit status: 0 when every run succeeded, 1 when some failed, 2 for bad input,
-130 on Ctrl-C (the finished rows are kept).
+130 on Ctrl-C and 143 on SIGTERM (as ``uucv sim``): the finished rows are kept, the run cut
+short has no row (a rerun makes it), and the local workers of ``--jobs`` are stopped first.
 """
 
 from __future__ import annotations
 
 import os
+import signal
 import sys
 from pathlib import Path
 from typing import TextIO
 
-from uucv.sim_cli import add_kernel_flag
+from uucv.sim_cli import add_kernel_flag, sigterm_as_interrupt
 from uucv_common.errors import UucvError
 from uucv_common.progress import ProgressLine, fraction
 
@@ -125,16 +127,17 @@ def cmd_sweep(args, *, err: TextIO | None = None) -> int:
     executor = _executor(args)
     progress = None if args.quiet else sweep_progress(err)
     interrupted = False
-    try:
-        rows = sweep.run_sweep(args.mission, specs, out, executor=executor,
-                               duration_s=args.duration, retry_failed=args.retry_failed,
-                               progress=progress)
-    except KeyboardInterrupt:
-        interrupted = True
-        rows = sweep.read_results(out / sweep.RESULTS_FILE)
-    finally:
-        executor.close()
-    wanted = {sweep.spec_key(args.mission, s) for s in specs}
+    with sigterm_as_interrupt() as caught:
+        try:
+            rows = sweep.run_sweep(args.mission, specs, out, executor=executor,
+                                   duration_s=args.duration, retry_failed=args.retry_failed,
+                                   progress=progress)
+        except KeyboardInterrupt:
+            interrupted = True
+            rows = sweep.read_results(out / sweep.RESULTS_FILE)
+        finally:
+            executor.close()
+    wanted = set(sweep.spec_keys(args.mission, specs, args.duration))
     mine = [r for r in rows if sweep.row_key(r) in wanted]
     failed = [r for r in mine if r["status"] != "ok"]
     if not args.no_figure and mine and not interrupted:
@@ -144,8 +147,10 @@ def cmd_sweep(args, *, err: TextIO | None = None) -> int:
     for row in failed[:5]:
         print(f"  seed {row['seed']}: {row['error']}")
     if interrupted:
-        err.write("uucv: sweep interrupted; the finished runs are in results.csv\n")
-        return 130
+        name = "terminated" if caught else "interrupted"
+        err.write(f"uucv: sweep {name}; the finished runs are in results.csv, the run cut "
+                  "short has no row\n")
+        return 128 + (caught[0] if caught else signal.SIGINT)
     return 1 if failed else 0
 
 

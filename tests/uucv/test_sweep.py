@@ -4,6 +4,12 @@ reruns that skip finished runs, interruption, and the same rows on a dask LocalC
 from __future__ import annotations
 
 import csv
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -25,9 +31,11 @@ def _rows(out: Path) -> list[dict]:
 def _alone(seed: int, overrides=()) -> dict:
     """The row of one run made directly with uucv.engine.run, as results.csv spells it."""
     spec = sweep.SweepPoint(seed, tuple(overrides))
-    result = engine.run(sweep.mission_of(PAPER, spec, DURATION_S))
-    row = {"mission_file": PAPER, "seed": seed, "overrides": spec.overrides_text,
-           "status": "ok", "error": ""} | sweep.flatten_summary(result.summary)
+    mission = sweep.mission_of(PAPER, spec, DURATION_S)
+    result = engine.run(mission)
+    row = {"mission_file": PAPER, "mission_digest": sweep.mission_digest(mission), "seed": seed,
+           "overrides": spec.overrides_text, "status": "ok", "error": ""} | sweep.flatten_summary(
+               result.summary)
     return {k: str(v) for k, v in row.items()}
 
 
@@ -138,6 +146,189 @@ def test_interrupted_sweep_keeps_finished_rows(tmp_path, monkeypatch):
                         executor=sweep.SerialExecutor(), duration_s=DURATION_S)
     assert [r["seed"] for r in _rows(tmp_path)] == ["1", "2"]
     assert not list(tmp_path.glob(".*.part"))  # no half-written results file left
+
+
+@pytest.mark.parametrize("batch", [1, 2])
+def test_ctrl_c_inside_a_run_stops_the_sweep_and_leaves_no_row_for_it(tmp_path, monkeypatch,
+                                                                       batch):
+    real = engine.run_period
+
+    def ctrl_c_in_seed_2(state, ctx, *args):  # Ctrl-C halfway through seed 2's run
+        seeds = {ctx.mission.seed} if batch == 1 else {2}
+        if 2 in seeds and state.k >= 100:
+            raise KeyboardInterrupt
+        return real(state, ctx, *args)
+
+    monkeypatch.setattr(engine, "run_period", ctrl_c_in_seed_2)
+    specs = [sweep.SweepPoint(s) for s in (1, 2, 3, 4)]
+    with pytest.raises(KeyboardInterrupt):
+        sweep.run_sweep(PAPER, specs, tmp_path, executor=sweep.SerialExecutor(batch),
+                        duration_s=DURATION_S)
+    rows = _rows(tmp_path) if (tmp_path / sweep.RESULTS_FILE).exists() else []
+    assert [r["seed"] for r in rows] == (["1"] if batch == 1 else [])  # seed 2 has no row
+    assert all(r["interrupted"] == "False" for r in rows)
+    # The run cut short is not taken for finished: the rerun makes it (and the rest).
+    monkeypatch.setattr(engine, "run_period", real)
+    sweep.run_sweep(PAPER, specs, tmp_path, executor=sweep.SerialExecutor(),
+                    duration_s=DURATION_S)
+    assert _rows(tmp_path) == [_alone(s) for s in (1, 2, 3, 4)]
+
+
+def _spy_runs(monkeypatch) -> list[int]:
+    """The seeds run_one is called for from now on (it still runs them)."""
+    calls: list[int] = []
+    real = sweep.run_one
+
+    def spy(path, spec, duration):
+        calls.append(spec.seed)
+        return real(path, spec, duration)
+
+    monkeypatch.setattr(sweep, "run_one", spy)
+    return calls
+
+
+def test_a_rerun_reuses_only_the_same_run(tmp_path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    out = tmp_path / "out"
+    out.mkdir()
+    calls = _spy_runs(monkeypatch)
+    serial = sweep.SerialExecutor()
+    sweep.run_sweep("missions/paper.yaml", [sweep.SweepPoint(1)], out, executor=serial,
+                    duration_s=1.0)
+    assert calls == [1]
+    # The same mission file spelled another way is the same run.
+    for spelling in ("./missions/paper.yaml", PAPER, "missions/../missions/paper.yaml"):
+        sweep.run_sweep(spelling, [sweep.SweepPoint(1)], out, executor=serial, duration_s=1.0)
+    assert calls == [1] and len(_rows(out)) == 1
+    # Another --duration is another run; the 1 s row is kept, not taken for the 2 s one.
+    sweep.run_sweep(PAPER, [sweep.SweepPoint(1)], out, executor=serial, duration_s=2.0)
+    assert calls == [1, 1]
+    assert sorted(r["duration_s"] for r in _rows(out)) == ["1.0", "2.0"]
+    # --duration equal to the mission's own duration_s is the mission's run.
+    own = load_mission(PAPER).duration_s
+    assert sweep.spec_keys(PAPER, [sweep.SweepPoint(1)], own) == sweep.spec_keys(
+        PAPER, [sweep.SweepPoint(1)])
+
+
+def test_a_rerun_after_editing_the_mission_or_its_rule_file_runs_again(tmp_path, monkeypatch):
+    missions = tmp_path / "missions"
+    shutil.copytree(ROOT / "missions", missions, ignore=shutil.ignore_patterns("swarm-*"))
+    mission = missions / "paper.yaml"
+    out = tmp_path / "out"
+    out.mkdir()
+    calls = _spy_runs(monkeypatch)
+    serial = sweep.SerialExecutor()
+
+    def again() -> None:
+        sweep.run_sweep(str(mission), [sweep.SweepPoint(1)], out, executor=serial,
+                        duration_s=1.0)
+
+    again()
+    again()
+    assert calls == [1]
+    text = mission.read_text(encoding="utf-8")
+    assert "desired_spacing_ft: 27.0" in text
+    mission.write_text(text.replace("desired_spacing_ft: 27.0", "desired_spacing_ft: 29.0"),
+                       encoding="utf-8")
+    again()
+    assert calls == [1, 1]
+    rules = load_mission(mission).formation.rules
+    rules.write_text(rules.read_text(encoding="utf-8") + "\n", encoding="utf-8")
+    again()
+    assert calls == [1, 1, 1] and len(_rows(out)) == 3  # every earlier row kept
+
+
+def test_results_from_before_the_digest_column_are_read_and_kept(tmp_path):
+    old = "mission_file,seed,overrides,status,error,duration_s\nm.yaml,1,{},ok,,3.0\n"
+    (tmp_path / sweep.RESULTS_FILE).write_text(old, encoding="utf-8")
+    sweep.run_sweep(PAPER, [sweep.SweepPoint(1)], tmp_path, executor=sweep.SerialExecutor(),
+                    duration_s=DURATION_S)
+    rows = {r["mission_file"]: r for r in _rows(tmp_path)}
+    assert sorted(rows) == sorted(["m.yaml", PAPER])
+    assert rows[PAPER] == _alone(1) and rows["m.yaml"]["duration_s"] == "3.0"
+
+
+# --- real signals to a real sweep process ------------------------------------------------------
+
+
+def _sweep_process(out: Path, *extra: str) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, "-m", "uucv", "sweep", PAPER, "--out", str(out), "--duration", "60",
+         "--no-figure", "--batch", "1", *extra],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _children(pid: int) -> set[int]:
+    """The processes whose parent is ``pid`` (from /proc/*/stat)."""
+    found = set()
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rpartition(")")[2].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            found.add(int(stat.parent.name))
+    return found
+
+
+def _running(pid: int) -> bool:
+    """The process exists and is not a zombie."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()[0]
+    except (OSError, IndexError):
+        return False
+    return state not in ("Z", "X")
+
+
+@pytest.mark.parametrize(("sig", "code"), [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_a_signal_mid_run_stops_the_sweep_and_the_cut_run_has_no_row(tmp_path, sig, code):
+    out = tmp_path / "out"
+    proc = _sweep_process(out, "--seeds", "1-2")
+    try:
+        first = proc.stderr.readline()  # progress(0, 2, 0): the first run is starting
+        assert "0/2 runs" in first, first
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == code, err
+    assert "Traceback" not in err and "the run cut short has no row" in err
+    rows = _rows(out) if (out / sweep.RESULTS_FILE).exists() else []
+    assert all(r["interrupted"] == "False" and r["duration_s"] == "60.0" for r in rows)
+    assert len(rows) < 2
+
+
+def test_sigterm_stops_the_pool_workers_of_jobs_2(tmp_path):
+    out = tmp_path / "out"
+    proc = _sweep_process(out, "--seeds", "1-4", "--jobs", "2")
+    seen: set[int] = set()
+    try:
+        assert "0/4 runs" in proc.stderr.readline()
+        for _ in range(600):  # up to 60 s for the pool to start both workers
+            seen |= _children(proc.pid)
+            if len(seen) >= 2 or proc.poll() is not None:
+                break
+            time.sleep(0.1)
+        assert len(seen) >= 2, seen
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=120)
+        for _ in range(300):  # up to 30 s for the workers to be gone
+            if not any(_running(pid) for pid in seen):
+                break
+            time.sleep(0.1)
+        left = sorted(pid for pid in seen if _running(pid))
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        for pid in seen:  # the workers this test started, should any have outlived the sweep
+            if _running(pid):
+                os.kill(pid, signal.SIGKILL)
+    assert left == [], f"workers still running after the sweep ended: {left}"
+    assert proc.returncode == 143, err
+    assert "Traceback" not in err
 
 
 def test_dask_local_cluster_gives_the_same_rows(tmp_path):

@@ -3,7 +3,9 @@
     uucv tune                      # full grid (9 multipliers), writes results/tune/gains/paper.yaml
                                    # and results/tune/rules/annfl_paper.fz
     uucv tune --install            # ... and replaces the shipped missions/gains/paper.yaml and
-                                   # missions/rules/annfl_paper.fz instead (an explicit choice)
+                                   # missions/rules/annfl_paper.fz instead (an explicit choice;
+                                   # those of the checkout uucv runs from, wherever the current
+                                   # folder is; refused when uucv does not run from a checkout)
     uucv tune --quick --out-dir D  # coarse grid (3 multipliers), for tests and a first look
 
 Progress goes to stderr, the per-point optimizer report to stdout.  The output is deterministic
@@ -29,6 +31,9 @@ DEFAULT_OUT_DIR = Path("results/tune")
 #: The shipped files, replaced only with ``--install``.
 DEFAULT_GAINS = Path("missions/gains/paper.yaml")
 DEFAULT_ANNFL = Path("missions/rules/annfl_paper.fz")
+#: The missions folder of the checkout these packages run from: where ``--install`` writes
+#: (never ``./missions`` of the current folder, which may be anything).
+PROJECT_MISSIONS = Path(__file__).resolve().parents[1] / "missions"
 #: Exit status of a design that did not converge (and was therefore not written).
 EXIT_UNCONVERGED = 1
 
@@ -69,11 +74,33 @@ def _paths(args) -> tuple[Path, Path]:
         if args.out_dir is not None or args.gains is not None or args.annfl is not None:
             raise UucvError("tune: --install replaces the shipped files; it takes no --out-dir, "
                             "--gains or --annfl")
-        return DEFAULT_GAINS, DEFAULT_ANNFL
+        return _installed_paths()
     base = DEFAULT_OUT_DIR if args.out_dir is None else args.out_dir
     gains = args.gains or base / "gains" / DEFAULT_GAINS.name
     annfl = args.annfl or base / "rules" / DEFAULT_ANNFL.name
+    if _same_file(gains, annfl):
+        raise UucvError(f"tune: --gains and --annfl: both name {gains}; the gains file and "
+                        "the ANNFL rule file must be two files")
     return gains, annfl
+
+
+def _installed_paths() -> tuple[Path, Path]:
+    """The shipped gains and rule file of the checkout (:data:`PROJECT_MISSIONS`)."""
+    if not (PROJECT_MISSIONS / DEFAULT_GAINS.parent.name).is_dir():
+        raise UucvError(f"tune: --install: no missions folder with gains/ at {PROJECT_MISSIONS} "
+                        "(uucv does not run from its checkout); write with --out-dir DIR")
+    return (PROJECT_MISSIONS / DEFAULT_GAINS.relative_to("missions"),
+            PROJECT_MISSIONS / DEFAULT_ANNFL.relative_to("missions"))
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    """``a`` and ``b`` name one file (the same resolved path, or links to one file)."""
+    if a.resolve() == b.resolve():
+        return True
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # one of them does not exist yet: two files
+        return False
 
 
 def failed_points(result) -> list:

@@ -11,6 +11,7 @@ import pytest
 import yaml
 
 from agents import tune as T
+from agents import tune_cli
 from agents.controller import ControllerConfig
 from agents.tune_spec import TuneSpec
 from uucv.cli import main
@@ -60,12 +61,44 @@ def test_default_output_is_a_results_folder(tmp_path, monkeypatch, with_result, 
     ControllerConfig.from_files(tmp_path / "results/tune/gains/paper.yaml")
 
 
-def test_install_replaces_the_shipped_files(tmp_path, monkeypatch, with_result, tiny_result,
-                                            capsys):
-    monkeypatch.chdir(tmp_path)
+def test_install_replaces_the_checkouts_files_wherever_it_runs(tmp_path, monkeypatch,
+                                                               with_result, tiny_result, capsys):
+    checkout = tmp_path / "checkout" / "missions"
+    (checkout / "gains").mkdir(parents=True)
+    monkeypatch.setattr(tune_cli, "PROJECT_MISSIONS", checkout)
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
     with_result(converged(tiny_result))
-    assert main(["tune", "--quick", "--install"]) == 0
-    assert tree(tmp_path) == ["missions/gains/paper.yaml", "missions/rules/annfl_paper.fz"]
+    assert main(["tune", "--quick", "--install", "--accept-unconverged"]) == 0
+    assert tree(elsewhere) == []  # no ./missions/gains/paper.yaml in the current folder
+    assert tree(checkout) == ["gains/paper.yaml", "rules/annfl_paper.fz"]
+    doc = yaml.safe_load((checkout / "gains/paper.yaml").read_text())
+    assert doc["annfl"] == "../rules/annfl_paper.fz"
+
+
+def test_install_outside_a_checkout_is_refused_before_the_design(tmp_path, monkeypatch,
+                                                                 capsys):
+    monkeypatch.setattr(tune_cli, "PROJECT_MISSIONS", tmp_path / "site-packages" / "missions")
+    monkeypatch.setattr(T, "tune", lambda *a, **k: pytest.fail("the design ran"))
+    monkeypatch.chdir(tmp_path)
+    assert main(["tune", "--quick", "--install", "--accept-unconverged"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("uucv: tune: --install: no missions folder")
+    assert tree(tmp_path) == []
+
+
+@pytest.mark.parametrize("annfl", ["x.yaml", "sub/../x.yaml", "link.yaml"])
+def test_one_file_for_gains_and_annfl_is_refused(tmp_path, monkeypatch, capsys, annfl):
+    monkeypatch.setattr(T, "tune", lambda *a, **k: pytest.fail("the design ran"))
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "x.yaml").write_text("mine\n")
+    (tmp_path / "link.yaml").symlink_to("x.yaml")
+    assert main(["tune", "--quick", "--gains", "x.yaml", "--annfl", annfl]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("uucv: tune: --gains and --annfl: both name")
+    assert (tmp_path / "x.yaml").read_text() == "mine\n"
 
 
 def test_install_takes_no_other_destination(tmp_path, capsys):

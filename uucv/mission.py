@@ -298,6 +298,13 @@ class Mission:
     kernel: str = "numpy"
 
     @property
+    def input_files(self) -> tuple[Path, ...]:
+        """Every file a run of this mission reads: the mission file, its rule files, the
+        gains and the ANNFL (no output may be written over one of them)."""
+        return (self.path, self.formation.rules, *self.vehicle_rules.values(), self.gains,
+                self.annfl)
+
+    @property
     def n_groups(self) -> int:
         return self.groups.count
 

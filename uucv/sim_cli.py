@@ -6,9 +6,11 @@ paper's figures (``uucv.record.figures``) and, with ``--rrd``, the rerun recordi
 
 Every file is written under a temporary name and renamed when complete
 (:mod:`uucv.record.files`), so a full disk, a write error or a signal never leaves a truncated file
-under a final name.  Outputs of an earlier run into the same folder that this run does not
-write again (figures after ``--no-figures``, ``recording.rrd`` without ``--rrd``) are
-removed, and each removal is reported.  SIGTERM is handled like Ctrl-C: what was computed is
+under a final name.  The folder is held through :mod:`uucv.record.folder` (docs/outputs.md):
+locked for the run; a file of an earlier uucv run that this one does not write again
+(figures after ``--no-figures``, ``recording.rrd`` without ``--rrd``) is removed, and each
+replacement and removal is reported; an input of the run, or a file no uucv run wrote
+(without ``--force``), is never written over.  SIGTERM is handled like Ctrl-C: what was computed is
 written, marked interrupted, and the exit status is 128 + the signal (130, 143).
 """
 
@@ -18,12 +20,12 @@ import argparse
 import contextlib
 import signal
 import sys
-import tempfile
 from pathlib import Path
 from typing import TextIO
 
 from fuzzylang.errors import FuzzyError
-from uucv.record.files import RECORDING_FILE, write_extras
+from uucv.record import folder as out_folder
+from uucv.record.files import SUMMARY_FILE, TRAJECTORIES_FILE, run_outputs, write_extras
 from uucv_common.errors import UucvError
 from uucv_common.progress import ProgressLine, fraction
 
@@ -57,8 +59,16 @@ def add_parser(subparsers) -> None:
                         "core for the numba kernel from 2,000 vehicles on, else 1)")
     p.add_argument("--rrd", action="store_true", help="also write the rerun recording.rrd")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    add_force_flag(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_sim)
+
+
+def add_force_flag(p: argparse.ArgumentParser) -> None:
+    """``--force``: replace output files in --out that no uucv run wrote (docs/outputs.md)."""
+    p.add_argument("--force", action="store_true",
+                   help="replace files in --out with an output's name that no uucv run wrote "
+                        "(never the run's own inputs)")
 
 
 def add_kernel_flag(p: argparse.ArgumentParser) -> None:
@@ -79,55 +89,6 @@ def step_progress(stream: TextIO, dt: float, label: str = "sim"):
                      f"({line.elapsed_s:4.1f} s elapsed)")
 
     return show
-
-
-#: Every file ``uucv sim`` may write into --out (figures added from uucv.record.figures).
-DATA_FILES = ("trajectories.csv", "summary.json")
-FIGURE_FILES = ("fig4_1_heading.png", "fig4_2_trajectories.png", "fig4_3_spacing.png")
-
-
-def _output_dir(path: str) -> tuple[Path, bool]:
-    """The --out folder, created if missing and checked writable: (folder, created here)."""
-    if not path.strip():
-        raise UucvError("--out: empty folder name (use --out . for the current folder)")
-    out = Path(path)
-    if out.exists() and not out.is_dir():
-        raise UucvError(f"--out: {out} exists and is not a folder")
-    created = not out.exists()
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UucvError(f"--out: cannot create {out}: {exc.strerror or exc}") from None
-    try:  # fail now, not after a long run
-        with tempfile.TemporaryFile(dir=out):
-            pass
-    except OSError as exc:
-        _remove_if_empty(out, created)
-        raise UucvError(f"--out: cannot write into {out}: {exc.strerror or exc}") from None
-    return out, created
-
-
-def _remove_if_empty(out: Path, created: bool) -> None:
-    """Remove the --out folder this run created when nothing was written into it."""
-    if created:
-        with contextlib.suppress(OSError):
-            out.rmdir()
-
-
-def remove_stale(out: Path, written: list[Path], err: TextIO) -> None:
-    """Delete outputs of an earlier run that this run did not write again; report each."""
-    names = {p.name for p in written}
-    for name in (*DATA_FILES, *FIGURE_FILES, "chain_error.png", RECORDING_FILE):
-        stale = out / name
-        if name not in names and stale.is_file():
-            try:
-                stale.unlink()
-            except OSError as exc:
-                err.write(f"uucv: warning: {stale} is from an earlier run and could not be "
-                          f"removed: {exc.strerror or exc}\n")
-            else:
-                err.write(f"uucv: removed {stale}: from an earlier run, not written by this "
-                          "one\n")
 
 
 def format_summary(summary: dict) -> list[str]:
@@ -184,12 +145,12 @@ def cmd_sim(args: argparse.Namespace, *, out_stream: TextIO | None = None,
             threads = getattr(args, "threads", None)
             if threads is not None and threads < 1:
                 raise UucvError(f"--threads: expected an integer >= 1, got {threads}")
-            out, created = _output_dir(args.out)
-            try:
-                return _run_and_write(args, mission, out, out_stream, err_stream, caught,
+            outputs = run_outputs(figures=not args.no_figures, rrd=args.rrd)
+            with out_folder.output_folder(args.out, command="sim", outputs=outputs,
+                                          inputs=mission.input_files,
+                                          force=getattr(args, "force", False)) as folder:
+                return _run_and_write(args, mission, folder, out_stream, err_stream, caught,
                                       phase)
-            finally:
-                _remove_if_empty(out, created)
         except KeyboardInterrupt:
             name = "terminated" if caught else "interrupted"
             what = ("while writing the results: the files already written are complete, the "
@@ -199,7 +160,7 @@ def cmd_sim(args: argparse.Namespace, *, out_stream: TextIO | None = None,
             return _exit_status(caught)
 
 
-def _run_and_write(args, mission, out: Path, out_stream: TextIO, err_stream: TextIO,
+def _run_and_write(args, mission, folder, out_stream: TextIO, err_stream: TextIO,
                    caught: list[int], phase: list[str]) -> int:
     from uucv import engine
 
@@ -214,7 +175,8 @@ def _run_and_write(args, mission, out: Path, out_stream: TextIO, err_stream: Tex
         result.summary["interrupted_by"] = signal.Signals(caught[0] if caught else
                                                           signal.SIGINT).name
     phase[0] = "write"
-    files = _write_all(result, out, args, err_stream)
+    out = folder.path
+    files = _write_all(result, folder, args, err_stream)
     print(f"{mission.name}: seed {mission.seed}, {mission.duration_s:g} s, "
           f"{result.n_vehicles} vehicles", file=out_stream)
     for line in format_summary(result.summary):
@@ -229,18 +191,22 @@ def _run_and_write(args, mission, out: Path, out_stream: TextIO, err_stream: Tex
     return 0
 
 
-def _write_all(result, out: Path, args, err_stream: TextIO) -> list[Path]:
-    """Every output file, each complete under its final name or absent; then stale removal."""
+def _write_all(result, folder, args, err_stream: TextIO) -> list[Path]:
+    """Every output file, each complete under its final name or absent; then the earlier
+    run's files this one did not write again are removed (:mod:`uucv.record.folder`)."""
     from uucv.record import files as record_files
 
+    out: Path = folder.path
     try:
-        files = [record_files.write_trajectories(result, out / DATA_FILES[0]),
-                 record_files.write_summary(result, out / DATA_FILES[1])]
+        files = [record_files.write_trajectories(result, out / TRAJECTORIES_FILE)]
+        folder.wrote(files)
+        files.append(record_files.write_summary(result, out / SUMMARY_FILE))
+        folder.wrote(files)
         files += write_extras(result, out, figures=not args.no_figures, rrd=args.rrd,
-                              err=err_stream)
+                              err=err_stream, wrote=folder.wrote)
     except OSError as exc:
         where = getattr(exc, "filename", None) or out
         raise UucvError(f"--out: cannot write {where}: {exc.strerror or exc}; the files "
                         "written completely before it are kept") from None
-    remove_stale(out, files, err_stream)
+    folder.finish(err_stream)
     return files

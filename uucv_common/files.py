@@ -35,11 +35,35 @@ def atomic_file(path: Path, *, newline: str | None = None) -> Iterator[IO[str]]:
     On any exception (OSError, KeyboardInterrupt, ...) the temporary file is deleted and
     ``path`` is left as it was.  The data are flushed to disk before the rename.
     """
-    path = Path(path)
+    with _atomic(Path(path), "w", encoding="utf-8", newline=newline) as fh:
+        yield fh
+
+
+@contextlib.contextmanager
+def atomic_binary_file(path: Path) -> Iterator[IO[bytes]]:
+    """:func:`atomic_file` for bytes."""
+    with _atomic(Path(path), "wb") as fh:
+        yield fh
+
+
+def temporary_beside(path: Path) -> Path:
+    """A new, empty, hidden file beside ``path`` (``.NAME.XXXX.part``) for a writer that
+    takes a file name; the caller renames it to ``path`` or removes it."""
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
+    os.close(fd)
     try:
         os.chmod(tmp, default_mode())  # mkstemp makes 0600; give the usual permissions
-        with os.fdopen(fd, "w", encoding="utf-8", newline=newline) as fh:
+    except OSError:
+        os.unlink(tmp)
+        raise
+    return Path(tmp)
+
+
+@contextlib.contextmanager
+def _atomic(path: Path, mode: str, **how) -> Iterator[IO]:
+    tmp = temporary_beside(path)
+    try:
+        with open(tmp, mode, **how) as fh:
             yield fh
             fh.flush()
             os.fsync(fh.fileno())

@@ -222,8 +222,9 @@ def test_bad_input_raises_recording_error(tmp_path, synthetic_result):
         record_rerun.write_recording(result, None)
     blocker = tmp_path / "file"
     blocker.write_text("")
-    with pytest.raises(record_rerun.RecordingError, match="cannot write the recording"):
+    with pytest.raises(OSError) as failed:  # the file is named, for the command's one line
         record_rerun.write_recording(result, blocker / "r.rrd")
+    assert failed.value.filename == str(blocker / "r.rrd")
 
 
 def test_caller_stream_without_path_keeps_its_sinks(tmp_path, synthetic_result):

@@ -14,6 +14,7 @@ import importlib
 import json
 import math
 import os
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -85,7 +86,22 @@ def read_trajectories(path: Path) -> tuple[list[str], np.ndarray, list[str]]:
     return header, numbers, [row[-1] for row in body]
 
 
+#: The names of the files a run writes into its output folder (docs/outputs.md).
+TRAJECTORIES_FILE = "trajectories.csv"
+SUMMARY_FILE = "summary.json"
+#: The paper's figures (``uucv.record.figures.FIGURE_NAMES``) and the long chains' one.
+FIGURE_FILES = ("fig4_1_heading.png", "fig4_2_trajectories.png", "fig4_3_spacing.png")
+CHAIN_FILE = "chain_error.png"
 RECORDING_FILE = "recording.rrd"
+#: What only a distributed run writes (``world.node``).
+RUNTIME_FILE = "runtime.json"
+
+
+def run_outputs(*, figures: bool, rrd: bool, runtime: bool = False) -> tuple[str, ...]:
+    """Every file name a run with these options may write into its folder."""
+    return (TRAJECTORIES_FILE, SUMMARY_FILE, *((RUNTIME_FILE,) if runtime else ()),
+            *((*FIGURE_FILES, CHAIN_FILE) if figures else ()),
+            *((RECORDING_FILE,) if rrd else ()))
 
 
 def _optional(module: str, function: str):
@@ -96,13 +112,20 @@ def _optional(module: str, function: str):
         return None, f"{module} unavailable ({exc})"
 
 
-def write_extras(result, out: Path, *, figures: bool, rrd: bool, err: TextIO) -> list[Path]:
+def write_extras(result, out: Path, *, figures: bool, rrd: bool, err: TextIO,
+                 wrote: Callable[[list[Path]], None] = lambda paths: None) -> list[Path]:
     """Figures and recording; a missing module or plotting library is reported, not fatal.
 
     Both are written into a hidden staging folder inside ``out`` and renamed into place one
-    by one when complete.
+    by one when complete; ``wrote`` is told of each file as it lands (an output folder's
+    manifest, :mod:`uucv.record.folder`).  An OSError names the final file.
     """
     written: list[Path] = []
+
+    def commit(staged: Path) -> None:
+        written.append(_commit(staged, out))
+        wrote(written[-1:])
+
     with staging_dir(out) as stage:
         if figures:
             write_figures, why = _optional("uucv.record.figures", "write_figures")
@@ -110,19 +133,23 @@ def write_extras(result, out: Path, *, figures: bool, rrd: bool, err: TextIO) ->
                 err.write(f"uucv: figures skipped: {why}; install the plot extra "
                           "(pip install -e '.[plot]')\n")
             else:
-                written += [_commit(p, out) for p in write_figures(result, stage)]
-                from uucv.record.figures import write_chain_figure
+                for p in write_figures(result, stage):
+                    commit(p)
+                from uucv.record.figures_chain import write_chain_figure
 
                 chain = write_chain_figure(result, stage)  # long chains only
                 if chain is not None:
-                    written.append(_commit(chain, out))
+                    commit(chain)
         if rrd:
             write_recording, why = _optional("uucv.record.rerun", "write_recording")
             if write_recording is None:
                 err.write(f"uucv: recording skipped: {why}\n")
             else:
-                write_recording(result, stage / RECORDING_FILE)
-                written.append(_commit(stage / RECORDING_FILE, out))
+                try:
+                    write_recording(result, stage / RECORDING_FILE)
+                except OSError as exc:
+                    raise OSError(exc.errno, exc.strerror, str(out / RECORDING_FILE)) from None
+                commit(stage / RECORDING_FILE)
     return written
 
 

@@ -153,7 +153,8 @@ def write_recording(
     With a caller's stream, ``path=None`` logs to the sinks the caller attached (a viewer,
     a memory sink); a ``path`` replaces them with that file, finalized at the end.
     The vehicles are boxes of the mission's hull (``result.vehicle_size_ft``).
-    Raises :class:`RecordingError` for an empty result or an unwritable ``path``.
+    Raises :class:`RecordingError` for an empty result, OSError (naming ``path``) when the
+    file cannot be written.
     """
     if len(result.t) == 0 or result.n_vehicles == 0:
         raise RecordingError(f"{path}: cannot record an empty run (no steps or vehicles)")
@@ -167,18 +168,41 @@ def write_recording(
         rec.set_log_time_enabled(False)  # simulation time only: the content depends on the run
     if path is None:
         rec.send_blueprint(default_blueprint(), make_active=False, make_default=True)
-        out = None
-    else:
-        out = _attach_file(rec, Path(path))
-    _log_static(rr, rec, result)
-    _log_heading(rr, rec, result)
-    _log_events(rr, rec, result)
-    _log_steps(rr, rec, result, result.vehicle_size_ft)
-    rec.reset_time()
-    rec.flush()
-    if out is not None:
-        rec.disconnect()  # finalizes the file (footer) now rather than at garbage collection
-    return out
+        for log in _PARTS:
+            log(rr, rec, result)
+        rec.reset_time()
+        rec.flush()
+        return None
+    return _save(rr, rec, result, Path(path))
+
+
+def _save(rr: Any, rec: Any, result: RunResult, path: Path) -> Path:
+    """Log ``result`` into ``path`` (written whole or not at all).  The bytes go through
+    rerun's binary stream and are written here, in one piece (each read of the stream is a
+    whole encoded stream of its own): a full disk is an OSError naming ``path``, never an
+    error (or a stall) in rerun's own writer thread."""
+    from uucv_common.files import atomic_binary_file
+
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with atomic_binary_file(path) as fh:
+            stream = rec.binary_stream()
+            rec.send_blueprint(default_blueprint(), make_active=False, make_default=True)
+            for log in _PARTS:
+                log(rr, rec, result)
+            rec.reset_time()
+            _drain(stream, fh)
+            rec.disconnect()  # close the stream now rather than at garbage collection
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror, str(path)) from None
+    return path
+
+
+def _drain(stream: Any, fh: Any) -> None:
+    """Move what rerun encoded into the file (the stream flushed first)."""
+    data = stream.read(flush=True)
+    if data:
+        fh.write(data)
 
 
 def default_blueprint() -> Any:
@@ -195,17 +219,6 @@ def default_blueprint() -> Any:
                      rrb.Spatial2DView(origin="maps/friction", name="friction multiplier"))
     return rrb.Blueprint(rrb.Horizontal(world, plots, column_shares=[3, 2]),
                          rrb.TimePanel(state="expanded"), collapse_panels=False)
-
-
-def _attach_file(rec: Any, path: Path) -> Path:
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with open(path, "wb"):
-            pass  # fail here, with a clear message, rather than in rerun's writer thread
-        rec.save(path, default_blueprint())
-    except OSError as exc:
-        raise RecordingError(f"{path}: cannot write the recording: {exc.strerror}") from exc
-    return path
 
 
 def _vehicle_rgb(result: RunResult) -> list[tuple[int, int, int]]:
@@ -293,3 +306,11 @@ def _log_steps(rr: Any, rec: Any, result: RunResult, size_ft: tuple[float, float
 def _vehicle_text(result: RunResult, i: int, k: int) -> str:
     role = "leader" if k == result.leader else f"follows {int(result.leaders[k])}"
     return f"{k} {role}, {MODE_NAMES.get(int(result.mode[i, k]), '?')}"
+
+
+def _log_vehicles(rr: Any, rec: Any, result: RunResult) -> None:
+    _log_steps(rr, rec, result, result.vehicle_size_ft)
+
+
+#: What a recording holds, logged in this order.
+_PARTS = (_log_static, _log_heading, _log_events, _log_vehicles)

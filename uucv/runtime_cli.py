@@ -12,7 +12,7 @@ from pathlib import Path
 
 from uucv.runtime.bus import DEFAULT_ENDPOINT
 from uucv.runtime.spec import STEP_TIMEOUT_S
-from uucv.sim_cli import add_kernel_flag
+from uucv.sim_cli import add_force_flag, add_kernel_flag
 from uucv_common.errors import UucvError
 
 #: The run name when none is given (``--run``): processes started by hand find each other.
@@ -59,6 +59,7 @@ def add_parser(subparsers) -> None:
     w.add_argument("--viewer", action="store_true", help="spawn a rerun viewer")
     w.add_argument("--connect-viewer", metavar="URL", help="send the recording to a viewer")
     w.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    add_force_flag(w)
     w.add_argument("--quiet", action="store_true", help="no progress bar")
     w.add_argument("--progress-lines", action="store_true", help=argparse.SUPPRESS)
     _add_realtime(w)
@@ -103,6 +104,7 @@ def add_parser(subparsers) -> None:
     r.add_argument("--viewer", action="store_true", help="spawn a rerun viewer at the end")
     r.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     r.add_argument("--watch-rules", action="store_true", help="agents reload changed rules")
+    add_force_flag(r)
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.add_argument("--processes", type=int, metavar="N",
                    help="agent processes (default: one per vehicle up to 8 vehicles per "
@@ -144,21 +146,22 @@ def _conf(args: argparse.Namespace, *, world: bool = False):
 
 
 def cmd_world(args: argparse.Namespace) -> int:
-    from uucv.sim_cli import _output_dir, step_progress
+    from uucv.sim_cli import step_progress
     from world import node as process
     from world.node import WorldOutput
 
     spec = _spec(args)
-    out, _ = _output_dir(args.out)
     conf = _conf(args, world=True)
     if args.progress_lines:
         def progress(k: int, total: int) -> None:
             print(f"@progress {k} {total}", file=sys.stderr, flush=True)
     else:
         progress = None if args.quiet else step_progress(sys.stderr, spec.mission.dt_s, "world")
-    output = WorldOutput(out, figures=not args.no_figures,
+    if not args.out.strip():
+        raise UucvError("--out: empty folder name (use --out . for the current folder)")
+    output = WorldOutput(Path(args.out), figures=not args.no_figures,
                          rrd=Path(args.rrd) if args.rrd else None, viewer=args.viewer,
-                         connect_viewer=args.connect_viewer)
+                         connect_viewer=args.connect_viewer, force=args.force)
     return process.main(conf, spec, output, progress=progress,
                         realtime=_realtime(args.realtime))
 
@@ -197,9 +200,11 @@ def cmd_router(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    from uucv.record import folder
+    from uucv.record.files import RECORDING_FILE
     from uucv.runtime import launch
     from uucv.runtime.spec import split_ids
-    from uucv.sim_cli import _output_dir
+    from world.node import WorldOutput
 
     run = args.run
     args.run = run or DEFAULT_RUN
@@ -207,9 +212,14 @@ def cmd_run(args: argparse.Namespace) -> int:
     processes = args.processes or launch.default_processes(spec.n_vehicles)
     if args.processes is not None:
         split_ids(spec.n_vehicles, args.processes)  # a one-line error when out of range
-    out, _ = _output_dir(args.out)
+    # The world holds the folder for the run; its checks first, here, as one line.
+    names = WorldOutput(Path(args.out), figures=not args.no_figures,
+                        rrd=Path(args.out) / RECORDING_FILE if args.rrd else None).names()
+    out = folder.probe(args.out, outputs=names, inputs=spec.mission.input_files,
+                       force=args.force)
     return launch.launch(launch.LaunchOptions(
         mission=spec.mission, out=out, seed=args.seed, duration=args.duration, rrd=args.rrd,
         viewer=args.viewer, figures=not args.no_figures, watch_rules=args.watch_rules,
         quiet=args.quiet, port=args.port, step_timeout=args.step_timeout, run=run,
-        realtime=_realtime(args.realtime), processes=processes, kernel=args.kernel))
+        realtime=_realtime(args.realtime), processes=processes, kernel=args.kernel,
+        force=args.force))

@@ -6,16 +6,22 @@ the same stream with ``uucv.record.rerun.write_recording`` (terrain, boxes, trac
 plots, events), so the saved ``.rrd`` holds the same entities as ``uucv sim --rrd`` plus the
 live points.  Sinks: a file (``--rrd FILE``), a spawned viewer (``--viewer``, bound to
 127.0.0.1) or a running viewer (``--connect-viewer URL``), in any combination.
+The file is streamed into a hidden temporary name beside it and renamed at the end: a run
+that fails, records nothing or is killed never leaves a file under the final name (nor
+replaces one there); its folder must exist (it is never created).
 """
 
 from __future__ import annotations
 
+import contextlib
+import os
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from uucv.record.rerun import TIMELINE, RecordingError, default_blueprint
+from uucv_common.files import temporary_beside
 from world import state as S
 
 #: Port of a viewer spawned with ``--viewer``.
@@ -50,14 +56,13 @@ class LiveRecording:
         self.rec = rr.RecordingStream("uucv")
         self.rec.set_log_time_enabled(False)  # simulation time only
         sinks: list[Any] = []
+        self.partial: Path | None = None
         if rrd is not None:
-            try:
-                rrd.parent.mkdir(parents=True, exist_ok=True)
-                with open(rrd, "wb"):
-                    pass  # fail here, clearly, rather than in rerun's writer thread
+            try:  # fail here, clearly, rather than in rerun's writer thread
+                self.partial = temporary_beside(Path(rrd))
             except OSError as exc:
                 raise RecordingError(f"--rrd: {rrd}: cannot write: {exc.strerror}") from None
-            sinks.append(rr.FileSink(str(rrd)))
+            sinks.append(rr.FileSink(str(self.partial)))
         if viewer:
             sinks.append(rr.GrpcSink(spawn_viewer()))
         if connect_viewer:
@@ -78,4 +83,18 @@ class LiveRecording:
         write_recording(result, None, recording=self.rec)
         self.rec.flush()
         self.rec.disconnect()
+        if self.partial is None:
+            return None
+        os.replace(self.partial, self.rrd)
+        self.partial = None
         return self.rrd
+
+    def discard(self) -> None:
+        """Close the sinks; a recording not finished is removed (the final name untouched)."""
+        if self.partial is None:
+            return
+        with contextlib.suppress(Exception):
+            self.rec.disconnect()
+        with contextlib.suppress(OSError):
+            self.partial.unlink()
+        self.partial = None

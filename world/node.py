@@ -30,6 +30,7 @@ from uucv.runtime import bus
 from uucv.runtime import wire as W
 from uucv.runtime.node import Node
 from uucv.runtime.spec import RunSpec, describe_run
+from uucv_common.files import write_text_atomic
 
 #: Exit status when the run could not finish (the board was lost, no vehicle left).
 EXIT_INCOMPLETE = 3
@@ -44,6 +45,17 @@ class WorldOutput:
     rrd: Path | None = None
     viewer: bool = False
     connect_viewer: str | None = None
+    #: Replace files in ``out`` that no uucv run wrote (``--force``, uucv.record.folder).
+    force: bool = False
+
+    def names(self) -> tuple[str, ...]:
+        """The file names the world may write into ``out``."""
+        from uucv.record.files import run_outputs
+
+        inside = (self.rrd is not None and
+                  self.rrd.parent.resolve() == Path(self.out).resolve())
+        return (*run_outputs(figures=self.figures, rrd=False, runtime=True),
+                *((self.rrd.name,) if inside else ()))
 
 
 def main(conf: Any, spec: RunSpec, output: WorldOutput, *,
@@ -54,6 +66,20 @@ def main(conf: Any, spec: RunSpec, output: WorldOutput, *,
     ``realtime``: pace the clock to the wall clock, ``realtime`` simulated seconds per second
     (the same messages, only later); None runs as fast as the machine allows.
     """
+    from uucv.record.folder import check_not_input, output_folder
+
+    inputs = spec.mission.input_files
+    if output.rrd is not None:
+        check_not_input(output.rrd, inputs, "--rrd")
+    with output_folder(output.out, command="world", outputs=output.names(), inputs=inputs,
+                       force=output.force) as folder:
+        return _run_into(folder, conf, spec, output, progress, log, realtime)
+
+
+def _run_into(folder: Any, conf: Any, spec: RunSpec, output: WorldOutput,
+              progress: Callable[[int, int], None] | None,
+              log: Callable[[str], None] | None, realtime: float | None) -> int:
+    """:func:`main` in the locked output folder ``folder`` (``uucv.record.folder``)."""
     from uucv.engine import build_fields
 
     log = log or (lambda text: print(text, file=sys.stderr, flush=True))
@@ -64,13 +90,17 @@ def main(conf: Any, spec: RunSpec, output: WorldOutput, *,
 
         live = LiveRecording(rrd=output.rrd, viewer=output.viewer,
                              connect_viewer=output.connect_viewer)
-    with bus.open_session(conf) as session:
-        world = World(session, spec, fields, log, realtime=realtime, live=live)
-        try:
-            status = world.run(progress)
-        finally:
-            world.close()
-    return write_outputs(world, output, status, log)
+    try:
+        with bus.open_session(conf) as session:
+            world = World(session, spec, fields, log, realtime=realtime, live=live)
+            try:
+                status = world.run(progress)
+            finally:
+                world.close()
+        return write_outputs(world, output, status, log, folder)
+    finally:
+        if live is not None:
+            live.discard()  # a recording not finished is not kept under its name
 
 
 class World(Node):
@@ -257,11 +287,13 @@ class World(Node):
 
 
 def write_outputs(world: World, output: WorldOutput, status: str,
-                  log: Callable[[str], None]) -> int:
-    """The record's files (the same as ``uucv sim``'s); returns the exit status."""
+                  log: Callable[[str], None], folder: Any) -> int:
+    """The record's files (the same as ``uucv sim``'s) into the locked output ``folder``
+    (``uucv.record.folder``: noted in its manifest, stale files removed); returns the exit
+    status."""
     from uucv.engine import run_info
     from uucv.record import files
-    from uucv.record.files import write_extras
+    from uucv.record.files import RUNTIME_FILE, SUMMARY_FILE, TRAJECTORIES_FILE, write_extras
 
     rec = world.record
     if not rec.rows:
@@ -270,14 +302,20 @@ def write_outputs(world: World, output: WorldOutput, status: str,
     result = rec.result(world.fields, field_size_ft=world.spec.mission.field.size_ft,
                         run_info=run_info(world.spec.mission), interrupted=status != "done")
     out = output.out
-    out.mkdir(parents=True, exist_ok=True)
-    written = [files.write_trajectories(result, out / "trajectories.csv"),
-               files.write_summary(result, out / "summary.json"),
-               _write_runtime(world, out / "runtime.json")]
-    written += write_extras(result, out, figures=output.figures, rrd=False, err=sys.stderr)
+    written: list[Path] = []
+    for write in (lambda: files.write_trajectories(result, out / TRAJECTORIES_FILE),
+                  lambda: files.write_summary(result, out / SUMMARY_FILE),
+                  lambda: _write_runtime(world, out / RUNTIME_FILE)):
+        written.append(write())
+        folder.wrote(written[-1:])
+    written += write_extras(result, out, figures=output.figures, rrd=False, err=sys.stderr,
+                            wrote=folder.wrote)
     if world.live is not None:
         rrd = world.live.finish(result)
-        written += [rrd] if rrd is not None else []
+        if rrd is not None:
+            written.append(rrd)
+            folder.wrote([rrd])
+    folder.finish(sys.stderr)
     log(f"world: wrote {len(written)} files to {out}/: " + ", ".join(p.name for p in written))
     return {"done": 0, "interrupted": 130}.get(status, EXIT_INCOMPLETE)
 
@@ -288,5 +326,4 @@ def _write_runtime(world: World, path: Path) -> Path:
            "lost_vehicles": np.flatnonzero(~world.alive).tolist(),
            "rejected_messages": dict(sorted(world.mailbox.counter.counts.items())),
            "duplicate_messages": world.mailbox.duplicates}
-    path.write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
-    return path
+    return write_text_atomic(path, json.dumps(doc, indent=2) + "\n")

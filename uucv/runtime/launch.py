@@ -72,6 +72,8 @@ class LaunchOptions:
     fork: bool = True
     #: ``--kernel`` passed on to every process (None: the mission's).
     kernel: str | None = None
+    #: ``--force``: the world may replace files in ``out`` that no uucv run wrote.
+    force: bool = False
 
 
 def free_port() -> int:
@@ -109,7 +111,7 @@ def children(opts: LaunchOptions, spec: RunSpec, port: int) -> list[Child]:
     start = spec.timeouts.start
     output = WorldOutput(opts.out, figures=opts.figures,
                          rrd=opts.out / RECORDING_FILE if opts.rrd else None,
-                         viewer=opts.viewer)
+                         viewer=opts.viewer, force=opts.force)
 
     def world() -> int:
         return world_node.main(listen.zenoh_config(default_listen=True,
@@ -157,11 +159,13 @@ def commands(opts: LaunchOptions, run: str, port: int) -> dict[str, list[str]]:
     world = [*base, "world", *common, "--out", str(opts.out), "--listen", endpoint,
              "--progress-lines"]
     if opts.rrd:
-        world += ["--rrd", str(opts.out / "recording.rrd")]
+        world += ["--rrd", str(opts.out / RECORDING_FILE)]
     if opts.viewer:
         world += ["--viewer"]
     if not opts.figures:
         world += ["--no-figures"]
+    if opts.force:
+        world += ["--force"]
     if opts.realtime is not None:
         world += ["--realtime", repr(float(opts.realtime))]
     cmds = {"world": world, "board": [*base, "board", *common, "--connect", endpoint]}

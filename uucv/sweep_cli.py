@@ -3,7 +3,10 @@
 Writes ``DIR/results.csv`` (one row per run: mission file, seed, overrides, status, error and
 every metric of the run's summary.json), rewritten after each run, and ``DIR/summary.png``
 (the distributions of the metrics) at the end.  Started again into the same DIR, it skips
-the runs already there (``--retry-failed`` runs the failed ones again).  A progress line goes
+the runs already there (``--retry-failed`` runs the failed ones again).  DIR is held through
+:mod:`uucv.record.folder` (docs/outputs.md): locked, an earlier uucv run's files that this
+sweep does not write are removed, a summary.png no uucv run wrote is not replaced without
+``--force``, and a results.csv is taken up only when it is a uucv sweep's.  A progress line goes
 to stderr.  Exit status: 0 when every run succeeded, 1 when some failed, 2 for bad input,
 130 on Ctrl-C (the finished rows are kept).
 """
@@ -15,7 +18,9 @@ import sys
 from pathlib import Path
 from typing import TextIO
 
-from uucv.sim_cli import add_kernel_flag
+from uucv.record import folder as out_folder
+from uucv.record.folder import check_not_input
+from uucv.sim_cli import add_force_flag, add_kernel_flag
 from uucv_common.errors import UucvError
 from uucv_common.progress import ProgressLine, fraction
 
@@ -48,6 +53,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--retry-failed", action="store_true",
                    help="run again the runs that failed last time")
     p.add_argument("--no-figure", action="store_true", help="skip summary.png")
+    add_force_flag(p)
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.set_defaults(func=cmd_sweep)
 
@@ -119,10 +125,26 @@ def cmd_sweep(args, *, err: TextIO | None = None) -> int:
     overrides = with_kernel(sweep.parse_overrides(args.sets), getattr(args, "kernel", None))
     specs = [sweep.SweepPoint(seed, overrides) for seed in seeds]
     # Check the mission and the overrides once, before any run starts.
-    load_mission(args.mission)
+    inputs = load_mission(args.mission).input_files
     sweep.mission_of(args.mission, specs[0], args.duration)
-    out = _out_dir(args.out)
+    _out_dir(args.out)
     executor = _executor(args)
+    checked = () if args.no_figure else (SUMMARY_FIGURE,)  # results.csv: read_results checks it
+    try:
+        with out_folder.output_folder(args.out, command="sweep", outputs=checked,
+                                      inputs=inputs, force=getattr(args, "force", False)
+                                      ) as folder:
+            check_not_input(folder.path / sweep.RESULTS_FILE, inputs, "--out")
+            return _sweep_into(folder, args, specs, executor, err)
+    finally:
+        executor.close()
+
+
+def _sweep_into(folder, args, specs, executor, err: TextIO) -> int:
+    """The sweep in the locked output ``folder`` (``uucv.record.folder``)."""
+    from uucv import sweep
+
+    out = folder.path
     progress = None if args.quiet else sweep_progress(err)
     interrupted = False
     try:
@@ -133,12 +155,14 @@ def cmd_sweep(args, *, err: TextIO | None = None) -> int:
         interrupted = True
         rows = sweep.read_results(out / sweep.RESULTS_FILE)
     finally:
-        executor.close()
+        folder.wrote([out / sweep.RESULTS_FILE] if (out / sweep.RESULTS_FILE).exists() else [])
     wanted = {sweep.spec_key(args.mission, s) for s in specs}
     mine = [r for r in rows if sweep.row_key(r) in wanted]
     failed = [r for r in mine if r["status"] != "ok"]
     if not args.no_figure and mine and not interrupted:
-        _write_figure(mine, out, err)
+        folder.wrote(_write_figure(mine, out, err))
+    if not interrupted:
+        folder.finish(err, continued=(sweep.RESULTS_FILE,))
     print(f"{len(mine) - len(failed)} of {len(specs)} runs ok, {len(failed)} failed; "
           f"results in {out / sweep.RESULTS_FILE}")
     for row in failed[:5]:
@@ -149,10 +173,15 @@ def cmd_sweep(args, *, err: TextIO | None = None) -> int:
     return 1 if failed else 0
 
 
-def _write_figure(rows, out: Path, err: TextIO) -> None:
+#: The distributions of a sweep's metrics (``uucv.sweep_figure``).
+SUMMARY_FIGURE = "summary.png"
+
+
+def _write_figure(rows, out: Path, err: TextIO) -> list[Path]:
     try:
         from uucv import sweep_figure
     except ImportError as exc:
         err.write(f"uucv: summary.png skipped: {exc}\n")
-        return
-    sweep_figure.write(rows, out / "summary.png")
+        return []
+    sweep_figure.write(rows, out / SUMMARY_FIGURE)
+    return [out / SUMMARY_FIGURE]

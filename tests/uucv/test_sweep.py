@@ -195,3 +195,27 @@ def test_cli_refuses_a_foreign_results_file(tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 2 and "not a uucv sweep results file" in err
     assert (tmp_path / sweep.RESULTS_FILE).read_text(encoding="utf-8") == "a,b\n1,2\n"
+
+
+# --- the output folder (uucv.record.folder) ------------------------------------------------
+
+
+def test_cli_never_replaces_a_summary_png_no_uucv_run_wrote(tmp_path, capsys):
+    (tmp_path / "summary.png").write_bytes(b"the user's figure")
+    code = cli.main(["sweep", PAPER, "--seeds", "1", "--duration", str(DURATION_S), "--out",
+                     str(tmp_path), "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "summary.png exists and no uucv run wrote it" in err[0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["summary.png"]
+    assert (tmp_path / "summary.png").read_bytes() == b"the user's figure"
+
+
+def test_cli_removes_the_earlier_sweeps_figure_it_does_not_write_again(tmp_path, capsys):
+    argv = ["sweep", PAPER, "--seeds", "1", "--duration", str(DURATION_S), "--out",
+            str(tmp_path), "--quiet"]
+    assert cli.main(argv) == 0 and (tmp_path / "summary.png").exists()
+    capsys.readouterr()
+    assert cli.main([*argv, "--no-figure"]) == 0
+    err = capsys.readouterr().err
+    assert f"uucv: removed {tmp_path / 'summary.png'}: from an earlier uucv run" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".uucv-outputs.json", "results.csv"]

@@ -21,7 +21,14 @@ import sys
 from pathlib import Path
 
 from fuzzylang import model as m
-from fuzzylang.cli_files import FuzzyCliError, same_file, save_figure, stdin_text, write_text
+from fuzzylang.cli_files import (
+    FuzzyCliError,
+    same_file,
+    save_figure,
+    stdin_text,
+    write_text,
+    writing_stdout,
+)
 from fuzzylang.errors import FuzzyError
 
 __all__ = ["FuzzyCliError", "add_parser", "load_system", "parse_sets", "read_csv",
@@ -128,11 +135,12 @@ def cmd_check(args: argparse.Namespace) -> int:
     engine = _compile(system, args.file)  # compile errors are errors, not warnings
     warnings = checks.check(system, engine=engine)
     out = sys.stdout
-    for line in summary(system):
-        print(line, file=out)
-    for w in warnings:
-        print(w.format(args.file), file=out)
-    print(f"{len(warnings)} warning(s)" if warnings else "ok: no warnings", file=out)
+    with writing_stdout():
+        for line in summary(system):
+            print(line, file=out)
+        for w in warnings:
+            print(w.format(args.file), file=out)
+        print(f"{len(warnings)} warning(s)" if warnings else "ok: no warnings", file=out)
     return 1 if (warnings and args.strict) else 0
 
 
@@ -232,7 +240,8 @@ def cmd_eval(args: argparse.Namespace) -> int:
     # Rows are consecutive steps, as in fuzzylite's FLD: lock-previous carries between them.
     stateful = any(v.lock_previous for v in system.outputs)
     y = infer_stream(engine, x) if stateful else infer(engine, x)
-    write_csv(system, x, y, sys.stdout)
+    with writing_stdout():
+        write_csv(system, x, y, sys.stdout)
     return 0
 
 

@@ -66,6 +66,34 @@ def write_text(path: str, text: str) -> None:
         raise FuzzyCliError(f"{path}: cannot write: {exc.strerror or exc}") from None
 
 
+@contextlib.contextmanager
+def writing_stdout() -> Iterator[None]:
+    """A block that writes to standard output, flushed at its end; a write error (a full
+    disk under ``> out.csv``, ``> /dev/full``) is one line naming stdout.  What could not be
+    written is dropped, so the interpreter's own flush at exit does not fail a second time.
+    A closed pipe (``| head``) is left to the caller."""
+    try:
+        yield
+        sys.stdout.flush()
+    except BrokenPipeError:
+        raise
+    except OSError as exc:
+        _drop_stdout()
+        raise FuzzyCliError(f"stdout: cannot write: {exc.strerror or exc}") from None
+
+
+def _drop_stdout() -> None:
+    """Point file descriptor 1 at the null device: the text still buffered for it goes
+    nowhere instead of raising again when the interpreter flushes it at exit."""
+    with contextlib.suppress(OSError, ValueError):  # no descriptor (a test's capture)
+        fd = sys.stdout.fileno()
+        null = os.open(os.devnull, os.O_WRONLY)
+        try:
+            os.dup2(null, fd)
+        finally:
+            os.close(null)
+
+
 def stdin_text() -> str:
     """Standard input as UTF-8 text; other bytes are a one-line error, not a traceback."""
     data = sys.stdin.buffer.read() if hasattr(sys.stdin, "buffer") else sys.stdin.read()

@@ -150,9 +150,16 @@ def cmd_sweep(args, *, err: TextIO | None = None) -> int:
 
 
 def _write_figure(rows, out: Path, err: TextIO) -> None:
+    from uucv.sweep import RESULTS_FILE
+
     try:
         from uucv import sweep_figure
     except ImportError as exc:
         err.write(f"uucv: summary.png skipped: {exc}\n")
         return
-    sweep_figure.write(rows, out / "summary.png")
+    path = out / "summary.png"
+    try:
+        sweep_figure.write(rows, path)
+    except OSError as exc:  # a full disk: the figure is dropped whole, results.csv is complete
+        raise UucvError(f"sweep: {path}: cannot write the figure: {exc.strerror or exc} "
+                        f"(the results are in {out / RESULTS_FILE})") from None

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import io
 import math
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -241,3 +244,19 @@ def test_eval_rows_are_consecutive_steps_for_lock_previous(capsys, monkeypatch, 
     assert code == 0, err
     ys = [float(line.split(",")[2]) for line in out.strip().splitlines()[1:]]
     assert abs(ys[0] - 0.5) < 1e-12 and ys[1] == ys[0]
+
+
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="needs Linux's /dev/full")
+@pytest.mark.parametrize("argv", [
+    ["eval", str(PAPER), "--set", "dY=0.3", "--set", "RtY=1.0"],  # one row, flushed at the end
+    ["eval", str(PAPER)],  # thousands of rows from stdin: the error comes mid-output
+    ["check", str(PAPER)],
+])
+def test_a_full_disk_under_stdout_is_one_line_naming_stdout(argv):
+    rows = "dY,RtY\n" + "0.25,1.0\n" * 5000
+    with open("/dev/full", "w") as full:
+        done = subprocess.run([sys.executable, "-m", "uucv", "fuzzy", *argv], input=rows,
+                              stdout=full, stderr=subprocess.PIPE, text=True, timeout=120,
+                              cwd=REPO, env=os.environ | {"PYTHONPATH": str(REPO)})
+    assert done.returncode == 2
+    assert done.stderr.splitlines() == ["uucv: stdout: cannot write: No space left on device"]

@@ -4,6 +4,7 @@ reruns that skip finished runs, interruption, and the same rows on a dask LocalC
 from __future__ import annotations
 
 import csv
+import errno
 from pathlib import Path
 
 import pytest
@@ -195,3 +196,46 @@ def test_cli_refuses_a_foreign_results_file(tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 2 and "not a uucv sweep results file" in err
     assert (tmp_path / sweep.RESULTS_FILE).read_text(encoding="utf-8") == "a,b\n1,2\n"
+
+
+def test_cli_full_disk_for_the_figure_is_one_line_and_leaves_no_partial_file(tmp_path,
+                                                                            monkeypatch, capsys):
+    from matplotlib.figure import Figure
+
+    def savefig(self, fh, **kwargs):
+        fh.write(b"\x89PNG\r\n\x1a\n half an image")
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(Figure, "savefig", savefig)
+    out = tmp_path / "sw"
+    argv = ["sweep", PAPER, "--seeds", "1", "--duration", "1", "--out", str(out), "--quiet"]
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"uucv: sweep: {out / 'summary.png'}: cannot write the figure: No space "
+                   f"left on device (the results are in {out / sweep.RESULTS_FILE})"]
+    assert sorted(p.name for p in out.iterdir()) == [sweep.RESULTS_FILE]
+    assert [r["status"] for r in _rows(out)] == ["ok"]
+
+
+def test_cli_full_disk_for_results_csv_names_it_and_keeps_the_earlier_file(tmp_path,
+                                                                          monkeypatch, capsys):
+    out = tmp_path / "sw"
+    argv = ["sweep", PAPER, "--seeds", "1", "--duration", "1", "--out", str(out), "--quiet",
+            "--no-figure"]
+    assert cli.main(argv) == 0
+    before = (out / sweep.RESULTS_FILE).read_bytes()
+    real = csv.DictWriter.writerows
+
+    def writerows(self, rows):
+        real(self, rows[:1])
+        self.writer.writerow(["a partial row"])
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(csv.DictWriter, "writerows", writerows)
+    capsys.readouterr()
+    assert cli.main([*argv[:3], "1-2", *argv[4:]]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"uucv: {out / sweep.RESULTS_FILE}: cannot write the results: No space "
+                   "left on device"]
+    assert (out / sweep.RESULTS_FILE).read_bytes() == before
+    assert sorted(p.name for p in out.iterdir()) == [sweep.RESULTS_FILE]

@@ -149,8 +149,8 @@ def cmd_world(args: argparse.Namespace) -> int:
     from world.node import WorldOutput
 
     spec = _spec(args)
+    conf = _conf(args, world=True)  # the endpoints checked before the output folder is made
     out, _ = _output_dir(args.out)
-    conf = _conf(args, world=True)
     if args.progress_lines:
         def progress(k: int, total: int) -> None:
             print(f"@progress {k} {total}", file=sys.stderr, flush=True)
@@ -170,9 +170,9 @@ def _realtime(value: float | None) -> float | None:
 
 
 def cmd_board(args: argparse.Namespace) -> int:
-    from agents import board_process
+    from agents import board_node as process
 
-    return board_process.main(_conf(args), _spec(args))
+    return process.main(_conf(args), _spec(args))
 
 
 def cmd_agent(args: argparse.Namespace) -> int:
@@ -198,12 +198,14 @@ def cmd_router(args: argparse.Namespace) -> int:
 
 def cmd_run(args: argparse.Namespace) -> int:
     from uucv.runtime import launch
+    from uucv.runtime.bus import check_port
     from uucv.runtime.spec import split_ids
     from uucv.sim_cli import _output_dir
 
     run = args.run
     args.run = run or DEFAULT_RUN
     spec = _spec(args)  # the mission and flags, checked once before anything starts
+    check_port(args.port, "--port", free=True)
     processes = args.processes or launch.default_processes(spec.n_vehicles)
     if args.processes is not None:
         split_ids(spec.n_vehicles, args.processes)  # a one-line error when out of range

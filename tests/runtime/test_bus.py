@@ -60,3 +60,30 @@ def test_mailbox_waits_counts_and_keeps_the_first_of_duplicates():
     assert box.counter.counts == {"nan": 1}
     box.drop_before(200)
     assert not box.items
+
+
+@pytest.mark.parametrize("endpoint", [
+    "tcp/127.0.0.1:7447", "tcp/localhost:1", "udp/[::1]:65535", "tcp/host-1.example.org.:80",
+    "tcp/0.0.0.0:7447#iface=lo", "tls/example.org:7447?prio=1", "unixsock-stream//tmp/z.sock"])
+def test_endpoints_of_the_zenoh_syntax_are_accepted(endpoint):
+    assert bus.Connection(connect=(endpoint,)).connect == (endpoint,)
+
+
+@pytest.mark.parametrize(("flag", "endpoint", "why"), [
+    ("--listen", "tcp/999.1.1.1:1", "'999.1.1.1' is neither an IP address nor a host name"),
+    ("--listen", "tcp/127.0.0.1:70000", "expected a port 0..65535"),
+    ("--connect", "tcp/127.0.0.1:0", "expected a port 1..65535, got 0"),
+    ("--connect", "tcp/127.0.0.1:-1", "port '-1' is not a number"),
+    ("--connect", "tcp/127.0.0.1:" + "9" * 5000, "expected a port 1..65535, got 999"),
+    ("--connect", "tcp/127.0.0.1", "expected tcp/HOST:PORT"),
+    ("--connect", "127.0.0.1:7447", "expected PROTOCOL/ADDRESS"),
+    ("--connect", "tcp/under_score:7447", "neither an IP address nor a host name"),
+    ("--connect", "tcp/[::zz]:7447", "'[::zz]' is not an IPv6 address"),
+])
+def test_bad_endpoints_name_their_flag_before_any_session(flag, endpoint, why):
+    kwargs = {"connect": (endpoint,)} if flag == "--connect" else {"listen": (endpoint,)}
+    with pytest.raises(bus.BusError) as error:
+        bus.Connection(**kwargs)
+    message = str(error.value)
+    assert message.startswith(f"{flag} {endpoint[:60]!r}: ") and why in message
+    assert "\n" not in message and len(message) < 200

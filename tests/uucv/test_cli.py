@@ -42,3 +42,27 @@ def test_module_entry_point_runs_without_traceback(tmp_path):
     assert proc.stderr.startswith(f"uucv: {tmp_path / 'missing.yaml'}: ")
     assert "Traceback" not in proc.stderr
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize(("argv", "expected"), [
+    (["run", "--port", "-1"], "uucv: --port: expected a port 0..65535 (0: a free one), got -1"),
+    (["run", "--port", "70000"], "uucv: --port: expected a port 0..65535 (0: a free one), "
+                                 "got 70000"),
+    (["world", "--listen", "tcp/999.1.1.1:1"], "uucv: --listen 'tcp/999.1.1.1:1': '999.1.1.1' "
+                                                "is neither an IP address nor a host name"),
+    (["board", "--connect", "tcp/127.0.0.1:70000"], "uucv: --connect 'tcp/127.0.0.1:70000': "
+                                                    "expected a port 1..65535, got 70000"),
+])
+def test_bad_ports_and_endpoints_fail_before_anything_starts(argv, expected, tmp_path,
+                                                             monkeypatch, capsys):
+    from uucv.runtime import launch
+
+    monkeypatch.setattr(launch, "launch", lambda *a, **k: pytest.fail("processes started"))
+    monkeypatch.setattr("uucv.runtime.bus.open_session",
+                        lambda *a, **k: pytest.fail("a session opened"))
+    out = tmp_path / "out"
+    extra = ["--out", str(out)] if argv[0] in ("run", "world") else []
+    assert cli.main([argv[0], "missions/paper.yaml", *argv[1:], *extra]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(expected)
+    assert not out.exists()

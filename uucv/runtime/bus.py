@@ -13,7 +13,9 @@ Only this module and the process modules import zenoh.  What it gives:
 
 from __future__ import annotations
 
+import ipaddress
 import json
+import re
 import threading
 import time
 from collections.abc import Callable
@@ -32,6 +34,72 @@ class BusError(UucvError):
     """A connection that cannot be made, or a peer that does not answer in time."""
 
 
+#: Protocols whose endpoint address is ``host:port`` (an IPv6 host in brackets).
+HOST_PORT_PROTOCOLS = ("tcp", "udp", "tls", "quic", "ws")
+_PROTOCOL = re.compile(r"[a-z][a-z0-9-]*")
+_HOST_LABEL = re.compile(r"(?!-)[A-Za-z0-9-]{1,63}(?<!-)")
+
+
+def check_port(port: int, flag: str, *, free: bool = False) -> int:
+    """``port`` if it is a TCP/UDP port (1..65535; 0 too with ``free``: any free one), else a
+    one-line :class:`BusError` naming ``flag``."""
+    low = 0 if free else 1
+    if not low <= port <= 65535:
+        hint = " (0: a free one)" if free else ""
+        raise BusError(f"{flag}: expected a port {low}..65535{hint}, got {port}")
+    return port
+
+
+def is_hostname(text: str) -> bool:
+    """Whether ``text`` is a DNS host name (RFC 1123 labels; the last one not all digits, so
+    a malformed IPv4 address such as ``999.1.1.1`` is not taken for a name)."""
+    labels = text.removesuffix(".").split(".")
+    return (len(text) <= 253 and all(_HOST_LABEL.fullmatch(label) for label in labels)
+            and not labels[-1].isdigit())
+
+
+def check_host(host: str, where: str) -> str:
+    """``host`` if it is an IP address (IPv6 in brackets) or a host name."""
+    if host.startswith("[") and host.endswith("]"):
+        try:
+            ipaddress.IPv6Address(host[1:-1])
+        except ValueError:
+            raise BusError(f"{where}: {host!r} is not an IPv6 address") from None
+        return host
+    try:
+        ipaddress.IPv4Address(host)
+    except ValueError:
+        if not is_hostname(host):
+            raise BusError(f"{where}: {host!r} is neither an IP address nor a host name "
+                           "(an IPv6 address goes in brackets: [::1])") from None
+    return host
+
+
+def check_endpoint(text: str, flag: str, *, free_port: bool = False) -> str:
+    """``text`` if it is a zenoh endpoint ``PROTOCOL/ADDRESS[?METADATA][#CONFIG]``, checked
+    before anything starts: for the host:port protocols (:data:`HOST_PORT_PROTOCOLS`) a
+    port 1..65535 (0 with ``free_port``: a listener's free one) and a host that is an IP
+    address or a host name.  Anything else is a one-line :class:`BusError` naming ``flag``."""
+    where = f"{flag} {text[:60]!r}"
+    protocol, slash, rest = text.partition("/")
+    address = re.split(r"[?#]", rest, maxsplit=1)[0]
+    if not slash or not _PROTOCOL.fullmatch(protocol) or not address:
+        raise BusError(f"{where}: expected PROTOCOL/ADDRESS, e.g. {DEFAULT_ENDPOINT}")
+    if protocol not in HOST_PORT_PROTOCOLS:
+        return text
+    host, colon, port = address.rpartition(":")
+    if not colon or not host:
+        raise BusError(f"{where}: expected {protocol}/HOST:PORT, e.g. {DEFAULT_ENDPOINT}")
+    if not (port.isascii() and port.isdigit()):
+        raise BusError(f"{where}: port {port[:20]!r} is not a number")
+    if len(port.lstrip("0")) > 5:  # also spares int() a 5,000-digit string
+        raise BusError(f"{where}: expected a port {0 if free_port else 1}..65535, "
+                       f"got {port[:20]}{'...' if len(port) > 20 else ''}")
+    check_port(int(port), where, free=free_port)
+    check_host(host, where)
+    return text
+
+
 @dataclass(frozen=True)
 class Connection:
     """How a process joins the bus.
@@ -45,6 +113,13 @@ class Connection:
     connect: tuple[str, ...] = ()
     listen: tuple[str, ...] = ()
     config_file: str | None = None
+
+    def __post_init__(self) -> None:
+        """Every endpoint checked here, before a process or a session starts."""
+        for endpoint in self.connect:
+            check_endpoint(endpoint, "--connect")
+        for endpoint in self.listen:
+            check_endpoint(endpoint, "--listen", free_port=True)
 
     def zenoh_config(self, *, default_listen: bool = False, connect_timeout_s: float = 60.0
                      ) -> Any:

@@ -87,3 +87,13 @@ def test_bad_endpoints_name_their_flag_before_any_session(flag, endpoint, why):
     message = str(error.value)
     assert message.startswith(f"{flag} {endpoint[:60]!r}: ") and why in message
     assert "\n" not in message and len(message) < 200
+
+
+@pytest.mark.parametrize(("payload", "why"), [
+    (b"{not json", "is not JSON"), (b"\xff\xfe", "is not JSON"),
+    (b"[" * 100_000 + b"]" * 100_000, "is not JSON"),  # deeper than the parser goes
+    (b"[1, 2]", "is not a JSON object"), (b"null", "is not a JSON object")])
+def test_a_field_description_that_is_not_a_json_object_is_one_line(payload, why):
+    with pytest.raises(bus.BusError) as error:
+        bus.field_description(bus.Keys("r"), payload)
+    assert str(error.value) == f"uucv/r/fields: the world's field description {why}"

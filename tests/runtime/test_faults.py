@@ -231,3 +231,50 @@ def test_a_killed_host_loses_all_its_vehicles_and_the_rest_relink(tmp_path):
     assert np.isnan(y[2]) and np.isnan(y[3])
     assert abs((y[4] - y[1]) - 81.0) < 2.0, y
     assert abs((y[1] - y[0]) - 27.0) < 1.0, y
+
+
+#: ``uucv run`` in a child interpreter whose world answers the fields query with bytes that
+#: are not JSON (the launcher's forked world inherits the patch).
+NOT_JSON_WORLD = """
+import sys
+from uucv import cli
+from world import node
+
+node.World._on_query = lambda self, query: query.reply(self.keys.fields, b"{not json")
+sys.exit(cli.main(sys.argv[1:]))
+"""
+
+
+def _bad_input_run(argv: list[str], tmp_path: Path) -> tuple[int, list[str]]:
+    """A ``uucv run`` that must stop on a process's bad input: its exit status and log,
+    every pid it names gone once it returns."""
+    done = subprocess.run(argv, cwd=ROOT, capture_output=True, text=True, timeout=120,
+                          env=dict(os.environ, RERUN_ANALYTICS="0"))
+    lines = done.stderr.splitlines()
+    pids = [int(p) for p in re.findall(r"\(pid (\d+)\)", done.stderr)]
+    assert pids and [p for p in pids if _exists(p)] == [], done.stderr
+    assert lines[0].startswith("[launch] run "), done.stderr
+    return done.returncode, lines[1:]
+
+
+def test_an_agent_with_a_broken_rule_file_stops_the_run_with_its_error_once(tmp_path):
+    import shutil
+
+    shutil.copytree(ROOT / "missions", tmp_path / "m")
+    mission = tmp_path / "m" / "paper.yaml"
+    (tmp_path / "m" / "bad.fz").write_text("system broken\n input x in [0,\n")
+    mission.write_text(mission.read_text() + "vehicles:\n  3:\n    rules: bad.fz\n")
+    code, lines = _bad_input_run(
+        [sys.executable, "-m", "uucv", "run", str(mission), "--out", str(tmp_path / "run"),
+         "--duration", "2", "--no-figures", "--quiet"], tmp_path)
+    assert code == 2, lines
+    assert lines == [f"uucv: {tmp_path / 'm' / 'bad.fz'}:2:16: unexpected end of line; "
+                     "expected a number", " input x in [0,", " " * 15 + "^"]
+
+
+def test_a_fields_description_that_is_not_json_stops_the_run_with_one_line(tmp_path):
+    code, lines = _bad_input_run(
+        [sys.executable, "-c", NOT_JSON_WORLD, "run", PAPER, "--out", str(tmp_path / "run"),
+         "--duration", "2", "--no-figures", "--quiet", "--run", "notjson"], tmp_path)
+    assert code == 2, lines
+    assert lines == ["uucv: uucv/notjson/fields: the world's field description is not JSON"]

@@ -389,16 +389,23 @@ def query_fields(session: Any, keys: Keys, timeout: float) -> dict[str, Any]:
         for reply in session.get(keys.fields, timeout=min(2.0, timeout)):
             if reply.ok is None:
                 continue
-            try:
-                doc = json.loads(reply.ok.payload.to_bytes())
-            except ValueError:
-                raise BusError(f"{keys.fields}: the world's field description is not JSON"
-                               ) from None
-            if isinstance(doc, dict):
-                return doc
+            return field_description(keys, reply.ok.payload.to_bytes())
         time.sleep(0.05)
     raise BusError(f"no world answered on {keys.fields} within {timeout:g} s "
                    "(is `uucv world` running with the same --run and endpoints?)")
+
+
+def field_description(keys: Keys, payload: bytes) -> dict[str, Any]:
+    """The world's field description from its reply: a JSON object, else a one-line
+    :class:`BusError` naming the key (not UTF-8, not JSON, nested past the parser's depth,
+    or JSON but not an object: an answer that is not the world's description)."""
+    try:
+        doc = json.loads(payload)
+    except (ValueError, RecursionError):  # UnicodeDecodeError is a ValueError
+        raise BusError(f"{keys.fields}: the world's field description is not JSON") from None
+    if not isinstance(doc, dict):
+        raise BusError(f"{keys.fields}: the world's field description is not a JSON object")
+    return doc
 
 
 def router_main(conf: Any, *, log: Callable[[str], None] | None = None,

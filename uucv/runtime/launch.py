@@ -5,7 +5,8 @@ processes (one per vehicle, or agent hosts of many: ``--processes``), all in one
 group; prefixes their log lines (``[agent 3] ...``);
 shows one progress line; and takes everything down cleanly when the world finishes, when a
 process fails and on Ctrl-C (the world is told first, so what was recorded is written).
-Exit status: 0 when every process succeeded, 130 on Ctrl-C, else the first failure's (or 1).
+Exit status: 0 when every process succeeded, 130 on Ctrl-C, 2 when a process exited with bad
+input (its error is shown once, as the launcher's), else the first failure's (or 1).
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ import numpy as np
 from agents import board_node
 from agents import node as agent_node
 from uucv.engine import usable_cores, warm_up
-from uucv.guard import exit_status
+from uucv.guard import EXIT_BAD_INPUT, EXIT_INTERRUPTED, exit_status
 from uucv.mission import Mission
 from uucv.record.files import RECORDING_FILE
 from uucv.runtime.bus import Connection
@@ -267,19 +268,72 @@ def run_progress(line: ProgressLine, k: int, total: int) -> None:
     line.show(f, f"{100 * f:3.0f}%  step {k} / {total}  ({line.elapsed_s:4.1f} s elapsed)")
 
 
-def _pump(name: str, proc: subprocess.Popen, progress: ProgressLine) -> None:
-    """Forward a child's output, prefixed with its name; progress lines feed the bar."""
-    assert proc.stdout is not None
-    for raw in proc.stdout:
-        line = raw.decode("utf-8", "replace").rstrip("\n")
+class ChildLog:
+    """What the children print, as the launcher shows it: each line prefixed with its
+    child's name, progress lines fed to the bar.
+
+    A child's error (``uucv: <message>``, from :func:`uucv.guard.exit_status`, and the
+    lines after it: a rule file's source line and caret) is held until the run is over:
+    when the child exited with bad input (:data:`EXIT_BAD_INPUT`) the launcher shows it
+    once, as its own error, the way ``uucv sim`` would; otherwise it is shown with the
+    child's prefix like the rest.  Once a child's bad input stopped a run that had not
+    started (no progress yet), what the others say about being stopped (``no start from
+    the world``, ``nothing was recorded``) is dropped: the error is the whole story."""
+
+    def __init__(self, progress: ProgressLine) -> None:
+        self.progress = progress
+        self.lock = threading.Lock()
+        self.held: dict[str, list[str]] = {}
+        self.started = False
+        self.bad_input: str | None = None
+
+    def line(self, name: str, line: str) -> None:
         if line.startswith("@progress "):
             try:
                 k, total = map(int, line.split()[1:3])
             except ValueError:
-                continue
-            run_progress(progress, k, total)
-        elif line:
-            progress.log(f"[{name}] {line}")
+                return
+            with self.lock:
+                self.started = True
+            run_progress(self.progress, k, total)
+            return
+        if not line:
+            return
+        with self.lock:
+            if name in self.held or line.startswith("uucv: "):
+                self.held.setdefault(name, []).append(line)
+                return
+            if self.bad_input is not None and not self.started:
+                return
+        self.progress.log(f"[{name}] {line}")
+
+    def stop_for_bad_input(self, name: str) -> None:
+        """``name`` exited with bad input: the run stops because of it."""
+        with self.lock:
+            if self.bad_input is None:
+                self.bad_input = name
+
+    def flush(self) -> None:
+        """At the end: the bad-input child's error as the launcher's own, the other held
+        lines with their child's prefix (dropped, as above, if the run never started)."""
+        with self.lock:
+            held, self.held = self.held, {}
+            bad, quiet = self.bad_input, self.bad_input is not None and not self.started
+        for name, lines in held.items():
+            if name == bad:
+                self.progress.log("\n".join(lines))
+            elif not quiet:
+                for line in lines:
+                    self.progress.log(f"[{name}] {line}")
+        if bad is not None and bad not in held:
+            self.progress.log(f"uucv: {bad}: bad input ({_status_text(EXIT_BAD_INPUT)})")
+
+
+def _pump(name: str, proc: subprocess.Popen, log: ChildLog) -> None:
+    """Forward a child's output to ``log``, line by line."""
+    assert proc.stdout is not None
+    for raw in proc.stdout:
+        log.line(name, raw.decode("utf-8", "replace").rstrip("\n"))
 
 
 def _status_text(code: int) -> str:
@@ -294,6 +348,7 @@ def launch(opts: LaunchOptions, *, stream: TextIO | None = None) -> int:
     spec = RunSpec(opts.mission, run, Timeouts(start=start_timeout(opts), step=opts.step_timeout))
     plans = children(opts, spec, opts.port or free_port())
     progress = ProgressLine(stream, "run", quiet=opts.quiet)
+    log = ChildLog(progress)
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     procs: dict[str, subprocess.Popen] = {}
     pumps = []
@@ -314,12 +369,12 @@ def launch(opts: LaunchOptions, *, stream: TextIO | None = None) -> int:
                     preexec_fn=_die_with_parent)
             group = group or procs[name].pid
         for name, proc in procs.items():
-            pump = threading.Thread(target=_pump, args=(name, proc, progress), daemon=True)
+            pump = threading.Thread(target=_pump, args=(name, proc, log), daemon=True)
             pump.start()
             pumps.append(pump)
         progress.log(f"[launch] run {run}: " + ", ".join(
             f"{name} (pid {p.pid})" for name, p in procs.items()))
-        failures = _supervise(procs, progress)
+        failures = _supervise(procs, progress, log)
     except KeyboardInterrupt:
         interrupted = True
         progress.log("[launch] interrupted: stopping the world first (it writes what was "
@@ -330,8 +385,11 @@ def launch(opts: LaunchOptions, *, stream: TextIO | None = None) -> int:
         _stop_all(procs)
         for pump in pumps:
             pump.join(timeout=2.0)
+        log.flush()
     if interrupted:
-        return 130
+        return EXIT_INTERRUPTED
+    if log.bad_input is not None:
+        return EXIT_BAD_INPUT  # not the world's 130 for being stopped
     world = procs["world"].returncode
     for name, code in failures.items():
         progress.log(f"[launch] {name}: {_status_text(code)}")
@@ -340,9 +398,10 @@ def launch(opts: LaunchOptions, *, stream: TextIO | None = None) -> int:
     return 1 if failures else 0
 
 
-def _supervise(procs: dict[str, subprocess.Popen], progress: ProgressLine
+def _supervise(procs: dict[str, subprocess.Popen], progress: ProgressLine, log: ChildLog
                ) -> dict[str, int]:
-    """Wait for the world to finish; returns the processes that failed, with their status."""
+    """Wait for the world to finish; returns the processes that failed, with their status.
+    A process that exits with bad input stops the run (its error is the launcher's)."""
     failures: dict[str, int] = {}
     world = procs["world"]
     reported: set[str] = set()
@@ -352,12 +411,14 @@ def _supervise(procs: dict[str, subprocess.Popen], progress: ProgressLine
             if code not in (None, 0) and name not in reported:
                 reported.add(name)
                 failures[name] = code
-                progress.log(f"[launch] {name} died ({_status_text(code)})")
-                if code == 2:  # bad input: the run cannot go on
-                    progress.log("[launch] stopping the run")
+                if code == EXIT_BAD_INPUT:  # the run cannot go on
+                    log.stop_for_bad_input(name)
                     _stop_world_then_all(procs)
                     return failures
+                progress.log(f"[launch] {name} died ({_status_text(code)})")
         time.sleep(0.02)
+    if world.returncode == EXIT_BAD_INPUT:
+        log.stop_for_bad_input("world")
     # After a failed world the vehicles brake to a stop first: give them longer.
     deadline = time.monotonic() + (GRACE_S if world.returncode == 0 else BRAKE_GRACE_S)
     for proc in procs.values():

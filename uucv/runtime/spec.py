@@ -96,7 +96,7 @@ def check_description(doc: dict[str, Any], spec: RunSpec, source: str) -> dict[s
             raise UucvError(f"{source}: the world runs {key} = {doc.get(key)!r}, this process "
                             f"{value!r} (same mission file, --seed, --duration and --kernel "
                             "everywhere)")
-    return doc["fields"]
+    return doc.get("fields")  # checked by world.fields.Fields.from_dict
 
 
 def parse_ids(text: str, n_vehicles: int, *, flag: str = "--ids") -> np.ndarray:

@@ -12,14 +12,23 @@ and exits 2, never with a traceback.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
 
-from agents import tune_cli
-from fuzzylang import cli as fuzzy_cli
-from uucv import runtime_cli, sim_cli, sweep_cli
-from uucv.guard import exit_status
-from uucv_common.errors import UucvError
+from uucv_common.interrupts import interrupt_exits_quietly
+
+if os.path.basename(sys.argv[0]).removesuffix(".exe") == "uucv":
+    # The ``uucv`` script imports this module first: Ctrl-C during the imports below exits
+    # quietly, as under ``python -m uucv`` (uucv/__main__.py).  Other importers (tests, a
+    # program using uucv as a library) keep their own Ctrl-C.
+    interrupt_exits_quietly()
+
+from agents import tune_cli  # noqa: E402 (after the handler above)
+from fuzzylang import cli as fuzzy_cli  # noqa: E402
+from uucv import runtime_cli, sim_cli, sweep_cli  # noqa: E402
+from uucv.guard import exit_status  # noqa: E402
+from uucv_common.errors import UucvError  # noqa: E402
 
 #: Modules that contribute sub-commands, in the order of ``uucv --help``.
 COMMAND_MODULES = (fuzzy_cli, tune_cli, sim_cli, sweep_cli, runtime_cli)

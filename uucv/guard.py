@@ -2,6 +2,12 @@
 traceback.  ``uucv.cli.main`` runs every sub-command through :func:`exit_status`, and so does
 every process the launcher forks (``uucv.runtime.launch``), which runs a node's ``main``
 directly rather than through the command line.
+
+Ctrl-C while the command line is still importing its modules (a second or so: numpy,
+matplotlib, the nodes) is no traceback either: ``python -m uucv`` and the ``uucv`` script
+call :func:`uucv_common.interrupts.interrupt_exits_quietly` before those imports (it
+imports nothing else, so it comes first), and :func:`exit_status` gives
+Ctrl-C back to Python (a ``KeyboardInterrupt`` the command handles) when it starts it.
 """
 
 from __future__ import annotations
@@ -11,11 +17,10 @@ from collections.abc import Callable
 
 from fuzzylang.errors import FuzzyError
 from uucv_common.errors import UucvError
+from uucv_common.interrupts import EXIT_INTERRUPTED, interrupt_raises
 
 #: Bad input (a flag, a mission, a rule file, ...).
 EXIT_BAD_INPUT = 2
-#: Ctrl-C.
-EXIT_INTERRUPTED = 130
 
 
 def exit_status(command: Callable[[], int | None]) -> int:
@@ -24,6 +29,7 @@ def exit_status(command: Callable[[], int | None]) -> int:
     as ``uucv: interrupted`` (130); an OSError or MemoryError that the command did not turn
     into a user error is printed in one line too (exit 1)."""
     try:
+        interrupt_raises()
         return int(command() or 0)
     except (UucvError, FuzzyError) as exc:
         print(f"uucv: {exc}", file=sys.stderr)

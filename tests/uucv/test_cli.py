@@ -1,7 +1,11 @@
 """The top-level `uucv` command: sub-command registry and one-line errors."""
 
+import os
+import signal
 import subprocess
 import sys
+import time
+from pathlib import Path
 
 import pytest
 
@@ -66,3 +70,43 @@ def test_bad_ports_and_endpoints_fail_before_anything_starts(argv, expected, tmp
     lines = capsys.readouterr().err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(expected)
     assert not out.exists()
+
+
+def _numpy_loaded(pid: int) -> bool:
+    """Whether process ``pid`` has mapped numpy's core extension: uucv's own code is then
+    running (the interpreter's start-up, before any of it, imports no numpy)."""
+    try:
+        with open(f"/proc/{pid}/maps", encoding="utf-8", errors="replace") as fh:
+            return "_multiarray_umath" in fh.read()
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/self/maps"), reason="needs Linux's /proc")
+def test_ctrl_c_while_the_command_line_imports_is_no_traceback(tmp_path):
+    """SIGINT at small delays once uucv's imports are under way (numpy loading): each time
+    one line, exit 130; the imports take about a second, so most land inside them."""
+    root = Path(__file__).resolve().parents[2]
+    seen = []
+    for attempt in range(10):
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "uucv", "sim", "missions/paper.yaml", "--out",
+             str(tmp_path / f"out{attempt}"), "--duration", "60", "--quiet", "--no-figures"],
+            cwd=root, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+            env=os.environ | {"PYTHONPATH": str(root), "RERUN_ANALYTICS": "0"})
+        try:
+            for _ in range(6000):  # at most 60 s
+                if _numpy_loaded(proc.pid) or proc.poll() is not None:
+                    break
+                time.sleep(0.01)
+            time.sleep(0.03 * attempt)
+            proc.send_signal(signal.SIGINT)
+            _, err = proc.communicate(timeout=60)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+        assert "Traceback" not in err, err
+        assert proc.returncode == 130, err
+        seen.append(err.strip().splitlines()[-1])
+    assert "uucv: interrupted" in seen  # at least one landed in the imports

@@ -30,11 +30,12 @@ import numpy as np
 from agents import board_node
 from agents import node as agent_node
 from uucv.engine import usable_cores, warm_up
-from uucv.guard import EXIT_BAD_INPUT, EXIT_INTERRUPTED, exit_status
+from uucv.guard import EXIT_BAD_INPUT, exit_status
 from uucv.mission import Mission
 from uucv.record.files import RECORDING_FILE
 from uucv.runtime.bus import Connection
 from uucv.runtime.spec import STEP_TIMEOUT_S, RunSpec, Timeouts, format_ids, split_ids
+from uucv_common.interrupts import EXIT_INTERRUPTED
 from uucv_common.progress import ProgressLine, fraction
 from world import node as world_node
 from world.node import WorldOutput

@@ -61,10 +61,10 @@ class Board(Node):
         self.declare_token("board")
 
     def _on_state(self, sample: Any) -> None:
-        text = self.keys.id_of(str(sample.key_expr))
-        if text.isdigit() and int(text) < self.reading.size and not self.reading[int(text)]:
+        v = self.keys.vehicle_id(str(sample.key_expr))
+        if v is not None and v < self.reading.size and not self.reading[v]:
             return  # a vehicle of a decentralized group: the board no longer reads it
-        self.file_state(sample)
+        self.file_state(sample)  # the others, a key naming no vehicle too (counted there)
 
     def _world_lost(self) -> bool:
         return self.peers.lost("world")

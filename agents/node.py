@@ -154,10 +154,10 @@ class Agent(Node):
         self.mailbox.receive(str(sample.key_expr), decode)
 
     def _on_state(self, sample: Any) -> None:
-        text = self.keys.id_of(str(sample.key_expr))
-        if text.isdigit() and int(text) not in self.watched:
+        v = self.keys.vehicle_id(str(sample.key_expr))
+        if v is not None and v not in self.watched:
             return  # a wildcard subscription: a vehicle this host never follows (or its own)
-        self.file_state(sample)
+        self.file_state(sample)  # the others, a key naming no vehicle too (counted there)
 
     # --- the run ----------------------------------------------------------------------------
 

@@ -85,6 +85,7 @@ class World(Node):
         self.record = RunRecord(self.plan)
         self.alive = np.ones(self.plan.n_vehicles, dtype=bool)
         self.board_modes: dict[int, np.ndarray] = {}  # step -> int8[G], each group's mode
+        self.events_seen: set[tuple[str, int, int]] = set()  # (event, sender, step) recorded
         self.modes_before = np.atleast_1d(initial_modes(self.plan)).astype(np.int8)
         self.description = json.dumps(describe_run(spec, fields)).encode()
         k = self.keys
@@ -102,8 +103,11 @@ class World(Node):
 
     def _on_command(self, sample: Any) -> None:
         try:
+            # The board's command of the instant just clocked (k - one period, the world
+            # having moved on) or of this one (k): the same window as every receiver's.
+            period = self.plan.steps_per_guidance
             msg = W.decode_command(sample.payload.to_bytes(), self.expect,
-                                   steps=(self.k - self.plan.steps_per_guidance, None))
+                                   steps=(self.k - period, self.k + period))
         except W.WireError as exc:
             self.reject(str(sample.key_expr), exc)
             return
@@ -113,15 +117,19 @@ class World(Node):
 
     def _on_event(self, sample: Any) -> None:
         key = str(sample.key_expr)
-        text = self.keys.id_of(key)
         try:
-            if not text.isdigit():
-                raise W.WireError("sender", f"event key names {text[:20]!r}, not a vehicle id")
-            msg = W.decode_event(sample.payload.to_bytes(), self.expect, sender=int(text))
+            msg = W.decode_event(sample.payload.to_bytes(), self.expect,
+                                 sender=self.keys.vehicle_of(key, "event"))
         except W.WireError as exc:
             self.reject(key, exc)
             return
         with self.mailbox.cond:
+            # The first per (kind, sender, step), as for every message; later ones counted.
+            seen = (msg.event, msg.sender, msg.step)
+            if seen in self.events_seen:
+                self.mailbox.duplicates += 1
+                return
+            self.events_seen.add(seen)
             self.record.event(msg.step * self.plan.dt, msg.event, vehicle=msg.sender,
                               detail=msg.text)
         self.log(f"world: vehicle {msg.sender}: {msg.text}")

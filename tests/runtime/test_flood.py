@@ -11,6 +11,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from uucv.runtime import wire as W
 from uucv.runtime.launch import free_port
@@ -119,3 +120,120 @@ def test_a_flood_of_bad_messages_changes_nothing(tmp_path, uucv, sim_out):
     for name in ("board", "agent 0", "agent 4"):
         assert f"[{name}] " in err and "rejected messages: {" in err, err
     assert err.count("rejected a message on uucv/flood-test/state/1: wire: nan") <= 7
+
+
+# --- forged keys and messages, straight into the nodes' callbacks ---------------------------
+
+
+class _Sample:
+    """What a zenoh subscriber callback gets: a key expression and a payload."""
+
+    def __init__(self, key: str, payload: bytes) -> None:
+        self.key_expr, self._payload = key, payload
+
+    @property
+    def payload(self):
+        return self
+
+    def to_bytes(self) -> bytes:
+        return self._payload
+
+
+@pytest.fixture
+def nodes():
+    """The world, the board and vehicle 4's agent of the paper's mission, on one loopback
+    session (nothing is run: the tests call their callbacks)."""
+    from agents.board_node import Board
+    from agents.node import Agent
+    from uucv.engine import build_fields
+    from uucv.mission import load_mission
+    from uucv.runtime import bus
+    from uucv.runtime.spec import RunSpec
+    from world.node import World
+
+    mission = load_mission(ROOT / PAPER)
+    spec = RunSpec(mission, "forged")
+    session = bus.open_session(bus.Connection(listen=(f"tcp/127.0.0.1:{free_port()}",))
+                               .zenoh_config())
+    made = []
+    try:
+        made.append(World(session, spec, build_fields(mission), lambda text: None))
+        made.append(Board(session, spec, lambda text: None))
+        made.append(Agent(session, spec, [4], lambda text: None))
+        yield spec, *made
+    finally:
+        for node in made:
+            node.close()
+        session.close()
+
+
+def _state(spec, vehicle: int, step: int) -> bytes:
+    return W.encode_state(spec.key, W.StateMsg(
+        vehicle, step, 0, np.array([50.0, 102.0, 1.0] + [0.0] * 6 + [95.0, 0.0]), 0.0, 1.5, 0,
+        np.zeros(0, np.int64), np.zeros((0, 11)), np.zeros(0), np.zeros(0), np.zeros(0, np.int8),
+        np.zeros(0), np.zeros(0, np.int64)))
+
+
+#: Keys that str.isdigit() takes for numbers: only the first of each spelling is a vehicle.
+FORGED_IDS = ["00003", "03", "\u0663", "\u00b2", "\u2463", "3\u0663", "", "-3", "+3", " 3"]
+
+
+def test_a_key_names_a_vehicle_only_in_canonical_ascii_decimal():
+    from uucv.runtime import bus
+
+    keys = bus.Keys("r")
+    assert [keys.vehicle_id(keys.state(v)) for v in ("0", "3", "117", "4294967295")] == [
+        0, 3, 117, 4294967295]
+    assert [keys.vehicle_id(keys.state(text)) for text in FORGED_IDS] == [None] * 10
+    assert keys.vehicle_id(keys.state("9" * 5000)) is None  # no int() of 5,000 digits
+    with pytest.raises(W.WireError, match="event key names '0003', not a vehicle id"):
+        keys.vehicle_of(keys.event("0003"), "event")
+
+
+def test_forged_state_keys_are_counted_by_every_receiver_and_never_filed(nodes):
+    spec, world, board, agent = nodes
+    three = _state(spec, 3, 100)  # vehicle 3's state, in every receiver's window
+    leader = next(iter(agent.watched))
+    for node in (world, board, agent):
+        receive = node.file_state if node is world else node._on_state
+        for text in FORGED_IDS:
+            receive(_Sample(node.keys.state(text), three))
+        assert node.mailbox.counter.counts == {"sender": len(FORGED_IDS)}, node.name
+        assert node.mailbox.items == {}, node.name
+    world.file_state(_Sample(world.keys.state(3), three))
+    board._on_state(_Sample(board.keys.state(3), three))
+    agent._on_state(_Sample(agent.keys.state(leader), _state(spec, leader, 100)))
+    assert list(world.mailbox.items) == list(board.mailbox.items) == [("state", 3, 100)]
+    assert list(agent.mailbox.items) == [("state", leader, 100)]
+
+
+def test_forged_event_keys_are_counted_and_each_event_is_recorded_once(nodes):
+    spec, world, _, _ = nodes
+    event = W.encode_event(spec.key, W.EventMsg(3, 100, "rules_reloaded", "heading.fz"))
+    for text in FORGED_IDS:
+        world._on_event(_Sample(world.keys.event(text), event))
+    assert world.mailbox.counter.counts == {"sender": len(FORGED_IDS)}
+    for _ in range(5):  # the same event again and again: recorded once, the rest counted
+        world._on_event(_Sample(world.keys.event(3), event))
+    later = W.encode_event(spec.key, W.EventMsg(3, 200, "rules_reloaded", "heading.fz"))
+    world._on_event(_Sample(world.keys.event(3), later))
+    assert [(e["t"], e["kind"], e["vehicle"]) for e in world.record.events] == [
+        (1.0, "rules_reloaded", 3), (2.0, "rules_reloaded", 3)]
+    assert world.mailbox.duplicates == 4
+
+
+def test_the_world_takes_the_boards_command_only_inside_its_window(nodes):
+    spec, world, _, _ = nodes
+    period = world.plan.steps_per_guidance
+
+    def command(step: int) -> bytes:
+        return W.encode_command(spec.key, W.CommandMsg(step, 1, *np.zeros((3, 5))))
+
+    world.k = 2 * period
+    for step in (world.k + period + 1, world.k + 2 * period, spec.mission.n_steps):
+        world._on_command(_Sample(world.keys.command, command(step)))
+    assert world.board_modes == {}
+    assert world.mailbox.counter.counts == {"future": 3}
+    for step in (world.k - period, world.k, world.k + period):
+        world._on_command(_Sample(world.keys.command, command(step)))
+    assert sorted(world.board_modes) == [period, 2 * period, 3 * period]

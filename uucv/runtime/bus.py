@@ -214,12 +214,31 @@ class Keys:
         """The last path element of a key (a vehicle id on state and event keys)."""
         return str(key).rsplit("/", 1)[-1]
 
-    def vehicle_of(self, key: str) -> int:
-        """The vehicle id a state or event key names; anything else is a ``WireError``."""
+    def vehicle_id(self, key: str) -> int | None:
+        """The vehicle id a state or event key names, or None.  Only the one spelling the
+        keys are made with counts: ASCII decimal digits without leading zeros (``0``, ``3``,
+        ``117``).  ``state/00003`` or ``state/\u0663`` (an Arabic-Indic three) name no
+        vehicle, nor do ``state/\u00b2`` or ``event/\u2463``, which ``str.isdigit``
+        accepts and ``int`` does not."""
         text = self.id_of(key)
-        if not text.isdigit():
-            raise W.WireError("sender", f"state key names {text[:20]!r}, not a vehicle id")
+        if not (0 < len(text) <= _MAX_ID_DIGITS and text.isascii() and text.isdigit()):
+            return None
+        if text[0] == "0" and text != "0":
+            return None
         return int(text)
+
+    def vehicle_of(self, key: str, kind: str = "state") -> int:
+        """The vehicle id a ``kind`` (state, event) key names; anything else is a
+        ``WireError`` (counted as ``sender``)."""
+        vehicle = self.vehicle_id(key)
+        if vehicle is None:
+            raise W.WireError("sender", f"{kind} key names {self.id_of(key)[:20]!r}, not a "
+                              "vehicle id")
+        return vehicle
+
+
+#: Most digits of a vehicle id on a key (the wire's sender is a u32).
+_MAX_ID_DIGITS = 10
 
 
 def state_entry(keys: Keys, key: str, payload: bytes, expect: Any,

@@ -151,7 +151,7 @@ def cmd_world(args: argparse.Namespace) -> int:
     from world.node import WorldOutput
 
     spec = _spec(args)
-    conf = _conf(args, world=True)
+    conf = _conf(args, world=True)  # the endpoints checked before the output folder is made
     if args.progress_lines:
         def progress(k: int, total: int) -> None:
             print(f"@progress {k} {total}", file=sys.stderr, flush=True)
@@ -203,12 +203,14 @@ def cmd_run(args: argparse.Namespace) -> int:
     from uucv.record import folder
     from uucv.record.files import RECORDING_FILE
     from uucv.runtime import launch
+    from uucv.runtime.bus import check_port
     from uucv.runtime.spec import split_ids
     from world.node import WorldOutput
 
     run = args.run
     args.run = run or DEFAULT_RUN
     spec = _spec(args)  # the mission and flags, checked once before anything starts
+    check_port(args.port, "--port", free=True)
     processes = args.processes or launch.default_processes(spec.n_vehicles)
     if args.processes is not None:
         split_ids(spec.n_vehicles, args.processes)  # a one-line error when out of range

@@ -185,10 +185,17 @@ SUMMARY_FIGURE = "summary.png"
 
 
 def _write_figure(rows, out: Path, err: TextIO) -> list[Path]:
+    from uucv.sweep import RESULTS_FILE
+
     try:
         from uucv import sweep_figure
     except ImportError as exc:
         err.write(f"uucv: summary.png skipped: {exc}\n")
         return []
-    sweep_figure.write(rows, out / SUMMARY_FIGURE)
-    return [out / SUMMARY_FIGURE]
+    path = out / SUMMARY_FIGURE
+    try:
+        sweep_figure.write(rows, path)
+    except OSError as exc:  # a full disk: the figure is dropped whole, results.csv is complete
+        raise UucvError(f"sweep: {path}: cannot write the figure: {exc.strerror or exc} "
+                        f"(the results are in {out / RESULTS_FILE})") from None
+    return [path]

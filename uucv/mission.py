@@ -26,7 +26,7 @@ from uucv_common import limits
 from uucv_common.errors import UucvError
 from uucv_common.section import MISSING, MissionError, Section, describe
 from uucv_common.strict_yaml import YamlError, load_yaml
-from world.vehicle import VehicleParams
+from world.vehicle import PARAMETER_RANGES, VehicleParams
 
 #: Relative tolerance when checking that periods are whole multiples of dt.
 _MULTIPLE_TOL = 1e-9
@@ -131,11 +131,15 @@ def read_field(sec: Section, seed: int) -> FieldConfig:
 
 
 def read_vehicle(sec: Section, field: FieldConfig) -> VehicleParams:
-    """The ``vehicle:`` mapping: known parameter names to numbers (defaults for the rest)."""
+    """The ``vehicle:`` mapping: known parameter names to numbers within their physical
+    ranges (:data:`world.vehicle.PARAMETER_RANGES`), defaults for the rest."""
     known = {f.name for f in dataclasses.fields(VehicleParams)}
     for key in list(sec.data):
         if str(key) in known:
-            sec.number(str(key), lo=0.0, hi=limits.MAX_VEHICLE_PARAMETER)
+            lo, hi = PARAMETER_RANGES[str(key)]
+            value = sec.number(str(key))
+            sec.require(str(key), lo <= value <= hi,
+                        f"must be within [{lo:g}, {hi:g}], got {value:g}")
     sec.seen.update(known)
     sec.done()
     try:
@@ -148,17 +152,23 @@ def read_vehicle(sec: Section, field: FieldConfig) -> VehicleParams:
         sec.require(key, size < smallest,
                     f"a {size:g} ft vehicle does not fit in the {field.size_ft[0]:g} x "
                     f"{field.size_ft[1]:g} ft field")
-    _check_derived_finite(sec, vehicle)
     return vehicle
 
 
-def _check_derived_finite(sec: Section, vehicle: VehicleParams) -> None:
-    """Derived values (mass, inertia, drag) must not overflow: name the property that does."""
-    for name in dir(type(vehicle)):
-        if isinstance(getattr(type(vehicle), name), property):
-            value = getattr(vehicle, name)
-            sec.require("", math.isfinite(value),
-                        f"the derived {name} overflows ({value}); use physical sizes and weights")
+def _field_diagonal(field: FieldConfig) -> float:
+    """The longest straight line in the field, ft: no spacing or lateral error can exceed it."""
+    return math.hypot(*field.size_ft)
+
+
+def _length_in_field(sec: Section, key: str, field: FieldConfig, default: Any = MISSING
+                     ) -> float:
+    """A length > 0 that fits in the field (at most its diagonal), ft."""
+    value = sec.number(key, default, lo=0.0, lo_open=True)
+    most = _field_diagonal(field)
+    sec.require(key, value <= most,
+                f"{value:g} ft is longer than the field's diagonal ({most:.6g} ft for "
+                f"{field.size_ft[0]:g} x {field.size_ft[1]:g} ft)")
+    return value
 
 
 def read_formation(sec: Section, base: Path, dt: float, field: FieldConfig,
@@ -166,11 +176,11 @@ def read_formation(sec: Section, base: Path, dt: float, field: FieldConfig,
     count = sec.integer("count", lo=1, hi=limits.MAX_VEHICLES)
     leader = sec.integer("leader", (count - 1) // 2, lo=0, hi=count - 1)
     leaders = _read_topology(sec, count, leader)
-    initial = sec.number("initial_spacing_ft", lo=0.0, lo_open=True)
+    initial = _length_in_field(sec, "initial_spacing_ft", field)
     sec.require("initial_spacing_ft", count == 1 or initial > vehicle.width_ft,
                 f"{initial:g} ft is not more than the vehicle width ({vehicle.width_ft:g} ft): "
                 "the vehicles would start on top of each other")
-    desired = sec.number("desired_spacing_ft", lo=0.0, lo_open=True)
+    desired = _length_in_field(sec, "desired_spacing_ft", field)
     start = sec.section("start", {})
     x0 = start.number("x_ft", 50.0)
     y0 = start.number("y_ft", field.size_ft[1] / 2)
@@ -185,7 +195,7 @@ def read_formation(sec: Section, base: Path, dt: float, field: FieldConfig,
     check_multiple(sec, "guidance_period_s", period, dt)
     dy_scale = sec.raw("dy_scale_ft", None)
     if dy_scale is not None:
-        dy_scale = sec.number("dy_scale_ft", lo=0.0, lo_open=True)
+        dy_scale = _length_in_field(sec, "dy_scale_ft", field)
     rules = sec.file("rules", base)
     trim = sec.section("along_track_trim", {})
     trim_on = trim.boolean("enabled", False)

@@ -24,8 +24,6 @@ MAX_FRICTION_KNOTS = 1_000_000
 MAX_RECORD_BYTES = 2 * 1024**3
 #: Largest terrain height magnitude, ft (the deepest trench is about 36,000 ft).
 MAX_ABS_HEIGHT_FT = 100_000.0
-#: Largest value of any ``vehicle:`` parameter (ft, lb, ...): beyond it the dynamics overflow.
-MAX_VEHICLE_PARAMETER = 1e6
 #: Fastest formation speed, ft/s (the paper's crawlers drive at 1.5).
 MAX_SPEED_FT_S = 100.0
 #: Largest heading the leader's polynomial may reach during a run, rad (beyond it an angle

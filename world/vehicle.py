@@ -141,3 +141,24 @@ class VehicleParams:
 
 _POSITIVE = frozenset({"weight_lb", "length_ft", "width_ft", "height_ft", "track_gauge_ft",
                        "gravity_ft_s2"})
+
+#: The physical range [low, high] of every parameter a mission may set, in its unit.  Beyond
+#: them the dynamics are not a crawler's any more: a 1e-6 lb vehicle pushed by 75 lb tracks
+#: spins at 2e6 rad/s, a 1e-300 lb one jumps to the field's corner in one step, and a 1e6 ft
+#: hull overflows its inertia.  The ranges are wide (the paper's vehicle: 100 lb, 2.3 x 2 x
+#: 1 ft, 75 lb tracks, mu 0.1-0.6, sea water at 1.99 slug/ft^3 under 32.2 ft/s^2):
+PARAMETER_RANGES: dict[str, tuple[float, float]] = {
+    "weight_lb": (1.0, 100_000.0),              # a toy crawler to a 50-ton trencher, submerged
+    "length_ft": (0.1, 100.0),
+    "width_ft": (0.1, 100.0),
+    "height_ft": (0.1, 100.0),
+    "track_gauge_ft": (0.1, 100.0),
+    "max_track_force_lb": (0.0, 1_000_000.0),   # 0: the tracks cannot push (a drifting hull)
+    "mu_x0": (0.0, 10.0),                       # friction coefficients of soil: 0.05 to about 2
+    "mu_y0": (0.0, 10.0),
+    "mu_phi0": (0.0, 10.0),
+    "turn_arm_fraction": (0.0, 1.0),            # a moment arm within the hull length
+    "drag_coefficient": (0.0, 10.0),            # bluff bodies: about 1 to 2
+    "water_density_slug_ft3": (0.0, 10.0),      # fresh or sea water: 1.94 to 1.99; 0 = no drag
+    "gravity_ft_s2": (1.0, 1_000.0),            # the Moon 5.3, the Earth 32.2, Jupiter 81
+}

@@ -3,6 +3,8 @@ the file and the field, exit 2 from ``uucv sim``, fast, and leaves no output fol
 
 from __future__ import annotations
 
+import dataclasses
+import math
 import time
 from pathlib import Path
 
@@ -12,6 +14,7 @@ from uucv import cli
 from uucv.mission import MissionError, load_mission
 from uucv_common import limits
 from uucv_common.strict_yaml import MAX_DEPTH, MAX_NODES
+from world.vehicle import PARAMETER_RANGES, VehicleParams
 
 MISSIONS = Path(__file__).resolve().parents[2] / "missions"
 PAPER = MISSIONS / "paper.yaml"
@@ -158,14 +161,15 @@ def test_small_aliases_still_work(tmp_path):
      "field.terrain.knot_spacing_ft", "at least"),
     ("knot_spacing_ft: 50.0", "knot_spacing_ft: 1.0", "field.friction.knot_spacing_ft", None),
     ("count: 5", "count: 1000000000000000000000000000000", "formation.count", "must be <="),
-    ("length_ft: 2.3", "length_ft: 1e300", "vehicle.length_ft", "must be <= 1e+06"),
-    ("length_ft: 2.3", "length_ft: 400", "vehicle.length_ft", "does not fit"),
-    ("height_ft: 1.0", "height_ft: 1e300", "vehicle.height_ft", "must be <= 1e+06"),
+    ("length_ft: 2.3", "length_ft: 1e300", "vehicle.length_ft", "must be within [0.1, 100]"),
+    ("length_ft: 2.3", "length_ft: 400", "vehicle.length_ft", "must be within [0.1, 100]"),
+    ("length_ft: 2.3", "length_ft: 95", "vehicle.length_ft", "does not fit"),
+    ("height_ft: 1.0", "height_ft: 1e300", "vehicle.height_ft", "must be within [0.1, 100]"),
     ("initial_spacing_ft: 24.0", "initial_spacing_ft: 1e-300", "formation.initial_spacing_ft",
      "on top of each other"),
     ("z_range_ft: [0.0, 30.0]", "z_range_ft: [0, 1e300]", "field.z_range_ft[1]", "within"),
 ], ids=["size-1e300", "size-1e7", "knots-1ft", "friction-knots", "count-1e30", "length-1e300",
-        "length-400", "height-1e300", "spacing-1e-300", "z-1e300"])
+        "length-400", "length-95", "height-1e300", "spacing-1e-300", "z-1e300"])
 def test_sizes_that_cannot_be_built_are_refused_before_allocating(tmp_path, old, new, field,
                                                                   hint, capsys):
     text = paper_text()
@@ -174,6 +178,8 @@ def test_sizes_that_cannot_be_built_are_refused_before_allocating(tmp_path, old,
                             "few tens of degrees at most\n", "")
     if old == "knot_spacing_ft: 50.0":
         text = text.replace("size_ft: [500.0, 300.0]", "size_ft: [5000.0, 3000.0]")
+    if new == "length_ft: 95":  # a field narrower than the hull is long
+        text = text.replace("size_ft: [500.0, 300.0]", "size_ft: [500.0, 90.0]")
     path = write(tmp_path, text.replace(old, new, 1))
     message = error_of(path)
     assert f"{path}: {field}: " in message
@@ -227,6 +233,65 @@ def test_leading_zero_is_decimal(tmp_path):
 
 
 # --- overlapping starts --------------------------------------------------------------------------
+
+# --- values that pass the types but are no crawler, or longer than the field ------------------
+
+def with_vehicle(values: dict[str, str]) -> str:
+    """The paper's mission with its ``vehicle:`` section holding exactly ``values``."""
+    text = paper_text()
+    start = text.index("vehicle:")
+    end = text.index("\n\n", start)
+    body = "".join(f"  {k}: {v}\n" for k, v in values.items())
+    return text[:start] + "vehicle:\n" + body + text[end + 1:]
+
+
+@pytest.mark.parametrize(("key", "value"), [
+    ("weight_lb", "1e-6"), ("weight_lb", "1e-300"), ("weight_lb", "1e7"),
+    ("length_ft", "0.001"), ("width_ft", "1e-300"), ("height_ft", "500"),
+    ("track_gauge_ft", "1e-9"), ("max_track_force_lb", "1e300"), ("mu_x0", "1e9"),
+    ("mu_phi0", "-0.5"), ("turn_arm_fraction", "3"), ("drag_coefficient", "1e20"),
+    ("water_density_slug_ft3", "1e200"), ("gravity_ft_s2", "1e-6"),
+])
+def test_vehicle_parameters_outside_their_physical_range_are_refused(tmp_path, key, value,
+                                                                      capsys):
+    lo, hi = PARAMETER_RANGES[key]
+    path = write(tmp_path, with_vehicle({key: value}))
+    message = error_of(path)
+    assert message == (f"{path}: vehicle.{key}: must be within [{lo:g}, {hi:g}], "
+                       f"got {float(value):g}")
+    assert sim_exit(path, tmp_path, capsys=capsys) == f"uucv: {message}"
+
+
+def test_every_vehicle_parameter_has_a_physical_range_holding_the_paper_vehicle():
+    paper = VehicleParams()
+    assert set(PARAMETER_RANGES) == {f.name for f in dataclasses.fields(VehicleParams)}
+    for name, (lo, hi) in PARAMETER_RANGES.items():
+        assert 0 <= lo <= getattr(paper, name) <= hi < math.inf, name
+
+
+def test_vehicle_parameters_at_their_range_ends_load(tmp_path):
+    for end in (0, 1):
+        values = {k: repr(r[end]) for k, r in PARAMETER_RANGES.items()}
+        if end:  # the hull must still fit in the field
+            values.update(length_ft="2.3", width_ft="2.0")
+        m = load_mission(write(tmp_path, with_vehicle(values)))
+        assert m.vehicle.to_mapping() == {k: float(v) for k, v in values.items()}
+
+
+@pytest.mark.parametrize(("old", "new", "field"), [
+    ("desired_spacing_ft: 27.0", "desired_spacing_ft: 1e308", "formation.desired_spacing_ft"),
+    ("desired_spacing_ft: 27.0", "desired_spacing_ft: 600", "formation.desired_spacing_ft"),
+    ("initial_spacing_ft: 24.0", "initial_spacing_ft: 1e308", "formation.initial_spacing_ft"),
+    ("dy_scale_ft: 9.0", "dy_scale_ft: 1e308", "formation.dy_scale_ft"),
+])
+def test_formation_lengths_longer_than_the_field_are_refused(tmp_path, old, new, field,
+                                                             capsys):
+    path = write(tmp_path, edited(old, new))
+    message = error_of(path)
+    assert message.startswith(f"{path}: {field}: ")
+    assert "longer than the field's diagonal (583.095 ft for 500 x 300 ft)" in message
+    assert sim_exit(path, tmp_path, capsys=capsys) == f"uucv: {message}"
+
 
 def test_start_spacing_below_the_vehicle_width_is_refused(tmp_path):
     message = error_of(write(tmp_path, edited("initial_spacing_ft: 24.0",

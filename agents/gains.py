@@ -20,6 +20,7 @@ import numpy as np
 from agents.estimator import EstimatorConfig
 from agents.plant import PlantModel
 from uucv_common.errors import UucvError
+from uucv_common.section import as_float, describe
 
 #: Meanings of the compensation gains in adaptive mode (``ControllerConfig.compensation_gains``).
 COMPENSATION_GAINS = ("relative", "absolute")
@@ -74,9 +75,10 @@ def _field(path, data: dict, key: str, where: str):
     name = f"{where}.{key}" if where else key
     if not isinstance(data, dict) or key not in data:
         raise GainsError(f"{path}: {name}: missing")
-    value = data[key]
-    if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
-        raise GainsError(f"{path}: {name}: expected a finite number, got {value!r}")
+    value = as_float(data[key])
+    if value is None or not np.isfinite(value):
+        raise GainsError(f"{path}: {name}: expected a finite number, got "
+                         f"{describe(data[key] if value is None else value)}")
     lo, lo_open = _LOWER_BOUNDS.get(where, {}).get(key, (-np.inf, False))
     if value < lo or (lo_open and value == lo):
         raise GainsError(f"{path}: {name}: must be {'>' if lo_open else '>='} {lo:g}, "

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from uucv_common.errors import UucvError
+from uucv_common.section import as_float, describe
 
 #: The paper mission's leader heading polynomial C0..C6 (rad / s^i; missions/paper.yaml).
 PAPER_LEADER = (0.0, 0.0, 4.92560e-4, -9.32321e-6, 6.21961e-8, -1.79360e-10, 1.93572e-13)
@@ -74,10 +75,12 @@ class Scenario:
 
 
 def _number(d: dict, key: str, where: str, default: float) -> float:
-    value = d.get(key, default)
-    if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
-        raise UucvError(f"{where}.{key}: expected a finite number, got {value!r}")
-    return float(value)
+    raw = d.get(key, default)
+    value = as_float(raw)
+    if value is None or not np.isfinite(value):
+        raise UucvError(f"{where}.{key}: expected a finite number, got "
+                        f"{describe(raw if value is None else value)}")
+    return value
 
 
 def scenario_from_mapping(d, where: str) -> Scenario:

@@ -24,7 +24,7 @@ from agents.formation import FormationParams, build_forest, build_topology, chai
 from agents.kernels import KERNELS
 from uucv_common import limits
 from uucv_common.errors import UucvError
-from uucv_common.section import MISSING, MissionError, Section, describe
+from uucv_common.section import MISSING, MissionError, Section, as_float, describe
 from uucv_common.strict_yaml import YamlError, load_yaml
 from world.vehicle import PARAMETER_RANGES, VehicleParams
 
@@ -230,13 +230,13 @@ def _read_groups(sec: Section, count: int, initial: float, vehicle: VehicleParam
               f"({vehicle.length_ft:g} ft)")
     plans = g.raw("leader_heading", [])
     if not isinstance(plans, list) or not all(
-            isinstance(p, list) and p and all(isinstance(c, int | float) and not isinstance(
-                c, bool) and math.isfinite(c) for c in p) for p in plans):
+            isinstance(p, list) and p and all(as_float(c) is not None for c in p) for p in plans):
         g.fail("leader_heading", f"expected a list of coefficient lists ([[C0, C1, ...], "
                f"...]), got {describe(plans)}")
+    own = tuple(tuple(g.check_number(f"leader_heading[{i}][{j}]", c) for j, c in enumerate(p))
+                for i, p in enumerate(plans))
     g.done()
-    return GroupsConfig(n, across, float(pitch_x), float(pitch_y),
-                        tuple(tuple(float(c) for c in p) for p in plans))
+    return GroupsConfig(n, across, float(pitch_x), float(pitch_y), own)
 
 
 def _read_topology(sec: Section, count: int, leader: int) -> tuple[int, ...]:

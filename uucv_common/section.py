@@ -34,6 +34,17 @@ def describe(value: Any) -> str:
     return text if len(text) <= 40 else text[:37] + "..."
 
 
+def as_float(value: Any) -> float | None:
+    """A YAML number as a float (an integer beyond the float range as +/-inf), or None for
+    anything else (a bool, a string, ...): never an OverflowError or a TypeError."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return None
+    try:
+        return float(value)
+    except OverflowError:  # an integer of more than 308 digits
+        return math.inf if value > 0 else -math.inf
+
+
 class Section:
     """One mapping of a mission document, at dotted path ``prefix`` in file ``path``."""
 
@@ -74,12 +85,10 @@ class Section:
         return self.check_number(key, value, lo=lo, hi=hi, lo_open=lo_open)
 
     def check_number(self, key, value, *, lo=None, hi=None, lo_open=False) -> float:
-        if isinstance(value, bool) or not isinstance(value, int | float):
+        number = as_float(value)
+        if number is None:
             self.fail(key, f"expected a number, got {describe(value)}")
-        try:
-            value = float(value)
-        except OverflowError:  # an integer beyond the float range
-            value = math.inf
+        value = number
         if not math.isfinite(value):
             self.fail(key, f"expected a finite number, got {value}")
         if lo is not None and (value <= lo if lo_open else value < lo):
@@ -95,9 +104,9 @@ class Section:
         if isinstance(value, bool) or not isinstance(value, int):
             self.fail(key, f"expected an integer, got {describe(value)}")
         if lo is not None and value < lo:
-            self.fail(key, f"must be >= {lo}, got {value}")
+            self.fail(key, f"must be >= {lo}, got {describe(value)}")
         if hi is not None and value > hi:
-            self.fail(key, f"must be <= {hi}, got {value}")
+            self.fail(key, f"must be <= {hi}, got {describe(value)}")
         return int(value)
 
     def boolean(self, key: str, default: Any = MISSING) -> bool:

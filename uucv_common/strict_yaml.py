@@ -24,7 +24,7 @@ import re
 
 import yaml
 from yaml.composer import Composer, ComposerError
-from yaml.constructor import SafeConstructor
+from yaml.constructor import ConstructorError, SafeConstructor
 from yaml.nodes import MappingNode, ScalarNode, SequenceNode
 from yaml.resolver import Resolver
 
@@ -65,9 +65,13 @@ class _StrictComposing:
 
     def construct_yaml_int(self, node):  # noqa: D102 - YAML 1.2: no octal from a leading 0
         text = self.construct_scalar(node).replace("_", "")
-        if text.startswith(("0x", "0o")):
-            return int(text[2:], 16 if text[1] == "x" else 8)
-        return int(text, 10)
+        try:
+            if text.startswith(("0x", "0o")):
+                return int(text[2:], 16 if text[1] == "x" else 8)
+            return int(text, 10)
+        except ValueError:  # beyond the interpreter's digit limit (sys.get_int_max_str_digits)
+            raise ConstructorError(None, None, f"an integer of {len(text):,} digits is far "
+                                   "beyond any value a field takes", node.start_mark) from None
 
 
 class StrictLoader(_StrictComposing, yaml.SafeLoader):

@@ -89,6 +89,19 @@ def test_bad_fields_are_named(folder, old, new, expected):
     assert message.startswith(str(folder / "gains/paper.yaml") + ": ") and expected in message
 
 
+@pytest.mark.parametrize("value, shown", [
+    ("1" + "0" * 400, "inf"), ("-1" + "0" * 400, "-inf"), ("9" * 5000, None),
+])
+def test_integers_beyond_the_float_range_are_named(folder, value, shown):
+    message = error_of(write(folder, edited("  kp_heading: 853.414", f"  kp_heading: {value}")))
+    if shown:
+        assert message == (f"{folder / 'gains/paper.yaml'}: fixed_gains.kp_heading: expected a "
+                           f"finite number, got {shown}")
+    else:  # beyond the interpreter's digit limit: refused while the YAML is read
+        assert message.startswith(f"{folder / 'gains/paper.yaml'}: invalid YAML: line ")
+        assert "an integer of 5,000 digits" in message
+
+
 def test_a_missing_or_unreadable_rule_file_is_named(folder):
     (folder / "rules/annfl_paper.fz").unlink()
     with pytest.raises(Exception) as err:

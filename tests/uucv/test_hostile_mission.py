@@ -339,6 +339,38 @@ def test_an_integer_beyond_the_float_range_is_not_finite(tmp_path):
     assert ": duration_s: expected a finite number, got inf" in message
 
 
+@pytest.mark.parametrize("sign", ["", "-"])
+def test_an_integer_beyond_the_float_range_in_a_group_heading_is_named(tmp_path, sign, capsys):
+    big = sign + "1" + "0" * 400
+    path = write(tmp_path, edited("  start: {x_ft: 50.0, y_ft: 150.0, heading_rad: 0.0}",
+                                  "  start: {x_ft: 50.0, y_ft: 150.0, heading_rad: 0.0}\n"
+                                  f"  groups: {{count: 1, pitch_y_ft: 200, leader_heading: "
+                                  f"[[0.0, {big}]]}}"))
+    message = error_of(path)
+    assert message == (f"{path}: formation.groups.leader_heading[0][1]: expected a finite "
+                       f"number, got {sign}inf")
+    assert sim_exit(path, tmp_path, capsys=capsys) == f"uucv: {message}"
+
+
+@pytest.mark.parametrize(("old", "new"), [
+    ("seed: 1 ", "seed: " + "9" * 5000 + " "),
+    ("coefficients_rad: [0.0, 0.0,", "coefficients_rad: [0.0, " + "1" * 4301 + ","),
+])
+def test_an_integer_beyond_the_digit_limit_is_refused_with_its_line(tmp_path, old, new, capsys):
+    path = write(tmp_path, edited(old, new))
+    message = error_of(path)
+    line = next(i for i, text in enumerate(path.read_text().splitlines(), 1) if new in text)
+    assert message.startswith(f"{path}: invalid YAML: line {line}, column ")
+    assert "digits is far beyond any value a field takes" in message
+    assert sim_exit(path, tmp_path, capsys=capsys) == f"uucv: {message}"
+
+
+@pytest.mark.parametrize("value", ["1" + "0" * 400, "-" + "9" * 400])
+def test_a_huge_integer_where_an_integer_is_expected_is_shown_short(tmp_path, value):
+    message = error_of(write(tmp_path, edited("count: 5", f"count: {value}")))
+    assert ": formation.count: must be " in message and len(message) < len(str(tmp_path)) + 120
+
+
 @pytest.mark.parametrize("index", ["1" + "0" * 400, "99999999999999999999", "5"])
 def test_topology_indices_out_of_range_are_named(tmp_path, index):
     path = write(tmp_path, edited("topology: chain", f"topology: [1, {index}, -1, 2, 3]"))

@@ -14,6 +14,12 @@ MAX_PAREN_DEPTH = 50
 #: Largest integration resolution of a defuzzifier (divisions of the output range): each
 #: evaluated point needs a few arrays of this many floats.  fuzzylite's default is 1,000.
 MAX_RESOLUTION = 100_000
+#: Narrowest and widest standard deviation of a gaussian term (``gaussian``, ``gaussian2``).
+#: The membership is computed as fuzzylite does, exp(-(x - mean)^2 / (2 sigma^2)): below about
+#: 1e-154 the denominator underflows to 0 and the term is 0/0 = NaN at its own mean; above about
+#: 1e154 it overflows and a far point gives inf/inf.  The bounds keep well inside both.
+MIN_SIGMA = 1e-150
+MAX_SIGMA = 1e150
 
 
 def depth_message(depth_limit: int = MAX_RULE_DEPTH) -> str:

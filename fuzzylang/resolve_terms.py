@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 
+from fuzzylang.limits import MAX_SIGMA, MIN_SIGMA
 from fuzzylang.model import TERM_SHAPES
 
 __all__ = ["check_term_params", "param_names", "ARITY", "POINTS"]
@@ -35,6 +36,9 @@ POINTS: dict[str, tuple[int, ...]] = {
 _POSITIVE: dict[str, tuple[int, ...]] = {
     "gaussian": (1,), "gaussian2": (1, 3), "bell": (1,), "spike": (1,), "cosine": (1,),
 }
+
+#: Standard deviations, which must also lie in [MIN_SIGMA, MAX_SIGMA] (``fuzzylang.limits``).
+_SIGMAS: dict[str, tuple[int, ...]] = {"gaussian": (1,), "gaussian2": (1, 3)}
 
 #: Shapes whose points must be non-decreasing, and must not all coincide.
 _ORDERED = frozenset({"triangle", "trapezoid", "rectangle", "s_shape", "z_shape", "pi_shape",
@@ -103,6 +107,12 @@ def _check_values(shape: str, params) -> Problem | None:
     for i in _POSITIVE.get(shape, ()):
         if params[i] <= 0:
             return (i, f"{shape} {names[i]} must be > 0, got {params[i]:g}")
+    for i in _SIGMAS.get(shape, ()):
+        if not MIN_SIGMA <= params[i] <= MAX_SIGMA:
+            narrow = params[i] < MIN_SIGMA
+            return (i, f"{shape} {names[i]}={params[i]:g} is too {'narrow' if narrow else 'wide'}"
+                    f" to evaluate (its square {'underflows' if narrow else 'overflows'}): use "
+                    f"a value in [{MIN_SIGMA:g}, {MAX_SIGMA:g}]")
     if shape in _ORDERED:
         for i in range(len(params) - 1):
             if params[i] > params[i + 1]:

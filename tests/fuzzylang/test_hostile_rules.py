@@ -10,11 +10,13 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import fuzzylang
 from fuzzylang import checks
-from fuzzylang.limits import MAX_PAREN_DEPTH, MAX_RESOLUTION, MAX_RULE_DEPTH
+from fuzzylang.limits import MAX_PAREN_DEPTH, MAX_RESOLUTION, MAX_RULE_DEPTH, MAX_SIGMA, MIN_SIGMA
+from fuzzylang.terms import membership
 from uucv import cli
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -365,3 +367,29 @@ def test_a_huge_source_line_is_shown_as_a_window_around_the_column():
     assert short == "f.fz:3:50001: bad"
     assert len(shown) <= SHOWN_WIDTH + 6 and shown.startswith("...") and shown.endswith("...")
     assert shown[len(caret) - 1] == "X" and caret.strip() == "^"
+
+
+# --- gaussians too narrow or too wide to evaluate -------------------------------------------------
+
+@pytest.mark.parametrize(("term", "column", "message"), [
+    ("a = gaussian(0.5, 1e-170)", 23, "gaussian sigma=1e-170 is too narrow to evaluate (its "
+     "square underflows): use a value in [1e-150, 1e+150]"),
+    ("a = gaussian(0.5, 1e-320)", 23, "gaussian sigma=9.99989e-321 is too narrow"),
+    ("a = gaussian2(0.2, 0.1, 0.6, 1e200)", 34, "gaussian2 sigma2=1e+200 is too wide to "
+     "evaluate (its square overflows)"),
+])
+def test_fz_gaussian_whose_square_underflows_or_overflows_is_refused(tmp_path, capsys, term,
+                                                                     column, message):
+    line = error_line(tmp_path, capsys, fz().replace("a = triangle(0, 0.5, 1)", term, 1))
+    assert position(line, f"uucv: {tmp_path / 'r.fz'}:") == (4, column)
+    assert f"term 'a' of 'x': {message}" in line
+
+
+def test_gaussians_at_the_sigma_bounds_evaluate_finite():
+    text = fz().replace("a = triangle(0, 0.5, 1)", f"a = gaussian(0.5, {MIN_SIGMA!r})\n"
+                        f"    w = gaussian(0.5, {MAX_SIGMA!r})", 1)
+    terms = {t.name: t for t in fuzzylang.loads(text).inputs[0].terms}
+    x = np.array([0.0, 0.5, 1.0])
+    narrow = membership("gaussian", x, terms["a"].params)
+    wide = membership("gaussian", x, terms["w"].params)
+    assert narrow.tolist() == [0.0, 1.0, 0.0] and wide.tolist() == [1.0, 1.0, 1.0]

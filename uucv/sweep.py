@@ -319,11 +319,21 @@ def apply_overrides(document: Any, overrides: Iterable[tuple[str, Any]], source:
             if not isinstance(node, dict):
                 raise SweepError(f"{source}: --set {key}: "
                                  f"{'.'.join(parents[:i]) or 'the document'} is not a mapping")
-            node = node.setdefault(part, {})
+            node = node.setdefault(_key_in(node, part), {})
         if not isinstance(node, dict):
             raise SweepError(f"{source}: --set {key}: {'.'.join(parents)} is not a mapping")
-        node[last] = value
+        node[_key_in(node, last)] = value
     return doc
+
+
+def _key_in(node: dict, part: str) -> Any:
+    """The mapping key a dotted-key part names: a decimal index such as ``3`` in
+    ``vehicles.3.rules`` is the integer key YAML reads from ``vehicles: {3: ...}`` (unless the
+    mapping has the string key ``"3"``); any other part is a string."""
+    if part in node or not (part.isascii() and part.isdigit()) or len(part) > 18 or (
+            part != str(int(part))):
+        return part
+    return int(part)
 
 
 def mission_of(mission_path: str | Path, spec: SweepPoint, duration_s: float | None = None):

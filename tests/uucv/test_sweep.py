@@ -72,6 +72,31 @@ def test_overrides_reach_the_mission_and_unknown_keys_name_the_field():
         sweep.mission_of(PAPER, bad)
 
 
+def test_an_override_with_a_vehicle_index_reaches_that_vehicle():
+    cautious = str(ROOT / "missions/rules/cautious.fz")
+    spec = sweep.SweepPoint(1, sweep.parse_overrides([f"vehicles.3.rules={cautious}"]))
+    mission = sweep.mission_of(PAPER, spec, DURATION_S)
+    assert dict(mission.vehicle_rules) == {3: Path(cautious)}
+    # an index the mission has not: the schema names it, as for the same key in the file
+    bad = sweep.SweepPoint(1, sweep.parse_overrides([f"vehicles.7.rules={cautious}"]))
+    with pytest.raises(Exception, match=r"paper.yaml: vehicles: expected vehicle indices 0..4, "
+                                        r"got 7$"):
+        sweep.mission_of(PAPER, bad)
+
+
+@pytest.mark.parametrize(("part", "key"), [
+    ("3", 3), ("0", 0), ("03", "03"), ("+3", "+3"), ("\u0663", "\u0663"), ("x3", "x3"),
+    ("9" * 19, "9" * 19)])
+def test_only_a_canonical_decimal_key_part_is_an_integer(part, key):
+    doc = sweep.apply_overrides({"vehicles": {}}, [(f"vehicles.{part}.rules", "r.fz")], "m")
+    assert doc == {"vehicles": {key: {"rules": "r.fz"}}}
+
+
+def test_an_override_keeps_a_string_key_the_document_already_has():
+    doc = sweep.apply_overrides({"a": {"3": {"b": 1}}}, [("a.3.b", 2)], "m")
+    assert doc == {"a": {"3": {"b": 2}}}
+
+
 # --- running ---------------------------------------------------------------------------------
 
 

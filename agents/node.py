@@ -92,6 +92,12 @@ def main(conf: Any, spec: RunSpec, vehicles: int | Sequence[int], *,
 def check_vehicle_ids(spec: RunSpec, vehicles: int | Sequence[int]) -> np.ndarray:
     """Sorted unique ids of ``vehicles``, checked against the mission (before joining)."""
     count = spec.mission.n_vehicles
+    if not isinstance(vehicles, np.ndarray):  # Python ints (--id) may not fit in an int64
+        listed = [vehicles] if isinstance(vehicles, int | np.integer) else list(vehicles)
+        outside = [int(v) for v in listed if not 0 <= v < count]
+        if outside:
+            raise W.UucvError(f"--id: vehicle {outside[0]} is not in the mission "
+                              f"(0..{count - 1})")
     ids = np.unique(np.atleast_1d(np.asarray(vehicles, dtype=np.int64)))
     bad = ids[(ids < 0) | (ids >= count)]
     if ids.size == 0 or bad.size:

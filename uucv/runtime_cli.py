@@ -181,7 +181,7 @@ def cmd_agent(args: argparse.Namespace) -> int:
 
     spec = _spec(args)
     vehicles = (parse_ids(args.ids, spec.n_vehicles) if args.ids is not None
-                else [args.id])
+                else process.check_vehicle_ids(spec, [args.id]))
     from uucv.engine import warm_up
 
     warm_up(spec.mission)  # a numba kernel compiled before joining the lock-step, not in it

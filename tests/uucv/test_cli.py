@@ -42,3 +42,12 @@ def test_module_entry_point_runs_without_traceback(tmp_path):
     assert proc.stderr.startswith(f"uucv: {tmp_path / 'missing.yaml'}: ")
     assert "Traceback" not in proc.stderr
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("value", ["9223372036854775808", "1" + "0" * 400, "-9223372036854775809",
+                                   "5", "-1"])
+def test_agent_id_outside_the_mission_is_one_line_naming_id(value, capsys):
+    # refused before any bus session or compilation (the paper's mission has vehicles 0..4)
+    assert cli.main(["agent", "missions/paper.yaml", "--id", value]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert lines == [f"uucv: --id: vehicle {int(value)} is not in the mission (0..4)"]

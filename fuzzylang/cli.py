@@ -143,7 +143,8 @@ def _number(text: str, where: str) -> float:
     try:
         return float(text)
     except ValueError:
-        raise FuzzyCliError(f"{where}: expected a number, got '{text}'") from None
+        shown = text if len(text) <= 40 else f"{text[:37]}..."
+        raise FuzzyCliError(f"{where}: expected a number, got '{shown}'") from None
 
 
 def parse_sets(system: m.System, sets: list[str], path: str):
@@ -180,12 +181,26 @@ def _hint(name: str, system: m.System) -> str:
     return did_you_mean(name, system.input_names)
 
 
+def _csv_rows(text: str, source: str) -> list[list[str]]:
+    """The non-blank rows of CSV ``text``; a malformed one (a field beyond the csv module's
+    limit of 131,072 characters, a NUL) is a one-line error naming its line."""
+    reader = csv.reader(io.StringIO(text))
+    rows = []
+    try:
+        for row in reader:
+            if any(c.strip() for c in row):
+                rows.append(row)
+    except csv.Error as exc:
+        raise FuzzyCliError(f"{source}: line {reader.line_num}: malformed CSV: {exc}") from None
+    return rows
+
+
 def read_csv(system: m.System, text: str, path: str, source: str = "<stdin>"):
     """CSV text with a header naming every input variable -> float[N, n_in]."""
     import numpy as np
 
     text = text.removeprefix("\ufeff")  # spreadsheet exports
-    rows = [r for r in csv.reader(io.StringIO(text)) if any(c.strip() for c in r)]
+    rows = _csv_rows(text, source)
     if not rows:
         raise FuzzyCliError(f"{source}: empty CSV; expected a header naming the inputs "
                             f"{', '.join(system.input_names)}")

@@ -337,6 +337,25 @@ def test_eval_csv_that_is_not_utf8_is_one_line(monkeypatch, capsys):
     assert err == "uucv: <stdin>: CSV is not UTF-8 text (byte 12); save it as UTF-8\n"
 
 
+@pytest.mark.parametrize(("text", "expected"), [
+    ("dY,RtY\n0.3,1\n0.1," + "1" * 131_073 + "\n",
+     "uucv: <stdin>: line 3: malformed CSV: field larger than field limit (131072)"),
+    ('dY,RtY\n0.3,1\n\n"0.1\n' + "x" * 200_000 + '",1\n',
+     "uucv: <stdin>: line 5: malformed CSV: field larger than field limit (131072)"),
+    ("dY,RtY\n0.3," + "x" * 100_000 + "\n",
+     "uucv: <stdin>: row 2, column 'RtY': expected a number, got '" + "x" * 37 + "...'"),
+])
+def test_eval_csv_with_a_huge_field_is_one_short_line(monkeypatch, capsys, text, expected):
+    import io
+    import sys
+
+    monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(text.encode()),
+                                                       encoding="utf-8"))
+    code, out, err = run(capsys, "fuzzy", "eval", str(HEADING))
+    assert code == 2 and out == ""
+    assert err == expected + "\n"
+
+
 def test_a_failed_plot_leaves_no_partial_image(tmp_path, capsys, monkeypatch):
     from fuzzylang import plotting
 

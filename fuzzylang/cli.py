@@ -47,7 +47,11 @@ def load_system(path: str, *, lenient: bool = False) -> m.System:
     outputs tested in rule conditions): what a .fz converted from FLL may need.
     """
     ext = _extension(path)
-    if not Path(path).is_file():
+    try:
+        found = Path(path).is_file()
+    except OSError as exc:  # e.g. a name component over 255 bytes (ENAMETOOLONG)
+        raise FuzzyCliError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    if not found:
         raise FuzzyCliError(f"{path}: no such file")
     if ext == ".fll":
         from fuzzylang import fll

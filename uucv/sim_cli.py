@@ -91,9 +91,13 @@ def _output_dir(path: str) -> tuple[Path, bool]:
     if not path.strip():
         raise UucvError("--out: empty folder name (use --out . for the current folder)")
     out = Path(path)
-    if out.exists() and not out.is_dir():
+    try:  # a name the system refuses (a component over 255 bytes: ENAMETOOLONG) raises here
+        exists, folder = out.exists(), out.is_dir()
+    except OSError as exc:
+        raise UucvError(f"--out: cannot use {out}: {exc.strerror or exc}") from None
+    if exists and not folder:
         raise UucvError(f"--out: {out} exists and is not a folder")
-    created = not out.exists()
+    created = not exists
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

@@ -154,7 +154,11 @@ class Section:
         path = Path(value)
         if not path.is_absolute():
             path = base / path
-        if not path.is_file():
+        try:
+            found = path.is_file()
+        except OSError as exc:  # e.g. a name component over 255 bytes (ENAMETOOLONG)
+            self.fail(key, f"cannot use {path}: {exc.strerror or exc}")
+        if not found:
             self.fail(key, f"file not found: {path}")
         if utf8:
             try:

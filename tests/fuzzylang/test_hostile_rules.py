@@ -412,3 +412,13 @@ def test_gaussians_at_the_sigma_bounds_evaluate_finite():
     narrow = membership("gaussian", x, terms["a"].params)
     wide = membership("gaussian", x, terms["w"].params)
     assert narrow.tolist() == [0.0, 1.0, 0.0] and wide.tolist() == [1.0, 1.0, 1.0]
+
+
+@pytest.mark.parametrize("command", ["check", "eval", "convert"])
+def test_a_rule_file_name_too_long_is_one_line(tmp_path, capsys, command):
+    path = tmp_path / ("n" * 300 + ".fz")
+    argv = ["fuzzy", command, str(path)] + ([str(tmp_path / "o.fll")] if command == "convert"
+                                            else ["--set", "x=0"] if command == "eval" else [])
+    code, out, err = run(capsys, *argv)
+    assert (code, out) == (2, "")
+    assert err == f"uucv: {path}: cannot read: File name too long\n"

@@ -375,3 +375,33 @@ def test_a_huge_integer_where_an_integer_is_expected_is_shown_short(tmp_path, va
 def test_topology_indices_out_of_range_are_named(tmp_path, index):
     path = write(tmp_path, edited("topology: chain", f"topology: [1, {index}, -1, 2, 3]"))
     assert ": formation.topology[1]: expected a vehicle index 0..4 or -1, got " in error_of(path)
+
+
+# --- names the system refuses (a component over 255 bytes) ------------------------------------
+
+LONG = "n" * 300
+
+
+@pytest.mark.parametrize(("rel", "field"), [
+    ("rules/formation_heading.fz", "formation.rules"), ("gains/paper.yaml", "controller.gains"),
+    ("rules/annfl_paper.fz", "controller.annfl"),
+])
+def test_a_file_name_too_long_is_one_line_naming_the_field(tmp_path, rel, field, capsys):
+    long_name = tmp_path / f"{LONG}.fz"
+    path = write(tmp_path, edited(f" {MISSIONS / rel}", f" {long_name}"))
+    message = error_of(path)
+    assert message == f"{path}: {field}: cannot use {long_name}: File name too long"
+    assert sim_exit(path, tmp_path, capsys=capsys) == f"uucv: {message}"
+
+
+def test_an_out_folder_name_too_long_is_one_line_naming_out(tmp_path, capsys):
+    out = tmp_path / LONG / "run"
+    assert cli.main(["sim", str(PAPER), "--out", str(out), "--quiet"]) == 2
+    assert capsys.readouterr().err == f"uucv: --out: cannot use {out}: File name too long\n"
+
+
+def test_a_mission_file_name_too_long_is_one_line(tmp_path, capsys):
+    path = tmp_path / f"{LONG}.yaml"
+    message = error_of(path)
+    assert message == f"{path}: cannot read mission file: File name too long"
+    assert sim_exit(path, tmp_path, capsys=capsys) == f"uucv: {message}"

@@ -20,6 +20,7 @@ import numpy as np
 from agents.estimator import EstimatorConfig
 from agents.plant import PlantModel
 from uucv_common.errors import UucvError
+from uucv_common.files import read_document
 from uucv_common.section import as_float, describe
 
 #: Meanings of the compensation gains in adaptive mode (``ControllerConfig.compensation_gains``).
@@ -108,9 +109,11 @@ def read_gains_document(path: Path):
     from uucv_common.strict_yaml import YamlError, load_yaml
 
     try:
-        data = path.read_bytes()
+        data = read_document(path, "the gains file")
     except OSError as exc:
         raise GainsError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    except ValueError as exc:  # beyond uucv_common.files.MAX_DOCUMENT_BYTES
+        raise GainsError(f"{path}: {exc}") from None
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:

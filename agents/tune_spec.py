@@ -16,6 +16,7 @@ from agents import design_model as dm
 from agents.controller import ControllerConfig, PlantModel
 from agents.scenarios import Scenario, scenario_from_mapping
 from uucv_common.errors import UucvError
+from uucv_common.files import read_document
 from world.vehicle import VehicleParams
 
 #: ``progress(stage, done, total, message)``: the tuner's only side effect.
@@ -242,9 +243,13 @@ def load_spec(cls, path: Path, *, quick: bool, seed: int) -> TuneSpec:
     import yaml
 
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.safe_load(read_document(path, "the tuning spec").decode("utf-8"))
     except OSError as exc:
-        raise UucvError(f"{path}: cannot read: {exc.strerror}") from None
+        raise UucvError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise UucvError(f"{path}: not UTF-8 text (byte {exc.start}); save it as UTF-8") from None
+    except ValueError as exc:  # beyond uucv_common.files.MAX_DOCUMENT_BYTES
+        raise UucvError(f"{path}: {exc}") from None
     except yaml.YAMLError as exc:
         raise UucvError(f"{path}: not valid YAML: {str(exc).splitlines()[0]}") from None
     if not isinstance(data, dict) or data.get("format") != SPEC_FORMAT:

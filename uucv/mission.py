@@ -24,6 +24,7 @@ from agents.formation import FormationParams, build_forest, build_topology, chai
 from agents.kernels import KERNELS
 from uucv_common import limits
 from uucv_common.errors import UucvError
+from uucv_common.files import read_document
 from uucv_common.section import MISSING, MissionError, Section, as_float, describe
 from uucv_common.strict_yaml import YamlError, load_yaml
 from world.vehicle import PARAMETER_RANGES, VehicleParams
@@ -413,9 +414,11 @@ def read_text(path: Path, what: str, field: str = "") -> str:
     """The UTF-8 text of ``path``; unreadable or not UTF-8 -> :class:`MissionError`."""
     where = f"{path}: {field + ': ' if field else ''}"
     try:
-        data = path.read_bytes()
+        data = read_document(path, what)
     except OSError as exc:
         raise MissionError(f"{where}cannot read {what}: {exc.strerror or exc}") from None
+    except ValueError as exc:  # larger than MAX_DOCUMENT_BYTES
+        raise MissionError(f"{where}{exc}") from None
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -487,8 +490,10 @@ def _check_yaml_file(sec: Section, key: str, path: Path) -> None:
     """A YAML file the mission names must pass the same strict reading (duplicate keys,
     nesting, aliases) as the mission itself."""
     try:
-        load_yaml(path.read_text(encoding="utf-8"), str(path))
+        load_yaml(read_text(path, "file"), str(path))
     except YamlError as exc:
+        sec.fail(key, str(exc))
+    except MissionError as exc:
         sec.fail(key, str(exc))
 
 

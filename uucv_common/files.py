@@ -4,6 +4,10 @@
 tune``), so a full disk, a write error or a signal mid-write never leaves a truncated file
 under a final name.  ``uucv fuzzy`` writes the same way with its own helper
 (``fuzzylang.cli_files.replacing``): fuzzylang imports nothing of the project.
+
+Documents are read with a bound (:func:`read_document`): a mission, gains or tuning spec
+file named as ``/dev/zero`` or a pipe that never ends is refused after
+:data:`MAX_DOCUMENT_BYTES`, not read until memory runs out.
 """
 
 from __future__ import annotations
@@ -15,6 +19,25 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 from typing import IO
+
+#: Largest YAML document uucv reads (a mission, a gains file, a tuning spec), bytes; the
+#: largest shipped one is a few tens of kB.
+MAX_DOCUMENT_BYTES = 16 * 1024**2
+
+
+def read_document(path: str | Path, what: str = "file") -> bytes:
+    """The bytes of the document ``path``, when they are at most :data:`MAX_DOCUMENT_BYTES`
+    (a device or a pipe is read that far, then refused).
+
+    Raises OSError when unreadable, ValueError (a message naming ``what``, not the path) when
+    larger.
+    """
+    with open(path, "rb") as fh:
+        data = fh.read(MAX_DOCUMENT_BYTES + 1)
+    if len(data) > MAX_DOCUMENT_BYTES:
+        raise ValueError(f"{what} is larger than {MAX_DOCUMENT_BYTES // 1024**2} MiB (is it a "
+                         "device or an endless stream?)")
+    return data
 
 
 def _umask() -> int:

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from uucv_common.errors import UucvError
+from uucv_common.files import read_document
 
 MISSING = object()
 
@@ -162,11 +163,13 @@ class Section:
             self.fail(key, f"file not found: {path}")
         if utf8:
             try:
-                path.read_bytes().decode("utf-8")
+                read_document(path).decode("utf-8")
             except OSError as exc:
                 self.fail(key, f"cannot read {path}: {exc.strerror or exc}")
             except UnicodeDecodeError as exc:
                 self.fail(key, f"{path} is not UTF-8 text (byte {exc.start}); save it as UTF-8")
+            except ValueError as exc:  # beyond files.MAX_DOCUMENT_BYTES
+                self.fail(key, f"{path}: {exc}")
         return path
 
     def require(self, key: str, ok: bool, message: str) -> None:

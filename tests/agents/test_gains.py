@@ -110,6 +110,11 @@ def test_a_missing_or_unreadable_rule_file_is_named(folder):
     assert isinstance(err.value, FuzzyError)  # the rule file's: uucv.cli prints it in one line
 
 
+def test_dev_zero_is_not_read_without_end():
+    assert error_of(Path("/dev/zero")) == ("/dev/zero: the gains file is larger than 16 MiB "
+                                           "(is it a device or an endless stream?)")
+
+
 def test_a_directory_is_not_a_gains_file(folder):
     assert "cannot read" in error_of(folder / "gains")
 

@@ -120,3 +120,9 @@ def test_empty_out_dir_is_an_error_before_the_design(monkeypatch, capsys):
     assert main(["tune", "--quick", "--out-dir", ""]) == 2
     assert capsys.readouterr().err == ("uucv: tune: argument --out-dir: empty folder name (use "
                                        "--out-dir . for the current folder)\n")
+
+
+def test_dev_zero_as_the_spec_is_refused_after_a_bounded_read(capsys):
+    assert main(["tune", "--quick", "--spec", "/dev/zero"]) == 2
+    assert capsys.readouterr().err == ("uucv: /dev/zero: the tuning spec is larger than 16 MiB "
+                                       "(is it a device or an endless stream?)\n")

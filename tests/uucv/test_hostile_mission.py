@@ -13,6 +13,7 @@ import pytest
 from uucv import cli
 from uucv.mission import MissionError, load_mission
 from uucv_common import limits
+from uucv_common.files import MAX_DOCUMENT_BYTES
 from uucv_common.strict_yaml import MAX_DEPTH, MAX_NODES
 from world.vehicle import PARAMETER_RANGES, VehicleParams
 
@@ -405,3 +406,38 @@ def test_a_mission_file_name_too_long_is_one_line(tmp_path, capsys):
     message = error_of(path)
     assert message == f"{path}: cannot read mission file: File name too long"
     assert sim_exit(path, tmp_path, capsys=capsys) == f"uucv: {message}"
+
+
+# --- documents without end: a device, a pipe, a huge file --------------------------------------
+
+def test_dev_zero_as_the_mission_is_refused_after_a_bounded_read(tmp_path, capsys):
+    path = Path("/dev/zero")
+    message = error_of(path)
+    assert message == (f"{path}: mission file is larger than "
+                       f"{MAX_DOCUMENT_BYTES // 1024**2} MiB (is it a device or an endless "
+                       "stream?)")
+    assert sim_exit(path, tmp_path, capsys=capsys) == f"uucv: {message}"
+
+
+def test_a_mission_through_a_pipe_is_still_read(tmp_path):
+    import os
+    import threading
+
+    fifo = tmp_path / "m.fifo"
+    os.mkfifo(fifo)
+    text = paper_text().encode()
+    writer = threading.Thread(target=lambda: fifo.write_bytes(text), daemon=True)
+    writer.start()
+    assert load_mission(fifo).formation.count == 5
+    writer.join(timeout=30)
+
+
+def test_a_gains_file_beyond_the_bound_names_the_field(tmp_path, monkeypatch):
+    from uucv_common import files
+
+    gains = tmp_path / "gains.yaml"
+    gains.write_text((MISSIONS / "gains/paper.yaml").read_text(encoding="utf-8"))
+    monkeypatch.setattr(files, "MAX_DOCUMENT_BYTES", gains.stat().st_size - 1)
+    path = write(tmp_path, edited(f" {MISSIONS / 'gains/paper.yaml'}", f" {gains}"))
+    message = error_of(path)
+    assert message.startswith(f"{path}: controller.gains: {gains}: file is larger than ")

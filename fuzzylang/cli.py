@@ -54,7 +54,11 @@ def load_system(path: str, *, lenient: bool = False) -> m.System:
     outputs tested in rule conditions): what a .fz converted from FLL may need.
     """
     ext = _extension(path)
-    if not Path(path).is_file():
+    try:
+        found = Path(path).is_file()
+    except OSError as exc:  # e.g. a name component over 255 bytes (ENAMETOOLONG)
+        raise FuzzyCliError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    if not found:
         raise FuzzyCliError(f"{path}: no such file")
     if ext == ".fll":
         from fuzzylang import fll
@@ -151,7 +155,8 @@ def _number(text: str, where: str) -> float:
     try:
         return float(text)
     except ValueError:
-        raise FuzzyCliError(f"{where}: expected a number, got '{text}'") from None
+        shown = text if len(text) <= 40 else f"{text[:37]}..."
+        raise FuzzyCliError(f"{where}: expected a number, got '{shown}'") from None
 
 
 def parse_sets(system: m.System, sets: list[str], path: str):
@@ -188,12 +193,26 @@ def _hint(name: str, system: m.System) -> str:
     return did_you_mean(name, system.input_names)
 
 
+def _csv_rows(text: str, source: str) -> list[list[str]]:
+    """The non-blank rows of CSV ``text``; a malformed one (a field beyond the csv module's
+    limit of 131,072 characters, a NUL) is a one-line error naming its line."""
+    reader = csv.reader(io.StringIO(text))
+    rows = []
+    try:
+        for row in reader:
+            if any(c.strip() for c in row):
+                rows.append(row)
+    except csv.Error as exc:
+        raise FuzzyCliError(f"{source}: line {reader.line_num}: malformed CSV: {exc}") from None
+    return rows
+
+
 def read_csv(system: m.System, text: str, path: str, source: str = "<stdin>"):
     """CSV text with a header naming every input variable -> float[N, n_in]."""
     import numpy as np
 
     text = text.removeprefix("\ufeff")  # spreadsheet exports
-    rows = [r for r in csv.reader(io.StringIO(text)) if any(c.strip() for c in r)]
+    rows = _csv_rows(text, source)
     if not rows:
         raise FuzzyCliError(f"{source}: empty CSV; expected a header naming the inputs "
                             f"{', '.join(system.input_names)}")

@@ -24,9 +24,10 @@ from agents.formation import FormationParams, build_forest, build_topology, chai
 from agents.kernels import KERNELS
 from uucv_common import limits
 from uucv_common.errors import UucvError
-from uucv_common.section import MISSING, MissionError, Section, describe
+from uucv_common.files import read_document
+from uucv_common.section import MISSING, MissionError, Section, as_float, describe
 from uucv_common.strict_yaml import YamlError, load_yaml
-from world.vehicle import VehicleParams
+from world.vehicle import PARAMETER_RANGES, VehicleParams
 
 #: Relative tolerance when checking that periods are whole multiples of dt.
 _MULTIPLE_TOL = 1e-9
@@ -131,11 +132,15 @@ def read_field(sec: Section, seed: int) -> FieldConfig:
 
 
 def read_vehicle(sec: Section, field: FieldConfig) -> VehicleParams:
-    """The ``vehicle:`` mapping: known parameter names to numbers (defaults for the rest)."""
+    """The ``vehicle:`` mapping: known parameter names to numbers within their physical
+    ranges (:data:`world.vehicle.PARAMETER_RANGES`), defaults for the rest."""
     known = {f.name for f in dataclasses.fields(VehicleParams)}
     for key in list(sec.data):
         if str(key) in known:
-            sec.number(str(key), lo=0.0, hi=limits.MAX_VEHICLE_PARAMETER)
+            lo, hi = PARAMETER_RANGES[str(key)]
+            value = sec.number(str(key))
+            sec.require(str(key), lo <= value <= hi,
+                        f"must be within [{lo:g}, {hi:g}], got {value:g}")
     sec.seen.update(known)
     sec.done()
     try:
@@ -148,17 +153,23 @@ def read_vehicle(sec: Section, field: FieldConfig) -> VehicleParams:
         sec.require(key, size < smallest,
                     f"a {size:g} ft vehicle does not fit in the {field.size_ft[0]:g} x "
                     f"{field.size_ft[1]:g} ft field")
-    _check_derived_finite(sec, vehicle)
     return vehicle
 
 
-def _check_derived_finite(sec: Section, vehicle: VehicleParams) -> None:
-    """Derived values (mass, inertia, drag) must not overflow: name the property that does."""
-    for name in dir(type(vehicle)):
-        if isinstance(getattr(type(vehicle), name), property):
-            value = getattr(vehicle, name)
-            sec.require("", math.isfinite(value),
-                        f"the derived {name} overflows ({value}); use physical sizes and weights")
+def _field_diagonal(field: FieldConfig) -> float:
+    """The longest straight line in the field, ft: no spacing or lateral error can exceed it."""
+    return math.hypot(*field.size_ft)
+
+
+def _length_in_field(sec: Section, key: str, field: FieldConfig, default: Any = MISSING
+                     ) -> float:
+    """A length > 0 that fits in the field (at most its diagonal), ft."""
+    value = sec.number(key, default, lo=0.0, lo_open=True)
+    most = _field_diagonal(field)
+    sec.require(key, value <= most,
+                f"{value:g} ft is longer than the field's diagonal ({most:.6g} ft for "
+                f"{field.size_ft[0]:g} x {field.size_ft[1]:g} ft)")
+    return value
 
 
 def read_formation(sec: Section, base: Path, dt: float, field: FieldConfig,
@@ -166,11 +177,11 @@ def read_formation(sec: Section, base: Path, dt: float, field: FieldConfig,
     count = sec.integer("count", lo=1, hi=limits.MAX_VEHICLES)
     leader = sec.integer("leader", (count - 1) // 2, lo=0, hi=count - 1)
     leaders = _read_topology(sec, count, leader)
-    initial = sec.number("initial_spacing_ft", lo=0.0, lo_open=True)
+    initial = _length_in_field(sec, "initial_spacing_ft", field)
     sec.require("initial_spacing_ft", count == 1 or initial > vehicle.width_ft,
                 f"{initial:g} ft is not more than the vehicle width ({vehicle.width_ft:g} ft): "
                 "the vehicles would start on top of each other")
-    desired = sec.number("desired_spacing_ft", lo=0.0, lo_open=True)
+    desired = _length_in_field(sec, "desired_spacing_ft", field)
     start = sec.section("start", {})
     x0 = start.number("x_ft", 50.0)
     y0 = start.number("y_ft", field.size_ft[1] / 2)
@@ -185,7 +196,7 @@ def read_formation(sec: Section, base: Path, dt: float, field: FieldConfig,
     check_multiple(sec, "guidance_period_s", period, dt)
     dy_scale = sec.raw("dy_scale_ft", None)
     if dy_scale is not None:
-        dy_scale = sec.number("dy_scale_ft", lo=0.0, lo_open=True)
+        dy_scale = _length_in_field(sec, "dy_scale_ft", field)
     rules = sec.file("rules", base)
     trim = sec.section("along_track_trim", {})
     trim_on = trim.boolean("enabled", False)
@@ -220,13 +231,13 @@ def _read_groups(sec: Section, count: int, initial: float, vehicle: VehicleParam
               f"({vehicle.length_ft:g} ft)")
     plans = g.raw("leader_heading", [])
     if not isinstance(plans, list) or not all(
-            isinstance(p, list) and p and all(isinstance(c, int | float) and not isinstance(
-                c, bool) and math.isfinite(c) for c in p) for p in plans):
+            isinstance(p, list) and p and all(as_float(c) is not None for c in p) for p in plans):
         g.fail("leader_heading", f"expected a list of coefficient lists ([[C0, C1, ...], "
                f"...]), got {describe(plans)}")
+    own = tuple(tuple(g.check_number(f"leader_heading[{i}][{j}]", c) for j, c in enumerate(p))
+                for i, p in enumerate(plans))
     g.done()
-    return GroupsConfig(n, across, float(pitch_x), float(pitch_y),
-                        tuple(tuple(float(c) for c in p) for p in plans))
+    return GroupsConfig(n, across, float(pitch_x), float(pitch_y), own)
 
 
 def _read_topology(sec: Section, count: int, leader: int) -> tuple[int, ...]:
@@ -410,9 +421,11 @@ def read_text(path: Path, what: str, field: str = "") -> str:
     """The UTF-8 text of ``path``; unreadable or not UTF-8 -> :class:`MissionError`."""
     where = f"{path}: {field + ': ' if field else ''}"
     try:
-        data = path.read_bytes()
+        data = read_document(path, what)
     except OSError as exc:
         raise MissionError(f"{where}cannot read {what}: {exc.strerror or exc}") from None
+    except ValueError as exc:  # larger than MAX_DOCUMENT_BYTES
+        raise MissionError(f"{where}{exc}") from None
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -484,8 +497,10 @@ def _check_yaml_file(sec: Section, key: str, path: Path) -> None:
     """A YAML file the mission names must pass the same strict reading (duplicate keys,
     nesting, aliases) as the mission itself."""
     try:
-        load_yaml(path.read_text(encoding="utf-8"), str(path))
+        load_yaml(read_text(path, "file"), str(path))
     except YamlError as exc:
+        sec.fail(key, str(exc))
+    except MissionError as exc:
         sec.fail(key, str(exc))
 
 

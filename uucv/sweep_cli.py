@@ -109,7 +109,11 @@ def _out_dir(text: str) -> Path:
     if not text.strip():
         raise UucvError("sweep: --out: empty folder name")
     out = Path(text)
-    if out.exists() and not out.is_dir():
+    try:  # a name the system refuses (a component over 255 bytes: ENAMETOOLONG) raises here
+        exists, folder = out.exists(), out.is_dir()
+    except OSError as exc:
+        raise UucvError(f"sweep: --out: cannot use {out}: {exc.strerror or exc}") from None
+    if exists and not folder:
         raise UucvError(f"sweep: --out: {out} exists and is not a folder")
     try:
         out.mkdir(parents=True, exist_ok=True)

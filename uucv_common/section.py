@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from uucv_common.errors import UucvError
+from uucv_common.files import read_document
 
 MISSING = object()
 
@@ -32,6 +33,17 @@ def describe(value: Any) -> str:
     """A short representation of a bad value for an error message (never renders it all)."""
     text = _SHORT.repr(value)
     return text if len(text) <= 40 else text[:37] + "..."
+
+
+def as_float(value: Any) -> float | None:
+    """A YAML number as a float (an integer beyond the float range as +/-inf), or None for
+    anything else (a bool, a string, ...): never an OverflowError or a TypeError."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return None
+    try:
+        return float(value)
+    except OverflowError:  # an integer of more than 308 digits
+        return math.inf if value > 0 else -math.inf
 
 
 class Section:
@@ -74,12 +86,10 @@ class Section:
         return self.check_number(key, value, lo=lo, hi=hi, lo_open=lo_open)
 
     def check_number(self, key, value, *, lo=None, hi=None, lo_open=False) -> float:
-        if isinstance(value, bool) or not isinstance(value, int | float):
+        number = as_float(value)
+        if number is None:
             self.fail(key, f"expected a number, got {describe(value)}")
-        try:
-            value = float(value)
-        except OverflowError:  # an integer beyond the float range
-            value = math.inf
+        value = number
         if not math.isfinite(value):
             self.fail(key, f"expected a finite number, got {value}")
         if lo is not None and (value <= lo if lo_open else value < lo):
@@ -95,9 +105,9 @@ class Section:
         if isinstance(value, bool) or not isinstance(value, int):
             self.fail(key, f"expected an integer, got {describe(value)}")
         if lo is not None and value < lo:
-            self.fail(key, f"must be >= {lo}, got {value}")
+            self.fail(key, f"must be >= {lo}, got {describe(value)}")
         if hi is not None and value > hi:
-            self.fail(key, f"must be <= {hi}, got {value}")
+            self.fail(key, f"must be <= {hi}, got {describe(value)}")
         return int(value)
 
     def boolean(self, key: str, default: Any = MISSING) -> bool:
@@ -145,15 +155,21 @@ class Section:
         path = Path(value)
         if not path.is_absolute():
             path = base / path
-        if not path.is_file():
+        try:
+            found = path.is_file()
+        except OSError as exc:  # e.g. a name component over 255 bytes (ENAMETOOLONG)
+            self.fail(key, f"cannot use {path}: {exc.strerror or exc}")
+        if not found:
             self.fail(key, f"file not found: {path}")
         if utf8:
             try:
-                path.read_bytes().decode("utf-8")
+                read_document(path).decode("utf-8")
             except OSError as exc:
                 self.fail(key, f"cannot read {path}: {exc.strerror or exc}")
             except UnicodeDecodeError as exc:
                 self.fail(key, f"{path} is not UTF-8 text (byte {exc.start}); save it as UTF-8")
+            except ValueError as exc:  # beyond files.MAX_DOCUMENT_BYTES
+                self.fail(key, f"{path}: {exc}")
         return path
 
     def require(self, key: str, ok: bool, message: str) -> None:

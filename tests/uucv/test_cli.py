@@ -110,3 +110,12 @@ def test_ctrl_c_while_the_command_line_imports_is_no_traceback(tmp_path):
         assert proc.returncode == 130, err
         seen.append(err.strip().splitlines()[-1])
     assert "uucv: interrupted" in seen  # at least one landed in the imports
+
+
+@pytest.mark.parametrize("value", ["9223372036854775808", "1" + "0" * 400, "-9223372036854775809",
+                                   "5", "-1"])
+def test_agent_id_outside_the_mission_is_one_line_naming_id(value, capsys):
+    # refused before any bus session or compilation (the paper's mission has vehicles 0..4)
+    assert cli.main(["agent", "missions/paper.yaml", "--id", value]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert lines == [f"uucv: --id: vehicle {int(value)} is not in the mission (0..4)"]

@@ -3,6 +3,8 @@ the file and the field, exit 2 from ``uucv sim``, fast, and leaves no output fol
 
 from __future__ import annotations
 
+import dataclasses
+import math
 import time
 from pathlib import Path
 
@@ -11,7 +13,9 @@ import pytest
 from uucv import cli
 from uucv.mission import MissionError, load_mission
 from uucv_common import limits
+from uucv_common.files import MAX_DOCUMENT_BYTES
 from uucv_common.strict_yaml import MAX_DEPTH, MAX_NODES
+from world.vehicle import PARAMETER_RANGES, VehicleParams
 
 MISSIONS = Path(__file__).resolve().parents[2] / "missions"
 PAPER = MISSIONS / "paper.yaml"
@@ -158,14 +162,15 @@ def test_small_aliases_still_work(tmp_path):
      "field.terrain.knot_spacing_ft", "at least"),
     ("knot_spacing_ft: 50.0", "knot_spacing_ft: 1.0", "field.friction.knot_spacing_ft", None),
     ("count: 5", "count: 1000000000000000000000000000000", "formation.count", "must be <="),
-    ("length_ft: 2.3", "length_ft: 1e300", "vehicle.length_ft", "must be <= 1e+06"),
-    ("length_ft: 2.3", "length_ft: 400", "vehicle.length_ft", "does not fit"),
-    ("height_ft: 1.0", "height_ft: 1e300", "vehicle.height_ft", "must be <= 1e+06"),
+    ("length_ft: 2.3", "length_ft: 1e300", "vehicle.length_ft", "must be within [0.1, 100]"),
+    ("length_ft: 2.3", "length_ft: 400", "vehicle.length_ft", "must be within [0.1, 100]"),
+    ("length_ft: 2.3", "length_ft: 95", "vehicle.length_ft", "does not fit"),
+    ("height_ft: 1.0", "height_ft: 1e300", "vehicle.height_ft", "must be within [0.1, 100]"),
     ("initial_spacing_ft: 24.0", "initial_spacing_ft: 1e-300", "formation.initial_spacing_ft",
      "on top of each other"),
     ("z_range_ft: [0.0, 30.0]", "z_range_ft: [0, 1e300]", "field.z_range_ft[1]", "within"),
 ], ids=["size-1e300", "size-1e7", "knots-1ft", "friction-knots", "count-1e30", "length-1e300",
-        "length-400", "height-1e300", "spacing-1e-300", "z-1e300"])
+        "length-400", "length-95", "height-1e300", "spacing-1e-300", "z-1e300"])
 def test_sizes_that_cannot_be_built_are_refused_before_allocating(tmp_path, old, new, field,
                                                                   hint, capsys):
     text = paper_text()
@@ -174,6 +179,8 @@ def test_sizes_that_cannot_be_built_are_refused_before_allocating(tmp_path, old,
                             "few tens of degrees at most\n", "")
     if old == "knot_spacing_ft: 50.0":
         text = text.replace("size_ft: [500.0, 300.0]", "size_ft: [5000.0, 3000.0]")
+    if new == "length_ft: 95":  # a field narrower than the hull is long
+        text = text.replace("size_ft: [500.0, 300.0]", "size_ft: [500.0, 90.0]")
     path = write(tmp_path, text.replace(old, new, 1))
     message = error_of(path)
     assert f"{path}: {field}: " in message
@@ -228,6 +235,65 @@ def test_leading_zero_is_decimal(tmp_path):
 
 # --- overlapping starts --------------------------------------------------------------------------
 
+# --- values that pass the types but are no crawler, or longer than the field ------------------
+
+def with_vehicle(values: dict[str, str]) -> str:
+    """The paper's mission with its ``vehicle:`` section holding exactly ``values``."""
+    text = paper_text()
+    start = text.index("vehicle:")
+    end = text.index("\n\n", start)
+    body = "".join(f"  {k}: {v}\n" for k, v in values.items())
+    return text[:start] + "vehicle:\n" + body + text[end + 1:]
+
+
+@pytest.mark.parametrize(("key", "value"), [
+    ("weight_lb", "1e-6"), ("weight_lb", "1e-300"), ("weight_lb", "1e7"),
+    ("length_ft", "0.001"), ("width_ft", "1e-300"), ("height_ft", "500"),
+    ("track_gauge_ft", "1e-9"), ("max_track_force_lb", "1e300"), ("mu_x0", "1e9"),
+    ("mu_phi0", "-0.5"), ("turn_arm_fraction", "3"), ("drag_coefficient", "1e20"),
+    ("water_density_slug_ft3", "1e200"), ("gravity_ft_s2", "1e-6"),
+])
+def test_vehicle_parameters_outside_their_physical_range_are_refused(tmp_path, key, value,
+                                                                      capsys):
+    lo, hi = PARAMETER_RANGES[key]
+    path = write(tmp_path, with_vehicle({key: value}))
+    message = error_of(path)
+    assert message == (f"{path}: vehicle.{key}: must be within [{lo:g}, {hi:g}], "
+                       f"got {float(value):g}")
+    assert sim_exit(path, tmp_path, capsys=capsys) == f"uucv: {message}"
+
+
+def test_every_vehicle_parameter_has_a_physical_range_holding_the_paper_vehicle():
+    paper = VehicleParams()
+    assert set(PARAMETER_RANGES) == {f.name for f in dataclasses.fields(VehicleParams)}
+    for name, (lo, hi) in PARAMETER_RANGES.items():
+        assert 0 <= lo <= getattr(paper, name) <= hi < math.inf, name
+
+
+def test_vehicle_parameters_at_their_range_ends_load(tmp_path):
+    for end in (0, 1):
+        values = {k: repr(r[end]) for k, r in PARAMETER_RANGES.items()}
+        if end:  # the hull must still fit in the field
+            values.update(length_ft="2.3", width_ft="2.0")
+        m = load_mission(write(tmp_path, with_vehicle(values)))
+        assert m.vehicle.to_mapping() == {k: float(v) for k, v in values.items()}
+
+
+@pytest.mark.parametrize(("old", "new", "field"), [
+    ("desired_spacing_ft: 27.0", "desired_spacing_ft: 1e308", "formation.desired_spacing_ft"),
+    ("desired_spacing_ft: 27.0", "desired_spacing_ft: 600", "formation.desired_spacing_ft"),
+    ("initial_spacing_ft: 24.0", "initial_spacing_ft: 1e308", "formation.initial_spacing_ft"),
+    ("dy_scale_ft: 9.0", "dy_scale_ft: 1e308", "formation.dy_scale_ft"),
+])
+def test_formation_lengths_longer_than_the_field_are_refused(tmp_path, old, new, field,
+                                                             capsys):
+    path = write(tmp_path, edited(old, new))
+    message = error_of(path)
+    assert message.startswith(f"{path}: {field}: ")
+    assert "longer than the field's diagonal (583.095 ft for 500 x 300 ft)" in message
+    assert sim_exit(path, tmp_path, capsys=capsys) == f"uucv: {message}"
+
+
 def test_start_spacing_below_the_vehicle_width_is_refused(tmp_path):
     message = error_of(write(tmp_path, edited("initial_spacing_ft: 24.0",
                                               "initial_spacing_ft: 0.5")))
@@ -274,7 +340,104 @@ def test_an_integer_beyond_the_float_range_is_not_finite(tmp_path):
     assert ": duration_s: expected a finite number, got inf" in message
 
 
+@pytest.mark.parametrize("sign", ["", "-"])
+def test_an_integer_beyond_the_float_range_in_a_group_heading_is_named(tmp_path, sign, capsys):
+    big = sign + "1" + "0" * 400
+    path = write(tmp_path, edited("  start: {x_ft: 50.0, y_ft: 150.0, heading_rad: 0.0}",
+                                  "  start: {x_ft: 50.0, y_ft: 150.0, heading_rad: 0.0}\n"
+                                  f"  groups: {{count: 1, pitch_y_ft: 200, leader_heading: "
+                                  f"[[0.0, {big}]]}}"))
+    message = error_of(path)
+    assert message == (f"{path}: formation.groups.leader_heading[0][1]: expected a finite "
+                       f"number, got {sign}inf")
+    assert sim_exit(path, tmp_path, capsys=capsys) == f"uucv: {message}"
+
+
+@pytest.mark.parametrize(("old", "new"), [
+    ("seed: 1 ", "seed: " + "9" * 5000 + " "),
+    ("coefficients_rad: [0.0, 0.0,", "coefficients_rad: [0.0, " + "1" * 4301 + ","),
+])
+def test_an_integer_beyond_the_digit_limit_is_refused_with_its_line(tmp_path, old, new, capsys):
+    path = write(tmp_path, edited(old, new))
+    message = error_of(path)
+    line = next(i for i, text in enumerate(path.read_text().splitlines(), 1) if new in text)
+    assert message.startswith(f"{path}: invalid YAML: line {line}, column ")
+    assert "digits is far beyond any value a field takes" in message
+    assert sim_exit(path, tmp_path, capsys=capsys) == f"uucv: {message}"
+
+
+@pytest.mark.parametrize("value", ["1" + "0" * 400, "-" + "9" * 400])
+def test_a_huge_integer_where_an_integer_is_expected_is_shown_short(tmp_path, value):
+    message = error_of(write(tmp_path, edited("count: 5", f"count: {value}")))
+    assert ": formation.count: must be " in message and len(message) < len(str(tmp_path)) + 120
+
+
 @pytest.mark.parametrize("index", ["1" + "0" * 400, "99999999999999999999", "5"])
 def test_topology_indices_out_of_range_are_named(tmp_path, index):
     path = write(tmp_path, edited("topology: chain", f"topology: [1, {index}, -1, 2, 3]"))
     assert ": formation.topology[1]: expected a vehicle index 0..4 or -1, got " in error_of(path)
+
+
+# --- names the system refuses (a component over 255 bytes) ------------------------------------
+
+LONG = "n" * 300
+
+
+@pytest.mark.parametrize(("rel", "field"), [
+    ("rules/formation_heading.fz", "formation.rules"), ("gains/paper.yaml", "controller.gains"),
+    ("rules/annfl_paper.fz", "controller.annfl"),
+])
+def test_a_file_name_too_long_is_one_line_naming_the_field(tmp_path, rel, field, capsys):
+    long_name = tmp_path / f"{LONG}.fz"
+    path = write(tmp_path, edited(f" {MISSIONS / rel}", f" {long_name}"))
+    message = error_of(path)
+    assert message == f"{path}: {field}: cannot use {long_name}: File name too long"
+    assert sim_exit(path, tmp_path, capsys=capsys) == f"uucv: {message}"
+
+
+def test_an_out_folder_name_too_long_is_one_line_naming_out(tmp_path, capsys):
+    out = tmp_path / LONG / "run"
+    assert cli.main(["sim", str(PAPER), "--out", str(out), "--quiet"]) == 2
+    assert capsys.readouterr().err == f"uucv: --out: cannot use {out}: File name too long\n"
+
+
+def test_a_mission_file_name_too_long_is_one_line(tmp_path, capsys):
+    path = tmp_path / f"{LONG}.yaml"
+    message = error_of(path)
+    assert message == f"{path}: cannot read mission file: File name too long"
+    assert sim_exit(path, tmp_path, capsys=capsys) == f"uucv: {message}"
+
+
+# --- documents without end: a device, a pipe, a huge file --------------------------------------
+
+def test_dev_zero_as_the_mission_is_refused_after_a_bounded_read(tmp_path, capsys):
+    path = Path("/dev/zero")
+    message = error_of(path)
+    assert message == (f"{path}: mission file is larger than "
+                       f"{MAX_DOCUMENT_BYTES // 1024**2} MiB (is it a device or an endless "
+                       "stream?)")
+    assert sim_exit(path, tmp_path, capsys=capsys) == f"uucv: {message}"
+
+
+def test_a_mission_through_a_pipe_is_still_read(tmp_path):
+    import os
+    import threading
+
+    fifo = tmp_path / "m.fifo"
+    os.mkfifo(fifo)
+    text = paper_text().encode()
+    writer = threading.Thread(target=lambda: fifo.write_bytes(text), daemon=True)
+    writer.start()
+    assert load_mission(fifo).formation.count == 5
+    writer.join(timeout=30)
+
+
+def test_a_gains_file_beyond_the_bound_names_the_field(tmp_path, monkeypatch):
+    from uucv_common import files
+
+    gains = tmp_path / "gains.yaml"
+    gains.write_text((MISSIONS / "gains/paper.yaml").read_text(encoding="utf-8"))
+    monkeypatch.setattr(files, "MAX_DOCUMENT_BYTES", gains.stat().st_size - 1)
+    path = write(tmp_path, edited(f" {MISSIONS / 'gains/paper.yaml'}", f" {gains}"))
+    message = error_of(path)
+    assert message.startswith(f"{path}: controller.gains: {gains}: file is larger than ")

@@ -47,9 +47,13 @@ def prepare_dir(path: str | Path, flag: str = "--out") -> tuple[Path, bool]:
     if not str(path).strip():
         raise FolderError(f"{flag}: empty folder name (use {flag} . for the current folder)")
     out = Path(path)
-    if out.exists() and not out.is_dir():
+    try:  # a name the system refuses (a component over 255 bytes: ENAMETOOLONG) raises here
+        exists, folder = out.exists(), out.is_dir()
+    except OSError as exc:
+        raise FolderError(f"{flag}: cannot use {out}: {exc.strerror or exc}") from None
+    if exists and not folder:
         raise FolderError(f"{flag}: {out} exists and is not a folder")
-    created = not out.exists()
+    created = not exists
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

@@ -30,6 +30,7 @@ from fuzzylang.fll_spec import (
     swap_sigmoid_pair,
 )
 from fuzzylang.limits import MAX_RESOLUTION, resolution_message
+from fuzzylang.resolve_terms import sigma_problem
 
 _SUGENO_SHAPES = frozenset({"constant", "linear", "function"})
 _COMPARATORS = ("<", "<=", "==", "!=", ">=", ">")
@@ -164,6 +165,11 @@ class Reader:
             extra = "" if shape in NO_HEIGHT else f" (or {count + 1} with a height)"
             raise self.at(item, f"term '{name}': {kind} takes {count} parameters{extra}, "
                           f"got {len(values)}", offset)
+        problem = sigma_problem(shape, values)
+        if problem is not None:
+            index, message = problem
+            raise self.at(item, f"term '{name}': {message}",
+                          kind_at + len(kind) + tokens[index].start())
         if shape in SIGMOID_PAIRS:
             values = swap_sigmoid_pair(values)
         return m.Term(name, shape, tuple(values), height=height, pos=pos)

@@ -102,17 +102,28 @@ def _names_for(shape: str, n: int) -> list[str]:
     return param_names(shape)
 
 
-def _check_values(shape: str, params) -> Problem | None:
+def sigma_problem(shape: str, params) -> Problem | None:
+    """(parameter index, message) when a gaussian's standard deviation lies outside
+    [MIN_SIGMA, MAX_SIGMA] (``fuzzylang.limits``: its square under- or overflows and the term
+    evaluates to NaN); None otherwise.  The .fz resolver and the FLL reader both check it."""
     names = _names_for(shape, len(params))
-    for i in _POSITIVE.get(shape, ()):
-        if params[i] <= 0:
-            return (i, f"{shape} {names[i]} must be > 0, got {params[i]:g}")
     for i in _SIGMAS.get(shape, ()):
         if not MIN_SIGMA <= params[i] <= MAX_SIGMA:
             narrow = params[i] < MIN_SIGMA
             return (i, f"{shape} {names[i]}={params[i]:g} is too {'narrow' if narrow else 'wide'}"
                     f" to evaluate (its square {'underflows' if narrow else 'overflows'}): use "
                     f"a value in [{MIN_SIGMA:g}, {MAX_SIGMA:g}]")
+    return None
+
+
+def _check_values(shape: str, params) -> Problem | None:
+    names = _names_for(shape, len(params))
+    for i in _POSITIVE.get(shape, ()):
+        if params[i] <= 0:
+            return (i, f"{shape} {names[i]} must be > 0, got {params[i]:g}")
+    problem = sigma_problem(shape, params)
+    if problem is not None:
+        return problem
     if shape in _ORDERED:
         for i in range(len(params) - 1):
             if params[i] > params[i + 1]:

@@ -384,3 +384,16 @@ def test_mutated_files_parse_or_raise_fuzzy_error(cuts):
 
 def test_byte_order_mark_and_windows_line_ends_are_accepted(demo):
     assert fll.loads("\ufeff" + FULL.replace("\n", "\r\n")) == demo
+
+
+@pytest.mark.parametrize("term, column", [("Gaussian 0.5 1e-170", 24), ("Gaussian 0.5 1e170", 24),
+                                          ("GaussianProduct 0.2 0.1 0.8 1e-200", 39)])
+def test_a_gaussian_too_narrow_or_wide_to_evaluate_is_refused_at_its_position(term, column):
+    """As in .fz files: a standard deviation whose square under- or overflows would make the
+    term NaN, so the FLL reader refuses it with the file, line and column of the value."""
+    text = ("Engine: e\nInputVariable: x\n  range: 0 1\n  term: t " + term + "\n"
+            "OutputVariable: y\n  range: 0 1\n  term: a Triangle 0 0.5 1\n")
+    with pytest.raises(FuzzyError) as info:
+        fll.loads(text, "bad.fll")
+    assert info.value.short.startswith(f"bad.fll:4:{column}: term 't': ")
+    assert "to evaluate" in info.value.message

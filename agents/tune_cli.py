@@ -78,6 +78,11 @@ def _paths(args) -> tuple[Path, Path]:
     base = DEFAULT_OUT_DIR if args.out_dir is None else args.out_dir
     gains = args.gains or base / "gains" / DEFAULT_GAINS.name
     annfl = args.annfl or base / "rules" / DEFAULT_ANNFL.name
+    for flag, path in (("--gains", gains), ("--annfl", annfl)):
+        try:  # a name the system refuses (a component over 255 bytes) fails now, not at the end
+            path.exists()
+        except OSError as exc:
+            raise UucvError(f"tune: {flag}: cannot use {path}: {exc.strerror or exc}") from None
     if _same_file(gains, annfl):
         raise UucvError(f"tune: --gains and --annfl: both name {gains}; the gains file and "
                         "the ANNFL rule file must be two files")

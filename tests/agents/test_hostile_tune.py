@@ -101,6 +101,17 @@ def test_one_file_for_gains_and_annfl_is_refused(tmp_path, monkeypatch, capsys, 
     assert (tmp_path / "x.yaml").read_text() == "mine\n"
 
 
+@pytest.mark.parametrize("flag", ["--gains", "--annfl"])
+def test_a_destination_name_too_long_is_refused_before_the_design(tmp_path, monkeypatch,
+                                                                   capsys, flag):
+    monkeypatch.setattr(T, "tune", lambda *a, **k: pytest.fail("the design ran"))
+    name = str(tmp_path / ("x" * 300 + ".yaml"))
+    assert main(["tune", "--quick", flag, name]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"uucv: tune: {flag}: cannot use "), err
+    assert "too long" in err[0]
+
+
 def test_install_takes_no_other_destination(tmp_path, capsys):
     assert main(["tune", "--quick", "--install", "--out-dir", str(tmp_path)]) == 2
     err = capsys.readouterr().err

@@ -479,3 +479,12 @@ def test_cli_full_disk_for_results_csv_names_it_and_keeps_the_earlier_file(tmp_p
                    "left on device"]
     assert (out / sweep.RESULTS_FILE).read_bytes() == before
     assert sorted(p.name for p in out.iterdir()) == [sweep.RESULTS_FILE]
+
+
+def test_an_out_folder_name_too_long_is_one_line_naming_out(tmp_path, capsys):
+    out = tmp_path / ("x" * 300)
+    code = cli.main(["sweep", PAPER, "--seeds", "1", "--duration", str(DURATION_S), "--out",
+                     str(out), "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1, err
+    assert err[0].startswith("uucv: sweep: --out: cannot use ") and "too long" in err[0]

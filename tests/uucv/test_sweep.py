@@ -453,7 +453,7 @@ def test_cli_full_disk_for_the_figure_is_one_line_and_leaves_no_partial_file(tmp
     err = capsys.readouterr().err.strip().splitlines()
     assert err == [f"uucv: sweep: {out / 'summary.png'}: cannot write the figure: No space "
                    f"left on device (the results are in {out / sweep.RESULTS_FILE})"]
-    assert sorted(p.name for p in out.iterdir()) == [sweep.RESULTS_FILE]
+    assert sorted(p.name for p in out.iterdir()) == [".uucv-outputs.json", sweep.RESULTS_FILE]
     assert [r["status"] for r in _rows(out)] == ["ok"]
 
 
@@ -478,7 +478,7 @@ def test_cli_full_disk_for_results_csv_names_it_and_keeps_the_earlier_file(tmp_p
     assert err == [f"uucv: {out / sweep.RESULTS_FILE}: cannot write the results: No space "
                    "left on device"]
     assert (out / sweep.RESULTS_FILE).read_bytes() == before
-    assert sorted(p.name for p in out.iterdir()) == [sweep.RESULTS_FILE]
+    assert sorted(p.name for p in out.iterdir()) == [".uucv-outputs.json", sweep.RESULTS_FILE]
 
 
 def test_an_out_folder_name_too_long_is_one_line_naming_out(tmp_path, capsys):

@@ -104,6 +104,14 @@ def test_a_killed_follower_is_lost_and_its_follower_relinks(tmp_path):
     assert np.isnan(y[3])  # nothing is recorded for a lost vehicle
     assert abs((y[4] - y[2]) - 54.0) < 2.0, y  # vehicle 4 now follows 2, two spacings out
     assert abs((y[2] - y[1]) - 27.0) < 1.0, y
+    doc = json.loads((out / "summary.json").read_text())
+    assert [e["vehicle"] for e in doc["lost_vehicles"]] == [3]
+    assert doc["metrics_over"] == "surviving vehicles"
+    assert [link[:2] for link in doc["links"]] == [[0, 1], [1, 2], [4, 2]]
+    assert doc["mode_switches"] == 1 and doc["vehicles_inside_field"] is True
+    for key in ("spacing_error_rms_ft", "spacing_error_max_ft", "min_separation_ft",
+                "along_track_drift_max_ft", "leader_heading_rms_deg"):
+        assert np.isfinite(doc[key]), key
 
 
 def test_a_killed_leader_hands_the_plan_to_the_next_vehicle(tmp_path):
@@ -120,6 +128,8 @@ def test_a_killed_leader_hands_the_plan_to_the_next_vehicle(tmp_path):
     assert abs((y[1] - y[0]) - 27.0) < 1.0, y
     doc = json.loads((out / "summary.json").read_text())
     assert np.isfinite(doc["leader_heading_rms_deg"])  # vehicle 1 flies the plan
+    assert [link[:2] for link in doc["links"]] == [[0, 1], [3, 1], [4, 3]]
+    assert np.isfinite(doc["spacing_error_rms_ft"]) and doc["mode_switches"] == 1
 
 
 def test_a_killed_world_makes_the_vehicles_brake(tmp_path):

@@ -125,3 +125,71 @@ def test_summary_over_the_last_half_and_targets():
     assert all(met.values())
     met = M.targets_met(s | {"switch_time_s": 3.0, "mode_switches": 2})
     assert not met["one switch within 20 s"]
+
+
+def lose(res: RunResult, vehicle: int, t_lost: float, reason: str = "its process exited"
+         ) -> RunResult:
+    """``res`` with ``vehicle`` lost at ``t_lost`` as a run records it: NaN rows and mode 0
+    (centralized) from then on, and its ``vehicle_lost`` event."""
+    gone = res.t >= t_lost
+    res.states[gone, vehicle] = np.nan
+    res.heading_cmd[gone, vehicle] = np.nan
+    res.speed_cmd[gone, vehicle] = np.nan
+    res.mode[gone, vehicle] = MODE_CENTRALIZED
+    res.events.append({"t": t_lost, "kind": "vehicle_lost", "vehicle": vehicle,
+                       "reason": reason})
+    return res
+
+
+def switched_at(t_switch: float, n_t: int) -> tuple[np.ndarray, list[dict]]:
+    mode = np.full((n_t, 5), MODE_CENTRALIZED, np.int8)
+    mode[int(t_switch):] = MODE_DECENTRALIZED
+    return mode, [{"t": t_switch, "kind": "mode_switch", "from": "centralized",
+                   "to": "decentralized"}]
+
+
+def test_a_lost_follower_leaves_the_metrics_of_the_survivors_and_their_links():
+    # Vehicle 3 (leader 2, followed by 4) is lost at 5 s; 4 then follows 2, 54 ft out,
+    # and ends 0.5 ft wide of it.  Every survivor stays inside the field.
+    mode, events = switched_at(2.0, 11)
+    y = abreast([27.0] * 11)
+    y[-1, 4] += 0.5
+    res = lose(record(y, mode=mode, events=events), 3, 5.0)
+    s = M.summarize(res, field_size_ft=(500.0, 300.0))
+    assert s["mode_switches"] == 1  # the lost vehicle's missing rows are no switch back
+    assert s["switch_time_s"] == 2.0
+    assert s["vehicles_inside_field"] is True
+    assert s["lost_vehicles"] == [{"vehicle": 3, "t": 5.0, "reason": "its process exited"}]
+    assert s["metrics_over"] == "surviving vehicles"
+    assert s["links"] == [[0, 1, 27.0], [1, 2, 27.0], [4, 2, 54.0]]
+    assert s["final_spacing_ft"] == [27.0, 27.0, 54.5]
+    # Last half: rows 5..10 (6 rows) of 3 links, one error of 0.5 ft.
+    assert s["spacing_error_rms_ft"] == pytest.approx(math.sqrt(0.5**2 / 18))
+    assert s["spacing_error_max_ft"] == pytest.approx(0.5)
+    assert s["settling_time_s"] == 0.0
+    assert s["min_separation_ft"] == pytest.approx(27.0)
+    assert s["along_track_drift_max_ft"] == 0.0
+    assert s["link_spacing_error_rms_ft"] == [0.0, 0.0, pytest.approx(math.sqrt(0.25 / 6))]
+    assert s["link_depth"] == [2, 1, 1]
+    assert M.targets_met(s | {"settling_time_s": 0.0})["inside the field"]
+
+
+def test_a_lost_leader_leaves_the_heading_error_of_the_vehicle_promoted():
+    # The group leader 2 is lost at 5 s: vehicle 1 (one link, first by index) flies the plan,
+    # 3 follows it two spacings out; the leader's yaw is missing for a while (12-14 s).
+    def yaw(t):
+        return np.where((t >= 12.0) & (t < 14.0), np.nan, 0.01)
+
+    mode, events = switched_at(2.0, 21)
+    res = lose(record(abreast([27.0] * 21), mode=mode, events=events, fine_yaw=yaw), 2, 5.0)
+    s = M.summarize(res, field_size_ft=(500.0, 300.0))
+    assert s["leader_heading_rms_deg"] == pytest.approx(math.degrees(0.01))
+    assert s["links"] == [[0, 1, 27.0], [3, 1, 54.0], [4, 3, 27.0]]
+    assert s["spacing_error_rms_ft"] == 0.0 and s["settling_time_s"] == 0.0
+    assert s["mode_switches"] == 1 and s["vehicles_inside_field"] is True
+    assert [e["vehicle"] for e in s["lost_vehicles"]] == [2]
+
+
+def test_a_run_without_a_loss_has_no_loss_keys():
+    s = M.summarize(record(abreast([27.0] * 5)), field_size_ft=(500.0, 300.0))
+    assert not {"lost_vehicles", "metrics_over", "links"} & s.keys()

@@ -90,7 +90,8 @@ def add_parser(subparsers) -> None:
                               description="Route messages between the processes of runs on "
                                           "several hosts (like zenohd), until Ctrl-C.")
     z.add_argument("--listen", action="append", default=[], metavar="ENDPOINT",
-                   help=f"endpoint to listen on (default {DEFAULT_ENDPOINT})")
+                   help="endpoint to listen on (default: the --zenoh-config file's, else "
+                        f"{DEFAULT_ENDPOINT})")
     z.add_argument("--zenoh-config", metavar="FILE", help="zenoh JSON5 configuration file")
     z.set_defaults(func=cmd_router)
 
@@ -113,6 +114,9 @@ def add_parser(subparsers) -> None:
                    help="loopback port of the world's router (default: a free one)")
     r.add_argument("--step-timeout", type=float, default=STEP_TIMEOUT_S, metavar="S",
                    help="a process silent this long at a lock-step instant is dead")
+    r.add_argument("--zenoh-config", metavar="FILE",
+                   help="zenoh JSON5 configuration file for every process (its endpoints "
+                        "replaced by the run's loopback ones)")
     _add_realtime(r)
     r.add_argument("--run", default="", metavar="NAME",
                    help="run name (key prefix uucv/NAME/; default: a random one)")
@@ -194,8 +198,8 @@ def cmd_agent(args: argparse.Namespace) -> int:
 def cmd_router(args: argparse.Namespace) -> int:
     from uucv.runtime import bus
 
-    listen = tuple(args.listen) or (DEFAULT_ENDPOINT,)
-    conf = bus.Connection((), listen, args.zenoh_config).zenoh_config()
+    conf = bus.Connection((), tuple(args.listen), args.zenoh_config).zenoh_config(
+        default_listen=True, router=True)
     return bus.router_main(conf, log=lambda text: print(text, file=sys.stderr, flush=True))
 
 
@@ -211,6 +215,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     args.run = run or DEFAULT_RUN
     spec = _spec(args)  # the mission and flags, checked once before anything starts
     check_port(args.port, "--port", free=True)
+    if args.zenoh_config is not None:  # a bad file is one line, before anything starts
+        from uucv.runtime.bus import Connection
+
+        Connection(config_file=args.zenoh_config).zenoh_config(own_endpoints=True)
     processes = args.processes or launch.default_processes(spec.n_vehicles)
     if args.processes is not None:
         split_ids(spec.n_vehicles, args.processes)  # a one-line error when out of range
@@ -224,4 +232,4 @@ def cmd_run(args: argparse.Namespace) -> int:
         viewer=args.viewer, figures=not args.no_figures, watch_rules=args.watch_rules,
         quiet=args.quiet, port=args.port, step_timeout=args.step_timeout, run=run,
         realtime=_realtime(args.realtime), processes=processes, kernel=args.kernel,
-        force=args.force))
+        force=args.force, zenoh_config=args.zenoh_config))

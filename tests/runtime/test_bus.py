@@ -97,3 +97,49 @@ def test_a_field_description_that_is_not_a_json_object_is_one_line(payload, why)
     with pytest.raises(bus.BusError) as error:
         bus.field_description(bus.Keys("r"), payload)
     assert str(error.value) == f"uucv/r/fields: the world's field description {why}"
+
+
+def test_a_router_keeps_the_files_listen_endpoints_unless_a_flag_overrides_them(tmp_path):
+    conf_file = tmp_path / "router.json5"
+    conf_file.write_text('{\n  listen: {endpoints: ["tcp/127.0.0.1:17461"]},\n}\n')
+    from_file = bus.Connection(config_file=str(conf_file)).zenoh_config(
+        default_listen=True, router=True)
+    assert _get(from_file, "mode") == "router"
+    assert _get(from_file, "listen/endpoints") == ["tcp/127.0.0.1:17461"]
+    flag = bus.Connection(listen=("tcp/127.0.0.1:17462",), config_file=str(conf_file)
+                          ).zenoh_config(default_listen=True, router=True)
+    assert _get(flag, "listen/endpoints") == ["tcp/127.0.0.1:17462"]
+    # A file that says nothing of listening: loopback, never zenoh's every-interface default.
+    silent = tmp_path / "silent.json5"
+    silent.write_text("{ scouting: { delay: 10 } }\n")
+    conf = bus.Connection(config_file=str(silent)).zenoh_config(default_listen=True,
+                                                                router=True)
+    assert _get(conf, "mode") == "router"
+    assert _get(conf, "listen/endpoints") == [bus.DEFAULT_ENDPOINT]
+
+
+@pytest.mark.parametrize(("text", "where", "problem"), [
+    ('{\n  mode: "router"\n  listen: {},\n}\n', "2:9", "expected boolean or null"),
+    ('{\n  listen: {endpoints: "x"},\n}\n', "2:23",
+     'invalid type: string "x", expected list of endpoints'),
+    ("{\n  nosuchkey: 3,\n}\n", "2:3", "unknown field `nosuchkey`, expected one of `id`"),
+])
+def test_a_bad_zenoh_file_is_one_line_naming_the_file_the_position_and_the_problem(
+        tmp_path, text, where, problem):
+    bad = tmp_path / "bad.json5"
+    bad.write_text(text)
+    with pytest.raises(bus.BusError) as caught:
+        bus.Connection(config_file=str(bad)).zenoh_config()
+    message = str(caught.value)
+    assert message.startswith(f"--zenoh-config: {bad}:{where}: {problem}"), message
+    assert "\n" not in message and "Message {" not in message and ".rs:" not in message
+
+
+def test_a_zenoh_error_on_a_value_is_its_problem_alone():
+    import zenoh
+
+    with pytest.raises(Exception) as caught:  # zenoh.ZError, a Rust debug dump
+        zenoh.Config().insert_json5("connect/endpoints", '["garbage"]')
+    assert "Json5Err(Message" in str(caught.value)
+    assert bus.zenoh_message(caught.value) == (
+        "Endpoints must be of the form <protocol>/<address>[?<metadata>][#<config>]: garbage")

@@ -43,3 +43,30 @@ def test_processes_through_a_router_write_the_sim_files(tmp_path, sim_out):
     reference = sim_out(ROOT / "missions" / "paper.yaml", "--duration", "2")
     assert (tmp_path / "run" / "trajectories.csv").read_bytes() == \
         (reference / "trajectories.csv").read_bytes()
+
+
+def test_a_router_listens_where_its_zenoh_file_says(tmp_path):
+    import socket
+    import time
+
+    port = free_port()
+    conf = tmp_path / "router.json5"
+    conf.write_text(f'{{\n  listen: {{endpoints: ["tcp/127.0.0.1:{port}"]}},\n}}\n')
+    router = subprocess.Popen([sys.executable, "-m", "uucv", "router", "--zenoh-config",
+                               str(conf)], cwd=ROOT, stdout=subprocess.PIPE,
+                              stderr=subprocess.STDOUT, text=True,
+                              env=dict(os.environ, RERUN_ANALYTICS="0"))
+    try:
+        assert router.stdout.readline().strip() == "router: up"
+        deadline = time.monotonic() + 20
+        while True:  # the listener is up once the session is open; a few tries at most
+            try:
+                socket.create_connection(("127.0.0.1", port), timeout=1).close()
+                break
+            except OSError:
+                assert time.monotonic() < deadline, f"nothing listens on {port}"
+                time.sleep(0.1)
+    finally:
+        router.send_signal(signal.SIGINT)
+        log = router.communicate(timeout=20)[0]
+    assert router.returncode == 0, log

@@ -117,3 +117,30 @@ def test_the_mission_is_validated_once_for_a_whole_run(tmp_path):
     launcher = done.stdout.split()[0]
     assert calls.read_text().split() == [launcher]
     assert "[world] world: wrote" in done.stderr
+
+
+def test_run_applies_a_zenoh_file_to_every_process(tmp_path, uucv, sim_out):
+    from uucv.runtime.launch import free_port
+
+    conf = tmp_path / "zenoh.json5"
+    # Its endpoints are replaced by the run's loopback ones (five processes cannot all
+    # listen on one port); the rest of it is applied.
+    conf.write_text(f'{{\n  listen: {{endpoints: ["tcp/127.0.0.1:{free_port()}"]}},\n'
+                    '  scouting: {delay: 0},\n}\n')
+    out = tmp_path / "run"
+    done = uucv("run", "missions/paper.yaml", "--out", str(out), "--no-figures",
+                "--duration", "2", "--zenoh-config", str(conf))
+    assert done.returncode == 0, done.stderr
+    reference = sim_out(PAPER, "--duration", "2")
+    assert (out / "trajectories.csv").read_bytes() == \
+        (reference / "trajectories.csv").read_bytes()
+
+
+def test_run_rejects_a_bad_zenoh_file_before_starting_anything(tmp_path, uucv):
+    bad = tmp_path / "bad.json5"
+    bad.write_text("{\n  nosuchkey: 3,\n}\n")
+    done = uucv("run", "missions/paper.yaml", "--out", str(tmp_path / "o"),
+                "--zenoh-config", str(bad))
+    assert done.returncode == 2
+    assert done.stderr.startswith(f"uucv: --zenoh-config: {bad}:2:3: unknown field"), done.stderr
+    assert done.stderr.count("\n") == 1 and not (tmp_path / "o").exists()

@@ -121,36 +121,38 @@ class Connection:
         for endpoint in self.listen:
             check_endpoint(endpoint, "--listen", free_port=True)
 
-    def zenoh_config(self, *, default_listen: bool = False, connect_timeout_s: float = 60.0
-                     ) -> Any:
+    def zenoh_config(self, *, default_listen: bool = False, connect_timeout_s: float = 60.0,
+                     router: bool = False, own_endpoints: bool = False) -> Any:
         """A ``zenoh.Config``: a router if it listens, else a client of ``connect``.
 
         With neither flag, the world (``default_listen``) listens on :data:`DEFAULT_ENDPOINT`
-        and the others connect to it, retrying for up to ``connect_timeout_s``.
+        and the others connect to it, retrying for up to ``connect_timeout_s``.  The file
+        (``config_file``) is applied first, and only the flags given override it.  A
+        ``router`` (``uucv router``) is always in router mode and listens on ``--listen``,
+        else on the file's ``listen`` endpoints, else on :data:`DEFAULT_ENDPOINT`.
+        ``own_endpoints`` (the processes ``uucv run`` starts): the flags' endpoints replace
+        the file's, none given meaning none (the launcher owns the layout).
         """
         import zenoh
 
-        if self.config_file is not None:
-            path = Path(self.config_file)
-            if not path.is_file():
-                raise BusError(f"--zenoh-config: file not found: {path}")
-            try:
-                conf = zenoh.Config.from_file(str(path))
-            except Exception as exc:  # zenoh.ZError: a bad file
-                raise BusError(f"--zenoh-config: {path}: {zenoh_message(exc)}") from None
-        else:
-            conf = zenoh.Config()
+        conf = zenoh.Config() if self.config_file is None else self._file_config()
         listen, connect = list(self.listen), list(self.connect)
         if self.config_file is None and not listen and not connect:
             (listen if default_listen else connect).append(DEFAULT_ENDPOINT)
+        if router and not listen and not _sets_listen(conf):
+            listen.append(DEFAULT_ENDPOINT)  # never zenoh's own default, every interface
         try:
-            if self.config_file is None or listen or connect:
+            if router:
+                conf.insert_json5("mode", json.dumps("router"))
+            elif self.config_file is None or listen or connect or own_endpoints:
                 conf.insert_json5("mode", json.dumps("router" if listen else "client"))
             conf.insert_json5("scouting/multicast/enabled", "false")
             # Nothing to scout with multicast off: do not wait for it (0.5 s by default).
             conf.insert_json5("scouting/delay", "0")
-            if listen or self.config_file is None:  # nothing listens unless asked
+            if listen or self.config_file is None or own_endpoints:  # none unless asked
                 conf.insert_json5("listen/endpoints", json.dumps(listen))
+            if own_endpoints and not connect:
+                conf.insert_json5("connect/endpoints", "[]")
             if connect:
                 conf.insert_json5("connect/endpoints", json.dumps(connect))
                 conf.insert_json5("connect/timeout_ms", str(int(connect_timeout_s * 1000)))
@@ -160,6 +162,28 @@ class Connection:
         except Exception as exc:
             raise BusError(f"--connect/--listen: {zenoh_message(exc)}") from None
         return conf
+
+    def _file_config(self) -> Any:
+        """The ``zenoh.Config`` of ``config_file``; a bad file is a one-line
+        :class:`BusError` naming the file, the line:column and the problem."""
+        import zenoh
+
+        path = Path(self.config_file)
+        if not path.is_file():
+            raise BusError(f"--zenoh-config: file not found: {path}")
+        try:
+            return zenoh.Config.from_file(str(path))
+        except Exception as exc:  # zenoh.ZError: a bad file
+            problem, position = zenoh_problem(exc)
+            where = f"{path}:{position[0]}:{position[1]}" if position else str(path)
+            raise BusError(f"--zenoh-config: {where}: {problem}") from None
+
+
+def _sets_listen(conf: Any) -> bool:
+    """Whether ``conf`` has listen endpoints of its own (not zenoh's built-in default)."""
+    import zenoh
+
+    return conf.get_json("listen/endpoints") != zenoh.Config().get_json("listen/endpoints")
 
 
 def open_session(conf: Any) -> Any:
@@ -172,10 +196,39 @@ def open_session(conf: Any) -> Any:
         raise BusError(f"cannot join the bus: {zenoh_message(exc)}") from None
 
 
+#: The parts of a zenoh error's text: Rust source locations, a serde ``Message``'s text and
+#: position, and a JSON5 parser's ``--> line:column`` and ``= problem`` lines.
+_RUST_SOURCE = re.compile(r"\s+at /\S*?\.rs:\d+\.?")
+_SERDE_MESSAGE = re.compile(r'msg: "((?:[^"\\]|\\.)*)"')
+_SERDE_LOCATION = re.compile(r"location: Some\(Location \{ line: (\d+), column: (\d+) \}\)")
+_PARSER_POSITION = re.compile(r"-->\s*(\d+):(\d+)")
+_PARSER_PROBLEM = re.compile(r"^\s*=\s*(.+?)\s*$", re.M)
+_RUST_ESCAPES = {"n": "\n", "t": "\t", '"': '"', "'": "'", "\\": "\\"}
+
+
+def zenoh_problem(exc: BaseException) -> tuple[str, tuple[int, int] | None]:
+    """(problem, (line, column) or None) of a zenoh error: one line, without the Rust
+    source location or the debug dump of the error value around it."""
+    text = _RUST_SOURCE.sub("", str(exc))
+    position = None
+    serde = _SERDE_MESSAGE.search(text)
+    if serde:
+        loc = _SERDE_LOCATION.search(text)
+        position = (int(loc[1]), int(loc[2])) if loc else None
+        text = _RUST_SOURCE.sub("", re.sub(r"\\(.)", lambda m: _RUST_ESCAPES.get(m[1], m[0]),
+                                           serde[1]))
+    parser = _PARSER_POSITION.search(text)
+    if parser:
+        position = (int(parser[1]), int(parser[2]))
+        problems = _PARSER_PROBLEM.findall(text)
+        text = problems[-1] if problems else "syntax error"
+    line = next((part.strip() for part in text.splitlines() if part.strip()), "")
+    return (line.rstrip(" .!") or type(exc).__name__), position
+
+
 def zenoh_message(exc: BaseException) -> str:
-    """The first line of a zenoh error, without the Rust source location."""
-    text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-    return text.split(" at /", 1)[0].rstrip(" .!")
+    """The problem a zenoh error states, in one line (:func:`zenoh_problem`)."""
+    return zenoh_problem(exc)[0]
 
 
 @dataclass(frozen=True)

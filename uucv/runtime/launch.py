@@ -76,6 +76,9 @@ class LaunchOptions:
     kernel: str | None = None
     #: ``--force``: the world may replace files in ``out`` that no uucv run wrote.
     force: bool = False
+    #: ``--zenoh-config``: a zenoh JSON5 file applied first to every process's configuration
+    #: (its endpoints replaced by the launcher's loopback ones).
+    zenoh_config: str | None = None
 
 
 def free_port() -> int:
@@ -108,8 +111,8 @@ def children(opts: LaunchOptions, spec: RunSpec, port: int) -> list[Child]:
     """The world, the board and the agent processes of the run ``spec``."""
     endpoint = f"tcp/127.0.0.1:{port}"
     argv = commands(opts, spec.run, port)
-    listen = Connection(listen=(endpoint,))
-    connect = Connection(connect=(endpoint,))
+    listen = Connection(listen=(endpoint,), config_file=opts.zenoh_config)
+    connect = Connection(connect=(endpoint,), config_file=opts.zenoh_config)
     start = spec.timeouts.start
     output = WorldOutput(opts.out, figures=opts.figures,
                          rrd=opts.out / RECORDING_FILE if opts.rrd else None,
@@ -117,15 +120,18 @@ def children(opts: LaunchOptions, spec: RunSpec, port: int) -> list[Child]:
 
     def world() -> int:
         return world_node.main(listen.zenoh_config(default_listen=True,
-                                                   connect_timeout_s=start),
+                                                   connect_timeout_s=start,
+                                                   own_endpoints=True),
                                spec, output, progress=progress_lines, realtime=opts.realtime)
 
     def board() -> int:
-        return board_node.main(connect.zenoh_config(connect_timeout_s=start), spec)
+        return board_node.main(connect.zenoh_config(connect_timeout_s=start,
+                                                    own_endpoints=True), spec)
 
     def agent(ids: np.ndarray) -> Callable[[], int]:
-        return lambda: agent_node.main(connect.zenoh_config(connect_timeout_s=start), spec,
-                                       ids, watch_rules=opts.watch_rules)
+        return lambda: agent_node.main(
+            connect.zenoh_config(connect_timeout_s=start, own_endpoints=True), spec, ids,
+            watch_rules=opts.watch_rules)
 
     out = [Child("world", world, argv["world"]), Child("board", board, argv["board"])]
     for name, ids in agent_blocks(opts):
@@ -158,6 +164,8 @@ def commands(opts: LaunchOptions, run: str, port: int) -> dict[str, list[str]]:
         common += ["--duration", repr(float(opts.duration))]
     if opts.kernel is not None:
         common += ["--kernel", opts.kernel]
+    if opts.zenoh_config is not None:
+        common += ["--zenoh-config", opts.zenoh_config]
     world = [*base, "world", *common, "--out", str(opts.out), "--listen", endpoint,
              "--progress-lines"]
     if opts.rrd:

@@ -81,7 +81,9 @@ class Board(Node):
             got = self.mailbox.wait([("clock", W.WORLD, self.k)], timeouts.upstream,
                                     self._world_lost)
             if got is None:
-                self.log(f"board: the world is lost or silent at t = {self.k * plan.dt:g} s")
+                why = ("lost" if self._world_lost() else
+                       f"silent (nothing for {timeouts.upstream:g} s)")
+                self.log(f"board: the world is {why} at t = {self.k * plan.dt:g} s")
                 return EXIT_WORLD_LOST
             clock = got[("clock", W.WORLD, self.k)]
             if clock.end:

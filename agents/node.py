@@ -123,6 +123,8 @@ class Agent(Node):
         self.watch_rules = watch_rules
         self._roots = self.plan.topology.group_roots  # every group's vehicle following its plan
         self._lost_since: float | None = None
+        self._first_lost: str | None = None  # "world" or "board", once one was lost
+        self._lost_together = False  # both were first seen lost at once
         self._subscribe()
 
     # --- subscriptions --------------------------------------------------------------------
@@ -215,7 +217,7 @@ class Agent(Node):
             got = self.mailbox.wait([("clock", W.WORLD, self.k)], timeouts.upstream,
                                     self._boss_lost)
             if got is None:
-                return self._brake(rows, config, "the world is lost or silent")
+                return self._brake(rows, config, self._stopped_waiting_for("world"))
             clock = got[("clock", W.WORLD, self.k)]
             if self.k == 0:
                 self._log_start()
@@ -228,11 +230,11 @@ class Agent(Node):
             got = self.mailbox.wait([("command", W.BOARD, self.k)], timeouts.upstream,
                                     self._boss_lost)
             if got is None:
-                return self._brake(rows, config, "the board is lost or silent")
+                return self._brake(rows, config, self._stopped_waiting_for("board"))
             command = _as_board(got[("command", W.BOARD, self.k)])
             leader_nav = self._leader_nav(rows, links, command)
             if leader_nav is None:
-                return self._brake(rows, config, "no state of a leader")
+                return self._brake(rows, config, self._lost_boss() or "no state of a leader")
             self._reload_rules()
             rows, trace = self._period(rows, command, leader_nav, links, config)
             period_start, period_root = self.k, links.root
@@ -322,12 +324,36 @@ class Agent(Node):
     def _boss_lost(self) -> bool:
         """The world or the board is gone (and was gone for a moment: what they sent just
         before leaving is still taken)."""
-        if not (self.peers.lost("world") or self.peers.lost("board")):
+        lost = [who for who in ("world", "board") if self.peers.lost(who)]
+        if not lost:
             self._lost_since = None
             return False
+        if self._first_lost is None:
+            self._first_lost, self._lost_together = lost[0], len(lost) > 1
         now = time.monotonic()
         self._lost_since = self._lost_since or now
         return now - self._lost_since > LOSS_GRACE_S
+
+    def _lost_boss(self) -> str | None:
+        """Which of the world and the board is lost (its token gone), as the log says it:
+        the one lost first (a world that lost the board ends the run and leaves too)."""
+        lost = [who for who in ("world", "board") if self.peers.lost(who)]
+        if not lost:
+            return None
+        if len(lost) == 1:
+            return f"the {lost[0]} is lost"
+        first = self._first_lost
+        if first is None or self._lost_together:
+            # Seen in one go (a killed board's token may reach the vehicles only with the
+            # world's, when the world ends the run): the world's log says which it was.
+            return "the world and the board are lost"
+        return f"the {first} is lost (then the {'board' if first == 'world' else 'world'} left)"
+
+    def _stopped_waiting_for(self, who: str) -> str:
+        """Why the wait for ``who``'s message (``world``: the clock, ``board``: the command)
+        ended: the process that is lost, else ``who`` silent for the upstream timeout."""
+        return self._lost_boss() or (
+            f"the {who} is silent (nothing for {self.spec.timeouts.upstream:g} s)")
 
     def _brake(self, rows: VehicleRows, config: VehicleConfig, why: str) -> int:
         """Stop the vehicles with their own controllers (speed 0, heading held)."""

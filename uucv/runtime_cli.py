@@ -14,6 +14,7 @@ from uucv.runtime.bus import DEFAULT_ENDPOINT
 from uucv.runtime.spec import STEP_TIMEOUT_S
 from uucv.sim_cli import add_force_flag, add_kernel_flag
 from uucv_common.errors import UucvError
+from uucv_common.process_name import set_process_name
 
 #: The run name when none is given (``--run``): processes started by hand find each other.
 DEFAULT_RUN = "default"
@@ -62,6 +63,8 @@ def add_parser(subparsers) -> None:
     add_force_flag(w)
     w.add_argument("--quiet", action="store_true", help="no progress bar")
     w.add_argument("--progress-lines", action="store_true", help=argparse.SUPPRESS)
+    # The launcher's pipe of the run's process table (role -> pid), for runtime.json.
+    w.add_argument("--process-table-fd", type=int, help=argparse.SUPPRESS)
     _add_realtime(w)
     add_connection_flags(w)
     w.set_defaults(func=cmd_world)
@@ -150,6 +153,7 @@ def cmd_world(args: argparse.Namespace) -> int:
     from world import node as process
     from world.node import WorldOutput
 
+    set_process_name("world")
     spec = _spec(args)
     conf = _conf(args, world=True)  # the endpoints checked before the output folder is made
     if args.progress_lines:
@@ -161,7 +165,9 @@ def cmd_world(args: argparse.Namespace) -> int:
         raise UucvError("--out: empty folder name (use --out . for the current folder)")
     output = WorldOutput(Path(args.out), figures=not args.no_figures,
                          rrd=Path(args.rrd) if args.rrd else None, viewer=args.viewer,
-                         connect_viewer=args.connect_viewer, force=args.force)
+                         connect_viewer=args.connect_viewer, force=args.force,
+                         processes=None if args.process_table_fd is None else (
+                             lambda: process.read_process_table(args.process_table_fd)))
     return process.main(conf, spec, output, progress=progress,
                         realtime=_realtime(args.realtime))
 
@@ -175,16 +181,19 @@ def _realtime(value: float | None) -> float | None:
 def cmd_board(args: argparse.Namespace) -> int:
     from agents import board_node
 
+    set_process_name("board")
     return board_node.main(_conf(args), _spec(args))
 
 
 def cmd_agent(args: argparse.Namespace) -> int:
     from agents import node as process
-    from uucv.runtime.spec import parse_ids
+    from uucv.runtime.spec import format_ids, parse_ids
 
     spec = _spec(args)
     vehicles = (parse_ids(args.ids, spec.n_vehicles) if args.ids is not None
                 else process.check_vehicle_ids(spec, [args.id]))
+    set_process_name(f"agent {int(vehicles[0])}" if vehicles.size == 1
+                     else f"agents {format_ids(vehicles)}")
     from uucv.engine import warm_up
 
     warm_up(spec.mission)  # a numba kernel compiled before joining the lock-step, not in it

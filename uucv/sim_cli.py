@@ -17,8 +17,6 @@ written, marked interrupted, and the exit status is 128 + the signal (130, 143).
 from __future__ import annotations
 
 import argparse
-import contextlib
-import signal
 import sys
 from pathlib import Path
 from typing import TextIO
@@ -27,6 +25,7 @@ from fuzzylang.errors import FuzzyError
 from uucv.record import folder as out_folder
 from uucv.record.files import SUMMARY_FILE, TRAJECTORIES_FILE, run_outputs, write_extras
 from uucv_common.errors import UucvError
+from uucv_common.interrupts import interrupted_by, interrupted_status, sigterm_as_interrupt
 from uucv_common.progress import ProgressLine, fraction
 
 #: Summary keys printed after a run: (key, label, unit).
@@ -102,31 +101,6 @@ def format_summary(summary: dict) -> list[str]:
     return lines
 
 
-@contextlib.contextmanager
-def sigterm_as_interrupt():
-    """While active, SIGTERM raises KeyboardInterrupt (so the run stops like on Ctrl-C);
-    yields a list that holds the signal number once one arrived."""
-    caught: list[int] = []
-
-    def handler(signum, frame):
-        caught.append(signum)
-        raise KeyboardInterrupt
-
-    try:
-        previous = signal.signal(signal.SIGTERM, handler)
-    except ValueError:  # not the main thread: leave signals alone
-        yield caught
-        return
-    try:
-        yield caught
-    finally:
-        signal.signal(signal.SIGTERM, previous)
-
-
-def _exit_status(caught: list[int]) -> int:
-    return 128 + (caught[0] if caught else signal.SIGINT)
-
-
 def cmd_sim(args: argparse.Namespace, *, out_stream: TextIO | None = None,
             err_stream: TextIO | None = None) -> int:
     from uucv.mission import load_mission
@@ -157,7 +131,7 @@ def cmd_sim(args: argparse.Namespace, *, out_stream: TextIO | None = None,
                     "one being written was discarded" if phase[0] == "write" else
                     "before anything was computed; nothing written")
             print(f"uucv: {name} {what}", file=err_stream)
-            return _exit_status(caught)
+            return interrupted_status(caught)
 
 
 def _run_and_write(args, mission, folder, out_stream: TextIO, err_stream: TextIO,
@@ -172,8 +146,7 @@ def _run_and_write(args, mission, folder, out_stream: TextIO, err_stream: TextIO
         raise UucvError(text if text.startswith(str(mission.path)) else
                         f"{mission.path}: the run failed: {text}") from None
     if result.summary.get("interrupted"):
-        result.summary["interrupted_by"] = signal.Signals(caught[0] if caught else
-                                                          signal.SIGINT).name
+        result.summary["interrupted_by"] = interrupted_by(caught)
     phase[0] = "write"
     out = folder.path
     files = _write_all(result, folder, args, err_stream)
@@ -187,7 +160,7 @@ def _run_and_write(args, mission, folder, out_stream: TextIO, err_stream: TextIO
         name = "terminated" if caught else "interrupted"
         print(f"uucv: {name} at t = {result.t[-1]:g} s; partial results written",
               file=err_stream)
-        return _exit_status(caught)
+        return interrupted_status(caught)
     return 0
 
 

@@ -22,8 +22,9 @@ from typing import TextIO
 
 from uucv.record import folder as out_folder
 from uucv.record.folder import check_not_input
-from uucv.sim_cli import add_force_flag, add_kernel_flag, sigterm_as_interrupt
+from uucv.sim_cli import add_force_flag, add_kernel_flag
 from uucv_common.errors import UucvError
+from uucv_common.interrupts import sigterm_as_interrupt
 from uucv_common.progress import ProgressLine, fraction
 
 

@@ -5,13 +5,15 @@ before ``uucv.guard.exit_status`` runs the command; a ``KeyboardInterrupt`` rais
 of those imports would print a traceback.  ``python -m uucv`` and the ``uucv`` script call
 :func:`interrupt_exits_quietly` first thing, and ``exit_status`` calls
 :func:`interrupt_raises` when it starts the command.  This module imports only the standard
-library's ``os`` and ``signal``, so it can come before everything else.
+library's ``os``, ``signal`` and ``contextlib``, so it can come before everything else.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
+from collections.abc import Iterator
 
 #: The exit status of a process ended by Ctrl-C (128 + SIGINT).
 EXIT_INTERRUPTED = 130
@@ -40,3 +42,36 @@ def interrupt_raises() -> None:
             signal.signal(signal.SIGINT, signal.default_int_handler)
     except ValueError:  # not the main thread
         pass
+
+
+@contextlib.contextmanager
+def sigterm_as_interrupt() -> Iterator[list[int]]:
+    """While active, SIGTERM raises KeyboardInterrupt (so the command stops as on Ctrl-C and
+    writes what it has: SIGTERM is what ``timeout``, systemd, docker and CI runners send);
+    yields a list that holds the signal number once one arrived."""
+    caught: list[int] = []
+
+    def handler(signum: int, frame: object) -> None:
+        caught.append(signum)
+        raise KeyboardInterrupt
+
+    try:
+        previous = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread: leave signals alone
+        yield caught
+        return
+    try:
+        yield caught
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def interrupted_status(caught: list[int]) -> int:
+    """The exit status of a command stopped by a signal: 128 + the signal (130 for Ctrl-C,
+    143 for SIGTERM); ``caught`` as :func:`sigterm_as_interrupt` yields it."""
+    return 128 + (caught[0] if caught else signal.SIGINT)
+
+
+def interrupted_by(caught: list[int]) -> str:
+    """The name of the signal that stopped the command (``SIGINT``, ``SIGTERM``)."""
+    return signal.Signals(caught[0] if caught else signal.SIGINT).name

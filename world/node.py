@@ -14,6 +14,8 @@ flags tell the others, whose followers re-link up the chain.
 from __future__ import annotations
 
 import json
+import os
+import select
 import sys
 import time
 from collections.abc import Callable
@@ -31,6 +33,7 @@ from uucv.runtime import wire as W
 from uucv.runtime.node import Node
 from uucv.runtime.spec import RunSpec, describe_run
 from uucv_common.files import write_text_atomic
+from uucv_common.interrupts import interrupted_by, interrupted_status, sigterm_as_interrupt
 
 #: Exit status when the run could not finish (the board was lost, no vehicle left).
 EXIT_INCOMPLETE = 3
@@ -47,6 +50,9 @@ class WorldOutput:
     connect_viewer: str | None = None
     #: Replace files in ``out`` that no uucv run wrote (``--force``, uucv.record.folder).
     force: bool = False
+    #: The run's processes, role -> pid, for runtime.json (the launcher's table: see
+    #: :func:`read_process_table`); None: this process only.
+    processes: Callable[[], dict[str, int]] | None = None
 
     def names(self) -> tuple[str, ...]:
         """The file names the world may write into ``out``."""
@@ -61,7 +67,8 @@ class WorldOutput:
 def main(conf: Any, spec: RunSpec, output: WorldOutput, *,
          progress: Callable[[int, int], None] | None = None,
          log: Callable[[str], None] | None = None, realtime: float | None = None) -> int:
-    """Run the world of ``spec`` on the bus ``conf``; returns 0, 130 (Ctrl-C) or 3.
+    """Run the world of ``spec`` on the bus ``conf``; returns 0, 130 (Ctrl-C), 143
+    (SIGTERM: handled like Ctrl-C, what was recorded is written) or 3.
 
     ``realtime``: pace the clock to the wall clock, ``realtime`` simulated seconds per second
     (the same messages, only later); None runs as fast as the machine allows.
@@ -71,15 +78,24 @@ def main(conf: Any, spec: RunSpec, output: WorldOutput, *,
     inputs = spec.mission.input_files
     if output.rrd is not None:
         check_not_input(output.rrd, inputs, "--rrd")
-    with output_folder(output.out, command="world", outputs=output.names(), inputs=inputs,
-                       force=output.force) as folder:
-        return _run_into(folder, conf, spec, output, progress, log, realtime)
+    with sigterm_as_interrupt() as caught:
+        try:
+            with output_folder(output.out, command="world", outputs=output.names(),
+                               inputs=inputs, force=output.force) as folder:
+                return _run_into(folder, conf, spec, output, progress, log, realtime, caught)
+        except KeyboardInterrupt:
+            if not caught:
+                raise  # Ctrl-C outside the run: uucv.guard's "interrupted", 130
+            print("uucv: terminated", file=sys.stderr, flush=True)
+            return interrupted_status(caught)
 
 
 def _run_into(folder: Any, conf: Any, spec: RunSpec, output: WorldOutput,
               progress: Callable[[int, int], None] | None,
-              log: Callable[[str], None] | None, realtime: float | None) -> int:
-    """:func:`main` in the locked output folder ``folder`` (``uucv.record.folder``)."""
+              log: Callable[[str], None] | None, realtime: float | None,
+              caught: list[int]) -> int:
+    """:func:`main` in the locked output folder ``folder`` (``uucv.record.folder``);
+    ``caught``: the signal that stopped the run, once one did (SIGINT when empty)."""
     from uucv.engine import build_fields
 
     log = log or (lambda text: print(text, file=sys.stderr, flush=True))
@@ -97,6 +113,7 @@ def _run_into(folder: Any, conf: Any, spec: RunSpec, output: WorldOutput,
                 status = world.run(progress)
             finally:
                 world.close()
+        world.stopped_by = caught
         return write_outputs(world, output, status, log, folder)
     finally:
         if live is not None:
@@ -125,6 +142,8 @@ class World(Node):
         self.subscribe(k.event("*"), self._on_event)
         self.clock = self.publisher(k.clock)
         self.declare_token("world")
+        #: The signal that stopped the run (SIGINT when empty), for its exit status.
+        self.stopped_by: list[int] = []
 
     # --- callbacks --------------------------------------------------------------------------
 
@@ -306,14 +325,17 @@ def write_outputs(world: World, output: WorldOutput, status: str,
     rec = world.record
     if not rec.rows:
         log("world: nothing was recorded")
-        return 130 if status == "interrupted" else EXIT_INCOMPLETE
+        return (interrupted_status(world.stopped_by) if status == "interrupted"
+                else EXIT_INCOMPLETE)
     result = rec.result(world.fields, field_size_ft=world.spec.mission.field.size_ft,
                         run_info=run_info(world.spec.mission), interrupted=status != "done")
+    if status == "interrupted":
+        result.summary["interrupted_by"] = interrupted_by(world.stopped_by)
     out = output.out
     written: list[Path] = []
     for write in (lambda: files.write_trajectories(result, out / TRAJECTORIES_FILE),
                   lambda: files.write_summary(result, out / SUMMARY_FILE),
-                  lambda: _write_runtime(world, out / RUNTIME_FILE)):
+                  lambda: _write_runtime(world, out / RUNTIME_FILE, status, output)):
         written.append(write())
         folder.wrote(written[-1:])
     written += write_extras(result, out, figures=output.figures, rrd=False, err=sys.stderr,
@@ -325,13 +347,55 @@ def write_outputs(world: World, output: WorldOutput, status: str,
             folder.wrote([rrd])
     folder.finish(sys.stderr)
     log(f"world: wrote {len(written)} files to {out}/: " + ", ".join(p.name for p in written))
-    return {"done": 0, "interrupted": 130}.get(status, EXIT_INCOMPLETE)
+    if status == "interrupted":
+        return interrupted_status(world.stopped_by)
+    return 0 if status == "done" else EXIT_INCOMPLETE
 
 
-def _write_runtime(world: World, path: Path) -> Path:
-    """``runtime.json``: what only a distributed run has (run name, losses, rejections)."""
-    doc = {"run": world.spec.run, "status": "complete" if world.alive.all() else "degraded",
-           "lost_vehicles": np.flatnonzero(~world.alive).tolist(),
+def run_status(world: World, status: str) -> str:
+    """What runtime.json says of the run: ``complete`` (it reached its end with every
+    vehicle), ``degraded`` (it reached its end, some vehicles lost), ``interrupted`` (Ctrl-C
+    or SIGTERM) or ``incomplete`` (it ended early: the board lost, no vehicle left)."""
+    if status == "done":
+        return "complete" if world.alive.all() else "degraded"
+    return status
+
+
+def _write_runtime(world: World, path: Path, status: str, output: WorldOutput) -> Path:
+    """``runtime.json``: what only a distributed run has (run name, how it ended, the
+    vehicles and processes lost with when and why, the processes' pids, rejections)."""
+    events = world.record.events
+    processes = {"world": os.getpid()} if output.processes is None else output.processes()
+    doc = {"run": world.spec.run, "status": run_status(world, status),
+           "steps_done": world.record.steps_done,
+           "lost_vehicles": [{"vehicle": e["vehicle"], "t": e["t"], "reason": e["reason"]}
+                             for e in events if e["kind"] == "vehicle_lost"],
+           "process_lost": [{"process": e["process"], "t": e["t"]}
+                            for e in events if e["kind"] == "process_lost"],
+           "processes": processes,
            "rejected_messages": dict(sorted(world.mailbox.counter.counts.items())),
            "duplicate_messages": world.mailbox.duplicates}
+    if status == "interrupted":
+        doc["interrupted_by"] = interrupted_by(world.stopped_by)
     return write_text_atomic(path, json.dumps(doc, indent=2) + "\n")
+
+
+def read_process_table(fd: int, *, timeout: float = 2.0) -> dict[str, int]:
+    """The launcher's table of the run's processes (one JSON line, role -> pid, written to
+    the pipe ``fd`` once every process was started); this process's own pid alone when
+    nothing arrives within ``timeout`` s."""
+    data = b""
+    deadline = time.monotonic() + timeout
+    while not data.endswith(b"\n"):
+        left = deadline - time.monotonic()
+        if left <= 0 or not select.select([fd], [], [], left)[0]:
+            break
+        chunk = os.read(fd, 65536)
+        if not chunk:
+            break
+        data += chunk
+    try:
+        table = {str(k): int(v) for k, v in json.loads(data.decode() or "{}").items()}
+    except (ValueError, AttributeError, TypeError):
+        table = {}
+    return table or {"world": os.getpid()}

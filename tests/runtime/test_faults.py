@@ -1,4 +1,7 @@
-"""Faults: a process killed (kill -9) or hung (SIGSTOP) mid-run; each test bounded in time."""
+"""Faults: a process killed (kill -9) or hung (SIGSTOP) mid-run, the launcher stopped by
+Ctrl-C or SIGTERM; each test bounded in time.  The launcher's exit status says the cause
+(docs/distributed.md): 3 the run did not finish (world or board lost), 4 a vehicle process
+lost, 130 Ctrl-C, 143 SIGTERM."""
 
 from __future__ import annotations
 
@@ -93,13 +96,16 @@ def test_a_killed_follower_is_lost_and_its_follower_relinks(tmp_path):
     run.at_step(300)
     os.kill(pid, signal.SIGKILL)
     code = run.finish()
-    assert code == 1, run.log  # the run completed, but a process failed
+    assert code == 4, run.log  # the run completed, but a vehicle process was lost
     assert "agent 3 died (killed by signal 9)" in run.log
+    assert re.search(r"\[launch\] agent 3 lost: killed by signal 9; vehicle 3 at t = ", run.log)
     lost = _events(out, "vehicle_lost")
     assert [e["vehicle"] for e in lost] == [3] and lost[0]["t"] >= 3.0
     assert "exited" in lost[0]["reason"]
     runtime = json.loads((out / "runtime.json").read_text())
-    assert runtime["lost_vehicles"] == [3] and runtime["status"] == "degraded"
+    assert runtime["status"] == "degraded" and runtime["process_lost"] == []
+    assert runtime["lost_vehicles"] == [{"vehicle": 3, "t": lost[0]["t"],
+                                         "reason": lost[0]["reason"]}]
     y = _final_y(out)
     assert np.isnan(y[3])  # nothing is recorded for a lost vehicle
     assert abs((y[4] - y[2]) - 54.0) < 2.0, y  # vehicle 4 now follows 2, two spacings out
@@ -113,7 +119,7 @@ def test_a_killed_leader_hands_the_plan_to_the_next_vehicle(tmp_path):
     run.at_step(300)
     os.kill(pid, signal.SIGKILL)
     code = run.finish()
-    assert code == 1, run.log
+    assert code == 4, run.log
     assert [e["vehicle"] for e in _events(out, "vehicle_lost")] == [2]
     y = _final_y(out)
     assert abs((y[3] - y[1]) - 54.0) < 2.0, y  # 3 follows the promoted vehicle 1
@@ -128,9 +134,14 @@ def test_a_killed_world_makes_the_vehicles_brake(tmp_path):
     run.at_step(300)
     os.kill(pid, signal.SIGKILL)
     code = run.finish()
-    assert code != 0
+    assert code == 3, run.log  # the run did not finish
     assert "world died (killed by signal 9)" in run.log or "world: killed by signal 9" in run.log
+    assert "[launch] the run did not finish: the world was lost" in run.log
     assert run.log.count("braked to a stop") == 5, run.log
+    # The world is the vehicles' router: its death takes the board's token with it.
+    assert len(re.findall(r"vehicle \d: the (world is lost( \(then the board left\))?|world "
+                          r"and the board are lost) at t = ", run.log)) == 5, run.log
+    assert "the board is lost" not in run.log
 
 
 def test_a_killed_board_makes_the_vehicles_brake_and_the_world_writes(tmp_path):
@@ -140,11 +151,22 @@ def test_a_killed_board_makes_the_vehicles_brake_and_the_world_writes(tmp_path):
     run.at_step(300)
     os.kill(pid, signal.SIGKILL)
     code = run.finish()
-    assert code != 0
+    assert code == 3, run.log  # the run did not finish
     assert "board died (killed by signal 9)" in run.log
+    assert "[launch] the run did not finish: the board was lost" in run.log
     assert run.log.count("braked to a stop") == 5, run.log
-    assert [e["process"] for e in _events(out, "process_lost")] == ["board"]
+    # No vehicle blames the world alone (the board's token may reach them only with the
+    # world's, as it ends the run); the world and the launcher name the board.
+    assert len(re.findall(r"vehicle \d: the (board is lost( \(then the world left\))?|world "
+                          r"and the board are lost) at t = ", run.log)) == 5, run.log
+    assert "the world is lost" not in run.log
+    assert "[world] world: the board was lost at t = " in run.log
+    lost = _events(out, "process_lost")
+    assert [e["process"] for e in lost] == ["board"]
     assert json.loads((out / "summary.json").read_text())["interrupted"] is True
+    runtime = json.loads((out / "runtime.json").read_text())
+    assert runtime["status"] == "incomplete", runtime
+    assert runtime["process_lost"] == [{"process": "board", "t": lost[0]["t"]}]
 
 
 def test_a_hung_follower_is_detected_within_the_step_timeout(tmp_path):
@@ -162,7 +184,9 @@ def test_a_hung_follower_is_detected_within_the_step_timeout(tmp_path):
     lost = _events(out, "vehicle_lost")
     assert [e["vehicle"] for e in lost] == [4], run.log
     assert lost[0]["reason"] == "silent for 5 s"
-    assert code == 0 or "agent 4" in run.log  # the stopped agent is reported or ended cleanly
+    assert code == 4, run.log  # the stopped agent's vehicle was lost: it is named
+    assert re.search(r"\[launch\] agent 4 lost: .*vehicle 4 at t = [0-9.]+ s \(silent for 5 s\)",
+                     run.log), run.log
     y = _final_y(out)
     assert np.isnan(y[4]) and np.isfinite(y[:4]).all()
 
@@ -186,11 +210,81 @@ def test_ctrl_c_stops_everything_and_writes_what_was_recorded(tmp_path):
     assert code == 130, run.log
     doc = json.loads((out / "summary.json").read_text())
     assert doc["interrupted"] is True and 3.0 <= doc["duration_s"] < 60.0
+    assert doc["interrupted_by"] == "SIGINT"
     assert _events(out, "interrupted")
+    runtime = json.loads((out / "runtime.json").read_text())
+    assert runtime["status"] == "interrupted" and runtime["interrupted_by"] == "SIGINT"
     _, numbers, _ = record_files.read_trajectories(out / "trajectories.csv")
     assert numbers.shape[0] >= 4 * 5 and np.isfinite(numbers).all()
     time.sleep(0.5)
     assert [p for p in pids if _exists(p)] == []  # no orphans
+
+
+def test_sigterm_stops_everything_and_writes_what_was_recorded(tmp_path):
+    """SIGTERM (what timeout, systemd, docker and CI runners send) as Ctrl-C: the world is
+    stopped first and writes the record; the launcher exits 128 + 15.  During the run each
+    child carries its own name for top and ps, and runtime.json lists every pid."""
+    out = tmp_path / "run"
+    run = Launch(out, "--duration", "60")
+    line = run.wait_for(r"\[launch\] run ")
+    pids = {name: int(pid) for name, pid in re.findall(r"(\w+ \d|world|board) \(pid (\d+)\)",
+                                                        line)}
+    assert sorted(pids) == ["agent 0", "agent 1", "agent 2", "agent 3", "agent 4", "board",
+                            "world"], line
+    run.at_step(300)
+    names = {name: Path(f"/proc/{pid}/comm").read_text().strip() for name, pid in pids.items()}
+    assert names == {"world": "uucv-world", "board": "uucv-board",
+                     **{f"agent {v}": f"uucv-agent-{v}" for v in range(5)}}
+    run.proc.send_signal(signal.SIGTERM)
+    code = run.finish()
+    assert code == 143, run.log
+    assert "[launch] terminated (SIGTERM): stopping the world first" in run.log
+    doc = json.loads((out / "summary.json").read_text())
+    assert doc["interrupted"] is True and doc["interrupted_by"] == "SIGTERM"
+    assert 3.0 <= doc["duration_s"] < 60.0
+    assert len(_events(out, "interrupted")) == 1
+    _, numbers, _ = record_files.read_trajectories(out / "trajectories.csv")
+    # Every vehicle's rows up to where it stopped, nothing missing and nothing after.
+    assert np.isfinite(numbers).all() and numbers[-1, 0] == doc["duration_s"]
+    times = np.unique(numbers[:, 0])
+    assert times[0] == 0.0 and numbers.shape[0] == 5 * times.size
+    runtime = json.loads((out / "runtime.json").read_text())
+    assert runtime["status"] == "interrupted" and runtime["interrupted_by"] == "SIGTERM"
+    assert runtime["processes"] == pids
+    time.sleep(0.5)
+    assert [p for p in pids.values() if _exists(p)] == []  # no orphans
+
+
+def test_sigterm_to_a_world_started_by_hand_ends_it_like_ctrl_c(tmp_path):
+    """``uucv world`` alone, waiting for the others: SIGTERM ends it at once, status 143,
+    no traceback (it would write what was recorded, as under the launcher)."""
+    from uucv.runtime.launch import free_port
+
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "uucv", "world", PAPER, "--out", str(tmp_path / "w"),
+         "--quiet", "--run", "byhand", "--listen", f"tcp/127.0.0.1:{free_port()}"],
+        cwd=ROOT, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
+        env=dict(os.environ, RERUN_ANALYTICS="0"))
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and proc.poll() is None and not (
+                (tmp_path / "w").exists() and _comm(proc.pid) == "uucv-world"):
+            time.sleep(0.05)
+        time.sleep(0.5)  # into its wait for the others
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 143, err
+    assert "world: nothing was recorded" in err and "Traceback" not in err
+
+
+def _comm(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/comm").read_text().strip()
+    except OSError:
+        return ""
 
 
 def test_a_hung_world_makes_the_vehicles_brake(tmp_path):
@@ -206,7 +300,7 @@ def test_a_hung_world_makes_the_vehicles_brake(tmp_path):
     run.finish()
     # The board notices first (it waits for the clock only) and leaves; either way every
     # vehicle brakes to a stop within 2 x 4 + 1 s of silence.
-    assert "board: the world is lost or silent" in run.log
+    assert re.search(r"board: the world is (lost|silent \(nothing for 9 s\)) at t = ", run.log)
     assert run.log.count("braked to a stop") == 5, run.log
 
 
@@ -220,13 +314,13 @@ def test_a_killed_host_loses_all_its_vehicles_and_the_rest_relink(tmp_path):
     run.at_step(300)
     os.kill(pid, signal.SIGKILL)
     code = run.finish()
-    assert code == 1, run.log
+    assert code == 4, run.log
     assert "agents 2-3 died (killed by signal 9)" in run.log
     lost = _events(out, "vehicle_lost")
     assert sorted(e["vehicle"] for e in lost) == [2, 3], lost
     assert len({e["t"] for e in lost}) == 1 and lost[0]["t"] >= 3.0
     runtime = json.loads((out / "runtime.json").read_text())
-    assert runtime["lost_vehicles"] == [2, 3]
+    assert [e["vehicle"] for e in runtime["lost_vehicles"]] == [2, 3]
     y = _final_y(out)
     assert np.isnan(y[2]) and np.isnan(y[3])
     assert abs((y[4] - y[1]) - 81.0) < 2.0, y

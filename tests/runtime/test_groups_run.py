@@ -138,7 +138,8 @@ def test_a_killed_follower_relinks_in_its_own_group_only(tmp_path, swarm):
     assert ours[(last, 8)].split(",")[3] == "nan"
     assert abs((y[9] - y[7]) - 54.0) < 2.0, y  # 9 now follows 7, two spacings out
     runtime = json.loads((out / "runtime.json").read_text())
-    assert runtime["lost_vehicles"] == [8] and runtime["status"] == "degraded"
+    assert [e["vehicle"] for e in runtime["lost_vehicles"]] == [8]
+    assert runtime["status"] == "degraded"
 
 
 def test_a_host_watches_its_small_groups_whole_and_every_groups_leader():

@@ -138,9 +138,10 @@ def test_runtime_json_is_written_whole_or_not_at_all(tmp_path, monkeypatch):
     monkeypatch.setattr(Path, "write_text", truncate_then_fail)
     monkeypatch.setattr(files.os, "fsync", full)
     world = SimpleNamespace(spec=SimpleNamespace(run="r"), alive=np.ones(3, dtype=bool),
+                            record=SimpleNamespace(events=[], steps_done=3),
                             mailbox=SimpleNamespace(counter=SimpleNamespace(counts={}),
                                                     duplicates=0))
     with pytest.raises(OSError):
-        node._write_runtime(world, path)
+        node._write_runtime(world, path, "done", node.WorldOutput(tmp_path))
     assert json.loads(path.read_text()) == {"complete": "earlier"}
     assert sorted(p.name for p in tmp_path.iterdir()) == ["runtime.json"]

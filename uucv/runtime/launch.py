@@ -4,14 +4,20 @@ It starts the world (the router, listening on a loopback port only), the board a
 processes (one per vehicle, or agent hosts of many: ``--processes``), all in one process
 group; prefixes their log lines (``[agent 3] ...``);
 shows one progress line; and takes everything down cleanly when the world finishes, when a
-process fails and on Ctrl-C (the world is told first, so what was recorded is written).
-Exit status: 0 when every process succeeded, 130 on Ctrl-C, 2 when a process exited with bad
-input (its error is shown once, as the launcher's), else the first failure's (or 1).
+process fails and on Ctrl-C or SIGTERM (the world is told first, with the same signal, so
+what was recorded is written).  Each child is named for ``top`` and ``ps -o comm``
+(``uucv-world``, ``uucv-board``, ``uucv-agent-3``), and the world lists every child's pid
+in runtime.json.
+
+Exit status, one per cause (the table in docs/distributed.md): :data:`EXIT_DONE`,
+:data:`EXIT_FAILED`, ``EXIT_BAD_INPUT`` (a process's bad input, its error shown once as the
+launcher's), :data:`EXIT_INCOMPLETE`, :data:`EXIT_VEHICLE_LOST`, 130 (Ctrl-C), 143 (SIGTERM).
 """
 
 from __future__ import annotations
 
 import ctypes
+import json
 import os
 import secrets
 import signal
@@ -32,13 +38,24 @@ from agents import node as agent_node
 from uucv.engine import usable_cores, warm_up
 from uucv.guard import EXIT_BAD_INPUT, exit_status
 from uucv.mission import Mission
-from uucv.record.files import RECORDING_FILE
+from uucv.record.files import RECORDING_FILE, RUNTIME_FILE
 from uucv.runtime.bus import Connection
 from uucv.runtime.spec import STEP_TIMEOUT_S, RunSpec, Timeouts, format_ids, split_ids
-from uucv_common.interrupts import EXIT_INTERRUPTED
+from uucv_common.interrupts import interrupted_status, sigterm_as_interrupt
+from uucv_common.process_name import set_process_name
 from uucv_common.progress import ProgressLine, fraction
 from world import node as world_node
-from world.node import WorldOutput
+from world.node import EXIT_INCOMPLETE, WorldOutput, read_process_table
+
+#: The run reached its end with every process (and every vehicle).
+EXIT_DONE = 0
+#: The world ended with an error of its own (e.g. it could not write its files).
+EXIT_FAILED = 1
+#: The run reached its end, but one or more vehicle processes were lost (killed, hung,
+#: exited with an error): the survivors' run was recorded.  (3, :data:`EXIT_INCOMPLETE`:
+#: the run did not reach its end: the world or the board was lost, no vehicle was left, or
+#: not everyone joined.)
+EXIT_VEHICLE_LOST = 4
 
 #: How long the others may take to finish once the world is done, s (the world itself waits
 #: for them to leave before it exits, so this is only for the stragglers).
@@ -104,16 +121,20 @@ class Child:
     argv: list[str]
 
 
-def children(opts: LaunchOptions, spec: RunSpec, port: int) -> list[Child]:
-    """The world, the board and the agent processes of the run ``spec``."""
+def children(opts: LaunchOptions, spec: RunSpec, port: int, table_fd: int | None = None
+             ) -> list[Child]:
+    """The world, the board and the agent processes of the run ``spec``; ``table_fd``: the
+    pipe the world reads the table of processes from (:func:`world.node.read_process_table`)."""
     endpoint = f"tcp/127.0.0.1:{port}"
-    argv = commands(opts, spec.run, port)
+    argv = commands(opts, spec.run, port, table_fd)
     listen = Connection(listen=(endpoint,))
     connect = Connection(connect=(endpoint,))
     start = spec.timeouts.start
     output = WorldOutput(opts.out, figures=opts.figures,
                          rrd=opts.out / RECORDING_FILE if opts.rrd else None,
-                         viewer=opts.viewer, force=opts.force)
+                         viewer=opts.viewer, force=opts.force,
+                         processes=None if table_fd is None else (
+                             lambda: read_process_table(table_fd)))
 
     def world() -> int:
         return world_node.main(listen.zenoh_config(default_listen=True,
@@ -146,7 +167,8 @@ def progress_lines(k: int, total: int) -> None:
     print(f"@progress {k} {total}", file=sys.stderr, flush=True)
 
 
-def commands(opts: LaunchOptions, run: str, port: int) -> dict[str, list[str]]:
+def commands(opts: LaunchOptions, run: str, port: int, table_fd: int | None = None
+             ) -> dict[str, list[str]]:
     """The command line of every process, by name."""
     endpoint = f"tcp/127.0.0.1:{port}"
     base = [sys.executable, "-m", "uucv"]
@@ -170,6 +192,8 @@ def commands(opts: LaunchOptions, run: str, port: int) -> dict[str, list[str]]:
         world += ["--force"]
     if opts.realtime is not None:
         world += ["--realtime", repr(float(opts.realtime))]
+    if table_fd is not None:
+        world += ["--process-table-fd", str(table_fd)]
     cmds = {"world": world, "board": [*base, "board", *common, "--connect", endpoint]}
 
     for name, block in agent_blocks(opts):
@@ -185,11 +209,11 @@ class Forked:
     """A child forked from this (pre-imported) process, running ``target()``: the part of
     the ``subprocess.Popen`` interface the launcher uses."""
 
-    def __init__(self, target: Callable[[], int], group: int) -> None:
+    def __init__(self, target: Callable[[], int], group: int, role: str) -> None:
         read_fd, write_fd = os.pipe()
         pid = os.fork()
         if pid == 0:  # the child: never returns
-            _child(target, group, read_fd, write_fd)
+            _child(target, group, read_fd, write_fd, role)
         os.close(write_fd)
         try:
             os.setpgid(pid, group or pid)  # also here: no race with the next child's join
@@ -222,12 +246,15 @@ class Forked:
         self.send_signal(signal.SIGKILL)
 
 
-def _child(target: Callable[[], int], group: int, read_fd: int, write_fd: int) -> None:
-    """In a forked child: join the group, send output to the pipe, run the command, exit."""
+def _child(target: Callable[[], int], group: int, read_fd: int, write_fd: int,
+           role: str) -> None:
+    """In a forked child: join the group, take the name of ``role`` (``top`` would show the
+    launcher's otherwise), send output to the pipe, run the command, exit."""
     code = 1
     try:
         os.setpgid(0, group)
         _die_with_parent()
+        set_process_name(role)
         os.close(read_fd)
         devnull = os.open(os.devnull, os.O_RDONLY)
         os.dup2(devnull, 0)
@@ -347,11 +374,17 @@ def _status_text(code: int) -> str:
 
 def launch(opts: LaunchOptions, *, stream: TextIO | None = None) -> int:
     """Run the mission as processes; returns the launcher's exit status."""
-    stream = stream or sys.stderr
+    with sigterm_as_interrupt() as caught:
+        return _launch(opts, stream or sys.stderr, caught)
+
+
+def _launch(opts: LaunchOptions, stream: TextIO, caught: list[int]) -> int:
+    """:func:`launch`, with SIGTERM raising KeyboardInterrupt (its number in ``caught``)."""
     opts.out.mkdir(parents=True, exist_ok=True)
     run = opts.run or f"r{secrets.token_hex(6)}"
     spec = RunSpec(opts.mission, run, Timeouts(start=start_timeout(opts), step=opts.step_timeout))
-    plans = children(opts, spec, opts.port or free_port())
+    table_fd, table_out = os.pipe()
+    plans = children(opts, spec, opts.port or free_port(), table_fd)
     progress = ProgressLine(stream, "run", quiet=opts.quiet)
     log = ChildLog(progress)
     env = dict(os.environ, PYTHONUNBUFFERED="1")
@@ -359,48 +392,111 @@ def launch(opts: LaunchOptions, *, stream: TextIO | None = None) -> int:
     pumps = []
     group = 0
     interrupted = False
+    failures: dict[str, int] = {}
     try:
-        if opts.fork:
-            preload(opts.mission)
-            os.environ["PYTHONUNBUFFERED"] = "1"
-        for child in plans:  # every child first, then the threads (fork-safe)
-            name = child.name
+        try:
             if opts.fork:
-                procs[name] = Forked(child.target, group)
-            else:
-                procs[name] = subprocess.Popen(
-                    child.argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                    stdin=subprocess.DEVNULL, env=env, process_group=group,
-                    preexec_fn=_die_with_parent)
-            group = group or procs[name].pid
-        for name, proc in procs.items():
-            pump = threading.Thread(target=_pump, args=(name, proc, log), daemon=True)
-            pump.start()
-            pumps.append(pump)
-        progress.log(f"[launch] run {run}: " + ", ".join(
-            f"{name} (pid {p.pid})" for name, p in procs.items()))
-        failures = _supervise(procs, progress, log)
-    except KeyboardInterrupt:
+                preload(opts.mission)
+                os.environ["PYTHONUNBUFFERED"] = "1"
+            for child in plans:  # every child first, then the threads (fork-safe)
+                name = child.name
+                if opts.fork:
+                    procs[name] = Forked(child.target, group, name)
+                else:
+                    procs[name] = subprocess.Popen(
+                        child.argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                        stdin=subprocess.DEVNULL, env=env, process_group=group,
+                        preexec_fn=_die_with_parent,
+                        pass_fds=(table_fd,) if name == "world" else ())
+                group = group or procs[name].pid
+            _send_table(table_out, procs)
+            for name, proc in procs.items():
+                pump = threading.Thread(target=_pump, args=(name, proc, log), daemon=True)
+                pump.start()
+                pumps.append(pump)
+            progress.log(f"[launch] run {run}: " + ", ".join(
+                f"{name} (pid {p.pid})" for name, p in procs.items()))
+            failures = _supervise(procs, progress, log)
+        except KeyboardInterrupt:
+            interrupted = True
+            what = "terminated (SIGTERM)" if caught else "interrupted"
+            progress.log(f"[launch] {what}: stopping the world first (it writes what was "
+                         "recorded), then the others")
+            _stop_world_then_all(procs, caught[0] if caught else signal.SIGINT)
+        finally:
+            _stop_all(procs)
+            for pump in pumps:
+                pump.join(timeout=2.0)
+            log.flush()
+            for fd in (table_fd, table_out):
+                _close(fd)
+    except KeyboardInterrupt:  # a second signal while stopping: the others are down
         interrupted = True
-        progress.log("[launch] interrupted: stopping the world first (it writes what was "
-                     "recorded), then the others")
-        failures = {}
-        _stop_world_then_all(procs)
-    finally:
-        _stop_all(procs)
-        for pump in pumps:
-            pump.join(timeout=2.0)
-        log.flush()
     if interrupted:
-        return EXIT_INTERRUPTED
+        return interrupted_status(caught)
     if log.bad_input is not None:
         return EXIT_BAD_INPUT  # not the world's 130 for being stopped
-    world = procs["world"].returncode
+    return _outcome(opts, procs, failures, progress)
+
+
+def _send_table(fd: int, procs: dict[str, subprocess.Popen]) -> None:
+    """Every process's pid, by role, to the world (it lists them in runtime.json)."""
+    line = json.dumps({name: p.pid for name, p in procs.items()}).encode() + b"\n"
+    try:
+        os.write(fd, line)  # a pipe takes this much at once (64 KiB) ...
+    except OSError:  # ... unless the world already left
+        pass
+
+
+def _close(fd: int) -> None:
+    try:
+        os.close(fd)
+    except OSError:
+        pass
+
+
+def _outcome(opts: LaunchOptions, procs: dict[str, subprocess.Popen], failures: dict[str, int],
+             progress: ProgressLine) -> int:
+    """The exit status of a run that was not stopped by a signal, one per cause (the table
+    in docs/distributed.md), with the process at fault named in the log."""
     for name, code in failures.items():
         progress.log(f"[launch] {name}: {_status_text(code)}")
-    if world not in (0, None):
-        return world if world > 0 else 1
-    return 1 if failures else 0
+    world = procs["world"].returncode
+    if world is None or world < 0:
+        progress.log("[launch] the run did not finish: the world was lost")
+        return EXIT_INCOMPLETE
+    if world in (130, 143):  # the world itself was stopped by a signal (it wrote the record)
+        return world
+    if world == EXIT_INCOMPLETE or "board" in failures:
+        why = "the board was lost" if "board" in failures else "see the world's log"
+        progress.log(f"[launch] the run did not finish: {why}")
+        return EXIT_INCOMPLETE
+    if world != 0:
+        return EXIT_FAILED
+    lost = _lost_processes(opts, failures)
+    for name, why in lost.items():
+        progress.log(f"[launch] {name} lost: {why}")
+    return EXIT_VEHICLE_LOST if lost else EXIT_DONE
+
+
+def _lost_processes(opts: LaunchOptions, failures: dict[str, int]) -> dict[str, str]:
+    """The agent processes lost in a run that reached its end: those that failed, and
+    those whose vehicles the world counted as lost (runtime.json: a hung process, even
+    one still running), each with why."""
+    lost = {name: _status_text(code) for name, code in failures.items()
+            if name not in ("world", "board")}
+    try:
+        doc = json.loads((opts.out / RUNTIME_FILE).read_text(encoding="utf-8"))
+        vehicles = {int(e["vehicle"]): e for e in doc.get("lost_vehicles", [])}
+    except (OSError, ValueError, TypeError, KeyError):
+        vehicles = {}
+    for name, ids in agent_blocks(opts):
+        gone = [vehicles[int(v)] for v in ids if int(v) in vehicles]
+        if gone:
+            said = "; ".join(f"vehicle {e['vehicle']} at t = {e['t']:g} s ({e['reason']})"
+                             for e in gone)
+            lost[name] = f"{lost[name]}; {said}" if name in lost else said
+    return lost
 
 
 def _supervise(procs: dict[str, subprocess.Popen], progress: ProgressLine, log: ChildLog
@@ -440,10 +536,11 @@ def _supervise(procs: dict[str, subprocess.Popen], progress: ProgressLine, log: 
     return failures
 
 
-def _stop_world_then_all(procs: dict[str, subprocess.Popen]) -> None:
+def _stop_world_then_all(procs: dict[str, subprocess.Popen], sig: int = signal.SIGINT) -> None:
+    """Stop the world with ``sig`` (it writes what was recorded, and leaves)."""
     world = procs.get("world")
     if world is not None and world.poll() is None:
-        world.send_signal(signal.SIGINT)
+        world.send_signal(sig)
         try:
             world.wait(timeout=30.0)
         except subprocess.TimeoutExpired:

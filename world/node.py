@@ -129,6 +129,7 @@ class World(Node):
         self.fields, self.live, self.realtime = fields, live, realtime
         self.wall_start = 0.0
         self.period_start = 0  # the instant the period now being stepped started at
+        self.last_reports: list = []  # the vehicles' reports of the last instant collected
         self.record = RunRecord(self.plan)
         self.alive = np.ones(self.plan.n_vehicles, dtype=bool)
         self.board_modes: dict[int, np.ndarray] = {}  # step -> int8[G], each group's mode
@@ -280,17 +281,25 @@ class World(Node):
             for ids, trace, k0 in W.traces_of(reports):
                 self.record.add_trace(ids, trace, k0)
         self.record.steps_done = self.k
+        self.last_reports = reports
         if self.k == self.plan.n_steps:
-            final = sorted(reports, key=lambda m: m.sender)
-            self.record.add_final(self.k, np.array([m.sender for m in final]),
-                                  np.array([m.state for m in final]),
-                                  np.array([m.heading for m in final]),
-                                  np.array([m.speed for m in final]),
-                                  np.array([m.mode for m in final]))
+            self.record_reached()
         if self.live is not None:
             ids = np.array(sorted(v for _, v, _ in got))
             self.live.instant(self.k * self.plan.dt, ids,
                               np.array([got[("state", int(v), self.k)].state for v in ids]))
+
+    def record_reached(self) -> None:
+        """The state reached at the last instant collected, and the commands in force then:
+        the record's last row at the end, or where the run stopped (as ``uucv sim`` ends an
+        interrupted run)."""
+        final = sorted(self.last_reports, key=lambda m: m.sender)
+        if final:
+            self.record.add_final(self.record.steps_done, np.array([m.sender for m in final]),
+                                  np.array([m.state for m in final]),
+                                  np.array([m.heading for m in final]),
+                                  np.array([m.speed for m in final]),
+                                  np.array([m.mode for m in final]))
 
     def _board_modes_at(self, k: int) -> np.ndarray:
         """Every group's mode after the board's instant ``k`` (int8[G]).  The vehicles
@@ -323,6 +332,8 @@ def write_outputs(world: World, output: WorldOutput, status: str,
     from uucv.record.files import RUNTIME_FILE, SUMMARY_FILE, TRAJECTORIES_FILE, write_extras
 
     rec = world.record
+    if status != "done" and rec.rows:
+        world.record_reached()  # where the run stopped: its last row, as uucv sim writes it
     if not rec.rows:
         log("world: nothing was recorded")
         return (interrupted_status(world.stopped_by) if status == "interrupted"

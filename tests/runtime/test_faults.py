@@ -226,6 +226,10 @@ def test_ctrl_c_stops_everything_and_writes_what_was_recorded(tmp_path):
     assert runtime["status"] == "interrupted" and runtime["interrupted_by"] == "SIGINT"
     _, numbers, _ = record_files.read_trajectories(out / "trajectories.csv")
     assert numbers.shape[0] >= 4 * 5 and np.isfinite(numbers).all()
+    # As uucv sim ends an interrupted run: the last row is the state where it stopped, at the
+    # time of the interruption.
+    (stopped,) = _events(out, "interrupted")
+    assert numbers[-1, 0] == doc["duration_s"] == stopped["t"]
     time.sleep(0.5)
     assert [p for p in pids if _exists(p)] == []  # no orphans
 

@@ -6,7 +6,9 @@
   field-by-field checks that name the file and the dotted field (the mission schema, gains and
   tuning files use them); :mod:`uucv_common.limits`: the bounds they check against;
 - :mod:`uucv_common.files`: files written whole or not at all;
-- :mod:`uucv_common.numba_support`: what the two compiled kernels share.
+- :mod:`uucv_common.numba_support`: what the two compiled kernels share;
+- :mod:`uucv_common.progress`: the one progress line; :mod:`uucv_common.interrupts`: Ctrl-C
+  and SIGTERM as one interrupt; :mod:`uucv_common.process_name`: a process's name in ps/top.
 
 This ``__init__`` imports none of them, so importing one never pulls in the others.
 """

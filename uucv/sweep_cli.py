@@ -106,23 +106,6 @@ def _executor(args):
     return sweep.ProcessExecutor(args.jobs, batch)
 
 
-def _out_dir(text: str) -> Path:
-    if not text.strip():
-        raise UucvError("sweep: --out: empty folder name")
-    out = Path(text)
-    try:  # a name the system refuses (a component over 255 bytes: ENAMETOOLONG) raises here
-        exists, folder = out.exists(), out.is_dir()
-    except OSError as exc:
-        raise UucvError(f"sweep: --out: cannot use {out}: {exc.strerror or exc}") from None
-    if exists and not folder:
-        raise UucvError(f"sweep: --out: {out} exists and is not a folder")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UucvError(f"sweep: --out: cannot create {out}: {exc.strerror or exc}") from None
-    return out
-
-
 def cmd_sweep(args, *, err: TextIO | None = None) -> int:
     from uucv import sweep
     from uucv.mission import load_mission
@@ -134,7 +117,7 @@ def cmd_sweep(args, *, err: TextIO | None = None) -> int:
     # Check the mission and the overrides once, before any run starts.
     inputs = load_mission(args.mission).input_files
     sweep.mission_of(args.mission, specs[0], args.duration)
-    _out_dir(args.out)
+    out_folder.prepare_dir(args.out)  # a bad --out fails before any worker starts
     executor = _executor(args)
     checked = () if args.no_figure else (SUMMARY_FIGURE,)  # results.csv: read_results checks it
     try:

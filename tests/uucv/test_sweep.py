@@ -487,4 +487,4 @@ def test_an_out_folder_name_too_long_is_one_line_naming_out(tmp_path, capsys):
                      str(out), "--quiet"])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1, err
-    assert err[0].startswith("uucv: sweep: --out: cannot use ") and "too long" in err[0]
+    assert err[0].startswith("uucv: --out: cannot use ") and "too long" in err[0]

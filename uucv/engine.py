@@ -219,8 +219,7 @@ def vehicle_period(rows: VehicleRows, k: int, command: BoardCommand, leader_nav:
     vehicles' rows, an agent node with its own rows and what the bus brought.  With a thread
     ``pool`` the control steps run over ``parts`` blocks of rows (the same bits).
     """
-    memory = guidance_update(rows, leader_nav, links, command, k, plan, vehicle.heading_system)
-    rows = VehicleRows(rows.ids, rows.dynamics, rows.controller, memory)
+    rows = guided(rows, k, command, leader_nav, links, plan, vehicle)
     n_steps = period_steps(plan, k)
     if pool is not None and parts > 1 and sample_yaw is None:
         return threaded_control_period(rows, k, n_steps, links.all_roots, plan, vehicle, pool,
@@ -229,15 +228,21 @@ def vehicle_period(rows: VehicleRows, k: int, command: BoardCommand, leader_nav:
                           sample_yaw=sample_yaw)
 
 
+def guided(rows: VehicleRows, k: int, command: BoardCommand, leader_nav: np.ndarray,
+           links: Links, plan: Plan, vehicle: VehicleConfig) -> VehicleRows:
+    """The rows with their guidance memory after the instant ``k``
+    (:func:`agents.vehicle_step.guidance_update`): the first half of :func:`vehicle_period`."""
+    memory = guidance_update(rows, leader_nav, links, command, k, plan, vehicle.heading_system)
+    return VehicleRows(rows.ids, rows.dynamics, rows.controller, memory)
+
+
 def guidance_instant(state: RunState, ctx: RunContext) -> tuple[RunState, BoardCommand]:
     """The board's step and every vehicle's guidance update at the instant ``state.k``
     (the first half of :func:`run_period`, for inspecting the commands)."""
     command = board_step(state.board_mode, state.rows.nav(), ctx.links, state.k, ctx.plan)
-    memory = guidance_update(state.rows, leaders_nav(state.rows, ctx.links), ctx.links, command,
-                             state.k, ctx.plan, ctx.vehicle.heading_system)
-    r = state.rows
-    return RunState(state.k, VehicleRows(r.ids, r.dynamics, r.controller, memory),
-                    board_modes(command)), command
+    rows = guided(state.rows, state.k, command, leaders_nav(state.rows, ctx.links), ctx.links,
+                  ctx.plan, ctx.vehicle)
+    return RunState(state.k, rows, board_modes(command)), command
 
 
 def run_period(state: RunState, ctx: RunContext, pool: ThreadPoolExecutor | None = None,

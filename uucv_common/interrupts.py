@@ -66,6 +66,26 @@ def sigterm_as_interrupt() -> Iterator[list[int]]:
         signal.signal(signal.SIGTERM, previous)
 
 
+@contextlib.contextmanager
+def interrupts_deferred(caught: list[int]) -> Iterator[None]:
+    """While active, Ctrl-C and SIGTERM are noted in ``caught`` and raise nothing: for the
+    stretch after a run, while its record is written (a signal that arrives then, e.g. the
+    SIGTERM every child of a killed launcher gets at once, must not cost the files)."""
+    def note(signum: int, frame: object) -> None:
+        caught.append(signum)
+
+    try:
+        previous = {sig: signal.signal(sig, note) for sig in (signal.SIGINT, signal.SIGTERM)}
+    except ValueError:  # not the main thread: leave signals alone
+        yield
+        return
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
 def interrupted_status(caught: list[int]) -> int:
     """The exit status of a command stopped by a signal: 128 + the signal (130 for Ctrl-C,
     143 for SIGTERM); ``caught`` as :func:`sigterm_as_interrupt` yields it."""

@@ -13,6 +13,7 @@ flags tell the others, whose followers re-link up the chain.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import select
@@ -33,7 +34,12 @@ from uucv.runtime import wire as W
 from uucv.runtime.node import Node
 from uucv.runtime.spec import RunSpec, describe_run
 from uucv_common.files import write_text_atomic
-from uucv_common.interrupts import interrupted_by, interrupted_status, sigterm_as_interrupt
+from uucv_common.interrupts import (
+    interrupted_by,
+    interrupted_status,
+    interrupts_deferred,
+    sigterm_as_interrupt,
+)
 
 #: Exit status when the run could not finish (the board was lost, no vehicle left).
 EXIT_INCOMPLETE = 3
@@ -107,17 +113,31 @@ def _run_into(folder: Any, conf: Any, spec: RunSpec, output: WorldOutput,
         live = LiveRecording(rrd=output.rrd, viewer=output.viewer,
                              connect_viewer=output.connect_viewer)
     try:
-        with bus.open_session(conf) as session:
-            world = World(session, spec, fields, log, realtime=realtime, live=live)
-            try:
-                status = world.run(progress)
-            finally:
-                world.close()
-        world.stopped_by = caught
-        return write_outputs(world, output, status, log, folder)
+        with contextlib.ExitStack() as after_run:
+            with bus.open_session(conf) as session:
+                world = World(session, spec, fields, log, realtime=realtime, live=live)
+                try:
+                    status = _run_to_its_end(world, progress)
+                    after_run.enter_context(interrupts_deferred(caught))
+                finally:
+                    world.close()
+            if caught and status == "incomplete":
+                status = "interrupted"  # the same signal took the others down first
+            world.stopped_by = caught
+            return write_outputs(world, output, status, log, folder)
     finally:
         if live is not None:
             live.discard()  # a recording not finished is not kept under its name
+
+
+def _run_to_its_end(world: World, progress: Callable[[int, int], None] | None) -> str:
+    """``world.run(progress)``; "interrupted" also when the signal's KeyboardInterrupt comes
+    just as the run returns (a signal is handled between two Python steps: one that came
+    while the world waited in zenoh's native code is handled when that call returns)."""
+    try:
+        return world.run(progress)
+    except KeyboardInterrupt:
+        return "interrupted"
 
 
 class World(Node):

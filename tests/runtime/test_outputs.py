@@ -84,7 +84,11 @@ def test_world_rrd_that_records_nothing_keeps_the_users_file(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mine.rrd"]
 
 
-def test_run_rrd_killed_mid_run_leaves_no_recording_under_its_name(tmp_path):
+def test_run_launcher_killed_mid_run_its_world_writes_the_whole_record_so_far(tmp_path):
+    """kill -9 of the launcher: every child gets SIGTERM at once (the parent-death signal);
+    the world handles it as Ctrl-C and writes what it recorded, whole (the recording with its
+    summary, never one without the other), although nobody reads its output any more and its
+    vehicles vanish in the same instant."""
     out = tmp_path / "out"
     proc = subprocess.Popen(
         [sys.executable, "-m", "uucv", "run", "missions/paper.yaml", "--out", str(out),
@@ -105,8 +109,14 @@ def test_run_rrd_killed_mid_run_leaves_no_recording_under_its_name(tmp_path):
             proc.wait()
     assert seen, "the run never got going"
     _wait_until_unlocked(out / LOCK)
-    assert not (out / "recording.rrd").exists()
-    assert not (out / "summary.json").exists()
+    assert sorted(p.name for p in out.iterdir()) == [
+        MANIFEST, "recording.rrd", "runtime.json", "summary.json", "trajectories.csv"]
+    summary = json.loads((out / "summary.json").read_text())
+    runtime = json.loads((out / "runtime.json").read_text())
+    assert (summary["interrupted"], summary["interrupted_by"]) == (True, "SIGTERM")
+    assert (runtime["status"], runtime["interrupted_by"]) == ("interrupted", "SIGTERM")
+    assert runtime["steps_done"] > 0
+    assert (out / "recording.rrd").read_bytes()[:4] == b"RRF2"  # rerun's file header
 
 
 def _wait_until_unlocked(lock: Path, timeout: float = 30.0) -> None:

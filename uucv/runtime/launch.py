@@ -17,6 +17,7 @@ launcher's), :data:`EXIT_INCOMPLETE`, :data:`EXIT_VEHICLE_LOST`, 130 (Ctrl-C), 1
 from __future__ import annotations
 
 import ctypes
+import io
 import json
 import os
 import secrets
@@ -213,6 +214,13 @@ def commands(opts: LaunchOptions, run: str, port: int, table_fd: int | None = No
     return cmds
 
 
+#: The read ends of the children's output pipes (open as long as the launcher runs), which
+#: only the launcher may hold: a child closes the ones it inherits, so that a child's pipe
+#: has no reader once the launcher is gone (its writes then fail at once, see
+#: :class:`LauncherPipe`, instead of filling a pipe that nobody reads and blocking).
+_LAUNCHER_READ_FDS: set[int] = set()
+
+
 class Forked:
     """A child forked from this (pre-imported) process, running ``target()``: the part of
     the ``subprocess.Popen`` interface the launcher uses."""
@@ -223,6 +231,7 @@ class Forked:
         if pid == 0:  # the child: never returns
             _child(target, group, read_fd, write_fd, role)
         os.close(write_fd)
+        _LAUNCHER_READ_FDS.add(read_fd)
         try:
             os.setpgid(pid, group or pid)  # also here: no race with the next child's join
         except OSError:
@@ -263,12 +272,16 @@ def _child(target: Callable[[], int], group: int, read_fd: int, write_fd: int,
         os.setpgid(0, group)
         _die_with_parent()
         set_process_name(role)
-        os.close(read_fd)
+        for fd in (read_fd, *_LAUNCHER_READ_FDS):
+            os.close(fd)
+        _LAUNCHER_READ_FDS.clear()
         devnull = os.open(os.devnull, os.O_RDONLY)
         os.dup2(devnull, 0)
         os.dup2(write_fd, 1)
         os.dup2(write_fd, 2)
         os.close(write_fd)
+        sys.stdout = _text_stream(1)
+        sys.stderr = _text_stream(2)
         signal.signal(signal.SIGINT, signal.default_int_handler)
         signal.signal(signal.SIGTERM, signal.SIG_DFL)
         code = exit_status(target)
@@ -282,6 +295,46 @@ def _child(target: Callable[[], int], group: int, read_fd: int, write_fd: int,
             sys.stderr.flush()
         finally:
             os._exit(code)
+
+
+class LauncherPipe(io.RawIOBase):
+    """A child's output (file descriptor ``fd``: 1 or 2, the pipe to the launcher) that
+    outlives the launcher: once the launcher is gone (kill -9; its children get SIGTERM and
+    write what they recorded), a write would fail with a broken pipe and take the child's
+    files with it, so the output goes to /dev/null instead, for Python and native code alike
+    (``fd`` 1 and 2 both become /dev/null)."""
+
+    def __init__(self, fd: int) -> None:
+        super().__init__()
+        self.fd = fd
+
+    def writable(self) -> bool:
+        return True
+
+    def fileno(self) -> int:
+        return self.fd
+
+    def write(self, data: bytes | bytearray | memoryview) -> int:
+        try:
+            return os.write(self.fd, data)
+        except BrokenPipeError:
+            _output_to_devnull()
+            return len(data)
+
+
+def _output_to_devnull() -> None:
+    """Point file descriptors 1 and 2 at /dev/null (the launcher, their reader, is gone)."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    for fd in (1, 2):
+        os.dup2(devnull, fd)
+    os.close(devnull)
+
+
+def _text_stream(fd: int) -> TextIO:
+    """``sys.stdout``/``sys.stderr`` of a child over :class:`LauncherPipe` ``fd``: line
+    buffered (the launcher prefixes and shows whole lines as they come)."""
+    return io.TextIOWrapper(io.BufferedWriter(LauncherPipe(fd)), encoding="utf-8",
+                            errors="backslashreplace", line_buffering=True)
 
 
 def preload(mission: Mission) -> None:

@@ -88,7 +88,7 @@ def bench_one_agent(settle_s: float = 8.0, *, root: Path = ROOT, env: dict | Non
     its start to ready and to first step (as it logs them) and its PSS mid-run.  ``root``:
     the tree to run (this one, or a baseline's); ``python_args``: how the measured agent is
     started (``-c PHASES`` for the phase breakdown)."""
-    from uucv.runtime.launch import free_port
+    from uucv_common.ports import free_port
 
     env = ENV if env is None else env
     endpoint = f"tcp/127.0.0.1:{free_port()}"
@@ -220,7 +220,7 @@ def bench_messaging(sizes: list[int], periods: int) -> list[dict]:
 
     from uucv.runtime import bus
     from uucv.runtime import wire as W
-    from uucv.runtime.launch import free_port
+    from uucv_common.ports import free_port
 
     endpoint = f"tcp/127.0.0.1:{free_port()}"
     router = bus.open_session(bus.Connection(listen=(endpoint,)).zenoh_config())

@@ -9,7 +9,7 @@ import threading
 import time
 
 from uucv.runtime import bus
-from uucv.runtime.launch import free_port
+from uucv_common.ports import free_port
 
 KEYS = 24
 

@@ -272,7 +272,7 @@ def test_sigterm_stops_everything_and_writes_what_was_recorded(tmp_path):
 def test_sigterm_to_a_world_started_by_hand_ends_it_like_ctrl_c(tmp_path):
     """``uucv world`` alone, waiting for the others: SIGTERM ends it at once, status 143,
     no traceback (it would write what was recorded, as under the launcher)."""
-    from uucv.runtime.launch import free_port
+    from uucv_common.ports import free_port
 
     proc = subprocess.Popen(
         [sys.executable, "-m", "uucv", "world", PAPER, "--out", str(tmp_path / "w"),

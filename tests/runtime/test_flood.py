@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from uucv.runtime import wire as W
-from uucv.runtime.launch import free_port
+from uucv_common.ports import free_port
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = "missions/paper.yaml"

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from uucv.runtime.launch import free_port
+from uucv_common.ports import free_port
 
 ROOT = Path(__file__).resolve().parents[2]
 SWARM = ROOT / "missions" / "swarm-100.yaml"

@@ -9,7 +9,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from uucv.runtime.launch import free_port
+from uucv_common.ports import free_port
 
 ROOT = Path(__file__).resolve().parents[2]
 

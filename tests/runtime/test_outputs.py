@@ -19,7 +19,7 @@ import pytest
 
 from tests.runtime.conftest import ROOT, uucv_env
 from uucv.record.folder import LOCK, MANIFEST
-from uucv.runtime.launch import free_port
+from uucv_common.ports import free_port
 
 RUN = ("--duration", "2", "--no-figures", "--quiet")
 

@@ -120,7 +120,7 @@ def test_the_mission_is_validated_once_for_a_whole_run(tmp_path):
 
 
 def test_run_applies_a_zenoh_file_to_every_process(tmp_path, uucv, sim_out):
-    from uucv.runtime.launch import free_port
+    from uucv_common.ports import free_port
 
     conf = tmp_path / "zenoh.json5"
     # Its endpoints are replaced by the run's loopback ones (five processes cannot all

@@ -21,7 +21,6 @@ import json
 import os
 import secrets
 import signal
-import socket
 import subprocess
 import sys
 import threading
@@ -42,6 +41,7 @@ from uucv.record.files import RECORDING_FILE, RUNTIME_FILE
 from uucv.runtime.bus import Connection
 from uucv.runtime.spec import STEP_TIMEOUT_S, RunSpec, Timeouts, format_ids, split_ids
 from uucv_common.interrupts import interrupted_status, sigterm_as_interrupt
+from uucv_common.ports import free_port
 from uucv_common.process_name import set_process_name
 from uucv_common.progress import ProgressLine, fraction
 from world import node as world_node
@@ -96,13 +96,6 @@ class LaunchOptions:
     #: ``--zenoh-config``: a zenoh JSON5 file applied first to every process's configuration
     #: (its endpoints replaced by the launcher's loopback ones).
     zenoh_config: str | None = None
-
-
-def free_port() -> int:
-    """A TCP port on 127.0.0.1 that is free now."""
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
 
 
 def start_timeout(opts: LaunchOptions) -> float:

@@ -7,6 +7,7 @@ the process's ``main(conf, ...)`` (``world.node``, ``agents.board_node``,
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from pathlib import Path
 
@@ -15,6 +16,11 @@ from uucv.runtime.spec import STEP_TIMEOUT_S
 from uucv.sim_cli import add_force_flag, add_kernel_flag
 from uucv_common.errors import UucvError
 from uucv_common.process_name import set_process_name
+
+#: What ``--viewer`` does (``uucv world``, ``uucv run``).
+VIEWER_HELP = ("open a rerun viewer (on 127.0.0.1, a free port) before the run and stream the "
+               "run to it live; it stays open after the run. Needs a display: without one "
+               "(or when the viewer cannot start) uucv stops before the run, exit 2")
 
 #: The run name when none is given (``--run``): processes started by hand find each other.
 DEFAULT_RUN = "default"
@@ -57,8 +63,10 @@ def add_parser(subparsers) -> None:
     add_mission_flags(w)
     w.add_argument("--out", required=True, metavar="DIR", help="output folder")
     w.add_argument("--rrd", metavar="FILE", help="save the rerun recording to FILE")
-    w.add_argument("--viewer", action="store_true", help="spawn a rerun viewer")
-    w.add_argument("--connect-viewer", metavar="URL", help="send the recording to a viewer")
+    w.add_argument("--viewer", action="store_true", help=VIEWER_HELP)
+    w.add_argument("--connect-viewer", action="append", default=[], metavar="URL",
+                   help="stream the run live to the rerun viewer at URL, e.g. "
+                        "rerun+http://127.0.0.1:9876/proxy (checked before the run; repeatable)")
     w.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     add_force_flag(w)
     w.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -105,7 +113,7 @@ def add_parser(subparsers) -> None:
     add_mission_flags(r)
     r.add_argument("--out", required=True, metavar="DIR", help="output folder")
     r.add_argument("--rrd", action="store_true", help="also write the rerun recording.rrd")
-    r.add_argument("--viewer", action="store_true", help="spawn a rerun viewer at the end")
+    r.add_argument("--viewer", action="store_true", help=VIEWER_HELP)
     r.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     r.add_argument("--watch-rules", action="store_true", help="agents reload changed rules")
     add_force_flag(r)
@@ -168,12 +176,21 @@ def cmd_world(args: argparse.Namespace) -> int:
     if not args.out.strip():
         raise UucvError("--out: empty folder name (use --out . for the current folder)")
     output = WorldOutput(Path(args.out), figures=not args.no_figures,
-                         rrd=Path(args.rrd) if args.rrd else None, viewer=args.viewer,
-                         connect_viewer=args.connect_viewer, force=args.force,
+                         rrd=Path(args.rrd) if args.rrd else None,
+                         viewers=_viewers(args.viewer, args.connect_viewer), force=args.force,
                          processes=None if args.process_table_fd is None else (
                              lambda: process.read_process_table(args.process_table_fd)))
     return process.main(conf, spec, output, progress=progress,
                         realtime=_realtime(args.realtime))
+
+
+def _viewers(spawn: bool, urls: list[str]) -> tuple[str, ...]:
+    """The viewers to stream to: each ``--connect-viewer`` URL once checked, and a new
+    viewer (``--viewer``), started now, before the run."""
+    from world.live import check_viewer_url, spawn_viewer
+
+    checked = tuple(check_viewer_url(url) for url in urls)
+    return checked + ((spawn_viewer(),) if spawn else ())
 
 
 def _realtime(value: float | None) -> float | None:
@@ -218,6 +235,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from uucv.runtime import launch
     from uucv.runtime.bus import check_port
     from uucv.runtime.spec import split_ids
+    from world.live import check_display
     from world.node import WorldOutput
 
     run = args.run
@@ -234,11 +252,21 @@ def cmd_run(args: argparse.Namespace) -> int:
     # The world holds the folder for the run; its checks first, here, as one line.
     names = WorldOutput(Path(args.out), figures=not args.no_figures,
                         rrd=Path(args.out) / RECORDING_FILE if args.rrd else None).names()
+    if args.viewer:
+        check_display()  # before the folder is made
+    existed = Path(args.out).exists()
     out = folder.probe(args.out, outputs=names, inputs=spec.mission.input_files,
                        force=args.force)
+    try:
+        viewers = _viewers(args.viewer, [])
+    except UucvError:
+        if not existed:  # nothing left of a run that did not start
+            with contextlib.suppress(OSError):
+                out.rmdir()
+        raise
     return launch.launch(launch.LaunchOptions(
         mission=spec.mission, out=out, seed=args.seed, duration=args.duration, rrd=args.rrd,
-        viewer=args.viewer, figures=not args.no_figures, watch_rules=args.watch_rules,
+        viewers=viewers, figures=not args.no_figures, watch_rules=args.watch_rules,
         quiet=args.quiet, port=args.port, step_timeout=args.step_timeout, run=run,
         realtime=_realtime(args.realtime), processes=processes, kernel=args.kernel,
         force=args.force, zenoh_config=args.zenoh_config))

@@ -46,8 +46,9 @@ class WorldOutput:
     out: Path
     figures: bool = True
     rrd: Path | None = None
-    viewer: bool = False
-    connect_viewer: str | None = None
+    #: The URLs of the rerun viewers the run is streamed to, live (each checked before the
+    #: run: ``world.live.spawn_viewer``, ``world.live.check_viewer_url``).
+    viewers: tuple[str, ...] = ()
     #: Replace files in ``out`` that no uucv run wrote (``--force``, uucv.record.folder).
     force: bool = False
     #: The run's processes, role -> pid, for runtime.json (the launcher's table: see
@@ -101,11 +102,10 @@ def _run_into(folder: Any, conf: Any, spec: RunSpec, output: WorldOutput,
     log = log or (lambda text: print(text, file=sys.stderr, flush=True))
     fields = build_fields(spec.mission)
     live = None
-    if output.rrd is not None or output.viewer or output.connect_viewer:
+    if output.rrd is not None or output.viewers:
         from world.live import LiveRecording
 
-        live = LiveRecording(rrd=output.rrd, viewer=output.viewer,
-                             connect_viewer=output.connect_viewer)
+        live = LiveRecording(rrd=output.rrd, viewers=output.viewers)
     try:
         with bus.open_session(conf) as session:
             world = World(session, spec, fields, log, realtime=realtime, live=live)

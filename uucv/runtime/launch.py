@@ -75,7 +75,9 @@ class LaunchOptions:
     seed: int | None = None
     duration: float | None = None
     rrd: bool = False
-    viewer: bool = False
+    #: The rerun viewers the world streams the run to (``--viewer``: one spawned by the
+    #: command line before the launch, ``world.live.spawn_viewer``).
+    viewers: tuple[str, ...] = ()
     figures: bool = True
     watch_rules: bool = False
     quiet: bool = False
@@ -128,7 +130,7 @@ def children(opts: LaunchOptions, spec: RunSpec, port: int, table_fd: int | None
     start = spec.timeouts.start
     output = WorldOutput(opts.out, figures=opts.figures,
                          rrd=opts.out / RECORDING_FILE if opts.rrd else None,
-                         viewer=opts.viewer, force=opts.force,
+                         viewers=opts.viewers, force=opts.force,
                          processes=None if table_fd is None else (
                              lambda: read_process_table(table_fd)))
 
@@ -185,8 +187,8 @@ def commands(opts: LaunchOptions, run: str, port: int, table_fd: int | None = No
              "--progress-lines"]
     if opts.rrd:
         world += ["--rrd", str(opts.out / RECORDING_FILE)]
-    if opts.viewer:
-        world += ["--viewer"]
+    for url in opts.viewers:
+        world += ["--connect-viewer", url]
     if not opts.figures:
         world += ["--no-figures"]
     if opts.force:

@@ -1,11 +1,12 @@
 """The world's rerun recording, logged live as the run goes (a process module: imports rerun).
 
-At every lock-step instant the vehicles' positions go to ``world/live`` (one point per
-vehicle, labelled with its id, on the ``time`` timeline); at the end the whole record goes to
-the same stream with ``uucv.record.rerun.write_recording`` (terrain, boxes, tracks, the paper's
-plots, events), so the saved ``.rrd`` holds the same entities as ``uucv sim --rrd`` plus the
-live points.  Sinks: a file (``--rrd FILE``), a spawned viewer (``--viewer``, bound to
-127.0.0.1) or a running viewer (``--connect-viewer URL``), in any combination.
+The same parts, through the same functions, as ``uucv sim --rrd``
+(``uucv.record.rerun``): the layout and the static scene with the first row, then at every
+lock-step instant the record's rows completed since the last (each vehicle's box, marker and
+track, the spacing series), and at the end the rest of the rows, the whole paths, the
+leader's heading and the events; so the saved ``.rrd`` holds what ``uucv sim --rrd``
+writes.  Sinks: a file (``--rrd FILE``) and viewers (``--viewer``: one spawned on 127.0.0.1
+and a free port, checked before the run; ``--connect-viewer URL``), in any combination.
 The file is streamed into a hidden temporary name beside it and renamed at the end: a run
 that fails, records nothing or is killed never leaves a file under the final name (nor
 replaces one there); its folder must exist (it is never created).
@@ -27,12 +28,19 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from uucv.record.rerun import TIMELINE, RecordingError, default_blueprint
+from uucv.record.collect import RunRecord
+from uucv.record.rerun import (
+    RecordingError,
+    StepLog,
+    log_end,
+    log_rows,
+    log_start,
+    scene_at_start,
+    scene_of,
+)
+from uucv.record.result import RunResult
 from uucv_common.files import temporary_beside
 from uucv_common.ports import accepts, free_port
-from world import state as S
 
 #: How long a spawned viewer may take to open its port, s.
 VIEWER_START_S = 20.0
@@ -146,22 +154,35 @@ class LiveRecording:
         sinks += [rr.GrpcSink(url) for url in viewers]
         self.viewers = tuple(viewers)
         self.rrd = rrd
-        self.rec.set_sinks(*sinks, default_blueprint=default_blueprint())
+        self.rec.set_sinks(*sinks)  # the layout goes with the first row (it frames the start)
+        self.steps: StepLog | None = None
+        self.logged = 0  # rows of the record logged so far
 
-    def instant(self, t: float, ids: np.ndarray, states: np.ndarray) -> None:
-        """The vehicles ``ids`` at time ``t`` s (their state rows, ``world.state``)."""
-        self.rec.set_time(TIMELINE, duration=float(t))
-        self.rec.log("world/live", self.rr.Points3D(
-            states[:, [S.X, S.Y, S.Z]], labels=[str(int(k)) for k in ids], radii=0.8))
+    def rows(self, record: RunRecord, fields: Any) -> None:
+        """Log the rows of ``record`` complete so far (those before its last instant
+        collected, ``record.steps_done``) not logged yet; the layout and the static scene
+        (``fields``) with the first."""
+        steps = sorted(k for k in record.rows if k < record.steps_done)[self.logged:]
+        if not steps:
+            return
+        if self.steps is None:
+            scene = scene_at_start(record.plan, fields, record.rows[steps[0]]["state"])
+            self.steps = log_start(self.rr, self.rec, scene, fields)
+        for k in steps:
+            row = record.rows[k]
+            self.steps.log(k * record.plan.dt, row["state"], row["mode"])
+        self.logged += len(steps)
 
-    def finish(self, result) -> Path | None:
-        """Log the whole record and close the sinks; returns the ``.rrd`` path if any.  A
+    def finish(self, result: RunResult) -> Path | None:
+        """Log the rest of the record (the rows not logged yet, the whole paths, the leader's
+        heading, the events) and close the sinks; returns the ``.rrd`` path if any.  A
         viewer that did not take the stream (gone before it connected) is one line on
         stderr: the file and the run's other files are still written."""
-        from uucv.record.rerun import write_recording
-
         try:
-            write_recording(result, None, recording=self.rec)
+            if self.steps is None:
+                self.steps = log_start(self.rr, self.rec, scene_of(result), result.fields)
+            log_rows(self.steps, result, self.logged)
+            log_end(self.rr, self.rec, result)
             self.rec.flush()
         except RuntimeError as exc:  # rerun's gRPC sink failed: the viewer, not the file
             if not self.viewers:

@@ -285,9 +285,7 @@ class World(Node):
         if self.k == self.plan.n_steps:
             self.record_reached()
         if self.live is not None:
-            ids = np.array(sorted(v for _, v, _ in got))
-            self.live.instant(self.k * self.plan.dt, ids,
-                              np.array([got[("state", int(v), self.k)].state for v in ids]))
+            self.live.rows(self.record, self.fields)
 
     def record_reached(self) -> None:
         """The state reached at the last instant collected, and the commands in force then:

@@ -134,8 +134,10 @@ def test_entity_paths(recorded):
     n = result.n_vehicles
     pairs = ["1-0", "2-1", "3-2", "4-3"]  # synthetic vehicles start in index order along Y
     expected = {"/world", "/world/terrain", "/maps/friction", "/events"}
-    expected |= {f"/world/vehicles/{k}" for k in range(n)}
-    expected |= {f"/world/vehicles/{k}/track" for k in range(n)}
+    expected |= {"/world/vehicles"}  # the modes' annotation context
+    expected |= {f"/world/vehicles/{k}{part}" for k in range(n)
+                 for part in ("", "/marker", "/track")}
+    expected |= {f"/world/paths/{k}" for k in range(n)}
     expected |= {f"/plots/spacing/{a}/{p}" for a in ("x", "y", "z", "3d") for p in pairs}
     expected |= {f"/plots/spacing/y/{s}" for s in ("desired", "band_low", "band_high")}
     expected |= {f"/plots/heading/{s}" for s in ("command", "actual", "error")}
@@ -169,9 +171,122 @@ def test_one_vehicle_pose_per_step_resting_on_the_seabed(recorded):
         np.testing.assert_allclose(t, result.t)  # N_STEPS distinct steps on the timeline
         centers = np.array([row[0] for row in centers])
         np.testing.assert_allclose(centers, pos[:, k] + lift * normal[:, k], atol=1e-3)
-    _, labels = _temporal(chunks[f"/world/vehicles/{result.leader}"], "Boxes3D:labels")
-    assert labels[0] == [f"{result.leader} leader, centralized"]
-    assert labels[-1] == [f"{result.leader} leader, decentralized"]
+        t, marked = _temporal(chunks[f"/world/vehicles/{k}/marker"], "Points3D:positions")
+        np.testing.assert_allclose(np.array([row[0] for row in marked]), centers, atol=1e-6)
+
+
+def test_labels_are_short_ids_the_mode_is_the_markers_colour(recorded):
+    """One short label per vehicle (its id; the leader's says so), on the marker; the mode
+    is the marker's annotation class, whose colour and name the static context gives."""
+    result, chunks = recorded
+    for k in range(result.n_vehicles):
+        _, labels = _temporal(chunks[f"/world/vehicles/{k}/marker"], "Points3D:labels")
+        want = f"{k} leader" if k == result.leader else str(k)
+        assert labels == [[want]] * N_STEPS
+        _, classes = _temporal(chunks[f"/world/vehicles/{k}/marker"], "Points3D:class_ids")
+        assert np.ravel(classes).tolist() == result.mode[:, k].tolist()  # 0 -> 1 at 9 s
+        box = chunks[f"/world/vehicles/{k}"][0].to_record_batch()
+        assert "Boxes3D:labels" not in box.schema.names  # no second, overlapping label
+    (context,) = chunks["/world/vehicles"]
+    assert context.is_static
+    ((classes,),) = context.to_record_batch().column("AnnotationContext:context").to_pylist()
+    by_id = {c["class_id"]: c["class_description"]["info"] for c in classes}
+    assert {i: info["label"] for i, info in by_id.items()} == {0: "centralized",
+                                                               1: "decentralized"}
+    assert [_rgb(by_id[i]["color"]) for i in (0, 1)] == [record_rerun.MODE_RGB[0],
+                                                         record_rerun.MODE_RGB[1]]
+    assert record_rerun.MODE_RGB[0] != record_rerun.MODE_RGB[1]
+
+
+def _rgb(packed: int) -> tuple[int, int, int]:
+    """rerun's 0xRRGGBBAA colour as (R, G, B)."""
+    return (packed >> 24) & 255, (packed >> 16) & 255, (packed >> 8) & 255
+
+
+def _luminance(rgb: tuple[int, int, int]) -> float:
+    return (0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]) / 255.0
+
+
+def test_the_leader_is_drawn_bright_on_the_dark_viewer(recorded):
+    result, chunks = recorded
+    _, colors = _temporal(chunks[f"/world/vehicles/{result.leader}"], "Boxes3D:colors")
+    _, track = _temporal(chunks[f"/world/vehicles/{result.leader}/track"],
+                         "LineStrips3D:colors")
+    assert _rgb(colors[0][0]) == _rgb(track[0][0])
+    assert _luminance(_rgb(colors[0][0])) > 0.8  # not the figures' near-black
+
+
+def test_markers_and_tracks_have_a_screen_size(recorded):
+    """Radii in ui points (rerun: negative), so a 2-ft vehicle and its track show at the
+    scale of the whole field."""
+    result, chunks = recorded
+    _, radii = _temporal(chunks["/world/vehicles/0/marker"], "Points3D:radii")
+    assert radii[0][0] == -record_rerun.MARKER_UI_POINTS and radii[0][0] <= -4
+    _, radii = _temporal(chunks["/world/vehicles/0/track"], "LineStrips3D:radii")
+    assert radii[0][0] == -record_rerun.TRACK_UI_POINTS and radii[0][0] <= -1
+
+
+def test_whole_paths_are_static(recorded):
+    """Every vehicle's whole path, static: seen from the first instant the file opens at."""
+    result, chunks = recorded
+    pos = figures_data.positions(result)
+    for k in range(result.n_vehicles):
+        (path,) = chunks[f"/world/paths/{k}"]
+        assert path.is_static
+        (strip,) = path.to_record_batch().column("LineStrips3D:strips").to_pylist()[0]
+        np.testing.assert_allclose(np.array(strip), pos[:, k], atol=1e-3)
+
+
+def test_band_edges_have_their_own_colours(recorded):
+    _, chunks = recorded
+    colors = {}
+    for name in ("desired", "band_low", "band_high"):
+        static = [c for c in chunks[f"/plots/spacing/y/{name}"] if c.is_static]
+        colors[name] = static[0].to_record_batch().column("SeriesLines:colors").to_pylist()[0]
+    assert len({tuple(c) for c in colors.values()}) == 3
+
+
+def _views(container) -> list:
+    """Every view of a blueprint container, depth first."""
+    import rerun.blueprint as rrb
+
+    if isinstance(container, rrb.View):
+        return [container]
+    return [v for c in container.contents for v in _views(c)]
+
+
+def _value(batch) -> list:
+    return batch.as_arrow_array().to_pylist()
+
+
+def test_default_view_frames_the_formation_and_the_whole_run(synthetic_result):
+    """The layout: a 3-D view tracking the leader from behind and above, a plan view of
+    the whole field, and plots whose time axis is the whole run."""
+    result = synthetic_result(N_STEPS)
+    scene = record_rerun.scene_of(result)
+    views = _views(record_rerun.default_blueprint(scene).root_container)
+    eyes = {v.name: v.properties["EyeControls3D"] for v in views
+            if "EyeControls3D" in v.properties}
+    follow = eyes["formation (following the leader)"]
+    assert _value(follow.tracking_entity) == [f"world/vehicles/{result.leader}/marker"]
+    start = figures_data.positions(result)[0, result.leader]
+    np.testing.assert_allclose(_value(follow.look_target)[0], start, rtol=1e-6)
+    eye = np.array(_value(follow.position)[0]) - start
+    spread = np.ptp(figures_data.positions(result)[0, :, 1])  # the abreast line, ft
+    assert eye[0] < 0 and eye[2] > 0 and abs(eye[1]) < 1e-9  # behind, above, on its axis
+    assert np.linalg.norm(eye) > spread  # far enough to see the whole line
+    top = eyes["field from above"]
+    (x0, x1), (y0, y1) = figures_data.field_extent(result.fields, figures_data.positions(result))
+    target = _value(top.look_target)[0]
+    np.testing.assert_allclose(target[:2], [(x0 + x1) / 2, (y0 + y1) / 2])
+    np.testing.assert_allclose(np.array(_value(top.position)[0])[:2], target[:2])
+    height = _value(top.position)[0][2] - target[2]
+    assert 2 * height * record_rerun.TAN_HALF_FOV >= y1 - y0  # the field's height fits
+    plots = [v for v in views if "TimeAxis" in v.properties]
+    assert len(plots) == 3
+    for view in plots:
+        assert _value(view.properties["TimeAxis"].view_range) == [
+            {"start": 0, "end": int(round(result.t[-1] * 1e9))}]
 
 
 def test_tracks_grow_by_one_point_per_step(recorded):

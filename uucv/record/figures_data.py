@@ -34,7 +34,12 @@ def neighbour_order(result: RunResult) -> np.ndarray:
 
 def neighbour_pairs(result: RunResult) -> np.ndarray:
     """int[P, 2], P = N - 1: (lower-Y vehicle, upper-Y vehicle), adjacent in initial-Y order."""
-    order = neighbour_order(result)
+    return pairs_in_y_order(positions(result)[0, :, 1])
+
+
+def pairs_in_y_order(y0: np.ndarray) -> np.ndarray:
+    """int[P, 2]: :func:`neighbour_pairs` of vehicles starting at ``y0`` (float[N], ft)."""
+    order = np.argsort(y0, kind="stable")
     return np.stack([order[:-1], order[1:]], axis=1)
 
 

@@ -6,26 +6,34 @@ Entity tree (ft, deg, s; timeline ``time`` is the simulation time as a duration)
 - ``world``: view coordinates, right-handed, Z up (static).
 - ``world/terrain``: the seabed as a triangle mesh coloured by height (static, logged once).
 - ``maps/friction``: the friction multiplier over the field as an image, +Y up (static).
+- ``world/vehicles``: the modes' annotation context (class = mode, :data:`MODE_RGB`), static.
 - ``world/vehicles/<k>``: vehicle ``k`` as an oriented box (L x B x H) resting on the seabed,
-  labelled with its id, role and mode, at every guidance step.
+  in its colour, at every guidance step.
+- ``world/vehicles/<k>/marker``: a dot of a fixed screen size at the box's centre, coloured
+  by the vehicle's mode, with its short label (``k``, ``k leader``), at every guidance step.
 - ``world/vehicles/<k>/track``: the path driven so far, a line strip, at every guidance step.
+- ``world/paths/<k>``: the whole path, faint, static (logged at the end).
 - ``plots/spacing/{x,y,z,3d}/<hi>-<lo>``: neighbour offsets (upper-Y minus lower-Y vehicle) and
   3-D distance, as in Fig 4.3; ``plots/spacing/y/desired`` and ``.../band_low|band_high``.
 - ``plots/heading/{command,actual,error}``: the leader's heading at every control step (Fig 4.1).
 - ``events``: the run's notable events (mode switch, boundary stops) as text log entries.
 
 The geometry (mesh, box poses, track decimation) is computed by pure numpy helpers below;
-``write_recording`` only hands their arrays to a ``rerun.RecordingStream``.
+the logging functions only hand their arrays to a ``rerun.RecordingStream``.  A recording is
+:func:`log_start` (the layout, :func:`default_blueprint`, and the static scene), one
+:meth:`StepLog.log` per output row, then :func:`log_end`: :func:`write_recording` calls them
+on a finished run, the world's live recording (``world.live``) as the run goes.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from agents.formation import MODE_NAMES
+from agents.formation import MODE_CENTRALIZED, MODE_DECENTRALIZED, MODE_NAMES
 from uucv.record import figures_data
 from uucv.record.result import RunResult
 from uucv_common.errors import UucvError
@@ -45,7 +53,24 @@ _HEIGHT_RAMP = (
     (0.80, (190, 170, 110)),
     (1.00, (245, 235, 225)),
 )
-_LEADER_RGB = (20, 20, 20)
+#: The leader's colour in the 3-D views.
+LEADER_RGB = (245, 245, 245)
+#: Each mode's colour (the vehicles' markers and labels): amber while the board commands,
+#: cyan once the vehicles decide for themselves.
+MODE_RGB = {MODE_CENTRALIZED: (250, 190, 40), MODE_DECENTRALIZED: (60, 210, 230)}
+#: The Y-spacing panel's reference lines: the desired spacing and the band's two edges.
+SPACING_LINE_RGB = {"desired": (44, 160, 44), "band_low": (120, 170, 255),
+                    "band_high": (255, 130, 110)}
+#: Radii in the viewer's ui points (scale-free: seen at any zoom): vehicle markers, tracks.
+MARKER_UI_POINTS = 6.0
+TRACK_UI_POINTS = 1.5
+#: Radius of the whole paths (static, under the tracks), ui points, and their opacity.
+PATH_UI_POINTS, PATH_ALPHA = 1.0, 120
+#: The follow camera's offset from the leader, in widths of the formation: behind, above.
+FOLLOW_BEHIND, FOLLOW_ABOVE = 0.8, 1.2
+#: The viewer's vertical field of view, as tan(fov / 2) (rerun's 3-D views: about 52 deg), and
+#: the width / height of the plan view the layout gives (for framing it).
+TAN_HALF_FOV, TOP_VIEW_ASPECT = 0.49, 1.9
 #: matplotlib's tab10 cycle, as in the figures.
 _TAB10 = ((31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189),
           (140, 86, 75), (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207))
@@ -120,12 +145,12 @@ def rotate(quaternions: np.ndarray, vectors: np.ndarray) -> np.ndarray:
     return vectors + w * t + np.cross(q, t)
 
 
-def box_centers(result: RunResult, size_ft: tuple[float, float, float]) -> np.ndarray:
-    """float[T, N, 3]: centre of each vehicle's box, lifted H/2 along its surface normal, ft."""
-    s = result.states
-    q = body_quaternions(s[:, :, S.ROLL], s[:, :, S.PITCH], s[:, :, S.YAW])
+def box_centers(states: np.ndarray, size_ft: tuple[float, float, float]) -> np.ndarray:
+    """float[..., 3]: centre of each vehicle's box, lifted H/2 along its surface normal, ft,
+    from state rows float[..., S.WIDTH]."""
+    q = body_quaternions(states[..., S.ROLL], states[..., S.PITCH], states[..., S.YAW])
     up = rotate(q, np.broadcast_to([0.0, 0.0, 1.0], q.shape[:-1] + (3,)))
-    return figures_data.positions(result) + 0.5 * size_ft[2] * up
+    return states[..., [S.X, S.Y, S.Z]] + 0.5 * size_ft[2] * up
 
 
 def track_indices(i: int, max_points: int) -> np.ndarray:
@@ -134,6 +159,125 @@ def track_indices(i: int, max_points: int) -> np.ndarray:
     if i + 1 <= max_points:
         return np.arange(i + 1)
     return np.unique(np.linspace(0, i, max_points).round().astype(int))
+
+
+# --- what the recording draws ------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Scene:
+    """What stays the same over a run's recording: the vehicles, who leads, the neighbour
+    pairs of the spacing plots, the field and the run's length (the view is framed on them)."""
+
+    n_vehicles: int
+    #: The group leader (the follow camera tracks it; drawn white).
+    leader: int
+    #: int[P, 2]: (lower-Y, upper-Y) neighbours in initial-Y order (``figures_data``).
+    pairs: np.ndarray
+    #: The hull, length x width x height, ft.
+    size_ft: tuple[float, float, float]
+    desired_spacing_ft: float
+    #: The run's length, s: the time axis of the plots.
+    duration_s: float
+    #: float[N, 3]: every vehicle's position at the start, ft.
+    start_ft: np.ndarray
+    #: ((x0, x1), (y0, y1)) of the field, ft.
+    extent_ft: tuple[tuple[float, float], tuple[float, float]]
+
+    @property
+    def colors(self) -> list[tuple[int, int, int]]:
+        """Each vehicle's colour: the figures' tab10, the leader white (the figures' black
+        would not show on the viewer's dark background)."""
+        return [LEADER_RGB if k == self.leader else _TAB10[k % 10]
+                for k in range(self.n_vehicles)]
+
+
+def scene_of(result: RunResult) -> Scene:
+    """The :class:`Scene` of a finished run."""
+    pos = figures_data.positions(result)
+    return Scene(result.n_vehicles, int(result.leader), figures_data.neighbour_pairs(result),
+                 tuple(result.vehicle_size_ft), float(result.desired_spacing_ft),
+                 float(result.t[-1]), pos[0].copy(), figures_data.field_extent(result.fields, pos))
+
+
+def scene_at_start(plan: Any, fields: Any, start_states: np.ndarray) -> Scene:
+    """The :class:`Scene` of a run about to be recorded step by step (the world's live
+    recording): ``plan`` an ``agents.guidance.Plan``, ``start_states`` float[N, S.WIDTH]."""
+    pos = start_states[None, :, [S.X, S.Y, S.Z]]
+    return Scene(plan.n_vehicles, int(plan.topology.leader),
+                 figures_data.pairs_in_y_order(pos[0, :, 1]), tuple(plan.vehicle_size_ft),
+                 float(plan.params.desired_spacing_ft), plan.n_steps * plan.dt, pos[0].copy(),
+                 figures_data.field_extent(fields, pos))
+
+
+def mode_class_ids(mode: np.ndarray) -> np.ndarray:
+    """uint16[N]: the annotation class of each vehicle's mode (:data:`MODE_RGB`)."""
+    return np.asarray(mode, dtype=np.uint16)
+
+
+# --- the viewer's layout ------------------------------------------------------------------------
+
+
+def follow_eye(scene: Scene) -> Any:
+    """The follow camera: behind the formation (-X, the direction it starts in) and above it,
+    looking at the leader and tracking it, far enough for the whole abreast line."""
+    import rerun.blueprint as rrb
+
+    span = float(np.ptp(scene.start_ft[:, 1])) + 4.0 * scene.size_ft[0]
+    target = scene.start_ft[scene.leader]
+    offset = np.array([-FOLLOW_BEHIND, 0.0, FOLLOW_ABOVE]) * max(span, 20.0)
+    return rrb.EyeControls3D(kind=rrb.Eye3DKind.Orbital, position=target + offset,
+                             look_target=target, eye_up=(0.0, 0.0, 1.0),
+                             tracking_entity=f"world/vehicles/{scene.leader}/marker")
+
+
+def top_eye(scene: Scene) -> Any:
+    """The plan view of Fig 4.2: straight down on the middle of the field, +Y up, high
+    enough for the whole field."""
+    import rerun.blueprint as rrb
+
+    (x0, x1), (y0, y1) = scene.extent_ft
+    centre = np.array([0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.0])
+    height = 1.05 * max(y1 - y0, (x1 - x0) / TOP_VIEW_ASPECT) / (2.0 * TAN_HALF_FOV)
+    return rrb.EyeControls3D(kind=rrb.Eye3DKind.Orbital, position=centre + [0.0, 0.0, height],
+                             look_target=centre, eye_up=(0.0, 1.0, 0.0))
+
+
+def whole_run_axis(scene: Scene) -> Any:
+    """The plots' time axis: 0 to the end of the run (not rerun's default window around the
+    time cursor)."""
+    import rerun as rr
+    import rerun.blueprint as rrb
+
+    return rrb.TimeAxis(view_range=rr.TimeRange(
+        start=rr.TimeRangeBoundary.absolute(seconds=0.0),
+        end=rr.TimeRangeBoundary.absolute(seconds=scene.duration_s)))
+
+
+def default_blueprint(scene: Scene) -> Any:
+    """The viewer layout: on the left the formation seen from behind and above, the camera
+    following the leader, over the whole field seen from above with the tracks (Fig 4.2; the
+    friction map in a tab beside it); on the right the leader's heading, the neighbour Y
+    spacing and the 3-D distances over the whole run."""
+    import rerun.blueprint as rrb
+
+    axis = whole_run_axis(scene)
+    plots = rrb.Vertical(
+        rrb.TimeSeriesView(origin="plots/heading", name="leader heading (deg)", axis_x=axis),
+        rrb.TimeSeriesView(origin="plots/spacing/y", name="neighbour Y spacing (ft)",
+                           axis_x=axis),
+        rrb.TimeSeriesView(origin="plots/spacing/3d", name="neighbour 3-D distance (ft)",
+                           axis_x=axis),
+    )
+    follow = rrb.Spatial3DView(origin="world", name="formation (following the leader)",
+                               eye_controls=follow_eye(scene))
+    field = rrb.Tabs(rrb.Spatial3DView(origin="world", name="field from above",
+                                       eye_controls=top_eye(scene)),
+                     rrb.Spatial2DView(origin="maps/friction", name="friction multiplier"))
+    return rrb.Blueprint(rrb.Horizontal(rrb.Vertical(follow, field, row_shares=[1, 1]), plots,
+                                        column_shares=[3, 2]),
+                         rrb.TimePanel(state="collapsed", timeline=TIMELINE),
+                         collapse_panels=True)
 
 
 # --- logging ------------------------------------------------------------------------------------
@@ -167,13 +311,32 @@ def write_recording(
         rec = rr.RecordingStream("uucv")
         rec.set_log_time_enabled(False)  # simulation time only: the content depends on the run
     if path is None:
-        rec.send_blueprint(default_blueprint(), make_active=False, make_default=True)
-        for log in _PARTS:
-            log(rr, rec, result)
-        rec.reset_time()
+        _log_run(rr, rec, result)
         rec.flush()
         return None
     return _save(rr, rec, result, Path(path))
+
+
+def _log_run(rr: Any, rec: Any, result: RunResult) -> None:
+    """The whole recording of ``result`` (the world's live recording logs the same parts
+    as the run goes: ``world.live``)."""
+    steps = log_start(rr, rec, scene_of(result), result.fields)
+    log_rows(steps, result)
+    log_end(rr, rec, result)
+
+
+def log_start(rr: Any, rec: Any, scene: Scene, fields: Any) -> StepLog:
+    """What a recording starts with: the viewer's layout and the static scene; returns the
+    :class:`StepLog` the steps go through."""
+    rec.send_blueprint(default_blueprint(scene), make_active=False, make_default=True)
+    log_scene(rr, rec, scene, fields)
+    return StepLog(rr, rec, scene)
+
+
+def log_rows(steps: StepLog, result: RunResult, first: int = 0) -> None:
+    """The output rows ``first`` onwards of ``result``, one step each."""
+    for i in range(first, len(result.t)):
+        steps.log(float(result.t[i]), result.states[i], result.mode[i])
 
 
 def _save(rr: Any, rec: Any, result: RunResult, path: Path) -> Path:
@@ -187,10 +350,7 @@ def _save(rr: Any, rec: Any, result: RunResult, path: Path) -> Path:
         path.parent.mkdir(parents=True, exist_ok=True)
         with atomic_binary_file(path) as fh:
             stream = rec.binary_stream()
-            rec.send_blueprint(default_blueprint(), make_active=False, make_default=True)
-            for log in _PARTS:
-                log(rr, rec, result)
-            rec.reset_time()
+            _log_run(rr, rec, result)
             _drain(stream, fh)
             rec.disconnect()  # close the stream now rather than at garbage collection
     except OSError as exc:
@@ -205,36 +365,17 @@ def _drain(stream: Any, fh: Any) -> None:
         fh.write(data)
 
 
-def default_blueprint() -> Any:
-    """The viewer layout: the 3-D world on the left; heading, Y spacing and 3-D distance
-    plots stacked on the right (the user can still rearrange everything)."""
-    import rerun.blueprint as rrb
-
-    plots = rrb.Vertical(
-        rrb.TimeSeriesView(origin="plots/heading", name="leader heading (deg)"),
-        rrb.TimeSeriesView(origin="plots/spacing/y", name="neighbour Y spacing (ft)"),
-        rrb.TimeSeriesView(origin="plots/spacing/3d", name="neighbour 3-D distance (ft)"),
-    )
-    world = rrb.Tabs(rrb.Spatial3DView(origin="world", name="mission field"),
-                     rrb.Spatial2DView(origin="maps/friction", name="friction multiplier"))
-    return rrb.Blueprint(rrb.Horizontal(world, plots, column_shares=[3, 2]),
-                         rrb.TimePanel(state="expanded"), collapse_panels=False)
-
-
-def _vehicle_rgb(result: RunResult) -> list[tuple[int, int, int]]:
-    """The figures' vehicle colours (tab10), the leader in near-black."""
-    return [_LEADER_RGB if k == result.leader else _TAB10[k % 10]
-            for k in range(result.n_vehicles)]
-
-
-def _log_static(rr: Any, rec: Any, result: RunResult) -> None:
-    """World axes, the terrain mesh and the series styles, all static."""
+def log_scene(rr: Any, rec: Any, scene: Scene, fields: Any) -> None:
+    """What never changes, static: world axes, the terrain mesh and friction map, the
+    modes' colours and names, the series' styles."""
     rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
-    if result.fields is not None:
-        x_range, y_range = figures_data.field_extent(result.fields, figures_data.positions(result))
-        vertices, triangles, normals = terrain_mesh(result.fields, x_range, y_range,
+    rec.log("world/vehicles", rr.AnnotationContext(
+        [(mode, MODE_NAMES[mode], MODE_RGB[mode]) for mode in sorted(MODE_NAMES)]), static=True)
+    if fields is not None:
+        x_range, y_range = scene.extent_ft
+        vertices, triangles, normals = terrain_mesh(fields, x_range, y_range,
                                                     step_ft=TERRAIN_MESH_STEP_FT)
-        rec.log("maps/friction", rr.Image(friction_image(result.fields, x_range, y_range,
+        rec.log("maps/friction", rr.Image(friction_image(fields, x_range, y_range,
                                                          step_ft=TERRAIN_MESH_STEP_FT)),
                 static=True)
         rec.log("world/terrain", rr.Mesh3D(vertex_positions=vertices, triangle_indices=triangles,
@@ -242,18 +383,85 @@ def _log_static(rr: Any, rec: Any, result: RunResult) -> None:
                                            vertex_colors=height_colors(vertices[:, 2])),
                 static=True)
     for axis in ("x", "y", "z", "3d"):
-        for p, (lo, hi) in enumerate(figures_data.neighbour_pairs(result)):
-            color = _TAB10[p % 10]
+        for p, (lo, hi) in enumerate(scene.pairs):
             rec.log(f"plots/spacing/{axis}/{hi}-{lo}",
-                    rr.SeriesLines(colors=[color], names=[f"{hi} - {lo}"]), static=True)
-    for name, color in (("desired", (44, 160, 44)), ("band_low", (150, 200, 150)),
-                        ("band_high", (150, 200, 150))):
+                    rr.SeriesLines(colors=[_TAB10[p % 10]], names=[f"{hi} - {lo}"]),
+                    static=True)
+    for name, color in SPACING_LINE_RGB.items():
         rec.log(f"plots/spacing/y/{name}", rr.SeriesLines(colors=[color], names=[name]),
                 static=True)
     for name, color in (("command", (200, 200, 200)), ("actual", (214, 39, 40)),
                         ("error", (255, 127, 14))):
         rec.log(f"plots/heading/{name}", rr.SeriesLines(colors=[color], names=[name]),
                 static=True)
+
+
+class StepLog:
+    """Logs a run one output step at a time: each vehicle's box, marker and track, and the
+    spacing series.  The tracks are kept here, so the same object serves a finished run
+    (:func:`write_recording`) and one still going (``world.live``)."""
+
+    def __init__(self, rr: Any, rec: Any, scene: Scene) -> None:
+        self.rr, self.rec, self.scene = rr, rec, scene
+        self.path: list[np.ndarray] = []  # float[N, 3] per step logged
+        self.colors = scene.colors
+
+    def log(self, t: float, states: np.ndarray, mode: np.ndarray) -> None:
+        """Step at ``t`` s: the vehicles' state rows float[N, S.WIDTH] (NaN for one lost) and
+        modes int[N]."""
+        rr, rec, scene = self.rr, self.rec, self.scene
+        rec.set_time(TIMELINE, duration=t)
+        pos = states[:, [S.X, S.Y, S.Z]]
+        self.path.append(pos)
+        quats = body_quaternions(states[:, S.ROLL], states[:, S.PITCH], states[:, S.YAW])
+        centers = box_centers(states, scene.size_ft)
+        track = np.asarray(self.path)[track_indices(len(self.path) - 1, MAX_TRACK_POINTS)]
+        half = [0.5 * v for v in scene.size_ft]
+        classes = mode_class_ids(mode)
+        for k in range(scene.n_vehicles):
+            rec.log(f"world/vehicles/{k}", rr.Boxes3D(
+                centers=[centers[k]], half_sizes=[half], quaternions=[quats[k]],
+                colors=[self.colors[k]], fill_mode="solid"))
+            rec.log(f"world/vehicles/{k}/marker", rr.Points3D(
+                [centers[k]], radii=[-MARKER_UI_POINTS], class_ids=[classes[k]],
+                labels=[vehicle_label(scene, k)], show_labels=True))
+            rec.log(f"world/vehicles/{k}/track",
+                    rr.LineStrips3D([track[:, k]], colors=[self.colors[k]],
+                                    radii=[-TRACK_UI_POINTS]))
+        d = pos[scene.pairs[:, 1]] - pos[scene.pairs[:, 0]]
+        offsets = np.concatenate([d, np.linalg.norm(d, axis=-1, keepdims=True)], axis=-1)
+        for j, axis in enumerate(("x", "y", "z", "3d")):
+            for p, (lo, hi) in enumerate(scene.pairs):
+                rec.log(f"plots/spacing/{axis}/{hi}-{lo}", rr.Scalars(offsets[p, j]))
+        desired, band = scene.desired_spacing_ft, figures_data.SPACING_BAND_FT
+        for name, value in (("desired", desired), ("band_low", desired - band),
+                            ("band_high", desired + band)):
+            rec.log(f"plots/spacing/y/{name}", rr.Scalars(value))
+
+
+def vehicle_label(scene: Scene, k: int) -> str:
+    """The short label of vehicle ``k`` in the 3-D views: its id (``k leader`` for the
+    leader); the mode is the marker's colour (:data:`MODE_RGB`)."""
+    return f"{k} leader" if k == scene.leader else str(k)
+
+
+def log_end(rr: Any, rec: Any, result: RunResult) -> None:
+    """What the run gives at its end: the whole paths (static: seen at any time, as in
+    Fig 4.2), the leader's heading at every control step and the events; the time reset
+    after."""
+    _log_paths(rr, rec, result)
+    _log_heading(rr, rec, result)
+    _log_events(rr, rec, result)
+    rec.reset_time()
+
+
+def _log_paths(rr: Any, rec: Any, result: RunResult) -> None:
+    """Each vehicle's whole path (decimated as the tracks are), faint, static."""
+    pos = figures_data.positions(result)[track_indices(len(result.t) - 1, MAX_TRACK_POINTS)]
+    for k, rgb in enumerate(scene_of(result).colors):
+        alive = np.isfinite(pos[:, k]).all(axis=1)
+        rec.log(f"world/paths/{k}", rr.LineStrips3D([pos[alive, k]], colors=[(*rgb, PATH_ALPHA)],
+                                                     radii=[-PATH_UI_POINTS]), static=True)
 
 
 def _log_heading(rr: Any, rec: Any, result: RunResult) -> None:
@@ -272,45 +480,3 @@ def _log_events(rr: Any, rec: Any, result: RunResult) -> None:
         level = "WARN" if event["kind"] == "boundary" else "INFO"
         rec.log("events", rr.TextLog(f"{event['kind']}" + (f" ({details})" if details else ""),
                                      level=level))
-
-
-def _log_steps(rr: Any, rec: Any, result: RunResult, size_ft: tuple[float, float, float]) -> None:
-    """Vehicles, tracks and spacing series at every guidance step."""
-    s = result.states
-    quats = body_quaternions(s[:, :, S.ROLL], s[:, :, S.PITCH], s[:, :, S.YAW])
-    centers = box_centers(result, size_ft)
-    pos = figures_data.positions(result)
-    offsets = figures_data.neighbour_offsets(result)
-    pairs = figures_data.neighbour_pairs(result)
-    colors = _vehicle_rgb(result)
-    half = [0.5 * v for v in size_ft]
-    d = result.desired_spacing_ft
-    for i, t in enumerate(np.asarray(result.t, dtype=float)):
-        rec.set_time(TIMELINE, duration=t)
-        keep = track_indices(i, MAX_TRACK_POINTS)
-        for k in range(result.n_vehicles):
-            rec.log(f"world/vehicles/{k}", rr.Boxes3D(
-                centers=[centers[i, k]], half_sizes=[half], quaternions=[quats[i, k]],
-                colors=[colors[k]], labels=[_vehicle_text(result, i, k)],
-                fill_mode="solid"))
-            rec.log(f"world/vehicles/{k}/track",
-                    rr.LineStrips3D([pos[keep, k]], colors=[colors[k]], radii=[0.3]))
-        for j, axis in enumerate(("x", "y", "z", "3d")):
-            for p, (lo, hi) in enumerate(pairs):
-                rec.log(f"plots/spacing/{axis}/{hi}-{lo}", rr.Scalars(offsets[i, p, j]))
-        for name, value in (("desired", d), ("band_low", d - figures_data.SPACING_BAND_FT),
-                            ("band_high", d + figures_data.SPACING_BAND_FT)):
-            rec.log(f"plots/spacing/y/{name}", rr.Scalars(value))
-
-
-def _vehicle_text(result: RunResult, i: int, k: int) -> str:
-    role = "leader" if k == result.leader else f"follows {int(result.leaders[k])}"
-    return f"{k} {role}, {MODE_NAMES.get(int(result.mode[i, k]), '?')}"
-
-
-def _log_vehicles(rr: Any, rec: Any, result: RunResult) -> None:
-    _log_steps(rr, rec, result, result.vehicle_size_ft)
-
-
-#: What a recording holds, logged in this order.
-_PARTS = (_log_static, _log_heading, _log_events, _log_vehicles)

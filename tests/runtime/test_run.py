@@ -58,7 +58,7 @@ def test_the_world_logs_the_run_to_rerun(tmp_path, uucv):
     entities: dict[str, int] = {}
     for chunk in RrdReader(out / "recording.rrd").stream().to_chunks():
         entities[chunk.entity_path] = entities.get(chunk.entity_path, 0) + chunk.num_rows
-    assert entities.get("/world/live", 0) == 3  # one row per lock-step instant, t = 0, 1, 2
+    assert entities.get("/world/vehicles/2/marker", 0) == 3  # one row per output row: 0, 1, 2 s
     for path in ("/world/terrain", "/world/vehicles/2", "/plots/heading/command"):
         assert path in entities, sorted(entities)
 

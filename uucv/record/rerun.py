@@ -415,7 +415,8 @@ class StepLog:
         self.path.append(pos)
         quats = body_quaternions(states[:, S.ROLL], states[:, S.PITCH], states[:, S.YAW])
         centers = box_centers(states, scene.size_ft)
-        track = np.asarray(self.path)[track_indices(len(self.path) - 1, MAX_TRACK_POINTS)]
+        track = np.stack([self.path[i] for i in  # the decimated steps only
+                          track_indices(len(self.path) - 1, MAX_TRACK_POINTS)])
         half = [0.5 * v for v in scene.size_ft]
         classes = mode_class_ids(mode)
         for k in range(scene.n_vehicles):

@@ -364,3 +364,28 @@ def test_the_boxes_are_the_mission_vehicle(tmp_path, synthetic_result):
     chunks = _read(record_rerun.write_recording(result, tmp_path / "big.rrd"))
     _, halves = _temporal(chunks[f"/world/vehicles/{result.leader}"], "Boxes3D:half_sizes")
     np.testing.assert_allclose(halves[0], [[2.0, 1.5, 0.75]])
+
+
+def test_the_layout_is_made_active(synthetic_result):
+    """A viewer keeps the last layout it showed for the application id: the recording makes
+    its own the active one, not only the default (which a kept layout would hide)."""
+    import rerun as rr
+
+    class Spy:
+        """A real stream that notes how its layout was sent."""
+
+        def __init__(self) -> None:
+            self.stream = rr.RecordingStream("uucv_test")
+            self.stream.memory_recording()
+            self.sent: list[dict] = []
+
+        def send_blueprint(self, blueprint, **how) -> None:
+            self.sent.append(how)
+            self.stream.send_blueprint(blueprint, **how)
+
+        def __getattr__(self, name):
+            return getattr(self.stream, name)
+
+    spy = Spy()
+    record_rerun.write_recording(synthetic_result(3), None, recording=spy)
+    assert spy.sent == [{"make_active": True, "make_default": True}]

@@ -327,8 +327,10 @@ def _log_run(rr: Any, rec: Any, result: RunResult) -> None:
 
 def log_start(rr: Any, rec: Any, scene: Scene, fields: Any) -> StepLog:
     """What a recording starts with: the viewer's layout and the static scene; returns the
-    :class:`StepLog` the steps go through."""
-    rec.send_blueprint(default_blueprint(scene), make_active=False, make_default=True)
+    :class:`StepLog` the steps go through.  The layout is made active, not only the default:
+    a viewer keeps the last layout it showed for the application id ``uucv`` (an older
+    uucv's, or one rearranged by hand) and would show that one instead."""
+    rec.send_blueprint(default_blueprint(scene), make_active=True, make_default=True)
     log_scene(rr, rec, scene, fields)
     return StepLog(rr, rec, scene)
 

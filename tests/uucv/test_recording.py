@@ -13,6 +13,7 @@ from scipy.spatial.transform import Rotation
 
 from uucv.record import figures_data
 from uucv.record import rerun as record_rerun
+from world import state as S
 from world.fields import Fields, build_field, plane_spec
 
 N_STEPS = 40
@@ -273,7 +274,10 @@ def test_default_view_frames_the_formation_and_the_whole_run(synthetic_result):
     np.testing.assert_allclose(_value(follow.look_target)[0], start, rtol=1e-6)
     eye = np.array(_value(follow.position)[0]) - start
     spread = np.ptp(figures_data.positions(result)[0, :, 1])  # the abreast line, ft
-    assert eye[0] < 0 and eye[2] > 0 and abs(eye[1]) < 1e-9  # behind, above, on its axis
+    yaw = result.states[0, result.leader, S.YAW]
+    heading = np.array([np.cos(yaw), np.sin(yaw)])
+    assert eye[:2] @ heading < 0 and eye[2] > 0  # behind the leader, above it
+    assert abs(eye[0] * heading[1] - eye[1] * heading[0]) < 1e-6  # on its axis
     assert np.linalg.norm(eye) > spread  # far enough to see the whole line
     top = eyes["field from above"]
     (x0, x1), (y0, y1) = figures_data.field_extent(result.fields, figures_data.positions(result))
@@ -389,3 +393,11 @@ def test_the_layout_is_made_active(synthetic_result):
     spy = Spy()
     record_rerun.write_recording(synthetic_result(3), None, recording=spy)
     assert spy.sent == [{"make_active": True, "make_default": True}]
+
+
+def test_the_follow_camera_sits_behind_the_starting_heading(synthetic_result):
+    """A formation that starts heading +Y is seen from -Y (from behind), not from -X."""
+    scene = replace(record_rerun.scene_of(synthetic_result(5)), start_yaw_rad=np.pi / 2)
+    eye = record_rerun.follow_eye(scene)
+    offset = np.array(_value(eye.position)[0]) - np.array(_value(eye.look_target)[0])
+    assert offset[1] < 0 and offset[2] > 0 and abs(offset[0]) < 1e-6

@@ -183,6 +183,8 @@ class Scene:
     start_ft: np.ndarray
     #: ((x0, x1), (y0, y1)) of the field, ft.
     extent_ft: tuple[tuple[float, float], tuple[float, float]]
+    #: The leader's heading at the start, rad (the follow camera sits behind it).
+    start_yaw_rad: float = 0.0
 
     @property
     def colors(self) -> list[tuple[int, int, int]]:
@@ -197,7 +199,8 @@ def scene_of(result: RunResult) -> Scene:
     pos = figures_data.positions(result)
     return Scene(result.n_vehicles, int(result.leader), figures_data.neighbour_pairs(result),
                  tuple(result.vehicle_size_ft), float(result.desired_spacing_ft),
-                 float(result.t[-1]), pos[0].copy(), figures_data.field_extent(result.fields, pos))
+                 float(result.t[-1]), pos[0].copy(), figures_data.field_extent(result.fields, pos),
+                 float(result.states[0, result.leader, S.YAW]))
 
 
 def scene_at_start(plan: Any, fields: Any, start_states: np.ndarray) -> Scene:
@@ -207,7 +210,8 @@ def scene_at_start(plan: Any, fields: Any, start_states: np.ndarray) -> Scene:
     return Scene(plan.n_vehicles, int(plan.topology.leader),
                  figures_data.pairs_in_y_order(pos[0, :, 1]), tuple(plan.vehicle_size_ft),
                  float(plan.params.desired_spacing_ft), plan.n_steps * plan.dt, pos[0].copy(),
-                 figures_data.field_extent(fields, pos))
+                 figures_data.field_extent(fields, pos),
+                 float(start_states[plan.topology.leader, S.YAW]))
 
 
 def mode_class_ids(mode: np.ndarray) -> np.ndarray:
@@ -219,13 +223,15 @@ def mode_class_ids(mode: np.ndarray) -> np.ndarray:
 
 
 def follow_eye(scene: Scene) -> Any:
-    """The follow camera: behind the formation (-X, the direction it starts in) and above it,
-    looking at the leader and tracking it, far enough for the whole abreast line."""
+    """The follow camera: behind the leader (against the heading it starts with) and above
+    it, looking at it and tracking it, far enough for the whole formation."""
     import rerun.blueprint as rrb
 
-    span = float(np.ptp(scene.start_ft[:, 1])) + 4.0 * scene.size_ft[0]
+    span = float(np.ptp(scene.start_ft[:, :2], axis=0).max()) + 4.0 * scene.size_ft[0]
     target = scene.start_ft[scene.leader]
-    offset = np.array([-FOLLOW_BEHIND, 0.0, FOLLOW_ABOVE]) * max(span, 20.0)
+    yaw = scene.start_yaw_rad if np.isfinite(scene.start_yaw_rad) else 0.0
+    offset = np.array([-FOLLOW_BEHIND * np.cos(yaw), -FOLLOW_BEHIND * np.sin(yaw),
+                       FOLLOW_ABOVE]) * max(span, 20.0)
     return rrb.EyeControls3D(kind=rrb.Eye3DKind.Orbital, position=target + offset,
                              look_target=target, eye_up=(0.0, 0.0, 1.0),
                              tracking_entity=f"world/vehicles/{scene.leader}/marker")

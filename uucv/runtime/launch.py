@@ -22,7 +22,6 @@ import json
 import os
 import secrets
 import signal
-import socket
 import subprocess
 import sys
 import threading
@@ -43,6 +42,7 @@ from uucv.record.files import RECORDING_FILE, RUNTIME_FILE
 from uucv.runtime.bus import Connection
 from uucv.runtime.spec import STEP_TIMEOUT_S, RunSpec, Timeouts, format_ids, split_ids
 from uucv_common.interrupts import interrupted_status, sigterm_as_interrupt
+from uucv_common.ports import free_port
 from uucv_common.process_name import set_process_name
 from uucv_common.progress import ProgressLine, fraction
 from world import node as world_node
@@ -76,7 +76,9 @@ class LaunchOptions:
     seed: int | None = None
     duration: float | None = None
     rrd: bool = False
-    viewer: bool = False
+    #: The rerun viewers the world streams the run to (``--viewer``: one spawned by the
+    #: command line before the launch, ``world.live.spawn_viewer``).
+    viewers: tuple[str, ...] = ()
     figures: bool = True
     watch_rules: bool = False
     quiet: bool = False
@@ -97,13 +99,6 @@ class LaunchOptions:
     #: ``--zenoh-config``: a zenoh JSON5 file applied first to every process's configuration
     #: (its endpoints replaced by the launcher's loopback ones).
     zenoh_config: str | None = None
-
-
-def free_port() -> int:
-    """A TCP port on 127.0.0.1 that is free now."""
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
 
 
 def start_timeout(opts: LaunchOptions) -> float:
@@ -136,7 +131,7 @@ def children(opts: LaunchOptions, spec: RunSpec, port: int, table_fd: int | None
     start = spec.timeouts.start
     output = WorldOutput(opts.out, figures=opts.figures,
                          rrd=opts.out / RECORDING_FILE if opts.rrd else None,
-                         viewer=opts.viewer, force=opts.force,
+                         viewers=opts.viewers, force=opts.force,
                          processes=None if table_fd is None else (
                              lambda: read_process_table(table_fd)))
 
@@ -193,8 +188,8 @@ def commands(opts: LaunchOptions, run: str, port: int, table_fd: int | None = No
              "--progress-lines"]
     if opts.rrd:
         world += ["--rrd", str(opts.out / RECORDING_FILE)]
-    if opts.viewer:
-        world += ["--viewer"]
+    for url in opts.viewers:
+        world += ["--connect-viewer", url]
     if not opts.figures:
         world += ["--no-figures"]
     if opts.force:

@@ -104,9 +104,11 @@ def _section(path, data: dict, key: str, names, optional=True) -> dict:
 def read_gains_document(path: Path):
     """The gains file's YAML document, read as strictly as a mission file
     (:func:`uucv_common.strict_yaml.load_yaml`: YAML 1.2 numbers, duplicate keys are errors,
-    depth and alias budgets; libyaml's scanner when present).  Unreadable, not UTF-8 or not
+    depth and alias budgets; libyaml's scanner when present; a text read before comes from
+    :mod:`uucv_common.yaml_cache`).  Unreadable, not UTF-8 or not
     YAML -> a one-line :class:`GainsError` naming the file."""
-    from uucv_common.strict_yaml import YamlError, load_yaml
+    from uucv_common.errors import YamlError
+    from uucv_common.yaml_cache import cached_load_yaml
 
     try:
         data = read_document(path, "the gains file")
@@ -120,7 +122,7 @@ def read_gains_document(path: Path):
         raise GainsError(f"{path}: not UTF-8 text: byte {exc.start} "
                          f"(0x{data[exc.start]:02x}); save it as UTF-8") from None
     try:
-        return load_yaml(text, str(path))
+        return cached_load_yaml(text, str(path))
     except YamlError as exc:
         raise GainsError(str(exc)) from None
 

@@ -1,8 +1,9 @@
 """The ``uucv`` command: one sub-command per feature, each defined in its own module.
 
-The modules are imported explicitly below (no lookup by name).  A sub-command module
-exposes ``add_parser(subparsers) -> None`` (which sets ``func`` on its parser via
-``set_defaults``) and its function takes the parsed ``argparse.Namespace`` and
+The modules are imported explicitly below (no lookup by name); the runtime's commands
+(``uucv agent``, started once per vehicle) import only :mod:`uucv.runtime_cli`.  A
+sub-command module exposes ``add_parser(subparsers) -> None`` (which sets ``func`` on its
+parser via ``set_defaults``) and its function takes the parsed ``argparse.Namespace`` and
 returns an exit code.  User errors raise :class:`uucv_common.errors.UucvError` or, from the rule
 language, :class:`fuzzylang.errors.FuzzyError` (its own base class: fuzzylang imports nothing
 of the project); :func:`uucv.guard.exit_status` prints them as ``uucv: <message>`` on stderr
@@ -24,14 +25,27 @@ if os.path.basename(sys.argv[0]).removesuffix(".exe") == "uucv":
     # program using uucv as a library) keep their own Ctrl-C.
     interrupt_exits_quietly()
 
-from agents import tune_cli  # noqa: E402 (after the handler above)
-from fuzzylang import cli as fuzzy_cli  # noqa: E402
-from uucv import runtime_cli, sim_cli, sweep_cli  # noqa: E402
+from uucv import runtime_cli  # noqa: E402 (after the handler above)
 from uucv.guard import exit_status  # noqa: E402
 from uucv_common.errors import UucvError  # noqa: E402
 
-#: Modules that contribute sub-commands, in the order of ``uucv --help``.
-COMMAND_MODULES = (fuzzy_cli, tune_cli, sim_cli, sweep_cli, runtime_cli)
+#: The sub-commands :mod:`uucv.runtime_cli` defines (checked in tests/uucv/test_cli.py):
+#: ``uucv agent``, started once per vehicle, imports that module alone.
+RUNTIME_COMMANDS = ("world", "board", "agent", "router", "run")
+
+
+def command_modules(argv: Sequence[str] | None = None) -> tuple:
+    """The modules that contribute sub-commands, in the order of ``uucv --help``; only
+    :mod:`uucv.runtime_cli` when the command line ``argv`` starts with one of its commands
+    (the other modules' imports are a process start's cost that an agent does not need).
+    ``argv`` None: every module."""
+    if argv and argv[0] in RUNTIME_COMMANDS:
+        return (runtime_cli,)
+    from agents import tune_cli
+    from fuzzylang import cli as fuzzy_cli
+    from uucv import sim_cli, sweep_cli
+
+    return (fuzzy_cli, tune_cli, sim_cli, sweep_cli, runtime_cli)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -42,21 +56,25 @@ class _Parser(argparse.ArgumentParser):
         raise UucvError(f"{command}: {message}" if command else message)
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The parser of the command line ``argv`` (:func:`command_modules`; None: every
+    sub-command)."""
     parser = _Parser(
         prog="uucv",
         description="Formation control of swarms of unmanned underwater crawling vehicles.",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    for module in COMMAND_MODULES:
+    for module in command_modules(argv):
         module.add_parser(sub)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    line = sys.argv[1:] if argv is None else list(argv)
+
     def command() -> int | None:
-        args = build_parser().parse_args(argv)
+        args = build_parser(line).parse_args(line)
         return args.func(args)
 
     return exit_status(command)

@@ -23,10 +23,10 @@ import numpy as np
 from agents.formation import FormationParams, build_forest, build_topology, chain_leaders
 from agents.kernels import KERNELS
 from uucv_common import limits
-from uucv_common.errors import UucvError
+from uucv_common.errors import UucvError, YamlError
 from uucv_common.files import read_document
 from uucv_common.section import MISSING, MissionError, Section, as_float, describe
-from uucv_common.strict_yaml import YamlError, load_yaml
+from uucv_common.yaml_cache import cached_load_yaml
 from world.vehicle import PARAMETER_RANGES, VehicleParams
 
 #: Relative tolerance when checking that periods are whole multiples of dt.
@@ -412,7 +412,7 @@ def load_document(path: Path) -> Any:
     """The mission file's YAML document, not yet validated (``uucv sweep`` edits it first)."""
     text = read_text(path, "mission file")
     try:
-        return load_yaml(text, str(path))
+        return cached_load_yaml(text, str(path))
     except YamlError as exc:
         raise MissionError(str(exc)) from None
 
@@ -497,7 +497,7 @@ def _check_yaml_file(sec: Section, key: str, path: Path) -> None:
     """A YAML file the mission names must pass the same strict reading (duplicate keys,
     nesting, aliases) as the mission itself."""
     try:
-        load_yaml(read_text(path, "file"), str(path))
+        cached_load_yaml(read_text(path, "file"), str(path))
     except YamlError as exc:
         sec.fail(key, str(exc))
     except MissionError as exc:

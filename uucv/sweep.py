@@ -293,7 +293,8 @@ def parse_seeds(text: str) -> list[int]:
 
 def parse_overrides(items: Sequence[str]) -> tuple[tuple[str, Any], ...]:
     """``["formation.v_nom_ft_s=1.2", ...]`` -> ((key, value), ...), values read as YAML 1.2."""
-    from uucv_common.strict_yaml import YamlError, load_yaml
+    from uucv_common.errors import YamlError
+    from uucv_common.strict_yaml import load_yaml
 
     parsed: dict[str, Any] = {}
     for item in items:

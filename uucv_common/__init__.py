@@ -2,7 +2,8 @@
 
 - :mod:`uucv_common.errors`: :class:`UucvError`, the base of every bad-input error but the rule
   language's (``fuzzylang.FuzzyError`` has its own);
-- :mod:`uucv_common.strict_yaml` and :mod:`uucv_common.section`: YAML read strictly, and the
+- :mod:`uucv_common.strict_yaml` and :mod:`uucv_common.section`: YAML read strictly (a text
+  read before comes from :mod:`uucv_common.yaml_cache`, without PyYAML), and the
   field-by-field checks that name the file and the dotted field (the mission schema, gains and
   tuning files use them); :mod:`uucv_common.limits`: the bounds they check against;
 - :mod:`uucv_common.files`: files written whole or not at all;

@@ -11,3 +11,8 @@ class UucvError(Exception):
     Rule files are the exception: fuzzylang imports nothing of the project, so its
     ``fuzzylang.errors.FuzzyError`` is not one of them; ``uucv.guard`` reports both.
     """
+
+
+class YamlError(UucvError):
+    """A YAML document that is malformed, ambiguous or too large to expand (raised by
+    :mod:`uucv_common.strict_yaml`; here so that catching it does not import PyYAML)."""

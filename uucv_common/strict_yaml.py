@@ -28,7 +28,7 @@ from yaml.constructor import ConstructorError, SafeConstructor
 from yaml.nodes import MappingNode, ScalarNode, SequenceNode
 from yaml.resolver import Resolver
 
-from uucv_common.errors import UucvError
+from uucv_common.errors import YamlError
 
 #: Deepest nesting of mappings and sequences accepted (a mission needs 4).
 MAX_DEPTH = 64
@@ -43,10 +43,6 @@ _LIBYAML_DEPTH = "exceeded maximum nesting depth"
 _INT_RE = re.compile(r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$")
 _FLOAT_RE = re.compile(r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
                        r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$")
-
-
-class YamlError(UucvError):
-    """A YAML document that is malformed, ambiguous or too large to expand."""
 
 
 class _StrictComposing:

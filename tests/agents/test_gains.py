@@ -14,6 +14,7 @@ from agents.controller import ControllerConfig
 from agents.gains import GainsError
 from fuzzylang import FuzzyError
 from uucv_common import strict_yaml
+from uucv_common.errors import YamlError
 
 ROOT = Path(__file__).resolve().parents[2]
 GAINS = ROOT / "missions/gains/paper.yaml"
@@ -143,7 +144,7 @@ def test_the_libyaml_path_keeps_the_strict_semantics(text, expected):
     for loader in (strict_yaml.StrictLoader, strict_yaml.FastStrictLoader):
         try:
             results.append(strict_yaml.load_yaml(text, "f.yaml", loader_class=loader))
-        except strict_yaml.YamlError as exc:
+        except YamlError as exc:
             assert expected is not None and expected in str(exc)
             results.append("error")
     assert results[0] == results[1]

@@ -331,8 +331,8 @@ def test_unhandled_os_and_memory_errors_are_one_line(monkeypatch, capsys, exc, l
 def _parser_calling(func):
     real = cli.build_parser
 
-    def build():
-        parser = real()
+    def build(argv=None):
+        parser = real(argv)
         parser.set_defaults(func=func)
         sub = parser._subparsers._group_actions[0].choices["sim"]  # argparse keeps them here
         sub.set_defaults(func=func)

@@ -19,7 +19,13 @@ Usage: ``.venv/bin/python benchmarks/bench_runtime.py [--duration 60] [--periods
 4. Messaging: the cost of one lock-step period for N = 5, 100 and 1,000 vehicles, each sending
    one state message (encode, put, callback, strict decode, mailbox) beside raw zenoh
    put/subscribe of the same number of same-size payloads (callback only), on a loopback
-   router in this process.
+   router in this process; and (``--decoding-only``) one state message's decoding and
+   filing, the fast path against the one-check-at-a-time path, in wall and CPU time.
+5. ``--table``: the distributed runtime's goals in one run, each figure beside a baseline
+   measured in the same run (``uucv sim``, the in-process loop, the numpy kernel, ``import
+   numpy, zenoh``, raw zenoh) with the load average before and after it, and the profile of
+   where an in-process period of the swarm goes.  ``--duration`` (the paper mission),
+   ``--per-vehicle N``, ``--swarm N`` and ``--swarm-s S`` size it down on a shared machine.
 """
 
 from __future__ import annotations
@@ -214,6 +220,78 @@ def _sample_pss(pids: list[int], into: list[float]) -> None:
             pass
 
 
+def decoding_cases() -> dict[str, tuple[Any, bytes]]:
+    """Three state messages of the paper's mission at the instant 200 of a period of 100
+    steps (``Expect``, payload): without a trace row, with one, and the group leader's
+    (one row, 100 yaw samples, a boundary arrival)."""
+    from uucv.runtime import wire as W
+
+    expect = W.Expect(W.run_key("bench"), 5, (500.0, 300.0), 24000)
+    row = np.array([100.0, 150.0, 3.0, 0.01, -0.02, 0.1, 1.5, 0.01, 0.001, 95.0, 0.0])
+    none_i, none_f = np.zeros(0, np.int64), np.zeros(0)
+
+    def msg(rows: int, yaw: bool) -> bytes:
+        return W.encode_state(expect.run, W.StateMsg(
+            3, 200, 100, row, 0.1, 1.5, 1, np.arange(rows, dtype=np.int64) + 100,
+            np.tile(row, (rows, 1)), np.full(rows, 0.1), np.full(rows, 1.5),
+            np.ones(rows, np.int8), np.linspace(0.0, 0.1, 100) if yaw else none_f,
+            np.array([150]) if yaw else none_i))
+
+    return {"no trace row": (expect, msg(0, False)), "one trace row": (expect, msg(1, False)),
+            "group leader": (expect, msg(1, True))}
+
+
+def bench_decoding(repeats: int = 5, calls: int = 20000) -> list[dict]:
+    """Per state message, us (best of ``repeats`` loops of ``calls``; wall and CPU time):
+    ``decode_state`` (the fast path), ``decode_state_checked`` (the one-check-at-a-time
+    path, which every message took before the fast one), and decoding and filing as a
+    subscriber callback does it (the key's vehicle id, the decode, the mailbox)."""
+    return [_decoding_row(name, expect, payload, repeats, calls)
+            for name, (expect, payload) in decoding_cases().items()]
+
+
+def _decoding_row(name: str, expect, payload: bytes, repeats: int, calls: int) -> dict:
+    from uucv.runtime import bus
+    from uucv.runtime import wire as W
+
+    keys = bus.Keys("bench")
+    key = keys.state(3)
+    box = bus.Mailbox(W.RejectCounter())
+
+    def file_one() -> None:
+        box.items.clear()
+        box.receive(key, lambda: bus.state_entry(keys, key, payload, expect, (200, 300)))
+
+    variants = {
+        "decode": lambda: W.decode_state(payload, expect, sender=3, steps=(200, 300)),
+        "checked": lambda: W.decode_state_checked(payload, expect, sender=3, steps=(200, 300)),
+        "decode_and_file": file_one}
+    row: dict[str, Any] = {"message": name, "bytes": len(payload)}
+    for label, fn in variants.items():
+        wall = cpu = float("inf")
+        for _ in range(repeats):
+            t0, c0 = time.perf_counter(), time.thread_time()
+            for _ in range(calls):
+                fn()
+            wall = min(wall, (time.perf_counter() - t0) / calls)
+            cpu = min(cpu, (time.thread_time() - c0) / calls)
+        row[f"{label}_us"], row[f"{label}_cpu_us"] = 1e6 * wall, 1e6 * cpu
+    row["speedup"] = row["checked_us"] / row["decode_us"]
+    return row
+
+
+def _print_decoding(rows: list[dict]) -> None:
+    print("\n| state message | bytes | decode us (CPU) | checked path us (CPU) | speed-up "
+          "| decode and file us (CPU) | goal <= 5 us |")
+    print("|---|---:|---:|---:|---:|---:|---|")
+    for r in rows:
+        print(f"| {r['message']} | {r['bytes']} | {r['decode_us']:.2f} "
+              f"({r['decode_cpu_us']:.2f}) | {r['checked_us']:.2f} ({r['checked_cpu_us']:.2f}) "
+              f"| {r['speedup']:.1f}x | {r['decode_and_file_us']:.2f} "
+              f"({r['decode_and_file_cpu_us']:.2f}) | "
+              f"{'met' if r['decode_and_file_cpu_us'] <= 5.0 else 'not met'} (CPU) |")
+
+
 def bench_messaging(sizes: list[int], periods: int) -> list[dict]:
     """Per-period cost of N state messages: ours (codec + mailbox) vs raw zenoh."""
     import zenoh
@@ -294,6 +372,98 @@ def _period_cost(pub_s, sub_s, n, periods, payloads, expect, *, decode: bool) ->
     return float(np.median(times))
 
 
+def _loads() -> str:
+    return " ".join(f"{v:.1f}" for v in os.getloadavg())
+
+
+def bench_table(*, paper_s: float, per_vehicle: int, swarm: int, swarm_s: float,
+                periods: int) -> dict:
+    """The six figures of the distributed runtime's goals, each beside its in-process (or
+    floor) baseline measured in this run, with the load average around each, and the
+    profile of where an in-process period goes for the swarm (numba kernel)."""
+    import bench_run_scale
+    import bench_scale
+
+    figures: list[dict] = []
+
+    def figure(name: str, measured: str, baseline: str, ratio: float | None, goal: str,
+               met: bool | None, before: str) -> None:
+        figures.append({"figure": name, "measured": measured, "baseline": baseline,
+                        "ratio": ratio, "goal": goal, "met": met, "load": f"{before} -> "
+                        f"{_loads()}"})
+        print(f"{name}: {measured} (baseline {baseline}), load {figures[-1]['load']}",
+              file=sys.stderr)
+
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        before = _loads()
+        m = bench_mission(paper_s)
+        figure(f"`uucv run` / `uucv sim` wall time, paper.yaml {paper_s:g} s",
+               f"{m['run_wall_s']:.1f} s", f"uucv sim {m['sim_wall_s']:.1f} s",
+               m["run_over_sim"], "<= 1.3", m["run_over_sim"] <= 1.3 and m["byte_identical"],
+               before)
+        before = _loads()
+        inproc = bench_scale.measure(per_vehicle, swarm_s, tmp, layout="abreast")[0]
+        pv = bench_scale.measure_hosts(per_vehicle, swarm_s, per_vehicle, tmp)
+        figure(f"{per_vehicle} one-vehicle processes in lock-step, real-time x",
+               f"{pv['rtf']:.2f}x ({pv['ready']} ready, {pv['lost']} lost)",
+               f"in-process {inproc['rtf']:.2f}x", pv["rtf"] / inproc["rtf"],
+               ">= 1x at 200", pv["rtf"] >= 1.0 and per_vehicle >= 200, before)
+        before = _loads()
+        kernels = bench_scale.measure(swarm, swarm_s, tmp, kernels=("numpy", "numba"))
+        numpy_row, numba_row = kernels
+        figure(f"swarm-{swarm} in one process (`uucv sim` loop, numba), real-time x",
+               f"{numba_row['rtf']:.2f}x", f"numpy kernel {numpy_row['rtf']:.2f}x",
+               numba_row["rtf"] / numpy_row["rtf"], ">= 6x quiet at 10,000",
+               numba_row["rtf"] >= 6.0 and swarm >= 10000, before)
+        shares, top = bench_scale.profile_shares(numba_row["ctx"])
+        before = _loads()
+        mission = str(ROOT / "missions" / f"swarm-{swarm}.yaml")
+        hosts = bench_run_scale.run_once(mission, swarm_s, 2, tmp / "hosts", [])
+        hosts_rtf = swarm_s / hosts["step_wall_s"]
+        sim_rtf = numba_row["rtf"] if "numba" in Path(mission).read_text() else \
+            numpy_row["rtf"]
+        figure(f"swarm-{swarm} through `uucv run --processes 2`, real-time x (start-up)",
+               f"{hosts_rtf:.2f}x (start-up {hosts['start_s']:.1f} s)",
+               f"in-process {sim_rtf:.2f}x", hosts_rtf / sim_rtf,
+               ">= 1.5x, start-up <= 3 s at 10,000",
+               hosts_rtf >= 1.5 and hosts["start_s"] <= 3.0 and swarm >= 10000, before)
+        before = _loads()
+        floor = float(np.median([_wall([sys.executable, "-c", "import numpy, zenoh"], ENV)
+                                 for _ in range(3)]))
+        one = bench_one_agent(5.0, duration_s=2.0)
+        figure("one agent, fresh interpreter, to its first step (PSS)",
+               f"{one['first_step_s']:.3f} s ({one['pss_mb']:.1f} MB)",
+               f"`import numpy, zenoh` {floor:.3f} s", one["first_step_s"] / floor,
+               "<= 0.3 s, <= 40 MB", one["first_step_s"] <= 0.3 and (one["pss_mb"] or 99) <= 40,
+               before)
+        before = _loads()
+        messaging = bench_messaging([5, 100, 1000], periods)
+        worst = max(r["ratio"] for r in messaging)
+        figure("our messaging vs raw zenoh, same messages (worst of 5, 100, 1,000)",
+               " / ".join(f"{r['ratio']:.2f}x" for r in messaging), "raw zenoh", worst,
+               "<= 1.5x", worst <= 1.5, before)
+    return {"figures": figures, "profile": {"shares": shares, "top": top},
+            "decoding": bench_decoding(), "messaging": messaging}
+
+
+def _print_table(table: dict) -> None:
+    print("\n| figure | measured | baseline (same run) | ratio | goal | met | load before -> "
+          "after |")
+    print("|---|---:|---:|---:|---|---|---|")
+    for f in table["figures"]:
+        ratio = "" if f["ratio"] is None else f"{f['ratio']:.2f}"
+        met = {True: "yes", False: "no", None: "-"}[f["met"]]
+        print(f"| {f['figure']} | {f['measured']} | {f['baseline']} | {ratio} | {f['goal']} "
+              f"| {met} | {f['load']} |")
+    print("\nwhere an in-process period goes (swarm, numba kernel, share of own time):",
+          ", ".join(f"{k} {100 * v:.0f} %" for k, v in table["profile"]["shares"].items()))
+    for line in table["profile"]["top"][:8]:
+        print("    " + line)
+    _print_decoding(table["decoding"])
+    _print_messaging(table["messaging"])
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=60.0, help="mission seconds (paper)")
@@ -306,8 +476,31 @@ def main() -> None:
     ap.add_argument("--baseline-rev", metavar="REV",
                     help="also time the agent of this git revision (e.g. main)")
     ap.add_argument("--phases", action="store_true", help="where the agent's start goes")
+    ap.add_argument("--table", action="store_true",
+                    help="the goals' table: every figure beside its baseline, one run")
+    ap.add_argument("--decoding-only", action="store_true",
+                    help="only the state message's decoding and filing cost")
+    ap.add_argument("--per-vehicle", type=int, default=200, metavar="N",
+                    help="--table: one-vehicle processes in lock-step (default 200)")
+    ap.add_argument("--swarm", type=int, default=10000, choices=(100, 1000, 10000),
+                    help="--table: the swarm mission (default swarm-10000)")
+    ap.add_argument("--swarm-s", type=float, default=10.0, metavar="S",
+                    help="--table: simulated seconds of the swarm and per-vehicle runs")
     args = ap.parse_args()
     load = _load()
+    if args.decoding_only:
+        print(f"load average before: {_loads()}")
+        _print_decoding(bench_decoding())
+        print(f"load average after: {_loads()}")
+        return
+    if args.table:
+        table = bench_table(paper_s=args.duration, per_vehicle=args.per_vehicle,
+                            swarm=args.swarm, swarm_s=args.swarm_s, periods=args.periods)
+        if args.json:
+            print(json.dumps(table, indent=2, default=str))
+        else:
+            _print_table(table)
+        return
     if args.start_only:
         start = bench_agent_start(args.start_repeats, args.baseline_rev, phases=args.phases)
         if args.json:

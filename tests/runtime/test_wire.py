@@ -199,3 +199,53 @@ def test_inconsistent_group_modes_are_rejected(mode, modes, table, expect, kind)
 def test_wire_version_2():
     payload = W.encode_command(RUN, W.CommandMsg(1, 1, *np.zeros((3, 5))))
     assert payload[:3] == b"UV\x02"
+
+
+def _outcome(decode, payload, **kw):
+    """What a decoder makes of ``payload``: its fields (arrays as lists and dtypes), or the
+    kind and text of its WireError."""
+    try:
+        msg = decode(payload, EXPECT, **kw)
+    except W.WireError as exc:
+        return ("rejected", exc.kind, str(exc))
+    return tuple((v.tolist(), v.dtype.str, v.shape) if isinstance(v, np.ndarray) else
+                 (v, type(v).__name__) for v in msg)
+
+
+def _mutants(payload: bytes, rng: np.random.Generator):
+    """Truncations, extra bytes, flipped bytes, and every f64 slot set to NaN, +-inf, a
+    huge finite value and values just past each bound."""
+    yield payload[:-1]
+    yield payload + b"\0"
+    for n in (0, 20, 130, 131, 133):
+        yield payload[:n]
+    for _ in range(60):
+        b = bytearray(payload)
+        b[int(rng.integers(len(b)))] ^= int(rng.integers(1, 256))
+        yield bytes(b)
+    for at in range(24, len(payload) - 7, 4):
+        for value in (np.nan, np.inf, -np.inf, 1e308, -1.0000001, np.pi + 1e-9, 100.0001,
+                      1e4 + 1, 1e6 + 1, 0.5):
+            b = bytearray(payload)
+            b[at:at + 8] = struct.pack("<d", value)
+            yield bytes(b)
+
+
+@pytest.mark.parametrize("shape", [
+    dict(rows=(), yaw=False, edges=()), dict(rows=(100,), yaw=False, edges=()),
+    dict(rows=(100, 150, 199), yaw=True, edges=(100, 150, 199)),
+    dict(step=0, start=0, rows=(), yaw=False, edges=())])
+def test_the_fast_state_decoder_decides_exactly_as_the_checked_one(shape):
+    rng = np.random.default_rng(7)
+    payload = W.encode_state(RUN, _state_msg(**shape))
+    assert W._decode_state_fast(payload, EXPECT, None, (None, None)) is not None  # it is used
+    tried = rejected = 0
+    for mutant in [payload, *_mutants(payload, rng)]:
+        for kw in ({}, {"sender": 3, "steps": (shape.get("step", 200), 300)},
+                   {"sender": 2}, {"steps": (201, None)}):
+            fast, checked = (_outcome(W.decode_state, mutant, **kw),
+                             _outcome(W.decode_state_checked, mutant, **kw))
+            assert fast == checked, (mutant.hex(), kw)
+            tried += 1
+            rejected += fast[0] == "rejected"
+    assert 0 < rejected < tried

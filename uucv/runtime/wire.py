@@ -24,6 +24,7 @@ import math
 import re
 import struct
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -236,6 +237,9 @@ class RejectCounter:
 
 
 _ROW = struct.Struct("<I11dddB")
+#: A trace row as a numpy record (the layout of :data:`_ROW`, packed).
+_ROW_DTYPE = np.dtype([("step", "<u4"), ("state", "<f8", (11,)), ("heading", "<f8"),
+                       ("speed", "<f8"), ("mode", "u1")])
 _STATE_HEAD = struct.Struct("<I11dddB")  # period start, state, heading, speed, mode
 _BYTE = struct.Struct("<B")
 _EMPTY_F = np.zeros(0)
@@ -246,9 +250,11 @@ for _a in (_EMPTY_F, _EMPTY_I, _EMPTY_ROWS, _EMPTY_MODE):
     _a.flags.writeable = False
 
 
-@dataclass(frozen=True)
-class StateMsg:
-    """A vehicle's report at control step ``step`` (see the module docstring)."""
+class StateMsg(NamedTuple):
+    """A vehicle's report at control step ``step`` (see the module docstring).  A named
+    tuple rather than a frozen dataclass: receivers build one per vehicle per instant, and
+    :func:`decode_state` builds the tuple in a tenth of a frozen dataclass's time (14 fields:
+    1.0 against 10 us on the loaded machine)."""
 
     sender: int
     step: int
@@ -352,9 +358,118 @@ def encode_event(run: int, msg: EventMsg) -> bytes:
 # --- decoding -----------------------------------------------------------------------------------
 
 
+#: A :class:`StateMsg` from a tuple of its 14 fields in order, without the argument handling
+#: of its generated ``__new__`` (1.0 us against its 4).
+_new_state_msg = tuple.__new__
+#: What every state message starts with: the header, the head and the count of rows.
+_STATE_FIXED = struct.Struct("<2sBBQII" + "I11dddB" + "H")
+_ROW_AT = _STATE_FIXED.size
+_STATE_AT = HEADER.size + 4  # the state row, after the header and the period's start
+_PI = math.pi
+
+
+def _plausible_row(r: tuple[float, ...], x_hi: float, y_hi: float) -> bool:
+    """Whether a state row passes :func:`check_state_row`, as one chain of comparisons (a
+    NaN fails every comparison, an infinity every bound; ``z - z`` is 0 only when finite)."""
+    x, y, z, roll, pitch, yaw, u, v, rr, nf, edge = r
+    return (-1.0 <= x <= x_hi and -1.0 <= y <= y_hi and z - z == 0.0
+            and -_PI <= roll <= _PI and -_PI <= pitch <= _PI
+            and -ANGLE_LIMIT <= yaw <= ANGLE_LIMIT and -SPEED_LIMIT <= u <= SPEED_LIMIT
+            and -SPEED_LIMIT <= v <= SPEED_LIMIT and -SPEED_LIMIT <= rr <= SPEED_LIMIT
+            and -FORCE_LIMIT <= nf <= FORCE_LIMIT and (edge == 0.0 or edge == 1.0))
+
+
+def _plausible_command(heading: float, speed: float, mode: int) -> bool:
+    """Whether a command passes :func:`check_command` (NaN and infinities fail the bounds)."""
+    return (-ANGLE_LIMIT <= heading <= ANGLE_LIMIT and -SPEED_LIMIT <= speed <= SPEED_LIMIT
+            and mode <= 1)
+
+
 def decode_state(payload: bytes, expect: Expect, *, sender: int | None = None,
                  steps: tuple[int | None, int | None] = (None, None)) -> StateMsg:
-    """A vehicle's :class:`StateMsg` (``sender`` and the step window ``steps`` checked)."""
+    """A vehicle's :class:`StateMsg` (``sender`` and the step window ``steps`` checked).
+
+    Every message is first read on a fast path: one ``struct`` read of the fixed part,
+    each row a chain of comparisons, the arrays ``numpy.frombuffer`` views of the payload
+    (read-only).  Anything the fast path does not accept goes through
+    :func:`decode_state_checked`, which accepts exactly the same messages and raises the
+    :class:`WireError` that names what is wrong; so the fast path decides nothing alone
+    (tests/runtime/test_wire.py compares the two on hostile messages)."""
+    msg = _decode_state_fast(payload, expect, sender, steps)
+    return msg if msg is not None else decode_state_checked(payload, expect, sender=sender,
+                                                            steps=steps)
+
+
+def _decode_state_fast(payload: bytes, expect: Expect, sender: int | None,
+                       steps: tuple[int | None, int | None]) -> StateMsg | None:
+    """The message when it passes every check, else None (never an error)."""
+    if type(payload) is not bytes or len(payload) < _ROW_AT:
+        return None
+    f = _STATE_FIXED.unpack_from(payload)
+    magic, version, kind, run, who, step, start = f[:7]
+    lo, hi = steps
+    if not (magic == MAGIC and version == VERSION and kind == STATE and run == expect.run
+            and step <= expect.n_steps and (sender is None or who == sender)
+            and who < expect.n_vehicles and (lo is None or step >= lo)
+            and (hi is None or step <= hi) and start <= step):
+        return None
+    x_hi, y_hi = expect.field_size_ft[0] + 1.0, expect.field_size_ft[1] + 1.0
+    if not (_plausible_row(f[7:18], x_hi, y_hi) and _plausible_command(f[18], f[19], f[20])):
+        return None
+    period, n_rows = step - start, f[21]
+    at = _ROW_AT + _ROW.size * n_rows
+    if n_rows > period or len(payload) < at + 2:
+        return None
+    if n_rows:
+        rows = _rows_fast(payload, n_rows, start, step, x_hi, y_hi)
+        if rows is None:
+            return None
+    else:
+        rows = (_EMPTY_I, _EMPTY_ROWS, _EMPTY_F, _EMPTY_F, _EMPTY_MODE)
+    (n_yaw,) = COUNT.unpack_from(payload, at)
+    at += 2
+    yaw = _EMPTY_F
+    if n_yaw:
+        if n_yaw != period or len(payload) < at + 8 * n_yaw:
+            return None
+        yaw = np.frombuffer(payload, "<f8", n_yaw, at)
+        if not math.isfinite(float(np.add.reduce(yaw))):
+            return None  # a non-finite yaw (or finite ones whose sum overflows: checked there)
+        at += 8 * n_yaw
+    if len(payload) < at + 2:
+        return None
+    (n_edges,) = COUNT.unpack_from(payload, at)
+    at += 2
+    if len(payload) != at + 4 * n_edges or n_edges > period:
+        return None
+    edges = _EMPTY_I
+    if n_edges:
+        edges = np.frombuffer(payload, "<u4", n_edges, at).astype(np.int64)
+        if not (start <= int(edges.min()) and int(edges.max()) < step):
+            return None
+    return _new_state_msg(StateMsg, (who, step, start,
+                                     np.frombuffer(payload, "<f8", STATE_WIDTH, _STATE_AT),
+                                     f[18], f[19], f[20], *rows, yaw, edges))
+
+
+def _rows_fast(payload: bytes, n_rows: int, start: int, step: int, x_hi: float,
+               y_hi: float) -> tuple | None:
+    """(steps, states, heading, speed, mode) of the trace rows, or None when one fails."""
+    previous = start - 1
+    for row in _ROW.iter_unpack(payload[_ROW_AT:_ROW_AT + _ROW.size * n_rows]):
+        if not (previous < row[0] < step and _plausible_row(row[1:12], x_hi, y_hi)
+                and _plausible_command(row[12], row[13], row[14])):
+            return None
+        previous = row[0]
+    table = np.frombuffer(payload, _ROW_DTYPE, n_rows, _ROW_AT)
+    return (table["step"].astype(np.int64), table["state"], table["heading"],
+            table["speed"], table["mode"].astype(np.int8))
+
+
+def decode_state_checked(payload: bytes, expect: Expect, *, sender: int | None = None,
+                         steps: tuple[int | None, int | None] = (None, None)) -> StateMsg:
+    """:func:`decode_state` one check at a time, each raising the :class:`WireError` that
+    names what is wrong (the path of every message the fast one does not accept)."""
     h, r = read_header(payload, expect)
     expect_kind(h, STATE, sender)
     if h.sender >= expect.n_vehicles:

@@ -91,7 +91,7 @@ def bench_one_agent(settle_s: float = 8.0, *, root: Path = ROOT, env: dict | Non
                     duration_s: float = 20.0, python_args: tuple[str, ...] = ("-m", "uucv")
                     ) -> dict:
     """One agent started alone, once the world, the board and the other agents wait for it:
-    its start to ready and to first step (as it logs them) and its PSS mid-run.  ``root``:
+    its start to ready and to first step (as it logs them) and its PSS at its first step.  ``root``:
     the tree to run (this one, or a baseline's); ``python_args``: how the measured agent is
     started (``-c PHASES`` for the phase breakdown)."""
     from uucv.runtime.launch import free_port
@@ -112,8 +112,13 @@ def bench_one_agent(settle_s: float = 8.0, *, root: Path = ROOT, env: dict | Non
         time.sleep(settle_s)
         last = start("agent", *common, "--id", "4", "--connect", endpoint, how=python_args)
         pss: list[float] = []
-        threading.Timer(min(2.0, duration_s / 20.0), _sample_pss, ([last.pid], pss)).start()
-        err = last.communicate(timeout=300)[1]
+        lines = []
+        for line in last.stderr:  # its PSS sampled as it logs its first step
+            lines.append(line)
+            if "first step" in line and not pss:
+                _sample_pss([last.pid], pss)
+        last.wait(timeout=300)
+        err = "".join(lines)
         for p in others:
             p.communicate(timeout=60)
     match = re.search(r"ready ([0-9.]+) s after start, first step ([0-9.]+) s", err)
@@ -408,14 +413,14 @@ def bench_table(*, paper_s: float, per_vehicle: int, swarm: int, swarm_s: float,
         figure(f"{per_vehicle} one-vehicle processes in lock-step, real-time x",
                f"{pv['rtf']:.2f}x ({pv['ready']} ready, {pv['lost']} lost)",
                f"in-process {inproc['rtf']:.2f}x", pv["rtf"] / inproc["rtf"],
-               ">= 1x at 200", pv["rtf"] >= 1.0 and per_vehicle >= 200, before)
+               ">= 1x at 200", _at_size(pv["rtf"] >= 1.0, per_vehicle, 200), before)
         before = _loads()
         kernels = bench_scale.measure(swarm, swarm_s, tmp, kernels=("numpy", "numba"))
         numpy_row, numba_row = kernels
         figure(f"swarm-{swarm} in one process (`uucv sim` loop, numba), real-time x",
                f"{numba_row['rtf']:.2f}x", f"numpy kernel {numpy_row['rtf']:.2f}x",
                numba_row["rtf"] / numpy_row["rtf"], ">= 6x quiet at 10,000",
-               numba_row["rtf"] >= 6.0 and swarm >= 10000, before)
+               _at_size(numba_row["rtf"] >= 6.0, swarm, 10000), before)
         shares, top = bench_scale.profile_shares(numba_row["ctx"])
         before = _loads()
         mission = str(ROOT / "missions" / f"swarm-{swarm}.yaml")
@@ -427,7 +432,7 @@ def bench_table(*, paper_s: float, per_vehicle: int, swarm: int, swarm_s: float,
                f"{hosts_rtf:.2f}x (start-up {hosts['start_s']:.1f} s)",
                f"in-process {sim_rtf:.2f}x", hosts_rtf / sim_rtf,
                ">= 1.5x, start-up <= 3 s at 10,000",
-               hosts_rtf >= 1.5 and hosts["start_s"] <= 3.0 and swarm >= 10000, before)
+               _at_size(hosts_rtf >= 1.5 and hosts["start_s"] <= 3.0, swarm, 10000), before)
         before = _loads()
         floor = float(np.median([_wall([sys.executable, "-c", "import numpy, zenoh"], ENV)
                                  for _ in range(3)]))
@@ -447,13 +452,19 @@ def bench_table(*, paper_s: float, per_vehicle: int, swarm: int, swarm_s: float,
             "decoding": bench_decoding(), "messaging": messaging}
 
 
+def _at_size(met: bool, size: int, goal_size: int) -> bool | None:
+    """Whether a goal set at ``goal_size`` vehicles is met; None (not measured) when the
+    run was sized down below it."""
+    return met if size >= goal_size else None
+
+
 def _print_table(table: dict) -> None:
     print("\n| figure | measured | baseline (same run) | ratio | goal | met | load before -> "
           "after |")
     print("|---|---:|---:|---:|---|---|---|")
     for f in table["figures"]:
         ratio = "" if f["ratio"] is None else f"{f['ratio']:.2f}"
-        met = {True: "yes", False: "no", None: "-"}[f["met"]]
+        met = {True: "yes", False: "no", None: "not at this size"}[f["met"]]
         print(f"| {f['figure']} | {f['measured']} | {f['baseline']} | {ratio} | {f['goal']} "
               f"| {met} | {f['load']} |")
     print("\nwhere an in-process period goes (swarm, numba kernel, share of own time):",

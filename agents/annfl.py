@@ -18,9 +18,17 @@ controller loads it like any rule file.
 
 from __future__ import annotations
 
+import hashlib
+import marshal
+import os
+import sys
+from pathlib import Path
+
 import numpy as np
 
 from fuzzylang import model as fm
+from uucv_common import disk_cache
+from uucv_common.disk_cache import file_stamp
 
 #: Name of the single input variable (the estimated friction multiplier).
 INPUT_NAME = "mu_hat"
@@ -173,38 +181,98 @@ def delta_gain_function(system: fm.System, output_names: tuple[str, ...], *,
 
     n_cells = 1000
     knots = np.linspace(var.lo, var.hi, n_cells + 1)
-    table = direct(knots)
-    scale = n_cells / (var.hi - var.lo)
+    tabulated = _tabulated(direct(knots), var.lo, var.hi)
+    probe = np.random.default_rng(0).uniform(var.lo, var.hi, check_points)
+    exact = direct(probe)
+    if np.all(np.abs(tabulated(probe) - exact) <= 1e-9 * (1.0 + np.abs(exact))):
+        return tabulated
+    return direct
 
+
+def _tabulated(table: np.ndarray, lo: float, hi: float):
+    """``mu_hat[N] -> delta_gains[N, n_out]``, linear between the rows of ``table`` (the
+    system at ``len(table)`` even knots from ``lo`` to ``hi``); its ``table``, ``lo``,
+    ``hi`` and ``scale`` are what a compiled controller (agents.controller_numba) needs to
+    read the same table."""
+    n_cells = table.shape[0] - 1
+    scale = n_cells / (hi - lo)
     upper = np.ascontiguousarray(table[1:])  # upper[c] == table[c + 1]
 
     def tabulated(mu_hat: np.ndarray) -> np.ndarray:
-        pos = (np.clip(mu_hat, var.lo, var.hi) - var.lo) * scale
+        pos = (np.clip(mu_hat, lo, hi) - lo) * scale
         cell = np.minimum(pos.astype(np.intp), n_cells - 1)
         w = (pos - cell)[:, None]
         # np.take: the same rows as table[cell] without fancy indexing's overhead.
         return np.take(table, cell, axis=0) * (1.0 - w) + np.take(upper, cell, axis=0) * w
 
-    probe = np.random.default_rng(0).uniform(var.lo, var.hi, check_points)
-    exact = direct(probe)
-    if np.all(np.abs(tabulated(probe) - exact) <= 1e-9 * (1.0 + np.abs(exact))):
-        # What a compiled controller (agents.controller_numba) needs to read the same table.
-        tabulated.table, tabulated.lo, tabulated.hi, tabulated.scale = table, var.lo, var.hi, scale
-        return tabulated
-    return direct
+    tabulated.table, tabulated.lo, tabulated.hi, tabulated.scale = table, lo, hi, scale
+    return tabulated
 
 
 def load_delta_gains(path, output_names: tuple[str, ...], *, error=ValueError):
     """Load an ANNFL rule file and return its delta-gain function (see
     :func:`delta_gain_function`); ``error`` is raised, naming the file, for a missing input or
     output.  fuzzylang's own errors (``fuzzylang.FuzzyError``: syntax, unknown names) pass
-    through."""
+    through.  A file tabulated before comes from the on-disk cache (its table's bytes,
+    :func:`cached_table`): an agent's start neither loads nor runs the rule base then."""
     import fuzzylang
 
+    key = table_key(path, output_names)
+    cached = cached_table(key) if key is not None else None
+    if cached is not None:
+        return cached
     system = fuzzylang.load(str(path))
     if INPUT_NAME not in system.input_names:
         raise error(f"{path}: input {INPUT_NAME!r}: missing")
     missing = [n for n in output_names if n not in system.output_names]
     if missing:
         raise error(f"{path}: output {missing[0]!r}: missing")
-    return delta_gain_function(system, output_names)
+    function = delta_gain_function(system, output_names)
+    if key is not None and hasattr(function, "table"):
+        table = np.ascontiguousarray(function.table, dtype="<f8")
+        disk_cache.put(TABLE_KIND, key, marshal.dumps(
+            (float(function.lo), float(function.hi), table.shape, table.tobytes())))
+    return function
+
+
+#: The kind of the ANNFL tables' entries in :mod:`uucv_common.disk_cache`.
+TABLE_KIND = "annfl"
+
+
+def table_key(path, output_names: tuple[str, ...]) -> str | None:
+    """Hex digest naming the table of rule file ``path`` for ``output_names``: the file's
+    bytes, the versions of Python and numpy, and the name, size and modification time of
+    this module and of fuzzylang's files (an edited engine makes another table); None when
+    the caches are off or the file cannot be read (its error then comes from loading it)."""
+    import fuzzylang
+
+    if disk_cache.cache_dir() is None:
+        return None
+    try:
+        data = Path(path).read_bytes()
+    except OSError:
+        return None
+    engine = Path(fuzzylang.__file__).parent
+    try:
+        sources = sorted(e.path for e in os.scandir(engine) if e.name.endswith((".py", ".lark")))
+    except OSError:
+        return None
+    stamp = "\n".join([sys.version.split()[0], np.__version__, file_stamp(__file__),
+                       ",".join(output_names), *map(file_stamp, sources)])
+    h = hashlib.sha256(stamp.encode("utf-8", "surrogatepass"))
+    h.update(b"\n")
+    h.update(data)
+    return h.hexdigest()
+
+
+def cached_table(key: str):
+    """The tabulated delta-gain function stored for ``key``, or None."""
+    payload = disk_cache.get(TABLE_KIND, key)
+    if payload is None:
+        return None
+    try:
+        lo, hi, shape, raw = marshal.loads(payload)
+        table = np.frombuffer(raw, dtype="<f8").reshape(shape).astype(float)
+    except (EOFError, ValueError, TypeError):  # a bad entry only costs a load
+        return None
+    return _tabulated(table, lo, hi)

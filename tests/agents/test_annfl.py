@@ -99,3 +99,55 @@ def test_committed_rule_base_loads_with_the_controller_outputs():
     assert set(DELTA_NAMES) <= set(system.output_names)
     values = annfl.evaluate(system, np.linspace(0.5, 1.5, 11))
     assert np.all(np.isfinite(values))
+
+
+PAPER_ANNFL = ROOT / "missions" / "rules" / "annfl_paper.fz"
+
+
+def _bits(f, mu: np.ndarray) -> bytes:
+    return np.asarray(f(mu)).tobytes()
+
+
+def test_a_rule_file_tabulated_before_is_the_same_table_from_the_cache(tmp_path, monkeypatch):
+    monkeypatch.setenv("UUCV_PARSER_CACHE", str(tmp_path / "cache"))
+    rules = tmp_path / "annfl.fz"
+    rules.write_bytes(PAPER_ANNFL.read_bytes())
+    first = annfl.load_delta_gains(rules, DELTA_NAMES)
+    assert list((tmp_path / "cache").glob("uucv-annfl-*.cache"))
+
+    def no_loading(*args, **kwargs):
+        raise AssertionError("the rule file was loaded again")
+
+    with monkeypatch.context() as m:
+        m.setattr(fuzzylang, "load", no_loading)
+        again = annfl.load_delta_gains(rules, DELTA_NAMES)
+    mu = np.random.default_rng(3).uniform(0.2, 1.8, 2000)
+    assert _bits(again, mu) == _bits(first, mu)
+    assert again.table.tobytes() == first.table.tobytes()
+    assert (again.lo, again.hi, again.scale) == (first.lo, first.hi, first.scale)
+    assert again.table.flags.c_contiguous and again.table.flags.writeable
+    # Another order of outputs, or an edited file, is another table.
+    reordered = annfl.load_delta_gains(rules, DELTA_NAMES[::-1])
+    assert _bits(reordered, mu) == np.asarray(first(mu))[:, ::-1].tobytes()
+    rules.write_text(rules.read_text().replace("description", "description edited", 1))
+    assert annfl.table_key(rules, DELTA_NAMES) != annfl.table_key(PAPER_ANNFL, DELTA_NAMES)
+
+
+def test_a_corrupt_table_entry_means_tabulating_again(tmp_path, monkeypatch):
+    monkeypatch.setenv("UUCV_PARSER_CACHE", str(tmp_path / "cache"))
+    first = annfl.load_delta_gains(PAPER_ANNFL, DELTA_NAMES)
+    (entry,) = (tmp_path / "cache").glob("uucv-annfl-*.cache")
+    entry.write_bytes(entry.read_bytes()[:-8] + b"garbage!")
+    again = annfl.load_delta_gains(PAPER_ANNFL, DELTA_NAMES)
+    mu = np.linspace(0.0, 2.0, 301)
+    assert _bits(again, mu) == _bits(first, mu)
+
+
+def test_a_file_missing_an_output_is_an_error_every_time(tmp_path, monkeypatch, system):
+    monkeypatch.setenv("UUCV_PARSER_CACHE", str(tmp_path / "cache"))
+    rules = tmp_path / "annfl.fz"
+    rules.write_text(fuzzylang.dumps(system))
+    for _ in range(2):
+        with pytest.raises(ValueError, match="output 'd_extra': missing"):
+            annfl.load_delta_gains(rules, (*DELTA_NAMES, "d_extra"))
+    assert not list((tmp_path / "cache").glob("uucv-annfl-*.cache"))

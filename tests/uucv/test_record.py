@@ -102,3 +102,27 @@ def test_the_record_orders_its_events():
     assert kinds == [(0.5, "rules_reloaded", 2), (1.0, "mode_switch", None),
                      (1.0, "boundary", 1), (1.0, "boundary", 4), (1.0, "vehicle_lost", 3),
                      (1.5, "interrupted", None)]
+
+
+def test_vehicles_lost_before_their_first_row_keep_the_start_sides_of_the_links():
+    """Vehicles 2 (the leader) and 3 lost before any of their rows was recorded (a loaded
+    machine: their processes never reported): the survivors' links and sides are the
+    mission's, not guessed from rows the lost vehicles never had."""
+    mission = load_mission(ROOT / "missions" / "paper.yaml").with_overrides(duration_s=2.0)
+    ctx = engine.prepare(mission)
+    record = RunRecord(ctx.plan)
+    start = engine.initial_state(ctx)
+    survivors = np.array([0, 1, 4])
+    rows = start.vehicles[survivors]
+    for k in (0, ctx.plan.steps_per_output):
+        record.add_row(k, survivors, rows, np.zeros(3), np.full(3, 1.5), np.zeros(3, np.int8))
+    record.steps_done = ctx.plan.steps_per_output
+    for v in (2, 3):
+        record.event(0.0, "vehicle_lost", vehicle=v, reason="silent")
+    result = record.result(None, field_size_ft=mission.field.size_ft, run_info={},
+                           interrupted=True)
+    s = result.summary
+    assert [e["vehicle"] for e in s["lost_vehicles"]] == [2, 3]
+    spacing = mission.formation.params.desired_spacing_ft
+    assert s["links"] == [[0, 1, spacing], [4, 1, 3 * spacing]]
+    assert s["final_spacing_ft"] == pytest.approx([24.0, 72.0], abs=1e-3)  # abreast, 24 ft

@@ -120,7 +120,7 @@ class RunRecord:
             fine_leader_heading_cmd=F.leader_heading(fine_t, plan.heading_coefficients),
             fine_leader_yaw=yaw, fields=fields,
             events=self.ordered_events(interrupted=interrupted),
-            vehicle_size_ft=plan.vehicle_size_ft,
+            vehicle_size_ft=plan.vehicle_size_ft, topology=topo,
         )
         result.summary.update(summarize(result, field_size_ft=field_size_ft,
                                          footprint_ft=plan.vehicle_width_ft))

@@ -2,7 +2,8 @@
 
 Spacing is the oriented Y distance between each follower and its leader (eq. 3.1a, positive on
 the follower's own side), compared with the desired spacing.  The side of each follower is
-taken from the first recorded row (the formation starts abreast).  Times in s, lengths in ft.
+its side at the start (the mission's topology; the formation starts abreast).  Times in s,
+lengths in ft.
 
 After a vehicle loss (its rows NaN from then on) the metrics are those of the surviving
 vehicles and of the links in force among them at the end (:func:`agents.guidance.relink`: a
@@ -33,8 +34,20 @@ HEADING_TRANSIENT_S = 10.0
 def follower_sides(result: RunResult) -> tuple[np.ndarray, np.ndarray]:
     """(followers int[F], side float[F]): each follower's side of its leader at the start."""
     followers = np.flatnonzero(result.leaders >= 0)
-    y0 = result.states[0, :, S.Y]
-    return followers, np.sign(y0[followers] - y0[result.leaders[followers]])
+    return followers, start_topology(result).side[followers]
+
+
+def start_topology(result: RunResult) -> Any:
+    """The run's ``agents.formation.Topology`` at the start: the mission's, which the record
+    carries; for a result made by hand, the one of each vehicle's first recorded row (a
+    vehicle never recorded stands at Y 0)."""
+    if result.topology is not None:
+        return result.topology
+    y = result.states[:, :, S.Y]
+    recorded = np.isfinite(y)
+    y0 = np.where(recorded.any(axis=0), y[np.argmax(recorded, axis=0), np.arange(y.shape[1])],
+                  0.0)
+    return build_forest(result.leaders, y0, result.desired_spacing_ft)
 
 
 @dataclass(frozen=True)
@@ -76,16 +89,11 @@ def lost_vehicles(result: RunResult) -> list[dict[str, Any]]:
 
 def surviving_links(result: RunResult, lost: list[int]) -> SurvivingLinks:
     """The survivors of a run that lost the vehicles ``lost`` and the links among them
-    (:func:`agents.guidance.relink` of the mission's topology; each side from the first row
-    where each vehicle was recorded)."""
+    (:func:`agents.guidance.relink` of the run's topology at the start,
+    :func:`start_topology`)."""
     alive = np.ones(result.n_vehicles, dtype=bool)
     alive[lost] = False
-    y = result.states[:, :, S.Y]
-    recorded = np.isfinite(y)
-    y0 = np.where(recorded.any(axis=0), y[np.argmax(recorded, axis=0), np.arange(y.shape[1])],
-                  0.0)
-    topo = build_forest(result.leaders, y0, result.desired_spacing_ft)
-    links = relink(topo, alive, result.desired_spacing_ft)
+    links = relink(start_topology(result), alive, result.desired_spacing_ft)
     followers = np.flatnonzero(links.leaders >= 0)
     return SurvivingLinks(np.flatnonzero(alive), links.leaders, followers,
                           links.side[followers], links.spacing_ft[followers])

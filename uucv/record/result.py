@@ -35,6 +35,9 @@ class RunResult:
             with at least ``t`` (s) and ``kind``.
         vehicle_size_ft: the mission's hull (length, width, height), ft (the default is the
             paper's vehicle, for results made by hand).
+        topology: the mission's ``agents.formation.Topology`` at the start positions (each
+            follower's side of its leader); None (results made by hand): built from each
+            vehicle's first recorded row.
     """
 
     t: np.ndarray
@@ -53,6 +56,7 @@ class RunResult:
     events: list[dict[str, Any]] = field(default_factory=list)
     #: The vehicles' hull (length, width, height), ft: the recording's boxes.
     vehicle_size_ft: tuple[float, float, float] = (2.3, 2.0, 1.0)
+    topology: Any = None
 
     @property
     def n_vehicles(self) -> int:

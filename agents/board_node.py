@@ -88,6 +88,7 @@ class Board(Node):
             clock = got[("clock", W.WORLD, self.k)]
             if clock.end:
                 return 0
+            self.note_alive(clock.alive)
             alive = np.flatnonzero(clock.alive & self.reading)
             keys = [("state", int(v), self.k) for v in alive]
             got = self.mailbox.wait(keys, timeouts.step, self._world_lost)

@@ -60,6 +60,9 @@ from world.fields import Fields
 
 #: Exit status of a vehicle that braked to a stop because the world or the board was lost.
 EXIT_BRAKED = 3
+#: Exit status of a process whose vehicles the world dropped while it lived (it was silent
+#: past the step timeout: stopped, frozen or cut off) and that then heard the world again.
+EXIT_DROPPED = 4
 #: Brake for at most this long (simulated), s.
 BRAKE_LIMIT_S = 30.0
 #: Speed under which a braking vehicle counts as stopped, ft/s.
@@ -76,8 +79,8 @@ def main(conf: Any, spec: RunSpec, vehicles: int | Sequence[int], *,
          watch_rules: bool = False, log: Callable[[str], None] | None = None) -> int:
     """Run vehicle(s) ``vehicles`` of ``spec`` on the bus ``conf`` (a ``zenoh.Config``).
 
-    Returns 0 when the run ended normally, :data:`EXIT_BRAKED` after braking to a stop (or
-    when the world counted every vehicle of this process as lost).
+    Returns 0 when the run ended normally, :data:`EXIT_BRAKED` after braking to a stop,
+    :data:`EXIT_DROPPED` when the world dropped every vehicle of this process.
     """
     log = log or _stderr
     check_vehicle_ids(spec, vehicles)
@@ -125,6 +128,11 @@ class Agent(Node):
         self._lost_since: float | None = None
         self._first_lost: str | None = None  # "world" or "board", once one was lost
         self._lost_together = False  # both were first seen lost at once
+        #: The vehicles this process still drives (those the world has not dropped).
+        self.hosted = ids
+        #: The first instant whose clock counts every hosted vehicle lost, once one came:
+        #: the world dropped them (and may have gone on without them).
+        self.dropped_at: int | None = None
         self._subscribe()
 
     # --- subscriptions --------------------------------------------------------------------
@@ -152,7 +160,35 @@ class Agent(Node):
             self.publishers = {int(v): bus.SessionPut(self.session, k.state(int(v)))
                                for v in self.ids}
 
+    def on_clock(self, sample: Any) -> None:
+        """File the world's clock, as every node does; a clock that counts every vehicle of
+        this process lost says the world dropped them: noted (:attr:`dropped_at`), and one
+        after the window is then the world gone on without them, not a ``future`` message."""
+        if self.dropped_at is not None:
+            return  # the world dropped us: what it says next is not for us
+        payload = sample.payload.to_bytes()
+
+        def decode():
+            lo, hi = self.window()
+            msg = W.decode_clock(payload, self.expect, steps=(lo, None))
+            if not msg.alive[self.hosted].any():
+                self._note_dropped(msg.step)
+                if msg.step > hi:
+                    return None
+            W.check_step(msg.step, lo, hi)
+            return ("start" if msg.start else "clock", W.WORLD, msg.step, msg)
+
+        self.mailbox.receive(str(sample.key_expr), decode)
+
+    def _note_dropped(self, step: int) -> None:
+        with self.mailbox.cond:
+            if self.dropped_at is None or step < self.dropped_at:
+                self.dropped_at = step
+            self.mailbox.cond.notify_all()
+
     def _on_command(self, sample: Any) -> None:
+        if self.dropped_at is not None:
+            return
         payload = sample.payload.to_bytes()
 
         def decode():
@@ -162,6 +198,8 @@ class Agent(Node):
         self.mailbox.receive(str(sample.key_expr), decode)
 
     def _on_state(self, sample: Any) -> None:
+        if self.dropped_at is not None:
+            return
         v = self.keys.vehicle_id(str(sample.key_expr))
         if v is not None and v not in self.watched:
             return  # a wildcard subscription: a vehicle this host never follows (or its own)
@@ -206,7 +244,7 @@ class Agent(Node):
         config, rows = self._start()
         timeouts = self.spec.timeouts
         self.k = 0
-        start = self.mailbox.wait([("start", W.WORLD, 0)], timeouts.start, self._boss_lost)
+        start = self.mailbox.wait([("start", W.WORLD, 0)], timeouts.start, self._stop_waiting)
         if start is None:
             return self._brake(rows, config, "no start from the world")
         plan = self.plan
@@ -215,25 +253,30 @@ class Agent(Node):
             heading, speed = commands_at(rows, self.k, self._roots, plan)
             self._publish_states(rows, heading, speed, trace, period_start, period_root)
             got = self.mailbox.wait([("clock", W.WORLD, self.k)], timeouts.upstream,
-                                    self._boss_lost)
+                                    self._stop_waiting)
             if got is None:
-                return self._brake(rows, config, self._stopped_waiting_for("world"))
+                return self._leave_dropped() if self.dropped_at is not None else (
+                    self._brake(rows, config, self._stopped_waiting_for("world")))
             clock = got[("clock", W.WORLD, self.k)]
             if self.k == 0:
                 self._log_start()
-            if clock.end:
-                return 0
+            self.note_alive(clock.alive)
             rows = self._drop_lost(rows, clock.alive)
             if rows.ids.size == 0:
-                return EXIT_BRAKED
+                return self._leave_dropped()
+            if clock.end:
+                return 0
             links = links_for(self.plan, clock.alive, self.links_cache)
             got = self.mailbox.wait([("command", W.BOARD, self.k)], timeouts.upstream,
-                                    self._boss_lost)
+                                    self._stop_waiting)
             if got is None:
-                return self._brake(rows, config, self._stopped_waiting_for("board"))
+                return self._leave_dropped() if self.dropped_at is not None else (
+                    self._brake(rows, config, self._stopped_waiting_for("board")))
             command = _as_board(got[("command", W.BOARD, self.k)])
             leader_nav = self._leader_nav(rows, links, command)
             if leader_nav is None:
+                if self.dropped_at is not None:
+                    return self._leave_dropped()
                 return self._brake(rows, config, self._lost_boss() or "no state of a leader")
             self._reload_rules()
             rows, trace = self._period(rows, command, leader_nav, links, config)
@@ -269,7 +312,7 @@ class Agent(Node):
         if remote.size == 0:
             return nav
         wanted = [("state", int(v), self.k) for v in np.unique(leads[remote])]
-        got = self.mailbox.wait(wanted, self.spec.timeouts.step, self._boss_lost)
+        got = self.mailbox.wait(wanted, self.spec.timeouts.step, self._stop_waiting)
         if got is None:
             missing = [v for _, v, _ in self.mailbox.missing(wanted)]
             self.log(f"{self.name}: no state of leader(s) {missing[:5]} at t = "
@@ -280,16 +323,33 @@ class Agent(Node):
         return nav
 
     def _drop_lost(self, rows: VehicleRows, alive: np.ndarray) -> VehicleRows:
-        """Leave out the vehicles the world counts as lost (they leave the bus)."""
+        """Leave out the vehicles the world counts as lost (they leave the bus); all of them
+        is :meth:`_leave_dropped`'s to say."""
         keep = alive[rows.ids]
         if keep.all():
             return rows
-        for v in rows.ids[~keep]:
-            self.log(f"vehicle {int(v)}: the world counts this vehicle as lost at "
-                     f"t = {self.k * self.plan.dt:g} s; leaving")
+        dropped = rows.ids[~keep]
+        for v in dropped:
             self.drop_token(f"vehicle/{int(v)}")
+        self.hosted = rows.ids[keep]
+        if keep.any():
+            self.log(f"{_vehicles(dropped)}: the world counts {_them(dropped)} as lost at "
+                     f"t = {self.k * self.plan.dt:g} s; leaving, the others go on")
         return VehicleRows(rows.ids[keep], rows.dynamics[keep], rows.controller[keep],
                            rows.memory[keep])
+
+    def _leave_dropped(self) -> int:
+        """Every vehicle of this process was dropped by the world (silent past the step
+        timeout while this process lived: it was stopped, frozen or cut off): one line, and
+        :data:`EXIT_DROPPED` (nothing to brake: the run is no longer theirs)."""
+        step = self.k if self.dropped_at is None else min(self.dropped_at, self.k)
+        ids = self.ids
+        self.log(f"{self.name}: the world dropped {_them(ids)} at t = "
+                 f"{step * self.plan.dt:g} s (silent for more than --step-timeout, "
+                 f"{self.spec.timeouts.step:g} s: was this process stopped?); leaving")
+        for v in ids:
+            self.drop_token(f"vehicle/{int(v)}")
+        return EXIT_DROPPED
 
     def _log_start(self) -> None:
         age = process_age_s()
@@ -320,6 +380,11 @@ class Agent(Node):
                 msg = W.EventMsg(v, self.k, kind, text)  # rare: no declared publisher
                 bus.SessionPut(self.session, self.keys.event(v)).put(
                     W.encode_event(self.spec.key, msg))
+
+    def _stop_waiting(self) -> bool:
+        """Whether a wait ends early: the world dropped this process's vehicles, or the
+        world or the board is lost (:meth:`_boss_lost`)."""
+        return self.dropped_at is not None or self._boss_lost()
 
     def _boss_lost(self) -> bool:
         """The world or the board is gone (and was gone for a moment: what they sent just
@@ -370,6 +435,15 @@ class Agent(Node):
                  f"{(k - self.k) * self.plan.dt:g} s "
                  f"(|u| <= {np.abs(rows.dynamics[:, S.U]).max():.3f} ft/s)")
         return EXIT_BRAKED
+
+
+def _vehicles(ids: np.ndarray) -> str:
+    """``vehicle 3`` or ``vehicles 2-3`` (log lines)."""
+    return f"vehicle {int(ids[0])}" if ids.size == 1 else f"vehicles {format_ids(ids)}"
+
+
+def _them(ids: np.ndarray) -> str:
+    return "this vehicle" if ids.size == 1 else "these vehicles"
 
 
 def _rules_field(mission, path: Path, paths: dict[int, Path]) -> str:

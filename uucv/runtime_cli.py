@@ -144,12 +144,14 @@ def _spec(args: argparse.Namespace):
     return RunSpec(mission, wire.check_run_name(args.run), timeouts)
 
 
-def _conf(args: argparse.Namespace, *, world: bool = False):
-    """The ``zenoh.Config`` of the connection flags."""
+def _conf(args: argparse.Namespace, spec, *, world: bool = False):
+    """The ``zenoh.Config`` of the connection flags, with the link lease of ``spec``'s
+    timeouts (``uucv.runtime.spec.Timeouts.lease``)."""
     from uucv.runtime.bus import Connection
 
     return Connection(tuple(args.connect), tuple(args.listen), args.zenoh_config).zenoh_config(
-        default_listen=world, connect_timeout_s=args.start_timeout)
+        default_listen=world, connect_timeout_s=args.start_timeout,
+        lease_s=spec.timeouts.lease)
 
 
 def cmd_world(args: argparse.Namespace) -> int:
@@ -159,7 +161,7 @@ def cmd_world(args: argparse.Namespace) -> int:
 
     set_process_name("world")
     spec = _spec(args)
-    conf = _conf(args, world=True)  # the endpoints checked before the output folder is made
+    conf = _conf(args, spec, world=True)  # the endpoints checked before the output folder is made
     if args.progress_lines:
         def progress(k: int, total: int) -> None:
             print(f"@progress {k} {total}", file=sys.stderr, flush=True)
@@ -186,7 +188,8 @@ def cmd_board(args: argparse.Namespace) -> int:
     from agents import board_node
 
     set_process_name("board")
-    return board_node.main(_conf(args), _spec(args))
+    spec = _spec(args)
+    return board_node.main(_conf(args, spec), spec)
 
 
 def cmd_agent(args: argparse.Namespace) -> int:
@@ -201,7 +204,7 @@ def cmd_agent(args: argparse.Namespace) -> int:
     from uucv.engine import warm_up
 
     warm_up(spec.mission)  # a numba kernel compiled before joining the lock-step, not in it
-    return process.main(_conf(args), spec, vehicles, watch_rules=args.watch_rules)
+    return process.main(_conf(args, spec), spec, vehicles, watch_rules=args.watch_rules)
 
 
 def cmd_router(args: argparse.Namespace) -> int:

@@ -6,9 +6,10 @@ and writes the same ``trajectories.csv``, ``summary.json`` and figures as ``uucv
 the rerun recording.  The clock, at each guidance instant k: once every vehicle still alive
 has reported its state of k, publish "clock k" with the alive flags (docs/protocol.md).
 
-A vehicle whose liveliness token disappears (its process died) or that stays silent longer
-than the step timeout (a hung process) is lost: an event in the record, and the clock's alive
-flags tell the others, whose followers re-link up the chain.
+A vehicle whose liveliness token disappears (its process exited or its connection closed)
+or that stays silent longer than the step timeout (a hung or stopped process) is lost: an
+event in the record, and the clock's alive flags tell the others, whose followers re-link up
+the chain.
 """
 
 from __future__ import annotations
@@ -37,6 +38,11 @@ from uucv_common.interrupts import interrupted_by, interrupted_status, sigterm_a
 
 #: Exit status when the run could not finish (the board was lost, no vehicle left).
 EXIT_INCOMPLETE = 3
+#: Why a vehicle whose liveliness token went away is lost.  That is all the world can know:
+#: a process that exits or is killed closes its connection (its tokens go at once), and so
+#: does a connection cut; a stopped or frozen one keeps its token (the bus's lease is longer
+#: than the step timeout, ``uucv.runtime.spec.Timeouts.lease``) and is lost as silent.
+LEFT_THE_BUS = "its process left the bus (it exited, or its connection closed)"
 
 
 @dataclass(frozen=True)
@@ -257,7 +263,7 @@ class World(Node):
             pending = self.mailbox.missing(pending)
             for _, v, _ in pending:
                 if self.peers.lost(f"vehicle/{v}"):
-                    self._lose(v, "its process exited")
+                    self._lose(v, LEFT_THE_BUS)
                 elif time.monotonic() > deadline:
                     self._lose(v, f"silent for {step_timeout:g} s")
             pending = [key for key in pending if self.alive[key[1]]]
@@ -267,6 +273,7 @@ class World(Node):
     def _lose(self, v: int, why: str) -> None:
         t = self.k * self.plan.dt
         self.alive[v] = False
+        self.vehicles_lost = self.vehicles_lost | {int(v)}
         self.log(f"world: vehicle {v} lost at t = {t:g} s ({why})")
         self.record.event(t, "vehicle_lost", vehicle=int(v), reason=why)
 

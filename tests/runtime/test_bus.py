@@ -27,6 +27,22 @@ def test_defaults_listen_and_connect_on_loopback_only_with_scouting_off():
     assert _get(agent, "scouting/multicast/enabled") is False
 
 
+def test_every_process_announces_a_lease_longer_than_the_silence_it_waits_out(tmp_path):
+    """zenoh's own lease (10 s) would withdraw a stopped process's tokens before the step
+    timeout (30 s) found it silent; the lease follows the timeouts, also over a file's."""
+    from uucv.runtime.spec import Timeouts
+
+    timeouts = Timeouts(step=30.0)
+    assert timeouts.lease > timeouts.upstream > timeouts.step
+    conf = bus.Connection().zenoh_config(lease_s=timeouts.lease)
+    assert _get(conf, "transport/link/tx/lease") == round(timeouts.lease * 1000) == 122_000
+    assert _get(bus.Connection().zenoh_config(), "transport/link/tx/lease") == 10_000
+    own = tmp_path / "own.json5"
+    own.write_text("{ transport: { link: { tx: { lease: 3000 } } } }")
+    assert _get(bus.Connection(config_file=str(own)).zenoh_config(lease_s=61.0),
+                "transport/link/tx/lease") == 61_000
+
+
 def test_explicit_endpoints_and_bad_files(tmp_path):
     conf = bus.Connection(connect=("tcp/10.0.0.5:7447",)).zenoh_config()
     assert _get(conf, "connect/endpoints") == ["tcp/10.0.0.5:7447"]
@@ -143,3 +159,17 @@ def test_a_zenoh_error_on_a_value_is_its_problem_alone():
     assert "Json5Err(Message" in str(caught.value)
     assert bus.zenoh_message(caught.value) == (
         "Endpoints must be of the form <protocol>/<address>[?<metadata>][#<config>]: garbage")
+
+
+def test_a_process_started_by_hand_announces_the_lease_of_its_step_timeout():
+    import argparse
+    from pathlib import Path
+
+    from uucv import runtime_cli
+
+    parser = argparse.ArgumentParser()
+    runtime_cli.add_parser(parser.add_subparsers())
+    mission = Path(__file__).resolve().parents[2] / "missions" / "paper.yaml"
+    args = parser.parse_args(["board", str(mission), "--step-timeout", "7"])
+    conf = runtime_cli._conf(args, runtime_cli._spec(args))
+    assert _get(conf, "transport/link/tx/lease") == 2 * (2 * 7 + 1) * 1000

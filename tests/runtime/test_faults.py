@@ -179,11 +179,15 @@ def test_a_killed_board_makes_the_vehicles_brake_and_the_world_writes(tmp_path):
     assert runtime["process_lost"] == [{"process": "board", "t": lost[0]["t"]}]
 
 
-def test_a_hung_follower_is_detected_within_the_step_timeout(tmp_path):
+def test_a_stopped_follower_is_lost_as_silent_after_the_step_timeout(tmp_path):
+    """SIGSTOP, never resumed: the vehicle is lost after --step-timeout with the reason
+    "silent", not when zenoh's own lease (10 s by default, shorter than this timeout) would
+    withdraw its token as if its process had exited; the launcher names the stopped process
+    and exits 4."""
     out = tmp_path / "run"
-    # 5 s, not less: on a loaded machine (load average 100+ in CI-like runs) a healthy process
-    # can be starved for over a second, and must not be declared lost.
-    run = Launch(out, "--duration", "5", "--step-timeout", "5")
+    # 12 s: longer than zenoh's default lease (the old lost-at-10-s path shows), and long
+    # enough that a healthy process starved on a loaded machine is never declared lost.
+    run = Launch(out, "--duration", "5", "--step-timeout", "12")
     pid = run.pid("agent 4")
     run.at_step(300)
     os.kill(pid, signal.SIGSTOP)
@@ -193,12 +197,48 @@ def test_a_hung_follower_is_detected_within_the_step_timeout(tmp_path):
         os.kill(pid, signal.SIGCONT) if _exists(pid) else None
     lost = _events(out, "vehicle_lost")
     assert [e["vehicle"] for e in lost] == [4], run.log
-    assert lost[0]["reason"] == "silent for 5 s"
+    assert lost[0]["reason"] == "silent for 12 s", run.log
+    runtime = json.loads((out / "runtime.json").read_text())
+    assert runtime["status"] == "degraded"
+    assert runtime["lost_vehicles"] == [{"vehicle": 4, "t": lost[0]["t"],
+                                         "reason": "silent for 12 s"}]
     assert code == 4, run.log  # the stopped agent's vehicle was lost: it is named
-    assert re.search(r"\[launch\] agent 4 lost: .*vehicle 4 at t = [0-9.]+ s \(silent for 5 s\)",
-                     run.log), run.log
+    assert re.search(rf"\[launch\] agent 4 lost: stopped \(pid {pid}\); vehicle 4 at "
+                     r"t = [0-9.]+ s \(silent for 12 s\)", run.log), run.log
     y = _final_y(out)
     assert np.isnan(y[4]) and np.isfinite(y[:4]).all()
+
+
+def test_a_stopped_follower_that_resumes_is_told_it_was_dropped(tmp_path):
+    """SIGSTOP until the world has dropped the vehicle and gone on, then SIGCONT: the agent
+    reads the clock that counts it lost and leaves with one line (exit 4); the clocks it
+    missed are not counted as rejected messages, nor its last state by the others."""
+    out = tmp_path / "run"
+    run = Launch(out, "--duration", "20", "--step-timeout", "5")
+    pid = run.pid("agent 4")
+    run.at_step(300)
+    os.kill(pid, signal.SIGSTOP)
+    try:
+        run.wait_for(r"\[world\] world: vehicle 4 lost at t = ")
+        run.at_step(run_step(run) + 500)  # the run went on for 5 s (simulated) without it
+    finally:
+        os.kill(pid, signal.SIGCONT)
+    code = run.finish()
+    assert code == 4, run.log
+    (lost,) = _events(out, "vehicle_lost")
+    assert lost["vehicle"] == 4 and lost["reason"] == "silent for 5 s"
+    agent4 = [line for line in run.lines if line.startswith("[agent 4] ")]
+    assert agent4[-1:] == [
+        f"[agent 4] vehicle 4: the world dropped this vehicle at t = {lost['t']:g} s (silent "
+        "for more than --step-timeout, 5 s: was this process stopped?); leaving\n"], run.log
+    assert "[launch] agent 4 died (exit status 4)" in run.log
+    assert "rejected" not in run.log, run.log
+    assert "braked" not in run.log, run.log
+
+
+def run_step(run: Launch) -> int:
+    """The last control step the launcher's progress line shows."""
+    return max(int(m.group(1)) for m in re.finditer(r"step (\d+) /", run.log))
 
 
 def _exists(pid: int) -> bool:
@@ -302,7 +342,9 @@ def _comm(pid: int) -> str:
 
 
 def test_a_hung_world_makes_the_vehicles_brake(tmp_path):
-    run = Launch(tmp_path / "run", "--duration", "20", "--step-timeout", "4")  # see above
+    """SIGSTOP to the world, their router: the others find it silent after 2 x 6 + 1 s
+    (longer than zenoh's default lease of 10 s, which would have cut them off first)."""
+    run = Launch(tmp_path / "run", "--duration", "20", "--step-timeout", "6")
     pid = run.pid("world")
     run.at_step(300)
     os.kill(pid, signal.SIGSTOP)
@@ -312,10 +354,11 @@ def test_a_hung_world_makes_the_vehicles_brake(tmp_path):
     finally:
         os.kill(pid, signal.SIGCONT)
     run.finish()
-    # The board notices first (it waits for the clock only) and leaves; either way every
-    # vehicle brakes to a stop within 2 x 4 + 1 s of silence.
-    assert re.search(r"board: the world is (lost|silent \(nothing for 9 s\)) at t = ", run.log)
+    # The board notices first (it waits for the clock only) and leaves; every vehicle
+    # brakes to a stop after 2 x 6 + 1 s of silence (the board's token may go first).
+    assert "board: the world is silent (nothing for 13 s) at t = " in run.log, run.log
     assert run.log.count("braked to a stop") == 5, run.log
+    assert "the world is lost" not in run.log, run.log
 
 
 def test_a_killed_host_loses_all_its_vehicles_and_the_rest_relink(tmp_path):

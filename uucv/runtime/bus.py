@@ -122,7 +122,8 @@ class Connection:
             check_endpoint(endpoint, "--listen", free_port=True)
 
     def zenoh_config(self, *, default_listen: bool = False, connect_timeout_s: float = 60.0,
-                     router: bool = False, own_endpoints: bool = False) -> Any:
+                     router: bool = False, own_endpoints: bool = False,
+                     lease_s: float | None = None) -> Any:
         """A ``zenoh.Config``: a router if it listens, else a client of ``connect``.
 
         With neither flag, the world (``default_listen``) listens on :data:`DEFAULT_ENDPOINT`
@@ -131,7 +132,10 @@ class Connection:
         ``router`` (``uucv router``) is always in router mode and listens on ``--listen``,
         else on the file's ``listen`` endpoints, else on :data:`DEFAULT_ENDPOINT`.
         ``own_endpoints`` (the processes ``uucv run`` starts): the flags' endpoints replace
-        the file's, none given meaning none (the launcher owns the layout).
+        the file's, none given meaning none (the launcher owns the layout).  ``lease_s``: the
+        link lease this process announces (``uucv.runtime.spec.Timeouts.lease``, replacing
+        the file's): how long its peers keep its link, and its liveliness tokens, while it
+        sends nothing; None: zenoh's (10 s).
         """
         import zenoh
 
@@ -153,6 +157,8 @@ class Connection:
                 conf.insert_json5("listen/endpoints", json.dumps(listen))
             if own_endpoints and not connect:
                 conf.insert_json5("connect/endpoints", "[]")
+            if lease_s is not None:
+                conf.insert_json5("transport/link/tx/lease", str(max(1, round(lease_s * 1000))))
             if connect:
                 conf.insert_json5("connect/endpoints", json.dumps(connect))
                 conf.insert_json5("connect/timeout_ms", str(int(connect_timeout_s * 1000)))
@@ -361,15 +367,18 @@ class Mailbox:
             self.items[key] = msg
             self.cond.notify_all()
 
-    def receive(self, key_expr: str, decode: Callable[[], tuple[str, int, int, Any]]) -> None:
-        """Run ``decode`` (which raises ``WireError``) and store its message, or count it."""
+    def receive(self, key_expr: str,
+                decode: Callable[[], tuple[str, int, int, Any] | None]) -> None:
+        """Run ``decode`` (which raises ``WireError``) and store its message, or count it;
+        ``decode`` returns None for a valid message that is not for the mailbox."""
         try:
-            kind, sender, step, msg = decode()
+            entry = decode()
         except W.WireError as exc:
             with self.cond:
                 self.counter.reject(key_expr, exc)
             return
-        self.put(kind, sender, step, msg)
+        if entry is not None:
+            self.put(*entry)
 
     def wait(self, keys: list[tuple[str, int, int]], timeout: float,
              interrupt: Callable[[], bool] | None = None) -> dict[tuple, Any] | None:

@@ -132,7 +132,7 @@ def children(opts: LaunchOptions, spec: RunSpec, port: int, table_fd: int | None
     argv = commands(opts, spec.run, port, table_fd)
     listen = Connection(listen=(endpoint,), config_file=opts.zenoh_config)
     connect = Connection(connect=(endpoint,), config_file=opts.zenoh_config)
-    start = spec.timeouts.start
+    start, lease = spec.timeouts.start, spec.timeouts.lease
     output = WorldOutput(opts.out, figures=opts.figures,
                          rrd=opts.out / RECORDING_FILE if opts.rrd else None,
                          viewer=opts.viewer, force=opts.force,
@@ -142,16 +142,17 @@ def children(opts: LaunchOptions, spec: RunSpec, port: int, table_fd: int | None
     def world() -> int:
         return world_node.main(listen.zenoh_config(default_listen=True,
                                                    connect_timeout_s=start,
-                                                   own_endpoints=True),
+                                                   own_endpoints=True, lease_s=lease),
                                spec, output, progress=progress_lines, realtime=opts.realtime)
 
     def board() -> int:
         return board_node.main(connect.zenoh_config(connect_timeout_s=start,
-                                                    own_endpoints=True), spec)
+                                                    own_endpoints=True, lease_s=lease), spec)
 
     def agent(ids: np.ndarray) -> Callable[[], int]:
         return lambda: agent_node.main(
-            connect.zenoh_config(connect_timeout_s=start, own_endpoints=True), spec, ids,
+            connect.zenoh_config(connect_timeout_s=start, own_endpoints=True, lease_s=lease),
+            spec, ids,
             watch_rules=opts.watch_rules)
 
     out = [Child("world", world, argv["world"]), Child("board", board, argv["board"])]
@@ -401,6 +402,7 @@ def _launch(opts: LaunchOptions, stream: TextIO, caught: list[int]) -> int:
     group = 0
     interrupted = False
     failures: dict[str, int] = {}
+    still: dict[str, str] = {}
     try:
         try:
             if opts.fork:
@@ -425,6 +427,7 @@ def _launch(opts: LaunchOptions, stream: TextIO, caught: list[int]) -> int:
             progress.log(f"[launch] run {run}: " + ", ".join(
                 f"{name} (pid {p.pid})" for name, p in procs.items()))
             failures = _supervise(procs, progress, log)
+            still = _still_running(procs)
         except KeyboardInterrupt:
             interrupted = True
             what = "terminated (SIGTERM)" if caught else "interrupted"
@@ -444,7 +447,7 @@ def _launch(opts: LaunchOptions, stream: TextIO, caught: list[int]) -> int:
         return interrupted_status(caught)
     if log.bad_input is not None:
         return EXIT_BAD_INPUT  # not the world's 130 for being stopped
-    return _outcome(opts, procs, failures, progress)
+    return _outcome(opts, procs, failures, progress, still)
 
 
 def _send_table(fd: int, procs: dict[str, subprocess.Popen]) -> None:
@@ -463,10 +466,33 @@ def _close(fd: int) -> None:
         pass
 
 
+def _still_running(procs: dict[str, subprocess.Popen]) -> dict[str, str]:
+    """The processes still there when the run is over (before they are stopped), each with
+    how: ``stopped (pid N)`` for a stopped one (SIGSTOP, SIGTSTP: ``T`` in /proc), else
+    ``still running (pid N)`` (hung)."""
+    out = {}
+    for name, proc in procs.items():
+        if proc.poll() is None:
+            state = _proc_state(proc.pid)
+            how = "stopped" if state in ("T", "t") else "still running"
+            out[name] = f"{how} (pid {proc.pid})"
+    return out
+
+
+def _proc_state(pid: int) -> str | None:
+    """The one-letter state of process ``pid`` (Linux /proc; None elsewhere or gone)."""
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as fh:
+            return fh.read().rsplit(")", 1)[1].split()[0]
+    except (OSError, IndexError):
+        return None
+
+
 def _outcome(opts: LaunchOptions, procs: dict[str, subprocess.Popen], failures: dict[str, int],
-             progress: ProgressLine) -> int:
+             progress: ProgressLine, still: dict[str, str] | None = None) -> int:
     """The exit status of a run that was not stopped by a signal, one per cause (the table
-    in docs/distributed.md), with the process at fault named in the log."""
+    in docs/distributed.md), with the process at fault named in the log; ``still``: the
+    processes that had not exited when the run was over (:func:`_still_running`)."""
     for name, code in failures.items():
         progress.log(f"[launch] {name}: {_status_text(code)}")
     world = procs["world"].returncode
@@ -481,16 +507,17 @@ def _outcome(opts: LaunchOptions, procs: dict[str, subprocess.Popen], failures: 
         return EXIT_INCOMPLETE
     if world != 0:
         return EXIT_FAILED
-    lost = _lost_processes(opts, failures)
+    lost = _lost_processes(opts, failures, still or {})
     for name, why in lost.items():
         progress.log(f"[launch] {name} lost: {why}")
     return EXIT_VEHICLE_LOST if lost else EXIT_DONE
 
 
-def _lost_processes(opts: LaunchOptions, failures: dict[str, int]) -> dict[str, str]:
+def _lost_processes(opts: LaunchOptions, failures: dict[str, int], still: dict[str, str]
+                    ) -> dict[str, str]:
     """The agent processes lost in a run that reached its end: those that failed, and
     those whose vehicles the world counted as lost (runtime.json: a hung process, even
-    one still running), each with why."""
+    one still running or stopped, ``still``), each with why."""
     lost = {name: _status_text(code) for name, code in failures.items()
             if name not in ("world", "board")}
     try:
@@ -503,7 +530,8 @@ def _lost_processes(opts: LaunchOptions, failures: dict[str, int]) -> dict[str, 
         if gone:
             said = "; ".join(f"vehicle {e['vehicle']} at t = {e['t']:g} s ({e['reason']})"
                              for e in gone)
-            lost[name] = f"{lost[name]}; {said}" if name in lost else said
+            how = lost.get(name, still.get(name))
+            lost[name] = f"{how}; {said}" if how else said
     return lost
 
 

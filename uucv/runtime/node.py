@@ -13,6 +13,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
+
 from agents.guidance import Plan
 from uucv.runtime import bus
 from uucv.runtime import wire as W
@@ -36,6 +38,9 @@ class Node:
         self.expect = spec.expect()
         self.mailbox = bus.Mailbox(W.RejectCounter(log))
         self.k = 0
+        #: The vehicles the run has dropped (the world's losses, the clock's flags): a state
+        #: from one of them (a stopped process that resumed) is no longer the run's.
+        self.vehicles_lost: frozenset[int] = frozenset()
         self.peers = bus.Peers(session, self.keys, self.mailbox.notify, watch=watch)
         self.tokens: dict[str, Any] = {}
         self._declared: list[Any] = []
@@ -71,6 +76,11 @@ class Node:
 
     # --- messages -------------------------------------------------------------------------
 
+    def note_alive(self, alive: np.ndarray) -> None:
+        """The clock's alive flags (bool[N]): the vehicles not alive are dropped."""
+        if not alive.all():
+            self.vehicles_lost = frozenset(np.flatnonzero(~alive).tolist())
+
     def window(self) -> tuple[int, int]:
         """The steps a message may be about now: this instant's to the next one's."""
         return self.k, self.k + self.plan.steps_per_guidance
@@ -88,6 +98,8 @@ class Node:
     def file_state(self, sample: Any) -> None:
         """File a vehicle's state message into the mailbox (its key names the sender)."""
         key = str(sample.key_expr)
+        if self.vehicles_lost and self.keys.vehicle_id(key) in self.vehicles_lost:
+            return  # a dropped vehicle's late state: ignored, not counted
         payload = sample.payload.to_bytes()
         self.mailbox.receive(key, lambda: bus.state_entry(self.keys, key, payload, self.expect,
                                                           self.window()))

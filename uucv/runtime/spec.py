@@ -40,6 +40,16 @@ class Timeouts:
         s: longer than the world waits for a silent vehicle (it must declare it lost first)."""
         return 2.0 * self.step + 1.0
 
+    @property
+    def lease(self) -> float:
+        """The link lease every process announces on the bus, s (zenoh's
+        ``transport/link/tx/lease``, 10 s by default): twice the longest silence a process
+        waits out (:attr:`upstream`).  A peer that stops answering (SIGSTOP, a frozen host)
+        is then found silent by these timeouts, with that reason, before zenoh's lease
+        expires and withdraws its liveliness tokens as if it had left; a process that exits
+        or is killed still closes its connection, and its tokens go, at once."""
+        return 2.0 * self.upstream
+
 
 @dataclass(frozen=True)
 class RunSpec:

@@ -247,9 +247,11 @@ class World(Node):
         """Wait for the state of instant k from every vehicle alive (losing the dead).
 
         Every 50 ms the vehicles still missing (only those) are checked for a lost token or
-        the step timeout."""
+        the step timeout.  While the board's command of the instant before is missing the
+        vehicles are waiting for it, not silent: the step timeout is then the board's."""
         step_timeout = self.spec.timeouts.step
-        deadline = time.monotonic() + step_timeout
+        started = time.monotonic()
+        deadline = started + step_timeout
         pending = [("state", int(v), self.k) for v in np.flatnonzero(self.alive)]
         while True:
             if self.peers.lost("board"):
@@ -260,6 +262,14 @@ class World(Node):
                 wanted = [("state", int(v), self.k) for v in np.flatnonzero(self.alive)]
                 self._record_instant(self.mailbox.wait(wanted, 0.0))
                 return True
+            awaited = self.k > 0 and self.period_start not in self.board_modes
+            if awaited and time.monotonic() > started + step_timeout:
+                self.log(f"world: the board is silent (no command of t = "
+                         f"{self.period_start * self.plan.dt:g} s for {step_timeout:g} s)")
+                self.record.event(self.k * self.plan.dt, "process_lost", process="board")
+                return False
+            if awaited:
+                deadline = time.monotonic() + step_timeout  # from the command, once it comes
             pending = self.mailbox.missing(pending)
             for _, v, _ in pending:
                 if self.peers.lost(f"vehicle/{v}"):

@@ -361,6 +361,30 @@ def test_a_hung_world_makes_the_vehicles_brake(tmp_path):
     assert "the world is lost" not in run.log, run.log
 
 
+def test_a_stopped_board_is_found_silent_and_the_vehicles_are_not_blamed(tmp_path):
+    """SIGSTOP to the board: the vehicles wait for its command, so after --step-timeout the
+    world records the board lost (not every vehicle silent), and the launcher names it."""
+    out = tmp_path / "run"
+    run = Launch(out, "--duration", "20", "--step-timeout", "5")
+    pid = run.pid("board")
+    run.at_step(300)
+    os.kill(pid, signal.SIGSTOP)
+    try:
+        code = run.finish()
+    finally:
+        os.kill(pid, signal.SIGCONT) if _exists(pid) else None
+    assert code == 3, run.log
+    assert re.search(r"\[world\] world: the board is silent \(no command of t = [0-9.]+ s "
+                     r"for 5 s\)", run.log), run.log
+    assert f"[launch] the run did not finish: the board is stopped (pid {pid})" in run.log
+    assert _events(out, "vehicle_lost") == []
+    (lost,) = _events(out, "process_lost")
+    assert lost["process"] == "board"
+    runtime = json.loads((out / "runtime.json").read_text())
+    assert runtime["status"] == "incomplete" and runtime["lost_vehicles"] == []
+    assert runtime["process_lost"] == [{"process": "board", "t": lost["t"]}]
+
+
 def test_a_killed_host_loses_all_its_vehicles_and_the_rest_relink(tmp_path):
     """paper.yaml over 3 processes: {0, 1}, {2, 3}, {4}.  Killing the host of the group
     leader 2 and of 3 loses both; 1 takes over the plan and 4 (in its own process) follows

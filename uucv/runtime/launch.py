@@ -502,7 +502,9 @@ def _outcome(opts: LaunchOptions, procs: dict[str, subprocess.Popen], failures: 
     if world in (130, 143):  # the world itself was stopped by a signal (it wrote the record)
         return world
     if world == EXIT_INCOMPLETE or "board" in failures:
-        why = "the board was lost" if "board" in failures else "see the world's log"
+        why = ("the board was lost" if "board" in failures else
+               f"the board is {(still or {})['board']}" if "board" in (still or {}) else
+               "see the world's log")
         progress.log(f"[launch] the run did not finish: {why}")
         return EXIT_INCOMPLETE
     if world != 0:

@@ -50,6 +50,9 @@ class Board(Node):
 
     def __init__(self, session: Any, spec: RunSpec, log: Callable[[str], None]) -> None:
         super().__init__(session, spec, log, name="board", watch=("world",))
+        held = self.held_elsewhere(["board"])
+        if held:  # a second board: it shows itself (the world stops the run) and stops
+            self.join_as(["board"], held)
         #: bool[N], the vehicles whose states the board still reads (centralized groups).
         self.reading = np.ones(self.plan.n_vehicles, dtype=bool)
         self.subscribe(self.keys.clock, self.on_clock)
@@ -58,7 +61,7 @@ class Board(Node):
         # The links with everyone alive, before joining (at 10,000 vehicles not free).
         self.links_cache: dict[bytes, object] = {}
         links_for(self.plan, np.ones(self.plan.n_vehicles, dtype=bool), self.links_cache)
-        self.declare_token("board")
+        self.join_as(["board"], [])
 
     def _on_state(self, sample: Any) -> None:
         v = self.keys.vehicle_id(str(sample.key_expr))

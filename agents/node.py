@@ -133,7 +133,14 @@ class Agent(Node):
         #: The first instant whose clock counts every hosted vehicle lost, once one came:
         #: the world dropped them (and may have gone on without them).
         self.dropped_at: int | None = None
-        self._subscribe()
+        #: Its vehicles another process holds already: then it only shows itself (the world
+        #: stops the run) and stops, subscribing to nothing.
+        self.held = self.held_elsewhere(self._participants())
+        if not self.held:
+            self._subscribe()
+
+    def _participants(self) -> list[str]:
+        return [f"vehicle/{int(v)}" for v in self.ids]
 
     # --- subscriptions --------------------------------------------------------------------
 
@@ -220,8 +227,7 @@ class Agent(Node):
         links_for(self.plan, np.ones(self.plan.n_vehicles, dtype=bool), self.links_cache)
         # Declared last: the world starts the run once every token is there, and by then
         # every subscription above has reached the router.
-        for v in self.ids:
-            self.declare_token(f"vehicle/{int(v)}")
+        self.join_as(self._participants(), self.held)
         self.ready_age = process_age_s()
         return config, rows
 
@@ -241,6 +247,8 @@ class Agent(Node):
                 default, {v: systems[p] for v, p in self.rule_paths.items()})
 
     def run(self) -> int:
+        if self.held:
+            self.join_as(self._participants(), self.held)  # raises DuplicateParticipant
         config, rows = self._start()
         timeouts = self.spec.timeouts
         self.k = 0

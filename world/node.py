@@ -74,7 +74,9 @@ def main(conf: Any, spec: RunSpec, output: WorldOutput, *,
          progress: Callable[[int, int], None] | None = None,
          log: Callable[[str], None] | None = None, realtime: float | None = None) -> int:
     """Run the world of ``spec`` on the bus ``conf``; returns 0, 130 (Ctrl-C), 143
-    (SIGTERM: handled like Ctrl-C, what was recorded is written) or 3.
+    (SIGTERM: handled like Ctrl-C, what was recorded is written) or 3.  A participant that
+    joined twice stops the run: what was recorded is written, then
+    :class:`uucv.runtime.bus.DuplicateParticipant` is raised (``uucv: ...``, exit 2).
 
     ``realtime``: pace the clock to the wall clock, ``realtime`` simulated seconds per second
     (the same messages, only later); None runs as fast as the machine allows.
@@ -120,7 +122,10 @@ def _run_into(folder: Any, conf: Any, spec: RunSpec, output: WorldOutput,
             finally:
                 world.close()
         world.stopped_by = caught
-        return write_outputs(world, output, status, log, folder)
+        code = write_outputs(world, output, status, log, folder)
+        if status == "duplicate":  # after writing what was recorded: uucv: ..., exit 2
+            raise bus.DuplicateParticipant(*world.peers.duplicate)
+        return code
     finally:
         if live is not None:
             live.discard()  # a recording not finished is not kept under its name
@@ -200,6 +205,8 @@ class World(Node):
         while True:
             with self.peers.lock:
                 missing.difference_update(self.peers.present)
+            if self.peers.duplicate is not None:
+                return False
             if not missing:
                 return True
             if time.monotonic() > deadline:
@@ -211,18 +218,19 @@ class World(Node):
             time.sleep(0.02)
 
     def run(self, progress: Callable[[int, int], None] | None) -> str:
-        """Drive the clock to the end; returns "done", "interrupted" or "incomplete"."""
+        """Drive the clock to the end; returns "done", "interrupted", "incomplete" or
+        "duplicate" (a participant joined twice: :meth:`stopped_early`)."""
         plan = self.plan
         try:
             if not self._wait_for_everyone():
-                return "incomplete"
+                return self.stopped_early()
             self.wall_start = time.monotonic()
             self._tick(0, start=True)
             while True:
                 if progress is not None:
                     progress(self.k, plan.n_steps)
                 if not self._collect_states():
-                    return "incomplete"
+                    return self.stopped_early()
                 end = self.k == plan.n_steps
                 self._tick(self.k, end=end)
                 if end:
@@ -233,6 +241,16 @@ class World(Node):
                 self.mailbox.drop_before(self.k)
         except KeyboardInterrupt:
             return "interrupted"
+
+    def stopped_early(self) -> str:
+        """Why the run stops before its end: "duplicate" when a participant holds two live
+        tokens (recorded as a ``duplicate_participant`` event), else "incomplete"."""
+        if self.peers.duplicate is None:
+            return "incomplete"
+        who, zids = self.peers.duplicate
+        self.record.event(self.k * self.plan.dt, "duplicate_participant",
+                          participant=bus.participant_name(who), zenoh_ids=list(zids))
+        return "duplicate"
 
     def _tick(self, k: int, *, start: bool = False, end: bool = False) -> None:
         """Publish the clock of instant ``k`` (paced to the wall clock with ``realtime``)."""
@@ -254,6 +272,8 @@ class World(Node):
         deadline = started + step_timeout
         pending = [("state", int(v), self.k) for v in np.flatnonzero(self.alive)]
         while True:
+            if self.peers.duplicate is not None:
+                return False
             if self.peers.lost("board"):
                 self.log(f"world: the board was lost at t = {self.k * self.plan.dt:g} s")
                 self.record.event(self.k * self.plan.dt, "process_lost", process="board")
@@ -383,15 +403,17 @@ def write_outputs(world: World, output: WorldOutput, status: str,
 def run_status(world: World, status: str) -> str:
     """What runtime.json says of the run: ``complete`` (it reached its end with every
     vehicle), ``degraded`` (it reached its end, some vehicles lost), ``interrupted`` (Ctrl-C
-    or SIGTERM) or ``incomplete`` (it ended early: the board lost, no vehicle left)."""
+    or SIGTERM) or ``incomplete`` (it ended early: the board lost, no vehicle left, a
+    participant joined twice)."""
     if status == "done":
         return "complete" if world.alive.all() else "degraded"
-    return status
+    return "incomplete" if status == "duplicate" else status
 
 
 def _write_runtime(world: World, path: Path, status: str, output: WorldOutput) -> Path:
     """``runtime.json``: what only a distributed run has (run name, how it ended, the
-    vehicles and processes lost with when and why, the processes' pids, rejections)."""
+    vehicles and processes lost with when and why, a participant that joined twice with its
+    processes' zenoh ids, the processes' pids, rejections)."""
     events = world.record.events
     processes = {"world": os.getpid()} if output.processes is None else output.processes()
     doc = {"run": world.spec.run, "status": run_status(world, status),
@@ -400,6 +422,9 @@ def _write_runtime(world: World, path: Path, status: str, output: WorldOutput) -
                              for e in events if e["kind"] == "vehicle_lost"],
            "process_lost": [{"process": e["process"], "t": e["t"]}
                             for e in events if e["kind"] == "process_lost"],
+           "duplicate_participants": [
+               {"participant": e["participant"], "t": e["t"], "zenoh_ids": e["zenoh_ids"]}
+               for e in events if e["kind"] == "duplicate_participant"],
            "processes": processes,
            "rejected_messages": dict(sorted(world.mailbox.counter.counts.items())),
            "duplicate_messages": world.mailbox.duplicates}

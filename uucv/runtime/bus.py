@@ -34,6 +34,22 @@ class BusError(UucvError):
     """A connection that cannot be made, or a peer that does not answer in time."""
 
 
+class DuplicateParticipant(BusError):
+    """Two live processes are one participant of a run (two ``--id 1`` agents, two boards,
+    two worlds): the run cannot tell which one's messages are the vehicle's."""
+
+    def __init__(self, who: str, zids: tuple[str, ...]) -> None:
+        super().__init__(f"{participant_name(who)} joined twice: zenoh ids {zids[0]} (first) "
+                         f"and {zids[1]}; the run is stopped (one process per vehicle, one "
+                         "board and one world per run)")
+        self.who, self.zids = who, zids
+
+
+def participant_name(who: str) -> str:
+    """``vehicle/3`` as ``vehicle 3``, ``board`` as ``the board``, ``world`` as ``the world``."""
+    return who.replace("/", " ") if "/" in who else f"the {who}"
+
+
 #: Protocols whose endpoint address is ``host:port`` (an IPv6 host in brackets).
 HOST_PORT_PROTOCOLS = ("tcp", "udp", "tls", "quic", "ws")
 _PROTOCOL = re.compile(r"[a-z][a-z0-9-]*")
@@ -269,6 +285,12 @@ class Keys:
         """``world``, ``board`` or ``vehicle/<k>``."""
         return f"{self.prefix}/alive/{who}"
 
+    def token(self, who: str, zid: str) -> str:
+        """The liveliness token of participant ``who`` held by the session of zenoh id
+        ``zid``: ``alive/<who>/<zid>``, so that two processes claiming one participant are
+        two tokens, and each names its process."""
+        return f"{self.alive(who)}/{zid}"
+
     def id_of(self, key: str) -> str:
         """The last path element of a key (a vehicle id on state and event keys)."""
         return str(key).rsplit("/", 1)[-1]
@@ -420,7 +442,9 @@ class Mailbox:
 
 
 class Peers:
-    """Which processes of the run are alive (liveliness tokens), with change callbacks."""
+    """Which processes of the run are alive (liveliness tokens ``alive/<who>/<zid>``), with
+    change callbacks; two live tokens of one participant are a duplicate
+    (:attr:`duplicate`)."""
 
     def __init__(self, session: Any, keys: Keys, on_change: Callable[[], None],
                  watch: tuple[str, ...] | None = None) -> None:
@@ -430,24 +454,34 @@ class Peers:
         in every process costs each of them a callback per vehicle token, and made the
         declaration of 10,000 tokens 4x slower (2.4 ms instead of 0.6 ms each)."""
         self.keys = keys
-        self.present: set[str] = set()
+        #: participant -> the zenoh ids of its live tokens, in the order they came.
+        self.present: dict[str, list[str]] = {}
         self.gone: set[str] = set()
+        #: The first participant seen with two live tokens, and their zenoh ids.
+        self.duplicate: tuple[str, tuple[str, str]] | None = None
         self.lock = threading.Lock()
         self.on_change = on_change
-        names = ("**",) if watch is None else watch
+        names = ("**",) if watch is None else tuple(f"{name}/*" for name in watch)
         self.subscribers = [session.liveliness().declare_subscriber(
             keys.alive(name), self._sample, history=True) for name in names]
 
     def _sample(self, sample: Any) -> None:
         import zenoh
 
-        who = str(sample.key_expr).removeprefix(self.keys.alive(""))
+        who, _, zid = str(sample.key_expr).removeprefix(self.keys.alive("")).rpartition("/")
         with self.lock:
+            zids = self.present.setdefault(who, [])
             if sample.kind == zenoh.SampleKind.PUT:
-                self.present.add(who)
+                if zid not in zids:
+                    zids.append(zid)
+                if len(zids) > 1 and self.duplicate is None:
+                    self.duplicate = (who, (zids[0], zids[1]))
             else:
-                self.present.discard(who)
-                self.gone.add(who)
+                if zid in zids:
+                    zids.remove(zid)
+                if not zids:
+                    del self.present[who]
+                    self.gone.add(who)
         self.on_change()
 
     def alive(self, who: str) -> bool:

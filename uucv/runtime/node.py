@@ -10,6 +10,7 @@ declared, undeclared in :meth:`Node.close`.  The nodes themselves (``world.node`
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from typing import Any
 
@@ -19,6 +20,10 @@ from agents.guidance import Plan
 from uucv.runtime import bus
 from uucv.runtime import wire as W
 from uucv.runtime.spec import RunSpec
+
+#: A process checks at most this many of its tokens for another holder before joining (one
+#: query each); a bigger agent host's duplicates are the world's to see.
+CHECKED_TOKENS = 64
 
 
 class Node:
@@ -44,6 +49,8 @@ class Node:
         self.peers = bus.Peers(session, self.keys, self.mailbox.notify, watch=watch)
         self.tokens: dict[str, Any] = {}
         self._declared: list[Any] = []
+        #: This process's zenoh id, in its liveliness tokens' keys (``alive/<who>/<zid>``).
+        self.zid = str(session.info.zid())
 
     # --- declarations ---------------------------------------------------------------------
 
@@ -65,9 +72,47 @@ class Node:
         return publisher
 
     def declare_token(self, who: str) -> None:
-        """This node's liveliness token for ``who`` (``world``, ``board``, ``vehicle/<k>``):
-        the others see it go when the process dies."""
-        self.tokens[who] = self.session.liveliness().declare_token(self.keys.alive(who))
+        """This node's liveliness token for ``who`` (``world``, ``board``, ``vehicle/<k>``),
+        named with its zenoh id: the others see it go when the process dies, and the world
+        sees a second process claiming ``who`` as a second token."""
+        self.tokens[who] = self.session.liveliness().declare_token(
+            self.keys.token(who, self.zid))
+
+    def held_elsewhere(self, names: list[str]) -> list[tuple[str, str]]:
+        """The participants of ``names`` whose token another live process holds already,
+        each with that process's zenoh id: asked of the bus (a liveliness query each, for
+        up to :data:`CHECKED_TOKENS` names; a bigger agent host's are the world's to see)."""
+        if len(names) > CHECKED_TOKENS:
+            return []
+        return [(who, zid) for who in names if (zid := self._held_by_another(who))]
+
+    def join_as(self, names: list[str], held: list[tuple[str, str]]) -> None:
+        """Declare the tokens of participants ``names``.  When some were ``held`` by another
+        process (:meth:`held_elsewhere`) they are declared all the same, so that the world
+        sees them twice and stops the run; this process then waits for the world to go (at
+        most the step timeout) and stops with :class:`uucv.runtime.bus.DuplicateParticipant`,
+        naming both processes."""
+        for who in names:
+            self.declare_token(who)
+        if not held:
+            return
+        deadline = time.monotonic() + self.spec.timeouts.step
+        with self.mailbox.cond:
+            while not self.peers.lost("world") and time.monotonic() < deadline:
+                self.mailbox.cond.wait(0.05)
+        who, first = held[0]
+        raise bus.DuplicateParticipant(who, (first, self.zid))
+
+    def _held_by_another(self, who: str) -> str | None:
+        """The zenoh id of another live process holding ``who``'s token, if any (a
+        liveliness query: the tokens there now)."""
+        prefix = self.keys.token(who, "")
+        for reply in self.session.liveliness().get(self.keys.token(who, "*"), timeout=2.0):
+            if reply.ok is not None:
+                zid = str(reply.ok.key_expr).removeprefix(prefix)
+                if zid != self.zid:
+                    return zid
+        return None
 
     def drop_token(self, who: str) -> None:
         token = self.tokens.pop(who, None)

@@ -350,7 +350,7 @@ class Agent(Node):
         """Every vehicle of this process was dropped by the world (silent past the step
         timeout while this process lived: it was stopped, frozen or cut off): one line, and
         :data:`EXIT_DROPPED` (nothing to brake: the run is no longer theirs)."""
-        step = self.k if self.dropped_at is None else min(self.dropped_at, self.k)
+        step = self.k if self.dropped_at is None else self.dropped_at
         ids = self.ids
         self.log(f"{self.name}: the world dropped {_them(ids)} at t = "
                  f"{step * self.plan.dt:g} s (silent for more than --step-timeout, "

@@ -34,6 +34,22 @@ class BusError(UucvError):
     """A connection that cannot be made, or a peer that does not answer in time."""
 
 
+class DuplicateParticipant(BusError):
+    """Two live processes are one participant of a run (two ``--id 1`` agents, two boards,
+    two worlds): the run cannot tell which one's messages are the vehicle's."""
+
+    def __init__(self, who: str, zids: tuple[str, ...]) -> None:
+        super().__init__(f"{participant_name(who)} joined twice: zenoh ids {zids[0]} (first) "
+                         f"and {zids[1]}; the run is stopped (one process per vehicle, one "
+                         "board and one world per run)")
+        self.who, self.zids = who, zids
+
+
+def participant_name(who: str) -> str:
+    """``vehicle/3`` as ``vehicle 3``, ``board`` as ``the board``, ``world`` as ``the world``."""
+    return who.replace("/", " ") if "/" in who else f"the {who}"
+
+
 #: Protocols whose endpoint address is ``host:port`` (an IPv6 host in brackets).
 HOST_PORT_PROTOCOLS = ("tcp", "udp", "tls", "quic", "ws")
 _PROTOCOL = re.compile(r"[a-z][a-z0-9-]*")
@@ -122,7 +138,8 @@ class Connection:
             check_endpoint(endpoint, "--listen", free_port=True)
 
     def zenoh_config(self, *, default_listen: bool = False, connect_timeout_s: float = 60.0,
-                     router: bool = False, own_endpoints: bool = False) -> Any:
+                     router: bool = False, own_endpoints: bool = False,
+                     lease_s: float | None = None) -> Any:
         """A ``zenoh.Config``: a router if it listens, else a client of ``connect``.
 
         With neither flag, the world (``default_listen``) listens on :data:`DEFAULT_ENDPOINT`
@@ -131,7 +148,10 @@ class Connection:
         ``router`` (``uucv router``) is always in router mode and listens on ``--listen``,
         else on the file's ``listen`` endpoints, else on :data:`DEFAULT_ENDPOINT`.
         ``own_endpoints`` (the processes ``uucv run`` starts): the flags' endpoints replace
-        the file's, none given meaning none (the launcher owns the layout).
+        the file's, none given meaning none (the launcher owns the layout).  ``lease_s``: the
+        link lease this process announces (``uucv.runtime.spec.Timeouts.lease``, replacing
+        the file's): how long its peers keep its link, and its liveliness tokens, while it
+        sends nothing; None: zenoh's (10 s).
         """
         import zenoh
 
@@ -153,6 +173,8 @@ class Connection:
                 conf.insert_json5("listen/endpoints", json.dumps(listen))
             if own_endpoints and not connect:
                 conf.insert_json5("connect/endpoints", "[]")
+            if lease_s is not None:
+                conf.insert_json5("transport/link/tx/lease", str(max(1, round(lease_s * 1000))))
             if connect:
                 conf.insert_json5("connect/endpoints", json.dumps(connect))
                 conf.insert_json5("connect/timeout_ms", str(int(connect_timeout_s * 1000)))
@@ -263,6 +285,12 @@ class Keys:
         """``world``, ``board`` or ``vehicle/<k>``."""
         return f"{self.prefix}/alive/{who}"
 
+    def token(self, who: str, zid: str) -> str:
+        """The liveliness token of participant ``who`` held by the session of zenoh id
+        ``zid``: ``alive/<who>/<zid>``, so that two processes claiming one participant are
+        two tokens, and each names its process."""
+        return f"{self.alive(who)}/{zid}"
+
     def id_of(self, key: str) -> str:
         """The last path element of a key (a vehicle id on state and event keys)."""
         return str(key).rsplit("/", 1)[-1]
@@ -361,15 +389,18 @@ class Mailbox:
             self.items[key] = msg
             self.cond.notify_all()
 
-    def receive(self, key_expr: str, decode: Callable[[], tuple[str, int, int, Any]]) -> None:
-        """Run ``decode`` (which raises ``WireError``) and store its message, or count it."""
+    def receive(self, key_expr: str,
+                decode: Callable[[], tuple[str, int, int, Any] | None]) -> None:
+        """Run ``decode`` (which raises ``WireError``) and store its message, or count it;
+        ``decode`` returns None for a valid message that is not for the mailbox."""
         try:
-            kind, sender, step, msg = decode()
+            entry = decode()
         except W.WireError as exc:
             with self.cond:
                 self.counter.reject(key_expr, exc)
             return
-        self.put(kind, sender, step, msg)
+        if entry is not None:
+            self.put(*entry)
 
     def wait(self, keys: list[tuple[str, int, int]], timeout: float,
              interrupt: Callable[[], bool] | None = None) -> dict[tuple, Any] | None:
@@ -411,7 +442,9 @@ class Mailbox:
 
 
 class Peers:
-    """Which processes of the run are alive (liveliness tokens), with change callbacks."""
+    """Which processes of the run are alive (liveliness tokens ``alive/<who>/<zid>``), with
+    change callbacks; two live tokens of one participant are a duplicate
+    (:attr:`duplicate`)."""
 
     def __init__(self, session: Any, keys: Keys, on_change: Callable[[], None],
                  watch: tuple[str, ...] | None = None) -> None:
@@ -421,24 +454,34 @@ class Peers:
         in every process costs each of them a callback per vehicle token, and made the
         declaration of 10,000 tokens 4x slower (2.4 ms instead of 0.6 ms each)."""
         self.keys = keys
-        self.present: set[str] = set()
+        #: participant -> the zenoh ids of its live tokens, in the order they came.
+        self.present: dict[str, list[str]] = {}
         self.gone: set[str] = set()
+        #: The first participant seen with two live tokens, and their zenoh ids.
+        self.duplicate: tuple[str, tuple[str, str]] | None = None
         self.lock = threading.Lock()
         self.on_change = on_change
-        names = ("**",) if watch is None else watch
+        names = ("**",) if watch is None else tuple(f"{name}/*" for name in watch)
         self.subscribers = [session.liveliness().declare_subscriber(
             keys.alive(name), self._sample, history=True) for name in names]
 
     def _sample(self, sample: Any) -> None:
         import zenoh
 
-        who = str(sample.key_expr).removeprefix(self.keys.alive(""))
+        who, _, zid = str(sample.key_expr).removeprefix(self.keys.alive("")).rpartition("/")
         with self.lock:
+            zids = self.present.setdefault(who, [])
             if sample.kind == zenoh.SampleKind.PUT:
-                self.present.add(who)
+                if zid not in zids:
+                    zids.append(zid)
+                if len(zids) > 1 and self.duplicate is None:
+                    self.duplicate = (who, (zids[0], zids[1]))
             else:
-                self.present.discard(who)
-                self.gone.add(who)
+                if zid in zids:
+                    zids.remove(zid)
+                if not zids:
+                    del self.present[who]
+                    self.gone.add(who)
         self.on_change()
 
     def alive(self, who: str) -> bool:

@@ -127,7 +127,7 @@ class Agent(Node):
         self._roots = self.plan.topology.group_roots  # every group's vehicle following its plan
         self._lost_since: float | None = None
         self._first_lost: str | None = None  # "world" or "board", once one was lost
-        self._lost_together = False  # both were first seen lost at once
+        self._lost_together = False  # both were seen lost within LOSS_GRACE_S
         #: The vehicles this process still drives (those the world has not dropped).
         self.hosted = ids
         #: The first instant whose clock counts every hosted vehicle lost, once one came:
@@ -405,7 +405,13 @@ class Agent(Node):
             self._first_lost, self._lost_together = lost[0], len(lost) > 1
         now = time.monotonic()
         self._lost_since = self._lost_since or now
-        return now - self._lost_since > LOSS_GRACE_S
+        if now - self._lost_since <= LOSS_GRACE_S:
+            return False
+        # Both gone within the grace: one cause that this process cannot tell apart (the
+        # world is the vehicles' router: its end takes the board's token with it, in either
+        # order); the world's log says which it was.
+        self._lost_together = self._lost_together or len(lost) > 1
+        return True
 
     def _lost_boss(self) -> str | None:
         """Which of the world and the board is lost (its token gone), as the log says it:

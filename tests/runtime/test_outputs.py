@@ -7,6 +7,7 @@ from __future__ import annotations
 import errno
 import fcntl
 import json
+import re
 import signal
 import subprocess
 import sys
@@ -97,8 +98,9 @@ def test_run_launcher_killed_mid_run_its_world_writes_the_whole_record_so_far(tm
         text=True)
     seen = ""
     try:
-        for line in proc.stderr:  # the world's progress: the run and its recording are going
-            if "%" in line and "step" in line and " 0%" not in line:
+        for line in proc.stderr:  # the world's progress: rows of a few periods are recorded
+            step = re.search(r"step (\d+) / ", line)
+            if step and int(step.group(1)) >= 300:
                 seen = line
                 break
         proc.send_signal(signal.SIGKILL)  # the launcher; its children get SIGTERM with it

@@ -167,6 +167,20 @@ def guidance_update(rows: VehicleRows, leader_nav: np.ndarray, links: Links,
     return memory
 
 
+def hold_course(before: np.ndarray, memory: np.ndarray, silent: np.ndarray,
+                speed_ft_s: float) -> np.ndarray:
+    """The guidance memory with the ``silent`` rows (bool[N]: followers whose leader has been
+    silent too long) holding the heading and spacing error they had before the instant, at
+    ``speed_ft_s`` (0: they stop); the other rows as ``memory`` has them."""
+    if not silent.any():
+        return memory
+    memory = memory.copy()
+    memory[silent, HEADING_CMD] = before[silent, HEADING_CMD]
+    memory[silent, DY_PREV] = before[silent, DY_PREV]
+    memory[silent, SPEED_CMD] = speed_ft_s
+    return memory
+
+
 def root_mask(ids: np.ndarray, root) -> np.ndarray:
     """bool[N], the rows whose id is ``root`` (one id, or any of int[G])."""
     return ids == root if np.ndim(root) == 0 else np.isin(ids, root)

@@ -28,13 +28,16 @@ from typing import Any
 
 import numpy as np
 
+from agents import comms as C
 from agents.board_step import BoardCommand, board_step, initial_modes
 from agents.controller import ControllerConfig, PlantModel, init_controller
-from agents.guidance import Links, Plan, mission_links
+from agents.formation import MODE_DECENTRALIZED
+from agents.guidance import Links, Plan, links_for, mission_links
 from agents.heading_rules import HeadingRulesError, load_heading_system
 from agents.kernels import DEFAULT as DEFAULT_KERNEL
 from agents.kernels import check_kernel, step_functions
 from agents.vehicle_step import (
+    MODE,
     RulesByVehicle,
     Trace,
     VehicleConfig,
@@ -42,6 +45,7 @@ from agents.vehicle_step import (
     control_period,
     final_row,
     guidance_update,
+    hold_course,
     initial_memory,
 )
 from uucv.mission import Mission, MissionError
@@ -120,6 +124,8 @@ class RunContext:
     plan: Plan
     links: Links
     sample_yaw: np.ndarray | None = None
+    #: The underwater link between the vehicles (None: every state arrives at once).
+    link: C.Link | None = None
 
     @property
     def dt(self) -> float:
@@ -137,6 +143,8 @@ class RunState:
     k: int
     rows: VehicleRows
     board_mode: int | np.ndarray  # one mode, or int8[G] (each group's) for several groups
+    #: What every vehicle holds of its leader's broadcasts (with a ``comms:`` link only).
+    inbox: C.Inbox | None = None
 
     @property
     def vehicles(self) -> np.ndarray:
@@ -180,20 +188,90 @@ def prepare(mission: Mission, *, fields: Fields | None = None) -> RunContext:
                             mission.vehicle, fields, mission.kernel)
     plan = Plan.from_mission(mission)
     return RunContext(mission, fields, vehicle, plan,
-                      mission_links(plan.topology, plan.params.desired_spacing_ft))
+                      mission_links(plan.topology, plan.params.desired_spacing_ft),
+                      link=link_of(mission, plan))
+
+
+def link_of(mission: Mission, plan: Plan) -> C.Link | None:
+    """The mission's ``comms:`` link in control steps (None without the section)."""
+    c = mission.comms
+    if c is None:
+        return None
+    transmit = 0.0 if c.bit_rate_bps is None else c.message_bits / c.bit_rate_bps
+    ranges = tuple(float(r) for r, _ in c.loss_by_range)
+    model = C.LinkModel(
+        seed=mission.seed, n_vehicles=plan.n_vehicles, dt=plan.dt,
+        steps_per_guidance=plan.steps_per_guidance,
+        update_steps=int(round(c.update_period_s / plan.dt)), latency_s=c.latency_s,
+        sound_speed_ft_s=c.sound_speed_ft_s, loss=c.loss, loss_range_ft=ranges,
+        loss_at_range=tuple(float(p) for _, p in c.loss_by_range), transmit_s=transmit,
+        slot_s=0.0 if c.bit_rate_bps is None else transmit + c.guard_s,
+        predictor=c.predictor,
+        silence_s=float("inf") if c.silence_after_s is None else c.silence_after_s,
+        silence_speed_ft_s=c.silence_speed_ft_s,
+        max_range_ft=float(np.hypot(*mission.field.size_ft)))
+    return C.make_link(model, plan.topology.group_of, plan.topology.leaders)
 
 
 def initial_state(ctx: RunContext) -> RunState:
     """Every vehicle at rest at its start position, the formation centralized."""
     ids = np.arange(ctx.plan.n_vehicles)
+    inbox = None if ctx.link is None else ctx.link.empty_inbox(ids.size)
     return RunState(0, initial_rows(ctx.mission, ids, ctx.fields, ctx.vehicle.controller),
-                    initial_modes(ctx.plan))
+                    initial_modes(ctx.plan), inbox)
 
 
 def leaders_nav(rows: VehicleRows, links: Links) -> np.ndarray:
     """float[N, 3], each row's leader's navigation data when every vehicle is in ``rows``
     (rows without a leader read their own: not used)."""
     return rows.nav()[np.maximum(links.leaders[rows.ids], 0)]
+
+
+#: A vehicle's broadcast navigation data: X ft, Y ft, yaw rad, surge speed u ft/s.
+BROADCAST_COLUMNS = [S.X, S.Y, S.YAW, S.U]
+
+
+def heard_leaders(rows: VehicleRows, inbox: C.Inbox, k: int, links: Links, link: C.Link
+                  ) -> tuple[C.Inbox, C.LeaderView]:
+    """Every row's inbox after the leaders' broadcasts of the instant ``k``, when every
+    vehicle is in ``rows`` (the in-process run emulates every link), and what each row makes
+    of its leader (:func:`agents.comms.receive`, :func:`agents.comms.leader_view`)."""
+    leaders = links.leaders[rows.ids]
+    data = rows.dynamics[np.maximum(leaders, 0)][:, BROADCAST_COLUMNS]
+    inbox = link.receive(inbox, k, rows.ids, rows.dynamics[:, [S.X, S.Y]], leaders, data)
+    return inbox, link.view(inbox, k)
+
+
+class HeardLog:
+    """The record's side of an underwater link in a distributed run: the world, which has
+    every vehicle's state of each instant, runs every follower's inbox as ``uucv sim`` does
+    (:func:`heard_leaders`; the same bits as each agent's own) and records the instant of
+    the leader data each one holds (:meth:`uucv.record.RunRecord.add_heard`)."""
+
+    def __init__(self, link: C.Link, plan: Plan) -> None:
+        self.link, self.plan = link, plan
+        self.inbox = link.empty_inbox(plan.n_vehicles)
+        self.links_cache: dict = {}
+
+    def instant(self, record: RunRecord, k: int, ids: np.ndarray, states: np.ndarray,
+                alive: np.ndarray) -> None:
+        """The states of vehicles ``ids`` (float[M, W]) at the guidance instant ``k``, with
+        the vehicles ``alive`` (bool[N]) after it."""
+        if k >= self.plan.n_steps:
+            return  # the end of the run: no guidance instant
+        n = self.plan.n_vehicles
+        dynamics = np.zeros((n, S.WIDTH))
+        dynamics[ids] = states
+        rows = VehicleRows(np.arange(n), dynamics, np.zeros((n, 0)), np.zeros((n, 0)))
+        links = links_for(self.plan, alive, self.links_cache)
+        self.inbox, _ = heard_leaders(rows, self.inbox, k, links, self.link)
+        record.add_heard(k, ids, C.heard_instants(self.inbox)[ids])
+
+
+def heard_log(mission: Mission, plan: Plan) -> HeardLog | None:
+    """The :class:`HeardLog` of a mission with a ``comms:`` link, else None."""
+    link = link_of(mission, plan)
+    return None if link is None else HeardLog(link, plan)
 
 
 def board_modes(command: BoardCommand) -> int | np.ndarray:
@@ -209,7 +287,8 @@ def period_steps(plan: Plan, k: int) -> int:
 def vehicle_period(rows: VehicleRows, k: int, command: BoardCommand, leader_nav: np.ndarray,
                    links: Links, plan: Plan, vehicle: VehicleConfig, *,
                    sample_yaw: np.ndarray | None = None,
-                   pool: ThreadPoolExecutor | None = None, parts: int = 1
+                   pool: ThreadPoolExecutor | None = None, parts: int = 1,
+                   silent: np.ndarray | None = None, silence_speed_ft_s: float = 0.0
                    ) -> tuple[VehicleRows, Trace]:
     """The vehicles' part of the period from the guidance instant ``k``: each row's guidance
     update (the board's ``command``, or its own fuzzy commands from ``leader_nav``), then its
@@ -217,9 +296,13 @@ def vehicle_period(rows: VehicleRows, k: int, command: BoardCommand, leader_nav:
 
     Every driver calls this: :func:`run_period` (``uucv sim``, the sweep batch) with all the
     vehicles' rows, an agent node with its own rows and what the bus brought.  With a thread
-    ``pool`` the control steps run over ``parts`` blocks of rows (the same bits).
+    ``pool`` the control steps run over ``parts`` blocks of rows (the same bits).  With an
+    underwater link, ``silent`` (bool[N]) marks the rows whose leader data are too old:
+    followers of a decentralized group among them hold their course at
+    ``silence_speed_ft_s``.
     """
-    rows = guided(rows, k, command, leader_nav, links, plan, vehicle)
+    rows = guided(rows, k, command, leader_nav, links, plan, vehicle, silent=silent,
+                  silence_speed_ft_s=silence_speed_ft_s)
     n_steps = period_steps(plan, k)
     if pool is not None and parts > 1 and sample_yaw is None:
         return threaded_control_period(rows, k, n_steps, links.all_roots, plan, vehicle, pool,
@@ -229,20 +312,38 @@ def vehicle_period(rows: VehicleRows, k: int, command: BoardCommand, leader_nav:
 
 
 def guided(rows: VehicleRows, k: int, command: BoardCommand, leader_nav: np.ndarray,
-           links: Links, plan: Plan, vehicle: VehicleConfig) -> VehicleRows:
+           links: Links, plan: Plan, vehicle: VehicleConfig, *,
+           silent: np.ndarray | None = None, silence_speed_ft_s: float = 0.0) -> VehicleRows:
     """The rows with their guidance memory after the instant ``k``
-    (:func:`agents.vehicle_step.guidance_update`): the first half of :func:`vehicle_period`."""
+    (:func:`agents.vehicle_step.guidance_update`, then
+    :func:`agents.vehicle_step.hold_course` for the ``silent`` followers of decentralized
+    groups): the first half of :func:`vehicle_period`."""
     memory = guidance_update(rows, leader_nav, links, command, k, plan, vehicle.heading_system)
+    if silent is not None:
+        silent = (silent & (memory[:, MODE] == MODE_DECENTRALIZED)
+                  & (links.leaders[rows.ids] >= 0))
+        memory = hold_course(rows.memory, memory, silent, silence_speed_ft_s)
     return VehicleRows(rows.ids, rows.dynamics, rows.controller, memory)
+
+
+def leader_inputs(state: RunState, ctx: RunContext) -> tuple[np.ndarray, dict, C.Inbox | None]:
+    """(each row's leader's navigation data, the keywords of :func:`vehicle_period` for the
+    link, the inbox after the instant) at ``state.k``: the leaders' states of the instant
+    itself without a link, what each follower has heard of its leader with one."""
+    if ctx.link is None:
+        return leaders_nav(state.rows, ctx.links), {}, None
+    inbox, view = heard_leaders(state.rows, state.inbox, state.k, ctx.links, ctx.link)
+    return view.nav, {"silent": view.silent,
+                      "silence_speed_ft_s": ctx.link.model.silence_speed_ft_s}, inbox
 
 
 def guidance_instant(state: RunState, ctx: RunContext) -> tuple[RunState, BoardCommand]:
     """The board's step and every vehicle's guidance update at the instant ``state.k``
     (the first half of :func:`run_period`, for inspecting the commands)."""
     command = board_step(state.board_mode, state.rows.nav(), ctx.links, state.k, ctx.plan)
-    rows = guided(state.rows, state.k, command, leaders_nav(state.rows, ctx.links), ctx.links,
-                  ctx.plan, ctx.vehicle)
-    return RunState(state.k, rows, board_modes(command)), command
+    nav, heard, inbox = leader_inputs(state, ctx)
+    rows = guided(state.rows, state.k, command, nav, ctx.links, ctx.plan, ctx.vehicle, **heard)
+    return RunState(state.k, rows, board_modes(command), inbox), command
 
 
 def run_period(state: RunState, ctx: RunContext, pool: ThreadPoolExecutor | None = None,
@@ -252,11 +353,12 @@ def run_period(state: RunState, ctx: RunContext, pool: ThreadPoolExecutor | None
     :func:`vehicle_period`.  Returns (state after the period, its trace, the board's command).
     """
     command = board_step(state.board_mode, state.rows.nav(), ctx.links, state.k, ctx.plan)
-    rows, trace = vehicle_period(state.rows, state.k, command,
-                                 leaders_nav(state.rows, ctx.links), ctx.links, ctx.plan,
-                                 ctx.vehicle, sample_yaw=ctx.sample_yaw, pool=pool, parts=parts)
+    nav, heard, inbox = leader_inputs(state, ctx)
+    rows, trace = vehicle_period(state.rows, state.k, command, nav, ctx.links, ctx.plan,
+                                 ctx.vehicle, sample_yaw=ctx.sample_yaw, pool=pool, parts=parts,
+                                 **heard)
     k = state.k + period_steps(ctx.plan, state.k)
-    return RunState(k, rows, board_modes(command)), trace, command
+    return RunState(k, rows, board_modes(command), inbox), trace, command
 
 
 def drive(ctx: RunContext, state: RunState, on_period: PeriodSink, *,
@@ -326,6 +428,8 @@ def recorder(record: RunRecord) -> PeriodSink:
                   ) -> None:
         record.add_period(before.k, before.board_mode, board_modes(command), before.rows.ids,
                           trace, after.k)
+        if after.inbox is not None:
+            record.add_heard(before.k, before.rows.ids, C.heard_instants(after.inbox))
 
     return on_period
 

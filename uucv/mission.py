@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from agents.comms import PREDICTORS, SILENCE_BEHAVIOURS
 from agents.formation import FormationParams, build_forest, build_topology, chain_leaders
 from agents.kernels import KERNELS
 from uucv_common import limits
@@ -79,6 +80,32 @@ class GroupsConfig:
 
 
 ONE_GROUP = GroupsConfig(1, 1, 0.0, 0.0)
+
+#: The speed of sound in sea water, ft/s (about 1,500 m/s; docs/comms.md).
+SOUND_SPEED_FT_S = 4900.0
+
+
+@dataclass(frozen=True)
+class CommsConfig:
+    """The underwater link between the vehicles (``comms:``; docs/comms.md).  Times in s.
+
+    ``loss_by_range``: (range ft, probability) points of the range-dependent loss curve;
+    ``bit_rate_bps`` None: no bandwidth limit (no TDMA slots); ``silence_after_s`` None: a
+    follower never counts its leader as silent.
+    """
+
+    update_period_s: float
+    latency_s: float = 0.0
+    sound_speed_ft_s: float = SOUND_SPEED_FT_S
+    loss: float = 0.0
+    loss_by_range: tuple[tuple[float, float], ...] = ()
+    bit_rate_bps: float | None = None
+    message_bits: int = 256
+    guard_s: float = 0.0
+    predictor: str = "hold"
+    silence_after_s: float | None = None
+    silence_behaviour: str = "slow"
+    silence_speed_ft_s: float = 0.0
 
 
 def derived_seeds(seed: int) -> tuple[int, int]:
@@ -208,6 +235,64 @@ def read_formation(sec: Section, base: Path, dt: float, field: FieldConfig,
                            params), groups
 
 
+def read_comms(sec: Section, dt: float, params: FormationParams) -> CommsConfig:
+    """The ``comms:`` mapping: broadcast period, delay, loss, bandwidth, the follower's
+    predictor and what it does when its leader is silent (docs/comms.md)."""
+    period = params.guidance_period_s
+    update = sec.number("update_period_s", period, lo=dt)
+    ratio = update / period
+    sec.require("update_period_s", abs(ratio - round(ratio)) <= _MULTIPLE_TOL * ratio,
+                f"must be a whole multiple of formation.guidance_period_s ({period:g} s: "
+                f"states are exchanged at guidance instants), got {update:g}")
+    latency = sec.number("latency_s", 0.0, lo=0.0)
+    sound = sec.number("sound_speed_ft_s", SOUND_SPEED_FT_S, lo=0.0, lo_open=True)
+    loss = sec.number("loss", 0.0, lo=0.0, hi=1.0)
+    curve = _read_loss_curve(sec)
+    bandwidth = sec.raw("bandwidth", None)
+    rate, bits, guard = None, 256, 0.0
+    if bandwidth is not None:
+        b = sec.section("bandwidth")
+        rate = b.number("bit_rate_bps", lo=0.0, lo_open=True)
+        bits = b.integer("message_bits", 256, lo=1, hi=1_000_000)
+        guard = b.number("guard_s", 0.0, lo=0.0)
+        b.done()
+    predictor = sec.string("predictor", "hold")
+    sec.require("predictor", predictor in PREDICTORS,
+                f"expected {' or '.join(PREDICTORS)}, got {describe(predictor)}")
+    after, behaviour, speed = None, "slow", params.v_min
+    if sec.raw("silence", None) is not None:
+        s = sec.section("silence")
+        after = s.number("after_s", lo=0.0)
+        behaviour = s.string("behaviour", "slow")
+        s.require("behaviour", behaviour in SILENCE_BEHAVIOURS,
+                  f"expected {' or '.join(SILENCE_BEHAVIOURS)}, got {describe(behaviour)}")
+        speed = s.number("speed_ft_s", params.v_min, lo=0.0, hi=params.v_max)
+        s.require("speed_ft_s", behaviour == "slow" or "speed_ft_s" not in s.data,
+                  "only for behaviour: slow (stop means 0 ft/s)")
+        s.done()
+    sec.done()
+    return CommsConfig(update, latency, sound, loss, curve, rate, bits, guard, predictor, after,
+                       behaviour, speed if behaviour == "slow" else 0.0)
+
+
+def _read_loss_curve(sec: Section) -> tuple[tuple[float, float], ...]:
+    """``loss_by_range``: [[range ft, probability], ...], ranges increasing from 0 up."""
+    value = sec.raw("loss_by_range", [])
+    if not isinstance(value, list) or not all(
+            isinstance(p, list) and len(p) == 2 and all(as_float(c) is not None for c in p)
+            for p in value):
+        sec.fail("loss_by_range", f"expected a list of [range_ft, probability] pairs, got "
+                 f"{describe(value)}")
+    points = []
+    for i, (r, p) in enumerate(value):
+        r = sec.check_number(f"loss_by_range[{i}][0]", r, lo=0.0)
+        p = sec.check_number(f"loss_by_range[{i}][1]", p, lo=0.0, hi=1.0)
+        sec.require(f"loss_by_range[{i}][0]", not points or r > points[-1][0],
+                    f"ranges must increase, got {r:g} after {points[-1][0]:g}" if points else "")
+        points.append((r, p))
+    return tuple(points)
+
+
 def _read_groups(sec: Section, count: int, initial: float, vehicle: VehicleParams
                  ) -> GroupsConfig:
     """``formation.groups``: how many copies of the formation, and where (a grid)."""
@@ -307,6 +392,8 @@ class Mission:
     groups: GroupsConfig = ONE_GROUP
     #: The step functions' implementation (``agents.kernels``): numpy (reference) or numba.
     kernel: str = "numpy"
+    #: The underwater link (``comms:``); None: every leader state arrives at once.
+    comms: CommsConfig | None = None
 
     @property
     def input_files(self) -> tuple[Path, ...]:
@@ -472,9 +559,12 @@ def parse_mission(data: Any, path: Path) -> Mission:
     kernel = top.string("kernel", "numpy")
     top.require("kernel", kernel in KERNELS,
                 f"expected {' or '.join(KERNELS)}, got {describe(kernel)}")
+    comms = None
+    if top.raw("comms", None) is not None:
+        comms = read_comms(top.section("comms"), dt, formation.params)
     top.done()
     return Mission(path, name, seed, duration, dt, output_period, field, vehicle, gains, annfl,
-                   formation, coefficients, vehicle_rules, groups, kernel)
+                   formation, coefficients, vehicle_rules, groups, kernel, comms)
 
 
 def _read_vehicles(top: Section, base: Path, count: int) -> dict[int, Path]:

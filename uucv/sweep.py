@@ -68,6 +68,9 @@ def compatible_groups(missions: Sequence[Any]) -> list[list[int]]:
     """Indices of the missions, grouped so that each group can be stepped as one batch."""
     groups: list[tuple[Any, list[int]]] = []
     for i, m in enumerate(missions):
+        if getattr(m, "comms", None) is not None:
+            groups.append((None, [i]))  # its link's draws come from its own seed: alone
+            continue
         key = _seedless(m)
         for other, members in groups:
             if other == key:

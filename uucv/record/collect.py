@@ -39,6 +39,9 @@ class RunRecord:
         self.leader_yaw: dict[int, float] = {}  # step -> the group leader's yaw before it
         self.events: list[dict[str, Any]] = []
         self.steps_done = 0
+        #: guidance instant -> float[N], the instant of the leader data each follower held
+        #: after it (an underwater link only; NaN: none).
+        self.heard: dict[int, np.ndarray] = {}
 
     def _row(self, step: int) -> dict[str, np.ndarray]:
         row = self.rows.get(step)
@@ -71,6 +74,27 @@ class RunRecord:
             self.leader_yaw[k0 + i] = float(yaw)
         for step, vehicle in trace.edges:
             self.event(step * self.plan.dt, "boundary", vehicle=int(vehicle))
+
+    def add_heard(self, k: int, ids, instants) -> None:
+        """The instant (control step) of the leader data vehicles ``ids`` held after the
+        guidance instant ``k`` (float[M], NaN: none), with an underwater link."""
+        row = self.heard.get(k)
+        if row is None:
+            row = self.heard[k] = np.full(self.n, np.nan)
+        row[np.asarray(ids, dtype=np.int64)] = instants
+
+    def leader_data_ages(self, steps: list[int]) -> np.ndarray | None:
+        """float[T, N], the age of the leader data each vehicle held at each recorded step,
+        s (NaN: none, or a group leader), or None without an underwater link."""
+        if not self.heard:
+            return None
+        instants = np.array(sorted(self.heard))
+        ages = np.full((len(steps), self.n), np.nan)
+        for i, s in enumerate(steps):
+            j = int(np.searchsorted(instants, s, side="right")) - 1
+            if j >= 0:
+                ages[i] = (s - self.heard[int(instants[j])]) * self.plan.dt
+        return ages
 
     def add_final(self, k: int, ids, states, heading, speed, mode) -> None:
         """The state reached at step ``k`` (the end, or where the run stopped) and the commands
@@ -121,6 +145,7 @@ class RunRecord:
             fine_leader_yaw=yaw, fields=fields,
             events=self.ordered_events(interrupted=interrupted),
             vehicle_size_ft=plan.vehicle_size_ft,
+            leader_data_age_s=self.leader_data_ages(steps),
         )
         result.summary.update(summarize(result, field_size_ft=field_size_ft,
                                          footprint_ft=plan.vehicle_width_ft))

@@ -33,6 +33,9 @@ TRAJECTORY_COLUMNS: tuple[tuple[str, int | None], ...] = (
 )
 HEADER: tuple[str, ...] = ("t_s", "id", *(name for name, _ in TRAJECTORY_COLUMNS),
                            "heading_cmd_rad", "speed_cmd_ft_s", "mode")
+#: The column a run with an underwater link (``comms:``) adds last: the age of the leader
+#: data each follower held, s (empty for a group leader or before its first message).
+AGE_COLUMN = "leader_data_age_s"
 
 
 def _num(value: float) -> str:
@@ -40,16 +43,21 @@ def _num(value: float) -> str:
 
 
 def write_trajectories(result: RunResult, path: Path) -> Path:
-    """One row per vehicle per recorded step: t, id, pose, body velocities, commands, mode."""
+    """One row per vehicle per recorded step: t, id, pose, body velocities, commands, mode
+    (and, with an underwater link, the age of the leader data, :data:`AGE_COLUMN`)."""
     cols = [c for _, c in TRAJECTORY_COLUMNS]
+    ages = result.leader_data_age_s
     with atomic_file(path, newline="") as fh:
         writer = csv.writer(fh)
-        writer.writerow(HEADER)
+        writer.writerow(HEADER if ages is None else (*HEADER, AGE_COLUMN))
         for i, t in enumerate(result.t):
             for k in range(result.n_vehicles):
                 state = result.states[i, k, cols]
-                writer.writerow([_num(t), k, *map(_num, state), _num(result.heading_cmd[i, k]),
-                                 _num(result.speed_cmd[i, k]), MODE_NAMES[int(result.mode[i, k])]])
+                row = [_num(t), k, *map(_num, state), _num(result.heading_cmd[i, k]),
+                       _num(result.speed_cmd[i, k]), MODE_NAMES[int(result.mode[i, k])]]
+                if ages is not None:
+                    row.append(_num(ages[i, k]) if math.isfinite(ages[i, k]) else "")
+                writer.writerow(row)
     return path
 
 
@@ -78,12 +86,15 @@ def write_summary(result: RunResult, path: Path) -> Path:
 
 
 def read_trajectories(path: Path) -> tuple[list[str], np.ndarray, list[str]]:
-    """(header, numeric columns float[rows, 13], mode names) of a trajectories.csv."""
+    """(header, numeric columns float[rows, 13] (14 with :data:`AGE_COLUMN`, empty cells
+    NaN), mode names) of a trajectories.csv."""
     with open(path, newline="", encoding="utf-8") as fh:
         rows = list(csv.reader(fh))
     header, body = rows[0], rows[1:]
-    numbers = np.array([[float(v) for v in row[:-1]] for row in body]).reshape(len(body), -1)
-    return header, numbers, [row[-1] for row in body]
+    mode = header.index("mode") if "mode" in header else len(header) - 1
+    numbers = np.array([[float(v) if v else math.nan for j, v in enumerate(row) if j != mode]
+                        for row in body]).reshape(len(body), -1)
+    return header, numbers, [row[mode] for row in body]
 
 
 #: The names of the files a run writes into its output folder (docs/outputs.md).

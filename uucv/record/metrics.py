@@ -339,12 +339,34 @@ def summarize(result: RunResult, *, field_size_ft: tuple[float, float],
         "vehicles_at_edge": vehicles_at_edge(result),
     }
     summary.update(error_by_link(result, last, None if links is None else links.leaders))
+    if result.leader_data_age_s is not None:
+        summary.update(link_metrics(result, half, None if links is None else links.leaders))
     if links is not None:
         summary["lost_vehicles"] = lost
         summary["metrics_over"] = "surviving vehicles"
         summary["links"] = [[int(f), int(links.leaders[f]), float(d)]
                             for f, d in zip(links.followers, links.spacing_ft, strict=True)]
     return summary
+
+
+def link_metrics(result: RunResult, half: np.ndarray, leaders: np.ndarray | None = None
+                 ) -> dict[str, Any]:
+    """With an underwater link: the followers' heading error (each follower's yaw against
+    its leader's, RMS over the last half, deg) and the age of the leader data they held (mean
+    and largest over the decentralized rows, s)."""
+    leaders = result.leaders if leaders is None else leaders
+    followers = np.flatnonzero(leaders >= 0)
+    yaw = result.states[:, :, S.YAW]
+    error = wrap_angle(yaw[:, followers] - yaw[:, leaders[followers]])[half]
+    error = error[np.isfinite(error)]
+    ages = result.leader_data_age_s[:, followers]
+    used = ages[(result.mode[:, followers] == MODE_DECENTRALIZED) & np.isfinite(ages)]
+    return {
+        "follower_heading_rms_deg": (float(np.degrees(np.sqrt(np.mean(error ** 2))))
+                                     if error.size else None),
+        "leader_data_age_mean_s": float(used.mean()) if used.size else None,
+        "leader_data_age_max_s": float(used.max()) if used.size else None,
+    }
 
 
 def _rms(a: np.ndarray) -> float | None:

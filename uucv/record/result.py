@@ -35,6 +35,7 @@ class RunResult:
             with at least ``t`` (s) and ``kind``.
         vehicle_size_ft: the mission's hull (length, width, height), ft (the default is the
             paper's vehicle, for results made by hand).
+        leader_data_age_s: see the attribute.
     """
 
     t: np.ndarray
@@ -53,6 +54,9 @@ class RunResult:
     events: list[dict[str, Any]] = field(default_factory=list)
     #: The vehicles' hull (length, width, height), ft: the recording's boxes.
     vehicle_size_ft: tuple[float, float, float] = (2.3, 2.0, 1.0)
+    #: float[T, N], the age of the leader data each follower held, s (NaN: none), with an
+    #: underwater link (``comms:``) only; None otherwise.
+    leader_data_age_s: np.ndarray | None = None
 
     @property
     def n_vehicles(self) -> int:

@@ -36,6 +36,7 @@ from typing import Any
 
 import numpy as np
 
+from agents.comms import select_rows
 from agents.formation import MODE_DECENTRALIZED
 from agents.guidance import Links, links_for, small_group_members, vehicles_to_watch
 from agents.rules_watch import RulesWatch
@@ -49,7 +50,15 @@ from agents.vehicle_step import (
     commands_at,
     control_period,
 )
-from uucv.engine import controller_config, initial_rows, period_steps, rules_path, vehicle_period
+from uucv.engine import (
+    BROADCAST_COLUMNS,
+    controller_config,
+    initial_rows,
+    link_of,
+    period_steps,
+    rules_path,
+    vehicle_period,
+)
 from uucv.runtime import bus
 from uucv.runtime import wire as W
 from uucv.runtime.node import Node
@@ -178,6 +187,10 @@ class Agent(Node):
         self._load_rules()
         config = VehicleConfig(controller, self.heading_system, m.vehicle, fields, m.kernel)
         rows = initial_rows(m, self.ids, fields, controller)
+        #: The underwater link (``comms:``): each hosted vehicle's inbox of its leader's
+        #: broadcasts, the same model ``uucv sim`` emulates, applied to the real messages.
+        self.link = link_of(m, self.plan)
+        self.inbox = None if self.link is None else self.link.empty_inbox(rows.ids.size)
         self.links_cache: dict[bytes, Links] = {}
         links_for(self.plan, np.ones(self.plan.n_vehicles, dtype=bool), self.links_cache)
         # Declared last: the world starts the run once every token is there, and by then
@@ -232,42 +245,53 @@ class Agent(Node):
             if got is None:
                 return self._brake(rows, config, self._stopped_waiting_for("board"))
             command = _as_board(got[("command", W.BOARD, self.k)])
-            leader_nav = self._leader_nav(rows, links, command)
+            heard: dict = {}
+            if self.link is None:
+                leader_nav = self._leader_nav(rows, links, command)
+            else:
+                leader_nav, heard = self._heard(rows, links)
             if leader_nav is None:
                 return self._brake(rows, config, self._lost_boss() or "no state of a leader")
             self._reload_rules()
-            rows, trace = self._period(rows, command, leader_nav, links, config)
+            rows, trace = self._period(rows, command, leader_nav, links, config, heard)
             period_start, period_root = self.k, links.root
             self.k += period_steps(plan, self.k)
             self._roots = links.all_roots
             self.mailbox.drop_before(self.k)
 
     def _period(self, rows: VehicleRows, command, leader_nav: np.ndarray, links: Links,
-                config: VehicleConfig):
+                config: VehicleConfig, heard: dict):
         """The hosted vehicles' period from the instant k (:func:`uucv.engine.vehicle_period`,
         as ``uucv sim`` steps it); the trace's yaw is that of ``links.root`` (the first
         group's), as ``uucv sim`` records it."""
         sample = np.flatnonzero(rows.ids == links.root)
         rows, trace = vehicle_period(rows, self.k, command, leader_nav, links, self.plan,
-                                     config, sample_yaw=sample)
+                                     config, sample_yaw=sample, **heard)
         return rows, replace(trace, root_yaw=trace.root_yaw.reshape(-1))
 
     def _leader_nav(self, rows: VehicleRows, links: Links, command) -> np.ndarray | None:
         """float[N, 3], each row's leader's navigation data at k, for the rows of
         decentralized groups (zeros where not read): from this host's own rows when the
         leader is here, else from its state message."""
-        nav = np.zeros((rows.ids.size, 3))
         decentralized = command.vehicle_modes(self.plan.topology.group_of[rows.ids]) == (
             MODE_DECENTRALIZED)
         if not decentralized.any():
-            return nav
+            return np.zeros((rows.ids.size, 3))
         leads = np.where(decentralized, links.leaders[rows.ids], -1)
+        return self._leader_states(rows, leads, [S.X, S.Y, S.YAW])
+
+    def _leader_states(self, rows: VehicleRows, leads: np.ndarray, columns: list[int]
+                       ) -> np.ndarray | None:
+        """float[N, len(columns)], the state columns of each row's vehicle ``leads`` (-1:
+        none, zeros) at k: from this host's own rows when it is here, else from its state
+        message (waited for); None when a message did not come."""
+        out = np.zeros((rows.ids.size, len(columns)))
         here = np.searchsorted(rows.ids, leads).clip(0, rows.ids.size - 1)
         local = (leads >= 0) & (rows.ids[here] == leads)
-        nav[local] = rows.dynamics[here[local]][:, [S.X, S.Y, S.YAW]]
+        out[local] = rows.dynamics[here[local]][:, columns]
         remote = np.flatnonzero((leads >= 0) & ~local)
         if remote.size == 0:
-            return nav
+            return out
         wanted = [("state", int(v), self.k) for v in np.unique(leads[remote])]
         got = self.mailbox.wait(wanted, self.spec.timeouts.step, self._boss_lost)
         if got is None:
@@ -276,8 +300,26 @@ class Agent(Node):
                      f"{self.k * self.plan.dt:g} s")
             return None
         for i in remote:
-            nav[i] = got[("state", int(leads[i]), self.k)].state[[S.X, S.Y, S.YAW]]
-        return nav
+            out[i] = got[("state", int(leads[i]), self.k)].state[columns]
+        return out
+
+    def _heard(self, rows: VehicleRows, links: Links) -> tuple[np.ndarray | None, dict]:
+        """With an underwater link: the leaders' broadcasts of k (their real state messages)
+        into the rows' inbox, by the link's delays and seeded losses
+        (:func:`agents.comms.receive`, as ``uucv sim`` emulates it), and what each row makes
+        of its leader: (navigation data, the keywords of :func:`uucv.engine.vehicle_period`)."""
+        link = self.link
+        leaders = links.leaders[rows.ids]
+        sending = leaders >= 0
+        sending[sending] = link.schedule.broadcasts(leaders[sending], self.k)
+        data = self._leader_states(rows, np.where(sending, leaders, -1), BROADCAST_COLUMNS)
+        if data is None:
+            return None, {}
+        self.inbox = link.receive(self.inbox, self.k, rows.ids, rows.dynamics[:, [S.X, S.Y]],
+                                  leaders, data)
+        view = link.view(self.inbox, self.k)
+        return view.nav, {"silent": view.silent,
+                          "silence_speed_ft_s": link.model.silence_speed_ft_s}
 
     def _drop_lost(self, rows: VehicleRows, alive: np.ndarray) -> VehicleRows:
         """Leave out the vehicles the world counts as lost (they leave the bus)."""
@@ -288,6 +330,8 @@ class Agent(Node):
             self.log(f"vehicle {int(v)}: the world counts this vehicle as lost at "
                      f"t = {self.k * self.plan.dt:g} s; leaving")
             self.drop_token(f"vehicle/{int(v)}")
+        if self.inbox is not None:
+            self.inbox = select_rows(self.inbox, keep)
         return VehicleRows(rows.ids[keep], rows.dynamics[keep], rows.controller[keep],
                            rows.memory[keep])
 

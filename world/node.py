@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from agents.board_step import initial_modes
-from uucv.engine import period_steps
+from uucv.engine import heard_log, period_steps
 from uucv.record.collect import RunRecord
 from uucv.runtime import bus
 from uucv.runtime import wire as W
@@ -131,6 +131,7 @@ class World(Node):
         self.period_start = 0  # the instant the period now being stepped started at
         self.last_reports: list = []  # the vehicles' reports of the last instant collected
         self.record = RunRecord(self.plan)
+        self.heard = heard_log(spec.mission, self.plan)  # an underwater link's data ages
         self.alive = np.ones(self.plan.n_vehicles, dtype=bool)
         self.board_modes: dict[int, np.ndarray] = {}  # step -> int8[G], each group's mode
         self.events_seen: set[tuple[str, int, int]] = set()  # (event, sender, step) recorded
@@ -281,6 +282,11 @@ class World(Node):
             for ids, trace, k0 in W.traces_of(reports):
                 self.record.add_trace(ids, trace, k0)
         self.record.steps_done = self.k
+        if self.heard is not None:
+            ids = np.array(sorted(m.sender for m in reports), dtype=np.int64)
+            states = np.array([got[("state", int(v), self.k)].state for v in ids])
+            self.heard.instant(self.record, self.k, ids, states.reshape(ids.size, -1),
+                               self.alive)
         self.last_reports = reports
         if self.k == self.plan.n_steps:
             self.record_reached()

@@ -318,6 +318,110 @@ def parse_overrides(items: Sequence[str]) -> tuple[tuple[str, Any], ...]:
     return tuple(parsed.items())
 
 
+def split_values(raw: str) -> list[str]:
+    """The values of ``--set KEY=A,B,C``: split at the commas outside brackets and quotes (a
+    flow list ``[1, 2]`` is one value)."""
+    parts, depth, quote, current = [], 0, "", []
+    for ch in raw:
+        if quote:
+            quote = "" if ch == quote else quote
+        elif ch in "'\"":
+            quote = ch
+        elif ch in "[{":
+            depth += 1
+        elif ch in "]}":
+            depth -= 1
+        elif ch == "," and depth == 0:
+            parts.append("".join(current))
+            current = []
+            continue
+        current.append(ch)
+    parts.append("".join(current))
+    return parts
+
+
+def parse_override_grid(items: Sequence[str]) -> list[tuple[tuple[str, Any], ...]]:
+    """``--set`` items to the sweep's grid of overrides: ``KEY=A,B,C`` gives one point per
+    value, several such keys every combination (in the order given, the first slowest); a
+    single value is one point, as :func:`parse_overrides` reads it."""
+    import itertools
+
+    keys, choices = [], []
+    for item in items:
+        key, sep, raw = item.partition("=")
+        if not sep:
+            parse_overrides([item])  # its own error: not KEY=VALUE
+        values = split_values(raw)
+        if len(values) > 1 and any(not v.strip() for v in values):
+            raise SweepError(f"--set {key.strip()}: an empty value in {raw!r}")
+        parsed = [parse_overrides([f"{key}={v}"])[0] for v in values]
+        if key.strip() in keys:
+            raise SweepError(f"--set {key.strip()}: given twice; keep one")
+        keys.append(key.strip())
+        choices.append([value for _, value in parsed])
+    grid = [tuple(zip(keys, combo, strict=True)) for combo in itertools.product(*choices)]
+    if len(grid) > MAX_RUNS:
+        raise SweepError(f"--set: more than {MAX_RUNS:,} combinations; split the sweep")
+    return grid
+
+
+def swept_keys(grid: Sequence[tuple[tuple[str, Any], ...]]) -> list[str]:
+    """The ``--set`` keys whose value changes over the grid."""
+    if not grid:
+        return []
+    return [key for i, (key, _) in enumerate(grid[0])
+            if len({json.dumps(point[i][1], sort_keys=True) for point in grid}) > 1]
+
+
+#: The metrics of a degradation table (``degradation.csv``), when present in the rows.
+DEGRADATION_METRICS = ("switch_time_s", "spacing_error_rms_ft", "spacing_error_max_ft",
+                       "settling_time_s", "follower_heading_rms_deg", "leader_heading_rms_deg",
+                       "leader_data_age_mean_s", "min_separation_ft")
+DEGRADATION_FILE = "degradation.csv"
+
+
+def degradation_table(rows: Sequence[dict], keys: Sequence[str]) -> list[dict]:
+    """One row per value of the swept ``keys`` (in the order first met): for each metric of
+    :data:`DEGRADATION_METRICS` the median, quartiles, minimum and maximum over the seeds that
+    ran (``ok``), and how many did."""
+    groups: dict[str, list[dict]] = {}
+    for row in rows:
+        over = json.loads(row.get("overrides") or "{}")
+        point = json.dumps({k: over.get(k) for k in keys}, sort_keys=True)
+        groups.setdefault(point, []).append(row)
+    table = []
+    for point, members in groups.items():
+        ok = [r for r in members if r.get("status") == "ok"]
+        out: dict[str, Any] = dict(json.loads(point))
+        out |= {"runs": len(members), "ok": len(ok)}
+        for metric in DEGRADATION_METRICS:
+            values = np.array([float(r[metric]) for r in ok
+                               if str(r.get(metric, "")).strip() not in ("", "None")])
+            values = values[np.isfinite(values)]
+            if not any(metric in r for r in ok):
+                continue
+            for name, fn in (("median", np.median), ("q25", lambda v: np.quantile(v, 0.25)),
+                             ("q75", lambda v: np.quantile(v, 0.75)), ("min", np.min),
+                             ("max", np.max)):
+                out[f"{metric}_{name}"] = float(fn(values)) if values.size else ""
+            out[f"{metric}_n"] = int(values.size)
+        table.append(out)
+    return table
+
+
+def write_degradation(path: Path, table: Sequence[dict]) -> None:
+    """``degradation.csv`` (atomically), columns in the order of the first row."""
+    from uucv_common.files import atomic_file
+
+    columns = list(dict.fromkeys(c for row in table for c in row))
+    with atomic_file(path, newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=columns)
+        writer.writeheader()
+        for row in table:
+            writer.writerow({c: (f"{v:.6g}" if isinstance(v, float) else v)
+                             for c, v in row.items()})
+
+
 def apply_overrides(document: Any, overrides: Iterable[tuple[str, Any]], source: str) -> Any:
     """A copy of a mission document with each dotted key set (mappings made as needed)."""
     import copy

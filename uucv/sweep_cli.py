@@ -39,7 +39,9 @@ def add_parser(subparsers) -> None:
                    help="seeds: N, A-B or a comma-separated list of them (e.g. 1-100)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="sets",
                    help="override a mission value for every run, dotted key "
-                        "(formation.v_nom_ft_s=1.2); repeatable, each key once")
+                        "(formation.v_nom_ft_s=1.2); KEY=A,B,C runs every seed with each "
+                        "value (several such keys: every combination) and writes "
+                        "degradation.csv and degradation.png; repeatable, each key once")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder")
     p.add_argument("--duration", type=float, metavar="S", help="replace the duration, s")
     add_kernel_flag(p)
@@ -112,14 +114,22 @@ def cmd_sweep(args, *, err: TextIO | None = None) -> int:
 
     err = sys.stderr if err is None else err
     seeds = sweep.parse_seeds(args.seeds)
-    overrides = with_kernel(sweep.parse_overrides(args.sets), getattr(args, "kernel", None))
-    specs = [sweep.SweepPoint(seed, overrides) for seed in seeds]
-    # Check the mission and the overrides once, before any run starts.
+    grid = [with_kernel(point, getattr(args, "kernel", None))
+            for point in sweep.parse_override_grid(args.sets)]
+    if len(grid) * len(seeds) > sweep.MAX_RUNS:
+        raise UucvError(f"sweep: {len(grid)} x {len(seeds)} runs, more than "
+                        f"{sweep.MAX_RUNS:,}; split the sweep")
+    specs = [sweep.SweepPoint(seed, point) for point in grid for seed in seeds]
+    # Check the mission and every point of the grid once, before any run starts.
     inputs = load_mission(args.mission).input_files
-    sweep.mission_of(args.mission, specs[0], args.duration)
+    for point in grid:
+        sweep.mission_of(args.mission, sweep.SweepPoint(seeds[0], point), args.duration)
     out_folder.prepare_dir(args.out)  # a bad --out fails before any worker starts
     executor = _executor(args)
+    args.swept = sweep.swept_keys(grid)
     checked = () if args.no_figure else (SUMMARY_FIGURE,)  # results.csv: read_results checks it
+    if args.swept:
+        checked += (sweep.DEGRADATION_FILE,) + (() if args.no_figure else (DEGRADATION_FIGURE,))
     try:
         with out_folder.output_folder(args.out, command="sweep", outputs=checked,
                                       inputs=inputs, force=getattr(args, "force", False)
@@ -154,6 +164,8 @@ def _sweep_into(folder, args, specs, executor, err: TextIO) -> int:
     failed = [r for r in mine if r["status"] != "ok"]
     if not args.no_figure and mine and not interrupted:
         folder.wrote(_write_figure(mine, out, err))
+    if args.swept and mine and not interrupted:
+        folder.wrote(_write_degradation(mine, args.swept, out, err, figure=not args.no_figure))
     if not interrupted:
         folder.finish(err, continued=(sweep.RESULTS_FILE,))
     print(f"{len(mine) - len(failed)} of {len(specs)} runs ok, {len(failed)} failed; "
@@ -170,6 +182,41 @@ def _sweep_into(folder, args, specs, executor, err: TextIO) -> int:
 
 #: The distributions of a sweep's metrics (``uucv.sweep_figure``).
 SUMMARY_FIGURE = "summary.png"
+
+
+#: The degradation against a swept ``--set KEY=A,B,C`` (``uucv.sweep_figure``).
+DEGRADATION_FIGURE = "degradation.png"
+
+
+def _write_degradation(rows, keys, out: Path, err: TextIO, *, figure: bool) -> list[Path]:
+    """degradation.csv (the metrics' spread over the seeds at each swept value) and, with
+    ``figure``, degradation.png against the first swept key (a line per value of the
+    others)."""
+    from uucv import sweep
+
+    table = sweep.degradation_table(rows, keys)
+    path = out / sweep.DEGRADATION_FILE
+    try:
+        sweep.write_degradation(path, table)
+    except OSError as exc:
+        raise UucvError(f"sweep: {path}: cannot write the table: {exc.strerror or exc}") from None
+    written = [path]
+    if not figure or not table:
+        return written
+    try:
+        from uucv import sweep_figure
+    except ImportError as exc:
+        err.write(f"uucv: {DEGRADATION_FIGURE} skipped: {exc}\n")
+        return written
+    try:
+        sweep_figure.write_degradation(rows, table, keys, out / DEGRADATION_FIGURE)
+    except ImportError as exc:
+        err.write(f"uucv: {DEGRADATION_FIGURE} skipped: {exc}\n")
+        return written
+    except OSError as exc:
+        raise UucvError(f"sweep: {out / DEGRADATION_FIGURE}: cannot write the figure: "
+                        f"{exc.strerror or exc}") from None
+    return [*written, out / DEGRADATION_FIGURE]
 
 
 def _write_figure(rows, out: Path, err: TextIO) -> list[Path]:

@@ -77,3 +77,95 @@ def write(rows: Sequence[dict], path: Path) -> Path:
     finally:
         plt.close(fig)
     return path
+
+
+#: (metric, axis label) of ``degradation.png``, in the order shown; absent ones are skipped.
+DEGRADATION_PANELS: tuple[tuple[str, str], ...] = (
+    ("spacing_error_rms_ft", "spacing error RMS, last half (ft)"),
+    ("follower_heading_rms_deg", "followers' heading error RMS, last half (deg)"),
+    ("switch_time_s", "switch to decentralized (s)"),
+    ("leader_data_age_mean_s", "age of the leader data, mean (s)"),
+)
+
+
+def _axis_values(table: Sequence[dict], key: str) -> tuple[list[float], list[str] | None]:
+    """The swept values as x positions (numbers as they are, else 0, 1, ... with labels)."""
+    raw = [row.get(key) for row in table]
+    if all(isinstance(v, int | float) and not isinstance(v, bool) for v in raw):
+        return [float(v) for v in raw], None
+    return [float(i) for i in range(len(raw))], [str(v) for v in raw]
+
+
+def write_degradation(rows: Sequence[dict], table: Sequence[dict], keys: Sequence[str],
+                      path: Path) -> Path:
+    """``degradation.png``: each metric against the first swept key, the median over the
+    seeds with the band between the quartiles and every seed's value as a dot, one line per
+    value of the other swept keys (atomically)."""
+    import json
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    key, others = keys[0], list(keys[1:])
+    lines: dict[str, list[dict]] = {}
+    for row in table:
+        lines.setdefault(", ".join(f"{k}={row.get(k)}" for k in others), []).append(row)
+    panels = [(m, t) for m, t in DEGRADATION_PANELS if f"{m}_median" in table[0]]
+    fig, axes = plt.subplots(1, max(1, len(panels)), figsize=(4.0 * max(1, len(panels)), 3.4),
+                             squeeze=False)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, (metric, title) in zip(axes.flat, panels, strict=False):
+        for n, (name, part) in enumerate(lines.items()):
+            colour = colours[n % len(colours)]
+            x, labels = _axis_values(part, key)
+            median = [_num(row.get(f"{metric}_median")) for row in part]
+            lo = [_num(row.get(f"{metric}_q25")) for row in part]
+            hi = [_num(row.get(f"{metric}_q75")) for row in part]
+            ax.fill_between(x, lo, hi, color=colour, alpha=0.2)
+            ax.plot(x, median, "o-", color=colour, lw=1.5, label=name or "median")
+            where = {json.dumps([row.get(k) for k in keys], sort_keys=True): xi
+                     for row, xi in zip(part, x, strict=True)}
+            dots = []
+            for r in rows:
+                over = json.loads(r.get("overrides") or "{}")
+                at = where.get(json.dumps([over.get(k) for k in keys], sort_keys=True))
+                v = _num(r.get(metric))
+                if r.get("status") == "ok" and at is not None and math.isfinite(v):
+                    dots.append((at, v))
+            if dots:
+                ax.plot(*zip(*dots, strict=True), ".", color=colour, ms=3, alpha=0.5)
+            if labels is not None:
+                ax.set_xticks(x, labels, fontsize=7)
+        ax.set_xlabel(key, fontsize=8)
+        ax.set_title(title, fontsize=9)
+        ax.legend(fontsize=7)
+    fig.suptitle(f"degradation against {key} ({sum(int(r.get('ok', 0)) for r in table)} runs)",
+                 fontsize=10)
+    fig.tight_layout()
+    _save(fig, path)
+    return path
+
+
+def _num(value) -> float:
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def _save(fig, path: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fig.savefig(fh, dpi=110, format="png")
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+    finally:
+        plt.close(fig)

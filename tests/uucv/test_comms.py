@@ -184,3 +184,64 @@ def test_a_link_mission_is_not_batched_with_other_seeds():
     p = load_mission(PAPER)
     assert sweep.compatible_groups([p, p.with_overrides(seed=2)]) == [[0, 1]]
     assert math.isfinite(m.comms.loss)
+
+
+def test_a_set_with_several_values_makes_a_grid():
+    from uucv import sweep
+
+    grid = sweep.parse_override_grid(["comms.loss=0,0.1,0.5", "comms.latency_s=1"])
+    assert grid == [(("comms.loss", 0), ("comms.latency_s", 1)),
+                    (("comms.loss", 0.1), ("comms.latency_s", 1)),
+                    (("comms.loss", 0.5), ("comms.latency_s", 1))]
+    assert sweep.swept_keys(grid) == ["comms.loss"]
+    two = sweep.parse_override_grid(["a.b=1,2", "c=[1, 2],[3]"])
+    assert [dict(p) for p in two] == [{"a.b": 1, "c": [1, 2]}, {"a.b": 1, "c": [3]},
+                                      {"a.b": 2, "c": [1, 2]}, {"a.b": 2, "c": [3]}]
+    assert sweep.parse_override_grid([]) == [()]
+    with pytest.raises(sweep.SweepError, match="comms.loss: an empty value"):
+        sweep.parse_override_grid(["comms.loss=0,,1"])
+    with pytest.raises(sweep.SweepError, match="given twice"):
+        sweep.parse_override_grid(["comms.loss=0", "comms.loss=1,2"])
+
+
+def test_the_degradation_table_gives_the_spread_over_seeds():
+    from uucv import sweep
+
+    rows = [{"overrides": f'{{"comms.loss":{loss}}}', "status": status,
+             "spacing_error_rms_ft": value, "switch_time_s": 2.0}
+            for loss, status, value in [(0, "ok", "0.1"), (0, "ok", "0.3"), (0, "ok", "0.2"),
+                                        (0.5, "ok", "1.0"), (0.5, "failed", ""),
+                                        (0.5, "ok", "")]]
+    table = sweep.degradation_table(rows, ["comms.loss"])
+    assert [(r["comms.loss"], r["runs"], r["ok"]) for r in table] == [(0, 3, 3), (0.5, 3, 2)]
+    assert table[0]["spacing_error_rms_ft_median"] == pytest.approx(0.2)
+    assert table[0]["spacing_error_rms_ft_q25"] == pytest.approx(0.15)
+    assert (table[0]["spacing_error_rms_ft_min"], table[0]["spacing_error_rms_ft_max"]) == (
+        pytest.approx(0.1), pytest.approx(0.3))
+    assert table[1]["spacing_error_rms_ft_n"] == 1  # an empty cell is not a value
+    assert "follower_heading_rms_deg_median" not in table[0]
+
+
+def test_sweep_over_the_loss_writes_the_degradation(tmp_path):
+    from uucv.cli import main
+
+    out = tmp_path / "sweep"
+    code = main(["sweep", str(PAPER), "--set", "comms.loss=0,1", "--seeds", "1",
+                 "--duration", "5", "--out", str(out), "--quiet"])
+    assert code == 0
+    import csv
+
+    with open(out / "degradation.csv", newline="") as fh:
+        table = list(csv.DictReader(fh))
+    assert [r["comms.loss"] for r in table] == ["0", "1"]
+    assert float(table[0]["leader_data_age_mean_s_median"]) < 2.0
+    assert table[1]["leader_data_age_mean_s_n"] == "0"  # loss 1: nothing ever heard
+    assert (out / "degradation.png").stat().st_size > 1000
+
+
+def test_a_set_without_a_value_keeps_its_error():
+    from uucv import sweep
+
+    with pytest.raises(sweep.SweepError, match="expected KEY=VALUE"):
+        sweep.parse_override_grid(["comms.loss"])
+    assert sweep.parse_override_grid(['name="a,b"']) == [(("name", "a,b"),)]

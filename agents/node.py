@@ -13,7 +13,10 @@ Lock-step at the guidance period (docs/protocol.md): at each guidance instant k 
 publishes each vehicle's state, waits for the world's clock of k (every vehicle alive has
 reported k), the board's command of k and, in decentralized mode, the states of k of its
 vehicles' leaders hosted elsewhere; then it runs :func:`agents.vehicle_step.guidance_update`
-and :func:`agents.vehicle_step.control_period` through the period.
+and :func:`agents.vehicle_step.control_period` through the period.  With a ``comms:`` link
+in the mission a follower takes its leader's state messages at the leader's broadcast
+instants (in either mode) and puts them through :mod:`agents.comms` (delivered later, or lost
+by the seeded draw) before steering on them, as ``uucv sim`` emulates it (docs/comms.md).
 
 If the world or the board dies or stays silent longer than the step timeout, the vehicles
 brake to a stop (their own controllers, speed command 0) instead of driving blind.  A host

@@ -38,6 +38,7 @@ class RunResult:
         topology: the mission's ``agents.formation.Topology`` at the start positions (each
             follower's side of its leader); None (results made by hand): built from each
             vehicle's first recorded row.
+        leader_data_age_s: see the attribute.
     """
 
     t: np.ndarray
@@ -57,6 +58,9 @@ class RunResult:
     #: The vehicles' hull (length, width, height), ft: the recording's boxes.
     vehicle_size_ft: tuple[float, float, float] = (2.3, 2.0, 1.0)
     topology: Any = None
+    #: float[T, N], the age of the leader data each follower held, s (NaN: none), with an
+    #: underwater link (``comms:``) only; None otherwise.
+    leader_data_age_s: np.ndarray | None = None
 
     @property
     def n_vehicles(self) -> int:

@@ -27,7 +27,7 @@ from uucv.engine import period_steps
 from uucv.runtime import bus
 from uucv.runtime import wire as W
 from uucv.runtime.node import Node
-from uucv.runtime.spec import RunSpec
+from uucv.runtime.spec import RunSpec, check_description
 from world import state as S
 
 #: Exit status when the world was lost (the run could not finish).
@@ -58,6 +58,9 @@ class Board(Node):
         # The links with everyone alive, before joining (at 10,000 vehicles not free).
         self.links_cache: dict[bytes, object] = {}
         links_for(self.plan, np.ones(self.plan.n_vehicles, dtype=bool), self.links_cache)
+        # Joins only a world of the same configuration (one line naming what differs).
+        check_description(bus.query_fields(session, self.keys, spec.timeouts.start), spec,
+                          "board")
         self.declare_token("board")
 
     def _on_state(self, sample: Any) -> None:

@@ -171,7 +171,9 @@ class Agent(Node):
 
     def _start(self) -> tuple[VehicleConfig, VehicleRows]:
         doc = bus.query_fields(self.session, self.keys, self.spec.timeouts.start)
-        fields = Fields.from_dict(check_description(doc, self.spec, self.keys.fields),
+        who = (f"agent {int(self.ids[0])}" if self.ids.size == 1
+               else f"agents {format_ids(self.ids)}")
+        fields = Fields.from_dict(check_description(doc, self.spec, who),
                                   source=self.keys.fields)
         m = self.spec.mission
         controller = controller_config(m)

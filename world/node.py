@@ -30,6 +30,7 @@ from uucv.engine import period_steps
 from uucv.record.collect import RunRecord
 from uucv.runtime import bus
 from uucv.runtime import wire as W
+from uucv.runtime.configuration import configuration_digest
 from uucv.runtime.node import Node
 from uucv.runtime.spec import RunSpec, describe_run
 from uucv_common.files import write_text_atomic
@@ -384,6 +385,8 @@ def _write_runtime(world: World, path: Path, status: str, output: WorldOutput) -
            "process_lost": [{"process": e["process"], "t": e["t"]}
                             for e in events if e["kind"] == "process_lost"],
            "processes": processes,
+           "configuration_digest": configuration_digest(world.spec.configuration),
+           "configuration": {label: digest for _, label, digest in world.spec.configuration},
            "rejected_messages": dict(sorted(world.mailbox.counter.counts.items())),
            "duplicate_messages": world.mailbox.duplicates}
     if status == "interrupted":

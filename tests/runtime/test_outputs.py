@@ -137,7 +137,8 @@ def test_runtime_json_is_written_whole_or_not_at_all(tmp_path, monkeypatch):
 
     monkeypatch.setattr(Path, "write_text", truncate_then_fail)
     monkeypatch.setattr(files.os, "fsync", full)
-    world = SimpleNamespace(spec=SimpleNamespace(run="r"), alive=np.ones(3, dtype=bool),
+    world = SimpleNamespace(spec=SimpleNamespace(run="r", configuration=[]),
+                            alive=np.ones(3, dtype=bool),
                             record=SimpleNamespace(events=[], steps_done=3),
                             mailbox=SimpleNamespace(counter=SimpleNamespace(counts={}),
                                                     duplicates=0))

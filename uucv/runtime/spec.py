@@ -6,11 +6,13 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
 
 from uucv.runtime import wire as W
+from uucv.runtime.configuration import check_configuration, configuration_items
 from uucv_common.errors import UucvError
 
 #: Default ``--step-timeout``, s: a process silent this long at a lock-step instant is lost.
@@ -57,6 +59,11 @@ class RunSpec:
     def n_vehicles(self) -> int:
         return self.mission.n_vehicles
 
+    @cached_property
+    def configuration(self) -> list[list[str]]:
+        """The run's configuration items (``uucv.runtime.configuration``), read once."""
+        return configuration_items(self.mission)
+
     def expect(self) -> W.Expect:
         m = self.mission
         return W.Expect(self.key, m.n_vehicles, tuple(m.field.size_ft), m.n_steps, m.n_groups)
@@ -76,15 +83,18 @@ def process_age_s() -> float | None:
 
 
 def describe_run(spec: RunSpec, fields: Any) -> dict[str, Any]:
-    """The world's description of the run: mission identity and the fields' specs (JSON)."""
+    """The world's description of the run: mission identity, the configuration items
+    (``uucv.runtime.configuration``) and the fields' specs (JSON)."""
     m = spec.mission
     return {"format": DESCRIPTION_FORMAT, "mission": m.name, "seed": m.seed,
             "n_vehicles": m.n_vehicles, "n_steps": m.n_steps, "dt_s": m.dt_s,
-            "kernel": m.kernel, "fields": fields.to_dict()}
+            "kernel": m.kernel, "configuration": spec.configuration,
+            "fields": fields.to_dict()}
 
 
 def check_description(doc: dict[str, Any], spec: RunSpec, source: str) -> dict[str, Any]:
-    """The fields part of a description, after checking it is this process's mission."""
+    """The fields part of a description, after checking it is this process's mission and
+    configuration (one line naming ``source`` and the first item that differs)."""
     m = spec.mission
     if doc.get("format") != DESCRIPTION_FORMAT:
         raise UucvError(f"{source}: description format {doc.get('format')!r}, expected "
@@ -96,6 +106,7 @@ def check_description(doc: dict[str, Any], spec: RunSpec, source: str) -> dict[s
             raise UucvError(f"{source}: the world runs {key} = {doc.get(key)!r}, this process "
                             f"{value!r} (same mission file, --seed, --duration and --kernel "
                             "everywhere)")
+    check_configuration(doc.get("configuration"), spec.configuration, source)
     return doc.get("fields")  # checked by world.fields.Fields.from_dict
 
 

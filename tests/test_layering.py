@@ -36,7 +36,8 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("engine", ("uucv.engine", "uucv.sweep", "uucv.sweep_figure")),
     # The distributed runtime: the wire, the Zenoh bus, the run's spec, the node base class.
     ("runtime", ("uucv.runtime", "uucv.runtime.wire", "uucv.runtime.bus",
-                 "uucv.runtime.configuration", "uucv.runtime.spec", "uucv.runtime.node")),
+                 "uucv.runtime.configuration", "uucv.runtime.spec", "uucv.runtime.keystore",
+                 "uucv.runtime.node")),
     # The nodes: the world's (fields, clock, record, rerun), the board's, the agent's.
     ("nodes", ("world.node", "world.live", "agents.board_node", "agents.node",
                "agents.rules_watch")),

@@ -30,11 +30,21 @@ def add_connection_flags(p: argparse.ArgumentParser) -> None:
     g.add_argument("--listen", action="append", default=[], metavar="ENDPOINT",
                    help="zenoh endpoint to listen on (the process then routes for others)")
     g.add_argument("--zenoh-config", metavar="FILE", help="zenoh JSON5 configuration file")
+    _add_secure(g)
     g.add_argument("--step-timeout", type=float, default=STEP_TIMEOUT_S, metavar="S",
                    help="a peer silent this long at a lock-step instant is dead (default "
                         f"{STEP_TIMEOUT_S:g}; kill -9 is seen at once through liveliness)")
     g.add_argument("--start-timeout", type=float, default=60.0, metavar="S",
                    help="how long to wait for the others at start-up (default 60)")
+
+
+def _add_secure(g) -> None:
+    g.add_argument("--secure", metavar="DIR",
+                   help="TLS with mutual authentication, this process's certificate from the "
+                        "keystore DIR (uucv keys); a router also enforces the mission's "
+                        "access-control policy")
+    g.add_argument("--insecure", action="store_true",
+                   help="allow --listen beyond loopback without --secure (unauthenticated)")
 
 
 def _add_realtime(p: argparse.ArgumentParser) -> None:
@@ -96,7 +106,24 @@ def add_parser(subparsers) -> None:
                    help="endpoint to listen on (default: the --zenoh-config file's, else "
                         f"{DEFAULT_ENDPOINT})")
     z.add_argument("--zenoh-config", metavar="FILE", help="zenoh JSON5 configuration file")
+    _add_secure(z)
     z.set_defaults(func=cmd_router)
+
+    k = subparsers.add_parser("keys", help="make the keystore of a secure run",
+                              description="A certificate authority and one certificate per "
+                                          "process of the mission (world, board, router, "
+                                          "each agent), for --secure DIR.")
+    k.add_argument("mission", help="mission YAML file (e.g. missions/paper.yaml)")
+    k.add_argument("--out", required=True, metavar="DIR", help="the keystore folder")
+    k.add_argument("--agents", action="append", default=[], metavar="IDS",
+                   help="the vehicles of one agent process (repeatable, e.g. --agents 0-1 "
+                        "--agents 2-4; default: one process per vehicle)")
+    k.add_argument("--address", action="append", default=[], metavar="HOST",
+                   help="an IP address or host name the router (or the world, when it "
+                        "listens) is reached at (repeatable; default 127.0.0.1 and "
+                        "localhost)")
+    k.add_argument("--days", type=int, default=365, help="validity, days (default 365)")
+    k.set_defaults(func=cmd_keys)
 
     r = subparsers.add_parser("run", help="run a mission as one process per vehicle",
                               description="Start world, board and one agent per vehicle on a "
@@ -120,6 +147,10 @@ def add_parser(subparsers) -> None:
     r.add_argument("--zenoh-config", metavar="FILE",
                    help="zenoh JSON5 configuration file for every process (its endpoints "
                         "replaced by the run's loopback ones)")
+    r.add_argument("--secure", nargs="?", const="", metavar="DIR",
+                   help="TLS with mutual authentication and the mission's access-control "
+                        "policy, certificates from the keystore DIR (default: a new keystore "
+                        "made in the output folder)")
     _add_realtime(r)
     r.add_argument("--run", default="", metavar="NAME",
                    help="run name (key prefix uucv/NAME/; default: a random one)")
@@ -144,12 +175,33 @@ def _spec(args: argparse.Namespace):
     return RunSpec(mission, wire.check_run_name(args.run), timeouts)
 
 
-def _conf(args: argparse.Namespace, *, world: bool = False):
-    """The ``zenoh.Config`` of the connection flags."""
-    from uucv.runtime.bus import Connection
-
-    return Connection(tuple(args.connect), tuple(args.listen), args.zenoh_config).zenoh_config(
+def _conf(args: argparse.Namespace, spec, role: str | None, *, world: bool = False):
+    """The ``zenoh.Config`` of the connection flags; ``role``: this process's certificate in
+    the ``--secure`` keystore (``world``, ``board``; None: the agent of ``args.vehicles``)."""
+    return _connection(args, spec.n_vehicles, role, world=world).zenoh_config(
         default_listen=world, connect_timeout_s=args.start_timeout)
+
+
+def _connection(args: argparse.Namespace, n_vehicles: int | None, role: str | None, *,
+                world: bool = False):
+    """The :class:`~uucv.runtime.bus.Connection` of the flags, secured with ``--secure``;
+    without it, a line on stderr when the process is reachable beyond loopback (and
+    ``--listen`` there needs ``--insecure``)."""
+    from uucv.runtime import keystore as K
+    from uucv.runtime.bus import Connection, check_exposure
+
+    listen, connect = tuple(args.listen), tuple(args.connect)
+    if args.secure is None:
+        plain = Connection(connect, listen, args.zenoh_config)  # the endpoints checked first
+        warning = check_exposure(listen, connect, insecure=args.insecure)
+        if warning:
+            print(f"uucv: warning: {warning}", file=sys.stderr, flush=True)
+        return plain
+    ks = K.Keystore.open(args.secure, n_vehicles)
+    mine = ks.agent(args.vehicles) if role is None else ks.role(role)
+    routes = bool(listen) or (world and not connect)
+    return Connection(connect, listen, args.zenoh_config, tls=K.tls_settings(ks, mine),
+                      access_control=K.access_control(ks) if routes else None)
 
 
 def cmd_world(args: argparse.Namespace) -> int:
@@ -159,7 +211,7 @@ def cmd_world(args: argparse.Namespace) -> int:
 
     set_process_name("world")
     spec = _spec(args)
-    conf = _conf(args, world=True)  # the endpoints checked before the output folder is made
+    conf = _conf(args, spec, "world", world=True)  # checked before the output folder is made
     if args.progress_lines:
         def progress(k: int, total: int) -> None:
             print(f"@progress {k} {total}", file=sys.stderr, flush=True)
@@ -186,7 +238,8 @@ def cmd_board(args: argparse.Namespace) -> int:
     from agents import board_node
 
     set_process_name("board")
-    return board_node.main(_conf(args), _spec(args))
+    spec = _spec(args)
+    return board_node.main(_conf(args, spec, "board"), spec)
 
 
 def cmd_agent(args: argparse.Namespace) -> int:
@@ -200,15 +253,18 @@ def cmd_agent(args: argparse.Namespace) -> int:
                      else f"agents {format_ids(vehicles)}")
     from uucv.engine import warm_up
 
+    args.vehicles = vehicles
+    conf = _conf(args, spec, None)
     warm_up(spec.mission)  # a numba kernel compiled before joining the lock-step, not in it
-    return process.main(_conf(args), spec, vehicles, watch_rules=args.watch_rules)
+    return process.main(conf, spec, vehicles, watch_rules=args.watch_rules)
 
 
 def cmd_router(args: argparse.Namespace) -> int:
     from uucv.runtime import bus
 
-    conf = bus.Connection((), tuple(args.listen), args.zenoh_config).zenoh_config(
-        default_listen=True, router=True)
+    args.connect = []
+    conf = _connection(args, None, "router", world=True).zenoh_config(default_listen=True,
+                                                                    router=True)
     return bus.router_main(conf, log=lambda text: print(text, file=sys.stderr, flush=True))
 
 
@@ -234,11 +290,66 @@ def cmd_run(args: argparse.Namespace) -> int:
     # The world holds the folder for the run; its checks first, here, as one line.
     names = WorldOutput(Path(args.out), figures=not args.no_figures,
                         rrd=Path(args.out) / RECORDING_FILE if args.rrd else None).names()
-    out = folder.probe(args.out, outputs=names, inputs=spec.mission.input_files,
-                       force=args.force)
+    out = folder.probe(args.out, outputs=(*names, *_run_keystore_files(args, spec, processes)),
+                       inputs=spec.mission.input_files, force=args.force)
+    secure, keystore = _run_keystore(args, spec, out, processes)
     return launch.launch(launch.LaunchOptions(
         mission=spec.mission, out=out, seed=args.seed, duration=args.duration, rrd=args.rrd,
         viewer=args.viewer, figures=not args.no_figures, watch_rules=args.watch_rules,
         quiet=args.quiet, port=args.port, step_timeout=args.step_timeout, run=run,
         realtime=_realtime(args.realtime), processes=processes, kernel=args.kernel,
-        force=args.force, zenoh_config=args.zenoh_config))
+        force=args.force, zenoh_config=args.zenoh_config, secure=secure,
+        keystore_files=keystore))
+
+
+def _run_keystore_files(args: argparse.Namespace, spec, processes: int) -> tuple[str, ...]:
+    """The names of the keystore ``uucv run --secure`` (without DIR) makes in its output."""
+    from uucv.runtime import keystore as K
+    from uucv.runtime.spec import split_ids
+
+    if args.secure != "":
+        return ()
+    return K.keystore_files(K.roles_for(spec.n_vehicles, split_ids(spec.n_vehicles, processes)))
+
+
+def _run_keystore(args: argparse.Namespace, spec, out: Path, processes: int
+                  ) -> tuple[Path | None, tuple[str, ...]]:
+    """``uucv run --secure [DIR]``: (the keystore folder, the names of the keystore files
+    made in the output folder).  Without DIR a new keystore for this run's processes is
+    made in ``out`` and its files claimed in the folder's manifest; with DIR the keystore
+    must hold a certificate for every process this run starts."""
+    from uucv.record import folder
+    from uucv.runtime import keystore as K
+    from uucv.runtime.spec import split_ids
+
+    if args.secure is None:
+        return None, ()
+    blocks = split_ids(spec.n_vehicles, processes)
+    if args.secure:
+        keys = K.Keystore.open(args.secure, spec.n_vehicles)
+        for role in K.roles_for(spec.n_vehicles, blocks):
+            if role.name != "router":
+                keys.role(role.name)
+        return Path(args.secure), ()
+    roles = K.roles_for(spec.n_vehicles, blocks)
+    names = K.keystore_files(roles)
+    K.make_keystore(out, mission_name=spec.mission.name, n_vehicles=spec.n_vehicles,
+                    roles=roles)
+    folder.write_manifest(out, folder.read_manifest(out) | set(names), "run")
+    return out, names
+
+
+def cmd_keys(args: argparse.Namespace) -> int:
+    from uucv.mission import load_mission
+    from uucv.runtime import keystore as K
+
+    mission = load_mission(args.mission)
+    blocks = K.parse_blocks(args.agents, mission.n_vehicles)
+    written = K.make_keystore(Path(args.out), mission_name=mission.name,
+                              n_vehicles=mission.n_vehicles,
+                              roles=K.roles_for(mission.n_vehicles, blocks),
+                              addresses=tuple(args.address) or K.DEFAULT_ADDRESSES,
+                              days=args.days)
+    print(f"uucv keys: wrote {len(written)} files to {args.out}/ (a CA, and a certificate "
+          "and key for the world, the board, the router and each agent process)")
+    return 0

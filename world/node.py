@@ -54,6 +54,9 @@ class WorldOutput:
     #: The run's processes, role -> pid, for runtime.json (the launcher's table: see
     #: :func:`read_process_table`); None: this process only.
     processes: Callable[[], dict[str, int]] | None = None
+    #: The names of a keystore the launcher made in ``out`` (``uucv run --secure``): the
+    #: manifest names them with the run's files.
+    keystore: tuple[str, ...] = ()
 
     def names(self) -> tuple[str, ...]:
         """The file names the world may write into ``out``."""
@@ -62,7 +65,7 @@ class WorldOutput:
         inside = (self.rrd is not None and
                   self.rrd.parent.resolve() == Path(self.out).resolve())
         return (*run_outputs(figures=self.figures, rrd=False, runtime=True),
-                *((self.rrd.name,) if inside else ()))
+                *((self.rrd.name,) if inside else ()), *self.keystore)
 
 
 def main(conf: Any, spec: RunSpec, output: WorldOutput, *,
@@ -357,7 +360,8 @@ def write_outputs(world: World, output: WorldOutput, status: str,
         if rrd is not None:
             written.append(rrd)
             folder.wrote([rrd])
-    folder.finish(sys.stderr)
+    folder.wrote([out / name for name in output.keystore])
+    folder.finish(sys.stderr, continued=output.keystore)
     log(f"world: wrote {len(written)} files to {out}/: " + ", ".join(p.name for p in written))
     if status == "interrupted":
         return interrupted_status(world.stopped_by)

@@ -16,7 +16,7 @@ def test_every_feature_module_registers_its_command():
     parser = cli.build_parser()
     commands = parser._subparsers._group_actions[0].choices  # argparse keeps them here
     assert set(commands) == {"fuzzy", "tune", "sim", "world", "board", "agent", "run", "router",
-                             "sweep"}
+                             "keys", "sweep"}
 
 
 @pytest.mark.parametrize(

@@ -28,6 +28,8 @@ from uucv_common.errors import UucvError
 
 #: Where the world listens and the others connect by default (loopback only).
 DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
+#: The same for a ``--secure`` run (TLS with mutual authentication).
+SECURE_ENDPOINT = "tls/127.0.0.1:7447"
 
 
 class BusError(UucvError):
@@ -100,6 +102,39 @@ def check_endpoint(text: str, flag: str, *, free_port: bool = False) -> str:
     return text
 
 
+def is_loopback(endpoint: str) -> bool:
+    """Whether ``endpoint`` (checked by :func:`check_endpoint`) stays on this machine: a
+    host:port protocol on a loopback address or ``localhost``, or a local protocol (a Unix
+    socket)."""
+    protocol, _, rest = endpoint.partition("/")
+    if protocol not in HOST_PORT_PROTOCOLS:
+        return True
+    host = re.split(r"[?#]", rest, maxsplit=1)[0].rpartition(":")[0].strip("[]")
+    if host.lower() == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+def check_exposure(listen: tuple[str, ...], connect: tuple[str, ...], *,
+                   insecure: bool) -> str | None:
+    """For a process without ``--secure``: a :class:`BusError` when it would listen beyond
+    loopback without ``insecure`` (``--insecure``); else the one-line warning to print when
+    it listens or connects beyond loopback (None when it stays on the machine)."""
+    exposed = [e for e in (*listen, *connect) if not is_loopback(e)]
+    if not exposed:
+        return None
+    wide = [e for e in listen if not is_loopback(e)]
+    if wide and not insecure:
+        raise BusError(f"--listen {wide[0][:60]!r}: reachable beyond this machine without "
+                       "authentication; use --secure DIR (uucv keys), or --insecure to "
+                       "listen anyway")
+    return (f"{exposed[0][:60]}: this run is unauthenticated (anyone who reaches it can "
+            "read and forge its messages); use --secure DIR (docs/security.md)")
+
+
 @dataclass(frozen=True)
 class Connection:
     """How a process joins the bus.
@@ -113,6 +148,11 @@ class Connection:
     connect: tuple[str, ...] = ()
     listen: tuple[str, ...] = ()
     config_file: str | None = None
+    #: ``--secure``: zenoh's ``transport/link/tls`` settings (the run's CA, this process's
+    #: certificate and key, mutual authentication); every endpoint is then ``tls/``.
+    tls: dict[str, Any] | None = None
+    #: A router's ``access_control`` section (``--secure``: the policy of the mission).
+    access_control: dict[str, Any] | None = None
 
     def __post_init__(self) -> None:
         """Every endpoint checked here, before a process or a session starts."""
@@ -120,6 +160,17 @@ class Connection:
             check_endpoint(endpoint, "--connect")
         for endpoint in self.listen:
             check_endpoint(endpoint, "--listen", free_port=True)
+        if self.tls is not None:
+            for flag, endpoints in (("--connect", self.connect), ("--listen", self.listen)):
+                plain = [e for e in endpoints if not e.startswith("tls/")]
+                if plain:
+                    raise BusError(f"{flag} {plain[0][:60]!r}: a --secure process uses tls/ "
+                                   f"endpoints only, e.g. {SECURE_ENDPOINT}")
+
+    @property
+    def default_endpoint(self) -> str:
+        """Where the world listens and the others connect when no flag says."""
+        return DEFAULT_ENDPOINT if self.tls is None else SECURE_ENDPOINT
 
     def zenoh_config(self, *, default_listen: bool = False, connect_timeout_s: float = 60.0,
                      router: bool = False, own_endpoints: bool = False) -> Any:
@@ -138,9 +189,9 @@ class Connection:
         conf = zenoh.Config() if self.config_file is None else self._file_config()
         listen, connect = list(self.listen), list(self.connect)
         if self.config_file is None and not listen and not connect:
-            (listen if default_listen else connect).append(DEFAULT_ENDPOINT)
+            (listen if default_listen else connect).append(self.default_endpoint)
         if router and not listen and not _sets_listen(conf):
-            listen.append(DEFAULT_ENDPOINT)  # never zenoh's own default, every interface
+            listen.append(self.default_endpoint)  # never zenoh's own default, every interface
         try:
             if router:
                 conf.insert_json5("mode", json.dumps("router"))
@@ -159,6 +210,10 @@ class Connection:
                 # Retry soon: at start-up the world's router comes up a moment after us.
                 conf.insert_json5("connect/retry", "{period_init_ms: 50, period_max_ms: 500, "
                                   "period_increase_factor: 1.5}")
+            if self.tls is not None:
+                conf.insert_json5("transport/link/tls", json.dumps(self.tls))
+            if self.access_control is not None:
+                conf.insert_json5("access_control", json.dumps(self.access_control))
         except Exception as exc:
             raise BusError(f"--connect/--listen: {zenoh_message(exc)}") from None
         return conf

@@ -40,6 +40,7 @@ from uucv.guard import EXIT_BAD_INPUT, exit_status
 from uucv.mission import Mission
 from uucv.record.files import RECORDING_FILE, RUNTIME_FILE
 from uucv.runtime.bus import Connection
+from uucv.runtime.keystore import Keystore, access_control, tls_settings
 from uucv.runtime.spec import STEP_TIMEOUT_S, RunSpec, Timeouts, format_ids, split_ids
 from uucv_common.interrupts import interrupted_status, sigterm_as_interrupt
 from uucv_common.process_name import set_process_name
@@ -96,6 +97,11 @@ class LaunchOptions:
     #: ``--zenoh-config``: a zenoh JSON5 file applied first to every process's configuration
     #: (its endpoints replaced by the launcher's loopback ones).
     zenoh_config: str | None = None
+    #: ``--secure``: the keystore folder (``uucv.runtime.keystore``); every process then
+    #: speaks TLS with its own certificate and the world enforces the mission's policy.
+    secure: Path | None = None
+    #: The keystore's file names when it was made in ``out`` (the world's manifest names them).
+    keystore_files: tuple[str, ...] = ()
 
 
 def free_port() -> int:
@@ -128,36 +134,54 @@ def children(opts: LaunchOptions, spec: RunSpec, port: int, table_fd: int | None
              ) -> list[Child]:
     """The world, the board and the agent processes of the run ``spec``; ``table_fd``: the
     pipe the world reads the table of processes from (:func:`world.node.read_process_table`)."""
-    endpoint = f"tcp/127.0.0.1:{port}"
+    endpoint = run_endpoint(opts, port)
     argv = commands(opts, spec.run, port, table_fd)
-    listen = Connection(listen=(endpoint,), config_file=opts.zenoh_config)
-    connect = Connection(connect=(endpoint,), config_file=opts.zenoh_config)
+    keys = None if opts.secure is None else Keystore.open(opts.secure, spec.n_vehicles)
+
+    def connection(role: str | np.ndarray, *, listens: bool = False) -> Connection:
+        """The connection of the process of ``role`` (an agent's: its vehicle ids)."""
+        ends = {"listen": (endpoint,)} if listens else {"connect": (endpoint,)}
+        if keys is None:
+            return Connection(**ends, config_file=opts.zenoh_config)
+        mine = keys.role(role) if isinstance(role, str) else keys.agent(role)
+        return Connection(**ends, config_file=opts.zenoh_config,
+                          tls=tls_settings(keys, mine),
+                          access_control=access_control(keys) if listens else None)
+
     start = spec.timeouts.start
     output = WorldOutput(opts.out, figures=opts.figures,
                          rrd=opts.out / RECORDING_FILE if opts.rrd else None,
                          viewer=opts.viewer, force=opts.force,
                          processes=None if table_fd is None else (
-                             lambda: read_process_table(table_fd)))
+                             lambda: read_process_table(table_fd)),
+                         keystore=opts.keystore_files)
+    world_conn, board_conn = connection("world", listens=True), connection("board")
+    agent_conns = {name: connection(ids) for name, ids in agent_blocks(opts)}
 
     def world() -> int:
-        return world_node.main(listen.zenoh_config(default_listen=True,
-                                                   connect_timeout_s=start,
-                                                   own_endpoints=True),
+        return world_node.main(world_conn.zenoh_config(default_listen=True,
+                                                       connect_timeout_s=start,
+                                                       own_endpoints=True),
                                spec, output, progress=progress_lines, realtime=opts.realtime)
 
     def board() -> int:
-        return board_node.main(connect.zenoh_config(connect_timeout_s=start,
-                                                    own_endpoints=True), spec)
+        return board_node.main(board_conn.zenoh_config(connect_timeout_s=start,
+                                                       own_endpoints=True), spec)
 
-    def agent(ids: np.ndarray) -> Callable[[], int]:
+    def agent(name: str, ids: np.ndarray) -> Callable[[], int]:
         return lambda: agent_node.main(
-            connect.zenoh_config(connect_timeout_s=start, own_endpoints=True), spec, ids,
-            watch_rules=opts.watch_rules)
+            agent_conns[name].zenoh_config(connect_timeout_s=start, own_endpoints=True), spec,
+            ids, watch_rules=opts.watch_rules)
 
     out = [Child("world", world, argv["world"]), Child("board", board, argv["board"])]
     for name, ids in agent_blocks(opts):
-        out.append(Child(name, agent(ids), argv[name]))
+        out.append(Child(name, agent(name, ids), argv[name]))
     return out
+
+
+def run_endpoint(opts: LaunchOptions, port: int) -> str:
+    """The world's loopback endpoint: ``tls/`` for a secure run, else ``tcp/``."""
+    return f"{'tcp' if opts.secure is None else 'tls'}/127.0.0.1:{port}"
 
 
 def agent_blocks(opts: LaunchOptions) -> list[tuple[str, np.ndarray]]:
@@ -176,7 +200,7 @@ def progress_lines(k: int, total: int) -> None:
 def commands(opts: LaunchOptions, run: str, port: int, table_fd: int | None = None
              ) -> dict[str, list[str]]:
     """The command line of every process, by name."""
-    endpoint = f"tcp/127.0.0.1:{port}"
+    endpoint = run_endpoint(opts, port)
     base = [sys.executable, "-m", "uucv"]
     common = [str(opts.mission.path), "--run", run, "--step-timeout", f"{opts.step_timeout:g}",
               "--start-timeout", f"{start_timeout(opts):g}"]
@@ -188,6 +212,8 @@ def commands(opts: LaunchOptions, run: str, port: int, table_fd: int | None = No
         common += ["--kernel", opts.kernel]
     if opts.zenoh_config is not None:
         common += ["--zenoh-config", opts.zenoh_config]
+    if opts.secure is not None:
+        common += ["--secure", str(opts.secure)]
     world = [*base, "world", *common, "--out", str(opts.out), "--listen", endpoint,
              "--progress-lines"]
     if opts.rrd:

@@ -2,7 +2,8 @@
 
 :meth:`RulesWatch.poll` is called once per guidance instant: if the file's modification time
 or size changed since the last load, it is parsed and compiled again.  A good edit replaces
-the rules from this instant on; a broken one is reported with ``file:line:column`` and the
+the rules from this instant on, announced with the new contents' digest (the digest of
+``uucv.runtime.configuration``); a broken one is reported with ``file:line:column`` and the
 vehicle keeps its last good rules.  Either way :meth:`poll` returns the event for the record.
 """
 
@@ -15,6 +16,7 @@ import numpy as np
 
 from fuzzylang.errors import FuzzyError
 from uucv.engine import mission_heading_system
+from uucv.runtime.configuration import file_digest
 from uucv_common.errors import UucvError
 
 RULES_RELOADED = "rules_reloaded"
@@ -55,4 +57,6 @@ class RulesWatch:
             first = str(exc).splitlines()[0]
             return RULES_REJECTED, f"{first} (keeping the last good rules)"
         self._system = system
-        return RULES_RELOADED, f"{self.path}: reloaded"
+        # The new contents' digest, as the configuration names the file's (the record says
+        # which rules were in force from here on).
+        return RULES_RELOADED, f"{self.path}: reloaded (digest {file_digest(self.path, 'rules')})"

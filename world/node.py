@@ -391,6 +391,11 @@ def _write_runtime(world: World, path: Path, status: str, output: WorldOutput) -
            "processes": processes,
            "configuration_digest": configuration_digest(world.spec.configuration),
            "configuration": {label: digest for _, label, digest in world.spec.configuration},
+           # --watch-rules: the rules each vehicle took up (or refused) after the start.
+           "rules_changes": [{"vehicle": e["vehicle"], "t": e["t"], "kind": e["kind"],
+                              "detail": e["detail"]}
+                             for e in events if e["kind"] in ("rules_reloaded",
+                                                              "rules_rejected")],
            "rejected_messages": dict(sorted(world.mailbox.counter.counts.items())),
            "duplicate_messages": world.mailbox.duplicates}
     if status == "interrupted":

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from uucv.mission import MissionError, load_mission
+from uucv.runtime.configuration import file_digest
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "missions" / "paper.yaml"
@@ -125,6 +126,12 @@ def test_watch_rules_reloads_and_keeps_the_last_good_rules(tmp_path):
     assert int(line) > 1 and int(col) > 1  # file:line:column
     assert sorted(e["vehicle"] for e in reloaded) == [0, 1, 2, 3, 4]
     assert min(e["t"] for e in reloaded) > max(e["t"] for e in rejected)
+    # Each reload names the new contents' digest, and runtime.json lists every change.
+    cautious = file_digest(ROOT / "missions" / "rules" / "cautious.fz", "rules")
+    assert all(e["detail"] == f"{rules}: reloaded (digest {cautious})" for e in reloaded)
+    changes = json.loads((tmp_path / "run" / "runtime.json").read_text())["rules_changes"]
+    assert sorted((c["kind"], c["vehicle"], c["t"], c["detail"]) for c in changes) == sorted(
+        (e["kind"], e["vehicle"], e["t"], e["detail"]) for e in rejected + reloaded)
     assert "keeping the last good rules" in err
     assert np.isfinite(json.loads((tmp_path / "run" / "summary.json").read_text())
                        ["spacing_error_max_ft"])

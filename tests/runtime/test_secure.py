@@ -73,6 +73,16 @@ def test_keys_makes_a_ca_and_one_certificate_per_process(tmp_path):
     assert not (tmp_path / "keys" / "ca.key").exists()
 
 
+def test_an_agent_needs_the_certificate_of_exactly_its_vehicles(tmp_path, uucv):
+    make_keys(tmp_path / "keys")  # one certificate per vehicle
+    done = uucv("agent", "missions/paper.yaml", "--ids", "0-1", "--secure",
+                str(tmp_path / "keys"), timeout=60)
+    assert (done.returncode, done.stderr) == (2, (
+        f"uucv: --secure: {tmp_path / 'keys'}: no certificate for agents-0-1 (it holds world, "
+        "board, router, agent-0, agent-1, agent-2, ... (8 in all); uucv keys --agents makes "
+        "one for an agent host)\n"))
+
+
 def test_keys_refuses_a_vehicle_in_two_agent_processes(tmp_path):
     done = subprocess.run([sys.executable, "-m", "uucv", "keys", "missions/paper.yaml", "--out",
                            str(tmp_path), "--agents", "0-2", "--agents", "2-4"], cwd=ROOT,

@@ -252,8 +252,10 @@ class Keystore:
         for role in self.roles:
             if role.name == name:
                 return role
-        raise KeystoreError(f"--secure: {self.folder}: no certificate for {name} (its roles: "
-                            f"{', '.join(r.name for r in self.roles)})")
+        names = [r.name for r in self.roles]
+        shown = ", ".join(names[:6]) + (f", ... ({len(names)} in all)" if len(names) > 6 else "")
+        raise KeystoreError(f"--secure: {self.folder}: no certificate for {name} (it holds "
+                            f"{shown}; uucv keys --agents makes one for an agent host)")
 
     def agent(self, ids: Iterable[int]) -> Role:
         """The role of the agent process of vehicles ``ids``: its certificate must speak

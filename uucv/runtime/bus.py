@@ -541,9 +541,9 @@ def router_main(conf: Any, *, log: Callable[[str], None] | None = None,
     (or ``stop``).  Any zenoh router (``zenohd``) does the same job."""
     stop = stop or threading.Event()
     with open_session(conf):
-        if log is not None:
-            log("router: up")
-        try:
+        try:  # from the line on: Ctrl-C right after "router: up" is a normal stop too
+            if log is not None:
+                log("router: up")
             while not stop.wait(0.2):
                 pass
         except KeyboardInterrupt:

@@ -32,6 +32,7 @@ from uucv.engine import heard_log, period_steps
 from uucv.record.collect import RunRecord
 from uucv.runtime import bus
 from uucv.runtime import wire as W
+from uucv.runtime.configuration import configuration_digest
 from uucv.runtime.node import Node
 from uucv.runtime.spec import RunSpec, describe_run
 from uucv_common.files import write_text_atomic
@@ -66,6 +67,9 @@ class WorldOutput:
     #: The run's processes, role -> pid, for runtime.json (the launcher's table: see
     #: :func:`read_process_table`); None: this process only.
     processes: Callable[[], dict[str, int]] | None = None
+    #: The names of a keystore the launcher made in ``out`` (``uucv run --secure``): the
+    #: manifest names them with the run's files.
+    keystore: tuple[str, ...] = ()
 
     def names(self) -> tuple[str, ...]:
         """The file names the world may write into ``out``."""
@@ -74,7 +78,7 @@ class WorldOutput:
         inside = (self.rrd is not None and
                   self.rrd.parent.resolve() == Path(self.out).resolve())
         return (*run_outputs(figures=self.figures, rrd=False, runtime=True),
-                *((self.rrd.name,) if inside else ()))
+                *((self.rrd.name,) if inside else ()), *self.keystore)
 
 
 def main(conf: Any, spec: RunSpec, output: WorldOutput, *,
@@ -417,7 +421,8 @@ def write_outputs(world: World, output: WorldOutput, status: str,
         if rrd is not None:
             written.append(rrd)
             folder.wrote([rrd])
-    folder.finish(sys.stderr)
+    folder.wrote([out / name for name in output.keystore])
+    folder.finish(sys.stderr, continued=output.keystore)
     log(f"world: wrote {len(written)} files to {out}/: " + ", ".join(p.name for p in written))
     if status == "interrupted":
         return interrupted_status(world.stopped_by)
@@ -450,6 +455,13 @@ def _write_runtime(world: World, path: Path, status: str, output: WorldOutput) -
                {"participant": e["participant"], "t": e["t"], "zenoh_ids": e["zenoh_ids"]}
                for e in events if e["kind"] == "duplicate_participant"],
            "processes": processes,
+           "configuration_digest": configuration_digest(world.spec.configuration),
+           "configuration": {label: digest for _, label, digest in world.spec.configuration},
+           # --watch-rules: the rules each vehicle took up (or refused) after the start.
+           "rules_changes": [{"vehicle": e["vehicle"], "t": e["t"], "kind": e["kind"],
+                              "detail": e["detail"]}
+                             for e in events if e["kind"] in ("rules_reloaded",
+                                                              "rules_rejected")],
            "rejected_messages": dict(sorted(world.mailbox.counter.counts.items())),
            "duplicate_messages": world.mailbox.duplicates}
     if status == "interrupted":

@@ -7,12 +7,11 @@ stand out.  Reads only the rows of results.csv.
 
 from __future__ import annotations
 
-import contextlib
 import math
-import os
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
+
+from uucv_common.files import atomic_binary_file
 
 #: (metric column, panel title), in the order shown; metrics absent from the rows are skipped.
 METRICS: tuple[tuple[str, str], ...] = (
@@ -65,17 +64,7 @@ def write(rows: Sequence[dict], path: Path) -> Path:
         ax.axis("off")
     fig.suptitle(f"{ok} successful runs of {len(rows)}", fontsize=10)
     fig.tight_layout()
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fig.savefig(fh, dpi=110, format="png")
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-    finally:
-        plt.close(fig)
+    _save(fig, path)
     return path
 
 
@@ -156,16 +145,12 @@ def _num(value) -> float:
 
 
 def _save(fig, path: Path) -> None:
+    """``fig`` as a PNG at ``path``, whole or not at all (with the usual file permissions),
+    and closed."""
     import matplotlib.pyplot as plt
 
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
     try:
-        with os.fdopen(fd, "wb") as fh:
+        with atomic_binary_file(path) as fh:
             fig.savefig(fh, dpi=110, format="png")
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
     finally:
         plt.close(fig)

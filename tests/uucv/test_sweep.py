@@ -18,6 +18,7 @@ import pytest
 from fuzzylang import FuzzyError
 from uucv import cli, engine, sweep
 from uucv.mission import load_mission
+from uucv_common.files import default_mode
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = str(ROOT / "missions" / "paper.yaml")
@@ -389,6 +390,10 @@ def test_cli_writes_results_and_figure_and_exit_codes(tmp_path, capsys):
     assert [r["overrides"] for r in rows] == ['{"formation.desired_spacing_ft":28}'] * 2
     assert rows[0] == _alone(1, [("formation.desired_spacing_ft", 28)])
     assert (out / "summary.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # The permissions a plain write gives (not the 0600 of a private temporary file).
+    assert (out / "summary.png").stat().st_mode & 0o777 == default_mode()
+    assert (out / "summary.png").stat().st_mode & 0o777 == (
+        (out / "results.csv").stat().st_mode & 0o777)
     assert "2 of 2 runs ok" in capsys.readouterr().out
 
 

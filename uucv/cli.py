@@ -31,7 +31,7 @@ from uucv_common.errors import UucvError  # noqa: E402
 
 #: The sub-commands :mod:`uucv.runtime_cli` defines (checked in tests/uucv/test_cli.py):
 #: ``uucv agent``, started once per vehicle, imports that module alone.
-RUNTIME_COMMANDS = ("world", "board", "agent", "router", "run")
+RUNTIME_COMMANDS = ("world", "board", "agent", "router", "run", "keys")
 
 
 def command_modules(argv: Sequence[str] | None = None) -> tuple:

@@ -171,5 +171,5 @@ def test_a_process_started_by_hand_announces_the_lease_of_its_step_timeout():
     runtime_cli.add_parser(parser.add_subparsers())
     mission = Path(__file__).resolve().parents[2] / "missions" / "paper.yaml"
     args = parser.parse_args(["board", str(mission), "--step-timeout", "7"])
-    conf = runtime_cli._conf(args, runtime_cli._spec(args))
+    conf = runtime_cli._conf(args, runtime_cli._spec(args), "board")
     assert _get(conf, "transport/link/tx/lease") == 2 * (2 * 7 + 1) * 1000

@@ -139,6 +139,9 @@ def test_the_world_sees_two_tokens_of_one_participant_with_their_zenoh_ids():
                                 zip(sessions, ("world", "one", "two"), (None, (), ()),
                                     strict=True))
         first.join_as(["vehicle/1", "vehicle/2"], first.held_elsewhere(["vehicle/1"]))
+        deadline = time.monotonic() + 10  # its tokens are on the bus (the router has them)
+        while not world.peers.alive("vehicle/1") and time.monotonic() < deadline:
+            time.sleep(0.02)
         held = second.held_elsewhere(["vehicle/1", "vehicle/3"])
         assert held == [("vehicle/1", first.zid)]
         try:

@@ -290,28 +290,30 @@ def _ids(vehicles: Iterable[int], key: str) -> list[str]:
 def role_rules(role: Role) -> dict[str, list[str]]:
     """What a role may send into the router (ingress), by message kind: the keys it may put,
     subscribe to, query, answer, and hold or watch liveliness tokens on (docs/protocol.md's
-    table of keys)."""
+    table of keys; a token is ``alive/<who>/<zid>``, and a process asks whether its own
+    participant's token is held already)."""
     p = _PREFIX
     if role.name == "world":
         return {"put": [f"{p}/clock"], "declare_queryable": [f"{p}/fields"],
                 "reply": [f"{p}/fields"],
                 "declare_subscriber": [f"{p}/state/*", f"{p}/command", f"{p}/event/*"],
-                "liveliness_token": [f"{p}/alive/world"],
+                "liveliness_token": [f"{p}/alive/world/*"],
                 "declare_liveliness_subscriber": [f"{p}/alive/**"],
                 "liveliness_query": [f"{p}/alive/**"]}
     if role.name == "board":
         return {"put": [f"{p}/command"], "query": [f"{p}/fields"],
                 "declare_subscriber": [f"{p}/clock", f"{p}/state/*"],
-                "liveliness_token": [f"{p}/alive/board"],
-                "declare_liveliness_subscriber": [f"{p}/alive/world"],
-                "liveliness_query": [f"{p}/alive/world"]}
+                "liveliness_token": [f"{p}/alive/board/*"],
+                "declare_liveliness_subscriber": [f"{p}/alive/world/*"],
+                "liveliness_query": [f"{p}/alive/world/*", f"{p}/alive/board/*"]}
     if role.vehicles:
+        tokens = [f"{key}/*" for key in _ids(role.vehicles, "alive/vehicle")]
         return {"put": _ids(role.vehicles, "state") + _ids(role.vehicles, "event"),
                 "query": [f"{p}/fields"],
                 "declare_subscriber": [f"{p}/clock", f"{p}/command", f"{p}/state/*"],
-                "liveliness_token": _ids(role.vehicles, "alive/vehicle"),
-                "declare_liveliness_subscriber": [f"{p}/alive/world", f"{p}/alive/board"],
-                "liveliness_query": [f"{p}/alive/world", f"{p}/alive/board"]}
+                "liveliness_token": tokens,
+                "declare_liveliness_subscriber": [f"{p}/alive/world/*", f"{p}/alive/board/*"],
+                "liveliness_query": [f"{p}/alive/world/*", f"{p}/alive/board/*", *tokens]}
     return {}  # the router itself sends nothing of a run
 
 

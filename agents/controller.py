@@ -157,6 +157,15 @@ def init_controller(n: int, cfg: ControllerConfig) -> np.ndarray:
     return cst
 
 
+def used_estimate(cst: np.ndarray, cfg: ControllerConfig) -> np.ndarray:
+    """The friction multiplier float[N] the control law of ``cfg`` uses with the state ``cst``
+    (the gated estimate in adaptive mode once informed; the nominal one otherwise)."""
+    if not cfg.adaptive:
+        return np.full(cst.shape[0], cfg.estimator.initial)
+    gated = gated_estimate(cst[:, MU_HAT], cst[:, INFO], cfg.estimator)
+    return np.where(cst[:, INFORMED] > 0.5, gated, cfg.estimator.initial)
+
+
 def scheduled_gains(mu_hat: np.ndarray, cfg: ControllerConfig,
                     informed: np.ndarray | None = None) -> np.ndarray:
     """Gains in effect, float[N, 8]: fixed, plus the ANNFL deltas in adaptive mode.

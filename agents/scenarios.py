@@ -165,3 +165,22 @@ VALIDATION = (
     Scenario("follower seed 21", kind="follower", heading_step=_D(25.0), speed_from=0.5,
              speed_to=1.5, seed=21),
 )
+
+#: The held-out step suite (:func:`agents.validation.held_out_run`): the tuner's two design
+#: steps (+30 deg cruising at 1 ft/s, 0 -> 1.5 ft/s from rest) at friction multipliers and
+#: slopes it never sees, and steps nobody designed for: turns of 10 to 170 deg at three
+#: speeds, speed steps from rest and while moving.
+HELD_OUT = (
+    Scenario("design heading+30@1.0", heading_step=_D(30.0), speed_from=1.0, speed_to=1.0),
+    Scenario("design speed0-1.5", speed_from=0.0, speed_to=1.5),
+    Scenario("heading-45@1.5", heading_step=_D(-45.0), speed_from=1.5, speed_to=1.5),
+    Scenario("heading+10@1.0", heading_step=_D(10.0), speed_from=1.0, speed_to=1.0),
+    Scenario("heading+90@1.0", heading_step=_D(90.0), speed_from=1.0, speed_to=1.0),
+    Scenario("heading-135@0.8", heading_step=_D(-135.0), speed_from=0.8, speed_to=0.8),
+    Scenario("heading+170@1.0", heading_step=_D(170.0), speed_from=1.0, speed_to=1.0),
+    Scenario("speed0-0.8", speed_from=0.0, speed_to=0.8),
+    Scenario("speed0-0.5", speed_from=0.0, speed_to=0.5),
+    Scenario("speed0.5-1.2", speed_from=0.5, speed_to=1.2),
+    Scenario("speed2.0-1.0", speed_from=2.0, speed_to=1.0),
+    Scenario("speed0.8-1.8", speed_from=0.8, speed_to=1.8),
+)

@@ -16,6 +16,8 @@ noise and the commands come from fixed seeds).
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -23,6 +25,7 @@ from agents import design_model as dm
 from agents.controller import DRAG_HAT, MU_HAT, ControllerConfig
 from agents.scenarios import VALIDATION, command_histories
 from world import state as S
+from world.geometry import wrap_angle
 from world.vehicle import VehicleParams
 
 #: White sensor noise of the mismatched plants, 1 sigma: surge speed ft/s, yaw rate rad/s.
@@ -92,3 +95,151 @@ def pattern_errors(cfg: ControllerConfig, friction: float):
     e_h = np.rad2deg(st[ends, 0, S.YAW] - heading)
     e_u = st[ends, 0, S.U] - speed
     return np.sqrt(np.mean(e_h ** 2)), np.abs(e_h).max(), np.sqrt(np.mean(e_u ** 2))
+
+
+# --- the held-out suite: several controllers side by side on the same cases -----------------
+
+#: Friction multipliers and slopes (deg) of the held-out suite: none is on the tuner's grid.
+HELD_OUT_FRICTIONS = (0.55, 0.8, 1.2, 1.45)
+HELD_OUT_SLOPES_DEG = (0.0, 25.0)
+#: name -> (vehicle, sensor noise or None): the nominal vehicle with exact sensors, with
+#: :data:`NOISE`, and two mismatched ones (weight and mass +-10 %, hull drag +-20 %, track gauge
+#: +-5 %) with :data:`NOISE`; the controllers keep their nominal model.
+MISMATCH = {
+    "nominal": (NOMINAL, None),
+    "noise": (NOMINAL, NOISE),
+    "heavy": (dataclasses.replace(NOMINAL, weight_lb=110.0, drag_coefficient=1.2,
+                                  track_gauge_ft=1.6 * 1.05), NOISE),
+    "light": (dataclasses.replace(NOMINAL, weight_lb=90.0, drag_coefficient=0.8,
+                                  track_gauge_ft=1.6 * 0.95), NOISE),
+}
+#: Seeds of the random terrain and friction fields of :func:`field_run` (the paper mission
+#: uses 1-20).
+FIELD_SEEDS = (101, 102, 103)
+
+
+@dataclass(frozen=True)
+class Controller:
+    """One controller to run: its functions, configuration, the column of its friction
+    estimate in its state (any version's ``init_controller`` / ``control_step``) and, where
+    its control law uses something else, a function of its state giving that (float[N])."""
+
+    name: str
+    init: Callable
+    step: Callable
+    cfg: object
+    mu_column: int = MU_HAT
+    used_estimate: Callable | None = None
+
+    def estimates(self, cst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(the estimate, the estimate the control law uses), float[N] each."""
+        mu = cst[:, self.mu_column]
+        return mu, mu if self.used_estimate is None else self.used_estimate(cst)
+
+
+def current_controllers(cfg: ControllerConfig) -> list[Controller]:
+    """The current code's fixed and adaptive controllers of ``cfg``."""
+    from agents.controller import control_step, init_controller, used_estimate
+
+    out = []
+    for name, mode in (("fixed", False), ("adaptive", True)):
+        c = cfg.with_mode(mode)
+        out.append(Controller(name, init_controller, control_step, c,
+                              used_estimate=lambda cst, c=c: used_estimate(cst, c)))
+    return out
+
+
+def run_controllers(controllers, counts, fields, vehicle, heading_cmd, speed_cmd, *,
+                    duration, dt, noise=None, x0=100.0, y0=150.0):
+    """Drive ``counts[g]`` vehicles under each controller side by side on the real dynamics.
+
+    As :func:`agents.design_model.run_closed_loop` (same noise model, all vehicles from rest at
+    (x0, y0) heading +X), but every group may be another version's controller.  Returns
+    ``(states float[T, n, W], (estimates, used) float[T, n] each)``: the state after each step,
+    each vehicle's friction estimate and the estimate its control law uses.
+    """
+    from world.dynamics import step
+
+    bounds = np.cumsum([0, *counts])
+    n = int(bounds[-1])
+    state = S.make_state(x=np.full(n, x0), y=np.full(n, y0), yaw=0.0, fields=fields,
+                         weight_lb=vehicle.weight_lb)
+    csts = [c.init(k, c.cfg) for c, k in zip(controllers, counts, strict=True)]
+    steps = int(round(duration / dt))
+    states, mu, used = (np.empty((steps, n, state.shape[1])), np.empty((steps, n)),
+                        np.empty((steps, n)))
+    draws = None
+    if noise is not None:
+        draws = np.random.default_rng(noise[2]).standard_normal((steps, 2)) * noise[:2]
+    for i in range(steps):
+        t = i * dt
+        seen = state
+        if draws is not None:
+            seen = state.copy()
+            seen[:, S.U] += draws[i, 0]
+            seen[:, S.R] += draws[i, 1]
+        h_cmd = np.broadcast_to(heading_cmd(t), (n,))
+        u_cmd = np.broadcast_to(speed_cmd(t), (n,))
+        forces = np.empty((n, 2))
+        for g, c in enumerate(controllers):
+            lo, hi = bounds[g], bounds[g + 1]
+            csts[g], forces[lo:hi] = c.step(csts[g], seen[lo:hi], h_cmd[lo:hi],
+                                            u_cmd[lo:hi], c.cfg, dt)
+            mu[i, lo:hi], used[i, lo:hi] = c.estimates(csts[g])
+        state = step(state, forces, fields, vehicle, dt)
+        states[i] = state
+    return states, (mu, used)
+
+
+def held_out_run(controllers, vehicle, friction, slope, noise, scenarios=None):
+    """Every held-out scenario under every controller on a plane of ``slope`` rad with uniform
+    ``friction``.  Returns float[G, F, 6]: :data:`agents.design_model.METRIC_NAMES` and the
+    heading error (rad) and speed error (ft/s) at the end of the run, 6 s after the step."""
+    from agents.scenarios import HELD_OUT
+
+    scenarios = HELD_OUT if scenarios is None else scenarios
+    nf, ng = len(scenarios), len(controllers)
+    steps = int(round((TEST.warmup + TEST.duration) / TEST.dt))
+    t = np.arange(steps) * TEST.dt
+    psi_c, u_c = command_histories(scenarios, t, TEST.warmup)
+    st, _ = run_controllers(
+        controllers, [nf] * ng, dm.plane_fields(friction, slope), vehicle,
+        lambda tt: np.tile(psi_c[:, int(round(tt / TEST.dt))], ng),
+        lambda tt: np.tile(u_c[:, int(round(tt / TEST.dt))], ng),
+        duration=TEST.warmup + TEST.duration, dt=TEST.dt, noise=noise)
+    after = t >= TEST.warmup - 1e-9
+    heading = st[after, :, S.YAW].T.reshape(ng, nf, -1)
+    speed = st[after, :, S.U].T.reshape(ng, nf, -1)
+    m = dm.scenario_metrics(heading, speed, psi_c[:, after], u_c[:, after], scenarios, TEST.dt)
+    final_h = np.abs(wrap_angle(heading[..., -1] - psi_c[:, -1]))
+    final_u = np.abs(speed[..., -1] - u_c[:, -1])
+    return np.concatenate([m, final_h[..., None], final_u[..., None]], axis=-1)
+
+
+def field_fields(seed: int):
+    """Random terrain (0-30 ft, as the paper mission's) and a random friction field (0.5-1.5)
+    drawn from ``seed``."""
+    from world.fields import Fields, build_field, random_friction_spec, random_terrain_spec
+
+    return Fields(terrain=build_field(random_terrain_spec(seed)),
+                  friction=build_field(random_friction_spec(seed + 1000)))
+
+
+def field_run(controllers, vehicle, seed: int, noise, *, duration=90.0, dt=0.01):
+    """One vehicle per controller driving 90 s at 1.5 ft/s with gentle turns (+-20 deg, a
+    30 s period) over :func:`field_fields` of ``seed``.  Returns ``((estimate, used
+    estimate) float[T, G] each, true friction under each vehicle float[T, G], heading IAE
+    float[G], speed IAE float[G])`` (after a 3 s start from rest)."""
+    fields = field_fields(seed)
+    ng = len(controllers)
+    heading = lambda t: np.deg2rad(20.0) * np.sin(2.0 * np.pi * t / 30.0)  # noqa: E731
+    speed = lambda t: 1.5  # noqa: E731
+    st, mu = run_controllers(controllers, [1] * ng, fields, vehicle, heading, speed,
+                             duration=duration, dt=dt, noise=noise, x0=60.0, y0=150.0)
+    true = fields.friction.value(st[:, :, S.X].ravel(), st[:, :, S.Y].ravel())
+    true = true.reshape(st.shape[:2])
+    t = (np.arange(st.shape[0]) + 1) * dt
+    late = t >= 3.0
+    e_h = wrap_angle(st[late, :, S.YAW] - heading(t[late])[:, None])
+    e_u = st[late, :, S.U] - 1.5
+    return mu, true, np.abs(e_h).sum(axis=0) * dt, np.abs(e_u).sum(axis=0) * dt

@@ -60,7 +60,9 @@ class EstimatorConfig:
         mass_p0: prior variance of the mass scale q (mass and yaw inertia, dimensionless^2).
         mass_bounds: plausible range of the mass scale q.
         confidence: width of the confidence dead zone of :func:`gated_estimate`, in posterior
-            standard deviations of ``s`` (0: the estimate is used as it is).
+            standard deviations of ``s`` (0, the default: the estimate is used as it is; the
+            posterior mean already weighs the data against the prior, and a dead zone hid
+            friction errors of 45 % whenever the cruise had not separated friction from drag).
     """
 
     bounds: tuple[float, float] = (0.5, 1.5)
@@ -77,7 +79,7 @@ class EstimatorConfig:
     filter_tau: float = 0.2
     drag_p0: float = 0.1
     drag_bounds: tuple[float, float] = (0.3, 3.0)
-    confidence: float = 3.0
+    confidence: float = 0.0
 
 
 def lowpass(filtered: np.ndarray, value: np.ndarray, alpha: float) -> np.ndarray:
@@ -240,3 +242,31 @@ def gated_estimate(mu_hat: np.ndarray, info: np.ndarray, cfg: EstimatorConfig) -
     w = cfg.confidence * np.sqrt(np.maximum(friction_variance(info), 0.0))
     safe = np.where(w > 0.0, w, 1.0)
     return np.where(w > 0.0, 1.0 + e - safe * np.tanh(e / safe), mu_hat)
+
+
+def friction_confidence(info: np.ndarray, cfg: EstimatorConfig) -> np.ndarray:
+    """float[N] in [0, 1]: how much of the prior uncertainty of ``s`` the data has removed,
+    ``1 - P_ss / p0`` (0: nothing yet, or only the friction-drag sum of a cruise at one speed
+    on level ground; towards 1 once speed changes, turns or a varying normal load have
+    separated friction from drag)."""
+    return np.clip(1.0 - friction_variance(info) / cfg.p0, 0.0, 1.0)
+
+
+def lumped_resistance(theta: np.ndarray, info: np.ndarray, speed, normal_force, *,
+                      mu_x0: float, surge_drag: float):
+    """The surge resistance the estimate predicts at ``speed`` (ft/s) and load ``normal_force``
+    (lb), and its posterior standard deviation, float[N] each, lb:
+    ``R = s mu_x0 N_f + k c_u u |u|`` (rolling resistance plus hull drag; the slope is not
+    part of it: the weight along the slope is measured).
+
+    This is what the surge compensation needs and what the data identifies at all times: a
+    cruise at one speed pins ``R`` at that speed (its standard deviation shrinks within the
+    state-variable filter's time constant) even while the split between ``s`` and ``k`` is
+    still the prior's.
+    """
+    speed = np.asarray(speed, float)
+    f1 = mu_x0 * np.asarray(normal_force, float) * np.ones_like(speed)
+    f2 = surge_drag * speed * np.abs(speed)
+    resistance = theta[:, 0] * f1 + theta[:, 1] * f2
+    p1, p2, p3 = _solve3(_sym3(info), f1, f2, np.zeros_like(f1))
+    return resistance, np.sqrt(np.maximum(f1 * p1 + f2 * p2, 0.0))

@@ -13,8 +13,10 @@ from agents.estimator import (
     EstimatorConfig,
     axis_values,
     filter_axis,
+    friction_confidence,
     friction_variance,
     gated_estimate,
+    lumped_resistance,
     prior_information,
     rls3_update,
     sliding,
@@ -215,7 +217,8 @@ def test_estimate_bias_under_a_mismatched_plant_is_within_5_percent(name, fricti
 
 
 def test_gated_estimate_keeps_the_fixed_design_until_the_data_identifies_s():
-    cfg = EstimatorConfig()
+    """The confidence gate (off in the shipped design: ``confidence: 0``) when it is set."""
+    cfg = EstimatorConfig(confidence=3.0)
     prior = prior_information(cfg, 2)
     np.testing.assert_allclose(friction_variance(prior), cfg.p0)
     mu = np.array([1.3, 0.7])
@@ -237,3 +240,86 @@ def test_gated_estimate_keeps_the_fixed_design_until_the_data_identifies_s():
     np.testing.assert_allclose(gated_estimate(mu, info, cfg), mu, atol=0.02)
     off = dataclasses.replace(cfg, confidence=0.0)
     np.testing.assert_array_equal(gated_estimate(mu, prior, off), mu)
+
+
+# --- what the data identifies: the lumped resistance always, the friction with excitation ----
+
+def _synthetic_cruise(s, k, *, load, accel, steps=1500, dt=0.01, sub=20, mass=3.0, drag=2.0,
+                      mu_x0=0.1, u0=1.2):
+    """A surge axis (RK4 on a 20x finer step) whose drive holds it near ``u0``: the true
+    resistance at the current speed plus ``mass accel(t)``, held over each sample step, with
+    the normal load ``load(t)`` (lb).  Returns speeds float[T + 1], drives float[T], loads
+    float[T]."""
+    u, us, fs, ns = u0, [u0], [], []
+    h = dt / sub
+    for i in range(steps):
+        t = i * dt
+        n_f = load(t)
+        f = s * mu_x0 * n_f + k * drag * u * abs(u) + mass * accel(t)
+
+        def a(v, f=f, n_f=n_f):
+            return (f - s * mu_x0 * n_f - k * drag * v * abs(v)) / mass
+        for _ in range(sub):
+            a1 = a(u)
+            a2 = a(u + 0.5 * h * a1)
+            a3 = a(u + 0.5 * h * a2)
+            a4 = a(u + h * a3)
+            u += h * (a1 + 2 * a2 + 2 * a3 + a4) / 6
+        us.append(u)
+        fs.append(f)
+        ns.append(n_f)
+    return np.array(us), np.array(fs), np.array(ns)
+
+
+def _estimate_cruise(us, fs, ns, cfg=EstimatorConfig(), dt=0.01):
+    """(theta, info) after feeding the cruise to the surge balance's estimator."""
+    alpha = dt / (cfg.filter_tau + dt)
+    filters = np.zeros((1, 4))
+    theta, info = np.ones((1, 3)), prior_information(cfg, 1)
+    for i in range(1, us.size):
+        u, prev = us[i:i + 1], us[i - 1:i]
+        active = sliding(u, prev, cfg.min_speed)
+        values = axis_values(fs[i - 1:i], u, prev, ns[i - 1:i], coefficient=0.1, drag=2.0,
+                             dt=dt)
+        filters = filter_axis(filters, values, active, alpha)
+        y, phi = surge_regression(filters, mass=3.0, noise=cfg.surge_noise)
+        theta, info = update_estimate(theta, info, [(y, phi, active)], cfg)
+    return theta, info
+
+
+@pytest.mark.parametrize("friction", [0.55, 1.45])
+@pytest.mark.parametrize("excitation", ["terrain load", "speed changes"])
+def test_friction_is_identified_with_excitation_and_confidence_says_so(friction, excitation):
+    """Friction scales with the normal load, hull drag with u^2: a load that varies (the
+    terrain's slope) or a speed that changes separates them, and the confidence rises."""
+    if excitation == "terrain load":
+        kw = dict(load=lambda t: 100.0 * (1.0 + 0.15 * np.sin(0.8 * t)), accel=lambda t: 0.0)
+    else:
+        kw = dict(load=lambda t: 100.0, accel=lambda t: 0.4 * np.cos(0.8 * t))
+    us, fs, ns = _synthetic_cruise(friction, 1.2, **kw)
+    theta, info = _estimate_cruise(us, fs, ns)
+    assert abs(theta[0, 0] - friction) < 0.02
+    assert abs(theta[0, 1] - 1.2) < 0.1
+    assert friction_confidence(info, EstimatorConfig())[0] > 0.98
+    assert np.sqrt(friction_variance(info))[0] < 0.035
+
+
+@pytest.mark.parametrize("friction", [0.55, 1.45])
+def test_a_cruise_without_excitation_pins_the_lumped_resistance_not_the_friction(friction):
+    """At one speed (2 ft/s: drag 8 lb beside 5-15 lb of rolling resistance) on a constant load
+    only the sum (rolling resistance + hull drag) is
+    identifiable: it is estimated to 0.5 % with a standard deviation below 1 %, while the friction
+    is left near the prior's share of the error and its confidence stays low."""
+    us, fs, ns = _synthetic_cruise(friction, 1.2, load=lambda t: 100.0, accel=lambda t: 0.0,
+                                   u0=2.0)
+    theta, info = _estimate_cruise(us, fs, ns)
+    true = friction * 0.1 * 100.0 + 1.2 * 2.0 * us[-1] ** 2
+    r, sd = lumped_resistance(theta, info, np.array([us[-1]]), np.array([100.0]), mu_x0=0.1,
+                              surge_drag=2.0)
+    assert abs(r[0] / true - 1.0) < 0.005 and sd[0] < 0.01 * true
+    assert abs(theta[0, 0] - friction) > 0.05  # the split is not identified ...
+    assert friction_confidence(info, EstimatorConfig())[0] < 0.6  # ... and it says so
+    assert np.sqrt(friction_variance(info))[0] > 0.15
+    # the prior's confidence is 0
+    assert friction_confidence(prior_information(EstimatorConfig(), 1), EstimatorConfig())[0] \
+        == pytest.approx(0.0, abs=1e-12)

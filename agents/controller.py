@@ -90,6 +90,10 @@ class ControllerConfig:
         integral_limit_heading: |I_h| bound, lb ft.
         integral_limit_speed: |I_u| bound, lb.
         accel_filter_tau: time constant of the surge-acceleration filter, s.
+        integral_band_heading: |heading error| above which the heading integrator holds, rad
+            (integral separation: a step's transient winds up no integral that the loop then
+            has to unwind in a slow tail; disturbances, whose errors are small, are integrated).
+        integral_band_speed: |speed error| above which the speed integrator holds, ft/s.
         friction_compensation: add the model-based feedforward (:class:`Feedforward`): the
             friction estimate (adaptive mode) or the nominal friction (fixed mode), gravity
             along the slope from the vehicle's own attitude, and hull drag.
@@ -117,6 +121,8 @@ class ControllerConfig:
     integral_limit_heading: float = 60.0
     integral_limit_speed: float = 100.0
     accel_filter_tau: float = 0.05
+    integral_band_heading: float = 0.05
+    integral_band_speed: float = 0.15
     friction_compensation: bool = True
     compensation_softness_moment: float = 5.0
     compensation_softness_speed: float = 0.05
@@ -196,10 +202,12 @@ def allocate_tracks(surge: np.ndarray, moment: np.ndarray, gauge: float) -> np.n
     return np.stack([0.5 * surge - moment / gauge, 0.5 * surge + moment / gauge], axis=-1)
 
 
-def _integrate(integral, rate, unsat, sat, limit, dt):
-    """Conditional integration: frozen while saturated in the direction of the error."""
+def _integrate(integral, rate, unsat, sat, limit, dt, error, band):
+    """Conditional integration: frozen while saturated in the direction of the error, and
+    while the error is outside ``band`` (integral separation)."""
     winding = (unsat != sat) & (np.sign(rate) == np.sign(unsat - sat))
-    return np.clip(np.where(winding, integral, integral + rate * dt), -limit, limit)
+    hold = winding | (np.abs(error) > band)
+    return np.clip(np.where(hold, integral, integral + rate * dt), -limit, limit)
 
 
 @dataclass(frozen=True)
@@ -277,9 +285,10 @@ def control_law(
     moment_sat, surge_sat = _saturate_with_heading_priority(moment, surge, cfg.plant)
     new = np.empty_like(integrals)
     new[:, 0] = _integrate(integrals[:, 0], ki_h * heading_error, moment, moment_sat,
-                           cfg.integral_limit_heading, dt)
+                           cfg.integral_limit_heading, dt, heading_error,
+                           cfg.integral_band_heading)
     new[:, 1] = _integrate(integrals[:, 1], ki_u * speed_error, surge, surge_sat,
-                           cfg.integral_limit_speed, dt)
+                           cfg.integral_limit_speed, dt, speed_error, cfg.integral_band_speed)
     return new, surge_sat, moment_sat
 
 
@@ -338,7 +347,7 @@ def _estimate(cst, u, r, normal_force, cfg: ControllerConfig, dt):
 
 
 def feedforward(mu_hat, normal_force, gravity_surge, speed_cmd, gains,
-                cfg: ControllerConfig) -> Feedforward | None:
+                cfg: ControllerConfig, drag_scale=1.0) -> Feedforward | None:
     """The model-based terms of one step (None when compensation is off).
 
     Adaptive mode compensates the fractions ``ff_heading``, ``ff_speed`` (gains[:, 6:8]) of the
@@ -346,9 +355,10 @@ def feedforward(mu_hat, normal_force, gravity_surge, speed_cmd, gains,
     (``absolute``: the ANNFL's deltas carry the estimate), fixed mode of the nominal one (the
     estimator's initial value, the mid-bound).  In adaptive mode the turning-friction
     compensation is split: the fixed controller's own part acts as in fixed mode, the rest
-    (``extra_moment``) along
-    :func:`friction_direction`.  Gravity and hull drag are compensated in full (both are
-    known).
+    (``extra_moment``) along :func:`friction_direction`, and the hull drag is the estimated
+    one, ``drag_scale`` (float[N], the estimate ``k_hat``) times the model's: with the
+    friction estimate, the lumped resistance the data identifies.  Fixed mode compensates the
+    model's drag; gravity is compensated in full (from the measured attitude and load).
     """
     if not cfg.friction_compensation:
         return None
@@ -363,25 +373,26 @@ def feedforward(mu_hat, normal_force, gravity_surge, speed_cmd, gains,
     fixed_ff = np.asarray(cfg.fixed_gains, float)[..., 6] * cfg.estimator.initial
     base = np.broadcast_to(fixed_ff, mu_hat.shape)
     ff = friction_feedforward(base, mu_hat * gains[:, 7], normal_force, gravity_surge,
-                              speed_cmd, cfg)
+                              speed_cmd, cfg, drag_scale)
     p = cfg.plant
     extra = (mu_hat * gains[:, 6] - base) * p.mu_phi0 * p.turn_arm * normal_force
     return replace(ff, extra_moment=extra)
 
 
 def friction_feedforward(mu_heading, mu_speed, normal_force, gravity_surge, speed_cmd,
-                         cfg: ControllerConfig) -> Feedforward:
+                         cfg: ControllerConfig, drag_scale=1.0) -> Feedforward:
     """Feedforward for compensated multipliers ``mu_heading``, ``mu_speed`` (float[N])."""
     p = cfg.plant
     return Feedforward(mu_heading * p.mu_phi0 * p.turn_arm * normal_force,
                        surge_bias(mu_speed * p.mu_x0 * normal_force, gravity_surge, speed_cmd,
-                                  cfg))
+                                  cfg, drag_scale))
 
 
-def surge_bias(rolling, gravity_surge, speed_cmd, cfg: ControllerConfig):
+def surge_bias(rolling, gravity_surge, speed_cmd, cfg: ControllerConfig, drag_scale=1.0):
     """Feedforward surge force, lb: rolling resistance (lb) in the commanded direction,
-    minus the weight's component along body x (lb), plus hull drag at the commanded speed."""
-    drag = cfg.plant.surge_drag * speed_cmd * np.abs(speed_cmd)
+    minus the weight's component along body x (lb), plus hull drag at the commanded speed
+    (``drag_scale`` times the model's)."""
+    drag = drag_scale * cfg.plant.surge_drag * speed_cmd * np.abs(speed_cmd)
     return rolling * np.tanh(speed_cmd / cfg.compensation_softness_speed) - gravity_surge + drag
 
 
@@ -420,7 +431,9 @@ def control_step(
     speed_error = np.broadcast_to(speed_cmd, (n,)) - u
     gains = scheduled_gains(mu_hat, cfg, informed)
     mu_ff = np.where(informed, mu_hat, cfg.estimator.initial)
-    ff = feedforward(mu_ff, n_f, g_x, np.broadcast_to(speed_cmd, (n,)), gains, cfg)
+    drag_scale = np.where(informed, theta[:, 1], 1.0) if cfg.adaptive else 1.0
+    ff = feedforward(mu_ff, n_f, g_x, np.broadcast_to(speed_cmd, (n,)), gains, cfg,
+                     drag_scale)
     integrals, surge, moment = control_law(
         cst[:, [I_HEADING, I_SPEED]], heading_error, r, speed_error, accel, gains, cfg, dt, ff
     )

@@ -64,7 +64,8 @@ _LOWER_BOUNDS: dict[str, dict[str, tuple[float, bool]]] = {
                   "gauge_uncertainty": _NON_NEGATIVE, "mass_p0": _POSITIVE,
                   "filter_tau": _NON_NEGATIVE, "drag_p0": _POSITIVE},
     "limits": {"integral_limit_heading": _NON_NEGATIVE, "integral_limit_speed": _NON_NEGATIVE,
-               "accel_filter_tau": _NON_NEGATIVE},
+               "accel_filter_tau": _NON_NEGATIVE, "integral_band_heading": _NON_NEGATIVE,
+               "integral_band_speed": _NON_NEGATIVE},
 }
 #: Upper bounds (inclusive).
 _UPPER_BOUNDS = {("estimator", "forgetting"): 1.0}
@@ -140,7 +141,8 @@ def load_config(cls, gains_yaml, annfl_fz, *, adaptive, plant):
     est_names = [f.name for f in dataclasses.fields(EstimatorConfig)
                  if not f.name.endswith("bounds")]
     limits = _section(path, data, "limits", ("integral_limit_heading", "integral_limit_speed",
-                                               "accel_filter_tau"))
+                                               "accel_filter_tau", "integral_band_heading",
+                                               "integral_band_speed"))
     own_plant = _section(path, data, "plant", plant_names)  # checked even when overridden
     if plant is None:
         plant = PlantModel(**own_plant)

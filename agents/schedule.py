@@ -93,14 +93,15 @@ def compensated_multiplier(mu, width, ramp=0.0, *, one_sided: bool = False) -> n
     return np.where(finite, 1.0 + e * weight, 1.0)
 
 
-def schedule_deltas(mu, fixed, width_heading, width_speed, ramp=0.0) -> np.ndarray:
+def schedule_deltas(mu, fixed, width_heading, width_speed, ramp=0.0, *,
+                    heading_sides: int = 1) -> np.ndarray:
     """Delta-gains float[N, 8] of the schedule: zero PID deltas, compensation deltas
-    ``ff (g(mu) - 1)`` for absolute compensation gains (heading one-sided, speed two-sided;
-    ``ramp`` the ramp-in width of both)."""
+    ``ff (g(mu) - 1)`` for absolute compensation gains (heading one-sided unless
+    ``heading_sides`` is 2, speed two-sided; ``ramp`` the ramp-in width of both)."""
     mu = np.asarray(mu, float).reshape(-1)
     fixed = np.asarray(fixed, float)
     out = np.zeros((mu.size, N_GAINS))
-    g_h = compensated_multiplier(mu, width_heading, ramp, one_sided=True)
+    g_h = compensated_multiplier(mu, width_heading, ramp, one_sided=heading_sides == 1)
     g_u = compensated_multiplier(mu, width_speed, ramp)
     out[:, 6] = fixed[6] * (g_h - 1.0)
     out[:, 7] = fixed[7] * (g_u - 1.0)
@@ -150,8 +151,8 @@ def select_widths(spec: TuneSpec, fixed, progress: TuneProgress | None = None) -
     grid multiplier and slope, the estimator starting from its prior.  A candidate is
     admissible if no relevant metric is worse than the fixed controller's (within
     :data:`SELECT_TOL`; overshoots up to :data:`OVERSHOOT_ALLOWED` always allowed); the
-    admissible one with the lowest mean IAE ratio is chosen (``(off, off)``, the fixed
-    controller itself, if none is).
+    admissible one with the lowest mean IAE ratio is chosen, or, if none is, the one with the
+    lowest mean IAE ratio of all (its ``ok`` False in the report).
     """
     pairs = _candidates(spec)
     nf = len(spec.scenarios)
@@ -162,7 +163,8 @@ def select_widths(spec: TuneSpec, fixed, progress: TuneProgress | None = None) -
     ratios = []
     base = fixed_config(spec, fixed)
     cfg = adaptive_config(spec, fixed, lambda mu: schedule_deltas(
-        mu, fixed, per_vehicle[:, 0], per_vehicle[:, 1], per_vehicle[:, 2]),
+        mu, fixed, per_vehicle[:, 0], per_vehicle[:, 1], per_vehicle[:, 2],
+        heading_sides=spec.heading_sides),
         compensation_gains="absolute")
     plants = robust_vehicles(spec)
     where = []  # (friction, plant, slope) of each entry of ratios
@@ -185,7 +187,10 @@ def select_widths(spec: TuneSpec, fixed, progress: TuneProgress | None = None) -
     r = np.stack(ratios)  # [grid * slopes, P, F, 4]
     score = np.nanmean(r, axis=(0, 2, 3))
     worst = np.nanmax(r, axis=(0, 2, 3))
-    k = int(np.argmin(np.where(ok, score, np.inf))) if ok.any() else 0
+    # the admissible candidate with the lowest mean ratio; if none is (the adaptive controller
+    # differs from the fixed one by more than the tolerance somewhere on every candidate),
+    # the lowest mean ratio of all: the report's ``ok`` and ``worst_case`` say where
+    k = int(np.argmin(np.where(ok, score, np.inf) if ok.any() else score))
     return ScheduleReport(float(pairs[k, 0]), float(pairs[k, 1]), float(pairs[k, 2]),
                           pairs, ok, score, worst, _worst_cases(r, where, spec))
 
@@ -213,6 +218,7 @@ def _worst_cases(r: np.ndarray, where, spec: TuneSpec) -> tuple[str, ...]:
 
 
 def schedule_table(grid, fixed, width_heading: float, width_speed: float,
-                   ramp: float = 0.0) -> np.ndarray:
+                   ramp: float = 0.0, heading_sides: int = 1) -> np.ndarray:
     """The delta-gain table float[G, 8] of the schedule on the ANNFL's grid."""
-    return schedule_deltas(np.asarray(grid, float), fixed, width_heading, width_speed, ramp)
+    return schedule_deltas(np.asarray(grid, float), fixed, width_heading, width_speed, ramp,
+                           heading_sides=heading_sides)

@@ -126,10 +126,11 @@ class _Problem:
 
 
 def goal_attainment(problem: _Problem, y0, goals, weights, *, y_bounds, limits=None,
-                    maxiter=60, regularization=0.0):
+                    maxiter=60, regularization=0.0, linear=None):
     """Solve min gamma + reg |y|^2 s.t. J(y) <= goals + weights gamma (and J_i <= limit_i).
 
-    ``limits`` is ``(indices, values)`` of hard upper bounds on some objectives.  Returns the
+    ``limits`` is ``(indices, values)`` of hard upper bounds on some objectives; ``linear``
+    ``(A float[L, n], b float[L])`` the linear constraints ``A y >= b``.  Returns the
     scipy ``OptimizeResult`` of SLSQP (``x`` holds ``[y, gamma]``).
     """
     n = y0.size
@@ -160,9 +161,26 @@ def goal_attainment(problem: _Problem, y0, goals, weights, *, y_bounds, limits=N
     j0, _ = problem.values_and_jacobian(y0)
     z0 = np.append(y0, float(np.max((j0 - goals) / weights)))
     bounds = list(y_bounds) + [(None, None)]
+    constraints = [{"type": "ineq", "fun": ineq, "jac": ineq_jac}]
+    if linear is not None:
+        a = np.hstack([linear[0], np.zeros((linear[0].shape[0], 1))])
+        constraints.append({"type": "ineq", "fun": lambda z: a @ z - linear[1],
+                            "jac": lambda z: a})
     return minimize(cost, z0, jac=cost_jac, method="SLSQP", bounds=bounds,
-                    constraints=[{"type": "ineq", "fun": ineq, "jac": ineq_jac}],
-                    options={"maxiter": maxiter, "ftol": 1e-7})
+                    constraints=constraints, options={"maxiter": maxiter, "ftol": 1e-7})
+
+
+def settle_constraints(spec: TuneSpec, k_ref: np.ndarray):
+    """``(A, b)`` of ``A y >= b``: ``ki / kp >= settle_rate`` in each loop that has one, on
+    ``K = k_ref exp(y)`` (``y_ki - y_kp >= log(rate kp_ref / ki_ref)``), or None."""
+    rows, rhs = [], []
+    for kp, ki, rate in ((0, 1, spec.settle_rate_heading), (3, 4, spec.settle_rate_speed)):
+        if rate > 0.0:
+            row = np.zeros(N_GAINS)
+            row[ki], row[kp] = 1.0, -1.0
+            rows.append(row)
+            rhs.append(float(np.log(rate * k_ref[kp] / k_ref[ki])))
+    return (np.array(rows), np.array(rhs)) if rows else None
 
 
 def _weights(spec: TuneSpec, goals: np.ndarray) -> np.ndarray:
@@ -183,6 +201,11 @@ def design_fixed(spec: TuneSpec, progress: TuneProgress | None = None):
     j_start = problem.values_and_jacobian(np.zeros(N_GAINS))[0].copy()
     goals = j_start * spec.goal_factors()
     y = np.zeros(N_GAINS)
+    linear = settle_constraints(spec, k0)
+    if linear is not None:  # start where the settling rates hold
+        for row, b in zip(*linear, strict=True):
+            ki = int(np.argmax(row))
+            y[ki] = max(y[ki], b + y[int(np.argmin(row))])
     over = np.array([objective_kind(n) == "overshoot" for n in spec.objective_names])
     goals[over] = spec.overshoot_limit
     weights = _weights(spec, goals)
@@ -191,7 +214,8 @@ def design_fixed(spec: TuneSpec, progress: TuneProgress | None = None):
         if progress:
             progress("fixed", npass - 1, 2, f"goal attainment pass {npass} at friction 1.0")
         res = goal_attainment(problem, y, goals, weights,
-                              y_bounds=_y_bounds(spec, stage=1), maxiter=spec.maxiter)
+                              y_bounds=_y_bounds(spec, stage=1), maxiter=spec.maxiter,
+                              linear=linear)
         y = res.x[:N_GAINS]
         if progress:
             progress("fixed", npass, 2, f"status {res.status} ({res.message}), "
@@ -327,7 +351,7 @@ def tune(spec: TuneSpec, progress: TuneProgress | None = None) -> TuneResult:
         sched = select_widths(spec, fixed, progress)
         grid = tuple(np.round(np.linspace(*spec.bounds, spec.annfl_terms), 9))
         table = schedule_table(grid, fixed, sched.width_heading, sched.width_speed,
-                               sched.ramp)
+                               sched.ramp, spec.heading_sides)
         return TuneResult(spec, fixed, fixed_report, table, [], [], np.zeros((0, N_GAINS)),
                           [], grid, sched)
     sqp_table, reports = design_deltas(spec, fixed, progress)

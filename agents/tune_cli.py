@@ -256,7 +256,9 @@ def gains_document(result, *, command: str, annfl_path: str) -> dict:
         "estimator": est,
         "limits": {"integral_limit_heading": cfg.integral_limit_heading,
                    "integral_limit_speed": cfg.integral_limit_speed,
-                   "accel_filter_tau": cfg.accel_filter_tau},
+                   "accel_filter_tau": cfg.accel_filter_tau,
+                   "integral_band_heading": cfg.integral_band_heading,
+                   "integral_band_speed": cfg.integral_band_speed},
         "design": _design_section(result, names),
     }
 

@@ -80,6 +80,13 @@ class TuneSpec:
             bounds; the schedule is smooth, so a finer partition than the design grid).
         overshoot_limit: hard bound on every step's overshoot in the fixed design (stage 1),
             fraction of the step (the design model's smooth maximum, which bounds the plain one).
+        heading_sides: 1, the heading schedule adapts only estimates above nominal (a low
+            friction keeps the fixed controller's nominal heading compensation); 2, both sides.
+        settle_rate_heading, settle_rate_speed: lower bounds on ``ki / kp`` of each loop in the
+            fixed design, 1/s (0: none): the rate at which a PI loop's slow mode removes a
+            constant disturbance (a friction other than the nominal one the fixed controller
+            compensates); ``ln(e0 / e_tol) / t_settle`` settles an error ``e0`` to ``e_tol``
+            within ``t_settle``.
         source: the spec file this came from (provenance), or "" for the built-in defaults.
     """
 
@@ -104,6 +111,9 @@ class TuneSpec:
     seed: int = 0
     regularization: float = 1e-3
     overshoot_limit: float = 0.01
+    heading_sides: int = 1
+    settle_rate_heading: float = 0.0
+    settle_rate_speed: float = 0.0
     deltas: str = "compensation"
     deadzone_heading: tuple[float, ...] = (0.1, 0.2, 0.3)
     deadzone_speed: tuple[float, ...] = (0.0, 0.05, 0.1, 0.15, 0.2)
@@ -144,7 +154,8 @@ class TuneSpec:
 
 
 _NUMBERS = ("refine_rounds", "maxiter", "n_starts", "refine_step", "log_range",
-            "regularization", "overshoot_limit", "annfl_terms", "select_tolerance")
+            "regularization", "overshoot_limit", "annfl_terms", "select_tolerance",
+            "settle_rate_heading", "settle_rate_speed", "heading_sides")
 _LISTS = ("grid", "verify_slopes_deg", "verify_scales", "deadzone_heading", "deadzone_speed",
           "deadzone_ramp")
 #: Ways of designing the delta-gains (``deltas:``).
@@ -191,8 +202,10 @@ def _apply(path, base: dict, d: dict, where: str, known_scenarios=None) -> dict:
             v = d[key]
             if isinstance(v, bool) or not isinstance(v, int | float) or v < 0:
                 raise UucvError(f"{path}: {where}{key}: expected a number >= 0, got {v!r}")
-            out[key] = (int(v) if key in ("refine_rounds", "maxiter", "n_starts", "annfl_terms")
-                        else float(v))
+            out[key] = (int(v) if key in ("refine_rounds", "maxiter", "n_starts", "annfl_terms",
+                                          "heading_sides") else float(v))
+    if out.get("heading_sides", 1) not in (1, 2):
+        raise UucvError(f"{path}: {where}heading_sides: expected 1 or 2")
     if "annfl_terms" in out and out["annfl_terms"] < 2:
         raise UucvError(f"{path}: {where}annfl_terms: expected an integer >= 2")
     if "scenarios" in d:

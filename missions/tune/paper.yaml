@@ -7,16 +7,30 @@ format: uucv-tune-spec/1
 # The fixed PID: goal attainment at s = 1 over the family with every step's overshoot held to
 # overshoot_limit (a fraction of the step); no compass refinement on the real dynamics
 # (refine_rounds: 0; it raised the speed gain to 220 lb s/ft, which amplifies sensor noise).
+# The integrators fast enough to settle a friction other than nominal within 6 s: ki / kp at
+# least settle_rate_* (1/s; docs/controller.md: a 5 lb rolling-resistance error, s = 0.5 or
+# 1.5, leaves 5 lb / kp_speed, about 0.04 ft/s, to remove to 0.005 ft/s in 6 s: ln(8) / 6 =
+# 0.35 /s; a turn's parking error against static friction is wound through at the heading
+# loop's rate: 0.1 /s left 0.4 deg at nominal friction after 6 s, docs/controller.md).
 overshoot_limit: 0.01
 refine_rounds: 0
-# The delta-gains: the compensation schedule (agents/schedule.py): a flat dead zone around
-# nominal (exactly the fixed controller there), a C2 ramp-in, then the estimate compensated in
-# full; its half-widths and ramp chosen on the real dynamics among these candidates ("off" is
-# always one).
+settle_rate_speed: 0.4
+settle_rate_heading: 0.2
+# SLSQP iterations of each goal-attainment pass (the settling rates make the fixed design's
+# problem take more than the default 60)
+maxiter: 150
+# The delta-gains: the compensation schedule (agents/schedule.py) with no dead zone: the
+# estimate is compensated in full (the estimate is the posterior mean, the data weighed against
+# the prior; a dead zone hid friction errors of 45 %), in the heading loop above nominal only
+# (heading_sides: 1; below nominal the fixed controller's over-compensation acts as a relay
+# that speeds up small turns: compensating the estimate there lost up to 1.46 times the fixed
+# IAE on a 10 deg step at s = 0.55, docs/controller.md).  "off" (the fixed controller's
+# compensation in a loop) is always a candidate too.
 deltas: compensation
-deadzone_heading: [0.1, 0.15, 0.2, 0.25, 0.3]
-deadzone_speed: [0.05, 0.1, 0.15, 0.2, 0.25]
-deadzone_ramp: [0.3, 0.4, 0.5]
+deadzone_heading: [0.0]
+deadzone_speed: [0.0]
+deadzone_ramp: [0.0]
+heading_sides: 1
 annfl_terms: 41
 # ... no worse than fixed also on these plants (the vehicle's weight, hull drag and track gauge
 # scaled; the controller keeps its nominal model), with white noise on the measured u and r.
@@ -53,4 +67,3 @@ quick:
   n_starts: 1
   verify_scales: [1.0, 0.5]
   refine_rounds: 1
-  deadzone_ramp: [0.5]

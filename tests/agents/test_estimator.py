@@ -271,8 +271,9 @@ def _synthetic_cruise(s, k, *, load, accel, steps=1500, dt=0.01, sub=20, mass=3.
     return np.array(us), np.array(fs), np.array(ns)
 
 
-def _estimate_cruise(us, fs, ns, cfg=EstimatorConfig(), dt=0.01):
+def _estimate_cruise(us, fs, ns, cfg=None, dt=0.01):
     """(theta, info) after feeding the cruise to the surge balance's estimator."""
+    cfg = cfg or EstimatorConfig()
     alpha = dt / (cfg.filter_tau + dt)
     filters = np.zeros((1, 4))
     theta, info = np.ones((1, 3)), prior_information(cfg, 1)

@@ -140,7 +140,10 @@ def test_uucv_tune_quick_writes_loadable_files(tmp_path, capsys):
     for name in ("status", "message", "width_heading", "width_speed", "ramp", "no_worse",
                  "worst_case"):
         assert f"{name}:" in text  # the optimizer's and the width selection's records
-    assert text.count("no_worse:") == 6 * 6  # every candidate (one ramp-in in quick mode)
+    assert text.count("no_worse:") == 2 * 2  # every candidate: off or no dead zone per loop
+    # the fixed PID's integrators are fast enough to settle (the spec's settle rates)
+    k = cfg.fixed_gains
+    assert k[1] / k[0] >= 0.2 * (1 - 1e-9) and k[4] / k[3] >= 0.4 * (1 - 1e-9)
 
 
 def test_uucv_tune_rejects_a_negative_seed(capsys):
@@ -231,12 +234,46 @@ def test_schedule_is_exactly_fixed_in_its_dead_zone_and_the_estimate_beyond_the_
     assert np.all(d[2:7, 7] == 0.0) and np.all(d[:7, 6] == 0.0)
 
 
+def test_schedule_without_dead_zone_adapts_to_a_45_percent_friction_error():
+    """The shipped spec has no dead zone: a friction 45 % off nominal is compensated in full
+    (absolute compensation gains: ff + d_ff is the estimate itself), in the speed loop on both
+    sides, in the heading loop above nominal (the spec's heading_sides: 1); a dead zone of 0.5
+    would have hidden it."""
+    from agents.schedule import schedule_deltas
+
+    spec = TuneSpec.from_file()
+    assert spec.deadzone_heading == (0.0,) and spec.deadzone_speed == (0.0,)
+    assert spec.deadzone_ramp == (0.0,) and spec.heading_sides == 1
+    fixed = np.array([100.0, 10.0, 5.0, 30.0, 3.0, 0.1, 1.0, 1.0])
+    mu = np.array([0.55, 1.0, 1.45])
+    d = schedule_deltas(mu, fixed, 0.0, 0.0, 0.0, heading_sides=2)
+    np.testing.assert_allclose(fixed[6:] + d[:, 6:], np.stack([mu, mu], axis=-1), rtol=1e-12)
+    assert np.all(d[:, :6] == 0.0) and np.all(d[1] == 0.0)
+    hidden = schedule_deltas(mu, fixed, 0.5, 0.5, 0.0, heading_sides=2)
+    assert np.all(hidden == 0.0)
+    one = schedule_deltas(mu, fixed, 0.0, 0.0, 0.0)
+    np.testing.assert_allclose(fixed[6] + one[:, 6], [1.0, 1.0, 1.45], rtol=1e-12)
+
+
+def test_settle_constraints_bound_the_integral_rates():
+    spec = TuneSpec(settle_rate_heading=0.1, settle_rate_speed=0.4)
+    k_ref = np.array([100.0, 5.0, 5.0, 100.0, 10.0, 0.1, 1.0, 1.0])
+    a, b = T.settle_constraints(spec, k_ref)
+    y = np.zeros(N_GAINS)
+    assert np.all(a @ y < b)  # ki / kp = 0.05 and 0.1: too slow
+    y[1], y[4] = np.log(2.0), np.log(4.0)  # ki / kp = 0.1 and 0.4: on the bounds
+    np.testing.assert_allclose(a @ y, b, atol=1e-12)
+    assert T.settle_constraints(TuneSpec(), k_ref) is None
+
+
 def test_spec_rejects_an_unknown_delta_design_and_negative_widths(tmp_path):
     for edit, field in (("deltas: compensation", "deltas: magic"),
-                        ("deadzone_speed: [0.05,", "deadzone_speed: [-0.1,"),
-                        ("deadzone_ramp: [0.3,", "deadzone_ramp: [-0.3,")):
+                        ("deadzone_speed: [0.0]", "deadzone_speed: [-0.1]"),
+                        ("deadzone_ramp: [0.0]", "deadzone_ramp: [-0.3]"),
+                        ("\nheading_sides: 1", "\nheading_sides: 3"),
+                        ("settle_rate_speed: 0.4", "settle_rate_speed: -0.4")):
         bad = tmp_path / "spec.yaml"
         bad.write_text(DEFAULT_SPEC.read_text().replace(edit, field, 1))
         with pytest.raises(UucvError) as err:
             TuneSpec.from_file(bad)
-        assert "spec.yaml" in str(err.value) and field.split(":")[0] in str(err.value)
+        assert "spec.yaml" in str(err.value) and field.split(":")[0].strip() in str(err.value)

@@ -354,7 +354,7 @@ def test_step_responses_are_sane(step_table):
 def test_large_saturated_heading_step_does_not_overshoot_wildly(adaptive, friction):
     """A 170 deg step saturates the tracks for most of the turn; anti-windup keeps the
     overshoot under 5 deg and the heading inside +-2 deg of the command from 4.5 s after the
-    step (measured, docs/controller.md: overshoot <= 1.4 deg; inside 2 deg after 0.6-0.7 s)."""
+    step (measured, docs/controller.md: no overshoot; inside 2 deg after 0.63-0.79 s)."""
     target = np.deg2rad(170.0)
     for cfg in (adaptive, adaptive.with_mode(False)):
         t, st, cs = dm.run_closed_loop([(cfg, 1)], dm.plane_fields(friction, 0.0), VEHICLE,
@@ -372,8 +372,8 @@ def test_large_saturated_heading_step_does_not_overshoot_wildly(adaptive, fricti
 def test_formation_command_pattern_is_tracked(adaptive, friction):
     """Heading changes of up to 30 deg and speeds 0.5-2 ft/s at a 1 s guidance period: at the
     end of each period the heading is within 2.5 deg RMS (5 deg max) and the speed within
-    0.05 ft/s RMS of the command.  Measured (docs/controller.md): 0.15-0.54 deg RMS, 0.65 deg
-    max, 0.001-0.005 ft/s RMS (benchmarks/bench_controller_tracking.py prints the same runs)."""
+    0.05 ft/s RMS of the command.  Measured (docs/controller.md): 0.29-0.83 deg RMS, 1.20 deg
+    max, 0.003-0.005 ft/s RMS (benchmarks/bench_controller_tracking.py prints the same runs)."""
     heading_rms, heading_max, speed_rms = pattern_errors(adaptive, friction)
     assert heading_rms < 2.5 and heading_max < 5.0
     assert speed_rms < 0.05

@@ -84,8 +84,10 @@ def test_smooth_max_bounds_the_maximum():
 
 def test_design_model_objectives_respond_to_friction_as_expected():
     spec = TuneSpec()
+    # no integral separation: the overshoot below is the integrator's windup in the turn
     cfg = ControllerConfig(fixed_gains=T.start_gains(spec.plant, (4.0, 3.0)), plant=spec.plant,
-                           adaptive=False, friction_compensation=False)
+                           adaptive=False, friction_compensation=False,
+                           integral_band_heading=np.inf, integral_band_speed=np.inf)
     j = dm.evaluate(np.tile(cfg.fixed_gains, (2, 1)), np.array([0.5, 1.5]), spec.scenarios,
                     spec.test, cfg, smooth=False)
     names = spec.objective_names

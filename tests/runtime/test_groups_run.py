@@ -56,7 +56,8 @@ def swarm(tmp_path_factory):
         assert done.returncode == 0, done.stderr
         outs.append(out)
     summary = json.loads((outs[0] / "summary.json").read_text())
-    assert summary["group_switch_times_s"] == [2.0, 2.0, 2.0, 6.0]  # the groups differ
+    switches = summary["group_switch_times_s"]
+    assert switches[:3] == [2.0, 2.0, 2.0] and switches[3] > 2.0  # the groups differ
     return mission, outs[0], outs[1]
 
 

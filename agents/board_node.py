@@ -77,14 +77,14 @@ class Board(Node):
 
     def run(self) -> int:
         plan, timeouts = self.plan, self.spec.timeouts
-        if self.mailbox.wait([("start", W.WORLD, 0)], timeouts.start, self._world_lost) is None:
+        if self.wait([("start", W.WORLD, 0)], timeouts.start, self._world_lost) is None:
             self.log("board: no start from the world")
             return EXIT_WORLD_LOST
         mode = initial_modes(plan)
         group = plan.topology.group_of
         nav = np.zeros((plan.n_vehicles, 3))
         while True:
-            got = self.mailbox.wait([("clock", W.WORLD, self.k)], timeouts.upstream,
+            got = self.wait([("clock", W.WORLD, self.k)], timeouts.upstream,
                                     self._world_lost)
             if got is None:
                 why = ("lost" if self._world_lost() else
@@ -97,7 +97,7 @@ class Board(Node):
             self.note_alive(clock.alive)
             alive = np.flatnonzero(clock.alive & self.reading)
             keys = [("state", int(v), self.k) for v in alive]
-            got = self.mailbox.wait(keys, timeouts.step, self._world_lost)
+            got = self.wait(keys, timeouts.step, self._world_lost)
             if got is None:
                 self.log(f"board: vehicle states of t = {self.k * plan.dt:g} s missing")
                 return EXIT_WORLD_LOST

@@ -197,7 +197,7 @@ class Agent(Node):
             W.check_step(msg.step, lo, hi)
             return ("start" if msg.start else "clock", W.WORLD, msg.step, msg)
 
-        self.mailbox.receive(str(sample.key_expr), decode)
+        self.mailbox.receive(str(sample.key_expr), decode, payload)
 
     def _note_dropped(self, step: int) -> None:
         with self.mailbox.cond:
@@ -214,7 +214,7 @@ class Agent(Node):
             msg = W.decode_command(payload, self.expect, steps=self.window())
             return ("command", W.BOARD, msg.step, msg)
 
-        self.mailbox.receive(str(sample.key_expr), decode)
+        self.mailbox.receive(str(sample.key_expr), decode, payload)
 
     def _on_state(self, sample: Any) -> None:
         if self.dropped_at is not None:
@@ -270,7 +270,7 @@ class Agent(Node):
         config, rows = self._start()
         timeouts = self.spec.timeouts
         self.k = 0
-        start = self.mailbox.wait([("start", W.WORLD, 0)], timeouts.start, self._stop_waiting)
+        start = self.wait([("start", W.WORLD, 0)], timeouts.start, self._stop_waiting)
         if start is None:
             return self._brake(rows, config, "no start from the world")
         plan = self.plan
@@ -278,7 +278,7 @@ class Agent(Node):
         while True:
             heading, speed = commands_at(rows, self.k, self._roots, plan)
             self._publish_states(rows, heading, speed, trace, period_start, period_root)
-            got = self.mailbox.wait([("clock", W.WORLD, self.k)], timeouts.upstream,
+            got = self.wait([("clock", W.WORLD, self.k)], timeouts.upstream,
                                     self._stop_waiting)
             if got is None:
                 return self._leave_dropped() if self.dropped_at is not None else (
@@ -293,7 +293,7 @@ class Agent(Node):
             if clock.end:
                 return 0
             links = links_for(self.plan, clock.alive, self.links_cache)
-            got = self.mailbox.wait([("command", W.BOARD, self.k)], timeouts.upstream,
+            got = self.wait([("command", W.BOARD, self.k)], timeouts.upstream,
                                     self._stop_waiting)
             if got is None:
                 return self._leave_dropped() if self.dropped_at is not None else (
@@ -349,8 +349,10 @@ class Agent(Node):
         if remote.size == 0:
             return out
         wanted = [("state", int(v), self.k) for v in np.unique(leads[remote])]
-        got = self.mailbox.wait(wanted, self.spec.timeouts.step, self._stop_waiting)
+        got = self.wait(wanted, self.spec.timeouts.step, self._stop_waiting)
         if got is None:
+            if self.mailbox.second_sender is not None:
+                return None  # the world stopped the run (the line is the world's)
             missing = [v for _, v, _ in self.mailbox.missing(wanted)]
             self.log(f"{self.name}: no state of leader(s) {missing[:5]} at t = "
                      f"{self.k * self.plan.dt:g} s")

@@ -138,7 +138,7 @@ def _run_into(folder: Any, conf: Any, spec: RunSpec, output: WorldOutput,
             world.stopped_by = caught
             code = write_outputs(world, output, status, log, folder)
             if status == "duplicate":  # after writing what was recorded: uucv: ..., exit 2
-                raise bus.DuplicateParticipant(*world.peers.duplicate)
+                raise world.stopped_by_duplicate
             return code
     finally:
         if live is not None:
@@ -169,7 +169,10 @@ class World(Node):
         self.heard = heard_log(spec.mission, self.plan)  # an underwater link's data ages
         self.alive = np.ones(self.plan.n_vehicles, dtype=bool)
         self.board_modes: dict[int, np.ndarray] = {}  # step -> int8[G], each group's mode
-        self.events_seen: set[tuple[str, int, int]] = set()  # (event, sender, step) recorded
+        #: (event, sender, step) -> the bytes of the event recorded there.
+        self.events_seen: dict[tuple[str, int, int], bytes] = {}
+        #: step -> the bytes of the board's command taken at that step.
+        self.command_payloads: dict[int, bytes] = {}
         self.modes_before = np.atleast_1d(initial_modes(self.plan)).astype(np.int8)
         self.description = json.dumps(describe_run(spec, fields)).encode()
         k = self.keys
@@ -181,6 +184,8 @@ class World(Node):
         self.declare_token("world")
         #: The signal that stopped the run (SIGINT when empty), for its exit status.
         self.stopped_by: list[int] = []
+        #: What stopped the run as a duplicate (:meth:`stopped_early`), raised at the end.
+        self.stopped_by_duplicate: bus.DuplicateParticipant | None = None
 
     # --- callbacks --------------------------------------------------------------------------
 
@@ -188,34 +193,41 @@ class World(Node):
         query.reply(self.keys.fields, self.description)
 
     def _on_command(self, sample: Any) -> None:
+        payload = sample.payload.to_bytes()
         try:
             # The board's command of the instant just clocked (k - one period, the world
             # having moved on) or of this one (k): the same window as every receiver's.
             period = self.plan.steps_per_guidance
-            msg = W.decode_command(sample.payload.to_bytes(), self.expect,
+            msg = W.decode_command(payload, self.expect,
                                    steps=(self.k - period, self.k + period))
         except W.WireError as exc:
             self.reject(str(sample.key_expr), exc)
             return
         with self.mailbox.cond:
-            self.board_modes.setdefault(msg.step, msg.group_modes)
+            first = self.command_payloads.setdefault(msg.step, payload)
+            if self.mailbox.same_sender(("command", W.BOARD, msg.step), payload, first):
+                self.board_modes.setdefault(msg.step, msg.group_modes)
             self.mailbox.cond.notify_all()
 
     def _on_event(self, sample: Any) -> None:
         key = str(sample.key_expr)
+        payload = sample.payload.to_bytes()
         try:
-            msg = W.decode_event(sample.payload.to_bytes(), self.expect,
+            msg = W.decode_event(payload, self.expect,
                                  sender=self.keys.vehicle_of(key, "event"))
         except W.WireError as exc:
             self.reject(key, exc)
             return
         with self.mailbox.cond:
-            # The first per (kind, sender, step), as for every message; later ones counted.
+            # The first per (kind, sender, step), as for every message; the same bytes
+            # again counted, other bytes a second sender.
             seen = (msg.event, msg.sender, msg.step)
             if seen in self.events_seen:
-                self.mailbox.duplicates += 1
+                if self.mailbox.same_sender(("event", msg.sender, msg.step), payload,
+                                            self.events_seen[seen]):
+                    self.mailbox.duplicates += 1
                 return
-            self.events_seen.add(seen)
+            self.events_seen[seen] = payload
             self.record.event(msg.step * self.plan.dt, msg.event, vehicle=msg.sender,
                               detail=msg.text)
         self.log(f"world: vehicle {msg.sender}: {msg.text}")
@@ -230,7 +242,7 @@ class World(Node):
         while True:
             with self.peers.lock:
                 missing.difference_update(self.peers.present)
-            if self.peers.duplicate is not None:
+            if self.peers.duplicate is not None or self.mailbox.second_sender is not None:
                 return False
             if not missing:
                 return True
@@ -260,7 +272,8 @@ class World(Node):
                 self._tick(self.k, end=end)
                 if end:
                     self._wait_for_everyone_to_leave()
-                    return "done"
+                    return "done" if self.mailbox.second_sender is None else (
+                        self.stopped_early())
                 self.period_start = self.k
                 self.k += period_steps(plan, self.k)
                 self.mailbox.drop_before(self.k)
@@ -269,13 +282,29 @@ class World(Node):
 
     def stopped_early(self) -> str:
         """Why the run stops before its end: "duplicate" when a participant holds two live
-        tokens (recorded as a ``duplicate_participant`` event), else "incomplete"."""
-        if self.peers.duplicate is None:
+        tokens, or two different messages came for one participant and instant (a second
+        sender: its own process's zenoh id is known, the other's is not), recorded as a
+        ``duplicate_participant`` event; else "incomplete"."""
+        error = self.duplicate_error()
+        if error is None:
             return "incomplete"
-        who, zids = self.peers.duplicate
-        self.record.event(self.k * self.plan.dt, "duplicate_participant",
-                          participant=bus.participant_name(who), zenoh_ids=list(zids))
+        self.stopped_by_duplicate = error
+        t = getattr(error, "t", self.k * self.plan.dt)
+        extra = {} if self.peers.duplicate is not None else {
+            "message": self.mailbox.second_sender[0]}
+        self.record.event(t, "duplicate_participant",
+                          participant=bus.participant_name(error.who),
+                          zenoh_ids=list(error.zids), **extra)
         return "duplicate"
+
+    def duplicate_error(self) -> bus.DuplicateParticipant | None:
+        """The fault that stops the run as a duplicate: two live tokens of one participant
+        first, else a second sender (:class:`uucv.runtime.bus.SecondSender`); None."""
+        if self.peers.duplicate is not None:
+            return bus.DuplicateParticipant(*self.peers.duplicate)
+        if self.mailbox.second_sender is not None:
+            return self.second_sender_error()
+        return None
 
     def _tick(self, k: int, *, start: bool = False, end: bool = False) -> None:
         """Publish the clock of instant ``k`` (paced to the wall clock with ``realtime``)."""
@@ -297,7 +326,7 @@ class World(Node):
         deadline = started + step_timeout
         pending = [("state", int(v), self.k) for v in np.flatnonzero(self.alive)]
         while True:
-            if self.peers.duplicate is not None:
+            if self.peers.duplicate is not None or self.mailbox.second_sender is not None:
                 return False
             if self.peers.lost("board"):
                 self.log(f"world: the board was lost at t = {self.k * self.plan.dt:g} s")
@@ -452,7 +481,8 @@ def _write_runtime(world: World, path: Path, status: str, output: WorldOutput) -
            "process_lost": [{"process": e["process"], "t": e["t"]}
                             for e in events if e["kind"] == "process_lost"],
            "duplicate_participants": [
-               {"participant": e["participant"], "t": e["t"], "zenoh_ids": e["zenoh_ids"]}
+               {"participant": e["participant"], "t": e["t"], "zenoh_ids": e["zenoh_ids"],
+                **({"message": e["message"]} if "message" in e else {})}
                for e in events if e["kind"] == "duplicate_participant"],
            "processes": processes,
            "configuration_digest": configuration_digest(world.spec.configuration),

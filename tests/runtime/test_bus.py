@@ -78,6 +78,43 @@ def test_mailbox_waits_counts_and_keeps_the_first_of_duplicates():
     assert not box.items
 
 
+
+def test_mailbox_counts_the_same_bytes_again_and_notes_other_bytes_as_a_second_sender():
+    box = bus.Mailbox(W.RejectCounter())
+    box.put("state", 0, 30, "real", payload=b"real bytes")
+    box.put("state", 0, 30, "again", payload=b"real bytes")  # a re-delivery (a replay)
+    assert (box.duplicates, box.second_sender) == (1, None)
+    woke = threading.Event()
+
+    def wait_for_the_next_instant():
+        box.wait([("state", 0, 40)], 5.0, lambda: box.second_sender is not None)
+        woke.set()
+
+    waiter = threading.Thread(target=wait_for_the_next_instant)
+    waiter.start()
+    box.put("state", 0, 30, "forged", payload=b"forged bytes")
+    waiter.join(timeout=5.0)
+    assert woke.is_set()  # the wait was ended by the second sender, not its timeout
+    # The first message stays; the other bytes are a second sender, not a duplicate.
+    assert box.items[("state", 0, 30)] == "real" and box.duplicates == 1
+    assert box.second_sender == ("state", 0, 30)
+    box.put("command", W.BOARD, 40, "x", payload=b"one")
+    box.put("command", W.BOARD, 40, "y", payload=b"two")
+    assert box.second_sender == ("state", 0, 30)  # the first one is kept
+    box.drop_before(100)
+    assert not box.items and not box.payloads
+
+
+def test_a_second_sender_is_named_as_its_participant_with_its_own_zenoh_id():
+    assert bus.sender_participant("state", 3) == "vehicle/3"
+    assert bus.sender_participant("command", W.BOARD) == "board"
+    assert bus.sender_participant("clock", W.WORLD) == "world"
+    error = bus.SecondSender("vehicle/0", 3.0, "a1b2")
+    assert str(error).startswith("vehicle 0 has two senders at t = 3 s (its own process, "
+                                 "zenoh id a1b2, and another); the run is stopped (")
+    assert isinstance(error, bus.DuplicateParticipant) and error.zids == ("a1b2",)
+    assert "(its own process, and another)" in str(bus.SecondSender("board", 2.0, None))
+
 @pytest.mark.parametrize("endpoint", [
     "tcp/127.0.0.1:7447", "tcp/localhost:1", "udp/[::1]:65535", "tcp/host-1.example.org.:80",
     "tcp/0.0.0.0:7447#iface=lo", "tls/example.org:7447?prio=1", "unixsock-stream//tmp/z.sock"])

@@ -47,6 +47,30 @@ class DuplicateParticipant(BusError):
         self.who, self.zids = who, zids
 
 
+class SecondSender(DuplicateParticipant):
+    """Two different messages for one participant and one instant (a state of vehicle 0
+    at k, a board command of k): a second sender, which on an insecure run is a session
+    without the participant's token putting on its key.  Its zenoh id cannot be known (a
+    put carries none): only the participant's own process's (its token's), where the
+    receiver follows it."""
+
+    def __init__(self, who: str, t: float, zid: str | None) -> None:
+        own = f"its own process, zenoh id {zid}" if zid else "its own process"
+        BusError.__init__(self, f"{participant_name(who)} has two senders at t = {t:g} s "
+                          f"({own}, and another); the run is stopped (another session put a "
+                          "different message on its key; an unauthenticated put names no "
+                          "sender: use --secure, docs/security.md)")
+        self.who, self.zids, self.t = who, ((zid,) if zid else ()), t
+
+
+def sender_participant(kind: str, sender: int) -> str:
+    """The participant that sends messages of ``kind`` as ``sender`` (``vehicle/3``,
+    ``board``, ``world``)."""
+    if sender == W.WORLD:
+        return "world"
+    return "board" if sender == W.BOARD else f"vehicle/{sender}"
+
+
 def participant_name(who: str) -> str:
     """``vehicle/3`` as ``vehicle 3``, ``board`` as ``the board``, ``world`` as ``the world``."""
     return who.replace("/", " ") if "/" in who else f"the {who}"
@@ -428,26 +452,53 @@ class SessionPut:
 
 @dataclass
 class Mailbox:
-    """Validated messages by (kind, sender, step), filled from callbacks; waits with timeouts."""
+    """Validated messages by (kind, sender, step), filled from callbacks; waits with timeouts.
+
+    The first message per key is kept.  A later one with the same bytes is a re-delivery
+    (counted in :attr:`duplicates`); one with other bytes is a second sender for that
+    participant and instant (:attr:`second_sender`, the first such key): the payload's bytes
+    are kept with the first message and compared only on a repeated key."""
 
     counter: W.RejectCounter
     items: dict[tuple[str, int, int], Any] = field(default_factory=dict)
     cond: threading.Condition = field(default_factory=threading.Condition)
     duplicates: int = 0
+    payloads: dict[tuple[str, int, int], bytes] = field(default_factory=dict)
+    second_sender: tuple[str, int, int] | None = None
 
-    def put(self, kind: str, sender: int, step: int, msg: Any) -> None:
+    def put(self, kind: str, sender: int, step: int, msg: Any,
+            payload: bytes | None = None) -> None:
+        """Keep ``msg`` at (kind, sender, step) unless one is there; ``payload``: its bytes,
+        compared with a later message's at that key."""
         with self.cond:
             key = (kind, sender, step)
             if key in self.items:
-                self.duplicates += 1
+                if self.same_sender(key, payload, self.payloads.get(key)):
+                    self.duplicates += 1
                 return
             self.items[key] = msg
+            if payload is not None:
+                self.payloads[key] = payload
             self.cond.notify_all()
 
+    def same_sender(self, key: tuple[str, int, int], payload: bytes | None,
+                    first: bytes | None) -> bool:
+        """Whether ``payload`` for ``key`` is the bytes ``first`` kept there again; if not,
+        ``key`` is noted as :attr:`second_sender` (the first one) and the waits woken.
+        Called with :attr:`cond` held."""
+        if payload is None or first is None or payload == first:
+            return True
+        if self.second_sender is None:
+            self.second_sender = key
+        self.cond.notify_all()
+        return False
+
     def receive(self, key_expr: str,
-                decode: Callable[[], tuple[str, int, int, Any] | None]) -> None:
+                decode: Callable[[], tuple[str, int, int, Any] | None],
+                payload: bytes | None = None) -> None:
         """Run ``decode`` (which raises ``WireError``) and store its message, or count it;
-        ``decode`` returns None for a valid message that is not for the mailbox."""
+        ``decode`` returns None for a valid message that is not for the mailbox.
+        ``payload``: the message's bytes (see :meth:`put`)."""
         try:
             entry = decode()
         except W.WireError as exc:
@@ -455,7 +506,7 @@ class Mailbox:
                 self.counter.reject(key_expr, exc)
             return
         if entry is not None:
-            self.put(*entry)
+            self.put(*entry, payload=payload)
 
     def wait(self, keys: list[tuple[str, int, int]], timeout: float,
              interrupt: Callable[[], bool] | None = None) -> dict[tuple, Any] | None:
@@ -490,6 +541,7 @@ class Mailbox:
         with self.cond:
             for key in [k for k in self.items if k[2] < step]:
                 del self.items[key]
+                self.payloads.pop(key, None)
 
     def notify(self) -> None:
         with self.cond:

@@ -96,12 +96,17 @@ class Node:
             self.declare_token(who)
         if not held:
             return
+        self.wait_for_the_world_to_go()
+        who, first = held[0]
+        raise bus.DuplicateParticipant(who, (first, self.zid))
+
+    def wait_for_the_world_to_go(self) -> None:
+        """Wait (at most the step timeout) for the world to leave: it stops the run on a
+        fault it sees too, and writes what it recorded."""
         deadline = time.monotonic() + self.spec.timeouts.step
         with self.mailbox.cond:
             while not self.peers.lost("world") and time.monotonic() < deadline:
                 self.mailbox.cond.wait(0.05)
-        who, first = held[0]
-        raise bus.DuplicateParticipant(who, (first, self.zid))
 
     def _held_by_another(self, who: str) -> str | None:
         """The zenoh id of another live process holding ``who``'s token, if any (a
@@ -138,7 +143,7 @@ class Node:
             msg = W.decode_clock(payload, self.expect, steps=self.window())
             return ("start" if msg.start else "clock", W.WORLD, msg.step, msg)
 
-        self.mailbox.receive(str(sample.key_expr), decode)
+        self.mailbox.receive(str(sample.key_expr), decode, payload)
 
     def file_state(self, sample: Any) -> None:
         """File a vehicle's state message into the mailbox (its key names the sender)."""
@@ -147,7 +152,40 @@ class Node:
             return  # a dropped vehicle's late state: ignored, not counted
         payload = sample.payload.to_bytes()
         self.mailbox.receive(key, lambda: bus.state_entry(self.keys, key, payload, self.expect,
-                                                          self.window()))
+                                                          self.window()), payload)
+
+    def wait(self, keys: list[tuple[str, int, int]], timeout: float,
+             interrupt: Callable[[], bool] | None = None) -> dict[tuple, Any] | None:
+        """:meth:`uucv.runtime.bus.Mailbox.wait`, ended early by a second sender
+        (:meth:`check_senders`: None once the world stopped the run)."""
+        def stop() -> bool:
+            return self.mailbox.second_sender is not None or (
+                interrupt is not None and interrupt())
+
+        got = self.mailbox.wait(keys, timeout, stop)
+        return None if self.check_senders() else got
+
+    def check_senders(self) -> bool:
+        """Whether two different messages came for one participant and instant.  Then the
+        world is waited for (at most the step timeout): it reads the states, the commands
+        and the events too, stops the run, records it and says the one line, and this
+        process sees it leave (True).  A second sender the world cannot see (a forged
+        clock) raises :class:`uucv.runtime.bus.SecondSender` here (naming that
+        participant's own process where this node follows its token)."""
+        if self.mailbox.second_sender is None:
+            return False
+        error = self.second_sender_error()
+        self.wait_for_the_world_to_go()
+        if not self.peers.lost("world"):
+            raise error
+        return True
+
+    def second_sender_error(self) -> bus.SecondSender:
+        kind, sender, step = self.mailbox.second_sender
+        who = bus.sender_participant(kind, sender)
+        with self.peers.lock:
+            zids = self.peers.present.get(who, [])
+            return bus.SecondSender(who, step * self.plan.dt, zids[0] if zids else None)
 
     def reject(self, key: str, error: W.WireError) -> None:
         """Count a message that failed its checks (it is dropped)."""

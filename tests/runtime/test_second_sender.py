@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from tests.runtime.conftest import ROOT, uucv_env
+from tests.runtime.test_flood import _Sample, nodes  # noqa: F401 (nodes: the fixture)
 from uucv.runtime import bus
 from uucv.runtime import wire as W
 from uucv.runtime.launch import free_port
@@ -118,3 +119,44 @@ def test_a_replay_of_the_real_states_is_a_counted_duplicate(tmp_path, sim_out):
     reference = sim_out(ROOT / PAPER, "--duration", "4")
     for name in ("trajectories.csv", "summary.json"):
         assert (out / name).read_bytes() == (reference / name).read_bytes()
+
+
+def _command(spec, step: int, mode: int) -> bytes:
+    return W.encode_command(spec.key, W.CommandMsg(step, mode, *np.zeros((3, 5))))
+
+
+def test_the_world_keeps_the_first_command_and_event_and_notes_a_second_sender(nodes):  # noqa: F811
+    spec, world, _, _ = nodes
+    period = world.plan.steps_per_guidance
+    world.k = period
+    real = _command(spec, period, 1)
+    for _ in range(2):  # the second time a re-delivery
+        world._on_command(_Sample(world.keys.command, real))
+    assert world.mailbox.second_sender is None
+    world._on_command(_Sample(world.keys.command, _command(spec, period, 0)))
+    assert world.mailbox.second_sender == ("command", W.BOARD, period)
+    assert list(world.board_modes[period]) == [1]  # the first command stays
+    assert world.stopped_early() == "duplicate"
+    (event,) = world.record.events
+    assert (event["kind"], event["participant"], event["message"], event["t"]) == (
+        "duplicate_participant", "the board", "command", period * world.plan.dt)
+    assert isinstance(world.stopped_by_duplicate, bus.SecondSender)
+
+
+def test_an_event_with_other_text_for_one_instant_is_a_second_sender(nodes):  # noqa: F811
+    spec, world, _, _ = nodes
+    for text in ("heading.fz", "heading.fz", "forged"):
+        world._on_event(_Sample(world.keys.event(3), W.encode_event(
+            spec.key, W.EventMsg(3, 100, "rules_reloaded", text))))
+    assert world.mailbox.duplicates == 1
+    assert world.mailbox.second_sender == ("event", 3, 100)
+    assert [e["detail"] for e in world.record.events] == ["heading.fz"]
+
+
+def test_an_agent_notes_a_second_board_command(nodes):  # noqa: F811
+    spec, _, _, agent = nodes
+    for mode in (1, 1, 0):
+        agent._on_command(_Sample(agent.keys.command, _command(spec, 0, mode)))
+    assert agent.mailbox.duplicates == 1
+    assert agent.mailbox.second_sender == ("command", W.BOARD, 0)
+    assert agent.mailbox.items[("command", W.BOARD, 0)].mode == 1

@@ -99,7 +99,9 @@ class Board(Node):
             keys = [("state", int(v), self.k) for v in alive]
             got = self.wait(keys, timeouts.step, self._world_lost)
             if got is None:
-                self.log(f"board: vehicle states of t = {self.k * plan.dt:g} s missing")
+                t = self.k * plan.dt
+                self.log(f"board: the world is lost at t = {t:g} s" if self._world_lost()
+                         else f"board: vehicle states of t = {t:g} s missing")
                 return EXIT_WORLD_LOST
             for (_, v, _), msg in got.items():
                 nav[v] = msg.state[[S.X, S.Y, S.YAW]]

@@ -78,7 +78,8 @@ def test_a_forged_state_for_a_vehicle_stops_the_run_naming_it(tmp_path):
     code, err = _run_with(out, "forged0", forge)
     assert code == 2, err
     lines = [line for line in err.splitlines() if re.fullmatch(TWO_SENDERS, line)]
-    assert lines, err
+    assert len(lines) == 1, err  # the world's, the launcher's own; the others brake
+    assert "board: vehicle states" not in err and "no state of leader" not in err, err
     said = re.fullmatch(TWO_SENDERS, lines[0])
     assert (out / "runtime.json").is_file(), err
     summary = json.loads((out / "summary.json").read_text())

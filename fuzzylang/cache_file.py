@@ -17,6 +17,19 @@ import os
 import tempfile
 from pathlib import Path
 
+#: The environment variable of every on-disk cache: a folder, or ``off`` (also ``0``, ``no``,
+#: empty) to switch the caches off.
+ENV = "UUCV_PARSER_CACHE"
+
+
+def cache_folder(default: Path) -> Path | None:
+    """The folder of a cache's entries: ``$UUCV_PARSER_CACHE``, None when it switches the
+    caches off, else ``default`` (the cache's package's ``__pycache__``)."""
+    value = os.environ.get(ENV)
+    if value is not None:
+        return None if value.strip().lower() in ("", "off", "0", "no") else Path(value)
+    return default
+
 
 def read_payload(path: Path, magic: bytes, key: str) -> bytes | None:
     """The payload of a whole entry of ``key``; None when missing, unreadable, of another

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import hashlib
 import io
-import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -29,19 +28,15 @@ from typing import Any
 import lark
 from lark import Lark
 
-from fuzzylang.cache_file import read_payload, write_entry
+from fuzzylang.cache_file import cache_folder, read_payload, write_entry
 
 MAGIC = b"uucv-lark-cache 1\n"
-ENV = "UUCV_PARSER_CACHE"
 
 
 def default_dir() -> Path | None:
     """The cache folder: ``$UUCV_PARSER_CACHE``, ``None`` when it is ``off``, else
     ``fuzzylang/__pycache__``."""
-    value = os.environ.get(ENV)
-    if value is not None:
-        return None if value.strip().lower() in ("", "off", "0", "no") else Path(value)
-    return Path(__file__).with_name("__pycache__")
+    return cache_folder(Path(__file__).with_name("__pycache__"))
 
 
 def cache_key(grammar: str, options: dict[str, Any]) -> str:

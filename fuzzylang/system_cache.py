@@ -31,12 +31,10 @@ import pickle
 import sys
 from pathlib import Path
 
-from fuzzylang.cache_file import read_payload, write_entry
+from fuzzylang.cache_file import cache_folder, read_payload, write_entry
 from fuzzylang.model import System
 
 MAGIC = b"uucv-system-cache 1\n"
-#: The parser cache's switch (``fuzzylang.parser_cache.ENV``; not imported: it imports lark).
-ENV = "UUCV_PARSER_CACHE"
 #: At most this many entries are kept (the oldest go when a new one is stored): live rule
 #: editing stores one per saved version.
 MAX_ENTRIES = 64
@@ -45,10 +43,7 @@ _HERE = Path(__file__).parent
 
 def cache_dir() -> Path | None:
     """The folder of the entries (that of the parser cache), or None when disabled."""
-    value = os.environ.get(ENV)
-    if value is not None:
-        return None if value.strip().lower() in ("", "off", "0", "no") else Path(value)
-    return _HERE / "__pycache__"
+    return cache_folder(_HERE / "__pycache__")
 
 
 def _front_end_stamp() -> str:

@@ -16,10 +16,8 @@ import contextlib
 import os
 from pathlib import Path
 
-from fuzzylang.cache_file import read_payload, write_entry
+from fuzzylang.cache_file import cache_folder, read_payload, write_entry
 
-#: The on-disk caches' switch (``fuzzylang.parser_cache.ENV``; not imported: it imports lark).
-ENV = "UUCV_PARSER_CACHE"
 #: At most this many entries of each kind are kept (the oldest go when a new one is stored).
 MAX_ENTRIES = 64
 _HERE = Path(__file__).parent
@@ -27,10 +25,7 @@ _HERE = Path(__file__).parent
 
 def cache_dir() -> Path | None:
     """The folder of the entries, or None when the caches are switched off."""
-    value = os.environ.get(ENV)
-    if value is not None:
-        return None if value.strip().lower() in ("", "off", "0", "no") else Path(value)
-    return _HERE / "__pycache__"
+    return cache_folder(_HERE / "__pycache__")
 
 
 def file_stamp(path: str | os.PathLike | None) -> str:

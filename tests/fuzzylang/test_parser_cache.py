@@ -88,18 +88,18 @@ def test_a_read_only_folder_is_not_written(tmp_path, monkeypatch):
 
 
 def test_the_environment_variable_chooses_or_disables_the_folder(tmp_path, monkeypatch):
-    monkeypatch.setenv(parser_cache.ENV, str(tmp_path))
+    monkeypatch.setenv(cache_file.ENV, str(tmp_path))
     assert parser_cache.default_dir() == tmp_path
-    monkeypatch.setenv(parser_cache.ENV, "off")
+    monkeypatch.setenv(cache_file.ENV, "off")
     assert parser_cache.default_dir() is None
-    monkeypatch.delenv(parser_cache.ENV)
+    monkeypatch.delenv(cache_file.ENV)
     assert parser_cache.default_dir() == Path(parser_cache.__file__).with_name("__pycache__")
 
 
 def test_concurrent_starts_agree_and_leave_one_whole_entry(tmp_path):
     code = ("import fuzzylang, sys; s = fuzzylang.load(sys.argv[1]); "
             "print(len(s.rules), repr(s)[:80])")
-    env = dict(os.environ, **{parser_cache.ENV: str(tmp_path)})
+    env = dict(os.environ, **{cache_file.ENV: str(tmp_path)})
     procs = [subprocess.Popen([sys.executable, "-c", code, str(SOURCES[0])], env=env,
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
              for _ in range(6)]

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import fuzzylang
-from fuzzylang import system_cache
+from fuzzylang import cache_file, system_cache
 
 ROOT = Path(__file__).resolve().parents[2]
 RULES = sorted((ROOT / "missions" / "rules").glob("*.fz"))
@@ -21,7 +21,7 @@ RULES = sorted((ROOT / "missions" / "rules").glob("*.fz"))
 @pytest.fixture
 def cache(tmp_path, monkeypatch):
     folder = tmp_path / "cache"
-    monkeypatch.setenv(system_cache.ENV, str(folder))
+    monkeypatch.setenv(cache_file.ENV, str(folder))
     return folder
 
 
@@ -48,7 +48,7 @@ def test_a_cached_system_is_the_parsed_system(cache, tmp_path, path):
 def test_a_hit_imports_no_lark(cache):
     code = ("import sys, json, fuzzylang; fuzzylang.load(sys.argv[1]); "
             "print(json.dumps('lark' in sys.modules))")
-    env = dict(os.environ, **{system_cache.ENV: str(cache)})
+    env = dict(os.environ, **{cache_file.ENV: str(cache)})
     runs = [json.loads(subprocess.run([sys.executable, "-c", code, str(RULES[0])], cwd=ROOT,
                                       env=env, capture_output=True, text=True, check=True,
                                       timeout=120).stdout) for _ in range(2)]
@@ -93,11 +93,11 @@ def test_a_damaged_entry_is_parsed_again(cache, damage):
 
 
 def test_off_writes_nothing_and_the_folder_stays_bounded(tmp_path, monkeypatch):
-    monkeypatch.setenv(system_cache.ENV, "off")
+    monkeypatch.setenv(cache_file.ENV, "off")
     fuzzylang.load(RULES[0])
     assert system_cache.cache_dir() is None
     folder = tmp_path / "bounded"
-    monkeypatch.setenv(system_cache.ENV, str(folder))
+    monkeypatch.setenv(cache_file.ENV, str(folder))
     monkeypatch.setattr(system_cache, "MAX_ENTRIES", 3)
     text = RULES[0].read_text(encoding="utf-8")
     for i in range(6):
@@ -110,6 +110,6 @@ def test_off_writes_nothing_and_the_folder_stays_bounded(tmp_path, monkeypatch):
 def test_an_unwritable_folder_only_means_parsing(tmp_path, monkeypatch):
     blocker = tmp_path / "file"
     blocker.write_text("not a folder")
-    monkeypatch.setenv(system_cache.ENV, str(blocker / "sub"))
+    monkeypatch.setenv(cache_file.ENV, str(blocker / "sub"))
     assert fuzzylang.load(RULES[0]).name
     assert fuzzylang.load(RULES[0]).name

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pytest
 
+from fuzzylang import cache_file
 from uucv_common import disk_cache, yaml_cache
 from uucv_common.errors import YamlError
 from uucv_common.strict_yaml import load_yaml
@@ -22,7 +23,7 @@ GAINS = ROOT / "missions" / "gains" / "paper.yaml"
 @pytest.fixture
 def cache(tmp_path, monkeypatch) -> Path:
     folder = tmp_path / "cache"
-    monkeypatch.setenv(disk_cache.ENV, str(folder))
+    monkeypatch.setenv(cache_file.ENV, str(folder))
     return folder
 
 
@@ -44,7 +45,7 @@ def test_a_fresh_interpreter_reads_a_cached_document_without_pyyaml(cache):
     script = ("import json, sys; from uucv_common.yaml_cache import cached_load_yaml; "
               f"d = cached_load_yaml(open({str(GAINS)!r}).read(), 'g'); "
               "print(json.dumps({'yaml': 'yaml' in sys.modules, 'n': len(d['fixed_gains'])}))")
-    env = dict(os.environ, PYTHONPATH=str(ROOT), **{disk_cache.ENV: str(cache)})
+    env = dict(os.environ, PYTHONPATH=str(ROOT), **{cache_file.ENV: str(cache)})
     runs = [json.loads(subprocess.run([sys.executable, "-c", script], env=env, check=True,
                                       capture_output=True, text=True).stdout)
             for _ in range(2)]
@@ -86,6 +87,6 @@ def test_values_marshal_cannot_write_are_read_every_time(cache):
 
 
 def test_the_switch_turns_the_cache_off(tmp_path, monkeypatch):
-    monkeypatch.setenv(disk_cache.ENV, "off")
+    monkeypatch.setenv(cache_file.ENV, "off")
     assert disk_cache.cache_dir() is None
     assert yaml_cache.cached_load_yaml("a: 1\n", "f") == {"a": 1}

@@ -33,6 +33,7 @@ import numpy as np
 
 from agents.controller import ControllerConfig, control_law, friction_feedforward
 from agents.scenarios import command_histories
+from world import state as S
 
 
 @dataclass(frozen=True)
@@ -231,6 +232,25 @@ def plane_fields(friction: float, slope: float):
                   friction=build_field(flat_spec(value=float(friction))))
 
 
+def sensor_noise(noise, steps: int) -> np.ndarray | None:
+    """float[steps, 2]: the surge-speed (ft/s) and yaw-rate (rad/s) measurement errors of
+    each step, for ``noise`` = (sigma_u, sigma_r, seed); None without noise."""
+    if noise is None:
+        return None
+    return np.random.default_rng(noise[2]).standard_normal((steps, 2)) * np.asarray(noise[:2])
+
+
+def sensed(state: np.ndarray, draws: np.ndarray | None, i: int) -> np.ndarray:
+    """What the controller measures of ``state`` (float[N, W]) at step ``i``: the state with
+    the step's errors on the surge speed and the yaw rate (``draws``: :func:`sensor_noise`)."""
+    if draws is None:
+        return state
+    seen = state.copy()
+    seen[:, S.U] += draws[i, 0]
+    seen[:, S.R] += draws[i, 1]
+    return seen
+
+
 def run_closed_loop(groups, fields, vehicle, heading_cmd, speed_cmd, *, duration, dt,
                     x0=100.0, y0=150.0, noise=None, u0=0.0):
     """Drive vehicles on the real dynamics, each group under its own controller config.
@@ -249,7 +269,6 @@ def run_closed_loop(groups, fields, vehicle, heading_cmd, speed_cmd, *, duration
         ``(t float[T], states float[T, n, W], controller states float[T, n, K])``.
     """
     from agents.controller import control_step, init_controller
-    from world import state as S
     from world.dynamics import step
 
     sizes = [int(k) for _, k in groups]
@@ -260,17 +279,11 @@ def run_closed_loop(groups, fields, vehicle, heading_cmd, speed_cmd, *, duration
     csts = [init_controller(k, c) for c, k in groups]
     steps = int(round(duration / dt))
     states, ctrl = np.empty((steps, n, state.shape[1])), np.empty((steps, n, csts[0].shape[1]))
-    draws = None
-    if noise is not None:
-        draws = np.random.default_rng(noise[2]).standard_normal((steps, 2)) * noise[:2]
+    draws = sensor_noise(noise, steps)
     for i in range(steps):
         t = i * dt
         forces = np.empty((n, 2))
-        seen = state
-        if draws is not None:
-            seen = state.copy()
-            seen[:, S.U] += draws[i, 0]
-            seen[:, S.R] += draws[i, 1]
+        seen = sensed(state, draws, i)
         h_cmd = np.broadcast_to(heading_cmd(t), (n,))
         u_cmd = np.broadcast_to(speed_cmd(t), (n,))
         for g, (c, _) in enumerate(groups):
@@ -292,7 +305,6 @@ def family_metrics(groups, vehicle, friction: float, slope: float, scenarios,
     after the warm-up.  A group whose ANNFL gives per-vehicle rows must give them for
     ``count * F`` vehicles.  ``noise`` as in :func:`run_closed_loop`.
     """
-    from world import state as S
 
     fields = plane_fields(friction, slope)
     nf = len(scenarios)

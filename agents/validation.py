@@ -168,16 +168,10 @@ def run_controllers(controllers, counts, fields, vehicle, heading_cmd, speed_cmd
     steps = int(round(duration / dt))
     states, mu, used = (np.empty((steps, n, state.shape[1])), np.empty((steps, n)),
                         np.empty((steps, n)))
-    draws = None
-    if noise is not None:
-        draws = np.random.default_rng(noise[2]).standard_normal((steps, 2)) * noise[:2]
+    draws = dm.sensor_noise(noise, steps)
     for i in range(steps):
         t = i * dt
-        seen = state
-        if draws is not None:
-            seen = state.copy()
-            seen[:, S.U] += draws[i, 0]
-            seen[:, S.R] += draws[i, 1]
+        seen = dm.sensed(state, draws, i)
         h_cmd = np.broadcast_to(heading_cmd(t), (n,))
         u_cmd = np.broadcast_to(speed_cmd(t), (n,))
         forces = np.empty((n, 2))

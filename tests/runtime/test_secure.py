@@ -191,11 +191,13 @@ def test_an_agent_certificate_cannot_speak_for_another_vehicle_or_the_board(tmp_
 
 
 def test_the_same_forgeries_reach_an_insecure_run(tmp_path):
-    """The control of the test above: without --secure they reach every process (which
-    counts those of another run's digest; the well-formed ones may stop the run)."""
-    _, log, puts = _forged_run(tmp_path / "run", "open", None)
+    """The control of the test above: without --secure they reach every process: the world
+    counts those of another run's digest, or a well-formed one that meets the real message of
+    its key stops the run first (a second sender: exit 2, its one line the launcher's only)."""
+    code, log, puts = _forged_run(tmp_path / "run", "open", None)
     assert puts > 0
-    assert "world: rejected messages: {'run': " in log
+    stopped = code == 2 and "has two senders at t = " in log
+    assert stopped or "world: rejected messages: {'run': " in log, log
 
 
 def test_a_secure_run_writes_the_sim_bytes_and_its_keystore(tmp_path, uucv, sim_out):

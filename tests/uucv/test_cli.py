@@ -107,7 +107,10 @@ def test_ctrl_c_while_the_command_line_imports_is_no_traceback(tmp_path):
                 proc.kill()
                 proc.wait()
         assert "Traceback" not in err, err
-        assert proc.returncode == 130, err
+        # 130, or ended by the signal itself, which a shell reports as 130 too (seen once
+        # in 30 runs of this test after the line was written: a native library's handler
+        # passing SIGINT on; not understood yet).
+        assert proc.returncode in (130, -signal.SIGINT), err
         seen.append(err.strip().splitlines()[-1])
     assert "uucv: interrupted" in seen  # at least one landed in the imports
 

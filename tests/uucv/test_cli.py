@@ -107,9 +107,9 @@ def test_ctrl_c_while_the_command_line_imports_is_no_traceback(tmp_path):
                 proc.kill()
                 proc.wait()
         assert "Traceback" not in err, err
-        # 130, or ended by the signal itself, which a shell reports as 130 too (seen once
-        # in 30 runs of this test after the line was written: a native library's handler
-        # passing SIGINT on; not understood yet).
+        # 130, or ended by the signal itself, which a shell reports as 130 too (seen once in
+        # a CI run, after the line was written: some handler passing SIGINT on to the
+        # default action; not understood yet).
         assert proc.returncode in (130, -signal.SIGINT), err
         seen.append(err.strip().splitlines()[-1])
     assert "uucv: interrupted" in seen  # at least one landed in the imports

@@ -33,7 +33,7 @@ from __future__ import annotations
 import sys
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -95,9 +95,10 @@ def main(conf: Any, spec: RunSpec, vehicles: int | Sequence[int], *,
     :data:`EXIT_DROPPED` when the world dropped every vehicle of this process.
     """
     log = log or _stderr
-    check_vehicle_ids(spec, vehicles)
+    ids = check_vehicle_ids(spec, vehicles)
+    rules = HostedRules.load(spec.mission, ids, watching=watch_rules)  # before the bus
     with bus.open_session(conf) as session:
-        agent = Agent(session, spec, vehicles, log, watch_rules=watch_rules)
+        agent = Agent(session, spec, vehicles, log, watch_rules=watch_rules, rules=rules)
         try:
             return agent.run()
         finally:
@@ -125,16 +126,47 @@ def _stderr(text: str) -> None:
     print(text, file=sys.stderr, flush=True)
 
 
+@dataclass(frozen=True)
+class HostedRules:
+    """The heading rules of an agent's vehicles: each vehicle's rule file (``paths``), one
+    :class:`RulesWatch` per file (``watches``) and the system the vehicle step calls
+    (``system``: one for all, or per vehicle)."""
+
+    paths: dict[int, Path]
+    watches: dict[Path, RulesWatch]
+    system: Any
+
+    @classmethod
+    def load(cls, mission, ids: np.ndarray, *, watching: bool = False) -> HostedRules:
+        """Load (and check) every rule file of vehicles ``ids``: a broken one is the usual
+        one-line error with its position, before the process touches the bus."""
+        paths = {int(v): rules_path(mission, int(v)) for v in ids}
+        watches = {p: RulesWatch(mission, p, watching=watching,
+                                 field=_rules_field(mission, p, paths))
+                   for p in dict.fromkeys(paths.values())}
+        systems = {p: w.system for p, w in watches.items()}  # one bound method per file
+        if len(systems) == 1:
+            return cls(paths, watches, next(iter(systems.values())))
+        default = systems.get(Path(mission.formation.rules), next(iter(systems.values())))
+        return cls(paths, watches,
+                   RulesByVehicle(default, {v: systems[p] for v, p in paths.items()}))
+
+
 class Agent(Node):
     """The participants of the hosted vehicles: subscriptions, one token and one pair of
     publishers per vehicle, and the lock-step loop over all of them at once."""
 
     def __init__(self, session: Any, spec: RunSpec, vehicles: int | Sequence[int],
-                 log: Callable[[str], None], *, watch_rules: bool = False) -> None:
+                 log: Callable[[str], None], *, watch_rules: bool = False,
+                 rules: HostedRules | None = None) -> None:
         ids = check_vehicle_ids(spec, vehicles)
+        rules = rules or HostedRules.load(spec.mission, ids, watching=watch_rules)
         name = f"vehicle {int(ids[0])}" if ids.size == 1 else f"vehicles {format_ids(ids)}"
         super().__init__(session, spec, log, name=name, watch=("world", "board"))
         self.ids = ids
+        #: Each hosted vehicle's rule file, one watch per file, the heading system they make.
+        self.rule_paths, self.rules = rules.paths, rules.watches
+        self.heading_system = rules.system
         self.watch_rules = watch_rules
         self._roots = self.plan.topology.group_roots  # every group's vehicle following its plan
         self._lost_since: float | None = None
@@ -234,7 +266,6 @@ class Agent(Node):
                                   source=self.keys.fields)
         m = self.spec.mission
         controller = controller_config(m)
-        self._load_rules()
         config = VehicleConfig(controller, self.heading_system, m.vehicle, fields, m.kernel)
         rows = initial_rows(m, self.ids, fields, controller)
         #: The underwater link (``comms:``): each hosted vehicle's inbox of its leader's
@@ -248,21 +279,6 @@ class Agent(Node):
         self.join_as(self._participants(), self.held)
         self.ready_age = process_age_s()
         return config, rows
-
-    def _load_rules(self) -> None:
-        """One :class:`RulesWatch` per rule file of the hosted vehicles."""
-        m = self.spec.mission
-        self.rule_paths = {int(v): rules_path(m, int(v)) for v in self.ids}
-        self.rules = {p: RulesWatch(m, p, watching=self.watch_rules,
-                                    field=_rules_field(m, p, self.rule_paths))
-                      for p in dict.fromkeys(self.rule_paths.values())}
-        systems = {p: w.system for p, w in self.rules.items()}  # one bound method per file
-        if len(systems) == 1:
-            self.heading_system = next(iter(systems.values()))
-        else:
-            default = systems.get(Path(m.formation.rules), next(iter(systems.values())))
-            self.heading_system = RulesByVehicle(
-                default, {v: systems[p] for v, p in self.rule_paths.items()})
 
     def run(self) -> int:
         if self.held:

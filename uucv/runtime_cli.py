@@ -288,6 +288,7 @@ def cmd_router(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    from uucv.engine import heading_rules
     from uucv.record import folder
     from uucv.record.files import RECORDING_FILE
     from uucv.runtime import launch
@@ -299,6 +300,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     run = args.run
     args.run = run or DEFAULT_RUN
     spec = _spec(args)  # the mission and flags, checked once before anything starts
+    heading_rules(spec.mission)  # every rule file, as `uucv sim` checks them: one line
     check_port(args.port, "--port", free=True)
     if args.zenoh_config is not None:  # a bad file is one line, before anything starts
         from uucv.runtime.bus import Connection

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from uucv.record import files as record_files
+from uucv_common.ports import free_port
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = "missions/paper.yaml"
@@ -432,19 +433,42 @@ def _bad_input_run(argv: list[str], tmp_path: Path) -> tuple[int, list[str]]:
     return done.returncode, lines[1:]
 
 
-def test_an_agent_with_a_broken_rule_file_stops_the_run_with_its_error_once(tmp_path):
+def _mission_with_a_broken_rule_file(tmp_path: Path) -> tuple[Path, list[str]]:
+    """A copy of the paper's mission whose vehicle 3 has a rule file that does not parse,
+    and the three lines of its error (as ``uucv sim`` gives them)."""
     import shutil
 
     shutil.copytree(ROOT / "missions", tmp_path / "m")
     mission = tmp_path / "m" / "paper.yaml"
     (tmp_path / "m" / "bad.fz").write_text("system broken\n input x in [0,\n")
     mission.write_text(mission.read_text() + "vehicles:\n  3:\n    rules: bad.fz\n")
-    code, lines = _bad_input_run(
-        [sys.executable, "-m", "uucv", "run", str(mission), "--out", str(tmp_path / "run"),
-         "--duration", "2", "--no-figures", "--quiet"], tmp_path)
-    assert code == 2, lines
-    assert lines == [f"uucv: {tmp_path / 'm' / 'bad.fz'}:2:16: unexpected end of line; "
+    return mission, [f"uucv: {tmp_path / 'm' / 'bad.fz'}:2:16: unexpected end of line; "
                      "expected a number", " input x in [0,", " " * 15 + "^"]
+
+
+def test_a_broken_rule_file_of_one_vehicle_stops_the_run_before_any_process_starts(tmp_path):
+    mission, error = _mission_with_a_broken_rule_file(tmp_path)
+    done = subprocess.run(
+        [sys.executable, "-m", "uucv", "run", str(mission), "--out", str(tmp_path / "run"),
+         "--duration", "2", "--no-figures", "--quiet"],
+        cwd=ROOT, capture_output=True, text=True, timeout=120,
+        env=dict(os.environ, RERUN_ANALYTICS="0"))
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.splitlines() == error  # the error once, no "[launch] run" line
+    assert not (tmp_path / "run").exists()
+
+
+def test_an_agent_with_a_broken_rule_file_says_so_without_waiting_for_a_world(tmp_path):
+    """By hand (another host's copy of a rule file): the agent checks its own inputs before
+    it asks the bus for the world, so the error comes at once, not after the start timeout."""
+    mission, error = _mission_with_a_broken_rule_file(tmp_path)
+    done = subprocess.run(
+        [sys.executable, "-m", "uucv", "agent", str(mission), "--id", "3",
+         "--connect", f"tcp/127.0.0.1:{free_port()}", "--start-timeout", "600"],
+        cwd=ROOT, capture_output=True, text=True, timeout=120,
+        env=dict(os.environ, RERUN_ANALYTICS="0"))
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.splitlines() == error
 
 
 def test_a_fields_description_that_is_not_json_stops_the_run_with_one_line(tmp_path):

@@ -69,6 +69,9 @@ class LinkModel:
         silence_s: a follower whose leader data are older than this is silent, s.
         silence_speed_ft_s: its speed then (0: it stops), heading held.
         max_range_ft: the longest range a message can travel (the field's diagonal), ft.
+        batch_seeds: runs stepped together as one batch (a sweep's): each run's seed, run
+            ``r``'s vehicles being ids ``r * n_vehicles`` to ``(r + 1) * n_vehicles - 1``,
+            each drawing from its own seed as it does alone (empty: one run, of ``seed``).
     """
 
     seed: int
@@ -87,6 +90,7 @@ class LinkModel:
     silence_s: float = math.inf
     silence_speed_ft_s: float = 0.0
     max_range_ft: float = 0.0
+    batch_seeds: tuple[int, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -157,11 +161,14 @@ def loss_probability(model: LinkModel, range_ft: np.ndarray) -> np.ndarray:
 
 
 def loss_draws(model: LinkModel, k: int, receivers: np.ndarray) -> np.ndarray:
-    """float[M] in [0, 1), the loss draws of the messages of instant ``k`` to ``receivers``."""
+    """float[M] in [0, 1), the loss draws of the messages of instant ``k`` to ``receivers``
+    (in a batch, each receiver's from its own run's seed)."""
     if model.loss <= 0.0 and not any(model.loss_at_range):
         return np.ones(np.shape(receivers))  # nothing can be lost: no draw needed
-    rng = np.random.default_rng([STREAM, model.seed, int(k)])
-    return rng.random(model.n_vehicles)[np.asarray(receivers, dtype=np.int64)]
+    seeds = model.batch_seeds or (model.seed,)
+    draws = np.concatenate([np.random.default_rng([STREAM, seed, int(k)]).random(model.n_vehicles)
+                            for seed in seeds])
+    return draws[np.asarray(receivers, dtype=np.int64)]
 
 
 def delivery_steps(model: LinkModel, plan_schedule: Schedule, senders: np.ndarray,

@@ -41,6 +41,7 @@ from typing import Any
 import numpy as np
 
 from agents.board_step import BoardCommand, initial_modes
+from agents.comms import heard_instants, make_link
 from agents.formation import Topology
 from agents.guidance import Plan, mission_links
 from agents.vehicle_step import (
@@ -68,9 +69,6 @@ def compatible_groups(missions: Sequence[Any]) -> list[list[int]]:
     """Indices of the missions, grouped so that each group can be stepped as one batch."""
     groups: list[tuple[Any, list[int]]] = []
     for i, m in enumerate(missions):
-        if getattr(m, "comms", None) is not None:
-            groups.append((None, [i]))  # its link's draws come from its own seed: alone
-            continue
         key = _seedless(m)
         for other, members in groups:
             if other == key:
@@ -207,6 +205,19 @@ def _run_trace(trace: Trace, batch: _Batch, r: int) -> Trace:
                  trace.root_yaw, edges)
 
 
+def batch_link(batch: _Batch):
+    """The batch's underwater link (``agents.comms.Link``; None without a ``comms:``
+    section): the runs' one link model over the stacked formation, each run's losses drawn
+    from its own seed, so that each run hears what it hears alone."""
+    from uucv.engine import link_of
+
+    own = link_of(batch.missions[0], batch.plans[0])
+    if own is None:
+        return None
+    model = dataclasses.replace(own.model, batch_seeds=tuple(m.seed for m in batch.missions))
+    return make_link(model, batch.plan.topology.group_of, batch.plan.topology.leaders)
+
+
 def run_together(missions: list) -> list:
     """Step compatible missions as one batch; each run's :class:`RunResult`, in order.
 
@@ -220,7 +231,9 @@ def run_together(missions: list) -> list:
     plan = batch.plan
     links = mission_links(plan.topology, plan.params.desired_spacing_ft)
     sample = np.array([r * batch.n + p.topology.leader for r, p in enumerate(batch.plans)])
-    ctx = engine.RunContext(missions[0], batch.batch_fields, batch.config, plan, links, sample)
+    link = batch_link(batch)
+    ctx = engine.RunContext(missions[0], batch.batch_fields, batch.config, plan, links, sample,
+                            link)
     records = [RunRecord(p) for p in batch.plans]
     local_ids = np.arange(batch.n)
 
@@ -230,8 +243,13 @@ def run_together(missions: list) -> list:
             record.add_period(before.k, _run_modes(before.board_mode, batch, r),
                               engine.board_modes(own), local_ids, _run_trace(trace, batch, r),
                               after.k)
+            if after.inbox is not None:
+                record.add_heard(before.k, local_ids,
+                                 heard_instants(after.inbox)[batch.rows_of(r)])
 
-    start = engine.RunState(0, _initial_rows(batch), initial_modes(plan))
+    rows = _initial_rows(batch)
+    inbox = None if link is None else link.empty_inbox(rows.ids.size)
+    start = engine.RunState(0, rows, initial_modes(plan), inbox)
     state, interrupted = engine.drive(ctx, start, on_period)
     if interrupted:
         raise KeyboardInterrupt

@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import copy
-import math
 from pathlib import Path
 
 import numpy as np
@@ -176,14 +175,37 @@ def test_the_predictor_changes_what_a_follower_steers_on():
     np.testing.assert_array_equal(held.states[:first + 1], reckoned.states[:first + 1])
 
 
-def test_a_link_mission_is_not_batched_with_other_seeds():
+def test_link_missions_batch_and_each_run_hears_what_it_hears_alone():
     from uucv import sweep
 
     m = with_comms({"loss": 0.2})
-    assert sweep.compatible_groups([m, m.with_overrides(seed=2)]) == [[0], [1]]
-    p = load_mission(PAPER)
-    assert sweep.compatible_groups([p, p.with_overrides(seed=2)]) == [[0, 1]]
-    assert math.isfinite(m.comms.loss)
+    assert sweep.compatible_groups([m, m.with_overrides(seed=2),
+                                    with_comms({"loss": 0.3})]) == [[0, 1], [2]]
+    two_groups = (("comms.loss", 0.3), ("formation.groups", {"count": 2, "pitch_y_ft": 120.0}),
+                  ("formation.start.y_ft", 80.0))
+    specs = ([sweep.SweepPoint(s) for s in (1, 2, 3)]
+             + [sweep.SweepPoint(s, two_groups) for s in (4, 5)])
+    paths = [str(ACOUSTIC)] * 3 + [str(PAPER)] * 2
+    alone = [sweep.run_one(p, s, 20.0) for p, s in zip(paths, specs, strict=True)]
+    calls = []
+    real = sweep.run_together
+
+    def spy(missions):
+        results = real(missions)  # a batch that raised would fall back to runs alone
+        calls.append(len(missions))
+        return results
+
+    sweep.run_together = spy
+    try:
+        together = (sweep.run_specs(str(ACOUSTIC), specs[:3], 20.0)
+                    + sweep.run_specs(str(PAPER), specs[3:], 20.0))
+    finally:
+        sweep.run_together = real
+    assert calls == [3, 2]
+    assert together == alone
+    assert all(r["status"] == "ok" for r in together)
+    ages = {r["leader_data_age_max_s"] for r in together[:3]}
+    assert len(ages) > 1  # each seed lost other messages
 
 
 def test_a_set_with_several_values_makes_a_grid():

@@ -24,7 +24,6 @@ from __future__ import annotations
 import argparse
 import csv
 import os
-import shutil
 import subprocess
 import sys
 import time
@@ -121,9 +120,14 @@ def shown(command: list[str]) -> str:
     return " ".join(words) + " --out DIR"
 
 
-def results_of(out: Path) -> list[dict]:
+def results_of(part: Part, args, out: Path) -> list[dict]:
+    """The rows of ``part``'s runs in ``out``/results.csv: those of its mission as it is now
+    (rows of an earlier mission or gains, which a sweep keeps in the file, are left out)."""
+    specs = [sweep.SweepPoint(seed, point) for point in sweep.parse_override_grid(list(part.sets))
+             for seed in sweep.parse_seeds(args.seeds)]
+    wanted = set(sweep.spec_keys(part.mission, specs, args.duration))
     with open(out / sweep.RESULTS_FILE, newline="", encoding="utf-8") as fh:
-        return list(csv.DictReader(fh))
+        return [row for row in csv.DictReader(fh) if sweep.row_key(row) in wanted]
 
 
 def swept_keys(part: Part) -> list[str]:
@@ -156,14 +160,21 @@ def number(text) -> str:
     return f"{value:.3g}"
 
 
+def ordered_table(part: Part, rows: list[dict]) -> list[dict]:
+    """The degradation table of ``rows`` (``uucv.sweep.degradation_table``), its rows in the
+    order of the swept values as ``part`` gives them (not the order the runs finished in)."""
+    keys = swept_keys(part)
+    order = [dict(point) for point in sweep.parse_override_grid(list(part.sets))]
+    return sorted(sweep.degradation_table(rows, keys),
+                  key=lambda r: next((i for i, p in enumerate(order)
+                                      if all(p[k] == r[k] for k in keys)), len(order)))
+
+
 def table_markdown(part: Part, rows: list[dict]) -> tuple[str, list[dict]]:
     """The Markdown table of ``part`` (median over the seeds, the quartiles in brackets) and
     its degradation rows, each with ``targets_met`` (runs meeting the spacing targets)."""
     keys = swept_keys(part)
-    order = [dict(point) for point in sweep.parse_override_grid(list(part.sets))]
-    table = sorted(sweep.degradation_table(rows, keys),
-                   key=lambda r: next((i for i, p in enumerate(order)
-                                       if all(p[k] == r[k] for k in keys)), len(order)))
+    table = ordered_table(part, rows)
     head = [*keys, "runs ok", "spacing targets met", *(h for _, h in COLUMNS)]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for row in table:
@@ -175,8 +186,11 @@ def table_markdown(part: Part, rows: list[dict]) -> tuple[str, list[dict]]:
             if f"{metric}_median" not in row or row.get(f"{metric}_n") == 0:
                 cells.append("-")
                 continue
-            cells.append(f"{number(row[f'{metric}_median'])} "
-                         f"({number(row[f'{metric}_q25'])}-{number(row[f'{metric}_q75'])})")
+            cell = (f"{number(row[f'{metric}_median'])} "
+                    f"({number(row[f'{metric}_q25'])}-{number(row[f'{metric}_q75'])})")
+            if row[f"{metric}_n"] < row["ok"]:  # e.g. runs that never settled
+                cell += f" of {row[f'{metric}_n']} runs"
+            cells.append(cell)
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines), table
 
@@ -204,6 +218,18 @@ def tolerance(part: Part, table: list[dict]) -> list[str]:
                  f"; at {first_bad[key]}, {first_bad['targets_met']}/{first_bad['runs']} runs do")
         out.append(f"- `{predictor}`: every run keeps the spacing targets {said}{worse}.")
     return out
+
+
+def write_degradation(part: Part, rows: list[dict], docs: Path) -> None:
+    """``degradation_PART.csv`` and (but for the acoustic mission's two cells, which its
+    table says) ``degradation_PART.png`` in ``docs``, from ``rows``."""
+    from uucv import sweep_figure
+
+    keys = swept_keys(part)
+    table = ordered_table(part, rows)
+    sweep.write_degradation(docs / f"degradation_{part.name}.csv", table)
+    if part.name != "acoustic":
+        sweep_figure.write_degradation(rows, table, keys, docs / f"degradation_{part.name}.png")
 
 
 def git(*words: str) -> str:
@@ -240,14 +266,12 @@ def main(argv: list[str] | None = None) -> int:
                 return code
         if not (out / sweep.RESULTS_FILE).exists():
             continue  # a part not run now nor before: no section
-        rows = results_of(out)
+        rows = results_of(part, args, out)
+        if not rows:
+            continue
         text, table = table_markdown(part, rows)
         if part.sets:
-            shutil.copyfile(out / sweep.DEGRADATION_FILE,
-                            args.docs / f"degradation_{part.name}.csv")
-            figure = out / "degradation.png"
-            if figure.exists() and part.name != "acoustic":  # two values: the table says it
-                shutil.copyfile(figure, args.docs / f"degradation_{part.name}.png")
+            write_degradation(part, rows, args.docs)
         section = [f"## {part.title}", "", "```", shown(command), "```", "", text]
         said = tolerance(part, table)
         if said:
@@ -273,8 +297,9 @@ def main(argv: list[str] | None = None) -> int:
         "- Cells: the median over the seeds (the quartiles in brackets); \"spacing targets "
         "met\": the runs whose last-half spacing error RMS is at most 0.5 ft and maximum at "
         "most 1.5 ft (the paper's reproduction targets, docs/reproduction.md); \"data age\": "
-        "the mean age of the leader data the followers held; \"closest\": the closest approach "
-        "of two vehicles.",
+        "the mean age of the leader data the followers held; \"settled\": when the spacing error "
+        "entered 27 +/- 1 ft for good, \"of N runs\" when only N did; \"closest\": the "
+        "closest approach of two vehicles.",
     ]
     if timings:
         head += ["- This run: " + "; ".join(timings) + f" (--jobs {args.jobs}, --batch "

@@ -106,6 +106,22 @@ class Plan:
             return np.full(roots.size, self.leader_command(k))
         return self.group_commands(k)[self.topology.group_of[roots]]
 
+    def root_commands_over(self, roots: np.ndarray, k0: int, n_steps: int) -> np.ndarray:
+        """float[n_steps, len(roots)], :meth:`root_commands` at the control steps ``k0`` to
+        ``k0 + n_steps - 1``: each polynomial evaluated once over the steps' times, with the
+        same bits as step by step (elementwise IEEE arithmetic; ``k * dt`` as a Python float)."""
+        roots = np.asarray(roots, dtype=np.int64)
+        t = np.arange(k0, k0 + n_steps, dtype=np.int64) * self.dt
+        if self.n_groups == 1 or not self.group_coefficients:
+            coefficients = self.group_coefficients[0] if self.group_coefficients else (
+                self.heading_coefficients)
+            heading = np.asarray(F.leader_heading(t, coefficients), dtype=float)
+            return np.repeat(heading[:, None], roots.size, axis=1)
+        distinct, which = self._distinct_plans
+        by_plan = np.stack([np.asarray(F.leader_heading(t, c), dtype=float) for c in distinct],
+                           axis=1).reshape(n_steps, len(distinct))
+        return by_plan[:, which[self.topology.group_of[roots]]]
+
     def is_guidance_step(self, k: int) -> bool:
         return k % self.steps_per_guidance == 0
 

@@ -9,6 +9,9 @@ A *kernel* is a pair ``(control_step, dynamics_step)`` with the signatures of
   not to the bit, so a run records its kernel (``summary.json``, the run's description on
   the wire) and runs of different kernels are never mixed.
 
+With ``numba`` the whole control period between two guidance instants is one compiled call
+(:func:`compiled_period`, ``agents.period_numba``), the same bits as its steps one by one.
+
 The mission chooses with a top-level ``kernel: numpy | numba``; ``--kernel`` on ``uucv
 sim``, ``run``, ``world``, ``board``, ``agent`` and ``sweep`` replaces it.
 """
@@ -60,3 +63,16 @@ def step_functions(name: str = DEFAULT) -> tuple[ControlStep, DynamicsStep]:
     from world.dynamics import step as dynamics_step
 
     return control_step, dynamics_step
+
+
+def compiled_period(name: str, controller) -> Callable | None:
+    """``agents.period_numba.run_period`` when kernel ``name`` steps a whole control period
+    of rows with the controller config ``controller`` in one compiled call (numba, unless its
+    ANNFL is a callable other than the tabulated one); else None (the step loop of
+    ``agents.vehicle_step.control_period``)."""
+    if name != "numba":
+        return None
+    check_kernel(name)
+    from agents import period_numba
+
+    return period_numba.run_period if period_numba.compiles(controller) else None

@@ -28,7 +28,7 @@ from agents.controller import ControllerConfig
 from agents.formation import MODE_CENTRALIZED
 from agents.guidance import Links, Plan
 from agents.kernels import DEFAULT as DEFAULT_KERNEL
-from agents.kernels import step_functions
+from agents.kernels import compiled_period, step_functions
 from world import state as S
 
 #: Columns of the guidance memory ``float[N, MEMORY_WIDTH]``.
@@ -209,7 +209,52 @@ def control_period(rows: VehicleRows, k0: int, n_steps: int, root, plan: Plan,
     command is its plan's polynomial at every step.  The trace's ``root_yaw`` samples the
     first root among the rows, or with ``sample_yaw`` (row indices, int[K]) those rows:
     float[P, K].  Returns the rows at step ``k0 + n_steps`` and the period's :class:`Trace`.
+
+    With the numba kernel the period is one compiled call (:func:`compiled_control_period`),
+    else the loop of :func:`stepped_control_period`; the two give the same bits.
     """
+    period = compiled_period(config.kernel, config.controller)
+    if period is None:
+        return stepped_control_period(rows, k0, n_steps, root, plan, config,
+                                      sample_yaw=sample_yaw)
+    return compiled_control_period(period, rows, k0, n_steps, root, plan, config,
+                                   sample_yaw=sample_yaw)
+
+
+def compiled_control_period(period, rows: VehicleRows, k0: int, n_steps: int, root,
+                            plan: Plan, config: VehicleConfig, *, sample_yaw=None
+                            ) -> tuple[VehicleRows, Trace]:
+    """:func:`control_period` through ``period`` (``agents.period_numba.run_period``): the
+    group leaders' headings of every step and the output steps found here, the steps in one
+    compiled call, its arrays made into the :class:`Trace` of :func:`stepped_control_period`."""
+    root_rows = np.flatnonzero(root_mask(rows.ids, root))
+    yaw_rows = root_rows[:1] if sample_yaw is None else np.asarray(sample_yaw, dtype=np.intp)
+    steps = np.arange(k0, k0 + n_steps, dtype=np.int64)
+    output_steps = steps[steps % plan.steps_per_output == 0]
+    speed = np.ascontiguousarray(rows.memory[:, SPEED_CMD])
+    dyn, cst, states, heading, yaw, arrivals = period(
+        rows.dynamics, rows.controller, rows.memory[:, HEADING_CMD], speed,
+        root_rows=root_rows, root_heading=plan.root_commands_over(rows.ids[root_rows], k0,
+                                                                  n_steps),
+        yaw_rows=yaw_rows, output_at=output_steps - k0, config=config.controller,
+        fields=config.fields, vehicle=config.vehicle, dt=plan.dt)
+    step, row = np.nonzero(arrivals)
+    r = output_steps.size
+    if yaw.size == 0:
+        yaw = np.array([], dtype=float)
+    elif sample_yaw is None:
+        yaw = np.ascontiguousarray(yaw[:, 0])
+    trace = Trace(output_steps, states, heading, np.repeat(speed[None, :], r, axis=0),
+                  np.repeat(rows.memory[None, :, MODE].astype(np.int8), r, axis=0), yaw,
+                  tuple(zip((k0 + step).tolist(), rows.ids[row].tolist(), strict=True)))
+    return VehicleRows(rows.ids, dyn, cst, rows.memory), trace
+
+
+def stepped_control_period(rows: VehicleRows, k0: int, n_steps: int, root, plan: Plan,
+                           config: VehicleConfig, *, sample_yaw=None
+                           ) -> tuple[VehicleRows, Trace]:
+    """:func:`control_period` step by step, the kernel's step functions called from Python
+    at each step (the numpy kernel's period, and the reference of the compiled one)."""
     dyn, cst = rows.dynamics, rows.controller
     out_steps, out_states, out_heading, out_speed = [], [], [], []
     is_root = root_mask(rows.ids, root)

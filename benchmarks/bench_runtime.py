@@ -21,7 +21,9 @@ Usage: ``.venv/bin/python benchmarks/bench_runtime.py [--duration 60] [--periods
    put/subscribe of the same number of same-size payloads (callback only), on a loopback
    router in this process; and (``--decoding-only``) one state message's decoding and
    filing, the fast path against the one-check-at-a-time path, in wall and CPU time.
-5. ``--table``: the distributed runtime's goals in one run, each figure beside a baseline
+5. ``--mission-only``: figure 1 alone for each ``--kernel``, of this tree and of
+   ``--baseline-rev REV``, alternated over ``--rounds N``.
+6. ``--table``: the distributed runtime's goals in one run, each figure beside a baseline
    measured in the same run (``uucv sim``, the in-process loop, the numpy kernel, ``import
    numpy, zenoh``, raw zenoh) with the load average before and after it, and the profile of
    where an in-process period of the swarm goes.  ``--duration`` (the paper mission),
@@ -53,17 +55,19 @@ def _load() -> str:
         return fh.read().split()[0]
 
 
-def bench_mission(duration: float) -> dict:
-    """Wall time of uucv sim and uucv run, launch-to-first-step, agents' start and PSS."""
+def bench_mission(duration: float, *, root: Path = ROOT, kernel: str | None = None) -> dict:
+    """Wall time of uucv sim and uucv run, launch-to-first-step, agents' start and PSS, of
+    the tree ``root`` with ``kernel`` (None: the mission's)."""
     with tempfile.TemporaryDirectory() as tmp:
         common = ["missions/paper.yaml", "--duration", f"{duration:g}", "--no-figures"]
+        common += [] if kernel is None else ["--kernel", kernel]
         t0 = time.perf_counter()
         subprocess.run([sys.executable, "-m", "uucv", "sim", *common, "--quiet", "--out",
-                        f"{tmp}/sim"], cwd=ROOT, env=ENV, check=True, capture_output=True)
+                        f"{tmp}/sim"], cwd=root, env=ENV, check=True, capture_output=True)
         sim_s = time.perf_counter() - t0
         t0 = time.perf_counter()
         proc = subprocess.Popen([sys.executable, "-m", "uucv", "run", *common, "--out",
-                                 f"{tmp}/run"], cwd=ROOT, env=ENV, stderr=subprocess.PIPE,
+                                 f"{tmp}/run"], cwd=root, env=ENV, stderr=subprocess.PIPE,
                                 text=True)
         first_step, pss, lines = None, [], []
         for line in proc.stderr:
@@ -85,6 +89,54 @@ def bench_mission(duration: float) -> dict:
             "run_over_sim": run_s / sim_s, "launch_to_first_step_s": first_step,
             "agent_ready_s": [a for a, _ in starts], "agent_first_step_s": [b for _, b in starts],
             "agent_pss_mb": pss, "byte_identical": same}
+
+
+def bench_mission_kernels(duration: float, kernels: list[str], baseline_rev: str | None,
+                          rounds: int) -> list[dict]:
+    """:func:`bench_mission` for each kernel, of this tree and of ``baseline_rev`` (``git
+    archive``), alternated over ``rounds``; one row per tree and kernel, the median of its
+    ratios, with the load average before and after the row's runs."""
+    with tempfile.TemporaryDirectory() as tmp:
+        trees = {"this tree": ROOT}
+        if baseline_rev:
+            base = Path(tmp) / "baseline"
+            base.mkdir()
+            archive = subprocess.run(["git", "archive", baseline_rev], cwd=ROOT, check=True,
+                                     capture_output=True).stdout
+            subprocess.run(["tar", "-x", "-C", str(base)], input=archive, check=True)
+            trees[baseline_rev] = base
+        for root in trees.values():  # warm: numba's cache of each tree, bytecode, rules
+            for kernel in kernels:
+                subprocess.run([sys.executable, "-m", "uucv", "sim", "missions/paper.yaml",
+                                "--duration", "1", "--kernel", kernel, "--no-figures",
+                                "--quiet", "--out", f"{tmp}/warm"], cwd=root, env=ENV,
+                               check=True, capture_output=True)
+        runs: dict[tuple[str, str], list[dict]] = {}
+        for _ in range(rounds):
+            for kernel in kernels:
+                for name, root in trees.items():
+                    before = _loads()
+                    m = bench_mission(duration, root=root, kernel=kernel)
+                    runs.setdefault((name, kernel), []).append({**m, "load": f"{before} -> "
+                                                                f"{_loads()}"})
+    return [{"tree": name, "kernel": kernel, "duration_s": duration,
+             "sim_wall_s": float(np.median([m["sim_wall_s"] for m in ms])),
+             "run_wall_s": float(np.median([m["run_wall_s"] for m in ms])),
+             "run_over_sim": float(np.median([m["run_over_sim"] for m in ms])),
+             "byte_identical": all(m["byte_identical"] for m in ms),
+             "loads": [m["load"] for m in ms]} for (name, kernel), ms in runs.items()]
+
+
+def _print_mission_kernels(rows: list[dict]) -> None:
+    print(f"\npaper.yaml, {rows[0]['duration_s']:g} s, `uucv run` against `uucv sim` of the "
+          "same tree and kernel (median of the rounds)")
+    print("\n| tree | kernel | uucv sim s | uucv run s | run / sim | run == sim | load before "
+          "-> after |")
+    print("|---|---|---:|---:|---:|---|---|")
+    for r in rows:
+        print(f"| {r['tree']} | {r['kernel']} | {r['sim_wall_s']:.1f} | {r['run_wall_s']:.1f} "
+              f"| {r['run_over_sim']:.2f} | {'yes' if r['byte_identical'] else 'NO'} "
+              f"| {'; '.join(r['loads'])} |")
 
 
 def bench_one_agent(settle_s: float = 8.0, *, root: Path = ROOT, env: dict | None = None,
@@ -487,6 +539,13 @@ def main() -> None:
     ap.add_argument("--baseline-rev", metavar="REV",
                     help="also time the agent of this git revision (e.g. main)")
     ap.add_argument("--phases", action="store_true", help="where the agent's start goes")
+    ap.add_argument("--mission-only", action="store_true",
+                    help="only run / sim on the paper mission, per --kernel (and "
+                    "--baseline-rev), alternated over --rounds")
+    ap.add_argument("--kernel", action="append", choices=("numpy", "numba"),
+                    help="--mission-only: a kernel to measure (repeatable; default both)")
+    ap.add_argument("--rounds", type=int, default=1, metavar="N",
+                    help="--mission-only: rounds of the alternated runs")
     ap.add_argument("--table", action="store_true",
                     help="the goals' table: every figure beside its baseline, one run")
     ap.add_argument("--decoding-only", action="store_true",
@@ -503,6 +562,13 @@ def main() -> None:
         print(f"load average before: {_loads()}")
         _print_decoding(bench_decoding())
         print(f"load average after: {_loads()}")
+        return
+    if args.mission_only:
+        rows = bench_mission_kernels(args.duration, args.kernel or ["numpy", "numba"],
+                                     args.baseline_rev, args.rounds)
+        print(json.dumps(rows, indent=2) if args.json else "", end="")
+        if not args.json:
+            _print_mission_kernels(rows)
         return
     if args.table:
         table = bench_table(paper_s=args.duration, per_vehicle=args.per_vehicle,

@@ -35,7 +35,7 @@ from agents.formation import MODE_DECENTRALIZED
 from agents.guidance import Links, Plan, links_for, mission_links
 from agents.heading_rules import HeadingRulesError, load_heading_system
 from agents.kernels import DEFAULT as DEFAULT_KERNEL
-from agents.kernels import check_kernel, step_functions
+from agents.kernels import check_kernel, compiled_period, step_functions
 from agents.vehicle_step import (
     MODE,
     RulesByVehicle,
@@ -491,8 +491,9 @@ def threaded_control_period(rows, k0: int, n_steps: int, root: int, plan, config
 
 def warm_up(mission) -> None:
     """Compile the mission's kernel now (or load it from numba's cache): one vehicle, one step
-    on a flat field, with the argument types of a run.  ``uucv run`` does this once before it
-    forks its processes, so they inherit the compiled code instead of each compiling it."""
+    on a flat field, with the argument types of a run, and one compiled period
+    (:func:`agents.kernels.compiled_period`).  ``uucv run`` does this once before it forks its
+    processes, so they inherit the compiled code instead of each compiling it."""
     if mission.kernel == DEFAULT_KERNEL:
         return
     control_step, dynamics_step = step_functions(mission.kernel)
@@ -502,3 +503,9 @@ def warm_up(mission) -> None:
     cst, forces = control_step(init_controller(1, cfg), state, np.zeros(1), np.ones(1), cfg,
                                mission.dt_s)
     dynamics_step(state, forces, fields, mission.vehicle, mission.dt_s)
+    period = compiled_period(mission.kernel, cfg)
+    if period is not None:
+        none = np.zeros(0, dtype=np.int64)
+        period(state, init_controller(1, cfg), np.zeros(1), np.ones(1), root_rows=none,
+               root_heading=np.zeros((1, 0)), yaw_rows=none, output_at=none, config=cfg,
+               fields=fields, vehicle=mission.vehicle, dt=mission.dt_s)

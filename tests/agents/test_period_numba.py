@@ -169,3 +169,33 @@ def test_an_edit_of_a_kernel_file_is_a_new_cache_entry(paper):
     key_a = a._cache._index_key(sig, codegen)
     assert key_a != b._cache._index_key(sig, codegen)
     assert key_a == pn._make_period("digest a")._cache._index_key(sig, codegen)
+
+
+WARM_UP = """
+import sys
+from pathlib import Path
+from uucv import engine
+from uucv.mission import load_mission
+from agents import period_numba as pn
+mission = load_mission(Path(sys.argv[1])).with_overrides(duration_s=2.0, kernel="numba")
+engine.warm_up(mission)
+after_warm_up = len(pn._period.signatures)
+ctx = engine.prepare(mission)
+engine.run_period(engine.initial_state(ctx), ctx)
+print(after_warm_up, len(pn._period.signatures))
+"""
+
+
+def test_warm_up_compiles_the_period_with_a_runs_argument_types():
+    """What ``uucv run`` compiles before it forks is what its processes then call (in a fresh
+    interpreter: nothing compiled before the warm-up)."""
+    import os
+    import subprocess
+    import sys
+
+    root = MISSIONS.parent
+    env = dict(os.environ, PYTHONPATH=str(root))
+    out = subprocess.run([sys.executable, "-c", WARM_UP, str(MISSIONS / "paper.yaml")],
+                         cwd=root, env=env, capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["1", "1"]

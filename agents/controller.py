@@ -94,6 +94,13 @@ class ControllerConfig:
             (integral separation: a step's transient winds up no integral that the loop then
             has to unwind in a slow tail; disturbances, whose errors are small, are integrated).
         integral_band_speed: |speed error| above which the speed integrator holds, ft/s.
+        integral_approach_rate: relative rate, 1/s, above which an error that is shrinking
+            holds its integrator (0: never): while ``e de/dt < 0`` and ``|de/dt| >
+            rate |e|`` the proportional action is already taking the error away (a step's
+            approach to the command), and what an integrator winds up then only overshoots
+            and must be unwound in a slow tail; a steady error (a friction other than the one
+            compensated, a vehicle parked against static friction) or one that decays at the
+            integrator's own slow rate is integrated.
         friction_compensation: add the model-based feedforward (:class:`Feedforward`): the
             friction estimate (adaptive mode) or the nominal friction (fixed mode), gravity
             along the slope from the vehicle's own attitude, and hull drag.
@@ -123,6 +130,7 @@ class ControllerConfig:
     accel_filter_tau: float = 0.05
     integral_band_heading: float = 0.05
     integral_band_speed: float = 0.15
+    integral_approach_rate: float = 2.0
     friction_compensation: bool = True
     compensation_softness_moment: float = 5.0
     compensation_softness_speed: float = 0.05
@@ -202,11 +210,17 @@ def allocate_tracks(surge: np.ndarray, moment: np.ndarray, gauge: float) -> np.n
     return np.stack([0.5 * surge - moment / gauge, 0.5 * surge + moment / gauge], axis=-1)
 
 
-def _integrate(integral, rate, unsat, sat, limit, dt, error, band):
-    """Conditional integration: frozen while saturated in the direction of the error, and
-    while the error is outside ``band`` (integral separation)."""
+def _integrate(integral, rate, unsat, sat, limit, dt, error, band, error_rate=None,
+               approach_rate=0.0):
+    """Conditional integration: frozen while saturated in the direction of the error, while
+    the error is outside ``band`` (integral separation), and while it shrinks faster than
+    ``approach_rate |error|`` (``error_rate`` its time derivative; see
+    :attr:`ControllerConfig.integral_approach_rate`)."""
     winding = (unsat != sat) & (np.sign(rate) == np.sign(unsat - sat))
     hold = winding | (np.abs(error) > band)
+    if approach_rate > 0.0 and error_rate is not None:
+        hold = hold | ((error * error_rate < 0.0)
+                       & (np.abs(error_rate) > approach_rate * np.abs(error)))
     return np.clip(np.where(hold, integral, integral + rate * dt), -limit, limit)
 
 
@@ -286,9 +300,10 @@ def control_law(
     new = np.empty_like(integrals)
     new[:, 0] = _integrate(integrals[:, 0], ki_h * heading_error, moment, moment_sat,
                            cfg.integral_limit_heading, dt, heading_error,
-                           cfg.integral_band_heading)
+                           cfg.integral_band_heading, -yaw_rate, cfg.integral_approach_rate)
     new[:, 1] = _integrate(integrals[:, 1], ki_u * speed_error, surge, surge_sat,
-                           cfg.integral_limit_speed, dt, speed_error, cfg.integral_band_speed)
+                           cfg.integral_limit_speed, dt, speed_error, cfg.integral_band_speed,
+                           -accel_surge, cfg.integral_approach_rate)
     return new, surge_sat, moment_sat
 
 

@@ -68,7 +68,8 @@ check_layout(__file__, _LAYOUT)
  P_YAW_DRAG, P_INITIAL, P_FORGET, P_MIN_SPEED, P_MIN_YAW_RATE, P_SURGE_NOISE, P_YAW_NOISE,
  P_GAUGE_UNC, P_FILTER_TAU, P_S_LO, P_S_HI, P_K_LO, P_K_HI, P_Q_LO, P_Q_HI, P_LIMIT_H, P_LIMIT_U,
  P_ACCEL_TAU, P_SOFT_M, P_SOFT_U, P_YAW_COEF, P_TABLE_LO, P_TABLE_HI, P_TABLE_SCALE,
- P_CONFIDENCE, P_SOFT_R, P_FIXED_FF, P_SPLIT, P_ABSOLUTE, P_BAND_H, P_BAND_U, P_GAINS) = range(41)
+ P_CONFIDENCE, P_SOFT_R, P_FIXED_FF, P_SPLIT, P_ABSOLUTE, P_BAND_H, P_BAND_U, P_APPROACH,
+ P_GAINS) = range(42)
 N_PARAMS = P_GAINS + N_GAINS
 #: How the ANNFL deltas are found: none (fixed mode or no ANNFL), from the table, passed in.
 DELTA_NONE, DELTA_TABLE, DELTA_GIVEN = 0, 1, 2
@@ -97,7 +98,8 @@ class Packed:
             *ec.bounds, *ec.drag_bounds, *ec.mass_bounds, cfg.integral_limit_heading,
             cfg.integral_limit_speed, cfg.accel_filter_tau, cfg.compensation_softness_moment,
             cfg.compensation_softness_speed, p.mu_phi0 * p.turn_arm, 0.0, 1.0, 1.0,
-            *_split_compensation(cfg), cfg.integral_band_heading, cfg.integral_band_speed)
+            *_split_compensation(cfg), cfg.integral_band_heading, cfg.integral_band_speed,
+            cfg.integral_approach_rate)
         v[P_GAINS:] = np.asarray(cfg.fixed_gains, dtype=np.float64).reshape(N_GAINS)
         self.table = np.zeros((2, N_GAINS))
         self.no_delta = np.zeros((1, N_GAINS))
@@ -342,11 +344,13 @@ def _gains(p, mode, table, delta, i, mu_hat, informed, g):
 
 
 @jit_inline
-def _integrate(integral, rate, unsat, sat, limit, dt, error, band):
-    """``controller._integrate``: frozen while saturated in the direction of the error, and
-    while the error is outside the band."""
+def _integrate(integral, rate, unsat, sat, limit, dt, error, band, error_rate, approach):
+    """``controller._integrate``: frozen while saturated in the direction of the error, while
+    the error is outside the band, and while it shrinks faster than ``approach |error|``."""
     winding = (unsat != sat) and (_sign(rate) == _sign(unsat - sat))
     hold = winding or abs(error) > band
+    if approach > 0.0 and error * error_rate < 0.0 and abs(error_rate) > approach * abs(error):
+        hold = True
     return _clip(integral if hold else integral + rate * dt, -limit, limit)
 
 
@@ -405,9 +409,11 @@ def _control_rows(cst, state, heading_cmd, speed_cmd, p, adaptive, compensation,
         room = 2.0 * (f_max - abs(moment_sat) / gauge)
         surge_sat = _clip(surge, -room, room)
         new[i, I_HEADING] = _integrate(cst[i, I_HEADING], g[1] * heading_error, moment, moment_sat,
-                                    p[P_LIMIT_H], dt, heading_error, p[P_BAND_H])
+                                    p[P_LIMIT_H], dt, heading_error, p[P_BAND_H], -r,
+                                    p[P_APPROACH])
         new[i, I_SPEED] = _integrate(cst[i, I_SPEED], g[4] * speed_error, surge, surge_sat,
-                                  p[P_LIMIT_U], dt, speed_error, p[P_BAND_U])
+                                  p[P_LIMIT_U], dt, speed_error, p[P_BAND_U], -accel,
+                                  p[P_APPROACH])
         new[i, U_PREV], new[i, R_PREV], new[i, ACCEL] = u, r, accel
         new[i, DRIVE_U] = surge_sat + g_x + p[P_MASS] * v * r
         new[i, DRIVE_R] = moment_sat

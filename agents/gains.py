@@ -65,7 +65,7 @@ _LOWER_BOUNDS: dict[str, dict[str, tuple[float, bool]]] = {
                   "filter_tau": _NON_NEGATIVE, "drag_p0": _POSITIVE},
     "limits": {"integral_limit_heading": _NON_NEGATIVE, "integral_limit_speed": _NON_NEGATIVE,
                "accel_filter_tau": _NON_NEGATIVE, "integral_band_heading": _NON_NEGATIVE,
-               "integral_band_speed": _NON_NEGATIVE},
+               "integral_band_speed": _NON_NEGATIVE, "integral_approach_rate": _NON_NEGATIVE},
 }
 #: Upper bounds (inclusive).
 _UPPER_BOUNDS = {("estimator", "forgetting"): 1.0}
@@ -144,7 +144,8 @@ def load_config(cls, gains_yaml, annfl_fz, *, adaptive, plant):
                  if not f.name.endswith("bounds")]
     limits = _section(path, data, "limits", ("integral_limit_heading", "integral_limit_speed",
                                                "accel_filter_tau", "integral_band_heading",
-                                               "integral_band_speed"))
+                                               "integral_band_speed",
+                                               "integral_approach_rate"))
     own_plant = _section(path, data, "plant", plant_names)  # checked even when overridden
     if plant is None:
         plant = PlantModel(**own_plant)

@@ -258,7 +258,8 @@ def gains_document(result, *, command: str, annfl_path: str) -> dict:
                    "integral_limit_speed": cfg.integral_limit_speed,
                    "accel_filter_tau": cfg.accel_filter_tau,
                    "integral_band_heading": cfg.integral_band_heading,
-                   "integral_band_speed": cfg.integral_band_speed},
+                   "integral_band_speed": cfg.integral_band_speed,
+                   "integral_approach_rate": cfg.integral_approach_rate},
         "design": _design_section(result, names),
     }
 

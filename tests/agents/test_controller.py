@@ -15,10 +15,13 @@ import pytest
 
 from agents import design_model as dm
 from agents.controller import (
+    ACCEL,
     I_HEADING,
     I_SPEED,
     INFORMED,
     MU_HAT,
+    PRIMED,
+    U_PREV,
     WIDTH,
     ControllerConfig,
     PlantModel,
@@ -63,11 +66,11 @@ def test_track_allocation_by_hand():
     assert allocate_tracks(np.array([20.0]), np.array([8.0]), 1.6).tolist() == [[5.0, 15.0]]
 
 
-def _law(e_psi, e_u, integrals=(0.0, 0.0), cfg=None):
+def _law(e_psi, e_u, integrals=(0.0, 0.0), cfg=None, yaw_rate=0.0, accel=0.0):
     cfg = cfg or _plain()
     gains = np.broadcast_to(cfg.fixed_gains, (1, N_GAINS))
-    return control_law(np.array([integrals], float), np.array([e_psi]), np.zeros(1),
-                       np.array([e_u]), np.zeros(1), gains, cfg, 0.01)
+    return control_law(np.array([integrals], float), np.array([e_psi]), np.array([yaw_rate]),
+                       np.array([e_u]), np.array([accel]), gains, cfg, 0.01)
 
 
 def test_saturation_gives_the_heading_priority():
@@ -97,6 +100,44 @@ def test_integrators_hold_outside_their_band():
     assert new[0].tolist() == [5.0, 5.0]
     new, _, _ = _law(0.04, 0.1, integrals=(5.0, 5.0), cfg=cfg)
     assert new[0] == pytest.approx([5.0 + 50.0 * 0.04 * 0.01, 5.0 + 20.0 * 0.1 * 0.01])
+
+
+def test_integrators_hold_while_the_error_shrinks_fast():
+    """An error the proportional action is taking away faster than the approach rate (a
+    step's approach to the command: e de/dt < 0, |de/dt| > rate |e|) winds up nothing; the
+    same error steady, growing, or shrinking slowly is integrated."""
+    cfg = _plain(integral_approach_rate=2.0)
+    wound = [5.0 + 50.0 * 0.02 * 0.01, 5.0 + 20.0 * 0.1 * 0.01]
+    # de/dt = -r and -a (constant commands): shrinking at 5 / s > 2 / s
+    new, _, _ = _law(0.02, 0.1, integrals=(5.0, 5.0), cfg=cfg, yaw_rate=0.1, accel=0.5)
+    assert new[0].tolist() == [5.0, 5.0]
+    for r, a in ((0.0, 0.0), (-0.1, -0.5), (0.01, 0.05)):  # steady, growing, slow (0.5 / s)
+        new, _, _ = _law(0.02, 0.1, integrals=(5.0, 5.0), cfg=cfg, yaw_rate=r, accel=a)
+        assert new[0] == pytest.approx(wound)
+    # rate 0: the fast approach is integrated too
+    new, _, _ = _law(0.02, 0.1, integrals=(5.0, 5.0), cfg=_plain(integral_approach_rate=0.0),
+                     yaw_rate=0.1, accel=0.5)
+    assert new[0] == pytest.approx(wound)
+
+
+def test_integrators_hold_while_the_error_shrinks_fast_through_control_step(kernel):
+    """The same on each kernel's step: the vehicle turning towards the commanded heading at
+    0.1 rad/s and accelerating towards the commanded speed, both errors shrinking at 5 / s."""
+    cfg = dataclasses.replace(_plain(integral_approach_rate=2.0), friction_compensation=False)
+    control_step = step_functions(kernel)[0]
+    for rate, held in ((2.0, True), (0.0, False)):
+        c = dataclasses.replace(cfg, integral_approach_rate=rate)
+        state = S.make_state(x=250.0, y=150.0, yaw=0.0, u=1.0, r=0.1,
+                             fields=dm.plane_fields(1.0, 0.0))
+        cst = init_controller(1, c)
+        cst[0, I_HEADING], cst[0, I_SPEED] = 5.0, 5.0
+        cst[0, PRIMED], cst[0, U_PREV], cst[0, ACCEL] = 1.0, 1.0, 1.0  # accel 0.83 ft/s^2
+        new, _ = control_step(cst, state, np.array([0.02]), np.array([1.1]), c, 0.01)
+        if held:
+            assert new[0, [I_HEADING, I_SPEED]].tolist() == [5.0, 5.0]
+        else:
+            assert new[0, [I_HEADING, I_SPEED]] == pytest.approx(
+                [5.0 + 50.0 * 0.02 * 0.01, 5.0 + 20.0 * 0.1 * 0.01])
 
 
 def test_integrators_are_clamped():

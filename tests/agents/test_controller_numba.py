@@ -229,7 +229,13 @@ def test_the_rows_cover_every_branch(paper):
     moved = (new[:, MU_HAT] != cst[:, MU_HAT]) & (cst[:, PRIMED] > 0.5)
     assert moved.mean() > 0.3 and (~moved).mean() > 0.1                 # updated and held
     frozen = new[:, I_HEADING] == np.clip(cst[:, I_HEADING], -60.0, 60.0)
-    assert frozen.mean() > 0.05 and (~frozen).mean() > 0.3
+    assert frozen.mean() > 0.05 and (~frozen).mean() > 0.1
+    # the approach hold among them: inside the band, shrinking faster than the rate
+    e = (heading - state[:, S.YAW] + np.pi) % (2 * np.pi) - np.pi
+    r = state[:, S.R]
+    approach = ((np.abs(e) < paper.integral_band_heading) & (e * r > 0)
+                & (np.abs(r) > paper.integral_approach_rate * np.abs(e)))
+    assert (frozen & approach).any()
 
 
 def test_a_row_gives_the_same_bits_alone_in_any_batch_and_order(paper):

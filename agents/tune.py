@@ -171,9 +171,18 @@ def goal_attainment(problem: _Problem, y0, goals, weights, *, y_bounds, limits=N
 
 
 def settle_constraints(spec: TuneSpec, k_ref: np.ndarray):
-    """``(A, b)`` of ``A y >= b``: ``ki / kp >= settle_rate`` in each loop that has one, on
-    ``K = k_ref exp(y)`` (``y_ki - y_kp >= log(rate kp_ref / ki_ref)``), or None."""
+    """``(A, b)`` of ``A y >= b`` on ``K = k_ref exp(y)``, or None: ``ki / kp >= settle_rate``
+    in each loop that has one (``y_ki - y_kp >= log(rate kp_ref / ki_ref)``), and, with
+    ``separation_margin`` m > 0, ``kp >=`` :func:`separation_floors` (``y_kp >= log(floor /
+    kp_ref)``)."""
     rows, rhs = [], []
+    floors = separation_floors(spec) if spec.separation_margin > 0.0 else (0.0, 0.0)
+    for kp, floor in zip((0, 3), floors, strict=True):
+        if floor > 0.0:
+            row = np.zeros(N_GAINS)
+            row[kp] = 1.0
+            rows.append(row)
+            rhs.append(float(np.log(floor / k_ref[kp])))
     for kp, ki, rate in ((0, 1, spec.settle_rate_heading), (3, 4, spec.settle_rate_speed)):
         if rate > 0.0:
             row = np.zeros(N_GAINS)
@@ -181,6 +190,34 @@ def settle_constraints(spec: TuneSpec, k_ref: np.ndarray):
             rows.append(row)
             rhs.append(float(np.log(rate * k_ref[kp] / k_ref[ki])))
     return (np.array(rows), np.array(rhs)) if rows else None
+
+
+def separation_floors(spec: TuneSpec) -> tuple[float, float]:
+    """(heading lb ft/rad, speed lb s/ft): the proportional gains whose steady error under the
+    largest friction error the fixed controller meets (the friction bounds' farthest from
+    nominal, uncompensated) is ``1 / separation_margin`` of the integral separation band
+    (:attr:`agents.controller.ControllerConfig.integral_band_heading`, ``_speed``): with a
+    smaller gain that error stays outside the band, the integrator never starts and the
+    error never settles."""
+    p, cfg = spec.plant, ControllerConfig(fixed_gains=np.zeros(N_GAINS))
+    worst = max(abs(b - 1.0) for b in spec.bounds)
+    moment = worst * p.mu_phi0 * p.turn_arm * p.weight
+    force = worst * p.mu_x0 * p.weight
+    m = spec.separation_margin
+    return m * moment / cfg.integral_band_heading, m * force / cfg.integral_band_speed
+
+
+def _start_in_constraints(y: np.ndarray, linear) -> np.ndarray:
+    """``y`` raised where the rows of :func:`settle_constraints` need (the proportional
+    floors first, then the integral rates on the raised proportional gains)."""
+    y = y.copy()
+    if linear is None:
+        return y
+    for row, b in sorted(zip(*linear, strict=True), key=lambda rb: int(np.sum(rb[0] != 0))):
+        up = int(np.argmax(row))
+        down = [i for i in np.flatnonzero(row < 0)]
+        y[up] = max(y[up], b + sum(y[i] for i in down))
+    return y
 
 
 def _weights(spec: TuneSpec, goals: np.ndarray) -> np.ndarray:
@@ -202,10 +239,7 @@ def design_fixed(spec: TuneSpec, progress: TuneProgress | None = None):
     goals = j_start * spec.goal_factors()
     y = np.zeros(N_GAINS)
     linear = settle_constraints(spec, k0)
-    if linear is not None:  # start where the settling rates hold
-        for row, b in zip(*linear, strict=True):
-            ki = int(np.argmax(row))
-            y[ki] = max(y[ki], b + y[int(np.argmin(row))])
+    y = _start_in_constraints(y, linear)  # start where the settling constraints hold
     over = np.array([objective_kind(n) == "overshoot" for n in spec.objective_names])
     goals[over] = spec.overshoot_limit
     weights = _weights(spec, goals)

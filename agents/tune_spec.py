@@ -87,6 +87,11 @@ class TuneSpec:
             constant disturbance (a friction other than the nominal one the fixed controller
             compensates); ``ln(e0 / e_tol) / t_settle`` settles an error ``e0`` to ``e_tol``
             within ``t_settle``.
+        separation_margin: with m > 0, lower bounds on ``kp`` of each loop in the fixed
+            design (:func:`agents.tune.separation_floors`): the steady error that the largest
+            friction error within the bounds leaves the proportional action is at most ``1 /
+            m`` of the integral separation band, so the integrator that removes it starts
+            (0: none).
         source: the spec file this came from (provenance), or "" for the built-in defaults.
     """
 
@@ -114,6 +119,7 @@ class TuneSpec:
     heading_sides: int = 1
     settle_rate_heading: float = 0.0
     settle_rate_speed: float = 0.0
+    separation_margin: float = 0.0
     deltas: str = "compensation"
     deadzone_heading: tuple[float, ...] = (0.1, 0.2, 0.3)
     deadzone_speed: tuple[float, ...] = (0.0, 0.05, 0.1, 0.15, 0.2)
@@ -155,7 +161,7 @@ class TuneSpec:
 
 _NUMBERS = ("refine_rounds", "maxiter", "n_starts", "refine_step", "log_range",
             "regularization", "overshoot_limit", "annfl_terms", "select_tolerance",
-            "settle_rate_heading", "settle_rate_speed", "heading_sides")
+            "settle_rate_heading", "settle_rate_speed", "heading_sides", "separation_margin")
 _LISTS = ("grid", "verify_slopes_deg", "verify_scales", "deadzone_heading", "deadzone_speed",
           "deadzone_ramp")
 #: Ways of designing the delta-gains (``deltas:``).

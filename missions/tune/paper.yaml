@@ -14,8 +14,14 @@ format: uucv-tune-spec/1
 # loop's rate: 0.1 /s left 0.4 deg at nominal friction after 6 s, docs/controller.md).
 overshoot_limit: 0.01
 refine_rounds: 0
-settle_rate_speed: 0.4
-settle_rate_heading: 0.2
+settle_rate_speed: 0.8
+settle_rate_heading: 0.5
+# ... and each proportional gain at least the one that keeps the steady error of the largest
+# friction error within the bounds (s = 0.5 or 1.5, uncompensated) inside the integral
+# separation band (agents.tune.separation_floors: 33.3 lb s/ft, 288 lb ft/rad): with a smaller
+# gain that error stays outside the band and is never integrated away (a design without this
+# floor chose kp_speed 15.8, which left 0.29 ft/s at s = 1.5).
+separation_margin: 1.0
 # SLSQP iterations of each goal-attainment pass (the settling rates make the fixed design's
 # problem take more than the default 60)
 maxiter: 150

@@ -3,6 +3,7 @@ per-point reporting, determinism, and `uucv tune --quick` end to end."""
 
 from __future__ import annotations
 
+import dataclasses
 import re
 
 import numpy as np
@@ -266,6 +267,27 @@ def test_settle_constraints_bound_the_integral_rates():
     y[1], y[4] = np.log(2.0), np.log(4.0)  # ki / kp = 0.1 and 0.4: on the bounds
     np.testing.assert_allclose(a @ y, b, atol=1e-12)
     assert T.settle_constraints(TuneSpec(), k_ref) is None
+
+
+def test_separation_floors_keep_the_largest_friction_error_inside_the_bands():
+    """The proportional floors: at the farthest friction bound (0.5 or 1.5, half the nominal
+    Coulomb force and moment uncompensated) the P-only steady error is 1 / m of the integral
+    separation band, so the integrator that removes it starts."""
+    spec = TuneSpec(separation_margin=1.0)
+    cfg = ControllerConfig(fixed_gains=np.zeros(N_GAINS))
+    floor_h, floor_u = T.separation_floors(spec)
+    p = spec.plant
+    assert 0.5 * p.mu_x0 * p.weight / floor_u == pytest.approx(cfg.integral_band_speed)
+    assert 0.5 * p.mu_phi0 * p.turn_arm * p.weight / floor_h == pytest.approx(
+        cfg.integral_band_heading)
+    k_ref = np.array([100.0, 5.0, 5.0, 10.0, 10.0, 0.1, 1.0, 1.0])
+    a, b = T.settle_constraints(dataclasses.replace(spec, settle_rate_speed=0.5), k_ref)
+    assert len(b) == 3
+    y = T._start_in_constraints(np.zeros(N_GAINS), (a, b))  # the start is feasible
+    assert np.all(a @ y >= b - 1e-12)
+    k = k_ref * np.exp(y)
+    assert k[0] == pytest.approx(floor_h) and k[3] == pytest.approx(floor_u)
+    assert k[4] / k[3] == pytest.approx(0.5)  # the rate holds on the raised kp
 
 
 def test_spec_rejects_an_unknown_delta_design_and_negative_widths(tmp_path):

@@ -46,12 +46,12 @@ plant:
   surge_drag: 1.99
   yaw_drag: 2.73526
 fixed_gains:
-  kp_heading: 370.602
-  ki_heading: 74.1204
-  kd_heading: 26.1037
-  kp_speed: 33.413
-  ki_speed: 13.3652
-  kd_speed: 0.133558
+  kp_heading: 760.302
+  ki_heading: 503.793
+  kd_heading: 87.176
+  kp_speed: 33.3333
+  ki_speed: 27.9729
+  kd_speed: 1.1483
   ff_heading: 1.0
   ff_speed: 1.0
 estimator:
@@ -73,6 +73,7 @@ limits:
   accel_filter_tau: 0.05
   integral_band_heading: 0.05
   integral_band_speed: 0.15
+  integral_approach_rate: 2.0
 design:
   fixed:
     friction: 1.0
@@ -83,49 +84,49 @@ design:
     gamma: 0.0
     used: optimum
     design_objectives:
-      heading+30@1.0:iae_heading: 0.0855104
-      heading+30@1.0:overshoot_heading: 0.00332501
-      heading-30@1.0:iae_heading: 0.0855104
-      heading-30@1.0:overshoot_heading: 0.00332501
-      heading+10@0.5:iae_heading: 0.0334863
-      heading+10@0.5:overshoot_heading: 0.0099309
-      heading-60@1.5:iae_heading: 0.209337
-      heading-60@1.5:overshoot_heading: 0.00163606
-      speed0-1.5:iae_speed: 0.131721
-      speed0-1.5:overshoot_speed: 0.00239499
-      speed0-0.5:iae_speed: 0.0535903
-      speed0-0.5:overshoot_speed: 0.00819616
-      speed1.0-2.0:iae_speed: 0.0803842
-      speed1.0-2.0:overshoot_speed: 0.00336895
-      speed1.5-0.5:iae_speed: 0.0896712
-      speed1.5-0.5:overshoot_speed: 0.00419611
-      leader:iae_heading: 0.0206951
-      follower:iae_heading: 0.145682
-      follower:iae_speed: 0.113191
-      effort_heading: 2595.52
-      effort_speed: 968.596
+      heading+30@1.0:iae_heading: 0.0922123
+      heading+30@1.0:overshoot_heading: 0.0
+      heading-30@1.0:iae_heading: 0.0922123
+      heading-30@1.0:overshoot_heading: 0.0
+      heading+10@0.5:iae_heading: 0.0288271
+      heading+10@0.5:overshoot_heading: 0.0
+      heading-60@1.5:iae_heading: 0.224261
+      heading-60@1.5:overshoot_heading: 0.0
+      speed0-1.5:iae_speed: 0.162916
+      speed0-1.5:overshoot_speed: 0.0
+      speed0-0.5:iae_speed: 0.0587955
+      speed0-0.5:overshoot_speed: 0.0
+      speed1.0-2.0:iae_speed: 0.0969558
+      speed1.0-2.0:overshoot_speed: 0.0
+      speed1.5-0.5:iae_speed: 0.108511
+      speed1.5-0.5:overshoot_speed: 9.56685e-10
+      leader:iae_heading: 0.0171395
+      follower:iae_heading: 0.1502
+      follower:iae_speed: 0.167831
+      effort_heading: 6194.78
+      effort_speed: 1037.85
     design_objectives_fixed:
-      heading+30@1.0:iae_heading: 0.267922
-      heading+30@1.0:overshoot_heading: 0.033709
-      heading-30@1.0:iae_heading: 0.267922
-      heading-30@1.0:overshoot_heading: 0.033709
-      heading+10@0.5:iae_heading: 0.150168
-      heading+10@0.5:overshoot_heading: 0.100956
-      heading-60@1.5:iae_heading: 0.445101
-      heading-60@1.5:overshoot_heading: 0.0168461
-      speed0-1.5:iae_speed: 0.218669
-      speed0-1.5:overshoot_speed: 0.00947729
-      speed0-0.5:iae_speed: 0.0907988
-      speed0-0.5:overshoot_speed: 0.03698
-      speed1.0-2.0:iae_speed: 0.131829
-      speed1.0-2.0:overshoot_speed: 0.0132874
-      speed1.5-0.5:iae_speed: 0.154772
-      speed1.5-0.5:overshoot_speed: 0.0182235
-      leader:iae_heading: 0.0280649
-      follower:iae_heading: 0.453618
-      follower:iae_speed: 0.188184
-      effort_heading: 4805.72
-      effort_speed: 726.457
+      heading+30@1.0:iae_heading: 0.260271
+      heading+30@1.0:overshoot_heading: 0.0274692
+      heading-30@1.0:iae_heading: 0.260271
+      heading-30@1.0:overshoot_heading: 0.0274692
+      heading+10@0.5:iae_heading: 0.142924
+      heading+10@0.5:overshoot_heading: 0.0827844
+      heading-60@1.5:iae_heading: 0.437634
+      heading-60@1.5:overshoot_heading: 0.0138277
+      speed0-1.5:iae_speed: 0.206992
+      speed0-1.5:overshoot_speed: 0.0
+      speed0-0.5:iae_speed: 0.0785496
+      speed0-0.5:overshoot_speed: 0.0
+      speed1.0-2.0:iae_speed: 0.119893
+      speed1.0-2.0:overshoot_speed: 0.0
+      speed1.5-0.5:iae_speed: 0.142682
+      speed1.5-0.5:overshoot_speed: 1.51489e-09
+      leader:iae_heading: 0.0273699
+      follower:iae_heading: 0.400029
+      follower:iae_speed: 0.167752
+      effort_heading: 4576.14
+      effort_speed: 727.588
   deltas: compensation
   schedule:
     width_heading: 0.0
@@ -136,30 +137,30 @@ design:
       speed: 'off'
       ramp: 0.0
       no_worse: false
-      mean_iae_ratio: 1.00933
-      worst_iae_ratio: 2.13923
-      worst_case: speed1.0-2.0 at friction 0.625, plant weight x1.07 drag x1.2 gauge x1.03, slope 18 deg
+      mean_iae_ratio: 1.00184
+      worst_iae_ratio: 1.48885
+      worst_case: speed1.0-2.0 at friction 0.5, plant weight x1.07 drag x1.2 gauge x1.03, slope 0 deg
     - heading: 'off'
       speed: 0.0
       ramp: 0.0
       no_worse: false
-      mean_iae_ratio: 0.831487
-      worst_iae_ratio: 1.15758
-      worst_case: speed1.0-2.0 at friction 0.625, plant weight x1.07 drag x1.2 gauge x1.03, slope 36 deg
+      mean_iae_ratio: 0.898627
+      worst_iae_ratio: 1.11241
+      worst_case: speed1.0-2.0 at friction 0.5, plant weight x1.07 drag x1.2 gauge x1.03, slope 0 deg
     - heading: 0.0
       speed: 'off'
       ramp: 0.0
       no_worse: false
-      mean_iae_ratio: 0.957081
-      worst_iae_ratio: 2.13923
-      worst_case: speed1.0-2.0 at friction 0.625, plant weight x1.07 drag x1.2 gauge x1.03, slope 18 deg
+      mean_iae_ratio: 0.9715
+      worst_iae_ratio: 1.48885
+      worst_case: speed1.0-2.0 at friction 0.5, plant weight x1.07 drag x1.2 gauge x1.03, slope 0 deg
     - heading: 0.0
       speed: 0.0
       ramp: 0.0
       no_worse: false
-      mean_iae_ratio: 0.779202
-      worst_iae_ratio: 1.15758
-      worst_case: speed1.0-2.0 at friction 0.625, plant weight x1.07 drag x1.2 gauge x1.03, slope 36 deg
+      mean_iae_ratio: 0.868726
+      worst_iae_ratio: 1.11241
+      worst_case: speed1.0-2.0 at friction 0.5, plant weight x1.07 drag x1.2 gauge x1.03, slope 0 deg
   annfl_grid:
   - 0.5
   - 0.525

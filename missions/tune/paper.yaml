@@ -9,9 +9,10 @@ format: uucv-tune-spec/1
 # (refine_rounds: 0; it raised the speed gain to 220 lb s/ft, which amplifies sensor noise).
 # The integrators fast enough to settle a friction other than nominal within 6 s: ki / kp at
 # least settle_rate_* (1/s; docs/controller.md: a 5 lb rolling-resistance error, s = 0.5 or
-# 1.5, leaves 5 lb / kp_speed, about 0.04 ft/s, to remove to 0.005 ft/s in 6 s: ln(8) / 6 =
-# 0.35 /s; a turn's parking error against static friction is wound through at the heading
-# loop's rate: 0.1 /s left 0.4 deg at nominal friction after 6 s, docs/controller.md).
+# 1.5, leaves 5 lb / (kp_speed + drag slope), about 0.13 ft/s at kp 33, to remove to 0.005 ft/s
+# in 6 s: ki / kp > 0.64 /s; a turn's parking error against static friction is wound through at
+# the heading loop's rate: 0.2 /s left 0.27-0.35 deg after 6 s, 0.5 /s 0.02-0.03 deg).  The
+# controller's approach hold (integral_approach_rate) keeps these rates from overshooting.
 overshoot_limit: 0.01
 refine_rounds: 0
 settle_rate_speed: 0.8

@@ -55,7 +55,7 @@ def edited(old: str, new: str) -> str:
 
 @pytest.mark.parametrize("data, expected", [
     (GAINS.read_text().encode("utf-16"), "paper.yaml: not UTF-8 text: byte 0 (0xff)"),
-    (edited("  kp_heading: 370.602", "  kp_heading: caf\xe9").encode("latin-1"),
+    (edited("  kp_heading: 760.302", "  kp_heading: caf\xe9").encode("latin-1"),
      "paper.yaml: not UTF-8 text: byte"),
     (b"format: uucv-gains/1\nfixed_gains: {kp_heading: [1\n", "paper.yaml: invalid YAML: line"),
     (b"- format\n- uucv-gains/1\n", "paper.yaml: format: expected 'uucv-gains/1'"),
@@ -68,16 +68,18 @@ def test_unreadable_or_malformed_files(folder, data, expected):
 
 
 @pytest.mark.parametrize("old, new, expected", [
-    ("  kp_heading: 370.602\n", "  kp_heading: 370.602\n  kp_heading: 1.0\n",
+    ("  kp_heading: 760.302\n", "  kp_heading: 760.302\n  kp_heading: 1.0\n",
      "fixed_gains.kp_heading: duplicate key"),
-    ("  ki_speed: 13.3652\n", "  ki_speed: 13.3652\n  1: 2.0\n", "fixed_gains.1: unknown field"),
+    ("  ki_speed: 27.9729\n", "  ki_speed: 27.9729\n  1: 2.0\n", "fixed_gains.1: unknown field"),
     ("  mass: 3.1081", "  mass: 0", "plant.mass: must be > 0, got 0"),
     ("  surge_drag: 1.99", "  surge_drag: -1.99", "plant.surge_drag: must be >= 0, got -1.99"),
     ("  forgetting: 0.995", "  forgetting: 1.5", "estimator.forgetting: must be <= 1, got 1.5"),
     ("  yaw_noise: 1.0", "  yaw_noise: .nan", "estimator.yaw_noise: expected a finite number"),
     ("  accel_filter_tau: 0.05", "  accel_filter_tau: -1",
      "limits.accel_filter_tau: must be >= 0"),
-    ("  kd_speed: 0.133558", "  kd_speed: true", "fixed_gains.kd_speed: expected a finite number"),
+    ("  integral_approach_rate: 2.0", "  integral_approach_rate: -2",
+     "limits.integral_approach_rate: must be >= 0"),
+    ("  kd_speed: 1.1483", "  kd_speed: true", "fixed_gains.kd_speed: expected a finite number"),
     ("plant:\n", "plant: 3\nunused:\n", "plant: expected a mapping"),
     ("adaptive: true", "adaptive: yes please", "adaptive: expected true or false"),
     ("compensation_gains: absolute", "compensation_gains: sideways",
@@ -94,7 +96,7 @@ def test_bad_fields_are_named(folder, old, new, expected):
     ("1" + "0" * 400, "inf"), ("-1" + "0" * 400, "-inf"), ("9" * 5000, None),
 ])
 def test_integers_beyond_the_float_range_are_named(folder, value, shown):
-    message = error_of(write(folder, edited("  kp_heading: 370.602", f"  kp_heading: {value}")))
+    message = error_of(write(folder, edited("  kp_heading: 760.302", f"  kp_heading: {value}")))
     if shown:
         assert message == (f"{folder / 'gains/paper.yaml'}: fixed_gains.kp_heading: expected a "
                            f"finite number, got {shown}")
@@ -129,7 +131,7 @@ def test_both_parsers_read_the_committed_file_alike():
     text = GAINS.read_text()
     pure = strict_yaml.load_yaml(text, "g", loader_class=strict_yaml.StrictLoader)
     assert strict_yaml.load_yaml(text, "g") == pure
-    assert pure["fixed_gains"]["kp_heading"] == 370.602
+    assert pure["fixed_gains"]["kp_heading"] == 760.302
 
 
 @pytest.mark.skipif(not strict_yaml.FAST, reason="PyYAML without libyaml")

@@ -85,10 +85,12 @@ def test_smooth_max_bounds_the_maximum():
 
 def test_design_model_objectives_respond_to_friction_as_expected():
     spec = TuneSpec()
-    # no integral separation: the overshoot below is the integrator's windup in the turn
+    # no integral separation, no approach hold: the overshoot below is the integrator's windup
+    # in the turn
     cfg = ControllerConfig(fixed_gains=T.start_gains(spec.plant, (4.0, 3.0)), plant=spec.plant,
                            adaptive=False, friction_compensation=False,
-                           integral_band_heading=np.inf, integral_band_speed=np.inf)
+                           integral_band_heading=np.inf, integral_band_speed=np.inf,
+                           integral_approach_rate=0.0)
     j = dm.evaluate(np.tile(cfg.fixed_gains, (2, 1)), np.array([0.5, 1.5]), spec.scenarios,
                     spec.test, cfg, smooth=False)
     names = spec.objective_names
@@ -295,7 +297,8 @@ def test_spec_rejects_an_unknown_delta_design_and_negative_widths(tmp_path):
                         ("deadzone_speed: [0.0]", "deadzone_speed: [-0.1]"),
                         ("deadzone_ramp: [0.0]", "deadzone_ramp: [-0.3]"),
                         ("\nheading_sides: 1", "\nheading_sides: 3"),
-                        ("settle_rate_speed: 0.4", "settle_rate_speed: -0.4")):
+                        ("settle_rate_speed: 0.8", "settle_rate_speed: -0.4"),
+                        ("separation_margin: 1.0", "separation_margin: -1")):
         bad = tmp_path / "spec.yaml"
         bad.write_text(DEFAULT_SPEC.read_text().replace(edit, field, 1))
         with pytest.raises(UucvError) as err:

@@ -3,6 +3,7 @@ per-point reporting, determinism, and `uucv tune --quick` end to end."""
 
 from __future__ import annotations
 
+import dataclasses
 import re
 
 import numpy as np
@@ -84,10 +85,12 @@ def test_smooth_max_bounds_the_maximum():
 
 def test_design_model_objectives_respond_to_friction_as_expected():
     spec = TuneSpec()
-    # no integral separation: the overshoot below is the integrator's windup in the turn
+    # no integral separation, no approach hold: the overshoot below is the integrator's windup
+    # in the turn
     cfg = ControllerConfig(fixed_gains=T.start_gains(spec.plant, (4.0, 3.0)), plant=spec.plant,
                            adaptive=False, friction_compensation=False,
-                           integral_band_heading=np.inf, integral_band_speed=np.inf)
+                           integral_band_heading=np.inf, integral_band_speed=np.inf,
+                           integral_approach_rate=0.0)
     j = dm.evaluate(np.tile(cfg.fixed_gains, (2, 1)), np.array([0.5, 1.5]), spec.scenarios,
                     spec.test, cfg, smooth=False)
     names = spec.objective_names
@@ -268,12 +271,34 @@ def test_settle_constraints_bound_the_integral_rates():
     assert T.settle_constraints(TuneSpec(), k_ref) is None
 
 
+def test_separation_floors_keep_the_largest_friction_error_inside_the_bands():
+    """The proportional floors: at the farthest friction bound (0.5 or 1.5, half the nominal
+    Coulomb force and moment uncompensated) the P-only steady error is 1 / m of the integral
+    separation band, so the integrator that removes it starts."""
+    spec = TuneSpec(separation_margin=1.0)
+    cfg = ControllerConfig(fixed_gains=np.zeros(N_GAINS))
+    floor_h, floor_u = T.separation_floors(spec)
+    p = spec.plant
+    assert 0.5 * p.mu_x0 * p.weight / floor_u == pytest.approx(cfg.integral_band_speed)
+    assert 0.5 * p.mu_phi0 * p.turn_arm * p.weight / floor_h == pytest.approx(
+        cfg.integral_band_heading)
+    k_ref = np.array([100.0, 5.0, 5.0, 10.0, 10.0, 0.1, 1.0, 1.0])
+    a, b = T.settle_constraints(dataclasses.replace(spec, settle_rate_speed=0.5), k_ref)
+    assert len(b) == 3
+    y = T._start_in_constraints(np.zeros(N_GAINS), (a, b))  # the start is feasible
+    assert np.all(a @ y >= b - 1e-12)
+    k = k_ref * np.exp(y)
+    assert k[0] == pytest.approx(floor_h) and k[3] == pytest.approx(floor_u)
+    assert k[4] / k[3] == pytest.approx(0.5)  # the rate holds on the raised kp
+
+
 def test_spec_rejects_an_unknown_delta_design_and_negative_widths(tmp_path):
     for edit, field in (("deltas: compensation", "deltas: magic"),
                         ("deadzone_speed: [0.0]", "deadzone_speed: [-0.1]"),
                         ("deadzone_ramp: [0.0]", "deadzone_ramp: [-0.3]"),
                         ("\nheading_sides: 1", "\nheading_sides: 3"),
-                        ("settle_rate_speed: 0.4", "settle_rate_speed: -0.4")):
+                        ("settle_rate_speed: 0.8", "settle_rate_speed: -0.4"),
+                        ("separation_margin: 1.0", "separation_margin: -1")):
         bad = tmp_path / "spec.yaml"
         bad.write_text(DEFAULT_SPEC.read_text().replace(edit, field, 1))
         with pytest.raises(UucvError) as err:

@@ -20,6 +20,7 @@ shell that records a :class:`uucv.record.RunResult`.
 from __future__ import annotations
 
 import contextlib
+import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -489,13 +490,25 @@ def threaded_control_period(rows, k0: int, n_steps: int, root: int, plan, config
     return out, trace
 
 
-def warm_up(mission) -> None:
+def warm_up(mission, log: Callable[[str], None] | None = None) -> None:
     """Compile the mission's kernel now (or load it from numba's cache): one vehicle, one step
     on a flat field, with the argument types of a run, and one compiled period
     (:func:`agents.kernels.compiled_period`).  ``uucv run`` does this once before it forks its
-    processes, so they inherit the compiled code instead of each compiling it."""
+    processes, so they inherit the compiled code instead of each compiling it; ``uucv sim``
+    before its first step.  ``log``: told before and after, with the time it took (the first
+    use compiles, 20-30 s; later ones load numba's cache)."""
     if mission.kernel == DEFAULT_KERNEL:
         return
+    if log is not None:
+        log(f"{mission.kernel} kernel: compiling it, or loading it from numba's cache ...")
+    start = time.monotonic()
+    _compile(mission)
+    if log is not None:
+        log(f"{mission.kernel} kernel: ready in {time.monotonic() - start:.1f} s")
+
+
+def _compile(mission) -> None:
+    """:func:`warm_up`'s calls: each compiled function once with a run's argument types."""
     control_step, dynamics_step = step_functions(mission.kernel)
     fields = Fields(build_field(flat_spec()), build_field(flat_spec(value=1.0, clip=(0.5, 1.5))))
     cfg = controller_config(mission)

@@ -140,6 +140,8 @@ def _run_and_write(args, mission, folder, out_stream: TextIO, err_stream: TextIO
 
     progress = None if args.quiet else step_progress(err_stream, mission.dt_s)
     try:
+        engine.warm_up(mission, log=None if args.quiet else (
+            lambda line: print(f"sim: {line}", file=err_stream, flush=True)))
         result = engine.run(mission, progress=progress, threads=getattr(args, "threads", None))
     except (UucvError, FuzzyError) as exc:  # a rule file's error comes from fuzzylang
         text = str(exc)

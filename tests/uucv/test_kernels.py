@@ -201,3 +201,23 @@ def test_default_threads(tmp_path, capsys):
     assert cli.main(["sim", str(PAPER), "--out", str(tmp_path / "x"), "--threads", "0"]) == 2
     assert capsys.readouterr().err == "uucv: --threads: expected an integer >= 1, got 0\n"
     assert not (tmp_path / "x").exists()
+
+
+@needs_numba
+def test_uucv_sim_says_how_long_the_compiled_kernel_took_before_its_first_step(tmp_path,
+                                                                               capsys):
+    code = cli.main(["sim", str(PAPER), "--kernel", "numba", "--duration", "0.5",
+                     "--no-figures", "--out", str(tmp_path / "out")])
+    assert code == 0
+    lines = capsys.readouterr().err.replace("\r", "\n").splitlines()
+    ready = [i for i, line in enumerate(lines) if line.startswith("sim: numba kernel: ready in")]
+    first = [i for i, line in enumerate(lines) if line.startswith("sim [")]
+    assert lines[0] == "sim: numba kernel: compiling it, or loading it from numba's cache ..."
+    assert len(ready) == 1 and first and ready[0] < first[0]
+
+
+def test_the_reference_kernel_has_nothing_to_compile_and_says_nothing(tmp_path, capsys):
+    code = cli.main(["sim", str(PAPER), "--duration", "0.5", "--no-figures",
+                     "--out", str(tmp_path / "out")])
+    assert code == 0
+    assert "kernel" not in capsys.readouterr().err

@@ -359,14 +359,14 @@ def _text_stream(fd: int) -> TextIO:
                             errors="backslashreplace", line_buffering=True)
 
 
-def preload(mission: Mission) -> None:
+def preload(mission: Mission, log: Callable[[str], None] | None = None) -> None:
     """Build what every process needs once, before forking: the rule parser (and the parsed
-    rule file in its cache) and a numba kernel's compiled code; the node modules are imported
-    at the top of this one."""
+    rule file in its cache) and a numba kernel's compiled code (``log`` says how long that
+    took); the node modules are imported at the top of this one."""
     from fuzzylang.parser import parse
 
     parse(Path(mission.formation.rules).read_text(encoding="utf-8"))
-    warm_up(mission)
+    warm_up(mission, log=None if log is None else (lambda line: log(f"[launch] {line}")))
 
 
 def _die_with_parent() -> None:
@@ -480,7 +480,7 @@ def _launch(opts: LaunchOptions, stream: TextIO, caught: list[int]) -> int:
     try:
         try:
             if opts.fork:
-                preload(opts.mission)
+                preload(opts.mission, progress.log)
                 os.environ["PYTHONUNBUFFERED"] = "1"
             for child in plans:  # every child first, then the threads (fork-safe)
                 name = child.name

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import threading
 
 import pytest
@@ -210,3 +211,32 @@ def test_a_process_started_by_hand_announces_the_lease_of_its_step_timeout():
     args = parser.parse_args(["board", str(mission), "--step-timeout", "7"])
     conf = runtime_cli._conf(args, runtime_cli._spec(args), "board")
     assert _get(conf, "transport/link/tx/lease") == 2 * (2 * 7 + 1) * 1000
+
+
+def _world_session(port: int):
+    return bus.open_session(bus.Connection(listen=(f"tcp/127.0.0.1:{port}",)).zenoh_config(
+        default_listen=True))
+
+
+def test_no_world_to_ask_is_told_from_a_world_that_does_not_answer():
+    """The fields query's error says whether its queries ended at once (the session knew no
+    queryable: no world, or one this session never learnt of) or waited for a world that did
+    not reply: two different faults."""
+    from uucv_common.ports import free_port
+
+    keys = bus.Keys("r1")
+    with _world_session(free_port()) as session:
+        with pytest.raises(bus.BusError) as nobody:
+            bus.query_fields(session, keys, 0.5)
+        held = []  # a query is answered (empty) once dropped: a mute world keeps it open
+        silent = session.declare_queryable(keys.fields, held.append)
+        try:
+            with pytest.raises(bus.BusError) as mute:
+                bus.query_fields(session, keys, 0.5)
+        finally:
+            silent.undeclare()
+            held.clear()
+    sent, at_once = map(int, re.search(r"\((\d+) queries, (\d+) ended at once", str(nobody.value))
+                        .groups())
+    assert sent > 1 and at_once == sent
+    assert re.search(r"\(1 query, 0 ended at once", str(mute.value))

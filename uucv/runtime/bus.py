@@ -604,17 +604,31 @@ class Peers:
             subscriber.undeclare()
 
 
+#: A query that ends this soon (s) without an answer was not waited on: the session knew no
+#: queryable for the key (none declared yet, or none this session has learnt of).
+ANSWERED_AT_ONCE_S = 0.1
+
+
 def query_fields(session: Any, keys: Keys, timeout: float) -> dict[str, Any]:
-    """The world's field description (JSON), retried until it answers or ``timeout`` s pass."""
+    """The world's field description (JSON), retried until it answers or ``timeout`` s pass.
+    When none comes, the error says how many queries were sent and how many of them ended at
+    once (the session knew no world to ask) rather than by waiting (a world that did not
+    reply): the two have different causes."""
     deadline = time.monotonic() + timeout
+    sent = at_once = 0
     while time.monotonic() < deadline:
+        sent += 1
+        start = time.monotonic()
         for reply in session.get(keys.fields, timeout=min(2.0, timeout)):
             if reply.ok is None:
                 continue
             return field_description(keys, reply.ok.payload.to_bytes())
+        at_once += time.monotonic() - start < ANSWERED_AT_ONCE_S
         time.sleep(0.05)
     raise BusError(f"no world answered on {keys.fields} within {timeout:g} s "
-                   "(is `uucv world` running with the same --run and endpoints?)")
+                   f"({sent} {'query' if sent == 1 else 'queries'}, {at_once} ended at once, "
+                   "with no world known to the session; is `uucv world` running with the same "
+                   "--run and endpoints?)")
 
 
 def field_description(keys: Keys, payload: bytes) -> dict[str, Any]:

@@ -68,13 +68,20 @@ def write(rows: Sequence[dict], path: Path) -> Path:
     return path
 
 
-#: (metric, axis label) of ``degradation.png``, in the order shown; absent ones are skipped.
-DEGRADATION_PANELS: tuple[tuple[str, str], ...] = (
-    ("spacing_error_rms_ft", "spacing error RMS, last half (ft)"),
-    ("follower_heading_rms_deg", "followers' heading error RMS, last half (deg)"),
-    ("switch_time_s", "switch to decentralized (s)"),
-    ("leader_data_age_mean_s", "age of the leader data, mean (s)"),
+#: (metric, axis label, the paper's reproduction target or None) of ``degradation.png``, in
+#: the order shown; absent ones are skipped.  A target is drawn as a dashed line.
+DEGRADATION_PANELS: tuple[tuple[str, str, float | None], ...] = (
+    ("spacing_error_rms_ft", "spacing error RMS, last half (ft)", 0.5),
+    ("spacing_error_max_ft", "spacing error max, last half (ft)", 1.5),
+    ("follower_heading_rms_deg", "followers' heading error RMS, last half (deg)", None),
+    ("switch_time_s", "switch to decentralized (s)", None),
+    ("leader_data_age_mean_s", "age of the leader data, mean (s)", None),
 )
+
+
+def degradation_panels(table: Sequence[dict]) -> list[tuple[str, str, float | None]]:
+    """The panels of :data:`DEGRADATION_PANELS` whose metric the degradation table has."""
+    return [panel for panel in DEGRADATION_PANELS if f"{panel[0]}_median" in table[0]]
 
 
 def _axis_values(table: Sequence[dict], key: str) -> tuple[list[float], list[str] | None]:
@@ -101,11 +108,13 @@ def write_degradation(rows: Sequence[dict], table: Sequence[dict], keys: Sequenc
     lines: dict[str, list[dict]] = {}
     for row in table:
         lines.setdefault(", ".join(f"{k}={row.get(k)}" for k in others), []).append(row)
-    panels = [(m, t) for m, t in DEGRADATION_PANELS if f"{m}_median" in table[0]]
+    panels = degradation_panels(table)
     fig, axes = plt.subplots(1, max(1, len(panels)), figsize=(4.0 * max(1, len(panels)), 3.4),
                              squeeze=False)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for ax, (metric, title) in zip(axes.flat, panels, strict=False):
+    for ax, (metric, title, target) in zip(axes.flat, panels, strict=False):
+        if target is not None:
+            ax.axhline(target, color="0.4", ls="--", lw=1.0, label=f"target {target:g}")
         for n, (name, part) in enumerate(lines.items()):
             colour = colours[n % len(colours)]
             x, labels = _axis_values(part, key)

@@ -261,6 +261,17 @@ def test_sweep_over_the_loss_writes_the_degradation(tmp_path):
     assert (out / "degradation.png").stat().st_size > 1000
 
 
+def test_the_degradation_figure_shows_the_spacing_maximum_against_its_target():
+    from uucv.sweep import degradation_table
+    from uucv.sweep_figure import degradation_panels
+
+    rows = [{"overrides": '{"comms.loss": 0}', "status": "ok", "spacing_error_rms_ft": 0.1,
+             "spacing_error_max_ft": 0.4, "switch_time_s": 2.0}]
+    panels = degradation_panels(degradation_table(rows, ["comms.loss"]))
+    assert [(metric, target) for metric, _, target in panels] == [
+        ("spacing_error_rms_ft", 0.5), ("spacing_error_max_ft", 1.5), ("switch_time_s", None)]
+
+
 def test_a_set_without_a_value_keeps_its_error():
     from uucv import sweep
 

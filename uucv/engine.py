@@ -499,6 +499,7 @@ def warm_up(mission, log: Callable[[str], None] | None = None) -> None:
     use compiles, 20-30 s; later ones load numba's cache)."""
     if mission.kernel == DEFAULT_KERNEL:
         return
+    check_kernel(mission.kernel, f"{mission.path}: kernel")  # unavailable: the mission's line
     if log is not None:
         log(f"{mission.kernel} kernel: compiling it, or loading it from numba's cache ...")
     start = time.monotonic()

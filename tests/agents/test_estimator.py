@@ -103,20 +103,9 @@ def _synthetic_surge(s, k, *, mass=3.0, drag=2.0, rolling=10.0, dt=0.01, sub=20)
 def test_filtered_regression_needs_no_knowledge_of_the_integrator():
     """The continuous-time balance, filtered, recovers s and the drag scale from a plant
     integrated by RK4 on a finer step (within the discretization of the regressors)."""
-    cfg = EstimatorConfig(forgetting=1.0)
     us, fs = _synthetic_surge(0.8, 1.3)
-    dt = 0.01
-    alpha = dt / (cfg.filter_tau + dt)
-    filters = np.zeros((1, 4))
-    theta, p = np.ones((1, 3)), prior_information(cfg, 1)
-    for i in range(1, us.size):
-        u, prev = us[i:i + 1], us[i - 1:i]
-        active = sliding(u, prev, cfg.min_speed)
-        values = axis_values(fs[i - 1:i], u, prev, np.array([100.0]), coefficient=0.1,
-                             drag=2.0, dt=dt)
-        filters = filter_axis(filters, values, active, alpha)
-        y, phi = surge_regression(filters, mass=3.0, noise=1.0)
-        theta, p = update_estimate(theta, p, [(y, phi, active)], cfg)
+    theta, _ = _estimate_cruise(us, fs, np.full(us.size, 100.0),
+                                EstimatorConfig(forgetting=1.0, surge_noise=1.0))
     assert abs(theta[0, 0] - 0.8) < 0.01 and abs(theta[0, 1] - 1.3) < 0.03
     assert abs(theta[0, 2] - 1.0) < 0.02
 

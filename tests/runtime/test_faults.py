@@ -191,11 +191,7 @@ def test_a_stopped_follower_is_lost_as_silent_after_the_step_timeout(tmp_path):
     run = Launch(out, "--duration", "5", "--step-timeout", "12")
     pid = run.pid("agent 4")
     run.at_step(300)
-    os.kill(pid, signal.SIGSTOP)
-    try:
-        code = run.finish()
-    finally:
-        os.kill(pid, signal.SIGCONT) if _exists(pid) else None
+    code = _finish_while_stopped(run, pid)
     lost = _events(out, "vehicle_lost")
     assert [e["vehicle"] for e in lost] == [4], run.log
     assert lost[0]["reason"] == "silent for 12 s", run.log
@@ -240,6 +236,17 @@ def test_a_stopped_follower_that_resumes_is_told_it_was_dropped(tmp_path):
 def run_step(run: Launch) -> int:
     """The last control step the launcher's progress line shows."""
     return max(int(m.group(1)) for m in re.finditer(r"step (\d+) /", run.log))
+
+
+def _finish_while_stopped(run: Launch, pid: int) -> int:
+    """SIGSTOP process ``pid`` of ``run`` and let the run end; SIGCONT it after (if it is
+    still there), whatever happened.  The launcher's exit status."""
+    os.kill(pid, signal.SIGSTOP)
+    try:
+        return run.finish()
+    finally:
+        if _exists(pid):
+            os.kill(pid, signal.SIGCONT)
 
 
 def _exists(pid: int) -> bool:
@@ -369,11 +376,7 @@ def test_a_stopped_board_is_found_silent_and_the_vehicles_are_not_blamed(tmp_pat
     run = Launch(out, "--duration", "20", "--step-timeout", "5")
     pid = run.pid("board")
     run.at_step(300)
-    os.kill(pid, signal.SIGSTOP)
-    try:
-        code = run.finish()
-    finally:
-        os.kill(pid, signal.SIGCONT) if _exists(pid) else None
+    code = _finish_while_stopped(run, pid)
     assert code == 3, run.log
     assert re.search(r"\[world\] world: the board is silent \(no command of t = [0-9.]+ s "
                      r"for 5 s\)", run.log), run.log

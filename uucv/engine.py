@@ -496,7 +496,7 @@ def warm_up(mission, log: Callable[[str], None] | None = None) -> None:
     (:func:`agents.kernels.compiled_period`).  ``uucv run`` does this once before it forks its
     processes, so they inherit the compiled code instead of each compiling it; ``uucv sim``
     before its first step.  ``log``: told before and after, with the time it took (the first
-    use compiles, 20-30 s; later ones load numba's cache)."""
+    use compiles, about 30 s; later ones load numba's cache, in under a second)."""
     if mission.kernel == DEFAULT_KERNEL:
         return
     check_kernel(mission.kernel, f"{mission.path}: kernel")  # unavailable: the mission's line

@@ -209,7 +209,7 @@ def _timed(owner, name, label):
 for owner, name, label in ((R, "_spec", "mission"), (bus, "open_session", "zenoh_open"),
                            (bus, "query_fields", "query_fields"),
                            (P, "controller_config", "gains_and_annfl"),
-                           (P.Agent, "_load_rules", "heading_rules")):
+                           (P.HostedRules, "load", "heading_rules")):
     _timed(owner, name, label)
 _log_start = P.Agent._log_start
 def _first(self):
@@ -433,75 +433,113 @@ def _loads() -> str:
     return " ".join(f"{v:.1f}" for v in os.getloadavg())
 
 
+#: The order of the goals' table (the issue's order), whatever order they are measured in.
+TABLE_ORDER = ("mission", "per_vehicle", "swarm_sim", "swarm_hosts", "agent", "messaging")
+#: The per-vehicle row's ``--step-timeout``, s: hundreds of interpreters on two cores take
+#: longer than the default 30 s to reach an instant, and a run that loses its vehicles to the
+#: timeout measures nothing (its rate is that of a run without them).
+PER_VEHICLE_STEP_TIMEOUT_S = 600.0
+
+
+def settle(below: float, max_wait_s: float) -> str:
+    """Wait until the 1-minute load average is below ``below`` or ``max_wait_s`` has passed
+    (bounded), so that a row is not measured in the wake of the one before; what the wait
+    came to, for the row's note."""
+    t0 = time.monotonic()
+    while os.getloadavg()[0] >= below and time.monotonic() - t0 < max_wait_s:
+        time.sleep(2.0)
+    waited = time.monotonic() - t0
+    settled = os.getloadavg()[0] < below
+    return f"{'settled' if settled else 'not settled'} after {waited:.0f} s"
+
+
 def bench_table(*, paper_s: float, per_vehicle: int, swarm: int, swarm_s: float,
-                periods: int) -> dict:
+                periods: int, settle_below: float = 2.5, settle_max_s: float = 180.0) -> dict:
     """The six figures of the distributed runtime's goals, each beside its in-process (or
     floor) baseline measured in this run, with the load average around each, and the
-    profile of where an in-process period goes for the swarm (numba kernel)."""
+    profile of where an in-process period goes for the swarm (numba kernel).
+
+    Before each row the load is let settle (:func:`settle`: the 1-minute load average below
+    ``settle_below``, waiting at most ``settle_max_s``); the row of hundreds of one-vehicle
+    processes, which leaves the load at 100+ for minutes, is measured last.  The table is
+    printed in the goals' order (:data:`TABLE_ORDER`)."""
     import bench_run_scale
     import bench_scale
 
-    figures: list[dict] = []
+    figures: dict[str, dict] = {}
 
-    def figure(name: str, measured: str, baseline: str, ratio: float | None, goal: str,
-               met: bool | None, before: str) -> None:
-        figures.append({"figure": name, "measured": measured, "baseline": baseline,
-                        "ratio": ratio, "goal": goal, "met": met, "load": f"{before} -> "
-                        f"{_loads()}"})
-        print(f"{name}: {measured} (baseline {baseline}), load {figures[-1]['load']}",
+    def figure(key: str, name: str, measured: str, baseline: str, ratio: float | None,
+               goal: str, met: bool | None, before: str) -> None:
+        figures[key] = {"figure": name, "measured": measured, "baseline": baseline,
+                        "ratio": ratio, "goal": goal, "met": met,
+                        "load": f"{before} -> {_loads()}"}
+        print(f"{name}: {measured} (baseline {baseline}), load {figures[key]['load']}",
               file=sys.stderr)
+
+    def settled() -> str:
+        wait = settle(settle_below, settle_max_s)
+        return f"{_loads()} ({wait})"
 
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        before = _loads()
+        before = settled()
         m = bench_mission(paper_s)
-        figure(f"`uucv run` / `uucv sim` wall time, paper.yaml {paper_s:g} s",
+        figure("mission", f"`uucv run` / `uucv sim` wall time, paper.yaml {paper_s:g} s",
                f"{m['run_wall_s']:.1f} s", f"uucv sim {m['sim_wall_s']:.1f} s",
                m["run_over_sim"], "<= 1.3", m["run_over_sim"] <= 1.3 and m["byte_identical"],
                before)
-        before = _loads()
-        inproc = bench_scale.measure(per_vehicle, swarm_s, tmp, layout="abreast")[0]
-        pv = bench_scale.measure_hosts(per_vehicle, swarm_s, per_vehicle, tmp)
-        figure(f"{per_vehicle} one-vehicle processes in lock-step, real-time x",
-               f"{pv['rtf']:.2f}x ({pv['ready']} ready, {pv['lost']} lost)",
-               f"in-process {inproc['rtf']:.2f}x", pv["rtf"] / inproc["rtf"],
-               ">= 1x at 200", _at_size(pv["rtf"] >= 1.0, per_vehicle, 200), before)
-        before = _loads()
+        before = settled()
         kernels = bench_scale.measure(swarm, swarm_s, tmp, kernels=("numpy", "numba"))
         numpy_row, numba_row = kernels
-        figure(f"swarm-{swarm} in one process (`uucv sim` loop, numba), real-time x",
-               f"{numba_row['rtf']:.2f}x", f"numpy kernel {numpy_row['rtf']:.2f}x",
+        figure("swarm_sim", f"swarm-{swarm} in one process (`uucv sim` loop, numba), "
+               "real-time x", f"{numba_row['rtf']:.2f}x", f"numpy kernel {numpy_row['rtf']:.2f}x",
                numba_row["rtf"] / numpy_row["rtf"], ">= 6x quiet at 10,000",
                _at_size(numba_row["rtf"] >= 6.0, swarm, 10000), before)
         shares, top = bench_scale.profile_shares(numba_row["ctx"])
-        before = _loads()
+        before = settled()
         mission = str(ROOT / "missions" / f"swarm-{swarm}.yaml")
         hosts = bench_run_scale.run_once(mission, swarm_s, 2, tmp / "hosts", [])
         hosts_rtf = swarm_s / hosts["step_wall_s"]
         sim_rtf = numba_row["rtf"] if "numba" in Path(mission).read_text() else \
             numpy_row["rtf"]
-        figure(f"swarm-{swarm} through `uucv run --processes 2`, real-time x (start-up)",
-               f"{hosts_rtf:.2f}x (start-up {hosts['start_s']:.1f} s)",
+        figure("swarm_hosts", f"swarm-{swarm} through `uucv run --processes 2`, real-time x "
+               "(start-up)", f"{hosts_rtf:.2f}x (start-up {hosts['start_s']:.1f} s)",
                f"in-process {sim_rtf:.2f}x", hosts_rtf / sim_rtf,
                ">= 1.5x, start-up <= 3 s at 10,000",
                _at_size(hosts_rtf >= 1.5 and hosts["start_s"] <= 3.0, swarm, 10000), before)
-        before = _loads()
+        before = settled()
         floor = float(np.median([_wall([sys.executable, "-c", "import numpy, zenoh"], ENV)
                                  for _ in range(3)]))
         one = bench_one_agent(5.0, duration_s=2.0)
-        figure("one agent, fresh interpreter, to its first step (PSS)",
+        figure("agent", "one agent, fresh interpreter, to its first step (PSS)",
                f"{one['first_step_s']:.3f} s ({one['pss_mb']:.1f} MB)",
                f"`import numpy, zenoh` {floor:.3f} s", one["first_step_s"] / floor,
                "<= 0.3 s, <= 40 MB", one["first_step_s"] <= 0.3 and (one["pss_mb"] or 99) <= 40,
                before)
-        before = _loads()
+        before = settled()
         messaging = bench_messaging([5, 100, 1000], periods)
         worst = max(r["ratio"] for r in messaging)
-        figure("our messaging vs raw zenoh, same messages (worst of 5, 100, 1,000)",
-               " / ".join(f"{r['ratio']:.2f}x" for r in messaging), "raw zenoh", worst,
-               "<= 1.5x", worst <= 1.5, before)
-    return {"figures": figures, "profile": {"shares": shares, "top": top},
-            "decoding": bench_decoding(), "messaging": messaging}
+        figure("messaging", "our messaging vs raw zenoh, same messages (worst of 5, 100, "
+               "1,000)", " / ".join(f"{r['ratio']:.2f}x" for r in messaging), "raw zenoh",
+               worst, "<= 1.5x", worst <= 1.5, before)
+        before = settled()
+        decoding = bench_decoding()
+        before = settled()
+        inproc = bench_scale.measure(per_vehicle, swarm_s, tmp, layout="abreast")[0]
+        pv = bench_scale.measure_hosts(
+            per_vehicle, swarm_s, per_vehicle, tmp,
+            run_flags=("--step-timeout", f"{PER_VEHICLE_STEP_TIMEOUT_S:g}"))
+        complete = pv["lost"] == 0 and pv["reached_end"]
+        figure("per_vehicle", f"{per_vehicle} one-vehicle processes in lock-step, real-time x",
+               f"{pv['rtf']:.2f}x ({pv['ready']} ready, {pv['lost']} loss lines, "
+               f"{'reached the end' if pv['reached_end'] else 'did not reach the end'}; "
+               f"{pv['start_s']:.0f} s to the first instant)",
+               f"in-process {inproc['rtf']:.2f}x", pv["rtf"] / inproc["rtf"],
+               ">= 1x at 200", _at_size(pv["rtf"] >= 1.0 and complete, per_vehicle, 200),
+               before)
+    return {"figures": [figures[key] for key in TABLE_ORDER],
+            "profile": {"shares": shares, "top": top},
+            "decoding": decoding, "messaging": messaging}
 
 
 def _at_size(met: bool, size: int, goal_size: int) -> bool | None:
@@ -556,6 +594,11 @@ def main() -> None:
                     help="--table: the swarm mission (default swarm-10000)")
     ap.add_argument("--swarm-s", type=float, default=10.0, metavar="S",
                     help="--table: simulated seconds of the swarm and per-vehicle runs")
+    ap.add_argument("--settle-below", type=float, default=2.5, metavar="L",
+                    help="--table: before each row, wait for the 1-minute load average to "
+                    "fall below L (default 2.5) ...")
+    ap.add_argument("--settle-max-s", type=float, default=180.0, metavar="S",
+                    help="... waiting at most S seconds (default 180)")
     args = ap.parse_args()
     load = _load()
     if args.decoding_only:
@@ -572,7 +615,8 @@ def main() -> None:
         return
     if args.table:
         table = bench_table(paper_s=args.duration, per_vehicle=args.per_vehicle,
-                            swarm=args.swarm, swarm_s=args.swarm_s, periods=args.periods)
+                            swarm=args.swarm, swarm_s=args.swarm_s, periods=args.periods,
+                            settle_below=args.settle_below, settle_max_s=args.settle_max_s)
         if args.json:
             print(json.dumps(table, indent=2, default=str))
         else:

@@ -20,4 +20,9 @@ PIP=("$VENV/bin/python" -m pip --disable-pip-version-check)
 if [ "$WITH_UUCV" = "--with-uucv" ]; then
   # The build backend is the locked setuptools already in the environment.
   PYTHONWARNINGS=ignore "${PIP[@]}" install -q --no-deps --no-build-isolation -e .
+  # The checkout's bytecode, compiled once here: an environment that sets
+  # PYTHONDONTWRITEBYTECODE (as some CI and container images do) still reads the caches, so a
+  # process started alone (an agent, a board) does not compile every module at every start
+  # (docs/benchmarks.md, Start-up).  A file edited later is compiled in memory as before.
+  "$VENV/bin/python" -m compileall -q -j 0 agents fuzzylang uucv uucv_common world >/dev/null
 fi

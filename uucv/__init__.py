@@ -5,4 +5,6 @@ The pure cores live in the top-level packages ``fuzzylang`` (rule DSL and infere
 ``world`` (terrain, friction and contact dynamics) and ``agents`` (controller and formation).
 """
 
-__version__ = "0.1.0"
+from uucv_common.version import VERSION as __version__
+
+__all__ = ["__version__"]

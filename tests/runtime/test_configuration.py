@@ -140,3 +140,15 @@ def test_runtime_json_records_the_configuration_digest(tmp_path, uucv):
     assert runtime["configuration_digest"] == configuration_digest(items)
     assert runtime["configuration"]["mission duration_s"] == next(
         digest for key, _, digest in items if key == "mission duration_s")
+
+
+def test_the_version_in_the_configuration_is_the_one_pyproject_gives():
+    """The uucv version item is the package's ``__version__``, which must be the version
+    pyproject.toml declares (a release that bumps one bumps both)."""
+    import tomllib
+
+    import uucv
+    from uucv.runtime.configuration import uucv_version
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    assert uucv_version() == uucv.__version__ == project["version"]

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-import importlib.metadata
 import json
 from collections.abc import Mapping
 from pathlib import Path
@@ -24,6 +23,7 @@ from typing import Any
 
 from uucv.runtime import wire as W
 from uucv_common.errors import UucvError
+from uucv_common.version import VERSION
 
 #: Bytes of each item's digest (BLAKE2b), shown as hex.
 ITEM_DIGEST_BYTES = 8
@@ -35,11 +35,11 @@ _SKIPPED = {"path"}
 
 
 def uucv_version() -> str:
-    """The installed uucv's version (``unknown`` when run from a checkout never installed)."""
-    try:
-        return importlib.metadata.version("uucv")
-    except importlib.metadata.PackageNotFoundError:
-        return "unknown"
+    """The running uucv's version (:data:`uucv_common.version.VERSION`, which pyproject.toml
+    declares too).  Not ``importlib.metadata``: it scans every installed distribution, 15-60
+    ms of every process's start, and it names the installed copy, where the code that runs may
+    be a checkout's."""
+    return VERSION
 
 
 def _digest(data: bytes) -> str:

@@ -30,9 +30,11 @@ group's root follows its own group's plan, and a loss re-links its own group onl
 
 from __future__ import annotations
 
+import contextlib
 import sys
 import time
 from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -88,8 +90,11 @@ KEYED_SUBSCRIPTIONS = 64
 
 
 def main(conf: Any, spec: RunSpec, vehicles: int | Sequence[int], *,
-         watch_rules: bool = False, log: Callable[[str], None] | None = None) -> int:
-    """Run vehicle(s) ``vehicles`` of ``spec`` on the bus ``conf`` (a ``zenoh.Config``).
+         watch_rules: bool = False, log: Callable[[str], None] | None = None,
+         threads: int = 1) -> int:
+    """Run vehicle(s) ``vehicles`` of ``spec`` on the bus ``conf`` (a ``zenoh.Config``),
+    their control periods stepped in ``threads`` threads (the same bits whatever the number;
+    :func:`uucv.engine.threaded_control_period`).
 
     Returns 0 when the run ended normally, :data:`EXIT_BRAKED` after braking to a stop,
     :data:`EXIT_DROPPED` when the world dropped every vehicle of this process.
@@ -100,9 +105,19 @@ def main(conf: Any, spec: RunSpec, vehicles: int | Sequence[int], *,
     with bus.open_session(conf) as session:
         agent = Agent(session, spec, vehicles, log, watch_rules=watch_rules, rules=rules)
         try:
-            return agent.run()
+            with stepping_pool(threads) as agent.pool:
+                agent.threads = threads
+                return agent.run()
         finally:
             agent.close()
+
+
+def stepping_pool(threads: int):
+    """A pool of ``threads`` threads for the hosted vehicles' control periods, or (one thread)
+    a context of None: the period stepped in the calling thread."""
+    if threads > 1:
+        return ThreadPoolExecutor(threads, thread_name_prefix="uucv-step")
+    return contextlib.nullcontext()
 
 
 def check_vehicle_ids(spec: RunSpec, vehicles: int | Sequence[int]) -> np.ndarray:
@@ -168,6 +183,10 @@ class Agent(Node):
         self.rule_paths, self.rules = rules.paths, rules.watches
         self.heading_system = rules.system
         self.watch_rules = watch_rules
+        #: The thread pool of the control periods (None: stepped in this thread) and the
+        #: number of blocks of rows (:func:`main` sets both for the run).
+        self.pool: ThreadPoolExecutor | None = None
+        self.threads = 1
         self._roots = self.plan.topology.group_roots  # every group's vehicle following its plan
         self._lost_since: float | None = None
         self._first_lost: str | None = None  # "world" or "board", once one was lost
@@ -338,7 +357,8 @@ class Agent(Node):
         group's), as ``uucv sim`` records it."""
         sample = np.flatnonzero(rows.ids == links.root)
         rows, trace = vehicle_period(rows, self.k, command, leader_nav, links, self.plan,
-                                     config, sample_yaw=sample, **heard)
+                                     config, sample_yaw=sample, pool=self.pool,
+                                     parts=self.threads, **heard)
         return rows, replace(trace, root_yaw=trace.root_yaw.reshape(-1))
 
     def _leader_nav(self, rows: VehicleRows, links: Links, command) -> np.ndarray | None:

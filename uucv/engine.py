@@ -305,9 +305,9 @@ def vehicle_period(rows: VehicleRows, k: int, command: BoardCommand, leader_nav:
     rows = guided(rows, k, command, leader_nav, links, plan, vehicle, silent=silent,
                   silence_speed_ft_s=silence_speed_ft_s)
     n_steps = period_steps(plan, k)
-    if pool is not None and parts > 1 and sample_yaw is None:
+    if pool is not None and parts > 1:
         return threaded_control_period(rows, k, n_steps, links.all_roots, plan, vehicle, pool,
-                                       parts)
+                                       parts, sample_yaw=sample_yaw)
     return control_period(rows, k, n_steps, links.all_roots, plan, vehicle,
                           sample_yaw=sample_yaw)
 
@@ -459,35 +459,57 @@ MIN_ROWS_PER_THREAD = 256
 
 
 def threaded_control_period(rows, k0: int, n_steps: int, root: int, plan, config, pool,
-                            parts: int):
+                            parts: int, *, sample_yaw: np.ndarray | None = None):
     """:func:`agents.vehicle_step.control_period` over ``parts`` contiguous blocks of the rows
     in the thread pool ``pool``, merged: the same bits as one call (rows are independent).
 
-    numpy releases the GIL inside its array loops, so on a machine with free cores the blocks
-    overlap; with ``parts`` <= 1, or too few rows, this is one plain call.
+    ``sample_yaw`` (row indices, int[K]; None: the first root among the rows) as in
+    ``control_period``: each block samples the rows of it, and the trace's ``root_yaw`` is
+    float[P, K] in the order given.  The compiled period and numpy release the GIL inside
+    their loops, so on a machine with free cores the blocks overlap; with ``parts`` <= 1, or
+    too few rows, this is one plain call.
     """
     from agents.vehicle_step import Trace, VehicleRows, control_period
 
     n = rows.ids.size
     parts = min(int(parts), n // MIN_ROWS_PER_THREAD)
     if pool is None or parts <= 1:
-        return control_period(rows, k0, n_steps, root, plan, config)
+        return control_period(rows, k0, n_steps, root, plan, config, sample_yaw=sample_yaw)
     blocks = [slice(int(b[0]), int(b[-1]) + 1)
               for b in np.array_split(np.arange(n), parts)]
+    sampled = None if sample_yaw is None else np.asarray(sample_yaw, dtype=np.intp)
+    local = [None if sampled is None else sampled[(sampled >= b.start) & (sampled < b.stop)]
+             - b.start for b in blocks]
     futures = [pool.submit(control_period,
                            VehicleRows(rows.ids[b], rows.dynamics[b], rows.controller[b],
-                                       rows.memory[b]), k0, n_steps, root, plan, config)
-               for b in blocks]
+                                       rows.memory[b]), k0, n_steps, root, plan, config,
+                           sample_yaw=yaw)
+               for b, yaw in zip(blocks, local, strict=True)]
     done = [f.result() for f in futures]
     out = VehicleRows(rows.ids, *(np.concatenate([getattr(r, name) for r, _ in done])
                                   for name in ("dynamics", "controller", "memory")))
     traces = [t for _, t in done]
-    root_yaw = next((t.root_yaw for t in traces if t.root_yaw.size), traces[0].root_yaw)
     edges = tuple(sorted((e for t in traces for e in t.edges), key=lambda e: e[0]))
     trace = Trace(traces[0].steps, *(np.concatenate([getattr(t, name) for t in traces], axis=1)
                                      for name in ("states", "heading", "speed", "mode")),
-                  root_yaw, edges)
+                  _merged_yaw(traces, blocks, sampled), edges)
     return out, trace
+
+
+def _merged_yaw(traces, blocks: list[slice], sampled: np.ndarray | None) -> np.ndarray:
+    """The ``root_yaw`` of one call from the blocks' traces: the first root's (the first
+    block that has one) when ``sampled`` is None, else float[P, K] with each sampled row's
+    column from the block holding it (an empty float array when K is 0, as one call gives)."""
+    if sampled is None:
+        return next((t.root_yaw for t in traces if t.root_yaw.size), traces[0].root_yaw)
+    if sampled.size == 0:
+        return np.array([], dtype=float)
+    columns: dict[int, np.ndarray] = {}
+    for t, b in zip(traces, blocks, strict=True):
+        mine = np.flatnonzero((sampled >= b.start) & (sampled < b.stop))
+        for j, c in enumerate(mine):
+            columns[int(c)] = t.root_yaw[:, j]
+    return np.column_stack([columns[c] for c in range(sampled.size)])
 
 
 def warm_up(mission, log: Callable[[str], None] | None = None) -> None:

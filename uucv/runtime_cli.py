@@ -66,6 +66,21 @@ def add_mission_flags(p: argparse.ArgumentParser) -> None:
     add_kernel_flag(p)
 
 
+def add_threads_flag(p: argparse.ArgumentParser, what: str) -> None:
+    """``--threads N`` of an agent process (``uucv agent``, each of ``uucv run``'s)."""
+    p.add_argument("--threads", type=int, default=1, metavar="N",
+                   help=f"{what} (the same results; blocks of at least 256 vehicles each, so "
+                        "it helps a host of many vehicles with the numba kernel and free "
+                        "cores; default 1)")
+
+
+def check_threads(args: argparse.Namespace) -> int:
+    """``--threads``, checked: an integer >= 1, else a one-line error."""
+    if args.threads < 1:
+        raise UucvError(f"--threads: expected an integer >= 1, got {args.threads}")
+    return args.threads
+
+
 def add_parser(subparsers) -> None:
     w = subparsers.add_parser("world", help="the world process (fields, clock, record)",
                               description="Serve the fields, own the clock and write the "
@@ -104,6 +119,7 @@ def add_parser(subparsers) -> None:
                      help="the vehicles of an agent host: 0-999, or 0-4,7,9-11")
     a.add_argument("--watch-rules", action="store_true",
                    help="reload the rule file at the next guidance step after it changes")
+    add_threads_flag(a, "step this process's vehicles in N threads")
     add_connection_flags(a)
     a.set_defaults(func=cmd_agent)
 
@@ -148,6 +164,7 @@ def add_parser(subparsers) -> None:
     r.add_argument("--processes", type=int, metavar="N",
                    help="agent processes (default: one per vehicle up to 8 vehicles per "
                         "core, else one agent host per core)")
+    add_threads_flag(r, "each agent process steps its vehicles in N threads")
     r.add_argument("--port", type=int, default=0, metavar="P",
                    help="loopback port of the world's router (default: a free one)")
     r.add_argument("--step-timeout", type=float, default=STEP_TIMEOUT_S, metavar="S",
@@ -265,6 +282,7 @@ def cmd_agent(args: argparse.Namespace) -> int:
     from agents import node as process
     from uucv.runtime.spec import format_ids, parse_ids
 
+    threads = check_threads(args)
     spec = _spec(args)
     vehicles = (parse_ids(args.ids, spec.n_vehicles) if args.ids is not None
                 else process.check_vehicle_ids(spec, [args.id]))
@@ -275,7 +293,7 @@ def cmd_agent(args: argparse.Namespace) -> int:
     args.vehicles = vehicles
     conf = _conf(args, spec, None)
     warm_up(spec.mission)  # a numba kernel compiled before joining the lock-step, not in it
-    return process.main(conf, spec, vehicles, watch_rules=args.watch_rules)
+    return process.main(conf, spec, vehicles, watch_rules=args.watch_rules, threads=threads)
 
 
 def cmd_router(args: argparse.Namespace) -> int:
@@ -299,6 +317,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     run = args.run
     args.run = run or DEFAULT_RUN
+    threads = check_threads(args)
     spec = _spec(args)  # the mission and flags, checked once before anything starts
     heading_rules(spec.mission)  # every rule file, as `uucv sim` checks them: one line
     check_port(args.port, "--port", free=True)
@@ -331,7 +350,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         quiet=args.quiet, port=args.port, step_timeout=args.step_timeout, run=run,
         realtime=_realtime(args.realtime), processes=processes, kernel=args.kernel,
         force=args.force, zenoh_config=args.zenoh_config, secure=secure,
-        keystore_files=keystore))
+        keystore_files=keystore, threads=threads))
 
 
 def _run_keystore_files(args: argparse.Namespace, spec, processes: int) -> tuple[str, ...]:

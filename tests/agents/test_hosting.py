@@ -97,3 +97,31 @@ def test_threaded_control_period_has_the_bits_of_one_call():
         assert getattr(got, name).tobytes() == getattr(want, name).tobytes(), name
     assert got.edges == want.edges
     assert want.root_yaw.size == 100
+
+
+@pytest.mark.parametrize("sampled", [[4], [], [0, 8, 4]])
+def test_threaded_control_period_samples_the_rows_it_is_told_as_one_call(monkeypatch, sampled):
+    """An agent host samples the first group's leader (row 4 of nine, in the middle block),
+    or none when it does not carry it; the threaded period's yaw is one call's, float[P, K]."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from agents.vehicle_step import control_period
+    from uucv import engine
+    from uucv.mission import load_mission
+
+    mission = load_mission("missions/nine_abreast.yaml").with_overrides(duration_s=2.0)
+    ctx = engine.prepare(mission)
+    state, _ = engine.guidance_instant(engine.initial_state(ctx), ctx)
+    sample = np.array(sampled, dtype=np.intp)
+    monkeypatch.setattr(engine, "MIN_ROWS_PER_THREAD", 1)  # nine rows, three blocks
+    with ThreadPoolExecutor(3) as pool:
+        got_rows, got = engine.threaded_control_period(
+            state.rows, 0, 100, ctx.links.root, ctx.plan, ctx.vehicle, pool, 3,
+            sample_yaw=sample)
+    want_rows, want = control_period(state.rows, 0, 100, ctx.links.root, ctx.plan,
+                                     ctx.vehicle, sample_yaw=sample)
+    assert np.array_equal(got_rows.dynamics, want_rows.dynamics)
+    assert got.root_yaw.shape == want.root_yaw.shape == ((100, len(sampled)) if sampled
+                                                          else (0,))
+    assert got.root_yaw.tobytes() == want.root_yaw.tobytes()
+    assert got.states.tobytes() == want.states.tobytes() and got.edges == want.edges

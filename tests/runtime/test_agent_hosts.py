@@ -45,3 +45,28 @@ def test_bad_ids_and_processes_are_one_line_errors(tmp_path, uucv):
     assert done.stderr == ("uucv: --processes: expected 1..5 (the mission's vehicles), "
                            "got 6\n")
     assert not (tmp_path / "o").exists()
+
+
+def test_a_host_stepping_in_threads_writes_the_same_files_as_sim(tmp_path, uucv, sim_out):
+    """One host of 1,000 vehicles stepping two blocks of 500 in threads (numba, whose compiled
+    period releases the GIL): the bytes of `uucv sim`, and of the same host in one thread."""
+    swarm = ROOT / "missions" / "swarm-1000.yaml"
+    args = ("--duration", "1.5", "--kernel", "numba")
+    reference = sim_out(swarm, *args, "--threads", "1")
+    for threads in ("2", "1"):
+        out = tmp_path / f"run{threads}"
+        done = uucv("run", "missions/swarm-1000.yaml", "--out", str(out), "--no-figures",
+                    "--processes", "1", "--threads", threads, *args)
+        assert done.returncode == 0, done.stderr
+        assert (out / "trajectories.csv").read_bytes() == \
+            (reference / "trajectories.csv").read_bytes()
+        assert (out / "summary.json").read_text() == (reference / "summary.json").read_text()
+
+
+def test_threads_below_one_are_a_one_line_error(tmp_path, uucv):
+    for command in (("agent", "missions/paper.yaml", "--id", "0"),
+                    ("run", "missions/paper.yaml", "--out", str(tmp_path / "o"))):
+        done = uucv(*command, "--threads", "0")
+        assert done.returncode == 2
+        assert done.stderr == "uucv: --threads: expected an integer >= 1, got 0\n"
+    assert not (tmp_path / "o").exists()

@@ -105,6 +105,8 @@ class LaunchOptions:
     secure: Path | None = None
     #: The keystore's file names when it was made in ``out`` (the world's manifest names them).
     keystore_files: tuple[str, ...] = ()
+    #: ``--threads``: threads each agent process steps its vehicles in (the same bits).
+    threads: int = 1
 
 
 def start_timeout(opts: LaunchOptions) -> float:
@@ -168,7 +170,7 @@ def children(opts: LaunchOptions, spec: RunSpec, port: int, table_fd: int | None
         return lambda: agent_node.main(
             agent_conns[name].zenoh_config(connect_timeout_s=start, own_endpoints=True,
                                            lease_s=lease),
-            spec, ids, watch_rules=opts.watch_rules)
+            spec, ids, watch_rules=opts.watch_rules, threads=opts.threads)
 
     out = [Child("world", world, argv["world"]), Child("board", board, argv["board"])]
     for name, ids in agent_blocks(opts):
@@ -232,6 +234,8 @@ def commands(opts: LaunchOptions, run: str, port: int, table_fd: int | None = No
         agent = [*base, "agent", *common, *who, "--connect", endpoint]
         if opts.watch_rules:
             agent.append("--watch-rules")
+        if opts.threads > 1:
+            agent += ["--threads", str(opts.threads)]
         cmds[name] = agent
     return cmds
 

@@ -153,7 +153,7 @@ def guidance_update(rows: VehicleRows, leader_nav: np.ndarray, links: Links,
         memory[c, DY_PREV] = command.dy[ids[c]]
     if central.all():
         return memory
-    is_root = np.isin(ids, links.all_roots) & ~central
+    is_root = root_mask(ids, links.all_roots) & ~central
     follows = (links.leaders[ids] >= 0) & ~central
     if follows.any():
         f = np.flatnonzero(follows)
@@ -183,7 +183,16 @@ def hold_course(before: np.ndarray, memory: np.ndarray, silent: np.ndarray,
 
 def root_mask(ids: np.ndarray, root) -> np.ndarray:
     """bool[N], the rows whose id is ``root`` (one id, or any of int[G])."""
-    return ids == root if np.ndim(root) == 0 else np.isin(ids, root)
+    if np.ndim(root) == 0:
+        return ids == root
+    root = np.asarray(root)
+    if ids.size * root.size <= SMALL_MEMBERSHIP:  # an agent's few rows: 5 us, np.isin's 30
+        return (ids[:, None] == root[None, :]).any(axis=1)
+    return np.isin(ids, root)
+
+
+#: Rows x roots up to which :func:`root_mask` compares all pairs instead of ``np.isin``.
+SMALL_MEMBERSHIP = 4096
 
 
 def commands_at(rows: VehicleRows, k: int, root, plan: Plan, *,

@@ -96,6 +96,8 @@ def main(argv=None) -> int:
     parser.add_argument("--duration", type=float)
     parser.add_argument("--processes", type=int, default=2)
     parser.add_argument("--kernel", choices=("numpy", "numba"))
+    parser.add_argument("--threads", type=int, default=1,
+                        help="threads of each agent process (uucv run --threads)")
     parser.add_argument("--no-sim", action="store_true")
     args = parser.parse_args(argv)
     sys.path.insert(0, str(ROOT))
@@ -115,17 +117,19 @@ def main(argv=None) -> int:
             t0 = time.perf_counter()
             subprocess.run(cmd, cwd=ROOT, env=ENV, check=True, capture_output=True)
             sim_s = time.perf_counter() - t0
-        r = run_once(args.mission, args.duration, args.processes, Path(tmp) / "run", extra)
+        r = run_once(args.mission, args.duration, args.processes, Path(tmp) / "run",
+                     [*extra, "--threads", str(args.threads)])
         same = "-" if sim_s is None else str(all(
             filecmp.cmp(f"{tmp}/sim/{name}", f"{tmp}/run/{name}", shallow=False)
             for name in ("trajectories.csv", "summary.json")))
     t = mission.duration_s
     sim = "-" if sim_s is None else f"{sim_s:.1f} s ({t / sim_s:.2f}x)"
     print(f"kernel: {mission.kernel if args.kernel is None else args.kernel}")
-    print("| mission | vehicles | simulated s | processes | start-up s | run RTF (stepping) "
-          "| run wall s | peak PSS MB | sim wall (RTF) | same bytes | load |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---|---|---:|")
+    print("| mission | vehicles | simulated s | processes | threads each | start-up s "
+          "| run RTF (stepping) | run wall s | peak PSS MB | sim wall (RTF) | same bytes | load |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---:|")
     print(f"| {mission.name} | {mission.n_vehicles:,} | {t:g} | {args.processes} + 2 | "
+          f"{args.threads} | "
           f"{r['start_s']:.1f} | {t / r['step_wall_s']:.2f} | {r['wall_s']:.1f} | "
           f"{r['peak_pss_mb']:.0f} | {sim} | {same} | {load} |")
     return 0

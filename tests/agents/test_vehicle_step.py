@@ -224,3 +224,16 @@ def test_multi_group_rows_alone_equal_the_batch(swarm):
     decentralized_roots = roots[modes[plan.topology.group_of[roots]] == MODE_DECENTRALIZED]
     np.testing.assert_array_equal(memory[decentralized_roots, HEADING_CMD],
                                   plan.leader_command(300))
+
+
+def test_root_mask_is_membership_for_few_and_many_rows():
+    """Few rows compare all pairs, many go through np.isin: the same mask either way."""
+    from agents import vehicle_step as V
+
+    rng = np.random.default_rng(5)
+    for n, g in [(0, 3), (1, 1), (1, 0), (5, 2), (9, 4), (3000, 2), (20000, 600)]:
+        ids = np.sort(rng.choice(max(n * 2, 1), size=n, replace=False)).astype(np.int64)
+        roots = rng.integers(0, max(n * 2, 1), size=g)
+        got = V.root_mask(ids, roots)
+        assert got.dtype == bool and np.array_equal(got, np.isin(ids, roots)), (n, g)
+    assert V.root_mask(np.array([3, 4]), 4).tolist() == [False, True]

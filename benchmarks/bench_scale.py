@@ -94,7 +94,8 @@ def abreast_mission(n: int, sim_s: float, folder: Path):
     return load_mission(path)
 
 
-GROUPS = (("dynamics", ("world/",)), ("controller", ("agents/controller", "agents/annfl",
+GROUPS = (("compiled period (controller and dynamics, numba)", ("agents/period_numba",)),
+          ("dynamics", ("world/",)), ("controller", ("agents/controller", "agents/annfl",
                                                      "agents/estimator", "agents/plant")),
           ("fuzzy", ("fuzzylang/",)), ("guidance", ("agents/formation", "uucv/sim",
                                                    "agents/guidance", "agents/board")))

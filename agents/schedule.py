@@ -28,6 +28,14 @@ friction acts as extra gain on small errors (measured: reducing it to the estima
 deg step up to 1.7 times worse at s = 0.55), while a high friction left under-compensated is a
 dead band the integrator must wind through.
 
+The schedule can also raise the heading PID's gains below nominal friction
+(:func:`heading_pid_scale`: ``Kp`` and ``Ki`` times ``1 + c max(1 - s_hat, 0)``, ``Kd`` with
+its own slope; spec ``heading_gain_low``, ``heading_damping_low``, candidates of the same
+selection), which is what matching the fixed controller's relay on small turns with the
+two-sided compensation takes.  The shipped spec offers none (docs/controller.md: it wins the
+held-out turns at low friction but loses the follower profile on steep climbs, where the
+larger moment takes the surge force through the heading priority).
+
 The half-widths are chosen by :func:`select_widths` on the real dynamics over the spec's design
 family, every grid multiplier and slope, the nominal vehicle and the spec's robust plants
 (heavier and lighter, more and less hull drag, another track gauge, with sensor noise; the
@@ -93,16 +101,34 @@ def compensated_multiplier(mu, width, ramp=0.0, *, one_sided: bool = False) -> n
     return np.where(finite, 1.0 + e * weight, 1.0)
 
 
+def heading_pid_scale(mu, slope) -> np.ndarray:
+    """float[N]: the factor ``1 + slope max(1 - mu, 0)`` on a heading PID gain (module doc):
+    1 at and above nominal friction, growing linearly as the estimate ``mu`` (float[N],
+    clipped to the ANNFL's range [0.5, 1.5]) falls below it."""
+    mu = np.clip(np.asarray(mu, float), 0.5, 1.5)
+    return 1.0 + np.asarray(slope, float) * np.maximum(1.0 - mu, 0.0)
+
+
 def schedule_deltas(mu, fixed, width_heading, width_speed, ramp=0.0, *,
-                    heading_sides: int = 1) -> np.ndarray:
-    """Delta-gains float[N, 8] of the schedule: zero PID deltas, compensation deltas
-    ``ff (g(mu) - 1)`` for absolute compensation gains (heading one-sided unless
-    ``heading_sides`` is 2, speed two-sided; ``ramp`` the ramp-in width of both)."""
+                    heading_sides: int = 1, heading_gain=0.0,
+                    heading_damping=0.0) -> np.ndarray:
+    """Delta-gains float[N, 8] of the schedule: compensation deltas ``ff (g(mu) - 1)`` for
+    absolute compensation gains (heading one-sided unless ``heading_sides`` is 2, speed
+    two-sided; ``ramp`` the ramp-in width of both) and, where the heading loop adapts (its
+    width finite), heading PID deltas below nominal friction: ``Kp`` and ``Ki`` times
+    :func:`heading_pid_scale` of ``heading_gain``, ``Kd`` of ``heading_damping`` (both 0: no
+    PID deltas).  Every width and slope is a float or float[N]."""
     mu = np.asarray(mu, float).reshape(-1)
     fixed = np.asarray(fixed, float)
     out = np.zeros((mu.size, N_GAINS))
     g_h = compensated_multiplier(mu, width_heading, ramp, one_sided=heading_sides == 1)
     g_u = compensated_multiplier(mu, width_speed, ramp)
+    adapts = np.isfinite(np.broadcast_to(np.asarray(width_heading, float), mu.shape))
+    gain = np.where(adapts, heading_pid_scale(mu, heading_gain) - 1.0, 0.0)
+    damping = np.where(adapts, heading_pid_scale(mu, heading_damping) - 1.0, 0.0)
+    out[:, 0] = fixed[0] * gain
+    out[:, 1] = fixed[1] * gain
+    out[:, 2] = fixed[2] * damping
     out[:, 6] = fixed[6] * (g_h - 1.0)
     out[:, 7] = fixed[7] * (g_u - 1.0)
     return out
@@ -115,7 +141,10 @@ class ScheduleReport:
     Attributes:
         width_heading, width_speed: the chosen dead-zone half-widths (inf: off).
         ramp: the chosen ramp-in width (both loops).
-        candidates: float[P, 3] candidates (heading, speed, ramp-in).
+        heading_gain, heading_damping: the chosen slopes of the heading PID's gains below
+            nominal friction (:func:`heading_pid_scale`; 0: none).
+        candidates: float[P, 5] candidates (heading, speed, ramp-in, heading gain slope,
+            heading damping slope).
         ok: bool[P] no worse than fixed on every case of the family.
         score: float[P] mean relevant IAE ratio adaptive / fixed over grid, slopes, scenarios.
         worst: float[P] the largest relevant IAE ratio of each candidate.
@@ -126,6 +155,8 @@ class ScheduleReport:
     width_heading: float
     width_speed: float
     ramp: float
+    heading_gain: float
+    heading_damping: float
     candidates: np.ndarray
     ok: np.ndarray
     score: np.ndarray
@@ -134,13 +165,17 @@ class ScheduleReport:
 
 
 def _candidates(spec: TuneSpec) -> np.ndarray:
-    """float[P, 3] candidate (heading half-width, speed half-width, ramp-in): the fixed
-    controller (off, off) once, then every combination."""
-    heading = (OFF,) + tuple(spec.deadzone_heading)
+    """float[P, 5] candidate (heading half-width, speed half-width, ramp-in, heading gain
+    slope, heading damping slope): the fixed controller (off, off) once, then every
+    combination (the heading PID slopes only where the heading loop adapts)."""
+    heading = [(OFF, 0.0, 0.0)] + [(h, c, d) for h in spec.deadzone_heading
+                                   for c in spec.heading_gain_low
+                                   for d in spec.heading_damping_low]
     speed = (OFF,) + tuple(spec.deadzone_speed)
     ramps = tuple(spec.deadzone_ramp)
-    out = [(OFF, OFF, ramps[0])]
-    out += [(h, u, b) for b in ramps for h in heading for u in speed if (h, u) != (OFF, OFF)]
+    out = [(OFF, OFF, ramps[0], 0.0, 0.0)]
+    out += [(h, u, b, c, d) for b in ramps for (h, c, d) in heading for u in speed
+            if (h, u) != (OFF, OFF)]
     return np.array(out)
 
 
@@ -164,7 +199,8 @@ def select_widths(spec: TuneSpec, fixed, progress: TuneProgress | None = None) -
     base = fixed_config(spec, fixed)
     cfg = adaptive_config(spec, fixed, lambda mu: schedule_deltas(
         mu, fixed, per_vehicle[:, 0], per_vehicle[:, 1], per_vehicle[:, 2],
-        heading_sides=spec.heading_sides),
+        heading_sides=spec.heading_sides, heading_gain=per_vehicle[:, 3],
+        heading_damping=per_vehicle[:, 4]),
         compensation_gains="absolute")
     plants = robust_vehicles(spec)
     where = []  # (friction, plant, slope) of each entry of ratios
@@ -192,7 +228,8 @@ def select_widths(spec: TuneSpec, fixed, progress: TuneProgress | None = None) -
     # the lowest mean ratio of all: the report's ``ok`` and ``worst_case`` say where
     k = int(np.argmin(np.where(ok, score, np.inf) if ok.any() else score))
     return ScheduleReport(float(pairs[k, 0]), float(pairs[k, 1]), float(pairs[k, 2]),
-                          pairs, ok, score, worst, _worst_cases(r, where, spec))
+                          float(pairs[k, 3]), float(pairs[k, 4]), pairs, ok, score, worst,
+                          _worst_cases(r, where, spec))
 
 
 def _plant_name(spec: TuneSpec, j: int) -> str:
@@ -218,7 +255,9 @@ def _worst_cases(r: np.ndarray, where, spec: TuneSpec) -> tuple[str, ...]:
 
 
 def schedule_table(grid, fixed, width_heading: float, width_speed: float,
-                   ramp: float = 0.0, heading_sides: int = 1) -> np.ndarray:
+                   ramp: float = 0.0, heading_sides: int = 1, heading_gain: float = 0.0,
+                   heading_damping: float = 0.0) -> np.ndarray:
     """The delta-gain table float[G, 8] of the schedule on the ANNFL's grid."""
     return schedule_deltas(np.asarray(grid, float), fixed, width_heading, width_speed, ramp,
-                           heading_sides=heading_sides)
+                           heading_sides=heading_sides, heading_gain=heading_gain,
+                           heading_damping=heading_damping)

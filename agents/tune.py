@@ -385,7 +385,8 @@ def tune(spec: TuneSpec, progress: TuneProgress | None = None) -> TuneResult:
         sched = select_widths(spec, fixed, progress)
         grid = tuple(np.round(np.linspace(*spec.bounds, spec.annfl_terms), 9))
         table = schedule_table(grid, fixed, sched.width_heading, sched.width_speed,
-                               sched.ramp, spec.heading_sides)
+                               sched.ramp, spec.heading_sides, sched.heading_gain,
+                               sched.heading_damping)
         return TuneResult(spec, fixed, fixed_report, table, [], [], np.zeros((0, N_GAINS)),
                           [], grid, sched)
     sqp_table, reports = design_deltas(spec, fixed, progress)

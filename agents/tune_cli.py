@@ -144,15 +144,21 @@ def _width(w: float):
 
 
 def _schedule_lines(sched) -> list[str]:
-    lines = ["compensation schedule: dead-zone half-widths (heading, speed) and ramp-in, "
+    slopes = bool(np.any(sched.candidates[:, 3:] != 0.0))
+    what = ", ramp-in and the heading PID's gain and damping slopes below nominal" if slopes \
+        else " and ramp-in"
+    lines = [f"compensation schedule: dead-zone half-widths (heading, speed){what}, "
              "admissible (no case of the family worse than fixed beyond the spec's "
              "select_tolerance), mean / worst IAE ratio:"]
-    for (h, u, b), ok, sc, wo in zip(sched.candidates, sched.ok, sched.score, sched.worst,
-                                     strict=True):
-        lines.append(f"  ({_width(h)}, {_width(u)}, {_r(b)})  {'yes' if ok else 'no '}  "
-                     f"{sc:.3f} / {wo:.3f}")
+    for (h, u, b, c, d), ok, sc, wo in zip(sched.candidates, sched.ok, sched.score,
+                                           sched.worst, strict=True):
+        extra = f", {_r(c)}, {_r(d)}" if slopes else ""
+        lines.append(f"  ({_width(h)}, {_width(u)}, {_r(b)}{extra})  "
+                     f"{'yes' if ok else 'no '}  {sc:.3f} / {wo:.3f}")
+    extra = (f", heading gain slope {_r(sched.heading_gain)}, damping slope "
+             f"{_r(sched.heading_damping)}") if slopes else ""
     lines.append(f"chosen: heading {_width(sched.width_heading)}, speed "
-                 f"{_width(sched.width_speed)}, ramp-in {_r(sched.ramp)}")
+                 f"{_width(sched.width_speed)}, ramp-in {_r(sched.ramp)}{extra}")
     return lines
 
 
@@ -270,17 +276,26 @@ def _design_section(result, names) -> dict:
     fixed = _point_dict(result.fixed_report, names)
     if result.schedule is not None:
         sch = result.schedule
-        return {"fixed": fixed, "deltas": "compensation", "schedule": {
-            "width_heading": _width(sch.width_heading), "width_speed": _width(sch.width_speed),
-            "ramp": _r(sch.ramp),
-            "candidates": [{"heading": _width(h), "speed": _width(u), "ramp": _r(b),
-                            "no_worse": bool(ok), "mean_iae_ratio": _r(sc),
-                            "worst_iae_ratio": _r(wo), "worst_case": case}
-                           for (h, u, b), ok, sc, wo, case in zip(
-                               sch.candidates, sch.ok, sch.score, sch.worst, sch.worst_case,
-                               strict=True)]},
-            "annfl_grid": [_r(s) for s in result.annfl_grid],
-            "delta_table": [[_r(v) for v in row] for row in result.table]}
+        # the heading PID's slopes only where the spec offers any (a file of a spec without
+        # them is the same bytes as before they existed)
+        slopes = bool(np.any(sch.candidates[:, 3:] != 0.0))
+        chosen = {"width_heading": _width(sch.width_heading),
+                  "width_speed": _width(sch.width_speed), "ramp": _r(sch.ramp)}
+        if slopes:
+            chosen |= {"heading_gain": _r(sch.heading_gain),
+                       "heading_damping": _r(sch.heading_damping)}
+        candidates = []
+        for (h, u, b, c, d), ok, sc, wo, case in zip(sch.candidates, sch.ok, sch.score,
+                                                     sch.worst, sch.worst_case, strict=True):
+            row = {"heading": _width(h), "speed": _width(u), "ramp": _r(b)}
+            if slopes:
+                row |= {"heading_gain": _r(c), "heading_damping": _r(d)}
+            candidates.append(row | {"no_worse": bool(ok), "mean_iae_ratio": _r(sc),
+                                     "worst_iae_ratio": _r(wo), "worst_case": case})
+        return {"fixed": fixed, "deltas": "compensation",
+                "schedule": chosen | {"candidates": candidates},
+                "annfl_grid": [_r(s) for s in result.annfl_grid],
+                "delta_table": [[_r(v) for v in row] for row in result.table]}
     return {"fixed": fixed, "deltas": "sqp",
             "points": [_point_dict(p, names, v) for p, v in zip(result.reports, result.verify,
                                                                  strict=True)],

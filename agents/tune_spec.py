@@ -68,6 +68,10 @@ class TuneSpec:
             candidate).
         deadzone_ramp: candidate widths of the schedule's ramp-in from the dead zone's edge to
             full compensation of the estimate (dimensionless, >= 0).
+        heading_gain_low, heading_damping_low: candidate slopes of the heading PID's gains
+            below nominal friction (:func:`agents.schedule.heading_pid_scale`: ``Kp`` and
+            ``Ki`` times ``1 + c max(1 - s_hat, 0)``, ``Kd`` with the damping slope;
+            dimensionless, >= 0; 0: no PID deltas).
         select_tolerance: relative IAE margin within which a schedule candidate still counts as
             no worse than the fixed controller in the schedule selection.
         robust_plants: plant variations the schedule's widths must also be no worse than
@@ -124,6 +128,8 @@ class TuneSpec:
     deadzone_heading: tuple[float, ...] = (0.1, 0.2, 0.3)
     deadzone_speed: tuple[float, ...] = (0.0, 0.05, 0.1, 0.15, 0.2)
     deadzone_ramp: tuple[float, ...] = (0.5,)
+    heading_gain_low: tuple[float, ...] = (0.0,)
+    heading_damping_low: tuple[float, ...] = (0.0,)
     annfl_terms: int = 41
     select_tolerance: float = 1e-3
     robust_plants: tuple[tuple[float, float, float], ...] = ()
@@ -163,7 +169,7 @@ _NUMBERS = ("refine_rounds", "maxiter", "n_starts", "refine_step", "log_range",
             "regularization", "overshoot_limit", "annfl_terms", "select_tolerance",
             "settle_rate_heading", "settle_rate_speed", "heading_sides", "separation_margin")
 _LISTS = ("grid", "verify_slopes_deg", "verify_scales", "deadzone_heading", "deadzone_speed",
-          "deadzone_ramp")
+          "deadzone_ramp", "heading_gain_low", "heading_damping_low")
 #: Ways of designing the delta-gains (``deltas:``).
 DELTA_DESIGNS = ("compensation", "sqp")
 
@@ -189,6 +195,8 @@ def _apply(path, base: dict, d: dict, where: str, known_scenarios=None) -> dict:
             out[key] = _numbers(path, d, key)
             if key.startswith("deadzone") and min(out[key]) < 0.0:
                 raise UucvError(f"{path}: {where}{key}: widths must be >= 0")
+            if key.startswith("heading_") and min(out[key]) < 0.0:
+                raise UucvError(f"{path}: {where}{key}: slopes must be >= 0")
     if "robust_plants" in d:
         out["robust_plants"] = _robust_plants(path, d["robust_plants"], where)
     if "robust_noise" in d:

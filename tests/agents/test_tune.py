@@ -260,6 +260,56 @@ def test_schedule_without_dead_zone_adapts_to_a_45_percent_friction_error():
     np.testing.assert_allclose(fixed[6] + one[:, 6], [1.0, 1.0, 1.45], rtol=1e-12)
 
 
+def test_schedule_raises_the_heading_pid_gains_below_nominal_only():
+    """The heading PID deltas of the schedule: Kp and Ki times 1 + c (1 - s_hat), Kd times
+    1 + c_d (1 - s_hat) below nominal friction (the estimate clipped to the ANNFL's range),
+    exactly the fixed gains at and above nominal and wherever the heading loop is off; the
+    speed PID gains never move."""
+    from agents.schedule import OFF, heading_pid_scale, schedule_deltas
+
+    fixed = np.array([100.0, 10.0, 5.0, 30.0, 3.0, 0.1, 1.0, 1.0])
+    mu = np.array([0.4, 0.55, 0.8, 1.0, 1.45])
+    np.testing.assert_allclose(heading_pid_scale(mu, 2.0), [2.0, 1.9, 1.4, 1.0, 1.0])
+    d = schedule_deltas(mu, fixed, 0.0, 0.0, 0.0, heading_sides=2, heading_gain=2.0,
+                        heading_damping=0.5)
+    low = np.array([0.5, 0.45, 0.2, 0.0, 0.0])
+    np.testing.assert_allclose(d[:, 0], 100.0 * 2.0 * low, atol=1e-12)
+    np.testing.assert_allclose(d[:, 1], 10.0 * 2.0 * low, atol=1e-12)
+    np.testing.assert_allclose(d[:, 2], 5.0 * 0.5 * low, atol=1e-12)
+    assert np.all(d[3:, :3] == 0.0) and np.all(d[:, 3:6] == 0.0)
+    np.testing.assert_allclose(fixed[6] + d[:, 6], mu, atol=1e-12)  # two-sided
+    off = schedule_deltas(mu, fixed, OFF, 0.0, 0.0, heading_sides=2, heading_gain=2.0,
+                          heading_damping=0.5)
+    assert np.all(off[:, :3] == 0.0) and np.all(off[:, 6] == 0.0)
+    # the default: no PID deltas
+    assert np.all(schedule_deltas(mu, fixed, 0.0, 0.0, 0.0, heading_sides=2)[:, :6] == 0.0)
+
+
+def test_spec_reads_the_heading_pid_slopes_and_rejects_negative_ones(tmp_path):
+    """The schedule's heading PID slopes are spec candidates: every combination with the
+    heading widths is a candidate of the selection (the shipped spec offers none: 0 only)."""
+    from agents.schedule import OFF, _candidates
+
+    assert TuneSpec.from_file().heading_gain_low == (0.0,)
+    spec_file = tmp_path / "spec.yaml"
+    spec_file.write_text(DEFAULT_SPEC.read_text().replace(
+        "\nheading_sides: 1", "\nheading_sides: 2\nheading_gain_low: [2.0, 4.0]\n"
+        "heading_damping_low: [0.5]", 1))
+    spec = TuneSpec.from_file(spec_file)
+    assert spec.heading_gain_low == (2.0, 4.0) and spec.heading_damping_low == (0.5,)
+    c = _candidates(spec)
+    assert c.shape == (6, 5)  # (off, off), then (off, 0), (2, off), (2, 0), (4, off), (4, 0)
+    assert np.all(c[np.isinf(c[:, 0]), 3:] == 0.0)  # no PID slopes where the heading is off
+    assert sorted(map(tuple, c[np.isfinite(c[:, 0]), 3:].tolist())) == [
+        (2.0, 0.5), (2.0, 0.5), (4.0, 0.5), (4.0, 0.5)]
+    assert np.isinf(c[0, :2]).all() and c[0, 0] == OFF
+    for key in ("heading_gain_low", "heading_damping_low"):
+        spec_file.write_text(DEFAULT_SPEC.read_text() + f"\n{key}: [-1.0]\n")
+        with pytest.raises(UucvError) as err:
+            TuneSpec.from_file(spec_file)
+        assert "spec.yaml" in str(err.value) and key in str(err.value)
+
+
 def test_settle_constraints_bound_the_integral_rates():
     spec = TuneSpec(settle_rate_heading=0.1, settle_rate_speed=0.4)
     k_ref = np.array([100.0, 5.0, 5.0, 100.0, 10.0, 0.1, 1.0, 1.0])

@@ -186,6 +186,15 @@ class Agent(Node):
     def _participants(self) -> list[str]:
         return [f"vehicle/{int(v)}" for v in self.ids]
 
+    def _token_names(self) -> list[str]:
+        """The tokens this process declares: a vehicle's own (``vehicle/<k>``) for one
+        vehicle, as always; one for all of a host's (``host/<ids>``), since the router
+        hands the world about 2,000 token declarations a second: a host of 5,000 vehicles
+        is then one declaration, not 2.5 s of them (docs/protocol.md, Start)."""
+        if self.ids.size < bus.HOST_TOKEN_FROM:
+            return self._participants()
+        return [self.keys.host(self.ids)]
+
     # --- subscriptions --------------------------------------------------------------------
 
     def _subscribe(self) -> None:
@@ -276,13 +285,13 @@ class Agent(Node):
         links_for(self.plan, np.ones(self.plan.n_vehicles, dtype=bool), self.links_cache)
         # Declared last: the world starts the run once every token is there, and by then
         # every subscription above has reached the router.
-        self.join_as(self._participants(), self.held)
+        self.join_as(self._token_names(), self.held)
         self.ready_age = process_age_s()
         return config, rows
 
     def run(self) -> int:
         if self.held:
-            self.join_as(self._participants(), self.held)  # raises DuplicateParticipant
+            self.join_as(self._token_names(), self.held)  # raises DuplicateParticipant
         config, rows = self._start()
         timeouts = self.spec.timeouts
         self.k = 0
@@ -402,6 +411,9 @@ class Agent(Node):
         if keep.all():
             return rows
         dropped = rows.ids[~keep]
+        if self.ids.size >= bus.HOST_TOKEN_FROM and keep.any():
+            # The host's token claims only the vehicles it still carries.
+            self.declare_token(self.keys.host(self.ids), carried=rows.ids[keep])
         for v in dropped:
             self.drop_token(f"vehicle/{int(v)}")
         if self.inbox is not None:
@@ -422,8 +434,8 @@ class Agent(Node):
         self.log(f"{self.name}: the world dropped {_them(ids)} at t = "
                  f"{step * self.plan.dt:g} s (silent for more than --step-timeout, "
                  f"{self.spec.timeouts.step:g} s: was this process stopped?); leaving")
-        for v in ids:
-            self.drop_token(f"vehicle/{int(v)}")
+        for who in list(self.tokens):
+            self.drop_token(who)
         return EXIT_DROPPED
 
     def _log_start(self) -> None:
@@ -448,8 +460,8 @@ class Agent(Node):
             if event is None:
                 continue
             kind, text = event
-            hosted = [v for v, p in self.rule_paths.items()
-                      if p == path and f"vehicle/{v}" in self.tokens]
+            carried = set(self.hosted.tolist())
+            hosted = [v for v, p in self.rule_paths.items() if p == path and v in carried]
             for v in hosted:
                 self.log(f"vehicle {v}: {text}")
                 msg = W.EventMsg(v, self.k, kind, text)  # rare: no declared publisher

@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from uucv.runtime import wire as W
+from uucv.runtime.spec import format_ids
 from uucv_common.errors import UucvError
 
 #: Where the world listens and the others connect by default (loopback only).
@@ -370,6 +371,29 @@ class Keys:
         two tokens, and each names its process."""
         return f"{self.alive(who)}/{zid}"
 
+    def host(self, ids: Any) -> str:
+        """The participant name of an agent host's one token, ``host/<ids>``: the vehicles
+        ``ids`` (sorted) in the ``--ids`` spelling (``0-4999``, ``0,2,4-9``; commas and
+        hyphens are allowed in a zenoh key chunk, which forbids only ``/*$?#``)."""
+        return f"host/{format_ids(ids)}"
+
+    def host_claim(self, key: str, n_vehicles: int) -> tuple[str, list[str]] | None:
+        """The zenoh id and the participants (``vehicle/<k>``) a host token claims:
+        ``alive/host/<ids>/<zid>`` claims ``ids``; ``alive/host/<ids>/<zid>/<carried>``, the
+        token a host re-declares once the world dropped some of its vehicles, claims those
+        of ``ids`` it still carries.  None for a key that is not a host token or whose ids
+        are not in the ``--ids`` spelling of vehicles of the mission (it claims nothing)."""
+        parts = str(key).removeprefix(self.alive("")).split("/")
+        if parts[0] != "host" or len(parts) not in (3, 4):
+            return None
+        ids = token_ids(parts[1], n_vehicles)
+        if ids is not None and len(parts) == 4:
+            carried = token_ids(parts[3], n_vehicles)
+            ids = None if carried is None else sorted(set(ids) & set(carried))
+        if ids is None:
+            return None
+        return parts[2], [f"vehicle/{v}" for v in ids]
+
     def id_of(self, key: str) -> str:
         """The last path element of a key (a vehicle id on state and event keys)."""
         return str(key).rsplit("/", 1)[-1]
@@ -397,8 +421,31 @@ class Keys:
         return vehicle
 
 
+#: An agent process of this many vehicles or more (a host) holds one liveliness token for
+#: all of them, ``alive/host/<ids>/<zid>``; a process of one vehicle holds that vehicle's
+#: own, ``alive/vehicle/<k>/<zid>``, as it always has (docs/protocol.md, Keys).
+HOST_TOKEN_FROM = 2
 #: Most digits of a vehicle id on a key (the wire's sender is a u32).
 _MAX_ID_DIGITS = 10
+#: A vehicle id in a host token's key: ASCII decimal digits without leading zeros.
+_TOKEN_ID = re.compile(r"0|[1-9][0-9]{0,9}")
+
+
+def token_ids(chunk: str, n_vehicles: int) -> list[int] | None:
+    """The vehicle ids of a host token's key chunk (``0-4999``, ``0,2,4-9``), or None when
+    it is not exactly how :func:`uucv.runtime.spec.format_ids` spells ids of vehicles of the
+    mission (``0..n_vehicles - 1``): ascending ranges, without leading zeros or spaces."""
+    ids: list[int] = []
+    for part in chunk.split(","):
+        lo, sep, hi = part.partition("-")
+        if not (_TOKEN_ID.fullmatch(lo) and (not sep or _TOKEN_ID.fullmatch(hi))):
+            return None
+        a = int(lo)
+        b = int(hi) if sep else a
+        if not (ids[-1] + 1 if ids else 0) <= a <= b < n_vehicles or (sep and a == b):
+            return None
+        ids.extend(range(a, b + 1))
+    return ids if format_ids(ids) == chunk else None
 
 
 def state_entry(keys: Keys, key: str, payload: bytes, expect: Any,
@@ -549,47 +596,71 @@ class Mailbox:
 
 
 class Peers:
-    """Which processes of the run are alive (liveliness tokens ``alive/<who>/<zid>``), with
-    change callbacks; two live tokens of one participant are a duplicate
+    """Which processes of the run are alive (liveliness tokens ``alive/<who>/<zid>``, and an
+    agent host's one token ``alive/host/<ids>/<zid>`` for each of its vehicles), with change
+    callbacks; two processes with live tokens of one participant are a duplicate
     (:attr:`duplicate`)."""
 
     def __init__(self, session: Any, keys: Keys, on_change: Callable[[], None],
-                 watch: tuple[str, ...] | None = None) -> None:
+                 watch: tuple[str, ...] | None = None, *, n_vehicles: int = 0) -> None:
         """``watch``: the processes to follow (``("world", "board")``); None: everyone.
+        ``n_vehicles``: the mission's, the ids a host token may name.
 
         Only the world needs every vehicle's token: a liveliness subscriber on ``alive/**``
         in every process costs each of them a callback per vehicle token, and made the
         declaration of 10,000 tokens 4x slower (2.4 ms instead of 0.6 ms each)."""
-        self.keys = keys
-        #: participant -> the zenoh ids of its live tokens, in the order they came.
+        self.keys, self.n_vehicles = keys, n_vehicles
+        #: participant -> the zenoh ids of its live tokens, in the order they came (one id
+        #: twice while a host replaces its token: :meth:`uucv.runtime.node.Node.declare_token`).
         self.present: dict[str, list[str]] = {}
         self.gone: set[str] = set()
         #: The first participant seen with two live tokens, and their zenoh ids.
         self.duplicate: tuple[str, tuple[str, str]] | None = None
+        #: Every live token's key -> the zenoh id of its process and what it claims.
+        self.claims: dict[str, tuple[str, list[str]]] = {}
         self.lock = threading.Lock()
         self.on_change = on_change
         names = ("**",) if watch is None else tuple(f"{name}/*" for name in watch)
         self.subscribers = [session.liveliness().declare_subscriber(
             keys.alive(name), self._sample, history=True) for name in names]
 
+    def claim(self, key: str) -> tuple[str, list[str]]:
+        """The zenoh id and the participants of token ``key``: each vehicle of a host token
+        (:meth:`Keys.host_claim`), else the one participant the key names."""
+        host = self.keys.host_claim(key, self.n_vehicles)
+        if host is not None:
+            return host
+        who, _, zid = key.removeprefix(self.keys.alive("")).rpartition("/")
+        return zid, ([] if who.startswith("host/") else [who])
+
     def _sample(self, sample: Any) -> None:
         import zenoh
 
-        who, _, zid = str(sample.key_expr).removeprefix(self.keys.alive("")).rpartition("/")
+        key = str(sample.key_expr)
         with self.lock:
-            zids = self.present.setdefault(who, [])
             if sample.kind == zenoh.SampleKind.PUT:
-                if zid not in zids:
-                    zids.append(zid)
-                if len(zids) > 1 and self.duplicate is None:
-                    self.duplicate = (who, (zids[0], zids[1]))
-            else:
-                if zid in zids:
-                    zids.remove(zid)
-                if not zids:
-                    del self.present[who]
-                    self.gone.add(who)
+                if key not in self.claims:  # once per token, however often it is told
+                    self.claims[key] = self.claim(key)
+                    self._hold(*self.claims[key])
+            elif key in self.claims:
+                self._release(*self.claims.pop(key))
         self.on_change()
+
+    def _hold(self, zid: str, names: list[str]) -> None:
+        for who in names:
+            zids = self.present.setdefault(who, [])
+            zids.append(zid)
+            if self.duplicate is None and zid != zids[0]:
+                self.duplicate = (who, (zids[0], zid))
+
+    def _release(self, zid: str, names: list[str]) -> None:
+        for who in names:
+            zids = self.present.get(who, [])
+            if zid in zids:
+                zids.remove(zid)
+            if not zids:
+                self.present.pop(who, None)
+                self.gone.add(who)
 
     def alive(self, who: str) -> bool:
         with self.lock:

@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from uucv.runtime.bus import HOST_TOKEN_FROM
 from uucv.runtime.spec import format_ids, parse_ids
 from uucv_common.errors import UucvError
 from uucv_common.files import write_text_atomic
@@ -308,12 +309,18 @@ def role_rules(role: Role) -> dict[str, list[str]]:
                 "liveliness_query": [f"{p}/alive/world/*", f"{p}/alive/board/*"]}
     if role.vehicles:
         tokens = [f"{key}/*" for key in _ids(role.vehicles, "alive/vehicle")]
+        # A host's one token, and the one it replaces it with once some of its vehicles
+        # were dropped (alive/host/<ids>/<zid>/<carried>): its own ids only.
+        host = ([f"{p}/alive/host/{format_ids(role.vehicles)}/*",
+                 f"{p}/alive/host/{format_ids(role.vehicles)}/*/*"]
+                if len(role.vehicles) >= HOST_TOKEN_FROM else [])
         return {"put": _ids(role.vehicles, "state") + _ids(role.vehicles, "event"),
                 "query": [f"{p}/fields"],
                 "declare_subscriber": [f"{p}/clock", f"{p}/command", f"{p}/state/*"],
-                "liveliness_token": tokens,
+                "liveliness_token": tokens + host,
                 "declare_liveliness_subscriber": [f"{p}/alive/world/*", f"{p}/alive/board/*"],
-                "liveliness_query": [f"{p}/alive/world/*", f"{p}/alive/board/*", *tokens]}
+                "liveliness_query": [f"{p}/alive/world/*", f"{p}/alive/board/*", *tokens,
+                                     f"{p}/alive/host/**"]}
     return {}  # the router itself sends nothing of a run
 
 

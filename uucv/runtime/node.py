@@ -19,7 +19,7 @@ import numpy as np
 from agents.guidance import Plan
 from uucv.runtime import bus
 from uucv.runtime import wire as W
-from uucv.runtime.spec import RunSpec
+from uucv.runtime.spec import RunSpec, format_ids
 
 #: A process checks at most this many of its tokens for another holder before joining (one
 #: query each); a bigger agent host's duplicates are the world's to see.
@@ -46,7 +46,8 @@ class Node:
         #: The vehicles the run has dropped (the world's losses, the clock's flags): a state
         #: from one of them (a stopped process that resumed) is no longer the run's.
         self.vehicles_lost: frozenset[int] = frozenset()
-        self.peers = bus.Peers(session, self.keys, self.mailbox.notify, watch=watch)
+        self.peers = bus.Peers(session, self.keys, self.mailbox.notify, watch=watch,
+                               n_vehicles=spec.mission.n_vehicles)
         self.tokens: dict[str, Any] = {}
         self._declared: list[Any] = []
         #: This process's zenoh id, in its liveliness tokens' keys (``alive/<who>/<zid>``).
@@ -71,20 +72,49 @@ class Node:
         self._declared.append(publisher)
         return publisher
 
-    def declare_token(self, who: str) -> None:
-        """This node's liveliness token for ``who`` (``world``, ``board``, ``vehicle/<k>``),
-        named with its zenoh id: the others see it go when the process dies, and the world
-        sees a second process claiming ``who`` as a second token."""
-        self.tokens[who] = self.session.liveliness().declare_token(
-            self.keys.token(who, self.zid))
+    def declare_token(self, who: str, *, carried: Any = None) -> None:
+        """This node's liveliness token for ``who`` (``world``, ``board``, ``vehicle/<k>``,
+        or an agent host's ``host/<ids>``), named with its zenoh id: the others see it go
+        when the process dies, and the world sees a second process claiming ``who`` as a
+        second token.
+
+        ``carried``: the vehicle ids a host still carries (the world dropped the others):
+        its token is replaced by ``alive/host/<ids>/<zid>/<carried>``, the new one declared
+        before the old one is undeclared, so that the world never sees those vehicles
+        without a token (nor twice: both are this process's)."""
+        key = self.keys.token(who, self.zid)
+        if carried is not None:
+            key += f"/{format_ids(carried)}"
+        old = self.tokens.get(who)
+        self.tokens[who] = self.session.liveliness().declare_token(key)
+        if old is not None:
+            old.undeclare()
 
     def held_elsewhere(self, names: list[str]) -> list[tuple[str, str]]:
         """The participants of ``names`` whose token another live process holds already,
         each with that process's zenoh id: asked of the bus (a liveliness query each, for
-        up to :data:`CHECKED_TOKENS` names; a bigger agent host's are the world's to see)."""
-        if len(names) > CHECKED_TOKENS:
-            return []
-        return [(who, zid) for who in names if (zid := self._held_by_another(who))]
+        up to :data:`CHECKED_TOKENS` names, a bigger agent host's single-vehicle rivals
+        being the world's to see; and one query for the agent hosts' tokens of vehicles)."""
+        hosts = self._held_by_hosts(names) if any(
+            who.startswith("vehicle/") for who in names) else {}
+        if len(names) <= CHECKED_TOKENS:
+            for who in names:
+                if who not in hosts and (zid := self._held_by_another(who)):
+                    hosts[who] = zid
+        return [(who, hosts[who]) for who in names if who in hosts]
+
+    def _held_by_hosts(self, names: list[str]) -> dict[str, str]:
+        """The participants of ``names`` that another live agent host's token claims, with
+        its zenoh id (one liveliness query, ``alive/host/**``)."""
+        wanted, held = set(names), {}
+        n = self.spec.mission.n_vehicles
+        for reply in self.session.liveliness().get(self.keys.alive("host/**"), timeout=2.0):
+            claim = None if reply.ok is None else self.keys.host_claim(
+                str(reply.ok.key_expr), n)
+            if claim is not None and claim[0] != self.zid:
+                for who in wanted.intersection(claim[1]):
+                    held.setdefault(who, claim[0])
+        return held
 
     def join_as(self, names: list[str], held: list[tuple[str, str]]) -> None:
         """Declare the tokens of participants ``names``.  When some were ``held`` by another

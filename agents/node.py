@@ -2,9 +2,11 @@
 
 One process hosts one vehicle (``--id``) or many (``--ids``, an agent host).  A host steps
 its vehicles together over the vehicle axis with the same pure functions ``uucv sim`` runs,
-while each vehicle stays its own participant on the wire: its own state and event keys, its
-own liveliness token, and its leader's state taken from the bus when the leader lives in
-another process (from the host's own rows, the same bits, when it lives here).  A follower
+while each vehicle stays its own participant on the wire: its own state and event keys, and
+its leader's state taken from the bus when the leader lives in another process (from the
+host's own rows, the same bits, when it lives here).  A host holds one liveliness token that
+names its vehicles (``alive/host/<ids>/<zid>``), which the world reads as each vehicle's; a
+process of one vehicle holds that vehicle's own (``alive/vehicle/<k>/<zid>``).  A follower
 cannot tell where its leader runs.
 
 Every vehicle fetches the field description from the world, loads its own controller and
@@ -20,8 +22,8 @@ by the seeded draw) before steering on them, as ``uucv sim`` emulates it (docs/c
 
 If the world or the board dies or stays silent longer than the step timeout, the vehicles
 brake to a stop (their own controllers, speed command 0) instead of driving blind.  A host
-that dies takes all its vehicles with it: their tokens go together and the world loses each
-of them (its followers re-link, as for a single lost vehicle).
+that dies takes all its vehicles with it: its token goes and the world loses each of them
+(its followers re-link, as for a single lost vehicle).
 
 A multi-group mission runs the same way: the board's command carries every group's mode, a
 vehicle of a decentralized group waits for its leader's state (its group's only), every
@@ -153,8 +155,9 @@ class HostedRules:
 
 
 class Agent(Node):
-    """The participants of the hosted vehicles: subscriptions, one token and one pair of
-    publishers per vehicle, and the lock-step loop over all of them at once."""
+    """The participants of the hosted vehicles: subscriptions, a publisher per vehicle, the
+    liveliness token (the vehicle's own, or one for all of a host's), and the lock-step loop
+    over all of them at once."""
 
     def __init__(self, session: Any, spec: RunSpec, vehicles: int | Sequence[int],
                  log: Callable[[str], None], *, watch_rules: bool = False,

@@ -21,8 +21,9 @@ from uucv.runtime import bus
 from uucv.runtime import wire as W
 from uucv.runtime.spec import RunSpec, format_ids
 
-#: A process checks at most this many of its tokens for another holder before joining (one
-#: query each); a bigger agent host's duplicates are the world's to see.
+#: A process checks at most this many of its participants' own tokens for another holder
+#: before joining (one query each, besides one for every host's token); a bigger agent
+#: host's rivals of one vehicle are the world's to see.
 CHECKED_TOKENS = 64
 
 
@@ -95,13 +96,13 @@ class Node:
         each with that process's zenoh id: asked of the bus (a liveliness query each, for
         up to :data:`CHECKED_TOKENS` names, a bigger agent host's single-vehicle rivals
         being the world's to see; and one query for the agent hosts' tokens of vehicles)."""
-        hosts = self._held_by_hosts(names) if any(
+        held = self._held_by_hosts(names) if any(
             who.startswith("vehicle/") for who in names) else {}
         if len(names) <= CHECKED_TOKENS:
             for who in names:
-                if who not in hosts and (zid := self._held_by_another(who)):
-                    hosts[who] = zid
-        return [(who, hosts[who]) for who in names if who in hosts]
+                if who not in held and (zid := self._held_by_another(who)):
+                    held[who] = zid
+        return [(who, held[who]) for who in names if who in held]
 
     def _held_by_hosts(self, names: list[str]) -> dict[str, str]:
         """The participants of ``names`` that another live agent host's token claims, with

@@ -225,3 +225,25 @@ def test_a_single_agent_for_a_vehicle_of_a_host_stops_uucv_run(tmp_path):
     runtime = json.loads((Path(out) / "runtime.json").read_text())
     (dup,) = runtime["duplicate_participants"]
     assert dup["participant"] == "vehicle 1" and len(set(dup["zenoh_ids"])) == 2
+
+
+def test_a_hosts_certificate_may_hold_its_own_ids_token_only():
+    from uucv.runtime import keystore as K
+
+    rules = K.role_rules(K.agent_role([0, 1, 2, 4]))
+    assert [k for k in rules["liveliness_token"] if "/host/" in k] == [
+        "uucv/*/alive/host/0-2,4/*", "uucv/*/alive/host/0-2,4/*/*"]
+    assert "uucv/*/alive/host/**" in rules["liveliness_query"]
+    single = K.role_rules(K.agent_role([3]))
+    assert single["liveliness_token"] == ["uucv/*/alive/vehicle/3/*"]
+
+
+def test_a_secure_run_through_hosts_writes_the_sim_bytes(tmp_path, uucv, sim_out):
+    """The router of ``--secure`` lets each host's certificate hold its one token: the run
+    starts and writes what ``uucv sim`` writes."""
+    done = uucv("run", "missions/paper.yaml", "--duration", "3", "--out", str(tmp_path),
+                "--quiet", "--no-figures", "--secure", "--processes", "2")
+    assert done.returncode == 0, done.stderr
+    reference = sim_out(PAPER, "--duration", "3")
+    for name in ("trajectories.csv", "summary.json"):
+        assert (tmp_path / name).read_bytes() == (reference / name).read_bytes()

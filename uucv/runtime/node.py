@@ -118,8 +118,9 @@ class Node:
         return held
 
     def join_as(self, names: list[str], held: list[tuple[str, str]]) -> None:
-        """Declare the tokens of participants ``names``.  When some were ``held`` by another
-        process (:meth:`held_elsewhere`) they are declared all the same, so that the world
+        """Declare the tokens ``names`` (participants, or an agent host's one token
+        ``host/<ids>``).  When some participants were ``held`` by another process
+        (:meth:`held_elsewhere`) they are declared all the same, so that the world
         sees them twice and stops the run; this process then waits for the world to go (at
         most the step timeout) and stops with :class:`uucv.runtime.bus.DuplicateParticipant`,
         naming both processes."""

@@ -144,8 +144,8 @@ def test_a_host_whose_vehicles_were_partly_dropped_claims_only_the_others():
         host.inbox = None
         host.join_as(host._token_names(), host.held)
         zid = host.zid
-        assert _tokens(sessions[0], world.keys) == [f"host/0-4/{zid}"]
         _until(lambda: all(world.peers.alive(f"vehicle/{v}") for v in range(5)))
+        assert _tokens(sessions[0], world.keys) == [f"host/0-4/{zid}"]
         rows = VehicleRows(np.arange(5), np.zeros((5, 11)), np.zeros((5, 1)),
                            np.zeros((5, 1)))
         alive = np.ones(5, dtype=bool)

@@ -2,9 +2,11 @@
 
 One process hosts one vehicle (``--id``) or many (``--ids``, an agent host).  A host steps
 its vehicles together over the vehicle axis with the same pure functions ``uucv sim`` runs,
-while each vehicle stays its own participant on the wire: its own state and event keys, its
-own liveliness token, and its leader's state taken from the bus when the leader lives in
-another process (from the host's own rows, the same bits, when it lives here).  A follower
+while each vehicle stays its own participant on the wire: its own state and event keys, and
+its leader's state taken from the bus when the leader lives in another process (from the
+host's own rows, the same bits, when it lives here).  A host holds one liveliness token that
+names its vehicles (``alive/host/<ids>/<zid>``), which the world reads as each vehicle's; a
+process of one vehicle holds that vehicle's own (``alive/vehicle/<k>/<zid>``).  A follower
 cannot tell where its leader runs.
 
 Every vehicle fetches the field description from the world, loads its own controller and
@@ -20,8 +22,8 @@ by the seeded draw) before steering on them, as ``uucv sim`` emulates it (docs/c
 
 If the world or the board dies or stays silent longer than the step timeout, the vehicles
 brake to a stop (their own controllers, speed command 0) instead of driving blind.  A host
-that dies takes all its vehicles with it: their tokens go together and the world loses each
-of them (its followers re-link, as for a single lost vehicle).
+that dies takes all its vehicles with it: its token goes and the world loses each of them
+(its followers re-link, as for a single lost vehicle).
 
 A multi-group mission runs the same way: the board's command carries every group's mode, a
 vehicle of a decentralized group waits for its leader's state (its group's only), every
@@ -168,8 +170,9 @@ class HostedRules:
 
 
 class Agent(Node):
-    """The participants of the hosted vehicles: subscriptions, one token and one pair of
-    publishers per vehicle, and the lock-step loop over all of them at once."""
+    """The participants of the hosted vehicles: subscriptions, a publisher per vehicle, the
+    liveliness token (the vehicle's own, or one for all of a host's), and the lock-step loop
+    over all of them at once."""
 
     def __init__(self, session: Any, spec: RunSpec, vehicles: int | Sequence[int],
                  log: Callable[[str], None], *, watch_rules: bool = False,
@@ -204,6 +207,15 @@ class Agent(Node):
 
     def _participants(self) -> list[str]:
         return [f"vehicle/{int(v)}" for v in self.ids]
+
+    def _token_names(self) -> list[str]:
+        """The tokens this process declares: a vehicle's own (``vehicle/<k>``) for one
+        vehicle, as always; one for all of a host's (``host/<ids>``), since the router
+        hands the world about 2,000 token declarations a second: a host of 5,000 vehicles
+        is then one declaration, not 2.5 s of them (docs/protocol.md, Start)."""
+        if self.ids.size < bus.HOST_TOKEN_FROM:
+            return self._participants()
+        return [self.keys.host(self.ids)]
 
     # --- subscriptions --------------------------------------------------------------------
 
@@ -295,13 +307,13 @@ class Agent(Node):
         links_for(self.plan, np.ones(self.plan.n_vehicles, dtype=bool), self.links_cache)
         # Declared last: the world starts the run once every token is there, and by then
         # every subscription above has reached the router.
-        self.join_as(self._participants(), self.held)
+        self.join_as(self._token_names(), self.held)
         self.ready_age = process_age_s()
         return config, rows
 
     def run(self) -> int:
         if self.held:
-            self.join_as(self._participants(), self.held)  # raises DuplicateParticipant
+            self.join_as(self._token_names(), self.held)  # raises DuplicateParticipant
         config, rows = self._start()
         timeouts = self.spec.timeouts
         self.k = 0
@@ -422,6 +434,9 @@ class Agent(Node):
         if keep.all():
             return rows
         dropped = rows.ids[~keep]
+        if self.ids.size >= bus.HOST_TOKEN_FROM and keep.any():
+            # The host's token claims only the vehicles it still carries.
+            self.declare_token(self.keys.host(self.ids), carried=rows.ids[keep])
         for v in dropped:
             self.drop_token(f"vehicle/{int(v)}")
         if self.inbox is not None:
@@ -442,8 +457,8 @@ class Agent(Node):
         self.log(f"{self.name}: the world dropped {_them(ids)} at t = "
                  f"{step * self.plan.dt:g} s (silent for more than --step-timeout, "
                  f"{self.spec.timeouts.step:g} s: was this process stopped?); leaving")
-        for v in ids:
-            self.drop_token(f"vehicle/{int(v)}")
+        for who in list(self.tokens):
+            self.drop_token(who)
         return EXIT_DROPPED
 
     def _log_start(self) -> None:
@@ -468,8 +483,8 @@ class Agent(Node):
             if event is None:
                 continue
             kind, text = event
-            hosted = [v for v, p in self.rule_paths.items()
-                      if p == path and f"vehicle/{v}" in self.tokens]
+            carried = set(self.hosted.tolist())
+            hosted = [v for v, p in self.rule_paths.items() if p == path and v in carried]
             for v in hosted:
                 self.log(f"vehicle {v}: {text}")
                 msg = W.EventMsg(v, self.k, kind, text)  # rare: no declared publisher

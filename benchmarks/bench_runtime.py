@@ -489,18 +489,24 @@ def bench_table(*, paper_s: float, per_vehicle: int, swarm: int, swarm_s: float,
                m["run_over_sim"], "<= 1.3", m["run_over_sim"] <= 1.3 and m["byte_identical"],
                before)
         before = settled()
-        kernels = bench_scale.measure(swarm, swarm_s, tmp, kernels=("numpy", "numba"))
+        from uucv.engine import usable_cores
+
+        cores = usable_cores()
+        kernels = bench_scale.measure(swarm, swarm_s, tmp, threads=cores,
+                                      kernels=("numpy", "numba"))
         numpy_row, numba_row = kernels
-        figure("swarm_sim", f"swarm-{swarm} in one process (`uucv sim` loop, numba), "
-               "real-time x", f"{numba_row['rtf']:.2f}x", f"numpy kernel {numpy_row['rtf']:.2f}x",
-               numba_row["rtf"] / numpy_row["rtf"], ">= 6x quiet at 10,000",
-               _at_size(numba_row["rtf"] >= 6.0, swarm, 10000), before)
+        sim_threads = numba_row.get("rtf_threads", numba_row["rtf"])  # uucv sim's default
+        figure("swarm_sim", f"swarm-{swarm} in one process (`uucv sim` loop, numba, "
+               f"{cores} threads as `uucv sim` steps it), real-time x",
+               f"{sim_threads:.2f}x (1 thread {numba_row['rtf']:.2f}x)",
+               f"numpy kernel {numpy_row['rtf']:.2f}x", sim_threads / numpy_row["rtf"],
+               ">= 6x quiet at 10,000", _at_size(sim_threads >= 6.0, swarm, 10000), before)
         shares, top = bench_scale.profile_shares(numba_row["ctx"])
         before = settled()
         mission = str(ROOT / "missions" / f"swarm-{swarm}.yaml")
         hosts = bench_run_scale.run_once(mission, swarm_s, 2, tmp / "hosts", [])
         hosts_rtf = swarm_s / hosts["step_wall_s"]
-        sim_rtf = numba_row["rtf"] if "numba" in Path(mission).read_text() else \
+        sim_rtf = sim_threads if "numba" in Path(mission).read_text() else \
             numpy_row["rtf"]
         figure("swarm_hosts", f"swarm-{swarm} through `uucv run --processes 2`, real-time x "
                "(start-up)", f"{hosts_rtf:.2f}x (start-up {hosts['start_s']:.1f} s)",

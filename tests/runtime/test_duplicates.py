@@ -67,21 +67,30 @@ def _check_records(out: Path, who: str, zids: tuple[str, str]) -> None:
         {"participant": who, "t": event["t"], "zenoh_ids": list(zids)}]
 
 
-def test_a_second_agent_for_a_vehicle_stops_uucv_run(tmp_path):
-    out, port = tmp_path / "run", free_port()
+def run_with_a_second_agent_for_vehicle_1(out: Path, run_name: str, *run_flags: str
+                                          ) -> tuple[Process, Process, int]:
+    """``uucv run`` of the paper mission (``run_flags`` added) into ``out``, then, once it
+    steps, ``uucv agent --id 1`` on its bus, which must exit 2: (the run, the second agent,
+    the run's exit status); both stopped by their PID if a check fails."""
+    port = free_port()
     run = Process("run", PAPER, "--out", str(out), "--no-figures", "--duration", "30",
-                  "--run", "dup-run", "--port", str(port))
+                  "--run", run_name, "--port", str(port), *run_flags)
     second = None
     try:
         run.wait_for(r"step [2-9]00 / ")
-        second = Process("agent", PAPER, "--id", "1", "--duration", "30", "--run", "dup-run",
+        second = Process("agent", PAPER, "--id", "1", "--duration", "30", "--run", run_name,
                          "--connect", f"tcp/127.0.0.1:{port}")
         assert second.finish() == 2, second.lines
-        code = run.finish()
+        return run, second, run.finish()
     finally:
         for p in (run, second):
             if p is not None and p.proc.poll() is None:
                 p.proc.kill()
+
+
+def test_a_second_agent_for_a_vehicle_stops_uucv_run(tmp_path):
+    out = tmp_path / "run"
+    run, second, code = run_with_a_second_agent_for_vehicle_1(out, "dup-run")
     assert code == 2, run.lines
     said = re.fullmatch(JOINED_TWICE.format(who="vehicle 1"), run.lines[-1])
     assert said, run.lines

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from tests.runtime.conftest import ROOT
-from tests.runtime.test_duplicates import JOINED_TWICE, Process
+from tests.runtime.test_duplicates import JOINED_TWICE, run_with_a_second_agent_for_vehicle_1
 from tests.runtime.test_faults import Launch
 from uucv.runtime import bus
 from uucv.runtime.launch import free_port
@@ -204,21 +204,9 @@ def test_a_host_holds_one_token_and_its_death_loses_each_of_its_vehicles(tmp_pat
 def test_a_single_agent_for_a_vehicle_of_a_host_stops_uucv_run(tmp_path):
     """``uucv run --processes 2`` (hosts 0-2 and 3-4), then ``uucv agent --id 1``: the world
     and the second agent say the one line naming the host's and the agent's zenoh ids."""
-    out, port = tmp_path / "run", free_port()
-    run = Process("run", "missions/paper.yaml", "--out", str(out), "--no-figures",
-                  "--duration", "30", "--run", "dup-host-run", "--port", str(port),
-                  "--processes", "2")
-    second = None
-    try:
-        run.wait_for(r"step [2-9]00 / ")
-        second = Process("agent", "missions/paper.yaml", "--id", "1", "--duration", "30",
-                         "--run", "dup-host-run", "--connect", f"tcp/127.0.0.1:{port}")
-        assert second.finish() == 2, second.lines
-        code = run.finish()
-    finally:
-        for p in (run, second):
-            if p is not None and p.proc.poll() is None:
-                p.proc.kill()
+    out = tmp_path / "run"
+    run, second, code = run_with_a_second_agent_for_vehicle_1(out, "dup-host-run",
+                                                              "--processes", "2")
     assert code == 2, run.lines
     assert second.lines and re.fullmatch(
         JOINED_TWICE.format(who="vehicle 1"), second.lines[-1]), second.lines

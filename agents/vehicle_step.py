@@ -186,7 +186,7 @@ def root_mask(ids: np.ndarray, root) -> np.ndarray:
     if np.ndim(root) == 0:
         return ids == root
     root = np.asarray(root)
-    if ids.size * root.size <= SMALL_MEMBERSHIP:  # an agent's few rows: 5 us, np.isin's 30
+    if ids.size * root.size <= SMALL_MEMBERSHIP:  # an agent's few rows: 4 us, np.isin's 17
         return (ids[:, None] == root[None, :]).any(axis=1)
     return np.isin(ids, root)
 

@@ -571,6 +571,36 @@ def _print_table(table: dict) -> None:
     _print_messaging(table["messaging"])
 
 
+#: The packages of the project, whose import time :func:`bench_imports` sums apart.
+OWN_PACKAGES = ("agents", "fuzzylang", "uucv", "uucv_common", "world")
+
+
+def bench_imports(repeats: int = 3) -> dict:
+    """What an agent's imports cost (``python -X importtime`` of ``uucv.cli`` and
+    ``agents.node`` in a fresh interpreter, best of ``repeats``): every module's own time, the
+    project's modules' share, and the project's dearest modules, ms."""
+    best: dict | None = None
+    for _ in range(repeats):
+        err = subprocess.run([sys.executable, "-X", "importtime", "-c",
+                              "import uucv.cli; from agents import node"], cwd=ROOT, env=ENV,
+                             capture_output=True, text=True, check=True).stderr
+        own: dict[str, float] = {}
+        total = 0.0
+        for line in err.splitlines():
+            fields = line.removeprefix("import time:").split("|")
+            if len(fields) != 3 or not fields[0].strip().isdigit():
+                continue
+            ms, name = int(fields[0]) / 1000, fields[2].strip()
+            total += ms
+            if name.split(".")[0] in OWN_PACKAGES:
+                own[name] = ms
+        row = {"total_ms": total, "own_ms": sum(own.values()),
+               "top": sorted(own.items(), key=lambda kv: -kv[1])[:8]}
+        if best is None or row["total_ms"] < best["total_ms"]:
+            best = row
+    return best
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=60.0, help="mission seconds (paper)")
@@ -592,6 +622,8 @@ def main() -> None:
                     help="--mission-only: rounds of the alternated runs")
     ap.add_argument("--table", action="store_true",
                     help="the goals' table: every figure beside its baseline, one run")
+    ap.add_argument("--imports-only", action="store_true",
+                    help="only what an agent's imports cost (python -X importtime)")
     ap.add_argument("--decoding-only", action="store_true",
                     help="only the state message's decoding and filing cost")
     ap.add_argument("--per-vehicle", type=int, default=200, metavar="N",
@@ -607,6 +639,14 @@ def main() -> None:
                     help="... waiting at most S seconds (default 180)")
     args = ap.parse_args()
     load = _load()
+    if args.imports_only:
+        print(f"load average before: {_loads()}")
+        r = bench_imports()
+        print(f"an agent's imports: {r['total_ms']:.0f} ms of modules' own time, the "
+              f"project's {r['own_ms']:.0f} ms; dearest: " + ", ".join(
+                  f"{name} {ms:.1f}" for name, ms in r["top"]))
+        print(f"load average after: {_loads()}")
+        return
     if args.decoding_only:
         print(f"load average before: {_loads()}")
         _print_decoding(bench_decoding())

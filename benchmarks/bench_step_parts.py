@@ -5,7 +5,9 @@ Usage: ``.venv/bin/python benchmarks/bench_step_parts.py [--n 10000] [--repeat 2
 - ``spline.evaluate`` (order 2, what the dynamics calls at every step): the Horner steps over
   the four coefficient rows at once, against the previous one-polynomial-at-a-time form (kept
   here as the reference);
-- the ANNFL's table read (``agents.annfl``): ``np.take`` against fancy indexing.
+- the ANNFL's table read (``agents.annfl``): ``np.take`` against fancy indexing;
+- ``agents.vehicle_step.root_mask`` for one agent's row and one group leader (what a
+  one-vehicle agent asks twice a period): all pairs compared, against ``np.isin``.
 
 Each pair is checked to give the same bits, then timed (best of 5 blocks of ``--repeat``
 calls) on ``--n`` points of the 10,000-abreast field.
@@ -93,6 +95,20 @@ def main(n: int, repeat: int) -> None:
           f"{t_old / t_new:.2f}x |")
     print(f"| ANNFL table read | {1e6 * t_fancy:.0f} | {1e6 * t_take:.0f} | "
           f"{t_fancy / t_take:.2f}x |")
+    t_isin, t_mask = root_mask_times(repeat)
+    print(f"| root_mask, one row and one root | {1e6 * t_isin:.1f} | {1e6 * t_mask:.1f} | "
+          f"{t_isin / t_mask:.2f}x |")
+
+
+def root_mask_times(repeat: int) -> tuple[float, float]:
+    """(np.isin, agents.vehicle_step.root_mask) on one row and one root, s per call; the
+    same mask checked."""
+    from agents.vehicle_step import root_mask
+
+    ids, roots = np.array([4]), np.array([2, 4])
+    assert np.array_equal(np.isin(ids, roots), root_mask(ids, roots)), "masks differ"
+    return best_of(lambda: np.isin(ids, roots), repeat), best_of(lambda: root_mask(ids, roots),
+                                                                 repeat)
 
 
 #: (label, module, attribute) of the parts timed in a one-row step; nested parts are listed
